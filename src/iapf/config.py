@@ -1,0 +1,220 @@
+"""Frozen, self-validating parameter sets: the robot, and one config per method.
+
+Paper values (xi = 25, eta = 8, n = 2) are the defaults; the paper gives no value for the
+influence distance, the step, the trap test or the target handling, so those are our
+documented choices (see the README's "What the paper left open").
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass, fields, replace
+from typing import Any, Self
+
+from .errors import ParameterError
+
+__all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES"]
+
+TARGET_MODES = ("global", "on-trap", "none")
+RHO_G_REFERENCES = ("target", "goal")
+
+
+def _number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ParameterError(f"{name} must be a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ParameterError(f"{name} must be finite, got {value!r}")
+    return v
+
+
+def _positive(name: str, value: Any) -> None:
+    if _number(name, value) <= 0:
+        raise ParameterError(f"{name} must be > 0, got {value}")
+
+
+def _integer(name: str, value: Any, minimum: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ParameterError(f"{name} must be an integer, got {value!r}")
+    if value < minimum:
+        raise ParameterError(f"{name} must be >= {minimum}, got {value}")
+
+
+class _Overridable:
+    """``with_overrides`` for frozen dataclasses: unknown keys suggest the right name."""
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(cls))  # type: ignore[arg-type]
+
+    def with_overrides(self, overrides: dict[str, Any], *, where: str = "") -> Self:
+        """A copy with ``overrides`` applied; unknown keys raise :class:`ParameterError`.
+
+        Examples
+        --------
+        >>> IAPFConfig().with_overrides({"eta": 4.0}).eta
+        4.0
+        >>> IAPFConfig().with_overrides({"etta": 4.0})
+        Traceback (most recent call last):
+        ...
+        iapf.errors.ParameterError: unknown parameter 'etta' (did you mean 'eta'?)
+        """
+        names = self.field_names()
+        for key in overrides:
+            if key not in names:
+                hint = difflib.get_close_matches(key, names, n=1)
+                extra = f" (did you mean {hint[0]!r}?)" if hint else ""
+                prefix = f"{where}: " if where else ""
+                raise ParameterError(f"{prefix}unknown parameter {key!r}{extra}")
+        values = dict(overrides)
+        for f in fields(self):  # type: ignore[arg-type]
+            if f.name in values and isinstance(getattr(self, f.name), float):
+                if isinstance(values[f.name], int) and not isinstance(values[f.name], bool):
+                    values[f.name] = float(values[f.name])
+        return replace(self, **values)  # type: ignore[type-var]
+
+
+@dataclass(frozen=True)
+class Robot(_Overridable):
+    """A disc robot moving with a fixed step.
+
+    Attributes
+    ----------
+    radius : float
+        Metres; obstacles are effectively inflated by it (distances are measured from
+        the robot's boundary).
+    step : float
+        Metres moved per iteration, along the resultant force [paper].
+    """
+
+    radius: float = 0.0
+    step: float = 0.3
+
+    def __post_init__(self) -> None:
+        if _number("radius", self.radius) < 0:
+            raise ParameterError(f"radius must be >= 0, got {self.radius}")
+        _positive("step", self.step)
+
+
+@dataclass(frozen=True)
+class APFConfig(_Overridable):
+    """Classic artificial potential field (Khatib): attraction plus repulsion.
+
+    Attributes
+    ----------
+    xi : float
+        Attraction gain, ``U_att = xi * rho_g**2 / 2`` [paper: 25].
+    eta : float
+        Repulsion gain [paper: 8].
+    rho0 : float
+        Influence distance of an obstacle, metres (paper: not given; 1.5).
+    max_iterations : int
+        Steps before the run stops with status ``iteration limit``.
+    trap_interval : int or None
+        ``t`` of the trap test: every ``t`` steps the position is compared with the one
+        ``t`` steps earlier. None: ``3 * ceil(R / step)``.
+    trap_radius : float or None
+        ``R`` of the trap test, metres. None: ``min(2 * step, rho0 / 2)``.
+    """
+
+    xi: float = 25.0
+    eta: float = 8.0
+    rho0: float = 1.5
+    max_iterations: int = 500
+    trap_interval: int | None = None
+    trap_radius: float | None = None
+
+    def __post_init__(self) -> None:
+        _positive("xi", self.xi)
+        if _number("eta", self.eta) < 0:
+            raise ParameterError(f"eta must be >= 0, got {self.eta}")
+        _positive("rho0", self.rho0)
+        _integer("max_iterations", self.max_iterations, 1)
+        if self.trap_interval is not None:
+            _integer("trap_interval", self.trap_interval, 1)
+        if self.trap_radius is not None:
+            _positive("trap_radius", self.trap_radius)
+
+    def trap_test(self, step: float) -> tuple[int, float]:
+        """``(t, R)`` for a robot moving ``step`` metres per iteration.
+
+        Examples
+        --------
+        >>> APFConfig().trap_test(0.3)
+        (6, 0.6)
+        """
+        radius = self.trap_radius if self.trap_radius is not None else min(2 * step, self.rho0 / 2)
+        interval = (
+            self.trap_interval
+            if self.trap_interval is not None
+            else 3 * math.ceil(radius / step - 1e-9)
+        )
+        return interval, radius
+
+
+@dataclass(frozen=True)
+class IAPFConfig(APFConfig):
+    """Improved APF: eq. 1-3, tangential redirection, and A* intermediate targets.
+
+    Attributes
+    ----------
+    n : float
+        Exponent of ``rho_g`` in the improved repulsion (eq. 1) [paper: 2].
+    targets : {"global", "on-trap", "none"}
+        ``global``: A* turning points from the start [paper §4]; ``on-trap``: A* only
+        when a trap is detected [paper §2.3]; ``none``: the improved field alone.
+    rho_g_reference : {"target", "goal"}
+        What ``rho_g`` in ``rho_g**n`` is measured to once targets are used. ``target``
+        (default) keeps the factor bounded by the target spacing; ``goal`` lets it grow to
+        ``|X - Xg|**n``, which keeps the robot out of doors and passages far from the goal.
+    switch_radius : float or None
+        Distance at which the robot moves on to the next target. None: ``1.5 * step``.
+    target_spacing : float
+        Longest straight stretch between targets, metres; longer ones get extra targets
+        (the paper added two in its corridor).
+    grid_resolution : float
+        Cell size of the A* grid of a shape world, metres.
+    clearance_margin : float
+        Extra inflation of obstacles for A*, beyond the robot radius, metres.
+    heuristic : {"euclidean", "octile"}
+        A* heuristic [paper: Euclidean].
+    max_replans : int
+        Trap detections answered by a new A* search before the run gives up (trapped).
+    """
+
+    n: float = 2.0
+    targets: str = "global"
+    rho_g_reference: str = "target"
+    switch_radius: float | None = None
+    target_spacing: float = 3.0
+    grid_resolution: float = 0.1
+    clearance_margin: float = 0.2
+    heuristic: str = "euclidean"
+    max_replans: int = 10
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if _number("n", self.n) < 0:
+            raise ParameterError(f"n must be >= 0, got {self.n}")
+        if self.targets not in TARGET_MODES:
+            raise ParameterError(f"targets must be one of {TARGET_MODES}, got {self.targets!r}")
+        if self.rho_g_reference not in RHO_G_REFERENCES:
+            raise ParameterError(
+                f"rho_g_reference must be one of {RHO_G_REFERENCES}, got {self.rho_g_reference!r}"
+            )
+        if self.switch_radius is not None:
+            _positive("switch_radius", self.switch_radius)
+        _positive("target_spacing", self.target_spacing)
+        _positive("grid_resolution", self.grid_resolution)
+        if _number("clearance_margin", self.clearance_margin) < 0:
+            raise ParameterError(f"clearance_margin must be >= 0, got {self.clearance_margin}")
+        if self.heuristic not in ("euclidean", "octile"):
+            raise ParameterError(
+                f"heuristic must be one of ('euclidean', 'octile'), got {self.heuristic!r}"
+            )
+        _integer("max_replans", self.max_replans, 0)
+
+    def switching(self, step: float) -> float:
+        """Switching radius for a robot moving ``step`` metres per iteration."""
+        return self.switch_radius if self.switch_radius is not None else 1.5 * step

@@ -1,0 +1,26 @@
+"""The package's own exceptions.
+
+Expected planning outcomes (collision, trap, no path) are statuses, not exceptions.
+Misuse and malformed input raise :class:`IapfError` or one of its subclasses, all of
+which are :class:`ValueError` so that generic callers can catch them too.
+"""
+
+from __future__ import annotations
+
+__all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError"]
+
+
+class IapfError(ValueError):
+    """Base class of every error raised by iapf for bad input."""
+
+
+class ParameterError(IapfError):
+    """A planner or robot parameter is out of range or of the wrong type."""
+
+
+class ScenarioError(IapfError):
+    """A scenario (file or object) is malformed: missing keys, bad shapes, bad points."""
+
+
+class MapError(IapfError):
+    """A map file or occupancy grid is malformed."""

@@ -1,0 +1,125 @@
+"""MovingAI grid benchmark files: ``.map`` grids and ``.scen`` problem lists.
+
+Format: https://movingai.com/benchmarks/formats.html (N. R. Sturtevant, "Benchmarks for
+Grid-Based Pathfinding", IEEE TCIAIG 4(2), 2012). Passable terrain is ``.``, ``G`` and
+``S``; ``@``, ``O``, ``T`` and ``W`` are blocked for a ground robot, which is what the
+files' optimal lengths assume. Row ``y`` of the file is grid row ``y`` (row 0 on top),
+column ``x`` is grid column ``x``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import MapError
+from ..grid import OccupancyGrid
+
+__all__ = ["read_map", "read_scen", "ScenEntry", "PASSABLE"]
+
+PASSABLE = frozenset(".GS")
+BLOCKED = frozenset("@OTW")
+
+
+@dataclass(frozen=True)
+class ScenEntry:
+    """One line of a ``.scen`` file; cells as ``(row, col)``."""
+
+    line: int
+    bucket: int
+    width: int
+    height: int
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    optimal: float
+    decimals: int  # digits after the point in the file's optimal length
+
+    def tolerance(self) -> float:
+        """Agreement to ask of a computed length (the data README's two rules)."""
+        if self.decimals >= 8:
+            return 1e-4
+        return 1e-5 * max(1.0, self.optimal)
+
+
+def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
+    """Read a MovingAI ``.map`` file into an occupancy grid (origin at 0, 0).
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "t.map")
+    >>> _ = open(f, "w").write("type octile\\nheight 2\\nwidth 3\\nmap\\n.@.\\n...\\n")
+    >>> read_map(f).occupied.astype(int).tolist()
+    [[0, 1, 0], [0, 0, 0]]
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="ascii")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapError(f"{path}: cannot read MovingAI map: {exc}") from None
+    lines = [ln.rstrip("\r") for ln in text.split("\n")]
+    header: dict[str, str] = {}
+    i = 0
+    while i < len(lines) and lines[i].strip() != "map":
+        parts = lines[i].split()
+        if len(parts) == 2:
+            header[parts[0]] = parts[1]
+        elif parts:
+            raise MapError(f"{path}:{i + 1}: expected 'key value' header line, got {lines[i]!r}")
+        i += 1
+    if i == len(lines):
+        raise MapError(f"{path}: missing the 'map' line that ends the header")
+    for key in ("height", "width"):
+        if key not in header:
+            raise MapError(f"{path}: header lacks '{key}'")
+    try:
+        h, w = int(header["height"]), int(header["width"])
+    except ValueError:
+        raise MapError(f"{path}: height and width must be integers, got {header}") from None
+    if h <= 0 or w <= 0:
+        raise MapError(f"{path}: height and width must be > 0, got {h} x {w}")
+    rows = lines[i + 1 : i + 1 + h]
+    if len(rows) < h:
+        raise MapError(f"{path}: expected {h} map rows, found {len(rows)}")
+    occ = np.zeros((h, w), dtype=bool)
+    for r, row in enumerate(rows):
+        if len(row) != w:
+            raise MapError(f"{path}:{i + 2 + r}: expected {w} characters, got {len(row)}")
+        bad = set(row) - PASSABLE - BLOCKED
+        if bad:
+            raise MapError(f"{path}:{i + 2 + r}: unknown terrain characters {sorted(bad)}")
+        occ[r] = [ch in BLOCKED for ch in row]
+    return OccupancyGrid(occ, resolution=resolution, origin=(0.0, 0.0))
+
+
+def read_scen(path: str | Path) -> list[ScenEntry]:
+    """Read a MovingAI ``.scen`` file (``version 1``, nine tab-separated fields a line)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapError(f"{path}: cannot read MovingAI scenario: {exc}") from None
+    lines = [ln.rstrip("\r") for ln in text.split("\n")]
+    if not lines or not lines[0].strip().lower().startswith("version"):
+        raise MapError(f"{path}:1: expected 'version 1', got {lines[0][:40]!r}")
+    out: list[ScenEntry] = []
+    for n, ln in enumerate(lines[1:], start=2):
+        if not ln.strip():
+            continue
+        f = ln.split("\t")
+        if len(f) < 9:
+            raise MapError(f"{path}:{n}: expected 9 tab-separated fields, got {len(f)}")
+        try:
+            bucket, width, height = int(f[0]), int(f[2]), int(f[3])
+            sx, sy, gx, gy = int(f[4]), int(f[5]), int(f[6]), int(f[7])
+            opt = float(f[8])
+        except ValueError:
+            raise MapError(f"{path}:{n}: fields 1, 3-8 must be integers and 9 a number") from None
+        if not np.isfinite(opt) or opt < 0:
+            raise MapError(f"{path}:{n}: optimal length must be a finite number >= 0, got {f[8]}")
+        decimals = len(f[8].split(".")[1]) if "." in f[8] else 0
+        out.append(ScenEntry(n, bucket, width, height, (sy, sx), (gy, gx), opt, decimals))
+    return out

@@ -1,0 +1,68 @@
+"""What every world offers the planners: distances, directions, collision checks.
+
+Two implementations: :class:`~iapf.shapes.ShapeWorld` (a floor with rectangles and
+polygons, exact geometry) and :class:`~iapf.gridworld.GridWorld` (an occupancy grid whose
+obstacles are the connected components of blocked cells).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .grid import OccupancyGrid
+
+__all__ = ["World", "Nearest"]
+
+
+@dataclass(frozen=True)
+class Nearest:
+    """Nearest points of the obstacles near a query point.
+
+    Attributes
+    ----------
+    ids : (K,) int64
+        Obstacle ids (stable for a given world).
+    distance : (K,) float64
+        Euclidean distance from the query point to each obstacle (0 when inside).
+    points : (K, 2) float64
+        The nearest point of each obstacle.
+    """
+
+    ids: NDArray[np.int64]
+    distance: NDArray[np.float64]
+    points: NDArray[np.float64]
+
+
+@runtime_checkable
+class World(Protocol):
+    """A 2-D environment: a bounded floor with obstacles."""
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of the floor, metres."""
+        ...
+
+    @property
+    def obstacle_count(self) -> int:
+        """Number of distinct obstacles (ids are ``0 .. obstacle_count - 1``)."""
+        ...
+
+    def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
+        """Nearest point of every obstacle within ``reach`` of ``xy``."""
+        ...
+
+    def clearance(self, xy: NDArray[np.float64]) -> float:
+        """Distance from ``xy`` to the nearest obstacle (0 inside one)."""
+        ...
+
+    def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+        """Distance from the segment ``a-b`` to the nearest obstacle."""
+        ...
+
+    def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
+        """A grid whose cells are blocked when their centre lies within ``inflation``."""
+        ...
