@@ -116,6 +116,9 @@ class APFConfig(_Overridable):
         ``t`` steps earlier. None: ``3 * ceil(R / step)``.
     trap_radius : float or None
         ``R`` of the trap test, metres. None: ``min(2 * step, rho0 / 2)``.
+    goal_tolerance : float or None
+        The goal is reached when a step passes within this distance of it, metres.
+        None: ``step / 2``.
     """
 
     xi: float = 25.0
@@ -124,6 +127,7 @@ class APFConfig(_Overridable):
     max_iterations: int = 500
     trap_interval: int | None = None
     trap_radius: float | None = None
+    goal_tolerance: float | None = None
 
     def __post_init__(self) -> None:
         _positive("xi", self.xi)
@@ -135,6 +139,12 @@ class APFConfig(_Overridable):
             _integer("trap_interval", self.trap_interval, 1)
         if self.trap_radius is not None:
             _positive("trap_radius", self.trap_radius)
+        if self.goal_tolerance is not None:
+            _positive("goal_tolerance", self.goal_tolerance)
+
+    def tolerance(self, step: float) -> float:
+        """Goal tolerance for a robot moving ``step`` metres per iteration."""
+        return self.goal_tolerance if self.goal_tolerance is not None else 0.5 * step
 
     def trap_test(self, step: float) -> tuple[int, float]:
         """``(t, R)`` for a robot moving ``step`` metres per iteration.
@@ -181,6 +191,9 @@ class IAPFConfig(APFConfig):
         A* heuristic [paper: Euclidean].
     max_replans : int
         Trap detections answered by a new A* search before the run gives up (trapped).
+    settle_lateral : bool
+        Cut the sideways part of a step where it would overshoot the line on which the
+        sideways force vanishes (keeps the robot straight in narrow corridors).
     """
 
     n: float = 2.0
@@ -192,6 +205,7 @@ class IAPFConfig(APFConfig):
     clearance_margin: float = 0.2
     heuristic: str = "euclidean"
     max_replans: int = 10
+    settle_lateral: bool = True
 
     def __post_init__(self) -> None:
         super().__post_init__()

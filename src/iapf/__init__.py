@@ -1,0 +1,75 @@
+"""iapf: Improved Artificial Potential Field path planning for indoor mobile robots.
+
+>>> import iapf
+>>> res = iapf.plan(iapf.load_scenario("single-obstacle"), method="iapf")
+>>> bool(res), res.status.value
+(True, 'reached')
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .astar import GridPath, astar, path_cost, turning_points
+from .config import APFConfig, IAPFConfig, Robot
+from .errors import IapfError, MapError, ParameterError, ScenarioError
+from .grid import OccupancyGrid, rc_to_xy, xy_to_rc
+from .gridworld import GridWorld
+from .metrics import Metrics
+from .planners import PLANNERS, plan
+from .result import PlanResult
+from .scenarios import Scenario, builtin, builtin_names
+from .shapes import ShapeWorld
+from .status import Status
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "APFConfig",
+    "GridPath",
+    "GridWorld",
+    "IAPFConfig",
+    "IapfError",
+    "MapError",
+    "Metrics",
+    "OccupancyGrid",
+    "PLANNERS",
+    "ParameterError",
+    "PlanResult",
+    "Robot",
+    "Scenario",
+    "ScenarioError",
+    "ShapeWorld",
+    "Status",
+    "__version__",
+    "astar",
+    "builtin",
+    "builtin_names",
+    "load_scenario",
+    "path_cost",
+    "plan",
+    "rc_to_xy",
+    "turning_points",
+    "xy_to_rc",
+]
+
+
+def load_scenario(source: str | Path) -> Scenario:
+    """A scenario from a TOML file, or a built-in one by name (see :func:`builtin_names`).
+
+    Examples
+    --------
+    >>> load_scenario("gnron").name
+    'gnron'
+    """
+    from .io.scenario_toml import read_scenario
+
+    path = Path(source)
+    if path.suffix == ".toml" or path.exists():
+        return read_scenario(path)
+    if str(source) in builtin_names():
+        return builtin(str(source))
+    raise ScenarioError(
+        f"{source}: no such scenario file, and not a built-in scenario "
+        f"({', '.join(builtin_names())})"
+    )

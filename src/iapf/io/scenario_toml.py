@@ -1,0 +1,159 @@
+"""Scenario files (SPEC §5): one TOML file, one planning problem."""
+
+from __future__ import annotations
+
+import difflib
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from ..config import APFConfig, IAPFConfig, Robot
+from ..errors import IapfError, ScenarioError
+from ..gridworld import GridWorld
+from ..scenarios.scenario import Scenario
+from ..shapes import ShapeWorld
+from ..world import World
+from .movingai import read_map
+
+__all__ = ["read_scenario", "scenario_from_dict", "scenario_to_toml"]
+
+_SECTIONS: dict[str, tuple[str, ...]] = {
+    "": ("name", "description", "world", "task", "robot", "planner"),
+    "world": ("size", "rectangles", "polygons", "map", "resolution"),
+    "task": ("start", "goal"),
+    "robot": Robot.field_names(),
+    "planner": tuple(dict.fromkeys(IAPFConfig.field_names() + APFConfig.field_names())),
+}
+
+
+def _check_keys(where: str, table: dict[str, Any], section: str) -> None:
+    allowed = _SECTIONS[section]
+    for key in table:
+        if key not in allowed:
+            hint = difflib.get_close_matches(key, allowed, n=1)
+            extra = f" (did you mean {hint[0]!r}?)" if hint else ""
+            name = f"[{section}] " if section else ""
+            raise ScenarioError(f"{where}: unknown key {name}{key!r}{extra}")
+
+
+def _table(where: str, data: dict[str, Any], key: str, required: bool) -> dict[str, Any]:
+    value = data.get(key)
+    if value is None:
+        if required:
+            raise ScenarioError(f"{where}: missing the [{key}] table")
+        return {}
+    if not isinstance(value, dict):
+        raise ScenarioError(f"{where}: {key} must be a table, got {type(value).__name__}")
+    return value
+
+
+def _world(where: str, table: dict[str, Any], base: Path) -> World:
+    if "map" in table:
+        if "rectangles" in table or "polygons" in table:
+            raise ScenarioError(f"{where}: [world] takes either map or shapes, not both")
+        path = base / str(table["map"])
+        if path.suffix != ".map":
+            raise ScenarioError(
+                f"{where}: unsupported map format {path.suffix!r} for {path.name} (supported: .map)"
+            )
+        res = table.get("resolution", 1.0)
+        if isinstance(res, bool) or not isinstance(res, int | float) or not res > 0:
+            raise ScenarioError(f"{where}: [world] resolution must be a number > 0, got {res!r}")
+        return GridWorld(read_map(path, resolution=float(res)))
+    if "size" not in table:
+        raise ScenarioError(f"{where}: [world] needs size = [width, height] (or a map)")
+    return ShapeWorld(
+        size=tuple(table["size"]) if isinstance(table["size"], list) else table["size"],
+        rectangles=tuple(tuple(r) if isinstance(r, list) else r for r in table.get("rectangles", [])),
+        polygons=tuple(table.get("polygons", [])),
+    )
+
+
+def scenario_from_dict(data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None) -> Scenario:
+    """Build a :class:`Scenario` from the parsed TOML tables; ``where`` prefixes errors."""
+    _check_keys(where, data, "")
+    world_t = _table(where, data, "world", True)
+    task_t = _table(where, data, "task", True)
+    robot_t = _table(where, data, "robot", False)
+    planner_t = _table(where, data, "planner", False)
+    for section, table in (("world", world_t), ("task", task_t), ("robot", robot_t), ("planner", planner_t)):
+        _check_keys(where, table, section)
+    for key in ("start", "goal"):
+        if key not in task_t:
+            raise ScenarioError(f"{where}: [task] lacks {key} = [x, y]")
+    try:
+        world = _world(where, world_t, base or Path("."))
+        robot = Robot().with_overrides(robot_t)
+        IAPFConfig().with_overrides(planner_t)  # validates every value now, naming the key
+        return Scenario(
+            name=str(data.get("name", "scenario")),
+            world=world,
+            start=task_t["start"],
+            goal=task_t["goal"],
+            robot=robot,
+            planner=planner_t,
+            description=str(data.get("description", "")),
+        )
+    except IapfError as exc:
+        if str(exc).startswith(where):
+            raise
+        raise type(exc)(f"{where}: {exc}") from None
+
+
+def read_scenario(path: str | Path) -> Scenario:
+    """Read a scenario TOML file; a map it names is relative to the file.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "s.toml")
+    >>> _ = open(f, "w").write('[world]\\nsize = [10, 5]\\n[task]\\nstart = [1, 1]\\ngoal = [9, 4]\\n')
+    >>> read_scenario(f).goal
+    (9.0, 4.0)
+    """
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    return scenario_from_dict(data, where=str(path), base=path.parent)
+
+
+def _fmt(v: float) -> str:
+    return repr(float(v))
+
+
+def scenario_to_toml(sc: Scenario) -> str:
+    """TOML text of a shape-world scenario (round-trips through :func:`read_scenario`)."""
+    if not isinstance(sc.world, ShapeWorld):
+        raise ScenarioError("only shape-world scenarios can be written as TOML")
+    w = sc.world
+    lines = [f"name = {sc.name!r}".replace("'", '"')]
+    if sc.description:
+        lines.append(f'description = "{sc.description}"')
+    lines += ["", "[world]", f"size = [{_fmt(w.size[0])}, {_fmt(w.size[1])}]"]
+    rects = ", ".join("[" + ", ".join(_fmt(v) for v in r) + "]" for r in w.rectangles)
+    lines.append(f"rectangles = [{rects}]")
+    if w.polygons:
+        polys = ", ".join(
+            "[" + ", ".join(f"[{_fmt(x)}, {_fmt(y)}]" for x, y in p) + "]" for p in w.polygons
+        )
+        lines.append(f"polygons = [{polys}]")
+    lines += [
+        "",
+        "[task]",
+        f"start = [{_fmt(sc.start[0])}, {_fmt(sc.start[1])}]",
+        f"goal = [{_fmt(sc.goal[0])}, {_fmt(sc.goal[1])}]",
+        "",
+        "[robot]",
+        f"radius = {_fmt(sc.robot.radius)}",
+        f"step = {_fmt(sc.robot.step)}",
+    ]
+    if sc.planner:
+        lines += ["", "[planner]"]
+        for k, v in sc.planner.items():
+            lines.append(f"{k} = {v!r}".replace("'", '"') if not isinstance(v, bool) else f"{k} = {str(v).lower()}")
+    return "\n".join(lines) + "\n"

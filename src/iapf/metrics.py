@@ -1,0 +1,101 @@
+"""The measures of SPEC §3, each a small function of a path (and the world)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .world import World
+
+__all__ = [
+    "Metrics",
+    "path_length",
+    "heading_changes",
+    "smoothness",
+    "jitter",
+    "min_clearance",
+]
+
+Path = NDArray[np.float64]
+HEADING_EPS = 1e-6
+"""Heading changes smaller than this (radians) count as straight for :func:`jitter`."""
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Every measure of a run (SPEC §3). Lengths in metres, angles in radians."""
+
+    steps: int
+    path_length: float
+    shortest_length: float
+    length_ratio: float
+    smoothness_sum: float
+    smoothness_max: float
+    jitter: int
+    min_clearance: float
+    trap_count: int
+    targets_used: int
+    planning_time: float
+
+    def as_dict(self) -> dict[str, float | int]:
+        return asdict(self)
+
+
+def path_length(path: Path) -> float:
+    """Sum of segment lengths.
+
+    Examples
+    --------
+    >>> path_length(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]]))
+    6.0
+    """
+    if len(path) < 2:
+        return 0.0
+    d = np.diff(path, axis=0)
+    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+
+
+def heading_changes(path: Path) -> NDArray[np.float64]:
+    """Signed change of heading between consecutive steps, in ``(-pi, pi]``.
+
+    Zero-length steps are skipped.
+
+    Examples
+    --------
+    >>> np.degrees(heading_changes(np.array([[0, 0], [1, 0], [2, 1], [2, 2.0]]))).round(6).tolist()
+    [45.0, 45.0]
+    """
+    d = np.diff(path, axis=0)
+    d = d[np.hypot(d[:, 0], d[:, 1]) > 0.0]
+    if len(d) < 2:
+        return np.zeros(0)
+    h = np.arctan2(d[:, 1], d[:, 0])
+    return np.asarray((np.diff(h) + np.pi) % (2 * np.pi) - np.pi, dtype=np.float64)
+
+
+def smoothness(path: Path) -> tuple[float, float]:
+    """``(sum, max)`` of absolute heading changes, radians."""
+    dh = np.abs(heading_changes(path))
+    return (float(dh.sum()), float(dh.max())) if len(dh) else (0.0, 0.0)
+
+
+def jitter(path: Path) -> int:
+    """Number of sign changes of the heading change (left-right-left wiggles).
+
+    Examples
+    --------
+    >>> jitter(np.array([[0, 0], [1, 0], [2, 1], [3, 1], [4, 2], [5, 2.0]]))
+    3
+    """
+    dh = heading_changes(path)
+    s = np.sign(dh[np.abs(dh) > HEADING_EPS])
+    return int(np.count_nonzero(s[1:] != s[:-1]))
+
+
+def min_clearance(world: World, path: Path, radius: float) -> float:
+    """Smallest gap between the robot's boundary and an obstacle along the path's segments."""
+    if len(path) == 1:
+        return world.clearance(path[0]) - radius
+    return min(world.segment_clearance(a, b) for a, b in zip(path[:-1], path[1:], strict=True)) - radius

@@ -1,0 +1,182 @@
+"""The planner registry and :func:`plan`, the one entry point of the Python API.
+
+A planner is a function ``(scenario, config) -> PlanResult`` registered with its config
+class; adding a planner is one function and one line in :data:`PLANNERS`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .config import APFConfig, IAPFConfig
+from .errors import ParameterError
+from .metrics import Metrics, min_clearance, path_length, smoothness, jitter
+from .result import PlanResult
+from .scenarios.scenario import Scenario
+from .simulate import Trajectory, run_field
+from .status import Status
+from .targets import grid_route, planning_grids, thin_by_sight
+from .world import World
+
+__all__ = ["plan", "PLANNERS", "Planner", "default_config", "shortest_length"]
+
+Vec = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Planner:
+    """A registered method: its config class and the function that runs it."""
+
+    name: str
+    config_type: type[APFConfig]
+    run: Callable[[Scenario, Any], Trajectory]
+    description: str
+
+
+def _run_apf(sc: Scenario, cfg: APFConfig) -> Trajectory:
+    return run_field(sc.world, np.array(sc.start), np.array(sc.goal), sc.robot, cfg)
+
+
+def _run_iapf(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
+    grids = planning_grids(sc.world, sc.robot.radius, cfg) if cfg.targets != "none" else None
+    return run_field(sc.world, np.array(sc.start), np.array(sc.goal), sc.robot, cfg, grids)
+
+
+def _run_astar(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
+    start, goal = np.array(sc.start), np.array(sc.goal)
+    grids = planning_grids(sc.world, sc.robot.radius, cfg)
+    route, grid = grid_route(sc.world, grids, start, goal, cfg)
+    if not route:
+        return Trajectory(Status.NO_PATH, start[None], np.empty((0, 2)), 0, (), None,
+                          np.empty((0, 2)))
+    pts = grid.rc_to_xy(route.cells)
+    path = np.vstack([start, pts[1:-1], goal]) if len(pts) > 1 else np.vstack([start, goal])
+    return Trajectory(Status.REACHED, path, np.empty((0, 2)), 0, (), pts, np.empty((0, 2)))
+
+
+PLANNERS: dict[str, Planner] = {
+    "apf": Planner("apf", APFConfig, _run_apf, "classic artificial potential field (Khatib)"),
+    "iapf": Planner("iapf", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets"),
+    "astar": Planner("astar", IAPFConfig, _run_astar, "A* alone on the inflated grid"),
+}
+
+
+def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFConfig:
+    """The method's config with ``overrides`` applied (unknown keys are errors)."""
+    if method not in PLANNERS:
+        raise ParameterError(f"method must be one of {tuple(PLANNERS)}, got {method!r}")
+    cfg = PLANNERS[method].config_type()
+    if not overrides:
+        return cfg
+    if method == "apf":
+        # scenario files may carry iapf-only keys; the classic method ignores those
+        overrides = {k: v for k, v in overrides.items() if k in APFConfig.field_names()
+                     or k not in IAPFConfig.field_names()}
+    return cfg.with_overrides(overrides)
+
+
+def shortest_length(world: World, start: Vec, goal: Vec, radius: float, resolution: float) -> float:
+    """Length of a near-shortest collision-free path: A* on the radius-inflated grid, then
+    string-pulled by exact line of sight. ``inf`` when there is none."""
+    cfg = IAPFConfig(grid_resolution=resolution, clearance_margin=0.0)
+    grids = planning_grids(world, radius, cfg)
+    route, grid = grid_route(world, grids, start, goal, cfg)
+    if not route:
+        return float("inf")
+    pts = grid.rc_to_xy(route.cells)
+    pts = np.vstack([start, pts[1:-1], goal]) if len(pts) > 1 else np.vstack([start, goal])
+    return path_length(thin_by_sight(world, pts, radius + 1e-9))
+
+
+def plan(
+    scenario: Scenario,
+    method: str = "iapf",
+    *,
+    config: APFConfig | None = None,
+    **overrides: Any,
+) -> PlanResult:
+    """Plan on ``scenario`` with ``method`` ("apf", "iapf" or "astar").
+
+    The config is the method's default, then the scenario's ``planner`` overrides, then
+    ``overrides`` (or ``config`` as given, with ``overrides`` on top).
+
+    Examples
+    --------
+    >>> from iapf.scenarios import builtin
+    >>> res = plan(builtin("u-trap"), "iapf")
+    >>> res.status, res.metrics.min_clearance > 0
+    (<Status.REACHED: 'reached'>, True)
+    >>> plan(builtin("u-trap"), "apf").status
+    <Status.TRAPPED: 'trapped'>
+    """
+    if method not in PLANNERS:
+        raise ParameterError(f"method must be one of {tuple(PLANNERS)}, got {method!r}")
+    planner = PLANNERS[method]
+    if config is None:
+        config = default_config(method, dict(scenario.planner))
+    elif not isinstance(config, planner.config_type):
+        raise ParameterError(
+            f"method {method!r} takes a {planner.config_type.__name__}, got {type(config).__name__}"
+        )
+    if overrides:
+        config = config.with_overrides(overrides)
+    start, goal = np.array(scenario.start), np.array(scenario.goal)
+    radius = scenario.robot.radius
+    invalid = None
+    if scenario.world.clearance(start) <= radius:
+        invalid = Status.INVALID_START
+    elif scenario.world.clearance(goal) <= radius:
+        invalid = Status.INVALID_GOAL
+    t0 = time.perf_counter()
+    if invalid is not None:
+        traj = Trajectory(invalid, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2)))
+    elif float(np.hypot(*(goal - start))) == 0.0:
+        traj = Trajectory(Status.REACHED, start[None], np.empty((0, 2)), 0, (), None,
+                          np.empty((0, 2)))
+    else:
+        traj = planner.run(scenario, config)
+    elapsed = time.perf_counter() - t0
+    return PlanResult(
+        status=traj.status,
+        method=method,
+        path=traj.path,
+        targets=traj.targets,
+        trap_events=traj.trap_events,
+        metrics=_measure(scenario, traj, config, elapsed, invalid is None),
+        config=config,
+        reference_path=traj.reference_path,
+        forces=traj.forces,
+    )
+
+
+def _measure(sc: Scenario, traj: Trajectory, cfg: APFConfig, elapsed: float, valid: bool) -> Metrics:
+    path = traj.path
+    radius = sc.robot.radius
+    resolution = cfg.grid_resolution if isinstance(cfg, IAPFConfig) else 0.1
+    length = path_length(path)
+    shortest = (
+        shortest_length(sc.world, np.array(sc.start), np.array(sc.goal), radius, resolution)
+        if valid else float("inf")
+    )
+    s_sum, s_max = smoothness(path)
+    return Metrics(
+        steps=len(path) - 1,
+        path_length=length,
+        shortest_length=shortest,
+        length_ratio=length / shortest if np.isfinite(shortest) and shortest > 0 else float("nan"),
+        smoothness_sum=s_sum,
+        smoothness_max=s_max,
+        jitter=jitter(path),
+        min_clearance=min_clearance(sc.world, path, radius),
+        trap_count=len(traj.trap_events),
+        targets_used=traj.targets_reached + (1 if traj.status is Status.REACHED else 0),
+        planning_time=elapsed,
+    )
+
+

@@ -1,0 +1,65 @@
+"""One planning problem: a world, a start, a goal, a robot and parameter overrides."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+
+from ..config import Robot
+from ..errors import ScenarioError
+from ..world import World
+
+__all__ = ["Scenario"]
+
+
+def _point(name: str, value: Any) -> tuple[float, float]:
+    try:
+        arr = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ScenarioError(f"{name} must be [x, y], got {value!r}") from None
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise ScenarioError(f"{name} must be two finite numbers [x, y], got {value!r}")
+    return (float(arr[0]), float(arr[1]))
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A planning problem.
+
+    Attributes
+    ----------
+    name : str
+    world : World
+        A :class:`~iapf.shapes.ShapeWorld` or :class:`~iapf.gridworld.GridWorld`.
+    start, goal : (float, float)
+        World points, metres; they must lie on the floor.
+    robot : Robot
+    planner : mapping
+        Overrides of the method parameters (``xi``, ``eta``, ``rho0``, ...).
+    description : str
+    """
+
+    name: str
+    world: World
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    robot: Robot = field(default_factory=Robot)
+    planner: Mapping[str, Any] = field(default_factory=dict)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        start = _point("start", self.start)
+        goal = _point("goal", self.goal)
+        x0, y0, x1, y1 = self.world.bounds
+        for label, p in (("start", start), ("goal", goal)):
+            if not (x0 <= p[0] <= x1 and y0 <= p[1] <= y1):
+                raise ScenarioError(
+                    f"{label} ({p[0]}, {p[1]}) lies outside the map [{x0}, {x1}] x [{y0}, {y1}]"
+                )
+        object.__setattr__(self, "start", start)
+        object.__setattr__(self, "goal", goal)
+        object.__setattr__(self, "planner", MappingProxyType(dict(self.planner)))

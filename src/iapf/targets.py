@@ -1,0 +1,191 @@
+"""Intermediate target points from A* (paper §3): turning points, thinned and spaced.
+
+The A* grid is the world rasterised with obstacles inflated by the robot radius plus a
+clearance margin. Its path's turning points are thinned by line of sight (a turning point
+is dropped when the straight segment around it keeps the robot at least
+``radius + margin / 2`` from every obstacle, checked exactly on the world), then long
+straight stretches get evenly spaced extra targets so that no two targets are more than
+``target_spacing`` apart (the paper's corridor sub-targets).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .astar import GridPath, astar, turning_points
+from .config import IAPFConfig
+from .gridworld import GridWorld, dilate
+from .grid import OccupancyGrid
+from .shapes import ShapeWorld
+from .world import World
+
+__all__ = [
+    "PlanningGrids", "planning_grids", "grid_route", "thin_by_sight", "space_targets",
+    "astar_targets", "centre_targets",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningGrids:
+    """The A* grid (radius + margin) and the tighter fallback grid (radius only)."""
+
+    margin: OccupancyGrid
+    tight: OccupancyGrid
+
+
+def planning_grids(world: World, radius: float, cfg: IAPFConfig) -> PlanningGrids:
+    """Rasterise ``world`` for A*: obstacles inflated by ``radius + clearance_margin``."""
+    if isinstance(world, GridWorld):
+        return PlanningGrids(
+            dilate(world.grid, radius + cfg.clearance_margin), dilate(world.grid, radius)
+        )
+    if isinstance(world, ShapeWorld):
+        res = cfg.grid_resolution
+        return PlanningGrids(
+            world.occupancy(res, radius + cfg.clearance_margin), world.occupancy(res, radius)
+        )
+    raise TypeError(f"cannot rasterise a {type(world).__name__}")
+
+
+def _free_cell(grids: PlanningGrids, xy: NDArray[np.float64]) -> tuple[OccupancyGrid, tuple[int, int]]:
+    """The grid to search and the cell of ``xy`` on it.
+
+    A point that lies within the margin (but is valid for the robot) is searched on the
+    tight grid; a point whose own cell is blocked only because the cell's centre is
+    closer than the point itself gets that cell opened.
+    """
+    rc = grids.margin.xy_to_rc(xy)
+    rows, cols = grids.margin.shape
+    r = int(np.clip(rc[0], 0, rows - 1))
+    c = int(np.clip(rc[1], 0, cols - 1))
+    if not grids.margin.occupied[r, c]:
+        return grids.margin, (r, c)
+    return grids.tight, (r, c)
+
+
+def grid_route(
+    world: World, grids: PlanningGrids, start: NDArray[np.float64], goal: NDArray[np.float64],
+    cfg: IAPFConfig,
+) -> tuple[GridPath, OccupancyGrid]:
+    """A* from the cell of ``start`` to the cell of ``goal``; returns the path and its grid."""
+    grid_s, s = _free_cell(grids, start)
+    grid_g, g = _free_cell(grids, goal)
+    grid = grids.tight if (grid_s is grids.tight or grid_g is grids.tight) else grids.margin
+    occ = grid.occupied
+    if occ[s] or occ[g]:
+        occ = occ.copy()
+        occ[s] = False
+        occ[g] = False
+    return astar(occ, s, g, heuristic=cfg.heuristic), grid
+
+
+def thin_by_sight(
+    world: World, points: NDArray[np.float64], clearance: float
+) -> NDArray[np.float64]:
+    """Keep only the points needed so that every segment keeps ``clearance``.
+
+    Greedy: from each kept point, jump to the farthest later point in sight.
+
+    Examples
+    --------
+    >>> w = ShapeWorld((10.0, 10.0))
+    >>> thin_by_sight(w, np.array([[1.0, 1.0], [2.0, 2.0], [3.0, 2.0], [5.0, 5.0]]), 0.5).tolist()
+    [[1.0, 1.0], [5.0, 5.0]]
+    """
+    if len(points) <= 2:
+        return points.copy()
+    kept = [0]
+    i = 0
+    last = len(points) - 1
+    while i < last:
+        j = last
+        while j > i + 1 and world.segment_clearance(points[i], points[j]) < clearance:
+            j -= 1
+        kept.append(j)
+        i = j
+    return points[kept]
+
+
+def centre_targets(
+    world: World, points: NDArray[np.float64], clearance: float, reach: float
+) -> NDArray[np.float64]:
+    """Slide each inner point sideways to where it is clear of obstacles by ``reach``.
+
+    A shortest path hugs obstacles, so its turning points sit near corners and walls,
+    where the repulsion pushes the robot off the line it is attracted along. Each inner
+    point moves along the normal of its neighbours' chord, by the smallest offset (at most
+    ``reach``) that brings its clearance to ``reach`` or, where no offset does, that
+    maximises it (the middle of a corridor or a door). A move that would bring a segment
+    to its neighbours closer than ``clearance`` to an obstacle is not made.
+
+    Examples
+    --------
+    >>> w = ShapeWorld((10.0, 4.0), rectangles=[(3.0, 0.0, 7.0, 1.5), (3.0, 2.5, 7.0, 4.0)])
+    >>> centre_targets(w, np.array([[1.0, 2.0], [5.0, 1.7], [9.0, 2.0]]), 0.1, 1.5).tolist()
+    [[1.0, 2.0], [5.0, 2.0], [9.0, 2.0]]
+    """
+    out = points.copy()
+    offsets = np.linspace(-reach, reach, 2 * int(np.ceil(reach / 0.05)) + 1)
+    offsets = offsets[np.argsort(np.abs(offsets), kind="stable")]
+    for i in range(1, len(out) - 1):
+        chord = out[i + 1] - out[i - 1]
+        length = float(np.hypot(chord[0], chord[1]))
+        if length == 0.0:
+            continue
+        nrm = np.array([-chord[1], chord[0]]) / length
+        cands = out[i] + offsets[:, None] * nrm
+        clear = np.array([min(world.clearance(c), reach) for c in cands])
+        best = cands[int(np.argmax(clear >= clear.max() - 1e-9))]
+        if world.segment_clearance(out[i - 1], best) >= clearance and (
+            world.segment_clearance(best, out[i + 1]) >= clearance
+        ):
+            out[i] = best
+    return out
+
+
+def space_targets(points: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
+    """Insert evenly spaced points so that no two consecutive points are over ``spacing`` apart.
+
+    Examples
+    --------
+    >>> space_targets(np.array([[0.0, 0.0], [7.0, 0.0]]), 3.0).tolist()
+    [[0.0, 0.0], [2.3333333333333335, 0.0], [4.666666666666667, 0.0], [7.0, 0.0]]
+    """
+    out = [points[0]]
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        pieces = int(np.ceil(float(np.hypot(*(b - a))) / spacing - 1e-9))
+        for k in range(1, pieces):
+            out.append(a + (b - a) * (k / pieces))
+        out.append(b)
+    return np.array(out, dtype=np.float64)
+
+
+def astar_targets(
+    world: World,
+    grids: PlanningGrids,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    radius: float,
+    cfg: IAPFConfig,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """Targets towards ``goal`` (start excluded, goal last) and the raw A* path in metres.
+
+    None when A* finds no path.
+    """
+    route, grid = grid_route(world, grids, start, goal, cfg)
+    if not route:
+        return None
+    path_xy = grid.rc_to_xy(route.cells)
+    turns = grid.rc_to_xy(turning_points(route.cells))
+    turns[0] = start
+    turns[-1] = goal
+    if len(turns) == 1:
+        turns = np.array([start, goal])
+    sight = radius + 0.5 * cfg.clearance_margin
+    thinned = thin_by_sight(world, turns, sight)
+    spaced = space_targets(thinned, cfg.target_spacing)
+    centred = centre_targets(world, spaced, sight, radius + cfg.rho0)
+    return centred[1:], path_xy
