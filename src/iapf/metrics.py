@@ -19,8 +19,9 @@ __all__ = [
 ]
 
 Path = NDArray[np.float64]
-HEADING_EPS = 1e-6
-"""Heading changes smaller than this (radians) count as straight for :func:`jitter`."""
+HEADING_EPS = 1e-3
+"""Heading changes below this (radians, 0.06 deg) count as straight for :func:`jitter`: invisible
+round-off wiggles are not jitter."""
 
 
 @dataclass(frozen=True)

@@ -197,6 +197,8 @@ def run_field(
             tg = np.vstack([tg[0], goal])
         queue = [t for t in tg]
         all_targets.extend(queue)
+        if state is not None:
+            state.sides.clear()
         return True
 
     if use_targets and cfg.targets == "global":  # type: ignore[union-attr]
@@ -208,6 +210,9 @@ def run_field(
         while len(queue) > 1 and float(np.hypot(*(x - queue[0]))) <= switch:
             queue.pop(0)
             reached += 1
+            if state is not None:
+                # a side was chosen to reach the old target; the new one may lie the other way
+                state.sides.clear()
         f = resultant_force(world, x, queue[0], goal, robot, cfg, state)
         norm = float(np.hypot(f[0], f[1]))
         stuck = not np.isfinite(norm) or norm <= 1e-12

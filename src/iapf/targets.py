@@ -73,13 +73,18 @@ def grid_route(
     """A* from the cell of ``start`` to the cell of ``goal``; returns the path and its grid."""
     grid_s, s = _free_cell(grids, start)
     grid_g, g = _free_cell(grids, goal)
-    grid = grids.tight if (grid_s is grids.tight or grid_g is grids.tight) else grids.margin
-    occ = grid.occupied
-    if occ[s] or occ[g]:
-        occ = occ.copy()
-        occ[s] = False
-        occ[g] = False
-    return astar(occ, s, g, heuristic=cfg.heuristic), grid
+    # the margin grid first; where the margin closes a passage, the radius-only grid
+    candidates = [grids.tight] if grids.tight in (grid_s, grid_g) else [grids.margin, grids.tight]
+    for grid in candidates:
+        occ = grid.occupied
+        if occ[s] or occ[g]:
+            occ = occ.copy()
+            occ[s] = False
+            occ[g] = False
+        route = astar(occ, s, g, heuristic=cfg.heuristic)
+        if route:
+            break
+    return route, grid
 
 
 def thin_by_sight(

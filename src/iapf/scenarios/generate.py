@@ -31,6 +31,7 @@ Rect = tuple[float, float, float, float]
 
 WALL = 0.2  # thickness of interior walls, metres
 ROOM_SIDE = (4.0, 9.0)  # a room side is split when longer than 9 m; no piece is below 4 m
+SMALLEST_ROOM = 3.0  # ... unless doors leave no such cut of a side over 9 m
 DOOR_MARGIN = 0.5  # from a door's edge to the end of its wall or to a wall meeting it
 DOOR_ZONE = 0.8  # depth of the zone kept free of furniture on both sides of a door
 SPLIT_CHANCE = 0.5  # chance of splitting a room that could be split but need not be
@@ -102,7 +103,7 @@ class FloorPlan:
     def world(self, *, furniture: bool = True) -> ShapeWorld:
         """The floor as a :class:`~iapf.shapes.ShapeWorld`, walls first, then furniture."""
         rects = self.walls + (self.furniture if furniture else ())
-        return ShapeWorld(self.size, rectangles=list(rects))
+        return ShapeWorld(self.size, rectangles=rects)
 
     def room_of(self, xy: tuple[float, float]) -> int | None:
         """Index of the room holding point ``xy``, or None (in a wall or a doorway).
@@ -131,12 +132,14 @@ def _on_boundary(door: Door, box: Rect) -> bool:
     return on_face and door.lo >= lo - 1e-9 and door.hi <= hi + 1e-9
 
 
-def _cut_candidates(box: Rect, vertical: bool, doors: list[Door]) -> NDArray[np.float64]:
-    """Centre lines where a wall may cut ``box``: both rooms wide enough, no door blocked."""
+def _cut_candidates(
+    box: Rect, vertical: bool, doors: list[Door], least: float
+) -> NDArray[np.float64]:
+    """Centre lines where a wall may cut ``box``: both rooms ``least`` wide, no door blocked."""
     x0, y0, x1, y1 = box
     lo, hi = (x0, x1) if vertical else (y0, y1)
     half = WALL / 2
-    cuts = np.round(np.arange(lo + ROOM_SIDE[0] + half, hi - ROOM_SIDE[0] - half + 1e-9, 0.1), 2)
+    cuts = np.round(np.arange(lo + least + half, hi - least - half + 1e-9, 0.1), 2)
     keep = np.ones(len(cuts), dtype=bool)
     for d in doors:
         if d.vertical != vertical:  # a door in a wall that the new wall would meet
@@ -155,12 +158,18 @@ def _choose_cut(
     allowed = [a for a in axes if a[1] >= 2 * ROOM_SIDE[0] + WALL and a[2] >= need_wall]
     if not allowed:
         return None
-    if max(w, h) <= ROOM_SIDE[1] and rng.random() >= SPLIT_CHANCE:
+    too_long = max(w, h) > ROOM_SIDE[1]
+    if not too_long and rng.random() >= SPLIT_CHANCE:
         return None
-    for vertical, _, _ in allowed:
-        cuts = _cut_candidates(box, vertical, doors)
-        if len(cuts):
-            return vertical, float(cuts[rng.integers(len(cuts))])
+    # doors in the walls around may leave no cut; a room too long then accepts smaller halves
+    for least in (ROOM_SIDE[0], SMALLEST_ROOM) if too_long else (ROOM_SIDE[0],):
+        for vertical, _, _ in allowed:
+            cuts = _cut_candidates(box, vertical, doors, least)
+            if len(cuts) and least == ROOM_SIDE[0]:
+                return vertical, float(cuts[rng.integers(len(cuts))])
+            if len(cuts):  # the cut that keeps the smaller half largest
+                lo, hi = (box[0], box[2]) if vertical else (box[1], box[3])
+                return vertical, float(cuts[np.argmax(np.minimum(cuts - lo, hi - cuts))])
     return None
 
 
@@ -314,7 +323,9 @@ def _check_arguments(
         raise ParameterError(f"size must be (width, height), got {size!r}") from None
     if not (math.isfinite(w) and math.isfinite(h) and w > 0 and h > 0):
         raise ParameterError(f"size must be two finite numbers > 0, got {tuple(size)!r}")
-    if not (isinstance(robot_radius, int | float) and math.isfinite(robot_radius)):
+    if isinstance(robot_radius, bool) or not (
+        isinstance(robot_radius, int | float) and math.isfinite(robot_radius)
+    ):
         raise ParameterError(f"robot_radius must be a finite number, got {robot_radius!r}")
     if robot_radius < 0:
         raise ParameterError(f"robot_radius must be >= 0, got {robot_radius}")
@@ -325,7 +336,9 @@ def _check_arguments(
         raise ParameterError(f"pairs must be >= 1, got {pairs}")
     if furniture < 0:
         raise ParameterError(f"furniture must be >= 0, got {furniture}")
-    if not (isinstance(min_distance, int | float) and math.isfinite(min_distance)):
+    if isinstance(min_distance, bool) or not (
+        isinstance(min_distance, int | float) and math.isfinite(min_distance)
+    ):
         raise ParameterError(f"min_distance must be a finite number, got {min_distance!r}")
     if min_distance < 0:
         raise ParameterError(f"min_distance must be >= 0, got {min_distance}")
@@ -414,11 +427,14 @@ def _find_pair(
 ) -> tuple[tuple[float, float], tuple[float, float]] | None:
     """A start and a goal, ``min_distance`` apart and joined by an A* path on ``grid``.
 
-    The first half of the tries also asks for two different rooms.
+    The first half of the tries also asks for two different rooms. None when no pair is
+    found, or at once when ``POINT_TRIES`` random points miss the free floor: it is too small.
     """
     for attempt in range(PAIR_TRIES):
         start, goal = (_free_point(rng, plan, world, grid, clearance) for _ in range(2))
-        if start is None or goal is None or math.dist(start[0], goal[0]) < min_distance:
+        if start is None or goal is None:
+            return None
+        if math.dist(start[0], goal[0]) < min_distance:
             continue
         if start[1] == goal[1] and len(plan.rooms) > 1 and attempt < PAIR_TRIES // 2:
             continue
@@ -502,7 +518,7 @@ def random_floor(
         pair = _find_pair(rng, plan, world, grid, radius + 0.35, float(min_distance))
         if pair is None:
             raise ScenarioError(
-                f"no start/goal pair {k} of floor seed {seed} found in {PAIR_TRIES} tries: "
+                f"no start/goal pair {k} found on floor seed {seed} in {PAIR_TRIES} tries: "
                 f"points must be {radius + 0.35:g} m from obstacles, {min_distance:g} m apart "
                 f"and joined by a path; try another seed, a larger size than {(w, h)} "
                 f"or a smaller robot_radius than {radius:g}"

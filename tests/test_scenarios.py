@@ -1,0 +1,122 @@
+"""The paper's claims on the five problem cases and the indoor map (SPEC §2), measured."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import iapf
+from iapf import Status
+
+CASES = ("gnron", "single-obstacle", "wall", "u-trap", "corridor", "indoor")
+
+
+@pytest.fixture(scope="module")
+def runs() -> dict[tuple[str, str], iapf.PlanResult]:
+    return {(n, m): iapf.plan(iapf.builtin(n), m) for n in CASES for m in ("apf", "iapf")}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_classic_apf_fails(runs, name):
+    res = runs[(name, "apf")]
+    assert res.status in (Status.TRAPPED, Status.COLLIDED, Status.ITERATION_LIMIT)
+    assert not res
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_iapf_reaches_goal_without_collision(runs, name):
+    res = runs[(name, "iapf")]
+    sc = iapf.builtin(name)
+    assert res.status is Status.REACHED
+    assert np.array_equal(res.path[-1], np.array(sc.goal))
+    assert res.metrics.min_clearance > 0.0
+    # an exact re-check of every segment, independent of the stepping loop
+    for a, b in zip(res.path[:-1], res.path[1:], strict=True):
+        assert sc.world.segment_clearance(a, b) > sc.robot.radius
+
+
+def test_classic_stops_short_of_a_goal_near_an_obstacle(runs):
+    res = runs[("gnron", "apf")]
+    goal = np.array(iapf.builtin("gnron").goal)
+    gaps = np.hypot(*(res.path - goal).T)
+    assert res.status is Status.TRAPPED
+    # held off by the repulsion: it oscillates in front of the goal, never within 0.15 m
+    assert gaps.min() > res.config.tolerance(0.3) + 0.04
+    assert gaps[-6:].max() < 0.6
+    assert res.metrics.smoothness_max == pytest.approx(np.pi)  # back and forth
+
+
+def test_indoor_map_within_130_iterations_with_paper_gains(runs):
+    res = runs[("indoor", "iapf")]
+    cfg = res.config
+    assert (cfg.xi, cfg.eta, cfg.n, cfg.max_iterations) == (25.0, 8.0, 2.0, 130)
+    assert res.status is Status.REACHED
+    assert res.metrics.steps <= 130
+
+
+def test_indoor_classic_zigzags_in_the_corridor_then_is_trapped_by_the_u(runs):
+    apf, imp = runs[("indoor", "apf")], runs[("indoor", "iapf")]
+    in_corridor = lambda p: p[(p[:, 1] > 27.0) & (p[:, 0] > 2.5) & (p[:, 0] < 9.0)]  # noqa: E731
+    assert iapf.metrics.jitter(in_corridor(apf.path)) >= 10
+    assert iapf.metrics.jitter(in_corridor(imp.path)) == 0
+    assert apf.status is Status.TRAPPED
+    x, y = apf.trap_events[0].xy
+    assert 16.6 < x < 22.4 and 9.6 < y < 14.0  # inside the U
+
+
+def _corridor(width: float, start, goal) -> iapf.Scenario:
+    lo, hi = 4.0 - width / 2, 4.0 + width / 2
+    world = iapf.ShapeWorld((20.0, 8.0), rectangles=[(6.0, 0.0, 14.0, lo), (6.0, hi, 14.0, 8.0)])
+    return iapf.Scenario("corridor", world, start, goal)
+
+
+def test_narrow_corridor_classic_trapped_at_entrance_iapf_straight(runs):
+    apf, imp = runs[("corridor", "apf")], runs[("corridor", "iapf")]
+    assert apf.status is Status.TRAPPED and apf.path[-1][0] < 6.0  # before the entrance
+    inside = imp.path[(imp.path[:, 0] > 6.5) & (imp.path[:, 0] < 12.5)]
+    assert np.ptp(inside[:, 1]) < 0.02  # within 2 cm of the corridor's axis over 6 m
+    assert np.degrees(np.abs(iapf.metrics.heading_changes(inside)).max()) < 3.0
+
+
+def test_narrow_corridor_off_axis_classic_zigzags_iapf_does_not():
+    sc = _corridor(1.2, (2.0, 3.0), (18.0, 5.0))
+    apf, imp = iapf.plan(sc, "apf"), iapf.plan(sc, "iapf")
+    assert imp.status is Status.REACHED
+    inside = lambda p: p[(p[:, 0] > 6.5) & (p[:, 0] < 13.5)]  # noqa: E731
+    assert apf.metrics.smoothness_sum > 3 * imp.metrics.smoothness_sum
+    assert np.ptp(inside(imp.path)[:, 1]) < 0.05
+    assert imp.metrics.min_clearance > apf.metrics.min_clearance
+
+
+@pytest.mark.parametrize("start,goal", [((2.0, 4.0), (18.0, 4.0)), ((2.0, 3.0), (18.0, 5.0))])
+def test_wide_corridor_iapf_no_more_tortuous_than_classic(start, goal):
+    sc = _corridor(4.0, start, goal)  # a centred robot is beyond both walls' influence
+    apf, imp = iapf.plan(sc, "apf"), iapf.plan(sc, "iapf")
+    assert apf.status is Status.REACHED and imp.status is Status.REACHED
+    assert apf.metrics.smoothness_sum < 1e-3  # the classic method walks straight here
+    # no more tortuous: total turning within 0.3 degrees of the classic method's
+    assert imp.metrics.smoothness_sum <= apf.metrics.smoothness_sum + np.radians(0.3)
+    assert imp.metrics.jitter <= apf.metrics.jitter
+
+
+# What the improved repulsion alone (no A* targets, rho_g to the goal) does and does not solve.
+ALONE = {
+    "gnron": Status.REACHED,
+    "single-obstacle": Status.REACHED,
+    "corridor": Status.REACHED,
+    "wall": Status.COLLIDED,
+    "u-trap": Status.TRAPPED,
+    "indoor": Status.COLLIDED,
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_improved_repulsion_alone(name):
+    res = iapf.plan(iapf.builtin(name), "iapf", targets="none")
+    assert res.status is ALONE[name]
+
+
+def test_on_trap_mode_escapes_the_u_but_not_by_luck():
+    res = iapf.plan(iapf.builtin("u-trap"), "iapf", targets="on-trap")
+    assert res.metrics.trap_count >= 1
+    assert res.status in (Status.REACHED, Status.COLLIDED, Status.TRAPPED)
