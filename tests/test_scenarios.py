@@ -116,7 +116,10 @@ def test_improved_repulsion_alone(name):
     assert res.status is ALONE[name]
 
 
-def test_on_trap_mode_escapes_the_u_but_not_by_luck():
+def test_on_trap_mode_escapes_the_u_after_detecting_the_trap():
     res = iapf.plan(iapf.builtin("u-trap"), "iapf", targets="on-trap")
-    assert res.metrics.trap_count >= 1
-    assert res.status in (Status.REACHED, Status.COLLIDED, Status.TRAPPED)
+    alone = iapf.plan(iapf.builtin("u-trap"), "iapf", targets="none")
+    assert alone.status is Status.TRAPPED
+    assert res.status is Status.REACHED
+    assert res.trap_events[0] == alone.trap_events[0]  # same walk into the U, same detection
+    assert res.metrics.min_clearance > 0.0

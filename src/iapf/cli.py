@@ -11,8 +11,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from . import __version__
 from .errors import IapfError, ParameterError, ScenarioError
 from .planners import PLANNERS, plan
@@ -23,7 +21,6 @@ __all__ = ["main"]
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 CASES = ("gnron", "single-obstacle", "wall", "u-trap", "corridor")
-METHOD_LABELS = {"apf": "Classic APF", "iapf": "IAPF", "astar": "A*"}
 
 _EPILOG = {
     "demo": "examples:\n  iapf demo\n  iapf demo --out figures --json > measures.json",
@@ -48,14 +45,20 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     fmt = argparse.RawDescriptionHelpFormatter
 
-    d = sub.add_parser("demo", help="the paper's experiment and the five problem cases",
-                       epilog=_EPILOG["demo"], formatter_class=fmt)
+    d = sub.add_parser(
+        "demo",
+        help="the paper's experiment and the five problem cases",
+        epilog=_EPILOG["demo"],
+        formatter_class=fmt,
+    )
     d.add_argument("--out", default="out/demo", help="folder for the figures (default out/demo)")
     d.add_argument("--json", action="store_true", help="print the measures as JSON")
 
     q = sub.add_parser("plan", help="plan one problem", epilog=_EPILOG["plan"], formatter_class=fmt)
     src = q.add_mutually_exclusive_group(required=True)
-    src.add_argument("--scenario", help=f"TOML file or built-in name ({', '.join(builtin_names())})")
+    src.add_argument(
+        "--scenario", help=f"TOML file or built-in name ({', '.join(builtin_names())})"
+    )
     src.add_argument("--map", help="MovingAI .map file (cells of --resolution metres)")
     q.add_argument("--start", help="X,Y in metres (with --map)")
     q.add_argument("--goal", help="X,Y in metres (with --map)")
@@ -67,8 +70,9 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--plot", help="write a figure of the run to FIG.png")
     q.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
-    s = sub.add_parser("scen", help="A* on a MovingAI scenario file", epilog=_EPILOG["scen"],
-                       formatter_class=fmt)
+    s = sub.add_parser(
+        "scen", help="A* on a MovingAI scenario file", epilog=_EPILOG["scen"], formatter_class=fmt
+    )
     s.add_argument("map", help="MovingAI .map file")
     s.add_argument("scen", help="MovingAI .scen file")
     s.add_argument("--limit", type=int, default=None, help="only the first N problems")
@@ -117,7 +121,9 @@ def _read_config(path: str) -> tuple[dict[str, Any], dict[str, Any]]:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
     unknown = set(data) - {"planner", "robot"}
     if unknown:
-        raise ScenarioError(f"{path}: unknown table(s) {sorted(unknown)}; expected [planner], [robot]")
+        raise ScenarioError(
+            f"{path}: unknown table(s) {sorted(unknown)}; expected [planner], [robot]"
+        )
     return dict(data.get("planner", {})), dict(data.get("robot", {}))
 
 
@@ -179,13 +185,15 @@ def _plan(args: argparse.Namespace) -> int:
 
 # -- demo ------------------------------------------------------------------------------
 def _table(rows: list[tuple[str, PlanResult]]) -> str:
-    head = f"{'scenario':16} {'method':11} {'status':15} {'steps':>5} {'length':>7} {'ratio':>6} " \
-           f"{'turn sum':>8} {'jitter':>6} {'clear':>6} {'traps':>5} {'ms':>7}"
+    head = (
+        f"{'scenario':16} {'method':11} {'status':15} {'steps':>5} {'length':>7} {'ratio':>6} "
+        f"{'turn sum':>8} {'jitter':>6} {'clear':>6} {'traps':>5} {'ms':>7}"
+    )
     lines = [head, "-" * len(head)]
     for name, r in rows:
         m = r.metrics
         lines.append(
-            f"{name:16} {METHOD_LABELS.get(r.method, r.method):11} {r.status.value:15} "
+            f"{name:16} {PLANNERS[r.method].label:11} {r.status.value:15} "
             f"{m.steps:5d} {m.path_length:7.2f} {m.length_ratio:6.3f} {m.smoothness_sum:8.2f} "
             f"{m.jitter:6d} {m.min_clearance:6.2f} {m.trap_count:5d} {1e3 * m.planning_time:7.1f}"
         )
@@ -206,10 +214,14 @@ def _demo(args: argparse.Namespace) -> int:
             figures.append(str(comparison_figure(sc, results, out / "fig5_indoor.png")))
         figures.append(str(case_figure(sc, results, out / f"case_{name}.png")))
     if args.json:
-        print(json.dumps({
-            "figures": figures,
-            "runs": [{"scenario": n, **_summary(r)} for n, r in rows],
-        }))
+        print(
+            json.dumps(
+                {
+                    "figures": figures,
+                    "runs": [{"scenario": n, **_summary(r)} for n, r in rows],
+                }
+            )
+        )
     else:
         print(_table(rows))
         print("\nfigures:\n  " + "\n  ".join(figures))
@@ -246,23 +258,46 @@ def _scen(args: argparse.Namespace) -> int:
             )
         for label, rc in (("start", e.start), ("goal", e.goal)):
             if not grid.contains_rc(rc):
-                raise ScenarioError(f"{args.scen}:{e.line}: {label} {rc[::-1]} lies outside the map")
+                raise ScenarioError(
+                    f"{args.scen}:{e.line}: {label} {rc[::-1]} lies outside the map"
+                )
         res = astar(grid.occupied, e.start, e.goal, heuristic=args.heuristic)
         ok = bool(res) and abs(res.cost - e.optimal) <= e.tolerance()
-        rows.append({"line": e.line, "bucket": e.bucket, "start": list(e.start), "goal": list(e.goal),
-                     "optimal": e.optimal, "length": res.cost if res else None,
-                     "status": res.status.value, "match": ok})
+        rows.append(
+            {
+                "line": e.line,
+                "bucket": e.bucket,
+                "start": list(e.start),
+                "goal": list(e.goal),
+                "optimal": e.optimal,
+                "length": res.cost if res else None,
+                "status": res.status.value,
+                "match": ok,
+            }
+        )
     elapsed = time.perf_counter() - t0
     matched = sum(r["match"] for r in rows)
     if args.json:
-        print(json.dumps({"map": args.map, "scen": args.scen, "problems": len(rows),
-                          "matched": matched, "seconds": elapsed, "results": rows}))
+        print(
+            json.dumps(
+                {
+                    "map": args.map,
+                    "scen": args.scen,
+                    "problems": len(rows),
+                    "matched": matched,
+                    "seconds": elapsed,
+                    "results": rows,
+                }
+            )
+        )
     else:
         for r in rows:
             if not r["match"]:
                 print(f"MISMATCH line {r['line']}: length {r['length']} optimal {r['optimal']}")
-        print(f"{matched}/{len(rows)} lengths match the optimal lengths of {Path(args.scen).name} "
-              f"({elapsed:.2f} s, {1e3 * elapsed / max(len(rows), 1):.2f} ms per problem)")
+        print(
+            f"{matched}/{len(rows)} lengths match the optimal lengths of {Path(args.scen).name} "
+            f"({elapsed:.2f} s, {1e3 * elapsed / max(len(rows), 1):.2f} ms per problem)"
+        )
     return EXIT_OK if matched == len(rows) else EXIT_FAILED
 
 

@@ -88,9 +88,7 @@ def improved_repulsion(
     return rep1, rep2
 
 
-def redirect_tangential(
-    rep1: Vec, grad: Vec, f_att: Vec, sides: Vec
-) -> tuple[Vec, Vec]:
+def redirect_tangential(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[Vec, Vec]:
     """Turn each ``F_rep1`` that opposes ``F_att`` (angle > 90 deg) to its tangent.
 
     The tangent keeps the magnitude and is perpendicular to ``grad``; its side is the one

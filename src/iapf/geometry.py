@@ -67,9 +67,7 @@ def segments_distance(p0: Array, p1: Array, a: Array, b: Array) -> Array:
     proper = (d1 * d2 < 0.0) & (d3 * d4 < 0.0)
     dist = np.minimum(
         np.minimum(closest_on_segments(p0, a, b)[1], closest_on_segments(p1, a, b)[1]),
-        np.minimum(
-            closest_on_segments(a, p0b, p1b)[1], closest_on_segments(b, p0b, p1b)[1]
-        ),
+        np.minimum(closest_on_segments(a, p0b, p1b)[1], closest_on_segments(b, p0b, p1b)[1]),
     )
     return np.where(proper, 0.0, dist)
 

@@ -99,4 +99,7 @@ def min_clearance(world: World, path: Path, radius: float) -> float:
     """Smallest gap between the robot's boundary and an obstacle along the path's segments."""
     if len(path) == 1:
         return world.clearance(path[0]) - radius
-    return min(world.segment_clearance(a, b) for a, b in zip(path[:-1], path[1:], strict=True)) - radius
+    return (
+        min(world.segment_clearance(a, b) for a, b in zip(path[:-1], path[1:], strict=True))
+        - radius
+    )

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from .config import APFConfig, IAPFConfig
 from .errors import ParameterError
-from .metrics import Metrics, min_clearance, path_length, smoothness, jitter
+from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
 from .result import PlanResult
 from .scenarios.scenario import Scenario
 from .simulate import Trajectory, run_field
@@ -34,6 +34,7 @@ class Planner:
     """A registered method: its config class and the function that runs it."""
 
     name: str
+    label: str  # for tables and figures
     config_type: type[APFConfig]
     run: Callable[[Scenario, Any], Trajectory]
     description: str
@@ -53,17 +54,22 @@ def _run_astar(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
     grids = planning_grids(sc.world, sc.robot.radius, cfg)
     route, grid = grid_route(sc.world, grids, start, goal, cfg)
     if not route:
-        return Trajectory(Status.NO_PATH, start[None], np.empty((0, 2)), 0, (), None,
-                          np.empty((0, 2)))
+        return Trajectory(
+            Status.NO_PATH, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2))
+        )
     pts = grid.rc_to_xy(route.cells)
     path = np.vstack([start, pts[1:-1], goal]) if len(pts) > 1 else np.vstack([start, goal])
     return Trajectory(Status.REACHED, path, np.empty((0, 2)), 0, (), pts, np.empty((0, 2)))
 
 
 PLANNERS: dict[str, Planner] = {
-    "apf": Planner("apf", APFConfig, _run_apf, "classic artificial potential field (Khatib)"),
-    "iapf": Planner("iapf", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets"),
-    "astar": Planner("astar", IAPFConfig, _run_astar, "A* alone on the inflated grid"),
+    "apf": Planner(
+        "apf", "Classic APF", APFConfig, _run_apf, "classic artificial potential field (Khatib)"
+    ),
+    "iapf": Planner(
+        "iapf", "IAPF", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets"
+    ),
+    "astar": Planner("astar", "A*", IAPFConfig, _run_astar, "A* alone on the inflated grid"),
 }
 
 
@@ -76,8 +82,11 @@ def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFC
         return cfg
     if method == "apf":
         # scenario files may carry iapf-only keys; the classic method ignores those
-        overrides = {k: v for k, v in overrides.items() if k in APFConfig.field_names()
-                     or k not in IAPFConfig.field_names()}
+        overrides = {
+            k: v
+            for k, v in overrides.items()
+            if k in APFConfig.field_names() or k not in IAPFConfig.field_names()
+        }
     return cfg.with_overrides(overrides)
 
 
@@ -137,8 +146,9 @@ def plan(
     if invalid is not None:
         traj = Trajectory(invalid, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2)))
     elif float(np.hypot(*(goal - start))) == 0.0:
-        traj = Trajectory(Status.REACHED, start[None], np.empty((0, 2)), 0, (), None,
-                          np.empty((0, 2)))
+        traj = Trajectory(
+            Status.REACHED, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2))
+        )
     else:
         traj = planner.run(scenario, config)
     elapsed = time.perf_counter() - t0
@@ -155,14 +165,17 @@ def plan(
     )
 
 
-def _measure(sc: Scenario, traj: Trajectory, cfg: APFConfig, elapsed: float, valid: bool) -> Metrics:
+def _measure(
+    sc: Scenario, traj: Trajectory, cfg: APFConfig, elapsed: float, valid: bool
+) -> Metrics:
     path = traj.path
     radius = sc.robot.radius
     resolution = cfg.grid_resolution if isinstance(cfg, IAPFConfig) else 0.1
     length = path_length(path)
     shortest = (
         shortest_length(sc.world, np.array(sc.start), np.array(sc.goal), radius, resolution)
-        if valid else float("inf")
+        if valid
+        else float("inf")
     )
     s_sum, s_max = smoothness(path)
     return Metrics(
@@ -178,5 +191,3 @@ def _measure(sc: Scenario, traj: Trajectory, cfg: APFConfig, elapsed: float, val
         targets_used=traj.targets_reached + (1 if traj.status is Status.REACHED else 0),
         planning_time=elapsed,
     )
-
-

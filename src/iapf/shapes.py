@@ -97,14 +97,27 @@ class ShapeWorld:
         object.__setattr__(self, "rectangles", rects)
         object.__setattr__(self, "polygons", polys)
         t = _BORDER
-        border = [(-t, -t, 0.0, h + t), (w, -t, w + t, h + t), (0.0, -t, w, 0.0), (0.0, h, w, h + t)]
-        shapes = [_rect_vertices(r) for r in rects] + list(polys) + [_rect_vertices(r) for r in border]
+        border = [
+            (-t, -t, 0.0, h + t),
+            (w, -t, w + t, h + t),
+            (0.0, -t, w, 0.0),
+            (0.0, h, w, h + t),
+        ]
+        shapes = (
+            [_rect_vertices(r) for r in rects] + list(polys) + [_rect_vertices(r) for r in border]
+        )
         a = np.concatenate(shapes)
         b = np.concatenate([np.roll(s, -1, axis=0) for s in shapes])
         owner = np.concatenate([np.full(len(s), i) for i, s in enumerate(shapes)]).astype(np.int64)
         starts = np.cumsum([0] + [len(s) for s in shapes[:-1]]).astype(np.int64)
         boxes = np.array([[*s.min(axis=0), *s.max(axis=0)] for s in shapes])
-        for name, arr in (("_a", a), ("_b", b), ("_owner", owner), ("_starts", starts), ("_boxes", boxes)):
+        for name, arr in (
+            ("_a", a),
+            ("_b", b),
+            ("_owner", owner),
+            ("_starts", starts),
+            ("_boxes", boxes),
+        ):
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
 

@@ -80,18 +80,27 @@ def resultant_force(
     if state is not None:
         sides = np.array([state.sides.get(int(i), 0.0) for i in ids])
         rep1, sides = redirect_tangential(rep1, grad, f_att, sides)
-        state.sides = {int(i): float(s) for i, s, a in zip(ids, sides, active, strict=True) if a and s}
+        state.sides = {
+            int(i): float(s) for i, s, a in zip(ids, sides, active, strict=True) if a and s
+        }
     else:
         rep1, _ = redirect_tangential(rep1, grad, f_att, np.zeros(len(ids)))
     return f_att + rep1.sum(axis=0) + rep2.sum(axis=0)
 
 
-_SETTLE_EVALS = 4
+_SETTLE_EVALS = 8
 
 
 def _settle(
-    world: World, x: Vec, x_new: Vec, f: Vec, target: Vec, goal: Vec, robot: Robot,
-    cfg: APFConfig, state: FieldState | None,
+    world: World,
+    x: Vec,
+    x_new: Vec,
+    f: Vec,
+    target: Vec,
+    goal: Vec,
+    robot: Robot,
+    cfg: APFConfig,
+    state: FieldState | None,
 ) -> Vec:
     """Stop a fixed step from overshooting the field's equilibrium across the way.
 
@@ -125,20 +134,19 @@ def _settle(
     hi, f_hi = lat_full, sideways(x_new)
     if f_lo * f_hi >= 0.0:
         return x_new
-    # Illinois-modified regula falsi on the sideways offset, a few evaluations at most
-    side = 0
+    # Illinois-modified regula falsi on the sideways offset, a few evaluations at most:
+    # the bracket [lo, hi] always holds the sign change
+    kept_lo = False
     for _ in range(_SETTLE_EVALS):
         mid = hi - f_hi * (hi - lo) / (f_hi - f_lo)
         f_mid = sideways(moved(mid))
         if f_mid * f_hi < 0.0:
             lo, f_lo = hi, f_hi
-            if side == -1:
-                f_lo *= 0.5
-            side = -1
+            kept_lo = False
         else:
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
+            if kept_lo:
+                f_lo *= 0.5  # the Illinois step: stop the same end being kept for ever
+            kept_lo = True
         hi, f_hi = mid, f_mid
         if f_mid == 0.0:
             break
@@ -152,6 +160,105 @@ def _passes_within(a: Vec, b: Vec, p: Vec, tol: float) -> bool:
     return float(np.hypot(q[0], q[1])) <= tol
 
 
+class _Run:
+    """The mutable state of one run; :func:`run_field` drives it step by step."""
+
+    def __init__(
+        self,
+        world: World,
+        start: Vec,
+        goal: Vec,
+        robot: Robot,
+        cfg: APFConfig,
+        grids: PlanningGrids | None,
+    ) -> None:
+        self.world, self.robot, self.cfg, self.grids = world, robot, cfg, grids
+        self.improved = cfg if isinstance(cfg, IAPFConfig) else None
+        self.goal = np.asarray(goal, dtype=np.float64)
+        self.x = np.array(start, dtype=np.float64)
+        self.path: list[Vec] = [self.x.copy()]
+        self.forces: list[Vec] = []
+        self.traps: list[TrapEvent] = []
+        self.all_targets: list[Vec] = []
+        self.reference: Vec | None = None
+        self.queue: list[Vec] = [self.goal]
+        self.reached = 0
+        self.replans = 0
+        self.state = FieldState() if self.improved else None
+        self.switch = self.improved.switching(robot.step) if self.improved else 0.0
+        self.tolerance = cfg.tolerance(robot.step)
+
+    @property
+    def uses_targets(self) -> bool:
+        return self.improved is not None and self.improved.targets != "none"
+
+    def retarget(self) -> bool:
+        """Targets from A* between here and the goal; False when there is no path."""
+        assert self.improved is not None and self.grids is not None
+        found = astar_targets(
+            self.world, self.grids, self.x, self.goal, self.robot.radius, self.improved
+        )
+        if found is None:
+            return False
+        targets, route = found
+        if self.reference is None:
+            self.reference = route
+        self.queue = list(targets)
+        self.all_targets.extend(self.queue)
+        self._forget_sides()
+        return True
+
+    def _forget_sides(self) -> None:
+        # a side was chosen to reach the old target; the new one may lie the other way
+        if self.state is not None:
+            self.state.sides.clear()
+
+    def advance_targets(self) -> None:
+        while len(self.queue) > 1 and float(np.hypot(*(self.x - self.queue[0]))) <= self.switch:
+            self.queue.pop(0)
+            self.reached += 1
+            self._forget_sides()
+
+    def step(self) -> Status | None:
+        """One fixed step along the resultant force; a status when the run ends here.
+
+        Returns ``Status.TRAPPED`` (without ending the run) when the force vanishes.
+        """
+        x, target = self.x, self.queue[0]
+        f = resultant_force(self.world, x, target, self.goal, self.robot, self.cfg, self.state)
+        norm = float(np.hypot(f[0], f[1]))
+        if not np.isfinite(norm) or norm <= 1e-12:
+            return Status.TRAPPED
+        x_new = x + self.robot.step * f / norm
+        if self.improved is not None and self.improved.settle_lateral:
+            x_new = _settle(
+                self.world, x, x_new, f, target, self.goal, self.robot, self.cfg, self.state
+            )
+        self.forces.append(f)
+        if self.world.segment_clearance(x, x_new) <= self.robot.radius:
+            self.path.append(x_new)
+            return Status.COLLIDED
+        if _passes_within(x, x_new, self.goal, self.tolerance):
+            # the robot stops at the goal on its way through the tolerance disc
+            self.x = self.goal.copy()
+            self.path.append(self.x)
+            return Status.REACHED
+        self.x = x_new
+        self.path.append(x_new)
+        return None
+
+    def result(self, status: Status) -> Trajectory:
+        return Trajectory(
+            status,
+            np.array(self.path),
+            np.array(self.all_targets) if self.all_targets else np.empty((0, 2)),
+            self.reached,
+            tuple(self.traps),
+            self.reference,
+            np.array(self.forces) if self.forces else np.empty((0, 2)),
+        )
+
+
 def run_field(
     world: World,
     start: Vec,
@@ -163,98 +270,32 @@ def run_field(
     """Move the robot from ``start`` until it reaches ``goal``, collides, is trapped or runs out.
 
     ``cfg`` selects the method: :class:`APFConfig` (classic) or :class:`IAPFConfig`
-    (improved; ``grids`` must be given unless ``cfg.targets == "none"``).
+    (improved; ``grids`` must be given unless ``cfg.targets == "none"``). The trap test
+    [paper §2.3]: every ``t`` steps the position is compared with the one ``t`` steps
+    earlier, and closer than ``R`` is a trap. The classic method stops there; the improved
+    one asks A* for targets from where it stands (at most ``max_replans`` times).
     """
-    improved = isinstance(cfg, IAPFConfig)
-    use_targets = improved and cfg.targets != "none"  # type: ignore[union-attr]
+    run = _Run(world, start, goal, robot, cfg, grids)
     interval, trap_radius = cfg.trap_test(robot.step)
-    step = robot.step
-    x = np.array(start, dtype=np.float64)
-    goal = np.asarray(goal, dtype=np.float64)
-    path = [x.copy()]
-    forces: list[Vec] = []
-    traps: list[TrapEvent] = []
-    all_targets: list[Vec] = []
-    reference: Vec | None = None
-    queue: list[Vec] = [goal]
-    reached = 0
-    state = FieldState() if improved else None
-    tolerance = cfg.tolerance(step)
-    switch = cfg.switching(step) if improved else 0.0  # type: ignore[union-attr]
-    replans = 0
-    check_from = 0  # trap test compares with the position `interval` steps back, from here on
-
-    def plan_from(p: Vec, single: bool) -> bool:
-        nonlocal queue, reference
-        assert isinstance(cfg, IAPFConfig) and grids is not None
-        found = astar_targets(world, grids, p, goal, robot.radius, cfg)
-        if found is None:
-            return False
-        tg, ref_path = found
-        if reference is None:
-            reference = ref_path
-        if single and len(tg) > 1:
-            tg = np.vstack([tg[0], goal])
-        queue = [t for t in tg]
-        all_targets.extend(queue)
-        if state is not None:
-            state.sides.clear()
-        return True
-
-    if use_targets and cfg.targets == "global":  # type: ignore[union-attr]
-        if not plan_from(x, single=False):
-            return Trajectory(Status.NO_PATH, np.array(path), np.empty((0, 2)), 0, (), None,
-                              np.empty((0, 2)))
-    status = Status.ITERATION_LIMIT
+    if run.uses_targets and run.improved is not None and run.improved.targets == "global":
+        if not run.retarget():
+            return run.result(Status.NO_PATH)
+    check_from = 0  # the trap test looks back `interval` steps, never past a new plan
     for k in range(1, cfg.max_iterations + 1):
-        while len(queue) > 1 and float(np.hypot(*(x - queue[0]))) <= switch:
-            queue.pop(0)
-            reached += 1
-            if state is not None:
-                # a side was chosen to reach the old target; the new one may lie the other way
-                state.sides.clear()
-        f = resultant_force(world, x, queue[0], goal, robot, cfg, state)
-        norm = float(np.hypot(f[0], f[1]))
-        stuck = not np.isfinite(norm) or norm <= 1e-12
-        if not stuck:
-            x_new = x + step * f / norm
-            if improved and cfg.settle_lateral:  # type: ignore[union-attr]
-                x_new = _settle(world, x, x_new, f, queue[0], goal, robot, cfg, state)
-            if world.segment_clearance(x, x_new) <= robot.radius:
-                forces.append(f)
-                path.append(x_new)
-                status = Status.COLLIDED
-                break
-            forces.append(f)
-            if _passes_within(x, x_new, goal, tolerance):
-                # the robot stops at the goal on its way through the tolerance disc
-                x = goal.copy()
-                path.append(x)
-                status = Status.REACHED
-                break
-            x = x_new
-            path.append(x)
+        run.advance_targets()
+        status = run.step()
+        if status is Status.COLLIDED or status is Status.REACHED:
+            return run.result(status)
         due = (k - check_from) % interval == 0 and k - check_from >= interval
-        trapped = stuck or (
-            due and float(np.hypot(*(path[-1] - path[-1 - interval]))) < trap_radius
-        )
-        if not trapped:
+        if status is None and not (
+            due and float(np.hypot(*(run.path[-1] - run.path[-1 - interval]))) < trap_radius
+        ):
             continue
-        traps.append(TrapEvent(k, (float(x[0]), float(x[1]))))
-        if not use_targets or replans >= cfg.max_replans:  # type: ignore[union-attr]
-            status = Status.TRAPPED
-            break
-        replans += 1
+        run.traps.append(TrapEvent(k, (float(run.x[0]), float(run.x[1]))))
+        if not run.uses_targets or run.replans >= run.improved.max_replans:  # type: ignore[union-attr]
+            return run.result(Status.TRAPPED)
+        run.replans += 1
         check_from = k
-        if not plan_from(x, single=cfg.targets == "on-trap"):  # type: ignore[union-attr]
-            status = Status.TRAPPED
-            break
-    return Trajectory(
-        status,
-        np.array(path),
-        np.array(all_targets) if all_targets else np.empty((0, 2)),
-        reached,
-        tuple(traps),
-        reference,
-        np.array(forces) if forces else np.empty((0, 2)),
-    )
+        if not run.retarget():
+            return run.result(Status.TRAPPED)
+    return run.result(Status.ITERATION_LIMIT)

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 __all__ = ["Status"]
 
 
-class Status(str, Enum):
+class Status(StrEnum):
     """Outcome of a run; truthy only when the goal was reached.
 
     Examples
@@ -28,6 +28,3 @@ class Status(str, Enum):
 
     def __bool__(self) -> bool:
         return self is Status.REACHED
-
-    def __str__(self) -> str:
-        return self.value

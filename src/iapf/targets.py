@@ -17,14 +17,19 @@ from numpy.typing import NDArray
 
 from .astar import GridPath, astar, turning_points
 from .config import IAPFConfig
-from .gridworld import GridWorld, dilate
 from .grid import OccupancyGrid
+from .gridworld import GridWorld, dilate
 from .shapes import ShapeWorld
 from .world import World
 
 __all__ = [
-    "PlanningGrids", "planning_grids", "grid_route", "thin_by_sight", "space_targets",
-    "astar_targets", "centre_targets",
+    "PlanningGrids",
+    "planning_grids",
+    "grid_route",
+    "thin_by_sight",
+    "space_targets",
+    "astar_targets",
+    "centre_targets",
 ]
 
 
@@ -50,7 +55,9 @@ def planning_grids(world: World, radius: float, cfg: IAPFConfig) -> PlanningGrid
     raise TypeError(f"cannot rasterise a {type(world).__name__}")
 
 
-def _free_cell(grids: PlanningGrids, xy: NDArray[np.float64]) -> tuple[OccupancyGrid, tuple[int, int]]:
+def _free_cell(
+    grids: PlanningGrids, xy: NDArray[np.float64]
+) -> tuple[OccupancyGrid, tuple[int, int]]:
     """The grid to search and the cell of ``xy`` on it.
 
     A point that lies within the margin (but is valid for the robot) is searched on the
@@ -67,7 +74,10 @@ def _free_cell(grids: PlanningGrids, xy: NDArray[np.float64]) -> tuple[Occupancy
 
 
 def grid_route(
-    world: World, grids: PlanningGrids, start: NDArray[np.float64], goal: NDArray[np.float64],
+    world: World,
+    grids: PlanningGrids,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
     cfg: IAPFConfig,
 ) -> tuple[GridPath, OccupancyGrid]:
     """A* from the cell of ``start`` to the cell of ``goal``; returns the path and its grid."""

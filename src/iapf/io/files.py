@@ -41,7 +41,7 @@ def write_path_csv(path: str | Path, xy: NDArray[np.float64]) -> Path:
     def body(fh: IO[str]) -> None:
         fh.write("x,y\n")
         for x, y in np.asarray(xy, dtype=np.float64):
-            fh.write(f"{x!r},{y!r}\n")
+            fh.write(f"{float(x)!r},{float(y)!r}\n")
 
     return atomic_write(path, body)
 

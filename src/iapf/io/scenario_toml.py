@@ -64,19 +64,28 @@ def _world(where: str, table: dict[str, Any], base: Path) -> World:
         raise ScenarioError(f"{where}: [world] needs size = [width, height] (or a map)")
     return ShapeWorld(
         size=tuple(table["size"]) if isinstance(table["size"], list) else table["size"],
-        rectangles=tuple(tuple(r) if isinstance(r, list) else r for r in table.get("rectangles", [])),
+        rectangles=tuple(
+            tuple(r) if isinstance(r, list) else r for r in table.get("rectangles", [])
+        ),
         polygons=tuple(table.get("polygons", [])),
     )
 
 
-def scenario_from_dict(data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None) -> Scenario:
+def scenario_from_dict(
+    data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None
+) -> Scenario:
     """Build a :class:`Scenario` from the parsed TOML tables; ``where`` prefixes errors."""
     _check_keys(where, data, "")
     world_t = _table(where, data, "world", True)
     task_t = _table(where, data, "task", True)
     robot_t = _table(where, data, "robot", False)
     planner_t = _table(where, data, "planner", False)
-    for section, table in (("world", world_t), ("task", task_t), ("robot", robot_t), ("planner", planner_t)):
+    for section, table in (
+        ("world", world_t),
+        ("task", task_t),
+        ("robot", robot_t),
+        ("planner", planner_t),
+    ):
         _check_keys(where, table, section)
     for key in ("start", "goal"):
         if key not in task_t:
@@ -155,5 +164,9 @@ def scenario_to_toml(sc: Scenario) -> str:
     if sc.planner:
         lines += ["", "[planner]"]
         for k, v in sc.planner.items():
-            lines.append(f"{k} = {v!r}".replace("'", '"') if not isinstance(v, bool) else f"{k} = {str(v).lower()}")
+            lines.append(
+                f"{k} = {v!r}".replace("'", '"')
+                if not isinstance(v, bool)
+                else f"{k} = {str(v).lower()}"
+            )
     return "\n".join(lines) + "\n"

@@ -88,7 +88,7 @@ def _indoor() -> Scenario:
         robot=Robot(radius=0.0, step=0.3),
         planner={"max_iterations": 130},
         description=(
-            "The paper's 30 x 30 m indoor map: a 2.6 m corridor along the top, a door into a "
+            "The paper's 30 x 30 m indoor map: a 3 m corridor along the top, a door into a "
             "laboratory with furniture of different sizes and a U-shaped obstacle open "
             "towards the door, the goal behind it."
         ),

@@ -246,9 +246,7 @@ def _random_piece(rng: np.random.Generator, room: Rect, gap: float) -> Rect | No
     return (x, y, round(x + w, 2), round(y + h, 2))
 
 
-def _room_passable(
-    room: Rect, pieces: list[Rect], doors: list[Door], inflation: float
-) -> bool:
+def _room_passable(room: Rect, pieces: list[Rect], doors: list[Door], inflation: float) -> bool:
     """Whether the room, inflated by ``inflation``, keeps its doors and most floor connected.
 
     The room is rasterised as a closed box; each door is represented by the point in front
@@ -312,7 +310,11 @@ def _furnish(
 
 
 def _check_arguments(
-    seed: int, size: tuple[float, float], robot_radius: float, pairs: int, furniture: int,
+    seed: int,
+    size: tuple[float, float],
+    robot_radius: float,
+    pairs: int,
+    furniture: int,
     min_distance: float,
 ) -> tuple[float, float]:
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
@@ -406,7 +408,10 @@ def _cell(grid: OccupancyGrid, xy: tuple[float, float]) -> tuple[int, int]:
 
 
 def _free_point(
-    rng: np.random.Generator, plan: FloorPlan, world: ShapeWorld, grid: OccupancyGrid,
+    rng: np.random.Generator,
+    plan: FloorPlan,
+    world: ShapeWorld,
+    grid: OccupancyGrid,
     clearance: float,
 ) -> tuple[tuple[float, float], int] | None:
     """A point of some room at least ``clearance`` from every obstacle on a free cell."""
@@ -422,8 +427,12 @@ def _free_point(
 
 
 def _find_pair(
-    rng: np.random.Generator, plan: FloorPlan, world: ShapeWorld, grid: OccupancyGrid,
-    clearance: float, min_distance: float,
+    rng: np.random.Generator,
+    plan: FloorPlan,
+    world: ShapeWorld,
+    grid: OccupancyGrid,
+    clearance: float,
+    min_distance: float,
 ) -> tuple[tuple[float, float], tuple[float, float]] | None:
     """A start and a goal, ``min_distance`` apart and joined by an A* path on ``grid``.
 
@@ -527,6 +536,9 @@ def random_floor(
             f"Random floor (seed {seed}, {w:g} x {h:g} m): {len(plan.rooms)} rooms, "
             f"{len(plan.furniture)} pieces of furniture; pair {k}."
         )
-        out.append(Scenario(f"floor-{seed}-{k}", world, pair[0], pair[1], robot=robot,
-                            description=description))
+        out.append(
+            Scenario(
+                f"floor-{seed}-{k}", world, pair[0], pair[1], robot=robot, description=description
+            )
+        )
     return out

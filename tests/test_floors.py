@@ -1,0 +1,41 @@
+"""IAPF on floors nobody tuned for: seeded random indoor floors, robot radius 0.25 m."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import iapf
+from iapf import Status
+from iapf.scenarios.generate import random_floor
+
+SEEDS = range(1000, 1030)  # not the seeds used while developing (0-299)
+
+
+@pytest.fixture(scope="module")
+def outcomes() -> list[tuple[iapf.Scenario, iapf.PlanResult, iapf.PlanResult]]:
+    out = []
+    for seed in SEEDS:
+        for sc in random_floor(seed, pairs=2, robot_radius=0.25):
+            out.append((sc, iapf.plan(sc, "iapf"), iapf.plan(sc, "apf")))
+    return out
+
+
+def test_iapf_reaches_at_least_98_percent_of_reachable_goals(outcomes):
+    reached = sum(bool(r) for _, r, _ in outcomes)
+    classic = sum(bool(c) for _, _, c in outcomes)
+    rate = reached / len(outcomes)
+    print(f"\nIAPF {reached}/{len(outcomes)} = {rate:.1%}; classic APF {classic}/{len(outcomes)}")
+    assert rate >= 0.98
+    assert classic < reached
+
+
+def test_every_reached_path_is_collision_free(outcomes):
+    for sc, res, _ in outcomes:
+        if res.status is not Status.REACHED:
+            continue
+        assert res.metrics.min_clearance > 0.0, sc.name
+        pairs = zip(res.path[:-1], res.path[1:], strict=True)
+        gaps = [sc.world.segment_clearance(a, b) for a, b in pairs]
+        assert min(gaps) > sc.robot.radius, sc.name
+        assert np.array_equal(res.path[-1], np.array(sc.goal))
