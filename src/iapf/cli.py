@@ -30,7 +30,10 @@ _EPILOG = {
         "  iapf plan --map arena2.map --start 20.5,30.5 --goal 40.5,12.5 --out path.csv\n"
         "  iapf plan --scenario indoor --plot indoor.png --config params.toml"
     ),
-    "scen": "examples:\n  iapf scen arena2.map arena2.map.scen\n  iapf scen 8room_000.map 8room_000.map.scen --limit 100 --json",
+    "scen": (
+        "examples:\n  iapf scen arena2.map arena2.map.scen\n"
+        "  iapf scen 8room_000.map 8room_000.map.scen --limit 100 --json"
+    ),
 }
 
 
@@ -276,7 +279,7 @@ def _scen(args: argparse.Namespace) -> int:
             }
         )
     elapsed = time.perf_counter() - t0
-    matched = sum(r["match"] for r in rows)
+    matched = sum(bool(r["match"]) for r in rows)
     if args.json:
         print(
             json.dumps(

@@ -72,7 +72,7 @@ def improved_repulsion(
     --------
     >>> f1, f2 = improved_repulsion(np.array([0.5]), np.array([[0.0, 1.0]]),
     ...     np.array([2.0, 0.0]), np.array([0.0, 0.0]), 8.0, 1.0, 2.0)
-    >>> f1.tolist(), f2.tolist()  # 8*1/0.25*4 = 128 away; 8*1*2 = 16 towards g
+    >>> f1.tolist(), (f2 + 0.0).tolist()  # 8*1/0.25*4 = 128 away; 8*1*2 = 16 towards g
     ([[0.0, 128.0]], [[-16.0, 0.0]])
     """
     r, on = _active(rho, rho0)

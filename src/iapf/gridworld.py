@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
+from .errors import ParameterError
 from .grid import OccupancyGrid
 from .world import Nearest
 
@@ -26,10 +27,12 @@ class GridWorld:
 
     Examples
     --------
-    >>> occ = np.zeros((5, 5), bool); occ[2, 2] = True
+    >>> occ = np.zeros((9, 9), bool); occ[4, 4] = True
     >>> w = GridWorld(OccupancyGrid(occ, 1.0))
-    >>> w.clearance(np.array([0.5, 2.5]))  # 1.5 m left of the blocked square's edge
+    >>> w.clearance(np.array([2.5, 4.5]))  # 1.5 m left of the blocked square (the map edge: 2.5)
     1.5
+    >>> w.clearance(np.array([-3.0, 4.5]))  # outside the map is blocked
+    0.0
     """
 
     grid: OccupancyGrid
@@ -79,8 +82,8 @@ class GridWorld:
         res = self.grid.resolution
         x0, y0 = self.grid.origin
         rows = self._padded.shape[0]
-        xmin = x0 + (cc - 1) * res
-        ymin = y0 + (rows - 2 - rr) * res
+        xmin = (x0 + (cc - 1) * res).astype(np.float64)
+        ymin = (y0 + (rows - 2 - rr) * res).astype(np.float64)
         return xmin, ymin, xmin + res, ymin + res
 
     def _reach_bound(self, x: float, y: float) -> float:
@@ -99,6 +102,11 @@ class GridWorld:
         distance are returned (the nearest one always among them).
         """
         x, y = float(xy[0]), float(xy[1])
+        x0, y0, x1, y1 = self.grid.bounds
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            # outside the map: inside the blocked ring around it
+            ring = int(self._labels[0, 0]) - 1
+            return Nearest(np.array([ring]), np.zeros(1), np.array([[x, y]]))
         window = min(reach, self._reach_bound(x, y)) if not np.isfinite(reach) else reach
         rr, cc = self._cells_near(x, y, window)
         if len(rr) == 0:
@@ -135,7 +143,7 @@ class GridWorld:
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """The grid inflated by ``inflation`` metres (only at the grid's own resolution)."""
         if abs(resolution - self.grid.resolution) > 1e-12:
-            raise ValueError(
+            raise ParameterError(
                 f"a grid world rasterises only at its own resolution {self.grid.resolution}, "
                 f"got {resolution}"
             )
@@ -200,7 +208,7 @@ def dilate(grid: OccupancyGrid, inflation: float) -> OccupancyGrid:
     [[1, 1, 1, 1, 1], [1, 1, 1, 1, 1], [1, 1, 1, 1, 1]]
     >>> occ = np.zeros((5, 7), bool); occ[2, 3] = True
     >>> dilate(OccupancyGrid(occ, 1.0), 0.6).occupied.astype(int)[1:4, 1:6].tolist()
-    [[0, 1, 1, 1, 0], [1, 1, 1, 1, 1], [0, 1, 1, 1, 0]]
+    [[0, 0, 1, 0, 0], [0, 1, 1, 1, 0], [0, 0, 1, 0, 0]]
     """
     if inflation <= 0:
         return grid

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import ScenarioError
+from .errors import ParameterError, ScenarioError
 from .geometry import closest_on_segments, crossings, polygon_is_simple, segments_distance
 from .grid import OccupancyGrid
 from .world import Nearest
@@ -27,7 +27,12 @@ def _rect_vertices(r: Sequence[float]) -> NDArray[np.float64]:
 
 
 def _check_rectangle(i: int, r: Sequence[float], size: tuple[float, float]) -> tuple[float, ...]:
-    vals = tuple(float(v) for v in r)
+    try:
+        vals = tuple(float(v) for v in r)
+    except (TypeError, ValueError):
+        raise ScenarioError(
+            f"rectangle {i} must be 4 numbers [xmin, ymin, xmax, ymax], got {r!r}"
+        ) from None
     if len(vals) != 4 or not all(np.isfinite(vals)):
         raise ScenarioError(
             f"rectangle {i} must be 4 finite numbers [xmin, ymin, xmax, ymax], got {list(r)}"
@@ -47,11 +52,11 @@ def _check_polygon(i: int, p: ArrayLike) -> NDArray[np.float64]:
         raise ScenarioError(f"polygon {i} must have at least 3 [x, y] points, got shape {v.shape}")
     if not np.all(np.isfinite(v)):
         raise ScenarioError(f"polygon {i} has a non-finite coordinate")
+    if not polygon_is_simple(v):
+        raise ScenarioError(f"polygon {i} is not simple: two of its edges cross")
     area = 0.5 * np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
     if abs(area) <= 1e-12:
         raise ScenarioError(f"polygon {i} has zero area")
-    if not polygon_is_simple(v):
-        raise ScenarioError(f"polygon {i} is not simple: two of its edges cross")
     v.setflags(write=False)
     return v
 
@@ -75,8 +80,8 @@ class ShapeWorld:
     """
 
     size: tuple[float, float]
-    rectangles: tuple[tuple[float, ...], ...] = ()
-    polygons: tuple[NDArray[np.float64], ...] = ()
+    rectangles: Sequence[Sequence[float]] = ()
+    polygons: Sequence[ArrayLike] = ()
     _a: NDArray[np.float64] = field(init=False, repr=False)
     _b: NDArray[np.float64] = field(init=False, repr=False)
     _owner: NDArray[np.int64] = field(init=False, repr=False)
@@ -91,6 +96,9 @@ class ShapeWorld:
         if not (np.isfinite(w) and np.isfinite(h) and w > 0 and h > 0):
             raise ScenarioError(f"size must be two numbers > 0, got {list(self.size)}")
         size = (w, h)
+        for label, value in (("rectangles", self.rectangles), ("polygons", self.polygons)):
+            if isinstance(value, str | bytes) or not hasattr(value, "__iter__"):
+                raise ScenarioError(f"{label} must be a list, got {value!r}")
         rects = tuple(_check_rectangle(i, r, size) for i, r in enumerate(self.rectangles))
         polys = tuple(_check_polygon(i, p) for i, p in enumerate(self.polygons))
         object.__setattr__(self, "size", size)
@@ -149,6 +157,7 @@ class ShapeWorld:
         dist = d[first]
         points = q[first]
         inside = np.add.reduceat(crossings(p, self._a, self._b), self._starts) % 2 == 1
+        inside[-4:] |= self._beyond(p)
         dist = np.where(inside, 0.0, dist)
         points = np.where(inside[:, None], p, points)
         ids = np.arange(self.obstacle_count, dtype=np.int64)
@@ -157,6 +166,11 @@ class ShapeWorld:
             ids, dist, points = ids[keep], dist[keep], points[keep]
         return Nearest(ids, dist, points)
 
+    def _beyond(self, p: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Which border walls (left, right, bottom, top) hold ``p``: all that is off the floor."""
+        w, h = self.size
+        return np.array([p[0] <= 0.0, p[0] >= w, p[1] <= 0.0, p[1] >= h])
+
     def clearance(self, xy: NDArray[np.float64]) -> float:
         return float(self.nearest(xy).distance.min())
 
@@ -164,7 +178,7 @@ class ShapeWorld:
         a = np.asarray(a, dtype=np.float64)
         b = np.asarray(b, dtype=np.float64)
         inside = np.add.reduceat(crossings(a, self._a, self._b), self._starts) % 2 == 1
-        if inside.any():
+        if inside.any() or self._beyond(a).any() or self._beyond(b).any():
             return 0.0
         return float(segments_distance(a, b, self._a, self._b).min())
 
@@ -177,6 +191,10 @@ class ShapeWorld:
         >>> w.occupancy(1.0, 0.0).occupied.astype(int).tolist()
         [[0, 0, 0, 0], [0, 1, 0, 0]]
         """
+        if not (np.isfinite(resolution) and resolution > 0):
+            raise ParameterError(f"resolution must be > 0, got {resolution}")
+        if not (np.isfinite(inflation) and inflation >= 0):
+            raise ParameterError(f"inflation must be >= 0, got {inflation}")
         w, h = self.size
         cols = int(np.ceil(w / resolution - 1e-9))
         rows = int(np.ceil(h / resolution - 1e-9))

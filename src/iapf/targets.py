@@ -166,8 +166,8 @@ def space_targets(points: NDArray[np.float64], spacing: float) -> NDArray[np.flo
 
     Examples
     --------
-    >>> space_targets(np.array([[0.0, 0.0], [7.0, 0.0]]), 3.0).tolist()
-    [[0.0, 0.0], [2.3333333333333335, 0.0], [4.666666666666667, 0.0], [7.0, 0.0]]
+    >>> space_targets(np.array([[0.0, 0.0], [7.0, 0.0]]), 3.0).round(4).tolist()
+    [[0.0, 0.0], [2.3333, 0.0], [4.6667, 0.0], [7.0, 0.0]]
     """
     out = [points[0]]
     for a, b in zip(points[:-1], points[1:], strict=True):

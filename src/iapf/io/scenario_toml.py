@@ -7,6 +7,8 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..config import APFConfig, IAPFConfig, Robot
 from ..errors import IapfError, ScenarioError
 from ..gridworld import GridWorld
@@ -116,7 +118,8 @@ def read_scenario(path: str | Path) -> Scenario:
     --------
     >>> import tempfile, os
     >>> f = os.path.join(tempfile.mkdtemp(), "s.toml")
-    >>> _ = open(f, "w").write('[world]\\nsize = [10, 5]\\n[task]\\nstart = [1, 1]\\ngoal = [9, 4]\\n')
+    >>> text = '[world]\\nsize = [10, 5]\\n[task]\\nstart = [1, 1]\\ngoal = [9, 4]\\n'
+    >>> _ = open(f, "w").write(text)
     >>> read_scenario(f).goal
     (9.0, 4.0)
     """
@@ -148,7 +151,8 @@ def scenario_to_toml(sc: Scenario) -> str:
     lines.append(f"rectangles = [{rects}]")
     if w.polygons:
         polys = ", ".join(
-            "[" + ", ".join(f"[{_fmt(x)}, {_fmt(y)}]" for x, y in p) + "]" for p in w.polygons
+            "[" + ", ".join(f"[{_fmt(x)}, {_fmt(y)}]" for x, y in np.asarray(p)) + "]"
+            for p in w.polygons
         )
         lines.append(f"polygons = [{polys}]")
     lines += [
