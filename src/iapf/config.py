@@ -7,12 +7,11 @@ documented choices (see the README's "What the paper left open").
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass, fields, replace
 from typing import Any, Self
 
-from .errors import ParameterError
+from .errors import ParameterError, did_you_mean
 
 __all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES"]
 
@@ -63,10 +62,10 @@ class _Overridable:
         names = self.field_names()
         for key in overrides:
             if key not in names:
-                hint = difflib.get_close_matches(key, names, n=1)
-                extra = f" (did you mean {hint[0]!r}?)" if hint else ""
                 prefix = f"{where}: " if where else ""
-                raise ParameterError(f"{prefix}unknown parameter {key!r}{extra}")
+                raise ParameterError(
+                    f"{prefix}unknown parameter {key!r}{did_you_mean(key, names)}"
+                )
         values = dict(overrides)
         for f in fields(self):  # type: ignore[arg-type]
             if f.name in values and isinstance(getattr(self, f.name), float):

@@ -7,7 +7,10 @@ which are :class:`ValueError` so that generic callers can catch them too.
 
 from __future__ import annotations
 
-__all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError"]
+import difflib
+from collections.abc import Iterable
+
+__all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError", "did_you_mean"]
 
 
 class IapfError(ValueError):
@@ -24,3 +27,15 @@ class ScenarioError(IapfError):
 
 class MapError(IapfError):
     """A map file or occupancy grid is malformed."""
+
+
+def did_you_mean(key: str, allowed: Iterable[str]) -> str:
+    """A hint naming the closest allowed key, or an empty string.
+
+    Examples
+    --------
+    >>> did_you_mean("etta", ["eta", "xi"])
+    " (did you mean 'eta'?)"
+    """
+    hint = difflib.get_close_matches(key, list(allowed), n=1)
+    return f" (did you mean {hint[0]!r}?)" if hint else ""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -10,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..config import APFConfig, IAPFConfig, Robot
-from ..errors import IapfError, ScenarioError
+from ..errors import IapfError, ScenarioError, did_you_mean
 from ..gridworld import GridWorld
 from ..scenarios.scenario import Scenario
 from ..shapes import ShapeWorld
@@ -32,10 +31,10 @@ def _check_keys(where: str, table: dict[str, Any], section: str) -> None:
     allowed = _SECTIONS[section]
     for key in table:
         if key not in allowed:
-            hint = difflib.get_close_matches(key, allowed, n=1)
-            extra = f" (did you mean {hint[0]!r}?)" if hint else ""
             name = f"[{section}] " if section else ""
-            raise ScenarioError(f"{where}: unknown key {name}{key!r}{extra}")
+            raise ScenarioError(
+                f"{where}: unknown key {name}{key!r}{did_you_mean(key, allowed)}"
+            )
 
 
 def _table(where: str, data: dict[str, Any], key: str, required: bool) -> dict[str, Any]:
