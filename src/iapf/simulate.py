@@ -16,7 +16,7 @@ from .config import APFConfig, IAPFConfig, Robot
 from .fields import attraction, classic_repulsion, improved_repulsion, redirect_tangential
 from .status import Status
 from .targets import PlanningGrids, astar_targets
-from .world import World
+from .world import World, away_from_obstacles
 
 __all__ = ["Trajectory", "TrapEvent", "run_field", "resultant_force", "FieldState"]
 
@@ -65,18 +65,13 @@ def resultant_force(
     With an :class:`IAPFConfig` (and a ``state`` for the side memory) the improved
     repulsion with tangential redirection is used, else Khatib's.
     """
-    near = world.nearest(x, reach=cfg.rho0 + robot.radius)
-    rho = near.distance - robot.radius
-    with np.errstate(invalid="ignore", divide="ignore"):
-        grad = (x - near.points) / near.distance[:, None]
-    grad = np.where(near.distance[:, None] > 0.0, grad, 0.0)
+    ids, rho, grad = away_from_obstacles(world, x, robot.radius, cfg.rho0)
     f_att = attraction(x, target, cfg.xi)
     if not isinstance(cfg, IAPFConfig):
         return f_att + classic_repulsion(rho, grad, cfg.eta, cfg.rho0).sum(axis=0)
     ref = target if cfg.rho_g_reference == "target" else goal
     rep1, rep2 = improved_repulsion(rho, grad, x, ref, cfg.eta, cfg.rho0, cfg.n)
     active = rho <= cfg.rho0
-    ids = near.ids
     if state is not None:
         sides = np.array([state.sides.get(int(i), 0.0) for i in ids])
         rep1, sides = redirect_tangential(rep1, grad, f_att, sides)

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from .grid import OccupancyGrid
 
-__all__ = ["World", "Nearest"]
+__all__ = ["World", "Nearest", "away_from_obstacles"]
 
 
 @dataclass(frozen=True)
@@ -66,3 +66,27 @@ class World(Protocol):
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """A grid whose cells are blocked when their centre lies within ``inflation``."""
         ...
+
+
+def away_from_obstacles(
+    world: World, xy: NDArray[np.float64], radius: float, reach: float
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """Obstacles within ``reach`` of a robot's boundary: ids, distances and unit directions.
+
+    Returns ``(ids (K,), rho (K,), grad (K, 2))``: ``rho`` is measured from the boundary of
+    a robot of ``radius`` centred at ``xy`` (negative when it overlaps), ``grad`` is the unit
+    vector from each obstacle's nearest point to ``xy`` (zero when ``xy`` is on or inside it).
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> w = ShapeWorld((10.0, 10.0), rectangles=[(4.0, 4.0, 6.0, 6.0)])
+    >>> ids, rho, grad = away_from_obstacles(w, np.array([3.0, 5.0]), 0.5, 1.6)
+    >>> ids.tolist(), rho.tolist(), grad.tolist()
+    ([0], [0.5], [[-1.0, 0.0]])
+    """
+    near = world.nearest(xy, reach=reach + radius)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        grad = (xy - near.points) / near.distance[:, None]
+    grad = np.where(near.distance[:, None] > 0.0, grad, 0.0)
+    return near.ids, near.distance - radius, grad
