@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .astar import GridPath, astar, path_cost, turning_points
+from .astar import astar, turning_points
 from .config import APFConfig, IAPFConfig, Robot
 from .errors import IapfError, MapError, ParameterError, ScenarioError
 from .grid import OccupancyGrid, rc_to_xy, xy_to_rc
+from .gridsearch import GridPath, path_cost
 from .gridworld import GridWorld
+from .jps import jps
 from .metrics import Metrics
 from .planners import PLANNERS, plan
 from .result import PlanResult
@@ -45,6 +47,7 @@ __all__ = [
     "astar",
     "builtin",
     "builtin_names",
+    "jps",
     "load_scenario",
     "path_cost",
     "plan",
