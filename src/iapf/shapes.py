@@ -12,8 +12,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError, ScenarioError
-from .geometry import closest_on_segments, crossings, polygon_is_simple, segments_distance
+from .geometry import polygon_is_simple
 from .grid import OccupancyGrid
+from .shapeindex import (
+    ShapeArrays,
+    build_shape_arrays,
+    shape_clearance,
+    shape_near,
+    shape_raster,
+    shape_segment_clearance,
+)
 from .world import Nearest
 
 __all__ = ["ShapeWorld"]
@@ -82,10 +90,7 @@ class ShapeWorld:
     size: tuple[float, float]
     rectangles: Sequence[Sequence[float]] = ()
     polygons: Sequence[ArrayLike] = ()
-    _a: NDArray[np.float64] = field(init=False, repr=False)
-    _b: NDArray[np.float64] = field(init=False, repr=False)
-    _owner: NDArray[np.int64] = field(init=False, repr=False)
-    _starts: NDArray[np.int64] = field(init=False, repr=False)
+    arrays: ShapeArrays = field(init=False, repr=False)
     _boxes: NDArray[np.float64] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -114,20 +119,21 @@ class ShapeWorld:
         shapes = (
             [_rect_vertices(r) for r in rects] + list(polys) + [_rect_vertices(r) for r in border]
         )
-        a = np.concatenate(shapes)
-        b = np.concatenate([np.roll(s, -1, axis=0) for s in shapes])
-        owner = np.concatenate([np.full(len(s), i) for i, s in enumerate(shapes)]).astype(np.int64)
-        starts = np.cumsum([0] + [len(s) for s in shapes[:-1]]).astype(np.int64)
-        boxes = np.array([[*s.min(axis=0), *s.max(axis=0)] for s in shapes])
-        for name, arr in (
-            ("_a", a),
-            ("_b", b),
-            ("_owner", owner),
-            ("_starts", starts),
-            ("_boxes", boxes),
+        packed = build_shape_arrays(shapes, w, h)
+        for arr in (
+            packed.ax,
+            packed.ay,
+            packed.bx,
+            packed.by,
+            packed.starts,
+            packed.bstart,
+            packed.bitems,
         ):
             arr.setflags(write=False)
-            object.__setattr__(self, name, arr)
+        object.__setattr__(self, "arrays", packed)
+        boxes = np.array([[*s.min(axis=0), *s.max(axis=0)] for s in shapes])
+        boxes.setflags(write=False)
+        object.__setattr__(self, "_boxes", boxes)
 
     # -- the World protocol -------------------------------------------------------------
     @property
@@ -136,7 +142,7 @@ class ShapeWorld:
 
     @property
     def obstacle_count(self) -> int:
-        return len(self._starts)
+        return len(self.arrays.starts) - 1
 
     @property
     def user_obstacle_count(self) -> int:
@@ -145,42 +151,28 @@ class ShapeWorld:
 
     def outlines(self) -> list[NDArray[np.float64]]:
         """Vertex arrays of every obstacle, border walls included, in id order."""
-        ends = list(self._starts[1:]) + [len(self._a)]
-        return [self._a[s:e] for s, e in zip(self._starts, ends, strict=True)]
+        s = self.arrays
+        return [
+            np.stack([s.ax[a:b], s.ay[a:b]], axis=1)
+            for a, b in zip(s.starts[:-1], s.starts[1:], strict=True)
+        ]
 
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
-        p = np.asarray(xy, dtype=np.float64)
-        q, d = closest_on_segments(p, self._a, self._b)
-        # per obstacle: the edge closest to p
-        order = np.lexsort((d, self._owner))
-        first = order[self._starts]  # edges are grouped by owner, so lexsort keeps groups
-        dist = d[first]
-        points = q[first]
-        inside = np.add.reduceat(crossings(p, self._a, self._b), self._starts) % 2 == 1
-        inside[-4:] |= self._beyond(p)
-        dist = np.where(inside, 0.0, dist)
-        points = np.where(inside[:, None], p, points)
-        ids = np.arange(self.obstacle_count, dtype=np.int64)
-        if np.isfinite(reach):
-            keep = dist <= reach
-            ids, dist, points = ids[keep], dist[keep], points[keep]
-        return Nearest(ids, dist, points)
-
-    def _beyond(self, p: NDArray[np.float64]) -> NDArray[np.bool_]:
-        """Which border walls (left, right, bottom, top) hold ``p``: all that is off the floor."""
-        w, h = self.size
-        return np.array([p[0] <= 0.0, p[0] >= w, p[1] <= 0.0, p[1] >= h])
+        m = self.obstacle_count
+        ids = np.empty(m, dtype=np.int64)
+        dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
+        k = shape_near(self.arrays, float(xy[0]), float(xy[1]), float(reach), ids, dist, qx, qy)
+        return Nearest(ids[:k], dist[:k], np.stack([qx[:k], qy[:k]], axis=1))
 
     def clearance(self, xy: NDArray[np.float64]) -> float:
-        return float(self.nearest(xy).distance.min())
+        return float(shape_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
 
     def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-        a = np.asarray(a, dtype=np.float64)
-        b = np.asarray(b, dtype=np.float64)
-        inside = np.add.reduceat(crossings(a, self._a, self._b), self._starts) % 2 == 1
-        if inside.any() or self._beyond(a).any() or self._beyond(b).any():
-            return 0.0
-        return float(segments_distance(a, b, self._a, self._b).min())
+        return float(
+            shape_segment_clearance(
+                self.arrays, float(a[0]), float(a[1]), float(b[0]), float(b[1]), np.inf
+            )
+        )
 
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """Rasterise: a cell is blocked when its centre is within ``inflation`` of an obstacle.
@@ -198,38 +190,7 @@ class ShapeWorld:
         w, h = self.size
         cols = int(np.ceil(w / resolution - 1e-9))
         rows = int(np.ceil(h / resolution - 1e-9))
-        occ = np.zeros((rows, cols), dtype=bool)
-        xs = (np.arange(cols) + 0.5) * resolution
-        ys = (rows - 1 - np.arange(rows) + 0.5) * resolution  # row 0 is the top
-        ends = list(self._starts[1:]) + [len(self._a)]
-        for k, (s, e) in enumerate(zip(self._starts, ends, strict=True)):
-            x0, y0, x1, y1 = self._boxes[k]
-            ci = np.nonzero((xs >= x0 - inflation) & (xs <= x1 + inflation))[0]
-            ri = np.nonzero((ys >= y0 - inflation) & (ys <= y1 + inflation))[0]
-            if len(ci) == 0 or len(ri) == 0:
-                continue
-            px, py = np.meshgrid(xs[ci], ys[ri])
-            pts = np.stack([px.ravel(), py.ravel()], axis=1)
-            a, b = self._a[s:e], self._b[s:e]
-            blocked = _points_within(pts, a, b, inflation)
-            occ[np.ix_(ri, ci)] |= blocked.reshape(len(ri), len(ci))
+        occ = shape_raster(
+            self.arrays, self._boxes, rows, cols, float(resolution), float(inflation)
+        )
         return OccupancyGrid(occ, resolution=resolution, origin=(0.0, 0.0))
-
-
-def _points_within(
-    pts: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64], inflation: float
-) -> NDArray[np.bool_]:
-    """Which points lie inside the polygon with edges ``a-b`` or within ``inflation`` of it."""
-    ab = b - a
-    len2 = np.einsum("ij,ij->i", ab, ab)
-    ap = pts[:, None, :] - a[None, :, :]
-    t = np.clip(np.einsum("nij,ij->ni", ap, ab) / len2, 0.0, 1.0)
-    diff = ap - t[..., None] * ab[None]
-    dist = np.sqrt(np.einsum("nij,nij->ni", diff, diff)).min(axis=1)
-    ay, by = a[:, 1], b[:, 1]
-    py = pts[:, 1:2]
-    straddles = (ay > py) != (by > py)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        x_at = a[:, 0] + (py - ay) * (b[:, 0] - a[:, 0]) / (by - ay)
-    inside = (np.sum(straddles & (pts[:, 0:1] < x_at), axis=1) % 2) == 1
-    return inside | (dist <= inflation)
