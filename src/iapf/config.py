@@ -63,9 +63,7 @@ class _Overridable:
         for key in overrides:
             if key not in names:
                 prefix = f"{where}: " if where else ""
-                raise ParameterError(
-                    f"{prefix}unknown parameter {key!r}{did_you_mean(key, names)}"
-                )
+                raise ParameterError(f"{prefix}unknown parameter {key!r}{did_you_mean(key, names)}")
         values = dict(overrides)
         for f in fields(self):  # type: ignore[arg-type]
             if f.name in values and isinstance(getattr(self, f.name), float):

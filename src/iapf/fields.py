@@ -1,4 +1,4 @@
-"""Potential-field forces and potentials: small kernels over plain arrays.
+"""Potential-field forces and potentials: compiled kernels over plain arrays.
 
 Notation (SPEC §1): robot position ``x``, attraction point ``g`` (the goal or the current
 target), ``rho_g = |x - g|``; per obstacle ``i`` near the robot, ``rho[i]`` is the distance
@@ -9,10 +9,17 @@ obstacle's nearest point to the robot. Only obstacles with ``rho <= rho0`` contr
 - classic repulsion: ``eta (1/rho - 1/rho0) / rho**2 * grad``
 - improved repulsion, eq. 2: ``F_rep1 = eta (1/rho - 1/rho0) / rho**2 * rho_g**n * grad``
 - improved repulsion, eq. 3: ``F_rep2 = -(n/2) eta (1/rho - 1/rho0)**2 rho_g**(n-1) (x-g)/rho_g``
+
+Each law is written once, as a scalar kernel; the array functions below and the
+simulation's :func:`resultant` (the whole force at a point, with the tangent side memory)
+both call those kernels.
 """
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
@@ -24,6 +31,7 @@ __all__ = [
     "attractive_potential",
     "classic_repulsive_potential",
     "improved_repulsive_potential",
+    "resultant",
     "RHO_FLOOR",
 ]
 
@@ -33,6 +41,53 @@ RHO_FLOOR = 1e-9
 """Distances below this are clamped so that a robot touching an obstacle gets a finite force."""
 
 
+# -- the laws, once ----------------------------------------------------------------------
+@numba.njit(cache=True, inline="always")
+def _gap(rho: float, rho0: float) -> tuple[float, float]:
+    """``(r, 1/r - 1/rho0)`` with ``r`` clamped above 0; the second is 0 beyond ``rho0``."""
+    r = max(rho, RHO_FLOOR)
+    return r, (1.0 / r - 1.0 / rho0) if rho <= rho0 else 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def _classic_magnitude(rho: float, eta: float, rho0: float) -> float:
+    r, k = _gap(rho, rho0)
+    return eta * k / (r * r)
+
+
+@numba.njit(cache=True, inline="always")
+def _improved_magnitudes(
+    rho: float, rho_g: float, eta: float, rho0: float, n: float
+) -> tuple[float, float]:
+    """Magnitudes of eq. 2 (away from the obstacle) and eq. 3 (towards g)."""
+    r, k = _gap(rho, rho0)
+    return eta * k / (r * r) * rho_g**n, 0.5 * n * eta * k * k * rho_g ** (n - 1.0)
+
+
+@numba.njit(cache=True, inline="always")
+def _turn(
+    fx: float, fy: float, gx: float, gy: float, ax: float, ay: float, side: float
+) -> tuple[float, float, float]:
+    """Tangential redirection of one ``F_rep1`` = (fx, fy) against ``F_att`` = (ax, ay).
+
+    Returns the force and the side (+1 left of grad, -1 right; 0 when not opposed and no
+    side was kept). ``side`` is the remembered side (0: none).
+    """
+    if fx * ax + fy * ay >= 0.0:
+        return fx, fy, side
+    lx, ly = -gy, gx
+    if side == 0.0:
+        dot_left = lx * ax + ly * ay
+        # |dot| tiny relative to |F_att| is the collinear tie of Fig. 1a: the left side
+        if abs(dot_left) <= 1e-12 * math.hypot(ax, ay):
+            side = 1.0
+        else:
+            side = 1.0 if dot_left > 0.0 else -1.0
+    mag = math.hypot(fx, fy)
+    return mag * side * lx, mag * side * ly, side
+
+
+# -- array functions (the documented, tested surface) ---------------------------------
 def attraction(x: Vec, g: Vec, xi: float) -> Vec:
     """``F_att = -xi (x - g)``.
 
@@ -44,9 +99,14 @@ def attraction(x: Vec, g: Vec, xi: float) -> Vec:
     return -xi * (x - g)
 
 
-def _active(rho: Vec, rho0: float) -> tuple[Vec, NDArray[np.bool_]]:
-    r = np.maximum(rho, RHO_FLOOR)
-    return r, rho <= rho0
+@numba.njit(cache=True)
+def _classic_rows(rho: Vec, grad: Vec, eta: float, rho0: float) -> Vec:
+    out = np.empty((len(rho), 2))
+    for i in range(len(rho)):
+        m = _classic_magnitude(rho[i], eta, rho0)
+        out[i, 0] = m * grad[i, 0]
+        out[i, 1] = m * grad[i, 1]
+    return out
 
 
 def classic_repulsion(rho: Vec, grad: Vec, eta: float, rho0: float) -> Vec:
@@ -58,9 +118,30 @@ def classic_repulsion(rho: Vec, grad: Vec, eta: float, rho0: float) -> Vec:
     ...                   8.0, 1.0).tolist()
     [[32.0, 0.0], [0.0, 0.0]]
     """
-    r, on = _active(rho, rho0)
-    mag = np.where(on, eta * (1.0 / r - 1.0 / rho0) / (r * r), 0.0)
-    return mag[:, None] * grad
+    return _classic_rows(
+        np.asarray(rho, np.float64),
+        np.asarray(grad, np.float64).reshape(-1, 2),
+        float(eta),
+        float(rho0),
+    )
+
+
+@numba.njit(cache=True)
+def _improved_rows(
+    rho: Vec, grad: Vec, x: Vec, g: Vec, eta: float, rho0: float, n: float
+) -> tuple[Vec, Vec]:
+    dx, dy = x[0] - g[0], x[1] - g[1]
+    rho_g = math.hypot(dx, dy)
+    rep1 = np.empty((len(rho), 2))
+    rep2 = np.zeros((len(rho), 2))
+    for i in range(len(rho)):
+        m1, m2 = _improved_magnitudes(rho[i], rho_g, eta, rho0, n)
+        rep1[i, 0] = m1 * grad[i, 0]
+        rep1[i, 1] = m1 * grad[i, 1]
+        if rho_g != 0.0:
+            rep2[i, 0] = -m2 * (dx / rho_g)
+            rep2[i, 1] = -m2 * (dy / rho_g)
+    return rep1, rep2
 
 
 def improved_repulsion(
@@ -75,17 +156,29 @@ def improved_repulsion(
     >>> f1.tolist(), (f2 + 0.0).tolist()  # 8*1/0.25*4 = 128 away; 8*1*2 = 16 towards g
     ([[0.0, 128.0]], [[-16.0, 0.0]])
     """
-    r, on = _active(rho, rho0)
-    d = x - g
-    rho_g = float(np.hypot(d[0], d[1]))
-    k = np.where(on, 1.0 / r - 1.0 / rho0, 0.0)
-    mag1 = eta * k / (r * r) * rho_g**n
-    rep1 = mag1[:, None] * grad
-    if rho_g == 0.0:
-        return rep1, np.zeros_like(grad)
-    mag2 = 0.5 * n * eta * k * k * rho_g ** (n - 1.0)
-    rep2 = -mag2[:, None] * (d / rho_g)[None, :]
-    return rep1, rep2
+    return _improved_rows(
+        np.asarray(rho, np.float64),
+        np.asarray(grad, np.float64).reshape(-1, 2),
+        np.asarray(x, np.float64),
+        np.asarray(g, np.float64),
+        float(eta),
+        float(rho0),
+        float(n),
+    )
+
+
+@numba.njit(cache=True)
+def _redirect_rows(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[Vec, Vec]:
+    out = np.empty_like(rep1)
+    new_sides = np.empty_like(sides)
+    for i in range(len(rep1)):
+        fx, fy, s = _turn(
+            rep1[i, 0], rep1[i, 1], grad[i, 0], grad[i, 1], f_att[0], f_att[1], sides[i]
+        )
+        out[i, 0] = fx
+        out[i, 1] = fy
+        new_sides[i] = s
+    return out, new_sides
 
 
 def redirect_tangential(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[Vec, Vec]:
@@ -104,17 +197,12 @@ def redirect_tangential(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[V
     >>> f.tolist(), s.tolist()  # left of (-1, 0) is (0, -1); the side towards F_att is +y
     ([[0.0, 10.0]], [-1.0])
     """
-    left = np.stack([-grad[:, 1], grad[:, 0]], axis=1)
-    opposed = rep1 @ f_att < 0.0
-    dot_left = left @ f_att
-    # |dot| tiny relative to |F_att| is the collinear tie of Fig. 1a
-    tie = np.abs(dot_left) <= 1e-12 * float(np.hypot(f_att[0], f_att[1]))
-    fresh = np.where(tie, 1.0, np.sign(dot_left))
-    chosen = np.where(sides != 0.0, sides, fresh)
-    new_sides = np.where(opposed, chosen, sides)
-    mag = np.hypot(rep1[:, 0], rep1[:, 1])
-    turned = (mag * chosen)[:, None] * left
-    return np.where(opposed[:, None], turned, rep1), new_sides
+    return _redirect_rows(
+        np.asarray(rep1, np.float64).reshape(-1, 2),
+        np.asarray(grad, np.float64).reshape(-1, 2),
+        np.asarray(f_att, np.float64),
+        np.asarray(sides, np.float64),
+    )
 
 
 def attractive_potential(x: Vec, g: Vec, xi: float) -> float:
@@ -125,8 +213,8 @@ def attractive_potential(x: Vec, g: Vec, xi: float) -> float:
 
 def classic_repulsive_potential(rho: Vec, eta: float, rho0: float) -> float:
     """Sum of ``eta (1/rho - 1/rho0)**2 / 2`` over obstacles within ``rho0``."""
-    r, on = _active(rho, rho0)
-    k = np.where(on, 1.0 / r - 1.0 / rho0, 0.0)
+    r = np.maximum(rho, RHO_FLOOR)
+    k = np.where(rho <= rho0, 1.0 / r - 1.0 / rho0, 0.0)
     return float(0.5 * eta * np.sum(k * k))
 
 
@@ -136,3 +224,73 @@ def improved_repulsive_potential(
     """Eq. 1 summed: ``eta (1/rho - 1/rho0)**2 rho_g**n / 2``."""
     d = x - g
     return classic_repulsive_potential(rho, eta, rho0) * float(np.hypot(d[0], d[1])) ** n
+
+
+# -- the whole force at a point ----------------------------------------------------------
+@numba.njit(cache=True)
+def resultant(
+    x: float,
+    y: float,
+    tx: float,
+    ty: float,
+    rx: float,
+    ry: float,
+    improved: bool,
+    xi: float,
+    eta: float,
+    rho0: float,
+    n: float,
+    radius: float,
+    ids: NDArray[np.int64],
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+    k: int,
+    sides: Vec,
+    memory: NDArray[np.int64],
+    remember: bool,
+) -> tuple[float, float]:
+    """Attraction to the target (tx, ty) plus the repulsion of the ``k`` near obstacles.
+
+    ``ids, dist, qx, qy`` are the near obstacles' ids, distances (from the robot's centre)
+    and nearest points. The improved field measures ``rho_g`` to (rx, ry) (the target or
+    the goal, by ``rho_g_reference``) and turns opposing ``F_rep1`` to tangents.
+    ``sides[id]`` is the side memory; ``memory[0]`` counts the ids with a side, listed in
+    ``memory[1:]``. With ``remember`` the memory becomes the sides of this step (an
+    obstacle out of reach forgets its side); without it (a probe) nothing is written.
+    """
+    ax = -xi * (x - tx)
+    ay = -xi * (y - ty)
+    fx, fy = ax, ay
+    dx, dy = x - rx, y - ry
+    rho_g = math.hypot(dx, dy)
+    new_sides = np.zeros(k)
+    for j in range(k):
+        d = dist[j]
+        gx = (x - qx[j]) / d if d > 0.0 else 0.0
+        gy = (y - qy[j]) / d if d > 0.0 else 0.0
+        rho = d - radius
+        if not improved:
+            m = _classic_magnitude(rho, eta, rho0)
+            fx += m * gx
+            fy += m * gy
+            continue
+        m1, m2 = _improved_magnitudes(rho, rho_g, eta, rho0, n)
+        r1x, r1y, s = _turn(m1 * gx, m1 * gy, gx, gy, ax, ay, sides[ids[j]])
+        new_sides[j] = s if rho <= rho0 else 0.0
+        fx += r1x
+        fy += r1y
+        if rho_g != 0.0:
+            fx += -m2 * (dx / rho_g)
+            fy += -m2 * (dy / rho_g)
+    if improved and remember:
+        for j in range(memory[0]):
+            sides[memory[1 + j]] = 0.0
+        count = 0
+        for j in range(k):
+            if new_sides[j] != 0.0:
+                sides[ids[j]] = new_sides[j]
+                memory[1 + count] = ids[j]
+                count += 1
+        memory[0] = count
+    return fx, fy

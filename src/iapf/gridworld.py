@@ -16,6 +16,7 @@ from scipy import ndimage
 
 from .errors import ParameterError
 from .grid import OccupancyGrid
+from .packed import Packed, pack, packed_clearance, packed_nearest, packed_segment_clearance
 from .world import Nearest
 
 __all__ = ["GridWorld", "dilate"]
@@ -24,6 +25,11 @@ __all__ = ["GridWorld", "dilate"]
 @dataclass(frozen=True, eq=False)
 class GridWorld:
     """World view of an :class:`~iapf.grid.OccupancyGrid`.
+
+    Its obstacles are the 8-connected regions of blocked cells, numbered in the order
+    :func:`scipy.ndimage.label` finds them on the grid padded with a blocked ring (the
+    ring, outside the map, is part of the region that touches the map's edge). The
+    regions are packed as runs of blocked cells along rows (:mod:`iapf.packed`).
 
     Examples
     --------
@@ -36,19 +42,12 @@ class GridWorld:
     """
 
     grid: OccupancyGrid
-    _padded: NDArray[np.bool_] = field(init=False, repr=False)
-    _labels: NDArray[np.int64] = field(init=False, repr=False)
-    _count: int = field(init=False, repr=False)
-    _edt: NDArray[np.float64] = field(init=False, repr=False)
+    arrays: Packed = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         padded = np.pad(self.grid.occupied, 1, constant_values=True)
         labels, count = ndimage.label(padded, structure=np.ones((3, 3), bool))
-        edt = ndimage.distance_transform_edt(~padded)
-        for name, val in (("_padded", padded), ("_labels", labels.astype(np.int64)), ("_edt", edt)):
-            val.setflags(write=False)
-            object.__setattr__(self, name, val)
-        object.__setattr__(self, "_count", int(count))
+        object.__setattr__(self, "arrays", _pack_grid(self.grid, labels, int(count)))
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -56,89 +55,24 @@ class GridWorld:
 
     @property
     def obstacle_count(self) -> int:
-        return self._count
-
-    def _cells_near(
-        self, x: float, y: float, reach: float
-    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-        """Padded (row, col) of blocked cells in the square window of half-side ``reach``."""
-        res = self.grid.resolution
-        x0, y0 = self.grid.origin
-        rows, cols = self._padded.shape
-        # padded column j spans x0 + (j - 1) * res; padded row i counts from the top
-        c_lo = max(int(np.floor((x - reach - x0) / res)) + 1, 0)
-        c_hi = min(int(np.floor((x + reach - x0) / res)) + 1, cols - 1)
-        r_top = rows - 2 - int(np.floor((y + reach - y0) / res))
-        r_bot = rows - 2 - int(np.floor((y - reach - y0) / res))
-        r_lo, r_hi = max(r_top, 0), min(r_bot, rows - 1)
-        if c_lo > c_hi or r_lo > r_hi:
-            return np.empty(0, np.int64), np.empty(0, np.int64)
-        rr, cc = np.nonzero(self._padded[r_lo : r_hi + 1, c_lo : c_hi + 1])
-        return rr + r_lo, cc + c_lo
-
-    def _square_bounds(
-        self, rr: NDArray[np.int64], cc: NDArray[np.int64]
-    ) -> tuple[NDArray[np.float64], ...]:
-        res = self.grid.resolution
-        x0, y0 = self.grid.origin
-        rows = self._padded.shape[0]
-        xmin = (x0 + (cc - 1) * res).astype(np.float64)
-        ymin = (y0 + (rows - 2 - rr) * res).astype(np.float64)
-        return xmin, ymin, xmin + res, ymin + res
-
-    def _reach_bound(self, x: float, y: float) -> float:
-        """An upper bound on the distance from (x, y) to the nearest blocked square."""
-        res = self.grid.resolution
-        x0, y0 = self.grid.origin
-        rows, cols = self._padded.shape
-        c = min(max(int(np.floor((x - x0) / res)) + 1, 0), cols - 1)
-        r = min(max(rows - 2 - int(np.floor((y - y0) / res)), 0), rows - 1)
-        return float(self._edt[r, c] + 1.5) * res
+        return self.arrays.obstacles
 
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
         """Nearest point of each blocked region within ``reach`` of ``xy``.
 
-        With an infinite ``reach`` only the regions within a bound on the nearest
-        distance are returned (the nearest one always among them).
+        With an infinite ``reach``: the regions within the nearest one's distance.
         """
-        x, y = float(xy[0]), float(xy[1])
-        x0, y0, x1, y1 = self.grid.bounds
-        if not (x0 <= x <= x1 and y0 <= y <= y1):
-            # outside the map: inside the blocked ring around it
-            ring = int(self._labels[0, 0]) - 1
-            return Nearest(np.array([ring]), np.zeros(1), np.array([[x, y]]))
-        window = min(reach, self._reach_bound(x, y)) if not np.isfinite(reach) else reach
-        rr, cc = self._cells_near(x, y, window)
-        if len(rr) == 0:
-            return Nearest(np.empty(0, np.int64), np.empty(0), np.empty((0, 2)))
-        xmin, ymin, xmax, ymax = self._square_bounds(rr, cc)
-        px = np.clip(x, xmin, xmax)
-        py = np.clip(y, ymin, ymax)
-        d = np.hypot(x - px, y - py)
-        lab = self._labels[rr, cc]
-        order = np.lexsort((d, lab))
-        lab_sorted = lab[order]
-        first = order[np.concatenate([[True], lab_sorted[1:] != lab_sorted[:-1]])]
-        keep = d[first] <= reach
-        first = first[keep]
-        ids = lab[first] - 1
-        return Nearest(ids.astype(np.int64), d[first], np.stack([px[first], py[first]], axis=1))
+        return packed_nearest(self.arrays, xy, reach)
 
     def clearance(self, xy: NDArray[np.float64]) -> float:
-        near = self.nearest(np.asarray(xy, dtype=np.float64))
-        return float(near.distance.min()) if len(near.ids) else float("inf")
+        return float(packed_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
 
     def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-        a = np.asarray(a, dtype=np.float64)
-        b = np.asarray(b, dtype=np.float64)
-        mid = 0.5 * (a + b)
-        half = 0.5 * float(np.hypot(*(b - a)))
-        reach = half + min(self._reach_bound(*a), self._reach_bound(*b))
-        rr, cc = self._cells_near(float(mid[0]), float(mid[1]), reach)
-        if len(rr) == 0:
-            return float("inf")
-        xmin, ymin, xmax, ymax = self._square_bounds(rr, cc)
-        return float(_segment_box_distance(a, b, xmin, ymin, xmax, ymax).min())
+        return float(
+            packed_segment_clearance(
+                self.arrays, float(a[0]), float(a[1]), float(b[0]), float(b[1]), np.inf
+            )
+        )
 
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """The grid inflated by ``inflation`` metres (only at the grid's own resolution)."""
@@ -150,52 +84,44 @@ class GridWorld:
         return dilate(self.grid, inflation)
 
 
-def _segment_box_distance(
-    a: NDArray[np.float64],
-    b: NDArray[np.float64],
-    xmin: NDArray[np.float64],
-    ymin: NDArray[np.float64],
-    xmax: NDArray[np.float64],
-    ymax: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """Exact distance from segment a-b to each axis-aligned box (0 when they meet)."""
-    # Liang-Barsky clip decides intersection
-    d = b - a
-    t0 = np.zeros_like(xmin)
-    t1 = np.ones_like(xmin)
-    hit = np.ones(xmin.shape, dtype=bool)
-    for p, lo, hi in ((0, xmin, xmax), (1, ymin, ymax)):
-        if d[p] == 0.0:
-            hit &= (a[p] >= lo) & (a[p] <= hi)
-        else:
-            ta = (lo - a[p]) / d[p]
-            tb = (hi - a[p]) / d[p]
-            t0 = np.maximum(t0, np.minimum(ta, tb))
-            t1 = np.minimum(t1, np.maximum(ta, tb))
-    hit &= t0 <= t1
-    # otherwise the distance is attained at a segment end or a box corner
-    da = np.hypot(a[0] - np.clip(a[0], xmin, xmax), a[1] - np.clip(a[1], ymin, ymax))
-    db = np.hypot(b[0] - np.clip(b[0], xmin, xmax), b[1] - np.clip(b[1], ymin, ymax))
-    best = np.minimum(da, db)
-    n = len(xmin)
-    aa = np.broadcast_to(a, (n, 2))
-    bb = np.broadcast_to(b, (n, 2))
-    for cx, cy in ((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)):
-        corner = np.stack([cx, cy], axis=1)
-        best = np.minimum(best, _point_segment_rows(corner, aa, bb))
-    return np.where(hit, 0.0, best)
-
-
-def _point_segment_rows(
-    p: NDArray[np.float64], a: NDArray[np.float64], b: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    ab = b - a
-    len2 = np.einsum("ij,ij->i", ab, ab)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.einsum("ij,ij->i", p - a, ab) / len2
-    t = np.where(len2 > 0, np.clip(t, 0.0, 1.0), 0.0)
-    q = a + t[:, None] * ab
-    return np.hypot(p[:, 0] - q[:, 0], p[:, 1] - q[:, 1])
+def _pack_grid(grid: OccupancyGrid, labels: NDArray[np.int32], count: int) -> Packed:
+    """Runs of blocked cells along each row as boxes, owned by their region; the ring
+    outside the map as four boxes reaching far beyond it."""
+    occ = grid.occupied
+    rows, cols = occ.shape
+    res = grid.resolution
+    x0, y0 = grid.origin
+    edges = np.diff(np.pad(occ, ((0, 0), (1, 1))).astype(np.int8), axis=1)
+    r_start, c_start = np.nonzero(edges == 1)
+    _, c_stop = np.nonzero(edges == -1)  # same rows, same order
+    ymin = y0 + (rows - 1 - r_start) * res
+    boxes = np.stack([x0 + c_start * res, ymin, x0 + c_stop * res, ymin + res], axis=1)
+    owners = labels[r_start + 1, c_start + 1].astype(np.int64) - 1
+    w, h = cols * res, rows * res
+    t = max(w, h) + res
+    ring = np.array(
+        [
+            (x0 - t, y0 - t, x0, y0 + h + t),
+            (x0 + w, y0 - t, x0 + w + t, y0 + h + t),
+            (x0, y0 - t, x0 + w, y0),
+            (x0, y0 + h, x0 + w, y0 + h + t),
+        ]
+    )
+    ring_owner = int(labels[0, 0]) - 1
+    bucket = max(8.0 * res, 1.0)
+    packed = pack(
+        np.vstack([boxes, ring]),
+        np.concatenate([owners, np.full(4, ring_owner)]),
+        [],
+        np.empty(0, np.int64),
+        count,
+        (x0 - res, y0 - res, x0 + w + res, y0 + h + res),
+        bucket,
+    )
+    for arr in packed:
+        if isinstance(arr, np.ndarray):
+            arr.setflags(write=False)
+    return packed
 
 
 def dilate(grid: OccupancyGrid, inflation: float) -> OccupancyGrid:

@@ -14,6 +14,9 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import types
+from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 __all__ = ["RadixArrays", "radix_new", "radix_key", "radix_push", "radix_pop"]
@@ -39,14 +42,21 @@ def radix_key(scratch: NDArray[np.float64], value: float) -> np.uint64:
     return scratch.view(np.uint64)[0]
 
 
+@intrinsic
+def _bit_length(typingctx, x):
+    """Bits needed for the uint64 ``x`` (0 for 0): LLVM's count-leading-zeros, one instruction."""
+    sig = types.int64(types.uint64)
+
+    def codegen(context, builder, signature, args):
+        zeros = builder.ctlz(args[0], ir.Constant(ir.IntType(1), 0))
+        return builder.sub(ir.Constant(ir.IntType(64), 64), zeros)
+
+    return sig, codegen
+
+
 @numba.njit(cache=True, inline="always")
 def _bucket(key: np.uint64, last: np.uint64) -> int:
-    x = key ^ last
-    b = 0
-    while x:
-        x >>= np.uint64(1)
-        b += 1
-    return b
+    return _bit_length(key ^ last)  # type: ignore[call-arg]
 
 
 @numba.njit(cache=True, inline="always")

@@ -14,19 +14,20 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import ParameterError, ScenarioError
 from .geometry import polygon_is_simple
 from .grid import OccupancyGrid
-from .shapeindex import (
-    ShapeArrays,
-    build_shape_arrays,
-    shape_clearance,
-    shape_near,
-    shape_raster,
-    shape_segment_clearance,
+from .packed import (
+    Packed,
+    pack,
+    packed_clearance,
+    packed_nearest,
+    packed_raster,
+    packed_segment_clearance,
 )
 from .world import Nearest
 
 __all__ = ["ShapeWorld"]
 
-_BORDER = 1.0  # thickness of the border walls, metres (any positive value gives the same field)
+_BORDER = 1.0  # border walls as drawn, and the margin of the bucket grid, metres
+BUCKET = 1.0  # side of a bucket of the obstacle index, metres
 
 
 def _rect_vertices(r: Sequence[float]) -> NDArray[np.float64]:
@@ -90,8 +91,7 @@ class ShapeWorld:
     size: tuple[float, float]
     rectangles: Sequence[Sequence[float]] = ()
     polygons: Sequence[ArrayLike] = ()
-    arrays: ShapeArrays = field(init=False, repr=False)
-    _boxes: NDArray[np.float64] = field(init=False, repr=False)
+    arrays: Packed = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         try:
@@ -109,31 +109,26 @@ class ShapeWorld:
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "rectangles", rects)
         object.__setattr__(self, "polygons", polys)
-        t = _BORDER
-        border = [
-            (-t, -t, 0.0, h + t),
-            (w, -t, w + t, h + t),
-            (0.0, -t, w, 0.0),
-            (0.0, h, w, h + t),
-        ]
-        shapes = (
-            [_rect_vertices(r) for r in rects] + list(polys) + [_rect_vertices(r) for r in border]
+        # border walls thick enough that anything off the floor lies inside one
+        t = max(w, h) + _BORDER
+        border = np.array(
+            [(-t, -t, 0.0, h + t), (w, -t, w + t, h + t), (0.0, -t, w, 0.0), (0.0, h, w, h + t)]
         )
-        packed = build_shape_arrays(shapes, w, h)
-        for arr in (
-            packed.ax,
-            packed.ay,
-            packed.bx,
-            packed.by,
-            packed.starts,
-            packed.bstart,
-            packed.bitems,
-        ):
-            arr.setflags(write=False)
+        boxes = np.vstack([np.array(rects, dtype=np.float64).reshape(-1, 4), border])
+        owners = np.concatenate([np.arange(len(rects)), len(rects) + len(polys) + np.arange(4)])
+        packed = pack(
+            boxes,
+            owners.astype(np.int64),
+            [np.asarray(p) for p in polys],
+            len(rects) + np.arange(len(polys), dtype=np.int64),
+            len(rects) + len(polys) + 4,
+            (-_BORDER, -_BORDER, w + _BORDER, h + _BORDER),
+            BUCKET,
+        )
+        for arr in packed:
+            if isinstance(arr, np.ndarray):
+                arr.setflags(write=False)
         object.__setattr__(self, "arrays", packed)
-        boxes = np.array([[*s.min(axis=0), *s.max(axis=0)] for s in shapes])
-        boxes.setflags(write=False)
-        object.__setattr__(self, "_boxes", boxes)
 
     # -- the World protocol -------------------------------------------------------------
     @property
@@ -142,7 +137,7 @@ class ShapeWorld:
 
     @property
     def obstacle_count(self) -> int:
-        return len(self.arrays.starts) - 1
+        return self.arrays.obstacles
 
     @property
     def user_obstacle_count(self) -> int:
@@ -150,26 +145,30 @@ class ShapeWorld:
         return len(self.rectangles) + len(self.polygons)
 
     def outlines(self) -> list[NDArray[np.float64]]:
-        """Vertex arrays of every obstacle, border walls included, in id order."""
-        s = self.arrays
-        return [
-            np.stack([s.ax[a:b], s.ay[a:b]], axis=1)
-            for a, b in zip(s.starts[:-1], s.starts[1:], strict=True)
+        """Vertex arrays of every obstacle in id order; the border walls drawn 1 m thick
+        (everything off the floor counts as inside them)."""
+        w, h = self.size
+        t = _BORDER
+        border = [
+            (-t, -t, 0.0, h + t),
+            (w, -t, w + t, h + t),
+            (0.0, -t, w, 0.0),
+            (0.0, h, w, h + t),
         ]
+        polys = [np.asarray(p, dtype=np.float64) for p in self.polygons]
+        rects = [_rect_vertices(r) for r in self.rectangles]
+        return rects + polys + [_rect_vertices(r) for r in border]
 
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
-        m = self.obstacle_count
-        ids = np.empty(m, dtype=np.int64)
-        dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
-        k = shape_near(self.arrays, float(xy[0]), float(xy[1]), float(reach), ids, dist, qx, qy)
-        return Nearest(ids[:k], dist[:k], np.stack([qx[:k], qy[:k]], axis=1))
+        # a shape world has few obstacles: an infinite reach lists them all
+        return packed_nearest(self.arrays, xy, reach if np.isfinite(reach) else 1e300)
 
     def clearance(self, xy: NDArray[np.float64]) -> float:
-        return float(shape_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
+        return float(packed_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
 
     def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
         return float(
-            shape_segment_clearance(
+            packed_segment_clearance(
                 self.arrays, float(a[0]), float(a[1]), float(b[0]), float(b[1]), np.inf
             )
         )
@@ -190,7 +189,5 @@ class ShapeWorld:
         w, h = self.size
         cols = int(np.ceil(w / resolution - 1e-9))
         rows = int(np.ceil(h / resolution - 1e-9))
-        occ = shape_raster(
-            self.arrays, self._boxes, rows, cols, float(resolution), float(inflation)
-        )
+        occ = packed_raster(self.arrays, rows, cols, float(resolution), 0.0, 0.0, float(inflation))
         return OccupancyGrid(occ, resolution=resolution, origin=(0.0, 0.0))

@@ -7,16 +7,18 @@ side memory, intermediate targets, a new A* search when trapped).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from .config import APFConfig, IAPFConfig, Robot
-from .fields import attraction, classic_repulsion, improved_repulsion, redirect_tangential
+from .fields import resultant
+from .packed import Packed, packed_near
 from .status import Status
 from .targets import PlanningGrids, astar_targets
-from .world import World, away_from_obstacles
+from .world import World
 
 __all__ = ["Trajectory", "TrapEvent", "run_field", "resultant_force", "FieldState"]
 
@@ -31,11 +33,21 @@ class TrapEvent:
     xy: tuple[float, float]
 
 
-@dataclass
 class FieldState:
-    """What the improved field remembers between steps: the tangent side per obstacle."""
+    """What the improved field remembers between steps: the tangent side per obstacle.
 
-    sides: dict[int, float] = field(default_factory=dict)
+    ``sides[id]`` is +1, -1 or 0; ``memory[0]`` counts the obstacles with a side and
+    ``memory[1:]`` lists them (see :func:`iapf.fields.resultant`).
+    """
+
+    def __init__(self, obstacles: int) -> None:
+        self.sides = np.zeros(max(obstacles, 1))
+        self.memory = np.zeros(max(obstacles, 1) + 1, dtype=np.int64)
+
+    def clear(self) -> None:
+        """Forget every side (the target changed)."""
+        self.sides[self.memory[1 : 1 + self.memory[0]]] = 0.0
+        self.memory[0] = 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,28 +71,88 @@ def resultant_force(
     robot: Robot,
     cfg: APFConfig,
     state: FieldState | None,
+    *,
+    remember: bool = True,
 ) -> Vec:
     """Resultant force at ``x``: attraction to ``target`` plus repulsion of near obstacles.
 
-    With an :class:`IAPFConfig` (and a ``state`` for the side memory) the improved
-    repulsion with tangential redirection is used, else Khatib's.
+    With an :class:`IAPFConfig` the improved repulsion with tangential redirection is
+    used (its side memory in ``state``, updated unless ``remember`` is False), else
+    Khatib's. See :func:`iapf.fields.resultant`.
     """
-    ids, rho, grad = away_from_obstacles(world, x, robot.radius, cfg.rho0)
-    f_att = attraction(x, target, cfg.xi)
-    if not isinstance(cfg, IAPFConfig):
-        return f_att + classic_repulsion(rho, grad, cfg.eta, cfg.rho0).sum(axis=0)
-    ref = target if cfg.rho_g_reference == "target" else goal
-    rep1, rep2 = improved_repulsion(rho, grad, x, ref, cfg.eta, cfg.rho0, cfg.n)
-    active = rho <= cfg.rho0
-    if state is not None:
-        sides = np.array([state.sides.get(int(i), 0.0) for i in ids])
-        rep1, sides = redirect_tangential(rep1, grad, f_att, sides)
-        state.sides = {
-            int(i): float(s) for i, s, a in zip(ids, sides, active, strict=True) if a and s
-        }
-    else:
-        rep1, _ = redirect_tangential(rep1, grad, f_att, np.zeros(len(ids)))
-    return f_att + rep1.sum(axis=0) + rep2.sum(axis=0)
+    improved = isinstance(cfg, IAPFConfig)
+    ref = goal if isinstance(cfg, IAPFConfig) and cfg.rho_g_reference == "goal" else target
+    n = cfg.n if isinstance(cfg, IAPFConfig) else 0.0
+    if state is None:
+        state = FieldState(world.obstacle_count)
+        remember = False
+    fx, fy = _packed_force(
+        world.arrays,
+        float(x[0]),
+        float(x[1]),
+        float(target[0]),
+        float(target[1]),
+        float(ref[0]),
+        float(ref[1]),
+        improved,
+        cfg.xi,
+        cfg.eta,
+        cfg.rho0,
+        n,
+        robot.radius,
+        state.sides,
+        state.memory,
+        remember,
+    )
+    return np.array([fx, fy])
+
+
+@numba.njit(cache=True)
+def _packed_force(
+    w: Packed,
+    x: float,
+    y: float,
+    tx: float,
+    ty: float,
+    rx: float,
+    ry: float,
+    improved: bool,
+    xi: float,
+    eta: float,
+    rho0: float,
+    n: float,
+    radius: float,
+    sides: Vec,
+    memory: NDArray[np.int64],
+    remember: bool,
+) -> tuple[float, float]:
+    """The resultant force: one compiled query of the near obstacles, one evaluation."""
+    m = max(w.obstacles, 1)
+    ids = np.empty(m, dtype=np.int64)
+    dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
+    k = packed_near(w, x, y, rho0 + radius, ids, dist, qx, qy)
+    return resultant(
+        x,
+        y,
+        tx,
+        ty,
+        rx,
+        ry,
+        improved,
+        xi,
+        eta,
+        rho0,
+        n,
+        radius,
+        ids,
+        dist,
+        qx,
+        qy,
+        k,
+        sides,
+        memory,
+        remember,
+    )
 
 
 _SETTLE_EVALS = 8
@@ -122,8 +194,8 @@ def _settle(
         return x + lateral * nrm + forward * along * u
 
     def sideways(p: Vec) -> float:
-        probe = FieldState(dict(state.sides)) if state is not None else None
-        return float(resultant_force(world, p, target, goal, robot, cfg, probe) @ nrm)
+        f_p = resultant_force(world, p, target, goal, robot, cfg, state, remember=False)
+        return float(f_p @ nrm)
 
     lo, f_lo = 0.0, float(f @ nrm)
     hi, f_hi = lat_full, sideways(x_new)
@@ -179,7 +251,7 @@ class _Run:
         self.queue: list[Vec] = [self.goal]
         self.reached = 0
         self.replans = 0
-        self.state = FieldState() if self.improved else None
+        self.state = FieldState(world.obstacle_count) if self.improved else None
         self.switch = self.improved.switching(robot.step) if self.improved else 0.0
         self.tolerance = cfg.tolerance(robot.step)
 
@@ -206,7 +278,7 @@ class _Run:
     def _forget_sides(self) -> None:
         # a side was chosen to reach the old target; the new one may lie the other way
         if self.state is not None:
-            self.state.sides.clear()
+            self.state.clear()
 
     def advance_targets(self) -> None:
         while len(self.queue) > 1 and float(np.hypot(*(self.x - self.queue[0]))) <= self.switch:

@@ -8,12 +8,15 @@ obstacles are the connected components of blocked cells).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .grid import OccupancyGrid
+
+if TYPE_CHECKING:
+    from .packed import Packed
 
 __all__ = ["World", "Nearest", "away_from_obstacles"]
 
@@ -49,6 +52,11 @@ class World(Protocol):
     @property
     def obstacle_count(self) -> int:
         """Number of distinct obstacles (ids are ``0 .. obstacle_count - 1``)."""
+        ...
+
+    @property
+    def arrays(self) -> Packed:
+        """The world packed for the compiled kernels (:mod:`iapf.packed`)."""
         ...
 
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:

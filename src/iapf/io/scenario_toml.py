@@ -32,9 +32,7 @@ def _check_keys(where: str, table: dict[str, Any], section: str) -> None:
     for key in table:
         if key not in allowed:
             name = f"[{section}] " if section else ""
-            raise ScenarioError(
-                f"{where}: unknown key {name}{key!r}{did_you_mean(key, allowed)}"
-            )
+            raise ScenarioError(f"{where}: unknown key {name}{key!r}{did_you_mean(key, allowed)}")
 
 
 def _table(where: str, data: dict[str, Any], key: str, required: bool) -> dict[str, Any]:

@@ -1,0 +1,380 @@
+"""Worlds packed for the compiled kernels: boxes and polygons, found through buckets.
+
+Both kinds of world become the same arrays. An obstacle is made of *parts*: axis-aligned
+boxes (a shape world's rectangles and border walls; a grid world's runs of blocked cells
+along a row) and simple polygons. Every part has an owner, the obstacle id. A uniform grid
+of buckets lists, for each bucket, the parts whose bounding box overlaps it, so a query
+within ``reach`` of a point looks only at the parts in the buckets that the square
+``[x - reach, x + reach] x [y - reach, y + reach]`` covers: its cost follows the parts near
+the point, not the size of the map or the number of obstacles. Everything is exact:
+distances to boxes by clamping, to polygons by their edges, with inside tests.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, NamedTuple
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from .world import Nearest
+
+__all__ = [
+    "Packed",
+    "pack",
+    "packed_near",
+    "packed_clearance",
+    "packed_segment_clearance",
+    "packed_raster",
+    "packed_nearest",
+]
+
+Vec = NDArray[np.float64]
+Ids = NDArray[np.int64]
+
+
+class Packed(NamedTuple):
+    """A world as arrays (see the module docstring). Parts ``0 .. B-1`` are boxes."""
+
+    box: Vec  # (B, 4) xmin, ymin, xmax, ymax
+    box_owner: Ids  # (B,)
+    ax: Vec  # (E,) polygon edges: starts ...
+    ay: Vec
+    bx: Vec  # ... and ends
+    by: Vec
+    poly_start: Ids  # (Q + 1,) edges of polygon q: poly_start[q] .. poly_start[q + 1]
+    poly_owner: Ids  # (Q,)
+    part_box: Vec  # (B + Q, 4) bounding box of every part
+    obstacles: int
+    bucket: float
+    x0: float  # lower-left corner of the bucket grid
+    y0: float
+    nbx: int
+    nby: int
+    bstart: Ids  # (nbx * nby + 1,) bucket j lists bitems[bstart[j] : bstart[j + 1]]
+    bitems: Ids
+
+
+def pack(
+    boxes: NDArray[np.float64],
+    box_owner: NDArray[np.int64],
+    polygons: list[NDArray[np.float64]],
+    poly_owner: NDArray[np.int64],
+    obstacles: int,
+    extent: tuple[float, float, float, float],
+    bucket: float,
+) -> Packed:
+    """Pack parts; ``extent`` is the region the bucket grid covers (queries outside it
+    fall into its edge buckets)."""
+    boxes = np.asarray(boxes, dtype=np.float64).reshape(-1, 4)
+    if polygons:
+        a = np.concatenate(polygons)
+        b = np.concatenate([np.roll(p, -1, axis=0) for p in polygons])
+        pboxes = np.array([[*p.min(axis=0), *p.max(axis=0)] for p in polygons])
+    else:
+        a = b = np.empty((0, 2))
+        pboxes = np.empty((0, 4))
+    poly_start = np.cumsum([0] + [len(p) for p in polygons]).astype(np.int64)
+    part_box = np.vstack([boxes, pboxes])
+    x0, y0, x1, y1 = extent
+    nbx = max(1, math.ceil((x1 - x0) / bucket))
+    nby = max(1, math.ceil((y1 - y0) / bucket))
+    c0 = np.clip(np.floor((part_box[:, 0] - x0) / bucket), 0, nbx - 1).astype(np.int64)
+    c1 = np.clip(np.floor((part_box[:, 2] - x0) / bucket), 0, nbx - 1).astype(np.int64)
+    r0 = np.clip(np.floor((part_box[:, 1] - y0) / bucket), 0, nby - 1).astype(np.int64)
+    r1 = np.clip(np.floor((part_box[:, 3] - y0) / bucket), 0, nby - 1).astype(np.int64)
+    bstart, bitems = _bucket_lists(c0, c1, r0, r1, nbx, nby)
+    return Packed(
+        boxes,
+        np.asarray(box_owner, dtype=np.int64),
+        np.ascontiguousarray(a[:, 0]),
+        np.ascontiguousarray(a[:, 1]),
+        np.ascontiguousarray(b[:, 0]),
+        np.ascontiguousarray(b[:, 1]),
+        poly_start,
+        np.asarray(poly_owner, dtype=np.int64),
+        part_box,
+        int(obstacles),
+        float(bucket),
+        float(x0),
+        float(y0),
+        int(nbx),
+        int(nby),
+        bstart,
+        bitems,
+    )
+
+
+@numba.njit(cache=True)
+def _bucket_lists(c0: Ids, c1: Ids, r0: Ids, r1: Ids, nbx: int, nby: int) -> tuple[Ids, Ids]:
+    counts = np.zeros(nbx * nby + 1, dtype=np.int64)
+    for p in range(len(c0)):
+        for r in range(r0[p], r1[p] + 1):
+            for c in range(c0[p], c1[p] + 1):
+                counts[r * nbx + c + 1] += 1
+    bstart = np.cumsum(counts)
+    fill = bstart[:-1].copy()
+    bitems = np.empty(bstart[-1], dtype=np.int64)
+    for p in range(len(c0)):
+        for r in range(r0[p], r1[p] + 1):
+            for c in range(c0[p], c1[p] + 1):
+                j = r * nbx + c
+                bitems[fill[j]] = p
+                fill[j] += 1
+    return bstart, bitems
+
+
+# -- one part -----------------------------------------------------------------------------
+@numba.njit(cache=True, inline="always")
+def _owner(w: Packed, p: int) -> int:
+    nb = len(w.box_owner)
+    return w.box_owner[p] if p < nb else w.poly_owner[p - nb]
+
+
+@numba.njit(cache=True)
+def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, float, float]:
+    """Distance from (px, py) to part ``p`` and its nearest point ((0, px, py) inside)."""
+    nb = len(w.box_owner)
+    if p < nb:
+        qx = min(max(px, w.box[p, 0]), w.box[p, 2])
+        qy = min(max(py, w.box[p, 1]), w.box[p, 3])
+        return math.hypot(px - qx, py - qy), qx, qy
+    q = p - nb
+    best = np.inf
+    qx = px
+    qy = py
+    inside = False
+    for e in range(w.poly_start[q], w.poly_start[q + 1]):
+        ax, ay, bx, by = w.ax[e], w.ay[e], w.bx[e], w.by[e]
+        dx, dy = bx - ax, by - ay
+        len2 = dx * dx + dy * dy
+        t = ((px - ax) * dx + (py - ay) * dy) / len2 if len2 > 0.0 else 0.0
+        t = min(max(t, 0.0), 1.0)
+        cx, cy = ax + t * dx, ay + t * dy
+        d = math.hypot(px - cx, py - cy)
+        if d < best:
+            best, qx, qy = d, cx, cy
+        if (ay > py) != (by > py) and px < ax + (py - ay) * dx / (by - ay):
+            inside = not inside
+    if inside:
+        return 0.0, px, py
+    return best, qx, qy
+
+
+@numba.njit(cache=True, inline="always")
+def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    dx, dy = bx - ax, by - ay
+    len2 = dx * dx + dy * dy
+    t = ((px - ax) * dx + (py - ay) * dy) / len2 if len2 > 0.0 else 0.0
+    t = min(max(t, 0.0), 1.0)
+    return math.hypot(px - (ax + t * dx), py - (ay + t * dy))
+
+
+@numba.njit(cache=True)
+def _segments_gap(
+    px: float, py: float, rx: float, ry: float, ax: float, ay: float, bx: float, by: float
+) -> float:
+    """Distance between segments p-r and a-b (0 when they cross)."""
+    d1 = (rx - px) * (ay - py) - (ry - py) * (ax - px)
+    d2 = (rx - px) * (by - py) - (ry - py) * (bx - px)
+    d3 = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    d4 = (bx - ax) * (ry - ay) - (by - ay) * (rx - ax)
+    if d1 * d2 < 0.0 and d3 * d4 < 0.0:
+        return 0.0
+    return min(
+        min(_point_segment(px, py, ax, ay, bx, by), _point_segment(rx, ry, ax, ay, bx, by)),
+        min(_point_segment(ax, ay, px, py, rx, ry), _point_segment(bx, by, px, py, rx, ry)),
+    )
+
+
+@numba.njit(cache=True)
+def _segment_part(w: Packed, p: int, px: float, py: float, rx: float, ry: float) -> float:
+    """Distance from segment p-r to part ``p`` (0 when they meet)."""
+    nb = len(w.box_owner)
+    if p < nb:
+        x0, y0, x1, y1 = w.box[p, 0], w.box[p, 1], w.box[p, 2], w.box[p, 3]
+        # Liang-Barsky clip decides whether the segment enters the box
+        t0, t1 = 0.0, 1.0
+        hit = True
+        for dim in range(2):
+            a = px if dim == 0 else py
+            d = (rx - px) if dim == 0 else (ry - py)
+            lo = x0 if dim == 0 else y0
+            hi = x1 if dim == 0 else y1
+            if d == 0.0:
+                if a < lo or a > hi:
+                    hit = False
+            else:
+                ta, tb = (lo - a) / d, (hi - a) / d
+                t0 = max(t0, min(ta, tb))
+                t1 = min(t1, max(ta, tb))
+        if hit and t0 <= t1:
+            return 0.0
+        best = min(_part_distance(w, p, px, py)[0], _part_distance(w, p, rx, ry)[0])
+        best = min(best, _point_segment(x0, y0, px, py, rx, ry))
+        best = min(best, _point_segment(x1, y0, px, py, rx, ry))
+        best = min(best, _point_segment(x1, y1, px, py, rx, ry))
+        return min(best, _point_segment(x0, y1, px, py, rx, ry))
+    if _part_distance(w, p, px, py)[0] == 0.0:
+        return 0.0
+    q = p - nb
+    best = np.inf
+    for e in range(w.poly_start[q], w.poly_start[q + 1]):
+        best = min(best, _segments_gap(px, py, rx, ry, w.ax[e], w.ay[e], w.bx[e], w.by[e]))
+    return best
+
+
+# -- queries ----------------------------------------------------------------------------
+@numba.njit(cache=True, inline="always")
+def _clamp_index(v: float, count: int) -> int:
+    """floor(v) clamped to 0 .. count - 1 (in floats first: v may be huge)."""
+    return int(math.floor(min(max(v, 0.0), count - 1.0)))
+
+
+@numba.njit(cache=True)
+def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Ids:
+    """Parts listed in the buckets that the box covers, ascending, each once."""
+    c0 = _clamp_index((xlo - w.x0) / w.bucket, w.nbx)
+    c1 = _clamp_index((xhi - w.x0) / w.bucket, w.nbx)
+    r0 = _clamp_index((ylo - w.y0) / w.bucket, w.nby)
+    r1 = _clamp_index((yhi - w.y0) / w.bucket, w.nby)
+    total = 0
+    for r in range(r0, r1 + 1):
+        total += w.bstart[r * w.nbx + c1 + 1] - w.bstart[r * w.nbx + c0]
+    found = np.empty(total, dtype=np.int64)
+    k = 0
+    for r in range(r0, r1 + 1):
+        for q in range(w.bstart[r * w.nbx + c0], w.bstart[r * w.nbx + c1 + 1]):
+            found[k] = w.bitems[q]
+            k += 1
+    found.sort()
+    out = np.empty(total, dtype=np.int64)
+    m = 0
+    for i in range(total):
+        if i == 0 or found[i] != found[i - 1]:
+            out[m] = found[i]
+            m += 1
+    return out[:m]
+
+
+@numba.njit(cache=True)
+def packed_near(
+    w: Packed, px: float, py: float, reach: float, ids: Ids, dist: Vec, qx: Vec, qy: Vec
+) -> int:
+    """Obstacles within ``reach`` (finite) of (px, py): ascending ids, exact distances and
+    nearest points, written to the arrays (room for every candidate part); returns how many.
+    """
+    cand = _candidates(w, px - reach, py - reach, px + reach, py + reach)
+    k = 0
+    for p in cand:
+        d, x, y = _part_distance(w, p, px, py)
+        if d > reach:
+            continue
+        o = _owner(w, p)
+        # parts of one obstacle: keep the nearest (the first on ties)
+        j = 0
+        while j < k and ids[j] != o:
+            j += 1
+        if j == k:
+            ids[k] = o
+            dist[k] = d
+            qx[k] = x
+            qy[k] = y
+            k += 1
+        elif d < dist[j]:
+            dist[j] = d
+            qx[j] = x
+            qy[j] = y
+    # ascending ids (k is small): insertion sort keeps equal keys in order
+    for i in range(1, k):
+        j = i
+        while j > 0 and ids[j - 1] > ids[j]:
+            ids[j - 1], ids[j] = ids[j], ids[j - 1]
+            dist[j - 1], dist[j] = dist[j], dist[j - 1]
+            qx[j - 1], qx[j] = qx[j], qx[j - 1]
+            qy[j - 1], qy[j] = qy[j], qy[j - 1]
+            j -= 1
+    return k
+
+
+@numba.njit(cache=True)
+def _grow(w: Packed) -> float:
+    """A first search radius: one bucket."""
+    return w.bucket
+
+
+@numba.njit(cache=True)
+def packed_clearance(w: Packed, px: float, py: float, reach: float) -> float:
+    """Distance to the nearest obstacle: exact when below ``reach`` (``inf`` searches
+    windows of growing size until one holds a part within it)."""
+    r = min(reach, _grow(w))
+    while True:
+        best = np.inf
+        for p in _candidates(w, px - r, py - r, px + r, py + r):
+            d = _part_distance(w, p, px, py)[0]
+            if d < best:
+                best = d
+        if best <= r or r >= reach or r > 1e12:
+            return best
+        r *= 4.0
+
+
+@numba.njit(cache=True)
+def packed_segment_clearance(
+    w: Packed, px: float, py: float, rx: float, ry: float, reach: float
+) -> float:
+    """Distance from segment p-r to the nearest obstacle: exact when below ``reach``."""
+    r = min(reach, _grow(w))
+    while True:
+        best = np.inf
+        for p in _candidates(w, min(px, rx) - r, min(py, ry) - r, max(px, rx) + r, max(py, ry) + r):
+            d = _segment_part(w, p, px, py, rx, ry)
+            if d < best:
+                best = d
+                if d == 0.0:
+                    return 0.0
+        if best <= r or r >= reach or r > 1e12:
+            return best
+        r *= 4.0
+
+
+@numba.njit(cache=True)
+def packed_raster(
+    w: Packed, rows: int, cols: int, res: float, ox: float, oy: float, inflation: float
+) -> NDArray[np.bool_]:
+    """Cells (row 0 on top, lower-left corner at (ox, oy)) whose centre lies within
+    ``inflation`` of an obstacle."""
+    occ = np.zeros((rows, cols), dtype=np.bool_)
+    for p in range(len(w.part_box)):
+        c0 = max(int(math.ceil((w.part_box[p, 0] - inflation - ox) / res - 0.5)), 0)
+        c1 = min(int(math.floor((w.part_box[p, 2] + inflation - ox) / res - 0.5)), cols - 1)
+        b0 = max(int(math.ceil((w.part_box[p, 1] - inflation - oy) / res - 0.5)), 0)
+        b1 = min(int(math.floor((w.part_box[p, 3] + inflation - oy) / res - 0.5)), rows - 1)
+        for rb in range(b0, b1 + 1):
+            y = oy + (rb + 0.5) * res
+            r = rows - 1 - rb
+            for c in range(c0, c1 + 1):
+                if not occ[r, c] and _part_distance(w, p, ox + (c + 0.5) * res, y)[0] <= inflation:
+                    occ[r, c] = True
+    return occ
+
+
+def packed_nearest(w: Packed, xy: NDArray[np.float64], reach: float) -> Nearest:
+    """:class:`~iapf.world.Nearest` of the obstacles within ``reach`` of ``xy``.
+
+    With an infinite ``reach``: the obstacles within the nearest one's distance (the
+    nearest always among them).
+    """
+    from .world import Nearest  # noqa: F811 (world imports this module)
+
+    x, y = float(xy[0]), float(xy[1])
+    if not np.isfinite(reach):
+        reach = float(packed_clearance(w, x, y, np.inf))
+    m = max(w.obstacles, 1)
+    ids = np.empty(m, dtype=np.int64)
+    dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
+    k = packed_near(w, x, y, float(reach), ids, dist, qx, qy)
+    return Nearest(ids[:k], dist[:k], np.stack([qx[:k], qy[:k]], axis=1))
