@@ -17,6 +17,7 @@ __all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES
 
 TARGET_MODES = ("global", "on-trap", "none")
 RHO_G_REFERENCES = ("target", "goal")
+GLOBAL_PLANNERS = ("astar", "jps")
 
 
 def _number(name: str, value: Any) -> float:
@@ -186,6 +187,10 @@ class IAPFConfig(APFConfig):
         Extra inflation of obstacles for A*, beyond the robot radius, metres.
     heuristic : {"euclidean", "octile"}
         A* heuristic [paper: Euclidean].
+    global_planner : {"astar", "jps"}
+        The search that yields the targets: A* [paper], or Jump Point Search, which finds a
+        path of the same optimal length much faster and whose jump points are the turning
+        points.
     max_replans : int
         Trap detections answered by a new A* search before the run gives up (trapped).
     settle_lateral : bool
@@ -201,6 +206,7 @@ class IAPFConfig(APFConfig):
     grid_resolution: float = 0.1
     clearance_margin: float = 0.2
     heuristic: str = "euclidean"
+    global_planner: str = "astar"
     max_replans: int = 10
     settle_lateral: bool = True
 
@@ -223,6 +229,10 @@ class IAPFConfig(APFConfig):
         if self.heuristic not in ("euclidean", "octile"):
             raise ParameterError(
                 f"heuristic must be one of ('euclidean', 'octile'), got {self.heuristic!r}"
+            )
+        if self.global_planner not in GLOBAL_PLANNERS:
+            raise ParameterError(
+                f"global_planner must be one of {GLOBAL_PLANNERS}, got {self.global_planner!r}"
             )
         _integer("max_replans", self.max_replans, 0)
 

@@ -18,6 +18,7 @@ from .fields import resultant
 from .packed import Packed, packed_near
 from .status import Status
 from .targets import PlanningGrids, astar_targets
+from .walk import COLLIDED, LIMIT, REACHED, TRAPPED, Motion, walk
 from .world import World
 
 __all__ = ["Trajectory", "TrapEvent", "run_field", "resultant_force", "FieldState"]
@@ -155,80 +156,8 @@ def _packed_force(
     )
 
 
-_SETTLE_EVALS = 8
-
-
-def _settle(
-    world: World,
-    x: Vec,
-    x_new: Vec,
-    f: Vec,
-    target: Vec,
-    goal: Vec,
-    robot: Robot,
-    cfg: APFConfig,
-    state: FieldState | None,
-) -> Vec:
-    """Stop a fixed step from overshooting the field's equilibrium across the way.
-
-    Across the direction to the target, a stiff field (a narrow corridor, where the
-    improved repulsion is scaled by ``rho_g**n``) makes a fixed step jump past the line
-    where the sideways force vanishes, so the robot zig-zags. When the sideways force
-    at the end of the step has the opposite sign to the one at its start, the sideways
-    part of the step is cut to the secant estimate of that line, and the step keeps its
-    length by going further towards the target.
-    """
-    u = target - x
-    dist = float(np.hypot(u[0], u[1]))
-    if dist <= 0.0:
-        return x_new
-    u = u / dist
-    nrm = np.array([-u[1], u[0]])
-    d = x_new - x
-    step = float(np.hypot(d[0], d[1]))
-    lat_full = float(d @ nrm)
-    forward = 1.0 if float(d @ u) >= 0.0 else -1.0
-
-    def moved(lateral: float) -> Vec:
-        along = float(np.sqrt(max(step * step - lateral * lateral, 0.0)))
-        return x + lateral * nrm + forward * along * u
-
-    def sideways(p: Vec) -> float:
-        f_p = resultant_force(world, p, target, goal, robot, cfg, state, remember=False)
-        return float(f_p @ nrm)
-
-    lo, f_lo = 0.0, float(f @ nrm)
-    hi, f_hi = lat_full, sideways(x_new)
-    if f_lo * f_hi >= 0.0:
-        return x_new
-    # Illinois-modified regula falsi on the sideways offset, a few evaluations at most:
-    # the bracket [lo, hi] always holds the sign change
-    kept_lo = False
-    for _ in range(_SETTLE_EVALS):
-        mid = hi - f_hi * (hi - lo) / (f_hi - f_lo)
-        f_mid = sideways(moved(mid))
-        if f_mid * f_hi < 0.0:
-            lo, f_lo = hi, f_hi
-            kept_lo = False
-        else:
-            if kept_lo:
-                f_lo *= 0.5  # the Illinois step: stop the same end being kept for ever
-            kept_lo = True
-        hi, f_hi = mid, f_mid
-        if f_mid == 0.0:
-            break
-    return moved(hi)
-
-
-def _passes_within(a: Vec, b: Vec, p: Vec, tol: float) -> bool:
-    ab = b - a
-    t = min(max(float((p - a) @ ab) / float(ab @ ab), 0.0), 1.0)
-    q = a + t * ab - p
-    return float(np.hypot(q[0], q[1])) <= tol
-
-
 class _Run:
-    """The mutable state of one run; :func:`run_field` drives it step by step."""
+    """The state of one run between calls of the compiled :func:`~iapf.walk.walk`."""
 
     def __init__(
         self,
@@ -242,22 +171,42 @@ class _Run:
         self.world, self.robot, self.cfg, self.grids = world, robot, cfg, grids
         self.improved = cfg if isinstance(cfg, IAPFConfig) else None
         self.goal = np.asarray(goal, dtype=np.float64)
-        self.x = np.array(start, dtype=np.float64)
-        self.path: list[Vec] = [self.x.copy()]
-        self.forces: list[Vec] = []
+        self.path = np.empty((cfg.max_iterations + 1, 2))
+        self.path[0] = start
+        self.forces = np.empty((cfg.max_iterations, 2))
         self.traps: list[TrapEvent] = []
         self.all_targets: list[Vec] = []
         self.reference: Vec | None = None
-        self.queue: list[Vec] = [self.goal]
-        self.reached = 0
+        self.targets = self.goal[None, :].copy()
+        # k, k_max, check_from, path_len, forces_len, target, reached
+        self.counters = np.array([0, cfg.max_iterations, 0, 1, 0, 0, 0], dtype=np.int64)
         self.replans = 0
-        self.state = FieldState(world.obstacle_count) if self.improved else None
-        self.switch = self.improved.switching(robot.step) if self.improved else 0.0
-        self.tolerance = cfg.tolerance(robot.step)
+        self.state = FieldState(world.obstacle_count)
+        interval, trap_radius = cfg.trap_test(robot.step)
+        imp = self.improved
+        self.motion = Motion(
+            imp is not None,
+            cfg.xi,
+            cfg.eta,
+            cfg.rho0,
+            imp.n if imp else 0.0,
+            robot.radius,
+            imp is not None and imp.rho_g_reference == "goal",
+            robot.step,
+            cfg.tolerance(robot.step),
+            imp.switching(robot.step) if imp else 0.0,
+            imp is not None and imp.settle_lateral,
+            interval,
+            trap_radius,
+        )
 
     @property
     def uses_targets(self) -> bool:
         return self.improved is not None and self.improved.targets != "none"
+
+    @property
+    def x(self) -> Vec:
+        return self.path[self.counters[3] - 1].copy()
 
     def retarget(self) -> bool:
         """Targets from A* between here and the goal; False when there is no path."""
@@ -270,60 +219,42 @@ class _Run:
         targets, route = found
         if self.reference is None:
             self.reference = route
-        self.queue = list(targets)
-        self.all_targets.extend(self.queue)
-        self._forget_sides()
+        self.targets = np.ascontiguousarray(targets, dtype=np.float64)
+        self.all_targets.extend(targets)
+        self.counters[5] = 0
+        self.state.clear()
         return True
 
-    def _forget_sides(self) -> None:
-        # a side was chosen to reach the old target; the new one may lie the other way
-        if self.state is not None:
-            self.state.clear()
-
-    def advance_targets(self) -> None:
-        while len(self.queue) > 1 and float(np.hypot(*(self.x - self.queue[0]))) <= self.switch:
-            self.queue.pop(0)
-            self.reached += 1
-            self._forget_sides()
-
-    def step(self) -> Status | None:
-        """One fixed step along the resultant force; a status when the run ends here.
-
-        Returns ``Status.TRAPPED`` (without ending the run) when the force vanishes.
-        """
-        x, target = self.x, self.queue[0]
-        f = resultant_force(self.world, x, target, self.goal, self.robot, self.cfg, self.state)
-        norm = float(np.hypot(f[0], f[1]))
-        if not np.isfinite(norm) or norm <= 1e-12:
-            return Status.TRAPPED
-        x_new = x + self.robot.step * f / norm
-        if self.improved is not None and self.improved.settle_lateral:
-            x_new = _settle(
-                self.world, x, x_new, f, target, self.goal, self.robot, self.cfg, self.state
+    def walk(self) -> int:
+        return int(
+            walk(
+                self.world.arrays,
+                self.motion,
+                float(self.goal[0]),
+                float(self.goal[1]),
+                self.targets,
+                self.counters,
+                self.path,
+                self.forces,
+                self.state.sides,
+                self.state.memory,
             )
-        self.forces.append(f)
-        if self.world.segment_clearance(x, x_new) <= self.robot.radius:
-            self.path.append(x_new)
-            return Status.COLLIDED
-        if _passes_within(x, x_new, self.goal, self.tolerance):
-            # the robot stops at the goal on its way through the tolerance disc
-            self.x = self.goal.copy()
-            self.path.append(self.x)
-            return Status.REACHED
-        self.x = x_new
-        self.path.append(x_new)
-        return None
+        )
 
     def result(self, status: Status) -> Trajectory:
+        n, nf = self.counters[3], self.counters[4]
         return Trajectory(
             status,
-            np.array(self.path),
+            self.path[:n].copy(),
             np.array(self.all_targets) if self.all_targets else np.empty((0, 2)),
-            self.reached,
+            int(self.counters[6]),
             tuple(self.traps),
             self.reference,
-            np.array(self.forces) if self.forces else np.empty((0, 2)),
+            self.forces[:nf].copy(),
         )
+
+
+_STATUS = {LIMIT: Status.ITERATION_LIMIT, REACHED: Status.REACHED, COLLIDED: Status.COLLIDED}
 
 
 def run_field(
@@ -343,26 +274,19 @@ def run_field(
     one asks A* for targets from where it stands (at most ``max_replans`` times).
     """
     run = _Run(world, start, goal, robot, cfg, grids)
-    interval, trap_radius = cfg.trap_test(robot.step)
     if run.uses_targets and run.improved is not None and run.improved.targets == "global":
         if not run.retarget():
             return run.result(Status.NO_PATH)
-    check_from = 0  # the trap test looks back `interval` steps, never past a new plan
-    for k in range(1, cfg.max_iterations + 1):
-        run.advance_targets()
-        status = run.step()
-        if status is Status.COLLIDED or status is Status.REACHED:
-            return run.result(status)
-        due = (k - check_from) % interval == 0 and k - check_from >= interval
-        if status is None and not (
-            due and float(np.hypot(*(run.path[-1] - run.path[-1 - interval]))) < trap_radius
-        ):
-            continue
-        run.traps.append(TrapEvent(k, (float(run.x[0]), float(run.x[1]))))
+    while True:
+        code = run.walk()
+        if code != TRAPPED:
+            return run.result(_STATUS[code])
+        k = int(run.counters[0])
+        x = run.x
+        run.traps.append(TrapEvent(k, (float(x[0]), float(x[1]))))
         if not run.uses_targets or run.replans >= run.improved.max_replans:  # type: ignore[union-attr]
             return run.result(Status.TRAPPED)
         run.replans += 1
-        check_from = k
+        run.counters[2] = k  # the trap test looks back `interval` steps, never past a new plan
         if not run.retarget():
             return run.result(Status.TRAPPED)
-    return run.result(Status.ITERATION_LIMIT)

@@ -10,15 +10,20 @@ straight stretches get evenly spaced extra targets so that no two targets are mo
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .astar import GridPath, astar, turning_points
+from .astar import astar, turning_points
+from .gridsearch import GridPath
+from .jps import jps
 from .config import IAPFConfig
 from .grid import OccupancyGrid
 from .gridworld import GridWorld, dilate
+from .packed import Packed, packed_clearance, packed_segment_clearance
 from .shapes import ShapeWorld
 from .world import World
 
@@ -91,7 +96,8 @@ def grid_route(
             occ = occ.copy()
             occ[s] = False
             occ[g] = False
-        route = astar(occ, s, g, heuristic=cfg.heuristic)
+        search = jps if cfg.global_planner == "jps" else astar
+        route = search(occ, s, g, heuristic=cfg.heuristic)
         if route:
             break
     return route, grid
@@ -112,16 +118,27 @@ def thin_by_sight(
     """
     if len(points) <= 2:
         return points.copy()
+    return points[_thin(world.arrays, np.ascontiguousarray(points, np.float64), clearance)]
+
+
+@numba.njit(cache=True)
+def _thin(w: Packed, points: NDArray[np.float64], clearance: float) -> NDArray[np.int64]:
     kept = [0]
     i = 0
     last = len(points) - 1
     while i < last:
         j = last
-        while j > i + 1 and world.segment_clearance(points[i], points[j]) < clearance:
+        while (
+            j > i + 1
+            and packed_segment_clearance(
+                w, points[i, 0], points[i, 1], points[j, 0], points[j, 1], clearance
+            )
+            < clearance
+        ):
             j -= 1
         kept.append(j)
         i = j
-    return points[kept]
+    return np.array(kept, dtype=np.int64)
 
 
 def centre_targets(
@@ -142,22 +159,47 @@ def centre_targets(
     >>> centre_targets(w, np.array([[1.0, 2.0], [5.0, 1.7], [9.0, 2.0]]), 0.1, 1.5).tolist()
     [[1.0, 2.0], [5.0, 2.0], [9.0, 2.0]]
     """
-    out = points.copy()
     offsets = np.linspace(-reach, reach, 2 * int(np.ceil(reach / 0.05)) + 1)
     offsets = offsets[np.argsort(np.abs(offsets), kind="stable")]
+    return _centre(world.arrays, np.array(points, dtype=np.float64), clearance, reach, offsets)
+
+
+@numba.njit(cache=True)
+def _centre(
+    w: Packed,
+    out: NDArray[np.float64],
+    clearance: float,
+    reach: float,
+    offsets: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    clear = np.empty(len(offsets))
     for i in range(1, len(out) - 1):
-        chord = out[i + 1] - out[i - 1]
-        length = float(np.hypot(chord[0], chord[1]))
+        cx, cy = out[i + 1, 0] - out[i - 1, 0], out[i + 1, 1] - out[i - 1, 1]
+        length = math.hypot(cx, cy)
         if length == 0.0:
             continue
-        nrm = np.array([-chord[1], chord[0]]) / length
-        cands = out[i] + offsets[:, None] * nrm
-        clear = np.array([min(world.clearance(c), reach) for c in cands])
-        best = cands[int(np.argmax(clear >= clear.max() - 1e-9))]
-        if world.segment_clearance(out[i - 1], best) >= clearance and (
-            world.segment_clearance(best, out[i + 1]) >= clearance
+        nx, ny = -cy / length, cx / length
+        # offsets go outwards from 0: the first that clears by reach is the answer
+        j = 0
+        while j < len(offsets):
+            px, py = out[i, 0] + offsets[j] * nx, out[i, 1] + offsets[j] * ny
+            clear[j] = min(packed_clearance(w, px, py, reach), reach)
+            if clear[j] >= reach:
+                break
+            j += 1
+        if j == len(offsets):  # none does: the most clearance, the smallest offset first
+            top = clear.max() - 1e-9
+            j = 0
+            while clear[j] < top:
+                j += 1
+        bx, by = out[i, 0] + offsets[j] * nx, out[i, 1] + offsets[j] * ny
+        if packed_segment_clearance(w, out[i - 1, 0], out[i - 1, 1], bx, by, clearance) >= (
+            clearance
+        ) and packed_segment_clearance(w, bx, by, out[i + 1, 0], out[i + 1, 1], clearance) >= (
+            clearance
         ):
-            out[i] = best
+            out[i, 0] = bx
+            out[i, 1] = by
     return out
 
 
