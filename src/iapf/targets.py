@@ -18,11 +18,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .astar import astar, turning_points
-from .gridsearch import GridPath
-from .jps import jps
 from .config import IAPFConfig
 from .grid import OccupancyGrid
+from .gridsearch import GridPath
 from .gridworld import GridWorld, dilate
+from .jps import jps
 from .packed import Packed, packed_clearance, packed_segment_clearance
 from .shapes import ShapeWorld
 from .world import World
