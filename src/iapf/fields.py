@@ -42,20 +42,20 @@ RHO_FLOOR = 1e-9
 
 
 # -- the laws, once ----------------------------------------------------------------------
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _gap(rho: float, rho0: float) -> tuple[float, float]:
     """``(r, 1/r - 1/rho0)`` with ``r`` clamped above 0; the second is 0 beyond ``rho0``."""
     r = max(rho, RHO_FLOOR)
     return r, (1.0 / r - 1.0 / rho0) if rho <= rho0 else 0.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _classic_magnitude(rho: float, eta: float, rho0: float) -> float:
     r, k = _gap(rho, rho0)
     return eta * k / (r * r)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _improved_magnitudes(
     rho: float, rho_g: float, eta: float, rho0: float, n: float
 ) -> tuple[float, float]:
@@ -64,7 +64,7 @@ def _improved_magnitudes(
     return eta * k / (r * r) * rho_g**n, 0.5 * n * eta * k * k * rho_g ** (n - 1.0)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _turn(
     fx: float, fy: float, gx: float, gy: float, ax: float, ay: float, side: float
 ) -> tuple[float, float, float]:

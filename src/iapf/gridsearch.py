@@ -53,7 +53,7 @@ class GridPath:
         return bool(self.status)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def heuristic_cost(node: int, goal: int, cols: int, octile: bool) -> float:
     r = node // cols
     dr = abs(r - goal // cols)

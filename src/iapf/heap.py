@@ -35,7 +35,7 @@ def radix_new(capacity: int) -> RadixArrays:
     )
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def radix_key(scratch: NDArray[np.float64], value: float) -> np.uint64:
     """The bits of a non-negative float, through a one-element buffer (no allocation)."""
     scratch[0] = value
@@ -54,12 +54,12 @@ def _bit_length(typingctx, x):
     return sig, codegen
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _bucket(key: np.uint64, last: np.uint64) -> int:
     return _bit_length(key ^ last)  # type: ignore[call-arg]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def radix_push(
     keys: NDArray[np.uint64],
     nodes: NDArray[np.int64],
@@ -86,7 +86,7 @@ def radix_push(
     return used + 1
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def radix_pop(
     keys: NDArray[np.uint64],
     nodes: NDArray[np.int64],

@@ -24,7 +24,7 @@ from .heap import radix_key, radix_new, radix_pop, radix_push
 __all__ = ["jps"]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goal: int) -> int:
     """Scan from ``node`` along ``step`` (orthogonal); ``side`` is the perpendicular offset.
 
@@ -44,7 +44,7 @@ def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goa
             return n
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, goal: int) -> int:
     """Scan diagonally by ``vert + horiz``; -1 when no jump point lies on the diagonal."""
     n = node
@@ -137,7 +137,7 @@ def _search(
     return expanded
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _successor(free: NDArray[np.bool_], node: int, dv: int, dh: int, v: int, h: int) -> bool:
     """Whether direction (v, h) is worth scanning from a node entered along (dv, dh)."""
     if dv != 0 and dh != 0:

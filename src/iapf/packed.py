@@ -108,27 +108,21 @@ def pack(
     )
 
 
-@numba.njit(cache=True)
 def _bucket_lists(c0: Ids, c1: Ids, r0: Ids, r1: Ids, nbx: int, nby: int) -> tuple[Ids, Ids]:
-    counts = np.zeros(nbx * nby + 1, dtype=np.int64)
-    for p in range(len(c0)):
-        for r in range(r0[p], r1[p] + 1):
-            for c in range(c0[p], c1[p] + 1):
-                counts[r * nbx + c + 1] += 1
-    bstart = np.cumsum(counts)
-    fill = bstart[:-1].copy()
-    bitems = np.empty(bstart[-1], dtype=np.int64)
-    for p in range(len(c0)):
-        for r in range(r0[p], r1[p] + 1):
-            for c in range(c0[p], c1[p] + 1):
-                j = r * nbx + c
-                bitems[fill[j]] = p
-                fill[j] += 1
-    return bstart, bitems
+    """CSR lists of the parts in each bucket (ascending part ids within a bucket)."""
+    widths = c1 - c0 + 1
+    counts = widths * (r1 - r0 + 1)
+    part = np.repeat(np.arange(len(c0)), counts)
+    local = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    w = widths[part]
+    bucket = (r0[part] + local // w) * nbx + c0[part] + local % w
+    order = np.argsort(bucket, kind="stable")
+    bstart = np.concatenate([[0], np.cumsum(np.bincount(bucket, minlength=nbx * nby))])
+    return bstart.astype(np.int64), part[order].astype(np.int64)
 
 
 # -- one part -----------------------------------------------------------------------------
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _owner(w: Packed, p: int) -> int:
     nb = len(w.box_owner)
     return w.box_owner[p] if p < nb else w.poly_owner[p - nb]
@@ -164,7 +158,7 @@ def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, floa
     return best, qx, qy
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     dx, dy = bx - ax, by - ay
     len2 = dx * dx + dy * dy
@@ -228,7 +222,7 @@ def _segment_part(w: Packed, p: int, px: float, py: float, rx: float, ry: float)
 
 
 # -- queries ----------------------------------------------------------------------------
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _clamp_index(v: float, count: int) -> int:
     """floor(v) clamped to 0 .. count - 1 (in floats first: v may be huge)."""
     return int(math.floor(min(max(v, 0.0), count - 1.0)))
@@ -236,7 +230,7 @@ def _clamp_index(v: float, count: int) -> int:
 
 @numba.njit(cache=True)
 def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Ids:
-    """Parts listed in the buckets that the box covers, ascending, each once."""
+    """Parts listed in the buckets that the box covers, each once (in bucket order)."""
     c0 = _clamp_index((xlo - w.x0) / w.bucket, w.nbx)
     c1 = _clamp_index((xhi - w.x0) / w.bucket, w.nbx)
     r0 = _clamp_index((ylo - w.y0) / w.bucket, w.nby)
@@ -244,19 +238,19 @@ def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Id
     total = 0
     for r in range(r0, r1 + 1):
         total += w.bstart[r * w.nbx + c1 + 1] - w.bstart[r * w.nbx + c0]
-    found = np.empty(total, dtype=np.int64)
-    k = 0
-    for r in range(r0, r1 + 1):
-        for q in range(w.bstart[r * w.nbx + c0], w.bstart[r * w.nbx + c1 + 1]):
-            found[k] = w.bitems[q]
-            k += 1
-    found.sort()
     out = np.empty(total, dtype=np.int64)
     m = 0
-    for i in range(total):
-        if i == 0 or found[i] != found[i - 1]:
-            out[m] = found[i]
-            m += 1
+    for r in range(r0, r1 + 1):
+        for c in range(c0, c1 + 1):
+            j = r * w.nbx + c
+            for q in range(w.bstart[j], w.bstart[j + 1]):
+                p = w.bitems[q]
+                # a part listed in several buckets counts in the first of them in the window
+                if c == max(_clamp_index((w.part_box[p, 0] - w.x0) / w.bucket, w.nbx), c0) and (
+                    r == max(_clamp_index((w.part_box[p, 1] - w.y0) / w.bucket, w.nby), r0)
+                ):
+                    out[m] = p
+                    m += 1
     return out[:m]
 
 

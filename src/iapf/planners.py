@@ -94,8 +94,9 @@ def shortest_length(world: World, start: Vec, goal: Vec, radius: float, resoluti
     """Length of a near-shortest collision-free path: A* on the radius-inflated grid, then
     string-pulled by exact line of sight. ``inf`` when there is none."""
     # any optimal search gives the same length: JPS is the fastest
-    cfg = IAPFConfig(grid_resolution=resolution, clearance_margin=0.0, global_planner="jps",
-                     heuristic="octile")
+    cfg = IAPFConfig(
+        grid_resolution=resolution, clearance_margin=0.0, global_planner="jps", heuristic="octile"
+    )
     grids = planning_grids(world, radius, cfg)
     route, grid = grid_route(world, grids, start, goal, cfg)
     if not route:

@@ -102,11 +102,12 @@ def _force(
 def force_at(w: Packed, m: Motion, points: Vec, tx: float, ty: float, gx: float, gy: float) -> Vec:
     """The resultant force at each of ``points`` (``(N, 2)``), no side memory kept."""
     s = _scratch(w)
+    probe = m.interval < 0  # False, but not a literal: see walk()
     sides = np.zeros(max(w.obstacles, 1))
     memory = np.zeros(max(w.obstacles, 1) + 1, dtype=np.int64)
     out = np.empty_like(points)
     for i in range(len(points)):
-        fx, fy = _force(w, m, s, points[i, 0], points[i, 1], tx, ty, gx, gy, sides, memory, False)
+        fx, fy = _force(w, m, s, points[i, 0], points[i, 1], tx, ty, gx, gy, sides, memory, probe)
         out[i, 0] = fx
         out[i, 1] = fy
     return out
@@ -150,7 +151,8 @@ def _settle(
     forward = 1.0 if dx * ux + dy * uy >= 0.0 else -1.0
     lo, f_lo = 0.0, fx * px + fy * py
     hi = dx * px + dy * py
-    hx, hy = _force(w, m, s, nx_, ny_, tx, ty, gx, gy, sides, memory, False)
+    probe = m.interval < 0  # False, but not a literal: see walk()
+    hx, hy = _force(w, m, s, nx_, ny_, tx, ty, gx, gy, sides, memory, probe)
     f_hi = hx * px + hy * py
     if f_lo * f_hi >= 0.0:
         return nx_, ny_
@@ -170,7 +172,7 @@ def _settle(
             gy,
             sides,
             memory,
-            False,
+            probe,
         )
         f_mid = qx * px + qy * py
         if f_mid * f_hi < 0.0:
@@ -187,7 +189,7 @@ def _settle(
     return x + hi * px + along * ux, y + hi * py + along * uy
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _passes_within(
     ax: float, ay: float, bx: float, by: float, px: float, py: float, tol: float
 ) -> bool:
@@ -196,7 +198,7 @@ def _passes_within(
     return math.hypot(ax + t * dx - px, ay + t * dy - py) <= tol
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _forget(sides: Vec, memory: NDArray[np.int64]) -> None:
     for j in range(memory[0]):
         sides[memory[1 + j]] = 0.0
@@ -224,6 +226,9 @@ def walk(
     ``k_max`` rows.
     """
     s = _scratch(w)
+    # True, but as a run-time value: a literal constant would compile every kernel it
+    # reaches a second time for the probes' False
+    remember = m.interval > 0
     k, k_max, check_from = state[0], state[1], state[2]
     n, nf, ti, reached = state[3], state[4], state[5], state[6]
     x, y = path[n - 1, 0], path[n - 1, 1]
@@ -238,7 +243,7 @@ def walk(
             # a side was chosen to reach the old target; the new one may lie the other way
             _forget(sides, memory)
         tx, ty = targets[ti, 0], targets[ti, 1]
-        fx, fy = _force(w, m, s, x, y, tx, ty, gx, gy, sides, memory, True)
+        fx, fy = _force(w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember)
         norm = math.hypot(fx, fy)
         stuck = not (norm > 1e-12) or not math.isfinite(norm)
         if not stuck:
