@@ -9,15 +9,16 @@ import iapf
 from iapf import Status
 from iapf.scenarios.generate import random_floor
 
-SEEDS = range(1000, 1030)  # not the seeds used while developing (0-299)
+SEEDS = range(1000, 1100)  # not the seeds used while developing (0-299)
 
 
-@pytest.fixture(scope="module")
-def outcomes() -> list[tuple[iapf.Scenario, iapf.PlanResult, iapf.PlanResult]]:
+@pytest.fixture(scope="module", params=["astar", "jps"])
+def outcomes(request) -> list[tuple[iapf.Scenario, iapf.PlanResult, iapf.PlanResult]]:
     out = []
     for seed in SEEDS:
         for sc in random_floor(seed, pairs=2, robot_radius=0.25):
-            out.append((sc, iapf.plan(sc, "iapf"), iapf.plan(sc, "apf")))
+            res = iapf.plan(sc, "iapf", global_planner=request.param)
+            out.append((sc, res, iapf.plan(sc, "apf")))
     return out
 
 

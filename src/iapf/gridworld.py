@@ -94,9 +94,17 @@ def _pack_grid(grid: OccupancyGrid, labels: NDArray[np.int32], count: int) -> Pa
     edges = np.diff(np.pad(occ, ((0, 0), (1, 1))).astype(np.int8), axis=1)
     r_start, c_start = np.nonzero(edges == 1)
     _, c_stop = np.nonzero(edges == -1)  # same rows, same order
-    ymin = y0 + (rows - 1 - r_start) * res
-    boxes = np.stack([x0 + c_start * res, ymin, x0 + c_stop * res, ymin + res], axis=1)
-    owners = labels[r_start + 1, c_start + 1].astype(np.int64) - 1
+    top, bottom = _stack_runs(r_start, c_start, c_stop)
+    boxes = np.stack(
+        [
+            x0 + c_start[top] * res,
+            y0 + (rows - 1 - bottom) * res,
+            x0 + c_stop[top] * res,
+            y0 + (rows - r_start[top]) * res,
+        ],
+        axis=1,
+    )
+    owners = labels[r_start[top] + 1, c_start[top] + 1].astype(np.int64) - 1
     w, h = cols * res, rows * res
     t = max(w, h) + res
     ring = np.array(
@@ -122,6 +130,32 @@ def _pack_grid(grid: OccupancyGrid, labels: NDArray[np.int32], count: int) -> Pa
         if isinstance(arr, np.ndarray):
             arr.setflags(write=False)
     return packed
+
+
+def _stack_runs(
+    rows: NDArray[np.int64], starts: NDArray[np.int64], stops: NDArray[np.int64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Merge runs that repeat the same columns on consecutive rows into one box.
+
+    Runs come row by row, left to right. Returns, per box, the index of its first (top)
+    run and the row of its last (bottom) run. A wall one cell thick along a column
+    becomes one box instead of one per row.
+    """
+    open_box: dict[tuple[int, int], tuple[int, int]] = {}  # columns -> (first run, last row)
+    first: list[int] = []
+    last: list[int] = []
+    for i, (r, a, b) in enumerate(zip(rows.tolist(), starts.tolist(), stops.tolist(), strict=True)):
+        key = (a, b)
+        prev = open_box.get(key)
+        if prev is not None and prev[1] == r - 1:
+            box = prev[0]
+            last[box] = r
+            open_box[key] = (box, r)
+        else:
+            open_box[key] = (len(first), r)
+            first.append(i)
+            last.append(r)
+    return np.array(first, dtype=np.int64), np.array(last, dtype=np.int64)
 
 
 def dilate(grid: OccupancyGrid, inflation: float) -> OccupancyGrid:

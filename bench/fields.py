@@ -1,0 +1,191 @@
+"""Potential-field speed: force evaluations, whole IAPF runs, growth, and cold start.
+
+Run → store → summarise, like ``grid_search.py``: every figure is measured here, printed as
+a table, and written with the machine to ``bench/results/fields.json``.
+
+- **Force evaluations per second** on the paper's indoor map: the compiled resultant force
+  (near-obstacle query, eq. 1-3, tangential redirection) at 200,000 random free points in
+  one call, single core.
+- **Whole runs** on the indoor map (130 iterations at most): ``run_field`` (global targets
+  + stepping, the map already rasterised) and ``iapf.plan`` (everything, measures
+  included), with A* and with JPS as the global planner. Medians of 50 warm runs.
+- **Per-step cost against obstacles**: the force at random free points of a 100 x 100 m
+  floor holding 10 ... 1,000 random rectangles.
+- **Per-step cost against map size**: the force at random free points of seeded grid floors
+  (:func:`iapf.scenarios.gridfloor.indoor_grid`, 0.05 m cells) of 128² ... 2048² cells.
+- **Cold start**: ``iapf demo`` in a new process with an empty numba cache, then again.
+
+Usage::
+
+    python bench/fields.py            # everything (about two minutes)
+    python bench/fields.py --quick    # fewer repetitions, no cold start
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from grid_search import machine
+
+import iapf
+from iapf.config import IAPFConfig
+from iapf.scenarios.gridfloor import indoor_grid
+from iapf.simulate import run_field
+from iapf.targets import planning_grids
+from iapf.walk import Motion, force_at
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "bench" / "results"
+
+
+def _motion(cfg: IAPFConfig, radius: float = 0.0, step: float = 0.3) -> Motion:
+    t, r = cfg.trap_test(step)
+    return Motion(True, cfg.xi, cfg.eta, cfg.rho0, cfg.n, radius, False, step,
+                  cfg.tolerance(step), cfg.switching(step), True, t, r)
+
+
+def free_points(world: iapf.World, n: int, seed: int, margin: float = 0.05) -> np.ndarray:
+    """``n`` seeded random points at least ``margin`` from every obstacle."""
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = world.bounds
+    out: list[np.ndarray] = []
+    while len(out) < n:
+        p = rng.uniform((x0, y0), (x1, y1), size=(4 * n, 2))
+        out.extend(q for q in p if world.clearance(q) > margin)
+    return np.array(out[:n])
+
+
+def evals_per_second(world: iapf.World, points: np.ndarray, repeat: int) -> float:
+    """Forces per second of one compiled call over all ``points`` (best of ``repeat``)."""
+    m = _motion(IAPFConfig())
+    goal = points[0]
+    force_at(world.arrays, m, points[:10], goal[0], goal[1], goal[0], goal[1])  # compile
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        force_at(world.arrays, m, points, goal[0], goal[1], goal[0], goal[1])
+        best = min(best, time.perf_counter() - t)
+    return len(points) / best
+
+
+def whole_runs(repeat: int) -> dict[str, Any]:
+    sc = iapf.builtin("indoor")
+    out: dict[str, Any] = {}
+    for planner in ("astar", "jps"):
+        cfg = IAPFConfig(max_iterations=130, global_planner=planner)
+        grids = planning_grids(sc.world, sc.robot.radius, cfg)
+        start, goal = np.array(sc.start), np.array(sc.goal)
+        run_field(sc.world, start, goal, sc.robot, cfg, grids)
+        field_t, plan_t, raster_t = [], [], []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            planning_grids(sc.world, sc.robot.radius, cfg)
+            raster_t.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            tr = run_field(sc.world, start, goal, sc.robot, cfg, grids)
+            field_t.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            res = iapf.plan(sc, "iapf", config=cfg)
+            plan_t.append(time.perf_counter() - t)
+        out[planner] = {
+            "status": res.status.value,
+            "steps": len(tr.path) - 1,
+            "rasterise_ms": 1e3 * float(np.median(raster_t)),
+            "run_field_ms": 1e3 * float(np.median(field_t)),
+            "run_with_raster_ms": 1e3 * float(np.median(np.add(field_t, raster_t))),
+            "plan_ms": 1e3 * float(np.median(plan_t)),
+        }
+    return out
+
+
+def per_step_vs_obstacles(counts: list[int], n: int) -> list[dict[str, Any]]:
+    rows = []
+    for count in counts:
+        rng = np.random.default_rng(count)
+        lo = rng.uniform(1.0, 97.0, size=(count, 2))
+        size = rng.uniform(0.5, 2.0, size=(count, 2))
+        world = iapf.ShapeWorld((100.0, 100.0), rectangles=np.hstack([lo, lo + size]).tolist())
+        pts = free_points(world, n, seed=1)
+        eps = evals_per_second(world, pts, 3)
+        rows.append({"rectangles": count, "us_per_eval": 1e6 / eps})
+    return rows
+
+
+def per_step_vs_cells(sizes: list[int], n: int) -> list[dict[str, Any]]:
+    rows = []
+    for size in sizes:
+        grid = iapf.OccupancyGrid(indoor_grid(0, size), resolution=0.05)
+        world = iapf.GridWorld(grid)
+        pts = free_points(world, n, seed=2)
+        eps = evals_per_second(world, pts, 3)
+        rows.append({"cells": size * size, "side": size, "us_per_eval": 1e6 / eps})
+    return rows
+
+
+def cold_start() -> dict[str, float]:
+    exe = Path(sys.executable).parent / "iapf"
+    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as out:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache, "MPLBACKEND": "Agg"}
+        times = []
+        for _ in range(2):
+            t = time.perf_counter()
+            subprocess.run([str(exe), "demo", "--out", out], env=env, check=True,
+                           capture_output=True)
+            times.append(time.perf_counter() - t)
+    return {"first_s": times[0], "second_s": times[1]}
+
+
+def _slope(x: list[float], y: list[float]) -> float:
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    reps = 5 if args.quick else 50
+    n = 20_000 if args.quick else 200_000
+    indoor = iapf.builtin("indoor").world
+    eps = evals_per_second(indoor, free_points(indoor, n, seed=0), 3 if args.quick else 7)
+    runs = whole_runs(reps)
+    obstacles = per_step_vs_obstacles([10, 30, 100, 300, 1000], 20_000)
+    cells = per_step_vs_cells([128, 512, 1024, 2048], 20_000)
+    cold = {} if args.quick else cold_start()
+    record = {"machine": machine(), "indoor_evals_per_second": eps, "whole_runs": runs,
+              "per_step_vs_obstacles": obstacles, "per_step_vs_cells": cells,
+              "cold_start": cold, "command": " ".join(["python", *sys.argv])}
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    (RESULTS / "fields.json").write_text(json.dumps(record, indent=2))
+    print(f"force evaluations on the indoor map: {eps:,.0f} per second (one core)")
+    print("\nwhole IAPF run on the indoor map (medians, ms)")
+    print(f"{'planner':8} {'status':8} {'steps':>5} {'raster':>7} {'run':>7} {'run+raster':>10} "
+          f"{'plan()':>7}")
+    for k, v in runs.items():
+        print(f"{k:8} {v['status']:8} {v['steps']:5d} {v['rasterise_ms']:7.2f} "
+              f"{v['run_field_ms']:7.2f} {v['run_with_raster_ms']:10.2f} {v['plan_ms']:7.2f}")
+    print("\nper-step cost against obstacles (100 x 100 m floor)")
+    for r in obstacles:
+        print(f"  {r['rectangles']:5d} rectangles: {r['us_per_eval']:6.2f} us per force")
+    k = _slope([r["rectangles"] for r in obstacles], [r["us_per_eval"] for r in obstacles])
+    print(f"  growth: time ~ obstacles^{k:.2f}")
+    print("\nper-step cost against map size (grid floors, 0.05 m cells)")
+    for r in cells:
+        print(f"  {r['side']:5d}^2 cells: {r['us_per_eval']:6.2f} us per force")
+    k = _slope([r["cells"] for r in cells], [r["us_per_eval"] for r in cells])
+    print(f"  growth: time ~ cells^{k:.2f}")
+    if cold:
+        print(f"\ncold start: iapf demo {cold['first_s']:.1f} s with an empty numba cache, "
+              f"{cold['second_s']:.1f} s the second time")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,165 @@
+"""The grid benchmark's own scoring, on tiny maps: a bug here would misreport every peer.
+
+No peer is needed: the scoring helpers are checked against hand-computed values, and the
+whole script runs once end to end with iapf's A* alone on a 64² floor.
+"""
+
+from __future__ import annotations
+
+import doctest
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+BENCH = Path(__file__).resolve().parents[1] / "bench"
+sys.path.insert(0, str(BENCH))
+
+import grid_report  # noqa: E402
+import grid_scoring  # noqa: E402
+import grid_search  # noqa: E402
+from grid_scoring import (  # noqa: E402
+    SQRT2,
+    corner_free_edges,
+    cost_matches,
+    move_graph,
+    optimal_cost,
+    score_path,
+)
+
+import iapf  # noqa: E402
+
+
+def parse(art: str) -> np.ndarray:
+    rows = [ln.strip() for ln in art.strip().splitlines()]
+    return np.array([[ch == "#" for ch in r] for r in rows], dtype=bool)
+
+
+ROOM = parse(
+    """
+    .....
+    .#...
+    ...#.
+    .....
+    """
+)
+
+
+def test_cost_is_exact_step_count():
+    # 2 orthogonal + 2 diagonal steps; the last diagonal passes the blocked (2, 3)
+    cells = np.array([[0, 2], [0, 3], [1, 4], [2, 4], [3, 3]])
+    s = score_path(ROOM, cells, (0, 2), (3, 3))
+    assert s.valid and s.problem == ""
+    assert (s.orthogonal, s.diagonal, s.corner_cuts) == (2, 2, 1)
+    assert s.cost == 2 + 2 * SQRT2
+
+
+def test_corner_cuts_are_counted_once_per_step():
+    # (1,0)->(2,1) passes the blocked (1,1); (2,2)->(1,3) passes the blocked (2,3)
+    cells = np.array([[1, 0], [2, 1], [2, 2], [1, 3]])
+    s = score_path(ROOM, cells, (1, 0), (1, 3))
+    assert s.valid
+    assert s.corner_cuts == 2
+    squeeze = parse(
+        """
+        .#
+        #.
+        """
+    )
+    s = score_path(squeeze, np.array([[0, 0], [1, 1]]), (0, 0), (1, 1))
+    assert s.valid and s.corner_cuts == 1 and s.cost == SQRT2
+
+
+@pytest.mark.parametrize(
+    ("cells", "problem"),
+    [
+        ([[0, 0], [0, 2]], "step 0 from (0, 0) to (0, 2)"),  # a jump
+        ([[0, 0], [0, 0], [0, 1], [0, 2]], "step 0 from (0, 0) to (0, 0)"),  # standing still
+        ([[0, 0], [1, 1], [0, 2]], "cell (1, 1) is blocked"),
+        ([[0, 1], [0, 2]], "starts at (0, 1), not (0, 0)"),
+        ([[0, 0], [0, 1]], "ends at (0, 1), not (0, 2)"),
+        ([[0, 0], [-1, 1], [0, 2]], "cell (-1, 1) is off the grid"),
+    ],
+)
+def test_invalid_paths_are_flagged(cells, problem):
+    s = score_path(ROOM, np.array(cells), (0, 0), (0, 2))
+    assert s.found and not s.valid
+    assert s.problem == problem
+
+
+def test_no_path_is_not_found():
+    for empty in (None, np.empty((0, 2), dtype=np.int64)):
+        s = score_path(ROOM, empty, (0, 0), (0, 2))
+        assert not s.found and not s.valid and s.cost == math.inf
+
+
+def test_move_graph_has_no_corner_cutting_diagonal():
+    occ = parse(
+        """
+        ..
+        .#
+        """
+    )
+    u, v, w = corner_free_edges(occ)
+    assert sorted(zip(u.tolist(), v.tolist(), w.tolist(), strict=True)) == [
+        (0, 1, 1.0),
+        (0, 2, 1.0),
+    ]  # (0,1)-(1,0) would pass the blocked (1,1): not an edge
+
+
+def test_optimal_cost_by_hand_and_against_iapf():
+    wall = parse(
+        """
+        ...
+        ##.
+        ...
+        """
+    )
+    assert optimal_cost(move_graph(wall), wall.shape, (0, 0), (2, 0)) == 6.0
+    assert optimal_cost(move_graph(wall), wall.shape, (0, 0), (1, 0)) == math.inf
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        occ = rng.random((12, 15)) < 0.3
+        free = np.argwhere(~occ)
+        s, g = (tuple(int(x) for x in free[i]) for i in rng.integers(len(free), size=2))
+        best = optimal_cost(move_graph(occ), occ.shape, s, g)
+        ours = iapf.astar(occ, s, g, heuristic="octile")
+        assert cost_matches(ours.cost, best) or (math.isinf(best) and not ours)
+        if ours:  # the bounded search agrees with the full one
+            bounded = optimal_cost(move_graph(occ), occ.shape, s, g, bound=ours.cost)
+            assert cost_matches(bounded, best)
+
+
+def test_a_corner_cutting_shortcut_is_no_match_and_shows_as_negative_excess():
+    m = grid_search.Map("t", "indoor", ROOM, [((1, 0), (1, 3))], [None], [None])
+    method = grid_search.Method("cutter", "x", "", False, lambda o: o, lambda *a: None)
+    optimal = optimal_cost(move_graph(ROOM), ROOM.shape, (1, 0), (1, 3))
+    cut = np.array([[1, 0], [2, 1], [2, 2], [1, 3]])  # 1 + 2*sqrt(2), two cuts
+    rec = grid_search.record(m, method, 0, cut, 1e-3, 1, optimal)
+    assert rec["valid"] and rec["corner_cuts"] == 2 and not rec["match"]
+    assert optimal == pytest.approx(3 + SQRT2)  # around the top: (0,1),(0,2) then down
+    assert rec["excess_pct"] == pytest.approx(((1 + 2 * SQRT2) / (3 + SQRT2) - 1) * 100)
+    exact = iapf.astar(ROOM, (1, 0), (1, 3)).cells
+    rec = grid_search.record(m, method, 0, exact, 1e-3, 1, optimal)
+    assert rec["match"] and rec["excess_pct"] == 0.0
+
+
+def test_doctests_of_the_bench_helpers():
+    for module in (grid_scoring, grid_report):
+        assert doctest.testmod(module).failed == 0, module.__name__
+
+
+def test_script_runs_end_to_end_on_a_small_floor(tmp_path, capsys):
+    out, plot = tmp_path / "run.json", tmp_path / "growth.png"
+    args = ["--sizes", "64", "96", "--pairs", "3", "--methods", "iapf A* octile"]
+    args += ["--movingai", str(tmp_path / "none"), "--out", str(out), "--plot", str(plot)]
+    assert grid_search.main(args) == 0
+    run = json.loads(out.read_text())
+    assert len(run["records"]) == 6
+    assert all(r["valid"] and r["match"] and r["corner_cuts"] == 0 for r in run["records"])
+    assert plot.stat().st_size > 0
+    text = capsys.readouterr().out
+    assert "### indoor-64 (64×64" in text and "MovingAI maps skipped" in text
