@@ -139,16 +139,23 @@ def _search(
 
 @numba.njit(cache=True)
 def _successor(free: NDArray[np.bool_], node: int, dv: int, dh: int, v: int, h: int) -> bool:
-    """Whether direction (v, h) is worth scanning from a node entered along (dv, dh)."""
+    """Whether direction (v, h) is worth scanning from a node entered along (dv, dh).
+
+    Diagonal arrival: the diagonal and its two straight parts. Straight arrival: ahead,
+    and towards a side only where that side is *forced* -- its cell is free but the one
+    behind it blocked (the end of a wall we just passed). Where the cell behind is free,
+    the path round that side through the cell behind is as short, so it is left to the
+    scans from behind.
+    """
     if dv != 0 and dh != 0:
-        # diagonal arrival: its two straight parts and the diagonal itself
         return (v == dv and h == 0) or (v == 0 and h == dh) or (v == dv and h == dh)
     if dh != 0:
-        # horizontal arrival: ahead, ahead-diagonals, and both perpendiculars (the turn
-        # round a wall end that stopped the scan)
-        return h == dh or h == 0 and v != 0
-    # vertical arrival
-    return v == dv or v == 0 and h != 0
+        if v == 0:
+            return h == dh
+        return (h == 0 or h == dh) and free[node + v] and not free[node + v - dh]
+    if h == 0:
+        return v == dv
+    return (v == 0 or v == dv) and free[node + h] and not free[node + h - dv]
 
 
 @numba.njit(cache=True)
