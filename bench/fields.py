@@ -144,6 +144,33 @@ def cold_start() -> dict[str, float]:
     return {"first_s": times[0], "second_s": times[1]}
 
 
+def per_step_plot(obstacles: list[dict[str, Any]], cells: list[dict[str, Any]], path: Path) -> None:
+    """Two log-log panels: microseconds per force against rectangles and against cells."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, rows, key, label in (
+        (axes[0], obstacles, "rectangles", "rectangles on a 100 x 100 m floor"),
+        (axes[1], cells, "cells", "cells of a grid floor (0.05 m)"),
+    ):
+        x = [r[key] for r in rows]
+        y = [r["us_per_eval"] for r in rows]
+        ax.loglog(x, y, "o-", label=f"measured (k = {_slope(x, y):.2f})")
+        ax.loglog(x, [y[0] * v / x[0] for v in x], ":", color="0.5", label="linear (k = 1)")
+        ax.set_xlabel(label)
+        ax.set_ylabel("microseconds per force evaluation")
+        ax.set_ylim(min(y) / 3, max(y) * 30)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.suptitle("Per-step cost of the potential field (one core)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def _slope(x: list[float], y: list[float]) -> float:
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
@@ -167,6 +194,7 @@ def main() -> None:
               "cold_start": cold, "command": " ".join(["python", *sys.argv])}
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "fields.json").write_text(json.dumps(record, indent=2))
+    per_step_plot(obstacles, cells, RESULTS / "per_step.png")
     print(f"force evaluations on the indoor map: {eps:,.0f} per second (one core)")
     print("\nwhole IAPF run on the indoor map (medians, ms)")
     print(f"{'planner':8} {'status':8} {'steps':>5} {'raster':>7} {'run':>7} {'run+raster':>10} "
