@@ -14,7 +14,6 @@ from numpy.typing import ArrayLike, NDArray
 from .gridsearch import (
     HEURISTICS,
     GridPath,
-    Workspace,
     heuristic_cost,
     path_cost,
     run_search,
@@ -125,31 +124,7 @@ def astar(
     >>> bool(astar(grid, (0, 0), (1, 0)))
     False
     """
-    return run_search(occupied, start, goal, heuristic, _astar, trace)
-
-
-def _astar(ws: Workspace, start: int, goal: int, octile: bool) -> int:
-    expanded = int(
-        _search(
-            ws.free, ws.cols, start, goal, octile, ws.closed, ws.g, ws.parent, 2 * ws.free.size + 64
-        )
-    )
-    if expanded < 0:  # more re-pushes than room for them: again with the worst-case bound
-        ws.reset()
-        expanded = int(
-            _search(
-                ws.free,
-                ws.cols,
-                start,
-                goal,
-                octile,
-                ws.closed,
-                ws.g,
-                ws.parent,
-                8 * ws.free.size + 64,
-            )
-        )
-    return expanded
+    return run_search(occupied, start, goal, heuristic, _search, trace)
 
 
 def turning_points(cells: ArrayLike) -> NDArray[np.int64]:

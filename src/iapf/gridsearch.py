@@ -136,7 +136,9 @@ def path_cost(cells: ArrayLike) -> float:
     return float(np.count_nonzero(d == 1) + SQRT2 * np.count_nonzero(d == 2))
 
 
-Kernel = Callable[[Workspace, int, int, bool], int]
+Kernel = Callable[..., int]
+"""A compiled search ``(free, cols, start, goal, octile, closed, g, parent, capacity)``
+returning the expansions, or -1 when ``capacity`` pushes were not enough."""
 
 
 def run_search(
@@ -147,7 +149,7 @@ def run_search(
     kernel: Kernel,
     tracer: Callable[[NDArray[np.int32], int, int, int], NDArray[np.int64]],
 ) -> GridPath:
-    """Validate, run ``kernel(ws, start, goal, octile) -> expanded`` and build the result."""
+    """Validate, run the compiled ``kernel`` and build the result."""
     if heuristic not in HEURISTICS:
         raise ParameterError(f"heuristic must be one of {HEURISTICS}, got {heuristic!r}")
     occ = as_occupied(occupied)
@@ -160,7 +162,17 @@ def run_search(
         return GridPath(Status.INVALID_GOAL, empty, math.inf)
     ws = Workspace(occ)
     start_i, goal_i = ws.flat(s), ws.flat(g)
-    expanded = kernel(ws, start_i, goal_i, heuristic == "octile")
+    octile = heuristic == "octile"
+    expanded = -1
+    for capacity in (2 * ws.free.size + 64, 8 * ws.free.size + 64):
+        # rarely a node is re-pushed so often that the first bound is short: the second
+        # is the worst case (each node improved once from each of its 8 neighbours)
+        expanded = int(
+            kernel(ws.free, ws.cols, start_i, goal_i, octile, ws.closed, ws.g, ws.parent, capacity)
+        )
+        if expanded >= 0:
+            break
+        ws.reset()
     if not ws.closed[goal_i]:
         return GridPath(Status.NO_PATH, empty, math.inf, int(expanded))
     cells = tracer(ws.parent, start_i, goal_i, ws.cols)

@@ -18,7 +18,7 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .gridsearch import GridPath, Workspace, heuristic_cost, run_search
+from .gridsearch import GridPath, heuristic_cost, run_search
 from .heap import radix_key, radix_new, radix_pop, radix_push
 
 __all__ = ["jps"]
@@ -188,30 +188,6 @@ def _trace_jumps(parent: NDArray[np.int32], start: int, goal: int, cols: int) ->
     return cells
 
 
-def _jps(ws: Workspace, start: int, goal: int, octile: bool) -> int:
-    expanded = int(
-        _search(
-            ws.free, ws.cols, start, goal, octile, ws.closed, ws.g, ws.parent, 2 * ws.free.size + 64
-        )
-    )
-    if expanded < 0:
-        ws.reset()
-        expanded = int(
-            _search(
-                ws.free,
-                ws.cols,
-                start,
-                goal,
-                octile,
-                ws.closed,
-                ws.g,
-                ws.parent,
-                8 * ws.free.size + 64,
-            )
-        )
-    return expanded
-
-
 def jps(
     occupied: ArrayLike,
     start: ArrayLike,
@@ -232,4 +208,4 @@ def jps(
     >>> p.cells.tolist(), round(p.cost, 6)
     ([[1, 0], [0, 0], [0, 1], [0, 2], [0, 3], [1, 3]], 5.0)
     """
-    return run_search(occupied, start, goal, heuristic, _jps, _trace_jumps)
+    return run_search(occupied, start, goal, heuristic, _search, _trace_jumps)

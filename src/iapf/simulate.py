@@ -9,16 +9,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from .config import APFConfig, IAPFConfig, Robot
-from .fields import resultant
-from .packed import Packed, packed_near
 from .status import Status
 from .targets import PlanningGrids, astar_targets
-from .walk import COLLIDED, LIMIT, REACHED, TRAPPED, Motion, walk
+from .walk import COLLIDED, LIMIT, REACHED, TRAPPED, Motion, force_once, walk
 from .world import World
 
 __all__ = ["Trajectory", "TrapEvent", "run_field", "resultant_force", "FieldState"]
@@ -64,6 +61,27 @@ class Trajectory:
     forces: Vec  # (N - 1, 2) resultant force at each step
 
 
+def motion(cfg: APFConfig, robot: Robot) -> Motion:
+    """The run parameters of ``cfg`` and ``robot`` as the compiled kernels take them."""
+    interval, trap_radius = cfg.trap_test(robot.step)
+    imp = cfg if isinstance(cfg, IAPFConfig) else None
+    return Motion(
+        imp is not None,
+        cfg.xi,
+        cfg.eta,
+        cfg.rho0,
+        imp.n if imp else 0.0,
+        robot.radius,
+        imp is not None and imp.rho_g_reference == "goal",
+        robot.step,
+        cfg.tolerance(robot.step),
+        imp.switching(robot.step) if imp else 0.0,
+        imp is not None and imp.settle_lateral,
+        interval,
+        trap_radius,
+    )
+
+
 def resultant_force(
     world: World,
     x: Vec,
@@ -71,7 +89,7 @@ def resultant_force(
     goal: Vec,
     robot: Robot,
     cfg: APFConfig,
-    state: FieldState | None,
+    state: FieldState | None = None,
     *,
     remember: bool = True,
 ) -> Vec:
@@ -79,81 +97,33 @@ def resultant_force(
 
     With an :class:`IAPFConfig` the improved repulsion with tangential redirection is
     used (its side memory in ``state``, updated unless ``remember`` is False), else
-    Khatib's. See :func:`iapf.fields.resultant`.
+    Khatib's. The same compiled evaluation as every step of a run.
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> w = ShapeWorld((10.0, 10.0))
+    >>> resultant_force(w, np.array([5.0, 5.0]), np.array([6.0, 6.0]), np.array([6.0, 6.0]),
+    ...                 Robot(), APFConfig()).tolist()  # nothing within rho0: -xi (x - g)
+    [25.0, 25.0]
     """
-    improved = isinstance(cfg, IAPFConfig)
-    ref = goal if isinstance(cfg, IAPFConfig) and cfg.rho_g_reference == "goal" else target
-    n = cfg.n if isinstance(cfg, IAPFConfig) else 0.0
     if state is None:
         state = FieldState(world.obstacle_count)
         remember = False
-    fx, fy = _packed_force(
+    fx, fy = force_once(
         world.arrays,
+        motion(cfg, robot),
         float(x[0]),
         float(x[1]),
         float(target[0]),
         float(target[1]),
-        float(ref[0]),
-        float(ref[1]),
-        improved,
-        cfg.xi,
-        cfg.eta,
-        cfg.rho0,
-        n,
-        robot.radius,
+        float(goal[0]),
+        float(goal[1]),
         state.sides,
         state.memory,
         remember,
     )
     return np.array([fx, fy])
-
-
-@numba.njit(cache=True)
-def _packed_force(
-    w: Packed,
-    x: float,
-    y: float,
-    tx: float,
-    ty: float,
-    rx: float,
-    ry: float,
-    improved: bool,
-    xi: float,
-    eta: float,
-    rho0: float,
-    n: float,
-    radius: float,
-    sides: Vec,
-    memory: NDArray[np.int64],
-    remember: bool,
-) -> tuple[float, float]:
-    """The resultant force: one compiled query of the near obstacles, one evaluation."""
-    m = max(w.obstacles, 1)
-    ids = np.empty(m, dtype=np.int64)
-    dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
-    k = packed_near(w, x, y, rho0 + radius, ids, dist, qx, qy)
-    return resultant(
-        x,
-        y,
-        tx,
-        ty,
-        rx,
-        ry,
-        improved,
-        xi,
-        eta,
-        rho0,
-        n,
-        radius,
-        ids,
-        dist,
-        qx,
-        qy,
-        k,
-        sides,
-        memory,
-        remember,
-    )
 
 
 class _Run:
@@ -182,23 +152,7 @@ class _Run:
         self.counters = np.array([0, cfg.max_iterations, 0, 1, 0, 0, 0], dtype=np.int64)
         self.replans = 0
         self.state = FieldState(world.obstacle_count)
-        interval, trap_radius = cfg.trap_test(robot.step)
-        imp = self.improved
-        self.motion = Motion(
-            imp is not None,
-            cfg.xi,
-            cfg.eta,
-            cfg.rho0,
-            imp.n if imp else 0.0,
-            robot.radius,
-            imp is not None and imp.rho_g_reference == "goal",
-            robot.step,
-            cfg.tolerance(robot.step),
-            imp.switching(robot.step) if imp else 0.0,
-            imp is not None and imp.settle_lateral,
-            interval,
-            trap_radius,
-        )
+        self.motion = motion(cfg, robot)
 
     @property
     def uses_targets(self) -> bool:

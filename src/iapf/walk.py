@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from .fields import resultant
 from .packed import Packed, packed_near, packed_segment_clearance
 
-__all__ = ["Motion", "walk", "force_at", "LIMIT", "REACHED", "COLLIDED", "TRAPPED"]
+__all__ = ["Motion", "walk", "force_at", "force_once", "LIMIT", "REACHED", "COLLIDED", "TRAPPED"]
 
 Vec = NDArray[np.float64]
 
@@ -96,6 +96,24 @@ def _force(
         memory,
         remember,
     )
+
+
+@numba.njit(cache=True)
+def force_once(
+    w: Packed,
+    m: Motion,
+    x: float,
+    y: float,
+    tx: float,
+    ty: float,
+    gx: float,
+    gy: float,
+    sides: Vec,
+    memory: NDArray[np.int64],
+    remember: bool,
+) -> tuple[float, float]:
+    """The resultant force at one point, with the side memory (see :func:`walk`)."""
+    return _force(w, m, _scratch(w), x, y, tx, ty, gx, gy, sides, memory, remember)
 
 
 @numba.njit(cache=True)
