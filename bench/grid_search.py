@@ -10,6 +10,9 @@ Maps: seeded indoor floors (:func:`iapf.scenarios.gridfloor.indoor_grid`, seed 0
 the MovingAI maps of ``--movingai DIR``, with pairs taken from evenly spaced lines of each
 ``.scen`` file so that short and long problems both occur.
 
+Isolation: each method runs in a child process of its own (``--in-process`` to run all in
+one), so that no method inherits another's memory and caches.
+
 Timing: each method first answers one query untimed (numba compiles, caches fill); then
 each query is timed once with ``time.perf_counter``, and a query that took under 1 ms is
 run 4 more times and its median taken. Setup (building a graph or a grid object, once per
@@ -36,6 +39,7 @@ import shlex
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from importlib import metadata
@@ -142,6 +146,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--maps", nargs="+", metavar="NAME", help="run only these maps")
     p.add_argument("--out", type=Path, default=RESULTS / "grid_search.json")
     p.add_argument("--plot", type=Path, default=RESULTS / "growth.png")
+    p.add_argument(
+        "--in-process",
+        action="store_true",
+        help="run every method in this one process (default: each method in a process of "
+        "its own, so that one method's memory and caches do not slow another)",
+    )
+    p.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     p.add_argument(
         "--summarise",
         type=Path,
@@ -414,6 +425,8 @@ def main(argv: list[str] | None = None) -> int:
         growth_plot(stored, args.plot)
         return 0
     started = time.perf_counter()
+    if not args.in_process and not args.child:
+        return isolated(args, argv if argv is not None else sys.argv[1:], started)
     maps = indoor_maps(args.sizes, args.pairs, args.seed)
     notes: list[str] = []
     if not args.quick:
@@ -443,10 +456,63 @@ def main(argv: list[str] | None = None) -> int:
     run = _clean(run)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(run, indent=1) + "\n")
+    if args.child:
+        return 0
     print(report(run))
     print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}; plot: {args.plot}")
     growth_plot(run, args.plot)
     return 0
+
+
+def isolated(args: argparse.Namespace, argv: list[str], started: float) -> int:
+    """Run each method in a child process of its own, then merge the stored records.
+
+    In one process, a pure-Python peer that builds a multi-gigabyte graph leaves the
+    allocator and the caches in a state that slowed the next map's compiled searches two
+    to three times (iapf A* on the 1024² floor: 43.7 ms after the peers, 15.6 ms alone);
+    a process per method gives every method the same clean start.
+    """
+    names = args.methods or list(FACTORIES)
+    keep = [a for a in _strip(argv, ("--methods", "--out", "--plot"))]
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            out = Path(tmp) / f"{len(runs)}.json"
+            cmd = [sys.executable, __file__, *keep, "--child", "--methods", name, "--out",
+                   str(out)]
+            subprocess.run(cmd, check=True)
+            runs.append(json.loads(out.read_text()))
+    first = runs[0]
+    run = {
+        **first,
+        "command": shlex.join([Path(sys.executable).name, Path(__file__).name, *argv]),
+        "timing": TIMING + "; each method in a process of its own",
+        "wall_s": time.perf_counter() - started,
+        "methods": [m for r in runs for m in r["methods"]],
+        "notes": sorted({n for r in runs for n in r["notes"]}),
+        "records": [x for r in runs for x in r["records"]],
+    }
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(run, indent=1) + "\n")
+    print(report(run))
+    print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}; plot: {args.plot}")
+    growth_plot(run, args.plot)
+    return 0
+
+
+def _strip(argv: list[str], options: tuple[str, ...]) -> list[str]:
+    """``argv`` without the given options and their values."""
+    out: list[str] = []
+    skipping = False
+    for a in argv:
+        if a in options:
+            skipping = True
+            continue
+        if skipping and not a.startswith("--"):
+            continue
+        skipping = False
+        out.append(a)
+    return out
 
 
 if __name__ == "__main__":
