@@ -165,6 +165,7 @@ def plan(
         config=config,
         reference_path=traj.reference_path,
         forces=traj.forces,
+        target_index=traj.target_index,
     )
 
 

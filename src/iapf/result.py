@@ -37,6 +37,8 @@ class PlanResult:
         The A* path the targets came from, metres.
     forces : (N - 1, 2) float64
         Resultant force at each step (empty for ``astar``).
+    target_index : (N - 1,) int64 or None
+        The target each step was attracted to, as an index into ``targets`` (-1: the goal).
     """
 
     status: Status
@@ -48,6 +50,7 @@ class PlanResult:
     config: Any
     reference_path: NDArray[np.float64] | None = None
     forces: NDArray[np.float64] | None = None
+    target_index: NDArray[np.int64] | None = None
 
     def __bool__(self) -> bool:
         return bool(self.status)

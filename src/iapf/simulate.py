@@ -59,6 +59,7 @@ class Trajectory:
     trap_events: tuple[TrapEvent, ...]
     reference_path: Vec | None  # (M, 2) first A* path in metres, when targets were used
     forces: Vec  # (N - 1, 2) resultant force at each step
+    target_index: NDArray[np.int64] | None = None  # (N - 1,) into targets; -1: the goal
 
 
 def motion(cfg: APFConfig, robot: Robot) -> Motion:
@@ -149,7 +150,9 @@ class _Run:
         self.reference: Vec | None = None
         self.targets = self.goal[None, :].copy()
         # k, k_max, check_from, path_len, forces_len, target, reached
-        self.counters = np.array([0, cfg.max_iterations, 0, 1, 0, 0, 0], dtype=np.int64)
+        # k, k_max, check_from, path_len, forces_len, target, reached, base
+        self.counters = np.array([0, cfg.max_iterations, 0, 1, 0, 0, 0, -1], dtype=np.int64)
+        self.target_of = np.empty(cfg.max_iterations, dtype=np.int64)
         self.replans = 0
         self.state = FieldState(world.obstacle_count)
         self.motion = motion(cfg, robot)
@@ -174,6 +177,7 @@ class _Run:
         if self.reference is None:
             self.reference = route
         self.targets = np.ascontiguousarray(targets, dtype=np.float64)
+        self.counters[7] = len(self.all_targets)
         self.all_targets.extend(targets)
         self.counters[5] = 0
         self.state.clear()
@@ -190,6 +194,7 @@ class _Run:
                 self.counters,
                 self.path,
                 self.forces,
+                self.target_of,
                 self.state.sides,
                 self.state.memory,
             )
@@ -205,6 +210,7 @@ class _Run:
             tuple(self.traps),
             self.reference,
             self.forces[:nf].copy(),
+            self.target_of[:nf].copy(),
         )
 
 

@@ -233,22 +233,24 @@ def walk(
     state: NDArray[np.int64],
     path: Vec,
     forces: Vec,
+    target_of: NDArray[np.int64],
     sides: Vec,
     memory: NDArray[np.int64],
 ) -> int:
     """Step until an event; returns LIMIT, REACHED, COLLIDED or TRAPPED.
 
-    ``state`` = ``[k, k_max, check_from, path_len, forces_len, target, reached]`` is read
-    and written back: ``k`` the last iteration done, ``target`` the index in ``targets``
-    of the current target. ``path`` and ``forces`` have room for ``k_max + 1`` and
-    ``k_max`` rows.
+    ``state`` = ``[k, k_max, check_from, path_len, forces_len, target, reached, base]`` is
+    read and written back: ``k`` the last iteration done, ``target`` the index in
+    ``targets`` of the current target. ``path`` and ``forces`` have room for ``k_max + 1``
+    and ``k_max`` rows; ``target_of[i]`` receives the target of step ``i`` as an index into
+    the run's list of all targets (``base + target``), or -1 when the run has no targets.
     """
     s = _scratch(w)
     # True, but as a run-time value: a literal constant would compile every kernel it
     # reaches a second time for the probes' False
     remember = m.interval > 0
     k, k_max, check_from = state[0], state[1], state[2]
-    n, nf, ti, reached = state[3], state[4], state[5], state[6]
+    n, nf, ti, reached, base = state[3], state[4], state[5], state[6], state[7]
     x, y = path[n - 1, 0], path[n - 1, 1]
     code = LIMIT
     while k < k_max:
@@ -270,6 +272,7 @@ def walk(
                 nx_, ny_ = _settle(w, m, s, x, y, nx_, ny_, fx, fy, tx, ty, gx, gy, sides, memory)
             forces[nf, 0] = fx
             forces[nf, 1] = fy
+            target_of[nf] = base + ti if base >= 0 else -1
             nf += 1
             if packed_segment_clearance(w, x, y, nx_, ny_, m.radius + 1e-9) <= m.radius:
                 path[n, 0] = nx_
