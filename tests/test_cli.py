@@ -69,7 +69,10 @@ def test_plan_on_a_movingai_map(tmp_path, capsys):
     [
         (["plan", "--scenario", "nope"], "not a built-in scenario"),
         (["plan", "--scenario", "gnron", "--method", "rrt"], "invalid choice: 'rrt'"),
-        (["plan", "--scenario", "gnron", "--out", "x.txt"], "--out must end in .csv or .json"),
+        (
+            ["plan", "--scenario", "gnron", "--out", "x.txt"],
+            "--out must end in .csv, .json or .yaml",
+        ),
         (["plan", "--scenario", "gnron", "--robot-radius", "-1"], "radius must be >= 0"),
         (["plan", "--scenario", "gnron", "--robot-radius", "0.8"],
          r"goal \(10.0, 4.0\) lies inside an obstacle"),

@@ -1,0 +1,87 @@
+"""The command line on real maps and the figure commands: show, field, animate; --set."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from iapf.cli import _parse_set, main
+from iapf.errors import ParameterError
+from iapf.grid import OccupancyGrid
+from iapf.io.ros import write_ros_map
+
+
+@pytest.fixture
+def ros_map(tmp_path):
+    """A ROS map (YAML + PGM) with a non-zero origin: a 10 x 6 m room with a wall."""
+    occ = np.zeros((60, 100), bool)
+    occ[[0, -1], :] = True
+    occ[:, [0, -1]] = True
+    occ[10:60, 48:52] = True  # a wall from the bottom, a gap at the top
+    grid = OccupancyGrid(occ, resolution=0.1, origin=(-3.0, 2.0))
+    return write_ros_map(grid, tmp_path / "room.yaml")
+
+
+def test_set_parses_toml_values_and_tables():
+    planner, robot = _parse_set(["eta=4", "robot.step=0.2", "targets=on-trap",
+                                 'global_planner="jps"', "planner.n=3"])
+    assert planner == {"eta": 4, "targets": "on-trap", "global_planner": "jps", "n": 3}
+    assert robot == {"step": 0.2}
+    with pytest.raises(ParameterError, match="--set needs KEY=VALUE"):
+        _parse_set(["eta"])
+    with pytest.raises(ParameterError, match="the table must be planner or robot"):
+        _parse_set(["world.size=3"])
+
+
+def test_set_overrides_reach_the_planner(capsys):
+    assert main(["plan", "--scenario", "u-trap", "--set", "max_iterations=7", "--json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == "iteration limit" and data["steps"] == 7
+
+
+def test_set_unknown_key_is_bad_input(capsys):
+    assert main(["plan", "--scenario", "u-trap", "--set", "etta=4"]) == 2
+    assert "unknown parameter 'etta' (did you mean 'eta'?)" in capsys.readouterr().err
+
+
+def test_plan_on_a_ros_map_in_world_coordinates(ros_map, tmp_path, capsys):
+    # start left of the wall, goal right of it: the way is through the gap at the top
+    out = tmp_path / "path.yaml"
+    code = main(["plan", "--map", str(ros_map), "--start=-1.5,3.0", "--goal", "4.0,3.0",
+                 "--robot-radius", "0.2", "--out", str(out), "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["status"] == "reached"
+    path = np.array(data["path"])
+    assert path[0].tolist() == [-1.5, 3.0] and path[-1].tolist() == [4.0, 3.0]
+    assert path[:, 1].max() > 7.0  # through the gap near the top (y from 2 to 8)
+    assert out.exists()
+
+
+def test_start_inside_an_obstacle_of_a_map_names_the_point(ros_map, capsys):
+    code = main(["plan", "--map", str(ros_map), "--start", "1.95,4.0", "--goal", "4.0,3.0"])
+    assert code == 2
+    assert "start (1.95, 4.0) lies inside an obstacle" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["show", "field"])
+def test_figure_commands(command, tmp_path, capsys):
+    out = tmp_path / f"{command}.png"
+    assert main([command, "--scenario", "gnron", "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["figure"] == str(out)
+    assert out.stat().st_size > 10_000
+
+
+def test_animate_writes_a_gif(tmp_path, capsys):
+    out = tmp_path / "run.gif"
+    assert main(["animate", "--scenario", "gnron", "--out", str(out), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == "reached" and out.stat().st_size > 10_000
+
+
+def test_show_on_a_ros_map(ros_map, tmp_path, capsys):
+    out = tmp_path / "map.png"
+    assert main(["show", "--map", str(ros_map), "--start=-1.5,3.0", "--goal", "4.0,3.0",
+                 "--out", str(out)]) == 0
+    assert out.exists()
