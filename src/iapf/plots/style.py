@@ -1,0 +1,86 @@
+"""Shared look of the figures: colours, print font sizes, the bare Agg figure, atomic PNG saving."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..planners import PLANNERS
+from ..world import World
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+
+METHOD_COLORS = {"apf": "#d62728", "iapf": "#1f5fb4", "astar": "#6a3d9a"}
+OBSTACLE_COLOR = "#474747"
+ZONE_COLOR = "#fbe2b8"  # opaque on white, so overlapping zones do not darken each other
+TARGET_COLOR = "#1a9641"
+TRAP_COLOR = "#e00000"
+DPI = 150
+PANEL_WIDTH = 5.6  # inches, one panel of a side-by-side figure
+Vec = NDArray[np.float64]
+
+
+def _label(method: str) -> str:
+    """How each method is named in titles and legends."""
+    return PLANNERS[method].label if method in PLANNERS else method
+
+
+def _color(method: str) -> str:
+    return METHOD_COLORS.get(method, "black")
+
+
+def _new_figure(world: World, ncols: int, width: float) -> Figure:
+    """A bare Agg figure: ``ncols`` panels ``width`` inches wide that keep the world's aspect."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    x0, y0, x1, y1 = world.bounds
+    height = max(width * (y1 - y0) / (x1 - x0), 1.6) + 1.8  # titles and the legend
+    fig = Figure(figsize=(width * ncols, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _style() -> Any:
+    """Font sizes for print; matplotlib's global settings are restored on exit."""
+    import matplotlib
+
+    return matplotlib.rc_context(
+        {
+            "font.size": 9.5,
+            "axes.titlesize": 10.5,
+            "axes.labelsize": 9.5,
+            "legend.fontsize": 9,
+            "xtick.labelsize": 8.5,
+            "ytick.labelsize": 8.5,
+        }
+    )
+
+
+def _axis_labels(ax: Axes) -> None:
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` as a PNG atomically: a failed save leaves no half-written file."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    # a sibling name, so the rename is atomic and the file gets the usual permissions
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    try:
+        fig.savefig(
+            tmp, dpi=DPI, format="png", facecolor="white", bbox_inches="tight", pad_inches=0.08
+        )
+        os.replace(tmp, out)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return out
