@@ -85,3 +85,23 @@ def test_show_on_a_ros_map(ros_map, tmp_path, capsys):
     assert main(["show", "--map", str(ros_map), "--start=-1.5,3.0", "--goal", "4.0,3.0",
                  "--out", str(out)]) == 0
     assert out.exists()
+
+
+def test_export_a_scenario_to_ros_and_plan_on_it(tmp_path, capsys):
+    out = tmp_path / "indoor.yaml"
+    assert main(["export", "--scenario", "indoor", "--resolution", "0.1", "--out", str(out),
+                 "--json"]) == 0
+    meta = json.loads(capsys.readouterr().out)
+    assert meta["shape"] == [300, 300] and meta["origin"] == [0.0, 0.0]
+    assert (tmp_path / "indoor.pgm").exists()
+    code = main(["plan", "--map", str(out), "--start", "1.5,28.3", "--goal", "19.5,6.5",
+                 "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["status"] == "reached"
+
+
+def test_progress_is_off_when_stderr_is_not_a_terminal():
+    from iapf.cli import _progress
+
+    items = [1, 2, 3]
+    assert _progress(items, 3, "x") is items  # pytest captures stderr: not a terminal

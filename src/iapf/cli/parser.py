@@ -1,0 +1,130 @@
+"""The ``iapf`` argument parser: the commands, their options and their examples."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from .. import __version__
+from ..planners import PLANNERS
+from ..scenarios import builtin_names
+
+EXIT_BAD_INPUT = 2
+
+
+_EXAMPLES = {
+    "demo": ["iapf demo", "iapf demo --out figures --json > measures.json"],
+    "plan": [
+        "iapf plan --scenario u-trap",
+        "iapf plan --scenario my_room.toml --method apf --json",
+        "iapf plan --map floor.yaml --start 1.5,2.0 --goal 8.0,6.5 --robot-radius 0.25",
+        "iapf plan --map arena2.map --start 20.5,30.5 --goal 40.5,12.5 --out path.csv",
+        "iapf plan --scenario indoor --set eta=4 --set robot.step=0.2 --plot indoor.png",
+    ],
+    "scen": [
+        "iapf scen arena2.map arena2.map.scen",
+        "iapf scen 8room_000.map 8room_000.map.scen --limit 100 --heuristic octile --json",
+    ],
+    "show": ["iapf show --scenario indoor", "iapf show --map floor.yaml --out floor.png"],
+    "field": [
+        "iapf field --scenario gnron --out gnron_field.png",
+        "iapf field --scenario u-trap --set rho0=2 --target 12,15",
+    ],
+    "animate": [
+        "iapf animate --scenario u-trap --out u.gif",
+        "iapf animate --scenario indoor --method apf --out classic.mp4 --fps 20",
+    ],
+    "export": [
+        "iapf export --scenario indoor --out indoor.yaml",
+        "iapf export --scenario my_room.toml --resolution 0.05 --out room.yaml --image png",
+    ],
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _command(sub: Any, name: str, text: str) -> argparse.ArgumentParser:
+    epilog = "examples:\n" + "\n".join(f"  {e}" for e in _EXAMPLES[name])
+    cmd: argparse.ArgumentParser = sub.add_parser(
+        name,
+        help=text,
+        description=text,
+        epilog=epilog,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    cmd.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    return cmd
+
+
+def _problem_arguments(cmd: argparse.ArgumentParser) -> None:
+    src = cmd.add_mutually_exclusive_group(required=True)
+    src.add_argument("--scenario", help=f"TOML file or built-in ({', '.join(builtin_names())})")
+    src.add_argument("--map", help="ROS map_server .yaml, MovingAI .map, or an image")
+    cmd.add_argument("--start", help="X,Y in metres (with --map)")
+    cmd.add_argument("--goal", help="X,Y in metres (with --map)")
+    cmd.add_argument("--resolution", type=float, help="metres per cell (.map: 1, images: needed)")
+    cmd.add_argument("--origin", help="X,Y of an image map's lower-left corner (default 0,0)")
+    cmd.add_argument(
+        "--unknown",
+        choices=("occupied", "free"),
+        default="occupied",
+        help="what unknown cells of a ROS map are (default occupied)",
+    )
+    cmd.add_argument("--robot-radius", type=float, help="robot radius, metres")
+    cmd.add_argument("--config", help="TOML file with [planner] and [robot] tables")
+    cmd.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a parameter (eta=4, robot.step=0.2); repeatable",
+    )
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="iapf", description="Improved Artificial Potential Field path planning.")
+    p.add_argument("--version", action="version", version=f"iapf {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    d = _command(sub, "demo", "the paper's experiment and the five problem cases")
+    d.add_argument("--out", default="out/demo", help="folder for the figures (default out/demo)")
+
+    q = _command(sub, "plan", "plan one problem")
+    _problem_arguments(q)
+    q.add_argument("--method", default="iapf", choices=tuple(PLANNERS))
+    q.add_argument(
+        "--out", help="write the path: PATH.csv (x,y), PATH.json or PATH.yaml (nav_msgs/Path)"
+    )
+    q.add_argument("--plot", help="write a figure of the run to FIG.png")
+
+    s = _command(sub, "scen", "A* (or JPS) on a MovingAI scenario file")
+    s.add_argument("map", help="MovingAI .map file")
+    s.add_argument("scen", help="MovingAI .scen file")
+    s.add_argument("--limit", type=int, default=None, help="only the first N problems")
+    s.add_argument("--heuristic", default="euclidean", choices=("euclidean", "octile"))
+    s.add_argument("--search", default="astar", choices=("astar", "jps"))
+
+    w = _command(sub, "show", "the map, the obstacles inflated by the robot, start and goal")
+    _problem_arguments(w)
+    w.add_argument("--out", default="show.png", help="figure file (default show.png)")
+
+    f = _command(sub, "field", "the potential and the force field, classic beside improved")
+    _problem_arguments(f)
+    f.add_argument("--target", help="X,Y the improved field attracts to (default the goal)")
+    f.add_argument("--out", default="field.png", help="figure file (default field.png)")
+
+    a = _command(sub, "animate", "an animation of a run: the robot, its target, its force")
+    _problem_arguments(a)
+    a.add_argument("--method", default="iapf", choices=("iapf", "apf"))
+    a.add_argument("--fps", type=int, default=15, help="frames per second (default 15)")
+    a.add_argument("--out", default="run.gif", help="run.gif, or run.mp4 with ffmpeg")
+
+    x = _command(sub, "export", "write a scenario's map as a ROS map_server map (YAML + image)")
+    x.add_argument("--scenario", required=True, help="TOML file or built-in name")
+    x.add_argument("--resolution", type=float, default=0.05, help="metres per cell (0.05)")
+    x.add_argument("--image", choices=("pgm", "png"), default="pgm", help="image format")
+    x.add_argument("--out", required=True, help="the YAML file to write")
+    return p
