@@ -24,10 +24,12 @@ lint: $(STAMP)
 test: $(STAMP) lint
 	$(BIN)/pytest
 
-# grid-search benchmark against the peers; tables on stdout, JSON and plot in bench/results
+# benchmarks: grid search against the peers, then the potential field and cold start;
+# tables on stdout, JSON and plots in bench/results (figures in BENCHMARKS.md)
 bench: $(STAMP)
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python bench/grid_search.py
+	$(BIN)/python bench/fields.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache
