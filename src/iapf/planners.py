@@ -140,18 +140,22 @@ def plan(
         config = config.with_overrides(overrides)
     start, goal = np.array(scenario.start), np.array(scenario.goal)
     radius = scenario.robot.radius
-    invalid = None
+    resolution = config.grid_resolution if isinstance(config, IAPFConfig) else 0.1
+    status = None
+    shortest = float("inf")
     if scenario.world.clearance(start) <= radius:
-        invalid = Status.INVALID_START
+        status = Status.INVALID_START
     elif scenario.world.clearance(goal) <= radius:
-        invalid = Status.INVALID_GOAL
+        status = Status.INVALID_GOAL
+    else:
+        # checked before planning, for every method: is the goal reachable at all?
+        shortest = shortest_length(scenario.world, start, goal, radius, resolution)
+        if not np.isfinite(shortest):
+            status = Status.NO_PATH
     t0 = time.perf_counter()
-    if invalid is not None:
-        traj = Trajectory(invalid, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2)))
-    elif float(np.hypot(*(goal - start))) == 0.0:
-        traj = Trajectory(
-            Status.REACHED, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2))
-        )
+    if status is not None:
+        empty = np.empty((0, 2))
+        traj = Trajectory(status, start[None], empty, 0, (), None, empty)
     else:
         traj = planner.run(scenario, config)
     elapsed = time.perf_counter() - t0
@@ -161,7 +165,7 @@ def plan(
         path=traj.path,
         targets=traj.targets,
         trap_events=traj.trap_events,
-        metrics=_measure(scenario, traj, config, elapsed, invalid is None),
+        metrics=_measure(scenario, traj, shortest, elapsed),
         config=config,
         reference_path=traj.reference_path,
         forces=traj.forces,
@@ -169,18 +173,10 @@ def plan(
     )
 
 
-def _measure(
-    sc: Scenario, traj: Trajectory, cfg: APFConfig, elapsed: float, valid: bool
-) -> Metrics:
+def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) -> Metrics:
     path = traj.path
     radius = sc.robot.radius
-    resolution = cfg.grid_resolution if isinstance(cfg, IAPFConfig) else 0.1
     length = path_length(path)
-    shortest = (
-        shortest_length(sc.world, np.array(sc.start), np.array(sc.goal), radius, resolution)
-        if valid
-        else float("inf")
-    )
     s_sum, s_max = smoothness(path)
     return Metrics(
         steps=len(path) - 1,

@@ -280,8 +280,11 @@ def walk(
                 n += 1
                 code = COLLIDED
                 break
-            if _passes_within(x, y, nx_, ny_, gx, gy, m.tolerance):
-                # the robot stops at the goal on its way through the tolerance disc
+            if _passes_within(x, y, nx_, ny_, gx, gy, m.tolerance) and (
+                packed_segment_clearance(w, x, y, gx, gy, m.radius + 1e-9) > m.radius
+            ):
+                # the robot stops at the goal on its way through the tolerance disc (the
+                # straight move to the goal must be clear too: the step's end is not it)
                 x, y = gx, gy
                 path[n, 0] = x
                 path[n, 1] = y

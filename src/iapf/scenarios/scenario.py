@@ -60,6 +60,8 @@ class Scenario:
                 raise ScenarioError(
                     f"{label} ({p[0]}, {p[1]}) lies outside the map [{x0}, {x1}] x [{y0}, {y1}]"
                 )
+        if start == goal:
+            raise ScenarioError(f"start and goal are the same point ({start[0]}, {start[1]})")
         object.__setattr__(self, "start", start)
         object.__setattr__(self, "goal", goal)
         object.__setattr__(self, "planner", MappingProxyType(dict(self.planner)))
