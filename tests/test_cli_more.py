@@ -105,3 +105,12 @@ def test_progress_is_off_when_stderr_is_not_a_terminal():
 
     items = [1, 2, 3]
     assert _progress(items, 3, "x") is items  # pytest captures stderr: not a terminal
+
+
+def test_unwritable_output_is_one_line_and_exit_2(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code = main(["plan", "--scenario", "gnron", "--out", str(blocker / "sub" / "p.csv")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and err[0].startswith("iapf: error: ")
+    assert "Traceback" not in err[0]

@@ -38,6 +38,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except IapfError as exc:
         print(f"iapf: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as exc:  # a file that cannot be written or read: the path is the input
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"iapf: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("iapf: interrupted", file=sys.stderr)
         return 130
