@@ -77,7 +77,11 @@ def read_image_map(
     """
     path = Path(path)
     xy = _check_options(path, resolution, origin, threshold)
-    if not path.is_file():
+    try:
+        exists = path.is_file()
+    except OSError as exc:  # e.g. a name too long for the file system
+        raise MapError(f"{path}: cannot use image file: {exc}") from None
+    if not exists:
         raise MapError(f"{path}: image file does not exist")
     rgb, _alpha = read_channels(path)
     occupied = rgb.mean(axis=2) / 255.0 < threshold

@@ -9,6 +9,7 @@ column ``x`` is grid column ``x``.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,11 +17,20 @@ import numpy as np
 
 from ..errors import MapError
 from ..grid import OccupancyGrid
+from .limits import check_cells
 
 __all__ = ["read_map", "read_scen", "ScenEntry", "PASSABLE"]
 
 PASSABLE = frozenset(".GS")
 BLOCKED = frozenset("@OTW")
+# plain decimal integers: int() alone would also take "1_000", "+3" and non-ASCII digits
+_INTEGER = re.compile(r"-?[0-9]{1,18}")
+
+
+def _int(text: str) -> int:
+    if not _INTEGER.fullmatch(text):
+        raise ValueError(text)
+    return int(text)
 
 
 @dataclass(frozen=True)
@@ -57,7 +67,7 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
     path = Path(path)
     try:
         text = path.read_text(encoding="ascii")
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: NUL in the name
         raise MapError(f"{path}: cannot read MovingAI map: {exc}") from None
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     header: dict[str, str] = {}
@@ -75,11 +85,12 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
         if key not in header:
             raise MapError(f"{path}: header lacks '{key}'")
     try:
-        h, w = int(header["height"]), int(header["width"])
+        h, w = _int(header["height"]), _int(header["width"])
     except ValueError:
         raise MapError(f"{path}: height and width must be integers, got {header}") from None
     if h <= 0 or w <= 0:
         raise MapError(f"{path}: height and width must be > 0, got {h} x {w}")
+    check_cells(h, w, str(path))
     rows = lines[i + 1 : i + 1 + h]
     if len(rows) < h:
         raise MapError(f"{path}: expected {h} map rows, found {len(rows)}")
@@ -99,7 +110,7 @@ def read_scen(path: str | Path) -> list[ScenEntry]:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: NUL in the name
         raise MapError(f"{path}: cannot read MovingAI scenario: {exc}") from None
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     if not lines or not lines[0].strip().lower().startswith("version"):
@@ -112,8 +123,8 @@ def read_scen(path: str | Path) -> list[ScenEntry]:
         if len(f) < 9:
             raise MapError(f"{path}:{n}: expected 9 tab-separated fields, got {len(f)}")
         try:
-            bucket, width, height = int(f[0]), int(f[2]), int(f[3])
-            sx, sy, gx, gy = int(f[4]), int(f[5]), int(f[6]), int(f[7])
+            bucket, width, height = _int(f[0]), _int(f[2]), _int(f[3])
+            sx, sy, gx, gy = _int(f[4]), _int(f[5]), _int(f[6]), _int(f[7])
             opt = float(f[8])
         except ValueError:
             raise MapError(f"{path}:{n}: fields 1, 3-8 must be integers and 9 a number") from None

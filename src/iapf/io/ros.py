@@ -25,6 +25,7 @@ import io
 import math
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,6 +37,7 @@ from PIL import Image
 
 from ..errors import MapError, did_you_mean
 from ..grid import OccupancyGrid
+from . import limits
 
 __all__ = ["read_ros_map", "write_ros_map", "ros_cell_values", "MODES", "UNKNOWN_POLICIES"]
 
@@ -48,6 +50,8 @@ FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 # what map_saver writes, and the thresholds it writes beside them
 WRITE_OCCUPIED, WRITE_FREE = 0, 254
 WRITE_OCCUPIED_THRESH, WRITE_FREE_THRESH = 0.65, 0.196
+# what Pillow's decoders raise on a corrupt file (OSError covers UnidentifiedImageError)
+IMAGE_DECODER_ERRORS: tuple[type[Exception], ...] = (OSError, ValueError, EOFError, SyntaxError)
 
 
 @dataclass(frozen=True)
@@ -73,9 +77,18 @@ def _load_yaml(path: Path) -> dict[str, Any]:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise MapError(f"{path}: not valid YAML: {exc}") from None
+    except RecursionError:  # PyYAML composes nested collections recursively
+        raise MapError(f"{path}: not valid YAML: collections nested too deeply") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise MapError(f"{path}: not valid YAML: {exc}") from None
     if not isinstance(doc, dict):
         raise MapError(
             f"{path}: expected a mapping of keys (image, resolution, ...), got {type(doc).__name__}"
+        )
+    huge = limits.huge_integer_at(doc)
+    if huge is not None:
+        raise MapError(
+            f"{path}: key {huge!r}: integer beyond the 64-bit range (|n| <= {limits.MAX_INTEGER})"
         )
     allowed = REQUIRED_KEYS + OPTIONAL_KEYS
     for key in doc:
@@ -116,7 +129,13 @@ def _image_path(path: Path, value: Any) -> Path:
     image = Path(value)
     if not image.is_absolute():
         image = path.parent / image
-    if not image.is_file():
+    try:
+        exists = image.is_file()
+    except OSError as exc:  # e.g. a name too long for the file system
+        raise MapError(
+            f"{path}: key 'image': cannot use image file {str(image)!r}: {exc.strerror or exc}"
+        ) from None
+    if not exists:
         raise MapError(f"{path}: key 'image': image file {str(image)!r} does not exist")
     return image
 
@@ -162,19 +181,31 @@ def read_channels(
     ``alpha`` is None when the image has no alpha channel or transparency. 16-bit gray images
     are scaled to 0..255. ``context`` (e.g. ``"map.yaml: key 'image': "``) prefixes errors.
     """
+    where = f"{context}{image}"
     try:
-        with Image.open(image) as im:
+        with warnings.catch_warnings():
+            # our own limit (iapf.io.limits.MAX_CELLS) decides what is too large, below
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            im = Image.open(image)
+        with im:
+            width, height = im.size  # from the header; no pixel is decoded yet
+            limits.check_cells(height, width, where)
             im.load()
             if im.mode.startswith("I"):
                 gray = np.asarray(im, dtype=np.float64)
                 if gray.size and (gray.min() < 0 or gray.max() > 65535):
-                    raise MapError(f"{context}{image}: unsupported {im.mode} pixel values")
+                    raise MapError(f"{where}: unsupported {im.mode} pixel values")
                 return np.repeat((gray * (255.0 / 65535.0))[..., None], 3, axis=2), None
             has_alpha = "A" in im.getbands() or "a" in im.getbands() or "transparency" in im.info
             arr = np.asarray(im.convert("RGBA" if has_alpha else "RGB"), dtype=np.float64)
     except MapError:
         raise
-    except (OSError, ValueError, Image.DecompressionBombError) as exc:
+    except Image.DecompressionBombError as exc:
+        raise MapError(
+            f"{where}: {exc} (maps are limited to {limits.MAX_CELLS} cells, "
+            "iapf.io.limits.MAX_CELLS)"
+        ) from None
+    except IMAGE_DECODER_ERRORS as exc:
         raise MapError(f"{context}cannot read image {str(image)!r}: {exc}") from None
     if arr.ndim != 3 or arr.shape[0] < 1 or arr.shape[1] < 1:
         raise MapError(f"{context}image {str(image)!r} is empty")
