@@ -14,6 +14,7 @@ from ..gridworld import GridWorld
 from ..scenarios.scenario import Scenario
 from ..shapes import ShapeWorld
 from ..world import World
+from . import limits
 from .movingai import read_map
 
 __all__ = ["read_scenario", "scenario_from_dict", "scenario_to_toml"]
@@ -61,6 +62,11 @@ def _world(where: str, table: dict[str, Any], base: Path) -> World:
         return GridWorld(read_map(path, resolution=float(res)))
     if "size" not in table:
         raise ScenarioError(f"{where}: [world] needs size = [width, height] (or a map)")
+    for key in ("rectangles", "polygons"):
+        if not isinstance(table.get(key, []), list):
+            raise ScenarioError(
+                f"{where}: [world] {key} must be a list, got {type(table[key]).__name__}"
+            )
     return ShapeWorld(
         size=tuple(table["size"]) if isinstance(table["size"], list) else table["size"],
         rectangles=tuple(
@@ -128,6 +134,17 @@ def read_scenario(path: str | Path) -> Scenario:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:  # TOML is UTF-8 (TOML 1.0, "Spec")
+        raise ScenarioError(f"{path}: not valid TOML: not UTF-8 text: {exc}") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:  # tomllib parses nested arrays and tables recursively
+        raise ScenarioError(f"{path}: not valid TOML: arrays or tables nested too deeply") from None
+    huge = limits.huge_integer_at(data)
+    if huge is not None:  # TOML 1.0: integers are 64-bit, larger ones must be an error
+        raise ScenarioError(
+            f"{path}: key {huge!r}: integer beyond the 64-bit range (|n| <= {limits.MAX_INTEGER})"
+        )
     return scenario_from_dict(data, where=str(path), base=path.parent)
 
 
