@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint venv clean bench
+.PHONY: demo test lint venv clean bench fuzz
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,10 @@ bench: $(STAMP)
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python bench/grid_search.py
 	$(BIN)/python bench/fields.py
+
+# fuzzing the file readers: 2000 cases per test (make test runs 50)
+fuzz: $(STAMP)
+	IAPF_FUZZ_EXAMPLES=2000 $(BIN)/pytest tests/test_fuzz.py -q
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache
