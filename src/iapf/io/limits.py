@@ -11,7 +11,7 @@ from typing import Any
 
 from ..errors import MapError
 
-__all__ = ["MAX_CELLS", "MAX_INTEGER", "check_cells", "huge_integer_at"]
+__all__ = ["MAX_CELLS", "MAX_SHAPE_INDEX", "MAX_INTEGER", "check_cells", "huge_integer_at"]
 
 MAX_CELLS = 100_000_000
 """The largest map (rows x cols) a reader accepts; a 10,000 x 10,000 grid at 1 byte a cell."""
@@ -36,6 +36,11 @@ def check_cells(rows: int, cols: int, where: str) -> None:
             f"{where}: map of {rows} x {cols} cells exceeds the limit of {MAX_CELLS} cells "
             "(iapf.io.limits.MAX_CELLS)"
         )
+
+
+MAX_SHAPE_INDEX = 10_000_000
+"""The most entries a shape world's obstacle index may hold (a bucket of the floor, or a bucket
+an obstacle covers); building it takes about 50 bytes an entry, so the limit is near 0.5 GB."""
 
 
 MAX_INTEGER = 2**63 - 1

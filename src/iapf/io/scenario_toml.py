@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -9,10 +10,10 @@ from typing import Any
 import numpy as np
 
 from ..config import APFConfig, IAPFConfig, Robot
-from ..errors import IapfError, ScenarioError, did_you_mean
+from ..errors import IapfError, MapError, ScenarioError, did_you_mean
 from ..gridworld import GridWorld
 from ..scenarios.scenario import Scenario
-from ..shapes import ShapeWorld
+from ..shapes import BUCKET, ShapeWorld
 from ..world import World
 from . import limits
 from .movingai import read_map
@@ -47,6 +48,62 @@ def _table(where: str, data: dict[str, Any], key: str, required: bool) -> dict[s
     return value
 
 
+def _finite(value: Any) -> bool:
+    return not isinstance(value, bool) and isinstance(value, int | float) and math.isfinite(value)
+
+
+def _positive_number(value: Any) -> bool:
+    return _finite(value) and value > 0
+
+
+def _box(shape: Any) -> tuple[float, float, float, float] | None:
+    """The bounding box of a rectangle or polygon as written, or None if it is malformed."""
+    if not isinstance(shape, list) or not shape:
+        return None
+    if len(shape) == 4 and all(_finite(v) for v in shape):
+        return (shape[0], shape[1], shape[2], shape[3])
+    if all(isinstance(p, list) and len(p) == 2 and all(_finite(v) for v in p) for p in shape):
+        xs, ys = [p[0] for p in shape], [p[1] for p in shape]
+        return (min(xs), min(ys), max(xs), max(ys))
+    return None
+
+
+def _check_index_size(where: str, table: dict[str, Any]) -> None:
+    """Refuse a shape world whose obstacle index would exhaust memory, before building it.
+
+    The index has a bucket per ``BUCKET`` metres of the floor (plus a margin) and an entry per
+    bucket each obstacle's bounding box covers; malformed shapes are left to ShapeWorld.
+    """
+    size = table["size"]
+    if not (isinstance(size, list) and len(size) == 2 and all(_positive_number(v) for v in size)):
+        return  # ShapeWorld says what is wrong with it
+    w, h = float(size[0]), float(size[1])
+    cols, rows = math.ceil(w / BUCKET) + 2, math.ceil(h / BUCKET) + 2
+    try:
+        limits.check_cells(rows - 2, cols - 2, f"{where}: [world] size")
+    except MapError as exc:
+        raise ScenarioError(str(exc)) from None
+    entries = rows * cols
+    for key in ("rectangles", "polygons"):
+        shapes = table.get(key, [])
+        for shape in shapes if isinstance(shapes, list) else []:
+            box = _box(shape)
+            if box is None:
+                continue
+            x0, y0 = max(box[0], -BUCKET), max(box[1], -BUCKET)
+            x1, y1 = min(box[2], w + BUCKET), min(box[3], h + BUCKET)
+            if x1 >= x0 and y1 >= y0:
+                entries += (math.floor((x1 - x0) / BUCKET) + 2) * (
+                    math.floor((y1 - y0) / BUCKET) + 2
+                )
+    if entries > limits.MAX_SHAPE_INDEX:
+        raise ScenarioError(
+            f"{where}: [world] a floor of {w} x {h} m with these obstacles needs an index of "
+            f"{entries} buckets, over the limit of {limits.MAX_SHAPE_INDEX} "
+            "(iapf.io.limits.MAX_SHAPE_INDEX)"
+        )
+
+
 def _world(where: str, table: dict[str, Any], base: Path) -> World:
     if "map" in table:
         if "rectangles" in table or "polygons" in table:
@@ -57,11 +114,21 @@ def _world(where: str, table: dict[str, Any], base: Path) -> World:
                 f"{where}: unsupported map format {path.suffix!r} for {path.name} (supported: .map)"
             )
         res = table.get("resolution", 1.0)
-        if isinstance(res, bool) or not isinstance(res, int | float) or not res > 0:
-            raise ScenarioError(f"{where}: [world] resolution must be a number > 0, got {res!r}")
-        return GridWorld(read_map(path, resolution=float(res)))
+        if not _positive_number(res):
+            raise ScenarioError(
+                f"{where}: [world] resolution must be a finite number > 0, got {res!r}"
+            )
+        grid = read_map(path, resolution=float(res))
+        # the grid world rings the map with walls as wide as the map: keep that finite
+        if not math.isfinite(8.0 * max(grid.shape) * float(res)):
+            raise ScenarioError(
+                f"{where}: [world] resolution {res!r} makes the map's extent overflow "
+                f"({grid.shape[1]} x {grid.shape[0]} cells)"
+            )
+        return GridWorld(grid)
     if "size" not in table:
         raise ScenarioError(f"{where}: [world] needs size = [width, height] (or a map)")
+    _check_index_size(where, table)
     for key in ("rectangles", "polygons"):
         if not isinstance(table.get(key, []), list):
             raise ScenarioError(
