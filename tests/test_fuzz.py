@@ -26,7 +26,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from iapf.errors import IapfError, MapError
+from iapf.errors import IapfError, MapError, ScenarioError
 from iapf.io import limits
 from iapf.io.image import read_image_map
 from iapf.io.maps import read_any_map
@@ -550,3 +550,43 @@ def test_toml_nesting_is_an_own_error() -> None:
         f = d / "s.toml"
         f.write_text("x = " + "[" * 5000 + "]" * 5000 + "\n")
         _own_errors_only(lambda: read_scenario(f), str(f))
+
+
+@pytest.mark.parametrize(
+    ("world", "message"),
+    [
+        (
+            "size = [100000.0, 100000.0]",
+            r"\[world\] size: map of 100000 x 100000 cells .*MAX_CELLS",
+        ),
+        ('map = "t.map"\nresolution = 8.98846567431158e+307', r"resolution .* extent overflow"),
+        ("size = [10.0, 5.0]\nrectangles = 5", r"\[world\] rectangles must be a list, got int"),
+        (
+            "size = [2000.0, 2000.0]\nrectangles = [[0, 0, 2000, 2000], [0, 0, 2000, 2000]]",
+            r"index of 12024012 buckets, over the limit of 10000000 .*MAX_SHAPE_INDEX",
+        ),
+        ("size = [1" + "0" * 400 + ", 5]", r"key 'world.size\[0\]': integer beyond the 64-bit"),
+    ],
+)
+def test_scenario_world_that_would_overflow_or_exhaust_memory(world: str, message: str) -> None:
+    with _folder() as d:
+        (d / "t.map").write_text(MAP_TEXT)
+        f = d / "s.toml"
+        f.write_text(f"[world]\n{world}\n[task]\nstart = [0.5, 0.5]\ngoal = [1.5, 1]\n")
+        with pytest.raises(ScenarioError, match=message):
+            read_scenario(f)
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"origin": (float("nan"), 0.0)}, r"t.map: origin must be finite, got \(nan, 0.0\)"),
+        ({"resolution": float("nan")}, r"t.map: resolution must be a finite number > 0, got nan"),
+    ],
+)
+def test_read_any_map_options_name_the_file(options: dict[str, Any], message: str) -> None:
+    with _folder() as d:
+        f = d / "t.map"
+        f.write_text(MAP_TEXT)
+        with pytest.raises(MapError, match=message):
+            read_any_map(f, **options)

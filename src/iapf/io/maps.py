@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -73,4 +74,6 @@ def _pair(path: Path, origin: Sequence[float]) -> tuple[float, float]:
         x, y = (float(v) for v in origin)
     except (TypeError, ValueError):
         raise MapError(f"{path}: origin must be (x, y), got {origin!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise MapError(f"{path}: origin must be finite, got {(x, y)}")
     return (x, y)

@@ -9,6 +9,7 @@ column ``x`` is grid column ``x``.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,6 +66,13 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
     [[0, 1, 0], [0, 0, 0]]
     """
     path = Path(path)
+    if (
+        isinstance(resolution, bool)
+        or not isinstance(resolution, int | float)
+        or not math.isfinite(resolution)
+        or resolution <= 0
+    ):
+        raise MapError(f"{path}: resolution must be a finite number > 0, got {resolution!r}")
     try:
         text = path.read_text(encoding="ascii")
     except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: NUL in the name
