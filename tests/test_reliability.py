@@ -84,3 +84,8 @@ def test_same_input_same_bits(name):
         a, b = iapf.plan(sc, method), iapf.plan(sc, method)
         assert a.path.tobytes() == b.path.tobytes()
         assert a.metrics.path_length == b.metrics.path_length
+
+
+def test_grid_spanning_an_absurd_region_is_refused():
+    with pytest.raises(iapf.MapError, match="must lie within 1e15 m"):
+        iapf.OccupancyGrid(np.zeros((3, 3), bool), resolution=1e307)

@@ -54,6 +54,13 @@ class OccupancyGrid:
         ox, oy = (float(v) for v in self.origin)
         if not (np.isfinite(ox) and np.isfinite(oy)):
             raise MapError(f"origin must be finite, got {self.origin}")
+        # the map must span a finite region: 1e307 m cells would overflow its extent
+        far = (abs(ox) + occ.shape[1] * res, abs(oy) + occ.shape[0] * res)
+        if not (np.isfinite(far[0]) and np.isfinite(far[1]) and max(far) < 1e15):
+            raise MapError(
+                f"the map must lie within 1e15 m of (0, 0): resolution {res} x "
+                f"{occ.shape[1]} x {occ.shape[0]} cells from origin {(ox, oy)}"
+            )
         occ = np.ascontiguousarray(occ)
         occ.setflags(write=False)
         object.__setattr__(self, "occupied", occ)
