@@ -559,7 +559,10 @@ def test_toml_nesting_is_an_own_error() -> None:
             "size = [100000.0, 100000.0]",
             r"\[world\] size: map of 100000 x 100000 cells .*MAX_CELLS",
         ),
-        ('map = "t.map"\nresolution = 8.98846567431158e+307', r"resolution .* extent overflow"),
+        (
+            'map = "t.map"\nresolution = 8.98846567431158e+307',
+            r"t\.map: the map must lie within 1e15 m",
+        ),
         ("size = [10.0, 5.0]\nrectangles = 5", r"\[world\] rectangles must be a list, got int"),
         (
             "size = [2000.0, 2000.0]\nrectangles = [[0, 0, 2000, 2000], [0, 0, 2000, 2000]]",
@@ -573,7 +576,7 @@ def test_scenario_world_that_would_overflow_or_exhaust_memory(world: str, messag
         (d / "t.map").write_text(MAP_TEXT)
         f = d / "s.toml"
         f.write_text(f"[world]\n{world}\n[task]\nstart = [0.5, 0.5]\ngoal = [1.5, 1]\n")
-        with pytest.raises(ScenarioError, match=message):
+        with pytest.raises((ScenarioError, MapError), match=message):
             read_scenario(f)
 
 

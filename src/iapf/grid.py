@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import MapError
 
-__all__ = ["OccupancyGrid", "xy_to_rc", "rc_to_xy"]
+__all__ = ["OccupancyGrid", "xy_to_rc", "rc_to_xy", "grid_from_file"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,3 +134,13 @@ def rc_to_xy(
     x = origin[0] + (c[..., 1] + 0.5) * resolution
     y = origin[1] + (rows - 1 - c[..., 0] + 0.5) * resolution
     return np.stack([x, y], axis=-1)
+
+
+def grid_from_file(
+    where: object, occupied: NDArray[np.bool_], resolution: float, origin: tuple[float, float]
+) -> OccupancyGrid:
+    """An :class:`OccupancyGrid` read from ``where``: its errors name the file."""
+    try:
+        return OccupancyGrid(occupied, resolution=resolution, origin=origin)
+    except MapError as exc:
+        raise MapError(f"{where}: {exc}") from None

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import MapError
-from ..grid import OccupancyGrid
+from ..grid import OccupancyGrid, grid_from_file
 from .ros import read_channels
 
 __all__ = ["read_image_map", "IMAGE_SUFFIXES"]
@@ -85,4 +85,4 @@ def read_image_map(
         raise MapError(f"{path}: image file does not exist")
     rgb, _alpha = read_channels(path)
     occupied = rgb.mean(axis=2) / 255.0 < threshold
-    return OccupancyGrid(occupied, resolution=float(resolution), origin=xy)
+    return grid_from_file(path, occupied, float(resolution), xy)

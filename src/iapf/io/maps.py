@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import MapError
-from ..grid import OccupancyGrid
+from ..grid import OccupancyGrid, grid_from_file
 from .image import IMAGE_SUFFIXES, read_image_map
 from .movingai import read_map
 from .ros import read_ros_map
@@ -59,7 +59,7 @@ def read_any_map(
         grid = read_map(path, resolution=1.0 if resolution is None else resolution)
         if origin is None:
             return grid
-        return OccupancyGrid(grid.occupied, resolution=grid.resolution, origin=_pair(path, origin))
+        return grid_from_file(path, grid.occupied, grid.resolution, _pair(path, origin))
     if suffix in IMAGE_SUFFIXES:
         if resolution is None:
             raise MapError(f"{path}: an image map needs a resolution (metres per pixel)")

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MapError
-from ..grid import OccupancyGrid
+from ..grid import OccupancyGrid, grid_from_file
 from .limits import check_cells
 
 __all__ = ["read_map", "read_scen", "ScenEntry", "PASSABLE"]
@@ -110,7 +110,7 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
         if bad:
             raise MapError(f"{path}:{i + 2 + r}: unknown terrain characters {sorted(bad)}")
         occ[r] = [ch in BLOCKED for ch in row]
-    return OccupancyGrid(occ, resolution=resolution, origin=(0.0, 0.0))
+    return grid_from_file(path, occ, resolution, (0.0, 0.0))
 
 
 def read_scen(path: str | Path) -> list[ScenEntry]:

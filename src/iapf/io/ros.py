@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 from PIL import Image
 
 from ..errors import MapError, did_you_mean
-from ..grid import OccupancyGrid
+from ..grid import OccupancyGrid, grid_from_file
 from . import limits
 
 __all__ = ["read_ros_map", "write_ros_map", "ros_cell_values", "MODES", "UNKNOWN_POLICIES"]
@@ -296,7 +296,7 @@ def read_ros_map(yaml_path: str | Path, *, unknown: str = "occupied") -> Occupan
     occupied = values == OCCUPIED
     if unknown == "occupied":
         occupied |= values != FREE
-    return OccupancyGrid(occupied, resolution=meta.resolution, origin=meta.origin)
+    return grid_from_file(yaml_path, occupied, meta.resolution, meta.origin)
 
 
 # -- writing ------------------------------------------------------------------------------

@@ -118,14 +118,7 @@ def _world(where: str, table: dict[str, Any], base: Path) -> World:
             raise ScenarioError(
                 f"{where}: [world] resolution must be a finite number > 0, got {res!r}"
             )
-        grid = read_map(path, resolution=float(res))
-        # the grid world rings the map with walls as wide as the map: keep that finite
-        if not math.isfinite(8.0 * max(grid.shape) * float(res)):
-            raise ScenarioError(
-                f"{where}: [world] resolution {res!r} makes the map's extent overflow "
-                f"({grid.shape[1]} x {grid.shape[0]} cells)"
-            )
-        return GridWorld(grid)
+        return GridWorld(read_map(path, resolution=float(res)))
     if "size" not in table:
         raise ScenarioError(f"{where}: [world] needs size = [width, height] (or a map)")
     _check_index_size(where, table)
