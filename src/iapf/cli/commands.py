@@ -14,6 +14,7 @@ from ..errors import IapfError, ParameterError, ScenarioError
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario, builtin
+from .experiments import bench_run, bench_summarize, generate
 from .parser import EXIT_BAD_INPUT, _parser
 from .problem import _checked_plan, _progress, _scenario, _xy
 
@@ -23,7 +24,12 @@ CASES = ("gnron", "single-obstacle", "wall", "u-trap", "corridor")
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["bench"] and argv[1:2] and argv[1] not in ("run", "summarize", "-h", "--help"):
+        argv.insert(1, "run")  # iapf bench SUITE ... is iapf bench run SUITE ...
     args = _parser().parse_args(argv)
+    if args.command == "bench":
+        args.command = f"bench {args.bench_command}"
     commands = {
         "demo": _demo,
         "plan": _plan,
@@ -32,6 +38,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "field": _field,
         "animate": _animate,
         "export": _export,
+        "bench run": bench_run,
+        "bench summarize": bench_summarize,
+        "generate": generate,
     }
     try:
         return commands[args.command](args)

@@ -34,11 +34,85 @@ _EXAMPLES = {
         "iapf animate --scenario u-trap --out u.gif",
         "iapf animate --scenario indoor --method apf --out classic.mp4 --fps 20",
     ],
+    "bench": [
+        "iapf bench run builtin --methods apf,iapf",
+        "iapf bench run floors:seeds=0-99,pairs=2 --grid eta=4,8,16 rho0=1,2 --out results",
+        "iapf bench run 8room_000.map.scen --limit 200 --workers 2 --out rooms",
+        "iapf bench run builtin --seeds 0-9 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
+        "iapf bench summarize results",
+    ],
+    "generate": [
+        "iapf generate --out floors --seeds 0-99 --pairs 2",
+        "iapf generate --out rosfloors --seeds 0-9 --format ros --robot-radius 0.3",
+    ],
     "export": [
         "iapf export --scenario indoor --out indoor.yaml",
         "iapf export --scenario my_room.toml --resolution 0.05 --out room.yaml --image png",
     ],
 }
+
+
+def _bench_parser(sub: Any) -> None:
+    b = _command(sub, "bench", "experiments: suites x methods x parameter grids x seeds")
+    steps = b.add_subparsers(dest="bench_command", required=True, parser_class=_Parser)
+    r = steps.add_parser(
+        "run",
+        help="run a suite (resumes what --out already holds)",
+        description="Run every episode of the design that --out has no record "
+        "of; records are appended to records.csv and records.parquet/.",
+    )
+    r.add_argument(
+        "suites",
+        nargs="+",
+        metavar="SUITE",
+        help="builtin[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
+        "furniture=F], a MovingAI .map.scen, a scenario .toml or a folder of them "
+        "(with pairs.csv for maps)",
+    )
+    r.add_argument("--methods", default="apf,iapf", help=f"of {','.join(PLANNERS)} (apf,iapf)")
+    r.add_argument(
+        "--grid",
+        nargs="+",
+        default=[],
+        metavar="KEY=V1,V2",
+        help="parameter values to cross: eta=4,8,16 rho0=1,2 robot.radius=0.2,0.3",
+    )
+    r.add_argument("--seeds", default="0", help="seeds of the start/goal perturbation (0)")
+    r.add_argument(
+        "--perturb",
+        type=float,
+        default=0.0,
+        help="move start and goal up to this many metres, per seed (default 0)",
+    )
+    r.add_argument("--limit", type=int, help="at most N problems from each suite")
+    r.add_argument("--out", default="iapf-results", help="results folder (iapf-results)")
+    r.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="local worker processes (default: one per core; 0: in this process)",
+    )
+    r.add_argument("--scheduler", help="address of a Dask scheduler, tcp://HOST:PORT")
+    r.add_argument("--chunk", type=int, help="episodes per task (default: about 8 per worker)")
+    r.add_argument(
+        "--progress",
+        choices=("auto", "on", "off"),
+        default="auto",
+        help="progress bar with ETA on stderr (auto: when it is a terminal)",
+    )
+    r.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    s = steps.add_parser(
+        "summarize",
+        help="summarise records: rates and means with 95% CIs",
+        description="Print, per method and parameter set, the success and "
+        "collision rates, length ratio, smoothness, jitter and time with 95% "
+        "intervals; write figures and a self-contained HTML report.",
+    )
+    s.add_argument("results", help="a results folder, records.csv or a .parquet file")
+    s.add_argument("--out", help="folder for the report (default RESULTS/summary)")
+    s.add_argument("--by-suite", action="store_true", help="one row per suite as well")
+    s.add_argument("--no-report", action="store_true", help="print the table only")
+    s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -121,6 +195,32 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--method", default="iapf", choices=("iapf", "apf"))
     a.add_argument("--fps", type=int, default=15, help="frames per second (default 15)")
     a.add_argument("--out", default="run.gif", help="run.gif, or run.mp4 with ffmpeg")
+
+    _bench_parser(sub)
+    g = _command(sub, "generate", "write seeded random indoor floors as scenario files or ROS maps")
+    g.add_argument("--out", required=True, help="folder to write the floors into")
+    g.add_argument("--seeds", required=True, help="floor seeds: 0-99, 1,5,9 or 0-4,10")
+    g.add_argument("--pairs", type=int, default=1, help="start/goal pairs per floor (default 1)")
+    g.add_argument(
+        "--robot-radius",
+        type=float,
+        default=0.25,
+        help="pairs are reachable for this radius, metres (default 0.25)",
+    )
+    g.add_argument("--size", default="20x20", help="WIDTHxHEIGHT of a floor, metres (20x20)")
+    g.add_argument("--furniture", type=int, default=3, help="most pieces per room (default 3)")
+    g.add_argument(
+        "--format",
+        choices=("toml", "ros"),
+        default="toml",
+        help="scenario TOML files, or ROS maps with pairs.csv (default toml)",
+    )
+    g.add_argument(
+        "--resolution",
+        type=float,
+        default=0.05,
+        help="metres per cell of the ROS maps (default 0.05)",
+    )
 
     x = _command(sub, "export", "write a scenario's map as a ROS map_server map (YAML + image)")
     x.add_argument("--scenario", required=True, help="TOML file or built-in name")

@@ -12,7 +12,7 @@ from typing import IO, Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["atomic_write", "write_path_csv", "write_json"]
+__all__ = ["atomic_write", "write_text", "write_path_csv", "write_json", "json_safe"]
 
 
 def atomic_write(path: str | Path, write: Callable[[IO[str]], None]) -> Path:
@@ -33,6 +33,32 @@ def atomic_write(path: str | Path, write: Callable[[IO[str]], None]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_text(path: str | Path, text: str) -> Path:
+    """Write ``text`` atomically."""
+
+    def body(fh: IO[str]) -> None:
+        fh.write(text)
+
+    return atomic_write(path, body)
+
+
+def json_safe(data: Any) -> Any:
+    """``data`` with non-finite floats as None, for strict JSON.
+
+    Examples
+    --------
+    >>> json_safe({"a": [1.0, float("nan")], "b": float("inf")})
+    {'a': [1.0, None], 'b': None}
+    """
+    if isinstance(data, float):
+        return data if np.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: json_safe(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [json_safe(v) for v in data]
+    return data
 
 
 def write_path_csv(path: str | Path, xy: NDArray[np.float64]) -> Path:

@@ -309,7 +309,7 @@ def _furnish(
 # -- public ---------------------------------------------------------------------------------
 
 
-def _check_arguments(
+def check_floor_arguments(
     seed: int,
     size: tuple[float, float],
     robot_radius: float,
@@ -398,7 +398,7 @@ def floor_plan(
     >>> floor_plan(3) == plan
     True
     """
-    w, h = _check_arguments(seed, size, robot_radius, 1, furniture, 0.0)
+    w, h = check_floor_arguments(seed, size, robot_radius, 1, furniture, 0.0)
     return _build(np.random.default_rng(seed), (w, h), float(robot_radius), furniture)
 
 
@@ -515,7 +515,7 @@ def random_floor(
     >>> random_floor(7)[0].start == s.start
     True
     """
-    w, h = _check_arguments(seed, size, robot_radius, pairs, furniture, min_distance)
+    w, h = check_floor_arguments(seed, size, robot_radius, pairs, furniture, min_distance)
     radius = float(robot_radius)
     rng = np.random.default_rng(seed)
     plan = _build(rng, (w, h), radius, furniture)

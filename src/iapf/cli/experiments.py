@@ -1,0 +1,143 @@
+"""``iapf bench run``, ``iapf bench summarize`` and ``iapf generate``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import ParameterError
+from ..io.files import json_safe
+
+EXIT_OK, EXIT_INTERRUPTED = 0, 130
+
+
+def _progress_flag(args: argparse.Namespace) -> bool | None:
+    return {"auto": None, "on": True, "off": False}[args.progress]
+
+
+def bench_run(args: argparse.Namespace) -> int:
+    from ..experiments import Design, Interrupted, make_executor, parse_grid, run_experiment
+    from ..experiments.suites import parse_int_list
+
+    design = Design(
+        suites=tuple(args.suites),
+        methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()),
+        grid=parse_grid(args.grid),
+        seeds=tuple(parse_int_list(args.seeds, "--seeds")),
+        perturb=args.perturb,
+        limit=args.limit,
+    )
+    executor = make_executor(args.workers, args.scheduler, args.chunk)
+
+    def notify(msg: str) -> None:
+        print(f"iapf: {msg}", file=sys.stderr)
+
+    try:
+        report = run_experiment(
+            design, args.out, executor, notify=notify, progress=_progress_flag(args)
+        )
+    except Interrupted as stop:
+        r = stop.report
+        print(
+            f"iapf: interrupted: {r.already + r.recorded} of {r.total} episodes are recorded in "
+            f"{r.folder}; run the same command to resume",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    finally:
+        executor.close()
+    if args.json:
+        print(json.dumps(json_safe(report.as_dict())))
+    else:
+        statuses = ", ".join(f"{n} {s}" for s, n in sorted(report.statuses.items()))
+        resumed = f" ({report.already} were recorded before)" if report.already else ""
+        where = {
+            "in-process": "in this process",
+            "local processes": f"on {report.workers} local worker processes",
+            "dask": f"on {report.workers} Dask worker threads",
+        }[report.executor]
+        rate = (
+            f" in {report.seconds:.1f} s, {report.episodes_per_second:.1f} episodes/s {where}"
+            if report.recorded
+            else ""
+        )
+        print(
+            f"recorded {report.recorded} of {report.total} episodes{resumed}{rate}"
+            + (f": {statuses}" if statuses else "")
+        )
+        print(f"records: {Path(args.out) / 'records.csv'} and {Path(args.out) / 'records.parquet'}")
+        print(f"summary: iapf bench summarize {args.out}")
+    return EXIT_OK
+
+
+def bench_summarize(args: argparse.Namespace) -> int:
+    from ..experiments import load_records
+    from ..experiments.report import write_report
+    from ..experiments.summary import format_table, summarize
+
+    table = load_records(args.results)
+    groups = summarize(table, by_suite=args.by_suite)
+    src = Path(args.results)
+    out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
+    paths = {} if args.no_report else write_report(table, groups, out, str(src))
+    if args.json:
+        print(
+            json.dumps(
+                json_safe(
+                    {
+                        "records": table.num_rows,
+                        "groups": [g.as_dict() for g in groups],
+                        "files": {k: str(v) for k, v in paths.items()},
+                    }
+                )
+            )
+        )
+    else:
+        print(f"{table.num_rows} records of {args.results}; 95% intervals in brackets")
+        print(format_table(groups))
+        if paths:
+            print(f"report: {paths['html']} (figures and tables: {out})")
+    return EXIT_OK
+
+
+def generate(args: argparse.Namespace) -> int:
+    from ..experiments.floors import write_floors
+    from ..experiments.suites import parse_int_list
+    from .problem import _progress
+
+    seeds = parse_int_list(args.seeds, "--seeds")
+    try:
+        w, _, h = args.size.lower().partition("x")
+        size = (float(w), float(h or w))
+    except ValueError:
+        raise ParameterError(f"--size must be WIDTHxHEIGHT in metres, got {args.size!r}") from None
+    bar: Any = _progress(iter(()), len(seeds), "floors")
+    update = getattr(bar, "update", None)
+    try:
+        files = write_floors(
+            args.out,
+            seeds,
+            pairs=args.pairs,
+            robot_radius=args.robot_radius,
+            size=size,
+            furniture=args.furniture,
+            layout=args.format,
+            resolution=args.resolution,
+            progress=update,
+        )
+    finally:
+        if hasattr(bar, "close"):
+            bar.close()
+    if args.json:
+        print(
+            json.dumps({"folder": args.out, "floors": len(seeds), "files": [str(f) for f in files]})
+        )
+    else:
+        print(
+            f"wrote {len(seeds)} floors x {args.pairs} pairs to {args.out} ({len(files)} files); "
+            f"run them with: iapf bench run {args.out}"
+        )
+    return EXIT_OK

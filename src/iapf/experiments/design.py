@@ -1,0 +1,224 @@
+"""An experiment's design: suites x methods x parameter grid x seeds, as a list of episodes.
+
+One episode is one planning run: a problem, a method, the parameter values it takes from
+the grid, and a seed. Seeds perturb the start and the goal (uniformly within ``perturb``
+metres, resampled until both lie on the free floor); the planners themselves are
+deterministic, so with ``perturb = 0`` there is one seed. A grid parameter that a method
+does not have (``global_planner`` for the classic APF) is not crossed with it: that method
+runs once per combination of the parameters it does have.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import tomllib
+import zlib
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from ..config import APFConfig, IAPFConfig, Robot
+from ..errors import ParameterError, did_you_mean
+from ..planners import PLANNERS, default_config
+from ..scenarios import Scenario
+from .suites import Problem, parse_suite
+
+__all__ = ["Design", "Episode", "parse_grid", "perturbed"]
+
+ROBOT_PREFIX = "robot."
+PERTURB_TRIES = 100
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One run of the design; ``index`` is its place in :meth:`Design.episodes`."""
+
+    index: int
+    problem: Problem
+    method: str
+    params: tuple[tuple[str, Any], ...]
+    seed: int
+    perturb: float = 0.0
+
+    @property
+    def params_text(self) -> str:
+        """The parameters as ``key=value`` pairs joined by ``;`` (empty for the defaults)."""
+        return ";".join(f"{k}={v}" for k, v in self.params)
+
+    @property
+    def key(self) -> tuple[str, str, str, str, int]:
+        """What identifies the episode's record: suite, scenario, method, params, seed."""
+        return (self.problem.suite, self.problem.name, self.method, self.params_text, self.seed)
+
+    def scenario(self) -> Scenario:
+        """The problem's scenario with the robot parameters and the seed's perturbation."""
+        sc = self.problem.scenario()
+        robot = {k.removeprefix(ROBOT_PREFIX): v for k, v in self.params if k.startswith("robot.")}
+        if robot:
+            sc = replace(sc, robot=sc.robot.with_overrides(robot))
+        if self.perturb > 0:
+            sc = perturbed(sc, self.seed, self.perturb, self.problem.name)
+        return sc
+
+    def planner_params(self) -> dict[str, Any]:
+        return {k: v for k, v in self.params if not k.startswith(ROBOT_PREFIX)}
+
+
+def _grid_value(key: str, text: str) -> Any:
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text  # a bare word: a string (targets=on-trap)
+
+
+def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
+    """``["eta=4,8,16", "rho0=1,2"]`` as ``{"eta": [4, 8, 16], "rho0": [1, 2]}``.
+
+    Keys are planner parameters of any method, or ``robot.radius`` / ``robot.step``;
+    values are TOML (numbers, ``true``, bare words as strings).
+
+    Examples
+    --------
+    >>> parse_grid(["eta=4,8", "targets=global,on-trap"])
+    {'eta': [4, 8], 'targets': ['global', 'on-trap']}
+    >>> parse_grid(["etta=4"])
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --grid: unknown parameter 'etta' (did you mean 'eta'?)
+    """
+    known = set(IAPFConfig.field_names()) | set(APFConfig.field_names())
+    known |= {ROBOT_PREFIX + k for k in Robot.field_names()}
+    grid: dict[str, list[Any]] = {}
+    for item in items:
+        key, eq, text = item.partition("=")
+        key = key.strip()
+        if not eq or not key or not text.strip():
+            raise ParameterError(f"--grid needs KEY=V1,V2,..., got {item!r}")
+        if key not in known:
+            raise ParameterError(f"--grid: unknown parameter {key!r}{did_you_mean(key, known)}")
+        if key in grid:
+            raise ParameterError(f"--grid: {key} is given twice")
+        values = [_grid_value(key, v.strip()) for v in text.split(",")]
+        if len({repr(v) for v in values}) != len(values):
+            raise ParameterError(f"--grid: {key} lists a value twice: {text}")
+        grid[key] = values
+    return grid
+
+
+def _applies(method: str, key: str) -> bool:
+    return key.startswith(ROBOT_PREFIX) or key in PLANNERS[method].config_type.field_names()
+
+
+@dataclass(frozen=True)
+class Design:
+    """What to run: suites x methods x grid x seeds. ``limit`` caps the problems per suite."""
+
+    suites: tuple[str, ...]
+    methods: tuple[str, ...] = ("apf", "iapf")
+    grid: dict[str, list[Any]] = field(default_factory=dict)
+    seeds: tuple[int, ...] = (0,)
+    perturb: float = 0.0
+    limit: int | None = None
+
+    def __post_init__(self) -> None:
+        if not self.suites:
+            raise ParameterError("name at least one suite")
+        for m in self.methods:
+            if m not in PLANNERS:
+                raise ParameterError(
+                    f"--methods: unknown method {m!r}{did_you_mean(m, PLANNERS)}; "
+                    f"methods are {', '.join(PLANNERS)}"
+                )
+        if len(set(self.methods)) != len(self.methods):
+            raise ParameterError(f"--methods: a method is named twice in {','.join(self.methods)}")
+        if not (math.isfinite(self.perturb) and self.perturb >= 0):
+            raise ParameterError(f"--perturb must be a distance >= 0 in metres, got {self.perturb}")
+        if len(self.seeds) > 1 and self.perturb == 0:
+            raise ParameterError(
+                "several --seeds need --perturb > 0: the planners are deterministic, so "
+                "without a perturbation every seed would repeat the same episode"
+            )
+        if self.limit is not None and self.limit < 1:
+            raise ParameterError(f"--limit must be >= 1, got {self.limit}")
+        for key in self.grid:
+            if not any(_applies(m, key) for m in self.methods):
+                raise ParameterError(
+                    f"--grid: no method of {','.join(self.methods)} has parameter {key!r}"
+                )
+        for m in self.methods:  # every value is checked before the first episode runs
+            for params in self.param_sets(m):
+                planner = {k: v for k, v in params if not k.startswith(ROBOT_PREFIX)}
+                robot = {k.removeprefix(ROBOT_PREFIX): v for k, v in params if k not in planner}
+                try:
+                    default_config(m, planner)
+                    Robot().with_overrides(robot)
+                except ParameterError as exc:
+                    raise ParameterError(f"--grid: {exc}") from None
+
+    def param_sets(self, method: str) -> list[tuple[tuple[str, Any], ...]]:
+        """The grid's combinations of the parameters ``method`` has, in grid order."""
+        keys = [k for k in self.grid if _applies(method, k)]
+        return [
+            tuple(zip(keys, values, strict=True))
+            for values in itertools.product(*(self.grid[k] for k in keys))
+        ]
+
+    def problems(self) -> list[Problem]:
+        out: list[Problem] = []
+        for spec in self.suites:
+            problems = parse_suite(spec)
+            out.extend(problems[: self.limit] if self.limit else problems)
+        keys = [(p.suite, p.name) for p in out]
+        if len(set(keys)) != len(keys):
+            raise ParameterError("a suite is named twice")
+        return out
+
+    def episodes(self) -> list[Episode]:
+        """Every episode, problem by problem (so that a worker reuses a map or floor)."""
+        sets = {m: self.param_sets(m) for m in self.methods}
+        out: list[Episode] = []
+        for problem in self.problems():
+            for m in self.methods:
+                for params in sets[m]:
+                    for seed in self.seeds:
+                        out.append(Episode(len(out), problem, m, params, seed, self.perturb))
+        return out
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "suites": list(self.suites),
+            "methods": list(self.methods),
+            "grid": self.grid,
+            "seeds": list(self.seeds),
+            "perturb": self.perturb,
+            "limit": self.limit,
+        }
+
+
+def perturbed(sc: Scenario, seed: int, radius: float, name: str) -> Scenario:
+    """``sc`` with start and goal moved uniformly within ``radius`` metres, on the free floor.
+
+    The draw depends only on ``seed`` and ``name``. Each point is redrawn up to
+    ``PERTURB_TRIES`` times until it lies inside the map and clear of obstacles by the robot
+    radius; when no draw does, the point stays where it was.
+    """
+    rng = np.random.default_rng([seed, zlib.crc32(name.encode())])
+    x0, y0, x1, y1 = sc.world.bounds
+    points = []
+    for p in (sc.start, sc.goal):
+        chosen = p
+        for _ in range(PERTURB_TRIES):
+            r = radius * math.sqrt(rng.random())
+            a = 2 * math.pi * rng.random()
+            q = (p[0] + r * math.cos(a), p[1] + r * math.sin(a))
+            inside = x0 <= q[0] <= x1 and y0 <= q[1] <= y1
+            if inside and sc.world.clearance(np.array(q)) > sc.robot.radius:
+                chosen = q
+                break
+        points.append(chosen)
+    if points[0] == points[1]:
+        return sc
+    return replace(sc, start=points[0], goal=points[1])

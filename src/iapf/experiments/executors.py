@@ -1,0 +1,254 @@
+"""Where episodes run: in this process, in local worker processes, or on a Dask cluster.
+
+Every executor takes the episodes in chunks of consecutive episodes (so that a worker
+reuses the map or floor it built for the previous one) and yields lists of records as the
+chunks complete, in whatever order they complete. When a worker process dies, the
+episodes it may have been running are run again, one at a time, so that an episode that
+kills its worker every time is found and recorded with status ``error`` while the rest of
+the run goes on.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing as mp
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Protocol
+
+from ..errors import IapfError, ParameterError
+from .design import Episode
+from .worker import error_record, init_worker, run_episodes
+
+__all__ = ["Executor", "InProcess", "LocalProcesses", "DaskCluster", "chunked", "make_executor"]
+
+Notify = Callable[[str], None]
+Records = list[dict[str, Any]]
+MAX_ALONE_DEATHS = 2
+MAX_BREAKS = 6  # pool breaks in a row with no chunk completed: the workers cannot run
+DIED = "the worker process died while running this episode, every time it was tried"
+
+
+def chunked(episodes: Sequence[Episode], size: int) -> list[list[Episode]]:
+    return [list(episodes[i : i + size]) for i in range(0, len(episodes), size)]
+
+
+def auto_chunk(n: int, workers: int) -> int:
+    """About eight chunks per worker, 1 to 32 episodes each."""
+    return max(1, min(32, math.ceil(n / (8 * max(workers, 1)))))
+
+
+class Executor(Protocol):
+    name: str
+    workers: int
+
+    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]: ...
+
+    def close(self) -> None: ...
+
+
+class InProcess:
+    """Episodes run one after the other in this process (``--workers 0``)."""
+
+    name = "in-process"
+    workers = 1
+
+    def __init__(self, chunk: int | None = None) -> None:
+        self.chunk = chunk
+
+    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
+        for c in chunked(episodes, self.chunk or 1):
+            yield run_episodes(c)
+
+    def close(self) -> None:
+        pass
+
+
+class LocalProcesses:
+    """A pool of ``workers`` local processes (started by a fork server)."""
+
+    name = "local processes"
+
+    def __init__(self, workers: int, chunk: int | None = None) -> None:
+        self.workers = workers
+        self.chunk = chunk
+        self._pool: ProcessPoolExecutor | None = None
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        ctx = mp.get_context("forkserver")
+        ctx.set_forkserver_preload(["iapf.experiments.worker", "iapf.planners"])
+        return ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=init_worker)
+
+    def _dead_workers(self) -> str:
+        procs = getattr(self._pool, "_processes", None) or {}
+        dead = []
+        for pid, p in list(procs.items()):
+            code = p.exitcode
+            if code is not None and code != 0:
+                dead.append(f"{pid} ({f'signal {-code}' if code < 0 else f'exit code {code}'})")
+        return f" (process {', '.join(dead)})" if dead else ""
+
+    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
+        queue = deque(chunked(episodes, self.chunk or auto_chunk(len(episodes), self.workers)))
+        suspects: deque[Episode] = deque()
+        alone_deaths: dict[int, int] = {}  # episode index -> deaths while it ran by itself
+        inflight: dict[Future[Records], list[Episode]] = {}
+        breaks = 0  # pool breaks since the last chunk that completed
+        self._pool = self._new_pool()
+        while queue or suspects or inflight:
+            alone = bool(suspects)
+            if alone:  # after a death: one episode at a time, by itself, until all are cleared
+                ep = suspects.popleft()
+                inflight[self._pool.submit(run_episodes, [ep])] = [ep]
+            else:
+                while queue and len(inflight) < 2 * self.workers:
+                    c = queue.popleft()
+                    inflight[self._pool.submit(run_episodes, c)] = c
+            done, _ = wait(inflight, return_when=FIRST_COMPLETED)
+            lost: list[list[Episode]] = []
+            for f in done:
+                c = inflight.pop(f)
+                try:
+                    rows = f.result()
+                    breaks = 0
+                    yield rows
+                except BrokenProcessPool:
+                    lost.append(c)
+                except Exception as exc:  # the chunk could not be sent or returned
+                    yield [error_record(ep, f"{type(exc).__name__}: {exc}") for ep in c]
+            if not lost:
+                continue
+            lost.extend(inflight.values())
+            inflight.clear()
+            who = self._dead_workers()
+            breaks += 1
+            if breaks >= MAX_BREAKS:
+                raise IapfError(
+                    f"worker processes died{who} {breaks} times in a row without finishing an "
+                    "episode; stopping (the records so far are kept: run again to resume)"
+                )
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = self._new_pool()
+            eps = [ep for c in lost for ep in c]
+            if alone:
+                ep = eps[0]
+                alone_deaths[ep.index] = alone_deaths.get(ep.index, 0) + 1
+                if alone_deaths[ep.index] >= MAX_ALONE_DEATHS:
+                    notify(
+                        f"a worker process died{who} running episode {_name(ep)} by itself "
+                        f"{MAX_ALONE_DEATHS} times; recorded as an error, the run goes on"
+                    )
+                    yield [error_record(ep, DIED)]
+                else:
+                    notify(
+                        f"a worker process died{who} running episode {_name(ep)}; it runs once more"
+                    )
+                    suspects.appendleft(ep)
+            else:
+                notify(
+                    f"a worker process died{who} while {len(eps)} episodes were running; "
+                    "they run again one at a time and the run goes on"
+                )
+                suspects.extend(eps)
+        self.close()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            for p in list((getattr(self._pool, "_processes", None) or {}).values()):
+                if p.is_alive():
+                    p.terminate()
+            self._pool = None
+
+
+def _name(ep: Episode) -> str:
+    return (
+        f"{ep.index} ({ep.problem.name}, {ep.method}{', ' + ep.params_text if ep.params else ''})"
+    )
+
+
+class DaskCluster:
+    """The chunks as tasks of a Dask distributed cluster at ``address`` (``tcp://HOST:PORT``).
+
+    The workers need iapf installed and the suite's map files at the same paths.
+    """
+
+    name = "dask"
+
+    def __init__(self, address: str, chunk: int | None = None) -> None:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ParameterError(
+                "--scheduler needs Dask distributed: pip install 'iapf[dask]'"
+            ) from None
+        try:
+            self.client = Client(address, timeout="10s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ParameterError(
+                f"--scheduler: cannot reach a Dask scheduler at {address}: {exc}"
+            ) from None
+        self.address = address
+        self.chunk = chunk
+        self.workers = max(1, sum(w.get("nthreads", 1) for w in self._workers().values()))
+
+    def _workers(self) -> dict[str, Any]:
+        return dict(self.client.scheduler_info().get("workers", {}))
+
+    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
+        from distributed import as_completed
+        from distributed.client import FutureCancelledError
+        from distributed.scheduler import KilledWorker
+
+        chunks = chunked(episodes, self.chunk or auto_chunk(len(episodes), self.workers))
+        tasks = {self.client.submit(run_episodes, c, pure=False): c for c in chunks}
+        known = set(self._workers())
+        pending = as_completed(list(tasks))
+        for f in pending:
+            c = tasks.pop(f)
+            now = set(self._workers())
+            for w in sorted(known - now):
+                notify(f"Dask worker {w} left the cluster; the scheduler runs its tasks elsewhere")
+            known = now
+            try:
+                yield f.result()
+            except (KilledWorker, FutureCancelledError) as exc:
+                if len(c) > 1:  # find the culprit: run the chunk's episodes one by one
+                    notify(
+                        f"Dask workers died running {len(c)} episodes ({exc}); "
+                        "they run again one at a time and the run goes on"
+                    )
+                    for ep in c:
+                        g = self.client.submit(run_episodes, [ep], pure=False)
+                        tasks[g] = [ep]
+                        pending.add(g)
+                else:
+                    notify(
+                        f"Dask workers died running episode {_name(c[0])}; "
+                        "recorded as an error, the run goes on"
+                    )
+                    yield [error_record(c[0], f"{DIED} ({exc})")]
+            except Exception as exc:
+                yield [error_record(ep, f"{type(exc).__name__}: {exc}") for ep in c]
+
+    def close(self) -> None:
+        self.client.close()
+
+
+def make_executor(workers: int | None, scheduler: str | None, chunk: int | None) -> Executor:
+    """The executor the command line asks for: Dask with ``scheduler``, else local."""
+    if chunk is not None and chunk < 1:
+        raise ParameterError(f"--chunk must be >= 1, got {chunk}")
+    if scheduler:
+        if workers is not None:
+            raise ParameterError(
+                "--workers and --scheduler exclude each other: the cluster has its own workers"
+            )
+        return DaskCluster(scheduler, chunk)
+    if workers is None:
+        workers = max(1, mp.cpu_count())
+    if workers < 0:
+        raise ParameterError(f"--workers must be >= 0, got {workers}")
+    return InProcess(chunk) if workers == 0 else LocalProcesses(workers, chunk)

@@ -1,0 +1,270 @@
+"""Records: one flat row per episode, appended to a CSV journal and to Parquet parts.
+
+The CSV file is the journal: each row is written whole and flushed as soon as its
+episode completes, so a killed run loses nothing that was recorded. Parquet cannot be
+appended to, so the rows also go, in batches, to numbered part files of a Parquet
+dataset folder, each written to a temporary name and renamed. Opening a store recovers
+from any interruption: a last CSV line cut short is dropped (its episode runs again),
+temporary part files are removed, and rows the CSV holds but the parts do not are written
+as a new part. The two therefore always hold the same rows, each once.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import time
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.csv as pa_csv
+import pyarrow.parquet as pq
+
+from ..errors import IapfError
+
+__all__ = [
+    "RecordStore",
+    "schema_for",
+    "load_records",
+    "KEY",
+    "VOLATILE",
+    "MEASURES",
+    "CSV_NAME",
+    "PARQUET_NAME",
+]
+
+CSV_NAME = "records.csv"
+PARQUET_NAME = "records.parquet"
+PART_ROWS = 2000  # rows per Parquet part at most ...
+PART_SECONDS = 10.0  # ... or written at least this often while rows arrive
+
+KEY = ("suite", "scenario", "method", "params", "seed")
+MEASURES: tuple[tuple[str, pa.DataType], ...] = (
+    ("steps", pa.int64()),
+    ("path_length", pa.float64()),
+    ("shortest_length", pa.float64()),
+    ("length_ratio", pa.float64()),
+    ("smoothness_sum", pa.float64()),
+    ("smoothness_max", pa.float64()),
+    ("jitter", pa.int64()),
+    ("min_clearance", pa.float64()),
+    ("trap_count", pa.int64()),
+    ("targets_used", pa.int64()),
+)
+_HEAD: tuple[tuple[str, pa.DataType], ...] = (
+    ("episode", pa.int64()),
+    ("suite", pa.string()),
+    ("scenario", pa.string()),
+    ("method", pa.string()),
+    ("params", pa.string()),
+    ("seed", pa.int64()),
+)
+_TAIL: tuple[tuple[str, pa.DataType], ...] = (
+    ("status", pa.string()),
+    ("error", pa.string()),
+    *MEASURES,
+    ("start_x", pa.float64()),
+    ("start_y", pa.float64()),
+    ("goal_x", pa.float64()),
+    ("goal_y", pa.float64()),
+    ("robot_radius", pa.float64()),
+    ("planning_time", pa.float64()),
+    ("episode_time", pa.float64()),
+    ("version", pa.string()),
+    ("git_revision", pa.string()),
+    ("host", pa.string()),
+    ("worker", pa.string()),
+)
+VOLATILE = ("planning_time", "episode_time", "host", "worker")
+"""Columns that depend on where and when an episode ran; every other column is the same
+whatever the executor and the worker count."""
+
+
+def _value_type(key: str, values: Sequence[Any]) -> pa.DataType:
+    if all(isinstance(v, bool) for v in values):
+        return pa.bool_()
+    if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+        return pa.int64()
+    if all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
+        return pa.float64()
+    if all(isinstance(v, str) for v in values):
+        return pa.string()
+    raise IapfError(f"--grid: the values of {key} mix types: {list(values)}")
+
+
+def schema_for(grid: dict[str, list[Any]]) -> pa.Schema:
+    """The record schema of an experiment with this parameter grid: one ``param.KEY``
+    column per grid parameter, between the key columns and the outcome."""
+    params = [(f"param.{k}", _value_type(k, v)) for k, v in grid.items()]
+    return pa.schema([*_HEAD, *params, *_TAIL])
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else str(value)  # nan, inf, -inf
+    return str(value).replace("\r", " ").replace("\n", " ")
+
+
+def _read_csv(path: Path, schema: pa.Schema) -> pa.Table:
+    opts = pa_csv.ConvertOptions(
+        column_types=schema, null_values=[""], strings_can_be_null=True, include_columns=None
+    )
+    try:
+        table = pa_csv.read_csv(path, convert_options=opts)
+    except (pa.ArrowInvalid, OSError) as exc:
+        raise IapfError(f"{path}: not a records file of this experiment: {exc}") from None
+    if table.schema.names != schema.names:
+        raise IapfError(
+            f"{path}: its columns are not those of this experiment "
+            f"(expected {len(schema.names)} columns starting {schema.names[:6]})"
+        )
+    return table.cast(schema)
+
+
+def _keys(table: pa.Table) -> list[tuple[Any, ...]]:
+    cols = [table.column(k).to_pylist() for k in KEY]
+    return list(zip(*cols, strict=True))
+
+
+class RecordStore:
+    """The records of one experiment in ``folder``: ``records.csv`` and ``records.parquet/``.
+
+    Use as a context manager; :attr:`done` holds the keys already recorded when it opened.
+    """
+
+    def __init__(self, folder: str | Path, schema: pa.Schema) -> None:
+        self.folder = Path(folder)
+        self.schema = schema
+        self.csv_path = self.folder / CSV_NAME
+        self.parts = self.folder / PARQUET_NAME
+        self.done: set[tuple[Any, ...]] = set()
+        self._pending: list[dict[str, Any]] = []
+        self._last_part = time.monotonic()
+        self._fh: io.TextIOWrapper | None = None
+        self._writer: Any = None
+
+    # -- opening and recovery -------------------------------------------------------------
+
+    def __enter__(self) -> RecordStore:
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.parts.mkdir(exist_ok=True)
+        for tmp in self.parts.glob("*.tmp"):
+            tmp.unlink()
+        fresh = not self.csv_path.exists() or self.csv_path.stat().st_size == 0
+        if fresh:
+            with open(self.csv_path, "w", newline="", encoding="utf-8") as fh:
+                csv.writer(fh).writerow(self.schema.names)
+        else:
+            self._drop_cut_line()
+        table = _read_csv(self.csv_path, self.schema)
+        self.done = set(_keys(table))
+        if len(self.done) != table.num_rows:
+            raise IapfError(f"{self.csv_path}: an episode is recorded twice")
+        self._complete_parts(table)
+        self._fh = open(self.csv_path, "a", newline="", encoding="utf-8")  # noqa: SIM115
+        self._writer = csv.writer(self._fh)
+        return self
+
+    def _drop_cut_line(self) -> None:
+        """Truncate a last line that a kill cut short (no newline at its end)."""
+        with open(self.csv_path, "rb+") as fh:
+            data = fh.read()
+            if data.endswith(b"\n"):
+                return
+            fh.truncate(data.rfind(b"\n") + 1)
+
+    def _part_files(self) -> list[Path]:
+        return sorted(self.parts.glob("part-*.parquet"))
+
+    def _complete_parts(self, table: pa.Table) -> None:
+        """Write the rows of the journal that no Parquet part holds yet."""
+        files = self._part_files()
+        in_parts: set[tuple[Any, ...]] = set()
+        for f in files:
+            in_parts.update(_keys(pq.read_table(f, columns=list(KEY))))
+        extra = in_parts - self.done
+        if extra:
+            raise IapfError(
+                f"{self.parts}: holds {len(extra)} records that {self.csv_path.name} does not; "
+                "the folder was edited by hand"
+            )
+        missing = [i for i, k in enumerate(_keys(table)) if k not in in_parts]
+        if missing:
+            self._write_part(table.take(pa.array(missing, pa.int64())))
+
+    def _write_part(self, table: pa.Table) -> None:
+        files = self._part_files()
+        n = int(files[-1].stem.split("-")[1]) + 1 if files else 0
+        final = self.parts / f"part-{n:06d}.parquet"
+        tmp = final.with_suffix(".tmp")
+        pq.write_table(table, tmp)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, final)
+
+    # -- appending --------------------------------------------------------------------------
+
+    def append(self, rows: Iterable[dict[str, Any]]) -> None:
+        """Write ``rows`` to the journal at once, and to a Parquet part when one is due."""
+        assert self._writer is not None and self._fh is not None, "use RecordStore in a with"
+        names = self.schema.names
+        for row in rows:
+            key = tuple(row[k] for k in KEY)
+            if key in self.done:
+                raise IapfError(f"episode {key} is recorded twice")
+            self.done.add(key)
+            self._writer.writerow([_cell(row.get(n)) for n in names])
+            self._pending.append(row)
+        self._fh.flush()
+        due = time.monotonic() - self._last_part >= PART_SECONDS
+        if len(self._pending) >= PART_ROWS or (self._pending and due):
+            self.flush_parts()
+
+    def flush_parts(self) -> None:
+        if self._pending:
+            self._write_part(pa.Table.from_pylist(self._pending, schema=self.schema))
+            self._pending = []
+        self._last_part = time.monotonic()
+
+    def __exit__(self, *exc: object) -> None:
+        if self._fh is not None:
+            self._fh.flush()
+            os.fsync(self._fh.fileno())
+            self._fh.close()
+            self._fh = None
+        self.flush_parts()
+
+
+def load_records(path: str | Path) -> pa.Table:
+    """All records of a results folder (its Parquet parts, else its CSV) or of one
+    ``.csv`` / ``.parquet`` file, as a pyarrow Table."""
+    p = Path(path)
+    if p.is_dir() and (p / PARQUET_NAME).is_dir():
+        p = p / PARQUET_NAME
+    elif p.is_dir() and (p / CSV_NAME).exists():
+        p = p / CSV_NAME
+    if not p.exists():
+        raise IapfError(f"{path}: no such results folder or file")
+    try:
+        if p.is_dir():
+            files = sorted(p.glob("part-*.parquet"))
+            if not files:
+                raise IapfError(f"{p}: holds no Parquet parts yet")
+            return pa.concat_tables([pq.read_table(f) for f in files])
+        if p.suffix == ".parquet":
+            return pq.read_table(p)
+        if p.suffix == ".csv":
+            return pa_csv.read_csv(
+                p, convert_options=pa_csv.ConvertOptions(null_values=[""], strings_can_be_null=True)
+            )
+    except (pa.ArrowInvalid, OSError) as exc:
+        raise IapfError(f"{p}: cannot read records: {exc}") from None
+    raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")

@@ -1,0 +1,197 @@
+"""Running an experiment into a results folder, resuming whatever an earlier run left.
+
+The folder holds ``manifest.json`` (the design and a digest of its episode list),
+``records.csv`` and ``records.parquet/``. Running the same design into the same folder
+again runs only the episodes that have no record yet; a different design is refused.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import signal
+import sys
+import time
+from collections import Counter
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import IapfError
+from ..io.files import write_json
+from .design import Design, Episode
+from .executors import Executor
+from .records import RecordStore, schema_for
+
+__all__ = ["run_experiment", "RunReport", "Interrupted", "MANIFEST"]
+
+MANIFEST = "manifest.json"
+
+
+class Interrupted(Exception):
+    """The run was stopped (Ctrl-C or SIGTERM) after recording ``report.recorded``."""
+
+    def __init__(self, report: RunReport) -> None:
+        super().__init__("interrupted")
+        self.report = report
+
+
+@dataclass
+class RunReport:
+    """What one invocation did."""
+
+    folder: str
+    total: int
+    already: int
+    recorded: int = 0
+    seconds: float = 0.0
+    executor: str = ""
+    workers: int = 1
+    statuses: Counter[str] = field(default_factory=Counter)
+
+    @property
+    def episodes_per_second(self) -> float:
+        return self.recorded / self.seconds if self.seconds > 0 else float("nan")
+
+    @property
+    def complete(self) -> bool:
+        return self.already + self.recorded == self.total
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "folder": self.folder,
+            "episodes": self.total,
+            "already_recorded": self.already,
+            "recorded": self.recorded,
+            "complete": self.complete,
+            "seconds": self.seconds,
+            "episodes_per_second": self.episodes_per_second,
+            "executor": self.executor,
+            "workers": self.workers,
+            "statuses": dict(sorted(self.statuses.items())),
+        }
+
+
+def _digest(episodes: list[Episode]) -> str:
+    h = hashlib.sha256()
+    for ep in episodes:
+        h.update(repr(ep.key).encode())
+    return h.hexdigest()
+
+
+def _check_manifest(folder: Path, design: Design, episodes: list[Episode]) -> None:
+    from .. import __version__
+
+    path = folder / MANIFEST
+    wanted = {"design": design.as_dict(), "episodes": len(episodes), "digest": _digest(episodes)}
+    if not path.exists():
+        if (folder / "records.csv").exists():
+            raise IapfError(f"{folder}: holds records but no {MANIFEST}; use another folder")
+        write_json(path, {**wanted, "iapf": __version__, "created": time.strftime("%FT%T%z")})
+        return
+    try:
+        have = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise IapfError(f"{path}: cannot read: {exc}") from None
+    theirs = have.get("design", {}) if isinstance(have, dict) else {}
+    ours = json.loads(json.dumps(wanted["design"]))
+    if theirs != ours:
+        diff = [k for k in ours if theirs.get(k) != ours[k]]
+        raise IapfError(
+            f"{folder} holds another experiment (its {', '.join(diff) or 'design'} differ "
+            f"from this one's); give another --out, or the same options to resume it"
+        )
+    if have.get("digest") != wanted["digest"]:
+        raise IapfError(
+            f"{folder}: the suites changed since the run started ({have.get('episodes')} "
+            f"episodes then, {len(episodes)} now); give another --out"
+        )
+
+
+@contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """SIGTERM stops the run like Ctrl-C: the records so far are kept."""
+
+    def handler(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _bar(total: int, initial: int, show: bool | None) -> Any:
+    if show is None:
+        show = sys.stderr.isatty()
+    if not show:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="ep", desc="episodes", dynamic_ncols=True)
+
+
+def run_experiment(
+    design: Design,
+    folder: str | Path,
+    executor: Executor,
+    *,
+    notify: Callable[[str], None] | None = None,
+    progress: bool | None = None,
+) -> RunReport:
+    """Run the episodes of ``design`` that ``folder`` has no record of, appending records.
+
+    ``notify`` receives messages (a worker died); ``progress`` shows a bar with an ETA on
+    stderr (``None``: when stderr is a terminal). Raises :class:`Interrupted` on Ctrl-C or
+    SIGTERM, after the records so far are safely written.
+    """
+    folder = Path(folder)
+    episodes = design.episodes()
+    schema = schema_for(design.grid)
+    folder.mkdir(parents=True, exist_ok=True)
+    _check_manifest(folder, design, episodes)
+    bar = None
+
+    def say(msg: str) -> None:
+        if bar is not None:
+            bar.write(msg, file=sys.stderr)
+        elif notify is not None:
+            notify(msg)
+        else:
+            print(msg, file=sys.stderr)
+
+    with RecordStore(folder, schema) as store:
+        pending = [ep for ep in episodes if ep.key not in store.done]
+        report = RunReport(
+            str(folder),
+            len(episodes),
+            len(episodes) - len(pending),
+            executor=executor.name,
+            workers=executor.workers,
+        )
+        bar = _bar(len(episodes), report.already, progress)
+        t0 = time.perf_counter()
+        try:
+            with _sigterm_interrupts():
+                for rows in executor.run(pending, say) if pending else ():
+                    store.append(rows)
+                    report.recorded += len(rows)
+                    report.statuses.update(r["status"] for r in rows)
+                    if bar is not None:
+                        bar.update(len(rows))
+        except KeyboardInterrupt:
+            report.seconds = time.perf_counter() - t0
+            executor.close()
+            raise Interrupted(report) from None
+        finally:
+            if bar is not None:
+                bar.close()
+        report.seconds = time.perf_counter() - t0
+    return report

@@ -1,0 +1,334 @@
+"""Scenario suites: named lists of planning problems that a worker can rebuild anywhere.
+
+A :class:`Problem` holds only what names it (its suite, its name and a small picklable
+*source*); :meth:`Problem.scenario` builds the scenario where it runs, reading maps and
+generating floors once per process. A suite is written as one string, as on the command
+line:
+
+- ``builtin`` or ``builtin:u-trap,wall`` — the built-in problem cases;
+- ``floors:seeds=0-99,pairs=2,radius=0.25,size=20x20,furniture=3`` — seeded random indoor
+  floors (:func:`iapf.scenarios.generate.random_floor`), every key optional but ``seeds``;
+- ``PATH.map.scen`` (or ``PATH.map``, with its ``.scen`` beside it) — a MovingAI map with
+  its start/goal pairs; cells become world points at their centres, 1 m per cell;
+- ``DIR`` — every scenario TOML in the folder, and the map/start/goal rows of its
+  ``pairs.csv`` (the layout :func:`iapf.experiments.generate.write_floors` writes);
+- ``FILE.toml`` — one scenario file.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import ParameterError, ScenarioError, did_you_mean
+from ..scenarios import Scenario, builtin, builtin_names
+
+__all__ = ["Problem", "parse_suite", "parse_int_list", "PAIRS_FILE", "PAIRS_HEADER"]
+
+PAIRS_FILE = "pairs.csv"
+PAIRS_HEADER = ("name", "map", "start_x", "start_y", "goal_x", "goal_y", "robot_radius")
+FLOOR_KEYS = {"seeds": None, "pairs": 1, "radius": 0.25, "size": (20.0, 20.0), "furniture": 3}
+MAX_SEEDS = 10_000_000
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it."""
+
+    suite: str
+    name: str
+    source: tuple[Any, ...]
+
+    def scenario(self) -> Scenario:
+        """The scenario, built (or taken from this process's cache) where this runs."""
+        kind = self.source[0]
+        if kind == "builtin":
+            return _builtin(self.source[1])
+        if kind == "floor":
+            _, seed, pair, pairs, radius, size, furniture = self.source
+            return _floor(seed, pairs, radius, size, furniture)[pair]
+        if kind == "movingai":
+            _, map_path, start_rc, goal_rc = self.source
+            return _cell_scenario(self.name, map_path, start_rc, goal_rc)
+        if kind == "toml":
+            return _toml(self.source[1])
+        if kind == "map":
+            _, map_path, start, goal, radius = self.source
+            return _map_scenario(self.name, map_path, start, goal, radius)
+        raise ScenarioError(f"unknown problem source {kind!r}")
+
+
+# --- building, cached per process -------------------------------------------------------
+
+
+@functools.lru_cache(maxsize=16)
+def _builtin(name: str) -> Scenario:
+    return builtin(name)
+
+
+@functools.lru_cache(maxsize=8)
+def _floor(
+    seed: int, pairs: int, radius: float, size: tuple[float, float], furniture: int
+) -> list[Scenario]:
+    from ..scenarios.generate import random_floor
+
+    return random_floor(seed, size=size, robot_radius=radius, pairs=pairs, furniture=furniture)
+
+
+@functools.lru_cache(maxsize=8)
+def _grid_world(map_path: str) -> Any:
+    from ..gridworld import GridWorld
+    from ..io.maps import read_any_map
+
+    return GridWorld(read_any_map(map_path))
+
+
+def _cell_scenario(
+    name: str, map_path: str, start_rc: tuple[int, int], goal_rc: tuple[int, int]
+) -> Scenario:
+    import numpy as np
+
+    world = _grid_world(map_path)
+    start, goal = world.grid.rc_to_xy(np.array([start_rc, goal_rc]))
+    return Scenario(name, world, (start[0], start[1]), (goal[0], goal[1]))
+
+
+def _map_scenario(
+    name: str, map_path: str, start: tuple[float, float], goal: tuple[float, float], radius: float
+) -> Scenario:
+    from ..config import Robot
+
+    return Scenario(name, _grid_world(map_path), start, goal, robot=Robot(radius=radius))
+
+
+@functools.lru_cache(maxsize=64)
+def _toml(path: str) -> Scenario:
+    from ..io.scenario_toml import read_scenario
+
+    return read_scenario(path)
+
+
+# --- parsing suite strings --------------------------------------------------------------
+
+
+def parse_int_list(text: str, what: str) -> list[int]:
+    """``"0-4"``, ``"1,5,9"`` or ``"0-2,7"`` as a list of integers >= 0, in order, no repeats.
+
+    Examples
+    --------
+    >>> parse_int_list("0-2,7", "--seeds")
+    [0, 1, 2, 7]
+    >>> parse_int_list("3-1", "--seeds")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --seeds: range '3-1' runs backwards
+    """
+    out: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        lo, dash, hi = part.partition("-")
+        try:
+            a = int(lo)
+            b = int(hi) if dash else a
+        except ValueError:
+            raise ParameterError(
+                f"{what}: expected integers like 0-9 or 1,4,7, got {part!r}"
+            ) from None
+        if a < 0:
+            raise ParameterError(f"{what}: {a} is negative")
+        if b < a:
+            raise ParameterError(f"{what}: range {part!r} runs backwards")
+        if b - a + len(out) >= MAX_SEEDS:
+            raise ParameterError(f"{what}: more than {MAX_SEEDS} values in {text!r}")
+        out.extend(range(a, b + 1))
+    if len(set(out)) != len(out):
+        raise ParameterError(f"{what}: {text!r} names a value twice")
+    return out
+
+
+def parse_suite(spec: str) -> list[Problem]:
+    """The problems of one suite string (see the module docstring).
+
+    Examples
+    --------
+    >>> [p.name for p in parse_suite("builtin:wall,u-trap")]
+    ['wall', 'u-trap']
+    >>> [p.name for p in parse_suite("floors:seeds=3-4,pairs=2")]
+    ['floor-3-0', 'floor-3-1', 'floor-4-0', 'floor-4-1']
+    """
+    kind, colon, rest = spec.partition(":")
+    if kind == "builtin":
+        return _builtin_suite(spec, rest if colon else "")
+    if kind == "floors":
+        return _floor_suite(spec, rest)
+    path = Path(spec)
+    if path.is_dir():
+        return _folder_suite(spec, path)
+    if path.suffix == ".toml":
+        _exists(path)
+        return [Problem(spec, path.stem, ("toml", str(path)))]
+    if path.suffix in (".scen", ".map"):
+        return _movingai_suite(spec, path)
+    raise ParameterError(
+        f"suite {spec!r}: expected builtin[:NAMES], floors:seeds=A-B[,...], a MovingAI "
+        ".map/.scen file, a scenario .toml file or a folder of them"
+        + ("" if path.exists() or kind in ("builtin", "floors") else " (no such file)")
+    )
+
+
+def _exists(path: Path) -> None:
+    if not path.exists():
+        raise ParameterError(f"suite {str(path)!r}: no such file or folder")
+
+
+def _builtin_suite(spec: str, names: str) -> list[Problem]:
+    chosen = [n.strip() for n in names.split(",")] if names else list(builtin_names())
+    for n in chosen:
+        if n not in builtin_names():
+            raise ParameterError(
+                f"suite {spec!r}: no built-in scenario {n!r}{did_you_mean(n, builtin_names())}; "
+                f"there are {', '.join(builtin_names())}"
+            )
+    return [Problem(spec, n, ("builtin", n)) for n in chosen]
+
+
+def _floor_suite(spec: str, options: str) -> list[Problem]:
+    values: dict[str, Any] = dict(FLOOR_KEYS)
+    for item in filter(None, (s.strip() for s in _split_options(options))):
+        key, eq, text = item.partition("=")
+        if not eq:
+            raise ParameterError(f"suite {spec!r}: expected KEY=VALUE, got {item!r}")
+        if key not in FLOOR_KEYS:
+            raise ParameterError(
+                f"suite {spec!r}: unknown key {key!r}{did_you_mean(key, FLOOR_KEYS)}; "
+                f"keys are {', '.join(FLOOR_KEYS)}"
+            )
+        values[key] = _floor_value(spec, key, text.strip())
+    if values["seeds"] is None:
+        raise ParameterError(f"suite {spec!r}: floors need seeds=A-B (for example seeds=0-99)")
+    from ..scenarios.generate import check_floor_arguments
+
+    seeds = values["seeds"]
+    pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
+    check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
+    return [
+        Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture))
+        for s in seeds
+        for k in range(pairs)
+    ]
+
+
+def _split_options(text: str) -> list[str]:
+    """Split ``seeds=0-3,7,pairs=2`` at the commas that start a new ``key=``."""
+    items: list[str] = []
+    for part in text.split(","):
+        if "=" in part or not items:
+            items.append(part)
+        else:
+            items[-1] += "," + part
+    return items
+
+
+def _floor_value(spec: str, key: str, text: str) -> Any:
+    try:
+        if key == "seeds":
+            return parse_int_list(text, f"suite {spec!r}: seeds")
+        if key in ("pairs", "furniture"):
+            return int(text)
+        if key == "radius":
+            return float(text)
+        w, _, h = text.lower().partition("x")
+        return (float(w), float(h or w))
+    except ValueError:
+        raise ParameterError(f"suite {spec!r}: bad value for {key}: {text!r}") from None
+
+
+def _movingai_suite(spec: str, path: Path) -> list[Problem]:
+    from ..io.movingai import read_map, read_scen
+
+    if path.suffix == ".map":
+        map_path, scen_path = path, path.with_name(path.name + ".scen")
+    else:
+        scen_path = path
+        map_path = path.with_name(path.name.removesuffix(".scen"))
+        if map_path.suffix != ".map":
+            map_path = map_path.with_suffix(".map")
+    for p in (map_path, scen_path):
+        _exists(p)
+    grid = read_map(map_path)
+    out = []
+    for e in read_scen(scen_path):
+        if (e.width, e.height) != (grid.shape[1], grid.shape[0]):
+            raise ScenarioError(
+                f"{scen_path}:{e.line}: map size {e.width}x{e.height} does not match "
+                f"{map_path} ({grid.shape[1]}x{grid.shape[0]})"
+            )
+        for label, rc in (("start", e.start), ("goal", e.goal)):
+            if not grid.contains_rc(rc):
+                raise ScenarioError(
+                    f"{scen_path}:{e.line}: {label} {rc[::-1]} lies outside the map"
+                )
+        out.append(
+            Problem(spec, f"{map_path.stem}:{e.line}", ("movingai", str(map_path), e.start, e.goal))
+        )
+    return out
+
+
+def _folder_suite(spec: str, folder: Path) -> list[Problem]:
+    out = [
+        Problem(spec, str(p.relative_to(folder).with_suffix("")), ("toml", str(p)))
+        for p in sorted(folder.rglob("*.toml"))
+    ]
+    pairs = folder / PAIRS_FILE
+    if pairs.exists():
+        out.extend(_pairs_file(spec, folder, pairs))
+    if not out:
+        raise ParameterError(
+            f"suite {spec!r}: the folder holds no scenario .toml files and no {PAIRS_FILE}"
+        )
+    names = [p.name for p in out]
+    if len(set(names)) != len(names):
+        twice = sorted({n for n in names if names.count(n) > 1})
+        raise ScenarioError(f"{pairs}: problem names given twice: {', '.join(twice[:5])}")
+    return out
+
+
+def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
+    """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it."""
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc}") from None
+    if not rows or tuple(c.strip() for c in rows[0][:6]) != PAIRS_HEADER[:6]:
+        raise ScenarioError(f"{path}:1: the header must be {','.join(PAIRS_HEADER)}")
+    out = []
+    for i, row in enumerate(rows[1:], start=2):
+        if not row:
+            continue
+        if len(row) not in (6, 7):
+            raise ScenarioError(f"{path}:{i}: expected 6 or 7 fields, got {len(row)}")
+        try:
+            nums = [float(v) for v in row[2:]]
+        except ValueError:
+            raise ScenarioError(f"{path}:{i}: coordinates must be numbers, got {row[2:]}") from None
+        if not all(math.isfinite(v) for v in nums):
+            raise ScenarioError(f"{path}:{i}: coordinates must be finite, got {row[2:]}")
+        radius = nums[4] if len(nums) == 5 else 0.0
+        if radius < 0:
+            raise ScenarioError(f"{path}:{i}: robot_radius must be >= 0, got {radius}")
+        map_path = folder / row[1].strip()
+        if not map_path.exists():
+            raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()!r}")
+        out.append(
+            Problem(
+                spec,
+                row[0].strip(),
+                ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]), radius),
+            )
+        )
+    return out

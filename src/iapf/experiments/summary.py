@@ -1,0 +1,224 @@
+"""Summaries of records: per method and parameter set, rates and means with 95% intervals.
+
+Rates (success, collision) are over the *valid* episodes: those that ran to an outcome on
+a solvable problem (statuses ``no path``, ``invalid start``, ``invalid goal`` and
+``error`` are counted apart). Their interval is Wilson's score interval. The path
+measures (length ratio to the shortest path, smoothness, jitter) are over the reached
+episodes, planning time over the valid ones; their interval is Student's t interval of
+the mean.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+from numpy.typing import NDArray
+from scipy import stats
+
+from ..errors import IapfError
+from ..planners import PLANNERS
+
+__all__ = ["Estimate", "GroupSummary", "summarize", "wilson", "mean_interval", "EXCLUDED"]
+
+EXCLUDED = ("no path", "invalid start", "invalid goal", "error")
+LEVEL = 0.95
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A value with its 95% interval (``nan`` where it is undefined) and its sample size."""
+
+    value: float
+    low: float
+    high: float
+    n: int
+
+    def text(self, scale: float = 1.0, digits: int = 2, unit: str = "") -> str:
+        if self.n == 0 or not math.isfinite(self.value):
+            return "-"
+        v, lo, hi = (x * scale for x in (self.value, self.low, self.high))
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            return f"{v:.{digits}f}{unit}"
+        return f"{v:.{digits}f}{unit} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def wilson(k: int, n: int) -> Estimate:
+    """The rate ``k / n`` with Wilson's 95% score interval.
+
+    Examples
+    --------
+    >>> e = wilson(8, 10)
+    >>> round(e.value, 3), round(e.low, 4), round(e.high, 4)
+    (0.8, 0.4902, 0.9433)
+    """
+    if n == 0:
+        return Estimate(math.nan, math.nan, math.nan, 0)
+    ci = stats.binomtest(k, n).proportion_ci(LEVEL, method="wilson")
+    return Estimate(k / n, float(ci.low), float(ci.high), n)
+
+
+def mean_interval(x: NDArray[np.float64]) -> Estimate:
+    """The mean of the finite values of ``x`` with Student's t 95% interval.
+
+    Examples
+    --------
+    >>> e = mean_interval(np.array([1.0, 2.0, 3.0, np.nan]))
+    >>> e.value, round(e.low, 4), round(e.high, 4), e.n
+    (2.0, -0.4841, 4.4841, 3)
+    """
+    x = x[np.isfinite(x)]
+    n = len(x)
+    if n == 0:
+        return Estimate(math.nan, math.nan, math.nan, 0)
+    m = float(x.mean())
+    if n == 1:
+        return Estimate(m, math.nan, math.nan, 1)
+    half = float(stats.t.ppf(0.5 + LEVEL / 2, n - 1) * x.std(ddof=1) / math.sqrt(n))
+    return Estimate(m, m - half, m + half, n)
+
+
+@dataclass(frozen=True)
+class GroupSummary:
+    """The summary of one method and parameter set (and suite, when split by suite)."""
+
+    method: str
+    params: str
+    suite: str | None
+    episodes: int
+    valid: int
+    statuses: dict[str, int]
+    success: Estimate
+    collision: Estimate
+    length_ratio: Estimate
+    smoothness: Estimate
+    jitter: Estimate
+    time_ms: Estimate
+    median_time_ms: float
+
+    @property
+    def label(self) -> str:
+        name = PLANNERS[self.method].label if self.method in PLANNERS else self.method
+        parts = [name] + ([self.params] if self.params else [])
+        if self.suite is not None:
+            parts.append(f"[{self.suite}]")
+        return " ".join(parts)
+
+    def as_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["label"] = self.label
+        return d
+
+
+def _column(table: pa.Table, name: str) -> NDArray[Any]:
+    return np.asarray(table.column(name).to_numpy(zero_copy_only=False))
+
+
+def _float(table: pa.Table, name: str) -> NDArray[np.float64]:
+    return np.asarray(table.column(name).cast(pa.float64()).to_numpy(zero_copy_only=False))
+
+
+def summarize(table: pa.Table, *, by_suite: bool = False) -> list[GroupSummary]:
+    """One :class:`GroupSummary` per method and parameter set, in the order of the methods
+    in the records (and per suite when ``by_suite``)."""
+    needed = (
+        "method",
+        "params",
+        "suite",
+        "status",
+        "length_ratio",
+        "smoothness_sum",
+        "jitter",
+        "planning_time",
+        "episode",
+    )
+    missing = [c for c in needed if c not in table.column_names]
+    if missing:
+        raise IapfError(f"these are not iapf records: no column {', '.join(missing)}")
+    if table.num_rows == 0:
+        raise IapfError("there are no records to summarise")
+    table = table.sort_by("episode")
+    method = _column(table, "method").astype(str)
+    params = np.array(["" if p is None else p for p in table.column("params").to_pylist()])
+    suite = _column(table, "suite").astype(str)
+    status = _column(table, "status").astype(str)
+    ratio, smooth = _float(table, "length_ratio"), _float(table, "smoothness_sum")
+    jit, ptime = _float(table, "jitter"), _float(table, "planning_time")
+    keys: dict[tuple[str, str, str | None], None] = {}
+    for m, p, s in zip(method, params, suite, strict=True):
+        keys.setdefault((m, p, s if by_suite else None), None)
+    out = []
+    for m, p, s in keys:
+        sel = (method == m) & (params == p) & ((suite == s) if s is not None else True)
+        st = status[sel]
+        valid = ~np.isin(st, EXCLUDED)
+        reached = st == "reached"
+        n_valid = int(valid.sum())
+        out.append(
+            GroupSummary(
+                method=m,
+                params=p,
+                suite=s,
+                episodes=int(sel.sum()),
+                valid=n_valid,
+                statuses={
+                    str(k): int(v) for k, v in zip(*np.unique(st, return_counts=True), strict=True)
+                },
+                success=wilson(int(reached.sum()), n_valid),
+                collision=wilson(int((st == "collided").sum()), n_valid),
+                length_ratio=mean_interval(ratio[sel][reached]),
+                smoothness=mean_interval(smooth[sel][reached]),
+                jitter=mean_interval(jit[sel][reached]),
+                time_ms=mean_interval(1e3 * ptime[sel][valid]),
+                median_time_ms=float(np.median(1e3 * ptime[sel][valid])) if n_valid else math.nan,
+            )
+        )
+    return out
+
+
+HEADERS = (
+    "method",
+    "n",
+    "valid",
+    "success %",
+    "collision %",
+    "length ratio",
+    "smoothness rad",
+    "jitter",
+    "time ms",
+)
+
+
+def table_rows(groups: list[GroupSummary]) -> list[tuple[str, ...]]:
+    """The printed table's cells, one tuple per group (see :data:`HEADERS`)."""
+    return [
+        (
+            g.label,
+            str(g.episodes),
+            str(g.valid),
+            g.success.text(100, 1),
+            g.collision.text(100, 1),
+            g.length_ratio.text(1, 3),
+            g.smoothness.text(1, 2),
+            g.jitter.text(1, 1),
+            g.time_ms.text(1, 2),
+        )
+        for g in groups
+    ]
+
+
+def format_table(groups: list[GroupSummary]) -> str:
+    rows = [HEADERS, *table_rows(groups)]
+    widths = [max(len(r[i]) for r in rows) for i in range(len(HEADERS))]
+    lines = [
+        "  ".join(
+            c.ljust(w) if i == 0 else c.rjust(w)
+            for i, (c, w) in enumerate(zip(r, widths, strict=True))
+        )
+        for r in rows
+    ]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)

@@ -1,0 +1,140 @@
+"""What runs on a worker: episodes in, flat records out. No state but per-process caches."""
+
+from __future__ import annotations
+
+import functools
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from .design import Episode
+
+__all__ = ["run_episodes", "run_episode", "error_record", "git_revision", "init_worker"]
+
+
+@functools.cache
+def git_revision() -> str:
+    """The git commit of the iapf source this process runs, ``+dirty`` when it has
+    uncommitted changes; ``unknown`` when it is not a git checkout."""
+    here = Path(__file__).resolve().parent
+    try:
+        rev = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no", "."],
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return rev + ("+dirty" if dirty else "") if rev else "unknown"
+
+
+@functools.cache
+def _where() -> tuple[str, str, str]:
+    from .. import __version__
+
+    host = socket.gethostname()
+    return __version__, host, f"{host}:{os.getpid()}"
+
+
+def _base(ep: Episode) -> dict[str, Any]:
+    version, host, worker = _where()
+    row: dict[str, Any] = {
+        "episode": ep.index,
+        "suite": ep.problem.suite,
+        "scenario": ep.problem.name,
+        "method": ep.method,
+        "params": ep.params_text,
+        "seed": ep.seed,
+        "version": version,
+        "git_revision": git_revision(),
+        "host": host,
+        "worker": worker,
+    }
+    row.update({f"param.{k}": v for k, v in ep.params})
+    return row
+
+
+def error_record(ep: Episode, message: str, seconds: float = float("nan")) -> dict[str, Any]:
+    """The record of an episode that did not run to an outcome (status ``error``)."""
+    row = _base(ep)
+    row.update(status="error", error=message, episode_time=seconds)
+    return row
+
+
+def run_episode(ep: Episode) -> dict[str, Any]:
+    """Plan one episode; an exception becomes an ``error`` record naming it."""
+    from ..errors import IapfError
+    from ..planners import plan
+
+    t0 = time.perf_counter()
+    try:
+        sc = ep.scenario()
+        res = plan(sc, ep.method, **ep.planner_params())
+    except IapfError as exc:
+        return error_record(ep, str(exc), time.perf_counter() - t0)
+    except Exception as exc:  # a bug: record it and go on with the run
+        return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
+    row = _base(ep)
+    m = res.metrics.as_dict()
+    row.update({k: v for k, v in m.items() if k != "planning_time"})
+    row.update(
+        status=res.status.value,
+        error=None,
+        start_x=sc.start[0],
+        start_y=sc.start[1],
+        goal_x=sc.goal[0],
+        goal_y=sc.goal[1],
+        robot_radius=sc.robot.radius,
+        planning_time=m["planning_time"],
+        episode_time=time.perf_counter() - t0,
+    )
+    return row
+
+
+@functools.cache
+def warm_up() -> None:
+    """Load every compiled kernel once per process, so that no episode's planning time
+    includes compilation or cache loading."""
+    from ..planners import PLANNERS, plan
+    from ..scenarios import builtin
+
+    for sc in (builtin("single-obstacle"), builtin("u-trap")):
+        for method in PLANNERS:
+            plan(sc, method)
+            if method != "apf":
+                plan(sc, method, global_planner="jps", targets="on-trap")
+
+
+def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
+    """Records of ``episodes``, in order: the unit of work sent to a worker."""
+    warm_up()
+    return [run_episode(ep) for ep in episodes]
+
+
+def init_worker() -> None:
+    """Set up a local worker process: Ctrl-C is the driver's to handle, and the worker
+    ends with the driver even when the driver is killed."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL("libc.so.6", use_errno=True)
+            libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        except OSError:
+            pass
