@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing as mp
+import os
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -27,6 +28,7 @@ __all__ = ["Executor", "InProcess", "LocalProcesses", "DaskCluster", "chunked", 
 Notify = Callable[[str], None]
 Records = list[dict[str, Any]]
 MAX_ALONE_DEATHS = 2
+CONNECT_TIMEOUT = "5s"  # to reach a Dask scheduler
 MAX_BREAKS = 6  # pool breaks in a row with no chunk completed: the workers cannot run
 DIED = "the worker process died while running this episode, every time it was tried"
 
@@ -67,24 +69,36 @@ class InProcess:
 
 
 class LocalProcesses:
-    """A pool of ``workers`` local processes (started by a fork server)."""
+    """A pool of ``workers`` local processes, started by a fork server (``start_method``:
+    any of :func:`multiprocessing.get_all_start_methods`)."""
 
     name = "local processes"
 
-    def __init__(self, workers: int, chunk: int | None = None) -> None:
+    def __init__(
+        self, workers: int, chunk: int | None = None, start_method: str = "forkserver"
+    ) -> None:
         self.workers = workers
         self.chunk = chunk
+        self.start_method = start_method
         self._pool: ProcessPoolExecutor | None = None
+        self._seen: dict[int, Any] = {}
 
     def _new_pool(self) -> ProcessPoolExecutor:
-        ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["iapf.experiments.worker", "iapf.planners"])
-        return ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=init_worker)
+        ctx = mp.get_context(self.start_method)
+        if self.start_method == "forkserver":
+            ctx.set_forkserver_preload(["iapf.experiments.worker", "iapf.planners"])
+        return ProcessPoolExecutor(
+            self.workers, mp_context=ctx, initializer=init_worker, initargs=(os.getpid(),)
+        )
+
+    def _note_processes(self) -> None:
+        """Keep a handle on every worker process, so that a death can be told apart."""
+        self._seen.update(getattr(self._pool, "_processes", None) or {})
 
     def _dead_workers(self) -> str:
-        procs = getattr(self._pool, "_processes", None) or {}
+        self._note_processes()
         dead = []
-        for pid, p in list(procs.items()):
+        for pid, p in sorted(self._seen.items()):
             code = p.exitcode
             if code is not None and code != 0:
                 dead.append(f"{pid} ({f'signal {-code}' if code < 0 else f'exit code {code}'})")
@@ -106,6 +120,7 @@ class LocalProcesses:
                 while queue and len(inflight) < 2 * self.workers:
                     c = queue.popleft()
                     inflight[self._pool.submit(run_episodes, c)] = c
+            self._note_processes()
             done, _ = wait(inflight, return_when=FIRST_COMPLETED)
             lost: list[list[Episode]] = []
             for f in done:
@@ -130,6 +145,7 @@ class LocalProcesses:
                     "episode; stopping (the records so far are kept: run again to resume)"
                 )
             self._pool.shutdown(wait=True, cancel_futures=True)
+            self._seen.clear()
             self._pool = self._new_pool()
             eps = [ep for c in lost for ep in c]
             if alone:
@@ -185,7 +201,7 @@ class DaskCluster:
                 "--scheduler needs Dask distributed: pip install 'iapf[dask]'"
             ) from None
         try:
-            self.client = Client(address, timeout="10s")
+            self.client = Client(address, timeout=CONNECT_TIMEOUT)
         except (OSError, TimeoutError, ValueError) as exc:
             raise ParameterError(
                 f"--scheduler: cannot reach a Dask scheduler at {address}: {exc}"

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
+import pyarrow.compute as pc
 import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
 
@@ -126,6 +127,9 @@ def _read_csv(path: Path, schema: pa.Schema) -> pa.Table:
             f"{path}: its columns are not those of this experiment "
             f"(expected {len(schema.names)} columns starting {schema.names[:6]})"
         )
+    # "" is null in the CSV text: the parameter text of the defaults is "", not null
+    i = table.schema.get_field_index("params")
+    table = table.set_column(i, "params", pc.fill_null(table.column("params"), ""))
     return table.cast(schema)
 
 
@@ -243,6 +247,21 @@ class RecordStore:
         self.flush_parts()
 
 
+def _read_records_csv(path: Path) -> pa.Table:
+    """A records CSV of any experiment: the standard columns typed as the schema says,
+    the ``param.*`` columns as pyarrow infers them."""
+    known = dict(_HEAD + _TAIL)
+    with open(path, newline="", encoding="utf-8") as fh:
+        header = next(csv.reader(fh), [])
+    types = {n: known[n] for n in header if n in known}
+    opts = pa_csv.ConvertOptions(column_types=types, null_values=[""], strings_can_be_null=True)
+    table = pa_csv.read_csv(path, convert_options=opts)
+    if "params" in table.column_names:
+        i = table.schema.get_field_index("params")
+        table = table.set_column(i, "params", pc.fill_null(table.column("params"), ""))
+    return table
+
+
 def load_records(path: str | Path) -> pa.Table:
     """All records of a results folder (its Parquet parts, else its CSV) or of one
     ``.csv`` / ``.parquet`` file, as a pyarrow Table."""
@@ -262,9 +281,7 @@ def load_records(path: str | Path) -> pa.Table:
         if p.suffix == ".parquet":
             return pq.read_table(p)
         if p.suffix == ".csv":
-            return pa_csv.read_csv(
-                p, convert_options=pa_csv.ConvertOptions(null_values=[""], strings_can_be_null=True)
-            )
+            return _read_records_csv(p)
     except (pa.ArrowInvalid, OSError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")

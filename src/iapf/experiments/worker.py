@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import functools
 import os
+import select
 import signal
 import socket
 import subprocess
-import sys
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -126,15 +127,28 @@ def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
     return [run_episode(ep) for ep in episodes]
 
 
-def init_worker() -> None:
-    """Set up a local worker process: Ctrl-C is the driver's to handle, and the worker
-    ends with the driver even when the driver is killed."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
+def _end_with(driver: int) -> None:
+    """Exit as soon as process ``driver`` has ended (a thread of this worker)."""
+    try:
+        fd = os.pidfd_open(driver)
+    except (AttributeError, OSError):  # no pidfd: poll
+        while True:
+            try:
+                os.kill(driver, 0)
+            except ProcessLookupError:
+                os._exit(1)
+            except PermissionError:
+                pass
+            time.sleep(1.0)
+    select.select([fd], [], [])
+    os._exit(1)
 
-            libc = ctypes.CDLL("libc.so.6", use_errno=True)
-            libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-        except OSError:
-            pass
+
+def init_worker(driver: int) -> None:
+    """Set up a local worker process: Ctrl-C is the driver's to handle, and the worker
+    ends with the driver ``driver`` (a pid) even when the driver is killed with SIGKILL.
+
+    A worker of a fork server is the fork server's child, and it holds the pipes that would
+    tell the fork server or itself that the driver is gone; so it watches the driver."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_end_with, args=(driver,), daemon=True, name="iapf-driver").start()
