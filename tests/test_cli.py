@@ -113,8 +113,9 @@ def test_scen_limit(capsys):
 def test_version_and_help():
     r = run("--version")
     assert r.returncode == 0 and r.stdout.startswith("iapf 0.1.0")
-    for cmd in ("demo", "plan", "scen", "show", "field", "animate", "export"):
-        h = run(cmd, "--help")
+    for cmd in ("demo", "plan", "scen", "show", "field", "animate", "export", "generate",
+                "bench", "bench run", "bench summarize"):
+        h = run(*cmd.split(), "--help")
         assert h.returncode == 0 and "examples:" in h.stdout
 
 

@@ -55,11 +55,16 @@ _EXAMPLES = {
 def _bench_parser(sub: Any) -> None:
     b = _command(sub, "bench", "experiments: suites x methods x parameter grids x seeds")
     steps = b.add_subparsers(dest="bench_command", required=True, parser_class=_Parser)
+    shown: dict[str, Any] = {
+        "epilog": b.epilog,
+        "formatter_class": argparse.RawDescriptionHelpFormatter,
+    }
     r = steps.add_parser(
         "run",
         help="run a suite (resumes what --out already holds)",
         description="Run every episode of the design that --out has no record "
         "of; records are appended to records.csv and records.parquet/.",
+        **shown,
     )
     r.add_argument(
         "suites",
@@ -103,10 +108,11 @@ def _bench_parser(sub: Any) -> None:
     r.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     s = steps.add_parser(
         "summarize",
-        help="summarise records: rates and means with 95% CIs",
+        help="summarise records: rates and means with 95%% CIs",
         description="Print, per method and parameter set, the success and "
         "collision rates, length ratio, smoothness, jitter and time with 95% "
         "intervals; write figures and a self-contained HTML report.",
+        **shown,
     )
     s.add_argument("results", help="a results folder, records.csv or a .parquet file")
     s.add_argument("--out", help="folder for the report (default RESULTS/summary)")

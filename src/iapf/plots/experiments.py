@@ -85,6 +85,14 @@ def _values(table: pa.Table, g: GroupSummary, column: str, which: str) -> np.nda
     return 1e3 * x if column == "planning_time" else x
 
 
+def _horizontal() -> dict[str, Any]:
+    """``orientation="horizontal"`` (matplotlib >= 3.10), else ``vert=False``."""
+    import matplotlib
+
+    major, minor = (int(v) for v in matplotlib.__version__.split(".")[:2])
+    return {"orientation": "horizontal"} if (major, minor) >= (3, 10) else {"vert": False}
+
+
 def distributions_figure(table: pa.Table, groups: list[GroupSummary]) -> Figure:
     """Box plots of length ratio, smoothness, jitter and planning time per group."""
     import pyarrow.compute  # noqa: F401  (pa.compute)
@@ -98,7 +106,7 @@ def distributions_figure(table: pa.Table, groups: list[GroupSummary]) -> Figure:
             shown = [d if len(d) else np.array([np.nan]) for d in data]
             box = ax.boxplot(
                 shown,
-                vert=False,
+                **_horizontal(),
                 widths=0.6,
                 patch_artist=True,
                 showfliers=True,
