@@ -24,12 +24,14 @@ lint: $(STAMP)
 test: $(STAMP) lint
 	$(BIN)/pytest
 
-# benchmarks: grid search against the peers, then the potential field and cold start;
+# benchmarks: grid search against the peers, the potential field and cold start, and
+# experiment throughput (episodes/s, local workers and Dask);
 # tables on stdout, JSON and plots in bench/results (figures in BENCHMARKS.md)
 bench: $(STAMP)
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python bench/grid_search.py
 	$(BIN)/python bench/fields.py
+	$(BIN)/python bench/experiments.py
 
 # fuzzing the file readers: 2000 cases per test (make test runs 50)
 fuzz: $(STAMP)

@@ -163,3 +163,30 @@ def test_script_runs_end_to_end_on_a_small_floor(tmp_path, capsys):
     assert plot.stat().st_size > 0
     text = capsys.readouterr().out
     assert "### indoor-64 (64×64" in text and "MovingAI maps skipped" in text
+
+
+def test_experiment_benchmark_runs_end_to_end(tmp_path):
+    import subprocess
+
+    out = tmp_path / "experiments.json"
+    res = subprocess.run(
+        [
+            sys.executable,
+            str(BENCH / "experiments.py"),
+            "--floors",
+            "3",
+            "--repeats",
+            "1",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=BENCH,
+    )
+    assert res.returncode == 0, res.stderr
+    data = json.loads(out.read_text())
+    configs = [r["config"] for r in data["results"]]
+    assert configs == ["in-process", "1 local worker", "2 local workers", "Dask, 2 workers"]
+    assert all(r["same_records"] and r["episodes"] == 12 for r in data["results"])
+    assert "Dask vs local processes" in res.stdout
