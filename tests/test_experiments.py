@@ -125,6 +125,11 @@ def test_an_unknown_suite_says_what_a_suite_can_be(tmp_path):
         parse_suite(str(tmp_path / "nothing.txt"))
     with pytest.raises(ParameterError, match="holds no scenario .toml files"):
         parse_suite(str(tmp_path))
+    with pytest.raises(ParameterError, match=r"'.*nothing.scen': no such file"):
+        parse_suite(str(tmp_path / "nothing.scen"))
+    (tmp_path / "lone.map").write_text("type octile\n")
+    with pytest.raises(ParameterError, match=r"side by side; there is no .*lone.map.scen"):
+        parse_suite(str(tmp_path / "lone.map"))
 
 
 def test_integer_lists():

@@ -250,6 +250,7 @@ def _floor_value(spec: str, key: str, text: str) -> Any:
 def _movingai_suite(spec: str, path: Path) -> list[Problem]:
     from ..io.movingai import read_map, read_scen
 
+    _exists(path)
     if path.suffix == ".map":
         map_path, scen_path = path, path.with_name(path.name + ".scen")
     else:
@@ -257,8 +258,12 @@ def _movingai_suite(spec: str, path: Path) -> list[Problem]:
         map_path = path.with_name(path.name.removesuffix(".scen"))
         if map_path.suffix != ".map":
             map_path = map_path.with_suffix(".map")
-    for p in (map_path, scen_path):
-        _exists(p)
+    if not map_path.exists() or not scen_path.exists():
+        missing = scen_path if map_path.exists() else map_path
+        raise ParameterError(
+            f"suite {str(path)!r}: a MovingAI suite needs MAP.map and MAP.map.scen side by "
+            f"side; there is no {missing}"
+        )
     grid = read_map(map_path)
     out = []
     for e in read_scen(scen_path):
