@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -290,6 +291,32 @@ def test_store_recovers_a_cut_line_and_fills_missing_parquet_parts(tmp_path):
     assert sorted(from_csv.column("path_length").to_pylist()) == sorted(
         table.column("path_length").to_pylist()
     )
+
+
+@pytest.mark.parametrize("stop", ["before the swap", "between the renames", "after"])
+def test_compaction_stopped_anywhere_is_completed_or_undone(tmp_path, stop):
+    schema = schema_for({})
+    with RecordStore(tmp_path, schema) as store:
+        store.append(_rows(3, schema))
+        store.flush_parts()
+        store.append(_rows(6, schema)[3:])
+    parts = tmp_path / "records.parquet"
+    assert [p.name for p in parts.iterdir()] == ["part-000000.parquet"]  # compacted on close
+    new, old = tmp_path / "records.parquet.new", tmp_path / "records.parquet.old"
+    new.mkdir()
+    (new / "part-000000.parquet").write_bytes((parts / "part-000000.parquet").read_bytes())
+    if stop == "before the swap":
+        (new / "part-000000.parquet").write_bytes(b"half")  # the new part was being written
+    elif stop == "between the renames":
+        parts.rename(old)
+    else:  # both renames done, the old folder not yet removed
+        shutil.rmtree(new)
+        old.mkdir()
+        (old / "part-000000.parquet").write_bytes(b"stale")
+    with RecordStore(tmp_path, schema) as store:
+        assert len(store.done) == 6
+    assert not new.exists() and not old.exists()
+    assert sorted(load_records(tmp_path).column("episode").to_pylist()) == list(range(6))
 
 
 def test_store_refuses_a_duplicate_and_foreign_columns(tmp_path):

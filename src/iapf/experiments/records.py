@@ -6,7 +6,9 @@ appended to, so the rows also go, in batches, to numbered part files of a Parque
 dataset folder, each written to a temporary name and renamed. Opening a store recovers
 from any interruption: a last CSV line cut short is dropped (its episode runs again),
 temporary part files are removed, and rows the CSV holds but the parts do not are written
-as a new part. The two therefore always hold the same rows, each once.
+as a new part. The two therefore always hold the same rows, each once. When a store
+closes, its parts are compacted into one (rebuilt from the journal, folders swapped by
+renames that a later open completes or undoes).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import csv
 import io
 import math
 import os
+import shutil
 import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -159,6 +162,7 @@ class RecordStore:
 
     def __enter__(self) -> RecordStore:
         self.folder.mkdir(parents=True, exist_ok=True)
+        self._finish_compaction()
         self.parts.mkdir(exist_ok=True)
         for tmp in self.parts.glob("*.tmp"):
             tmp.unlink()
@@ -245,6 +249,37 @@ class RecordStore:
             self._fh.close()
             self._fh = None
         self.flush_parts()
+        if len(self._part_files()) > 1:
+            self._compact()
+
+    # -- compaction: the parts of one run become one file ------------------------------------
+
+    def _compact(self) -> None:
+        """Rebuild the Parquet dataset as one part from the journal, then swap folders.
+
+        Each step leaves a state that :meth:`_finish_compaction` completes or undoes."""
+        new, old = self._sibling(".new"), self._sibling(".old")
+        shutil.rmtree(new, ignore_errors=True)
+        new.mkdir()
+        table = _read_csv(self.csv_path, self.schema)
+        pq.write_table(table, new / "part-000000.parquet")
+        with open(new / "part-000000.parquet", "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(self.parts, old)
+        os.replace(new, self.parts)
+        shutil.rmtree(old, ignore_errors=True)
+
+    def _sibling(self, suffix: str) -> Path:
+        return self.parts.with_name(self.parts.name + suffix)
+
+    def _finish_compaction(self) -> None:
+        new, old = self._sibling(".new"), self._sibling(".old")
+        if new.exists():
+            if self.parts.exists():  # stopped before the swap: the old parts are whole
+                shutil.rmtree(new)
+            else:  # stopped between the two renames: the new part is whole
+                os.replace(new, self.parts)
+        shutil.rmtree(old, ignore_errors=True)
 
 
 def _read_records_csv(path: Path) -> pa.Table:
