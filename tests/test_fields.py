@@ -413,3 +413,73 @@ def test_redirect_obstacles_independent() -> None:
     f, s = redirect_tangential(rep1, grad, vec(5.0, 1.0), vec(0.0, 0.0, 1.0))
     np.testing.assert_allclose(f, [[0.0, 10.0], [3.0, 0.0], [4.0, -3.0]], rtol=1e-15, atol=1e-15)
     assert s.tolist() == [-1.0, 0.0, 1.0]
+
+
+# -- side memory in the compiled resultant: kept while the nearest point moves with the robot
+
+
+def _resultant_at(x, y, q, sides, memory, remember=True):
+    from iapf.fields import resultant
+
+    ids = np.array([0], dtype=np.int64)
+    dist = np.array([math.hypot(x - q[0], y - q[1])])
+    # attraction to (9, 17.44) from the left of a door whose posts are one obstacle (id 0)
+    return resultant(
+        x,
+        y,
+        9.0,
+        17.44,
+        9.0,
+        17.44,
+        True,
+        25.0,
+        8.0,
+        1.5,
+        2.0,
+        0.25,
+        ids,
+        dist,
+        np.array([q[0]]),
+        np.array([q[1]]),
+        1,
+        sides,
+        memory,
+        remember,
+    )
+
+
+def _memory():
+    from iapf.fields import SIDE_COLUMNS
+
+    return np.zeros((1, SIDE_COLUMNS)), np.zeros(2, dtype=np.int64)
+
+
+def test_side_is_chosen_afresh_when_the_nearest_point_jumps_to_another_part() -> None:
+    from iapf.fields import SIDE
+
+    sides, memory = _memory()
+    # the lower post (5.0, 16.9) is nearest: its tangent turns the robot to one side
+    _resultant_at(3.9, 17.4, (5.0, 16.9), sides, memory)
+    first = sides[0, SIDE]
+    assert first != 0.0 and memory[0] == 1
+    # 0.05 m on, the upper post (5.0, 18.0) is nearest: 1.1 m away from the last nearest
+    # point, more than the robot moved, so it is another part and gets its own side
+    fresh_sides, fresh_memory = _memory()
+    fresh = _resultant_at(3.95, 17.43, (5.0, 18.0), fresh_sides, fresh_memory)
+    got = _resultant_at(3.95, 17.43, (5.0, 18.0), sides, memory)
+    assert got == fresh and sides[0, SIDE] == fresh_sides[0, SIDE] == -first
+
+
+def test_side_is_kept_while_the_nearest_point_moves_no_more_than_the_robot() -> None:
+    from iapf.fields import SIDE
+
+    sides, memory = _memory()
+    _resultant_at(3.9, 17.4, (5.0, 16.9), sides, memory)
+    first = sides[0, SIDE]
+    # the robot moves 1.0 m to below the post, its nearest point 0.05 m: the side stays,
+    # where a fresh choice would take the other one
+    fresh_sides, fresh_memory = _memory()
+    _resultant_at(3.9, 16.4, (5.0, 16.85), fresh_sides, fresh_memory)
+    _resultant_at(3.9, 16.4, (5.0, 16.85), sides, memory)
+    assert sides[0, SIDE] == first
+    assert fresh_sides[0, SIDE] == -first  # (so the memory did decide)

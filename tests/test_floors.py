@@ -40,3 +40,22 @@ def test_every_reached_path_is_collision_free(outcomes):
         gaps = [sc.world.segment_clearance(a, b) for a, b in pairs]
         assert min(gaps) > sc.robot.radius, sc.name
         assert np.array_equal(res.path[-1], np.array(sc.goal))
+
+
+def test_iapf_on_the_same_floors_as_grid_maps():
+    """Rasterised at 0.05 m (what a ROS map of the floor holds), every wall is one obstacle
+    on the grid: the two posts of a door are parts of the same obstacle, and the side memory
+    must not carry one post's side to the other (before that fix: 28 of 100 reached, 71
+    collided, on seeds 0-49)."""
+    from dataclasses import replace
+
+    from iapf.gridworld import GridWorld
+
+    results = []
+    for seed in range(1000, 1020):
+        for sc in random_floor(seed, pairs=2, robot_radius=0.25):
+            grid = GridWorld(sc.world.occupancy(0.05, 0.0))
+            results.append(iapf.plan(replace(sc, world=grid), "iapf"))
+    statuses = [r.status for r in results]
+    assert statuses.count(Status.REACHED) == 40, statuses
+    assert min(r.metrics.min_clearance for r in results) > 0.0

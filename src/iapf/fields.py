@@ -40,6 +40,13 @@ Vec = NDArray[np.float64]
 RHO_FLOOR = 1e-9
 """Distances below this are clamped so that a robot touching an obstacle gets a finite force."""
 
+SIDE, NEAR_X, NEAR_Y, AT_X, AT_Y = range(5)
+"""Columns of the side memory: the side, the nearest point and the robot position when it
+was last set (see :func:`resultant`)."""
+SIDE_COLUMNS = 5
+JUMP_SLACK = 1e-6
+"""Metres of round-off allowed when comparing the nearest point's move with the robot's."""
+
 
 # -- the laws, once ----------------------------------------------------------------------
 @numba.njit(cache=True)
@@ -246,7 +253,7 @@ def resultant(
     qx: Vec,
     qy: Vec,
     k: int,
-    sides: Vec,
+    sides: NDArray[np.float64],
     memory: NDArray[np.int64],
     remember: bool,
 ) -> tuple[float, float]:
@@ -255,9 +262,16 @@ def resultant(
     ``ids, dist, qx, qy`` are the near obstacles' ids, distances (from the robot's centre)
     and nearest points. The improved field measures ``rho_g`` to (rx, ry) (the target or
     the goal, by ``rho_g_reference``) and turns opposing ``F_rep1`` to tangents.
-    ``sides[id]`` is the side memory; ``memory[0]`` counts the ids with a side, listed in
+    ``sides[id]`` is the side memory: the side (+1, -1, 0), the nearest point and the robot
+    position when it was set; ``memory[0]`` counts the ids with a side, listed in
     ``memory[1:]``. With ``remember`` the memory becomes the sides of this step (an
     obstacle out of reach forgets its side); without it (a probe) nothing is written.
+
+    A side is kept while the nearest point moves with the robot. The nearest point of a
+    convex piece moves at most as far as the robot does (a projection onto a convex set is
+    1-Lipschitz), so a longer jump means that the robot now faces another part of the
+    obstacle, say the other post of a door in a wall that is all one obstacle on a grid
+    map; that part gets its side afresh.
     """
     ax = -xi * (x - tx)
     ay = -xi * (y - ty)
@@ -276,7 +290,14 @@ def resultant(
             fy += m * gy
             continue
         m1, m2 = _improved_magnitudes(rho, rho_g, eta, rho0, n)
-        r1x, r1y, s = _turn(m1 * gx, m1 * gy, gx, gy, ax, ay, sides[ids[j]])
+        i = ids[j]
+        kept = sides[i, SIDE]
+        if kept != 0.0:
+            moved = math.hypot(x - sides[i, AT_X], y - sides[i, AT_Y])
+            jumped = math.hypot(qx[j] - sides[i, NEAR_X], qy[j] - sides[i, NEAR_Y])
+            if jumped > moved + JUMP_SLACK:
+                kept = 0.0
+        r1x, r1y, s = _turn(m1 * gx, m1 * gy, gx, gy, ax, ay, kept)
         new_sides[j] = s if rho <= rho0 else 0.0
         fx += r1x
         fy += r1y
@@ -285,12 +306,17 @@ def resultant(
             fy += -m2 * (dy / rho_g)
     if improved and remember:
         for j in range(memory[0]):
-            sides[memory[1 + j]] = 0.0
+            sides[memory[1 + j], SIDE] = 0.0
         count = 0
         for j in range(k):
             if new_sides[j] != 0.0:
-                sides[ids[j]] = new_sides[j]
-                memory[1 + count] = ids[j]
+                i = ids[j]
+                sides[i, SIDE] = new_sides[j]
+                sides[i, NEAR_X] = qx[j]
+                sides[i, NEAR_Y] = qy[j]
+                sides[i, AT_X] = x
+                sides[i, AT_Y] = y
+                memory[1 + count] = i
                 count += 1
         memory[0] = count
     return fx, fy

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .config import APFConfig, IAPFConfig, Robot
+from .fields import SIDE, SIDE_COLUMNS
 from .status import Status
 from .targets import PlanningGrids, astar_targets
 from .walk import COLLIDED, LIMIT, REACHED, TRAPPED, Motion, force_once, walk
@@ -34,17 +35,18 @@ class TrapEvent:
 class FieldState:
     """What the improved field remembers between steps: the tangent side per obstacle.
 
-    ``sides[id]`` is +1, -1 or 0; ``memory[0]`` counts the obstacles with a side and
-    ``memory[1:]`` lists them (see :func:`iapf.fields.resultant`).
+    ``sides[id, 0]`` is +1, -1 or 0, with the nearest point and the robot position when it
+    was set; ``memory[0]`` counts the obstacles with a side and ``memory[1:]`` lists them
+    (see :func:`iapf.fields.resultant`).
     """
 
     def __init__(self, obstacles: int) -> None:
-        self.sides = np.zeros(max(obstacles, 1))
+        self.sides = np.zeros((max(obstacles, 1), SIDE_COLUMNS))
         self.memory = np.zeros(max(obstacles, 1) + 1, dtype=np.int64)
 
     def clear(self) -> None:
         """Forget every side (the target changed)."""
-        self.sides[self.memory[1 : 1 + self.memory[0]]] = 0.0
+        self.sides[self.memory[1 : 1 + self.memory[0]], SIDE] = 0.0
         self.memory[0] = 0
 
 

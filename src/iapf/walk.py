@@ -15,7 +15,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .fields import resultant
+from .fields import SIDE, SIDE_COLUMNS, resultant
 from .packed import Packed, packed_near, packed_segment_clearance
 
 __all__ = ["Motion", "walk", "force_at", "force_once", "LIMIT", "REACHED", "COLLIDED", "TRAPPED"]
@@ -121,7 +121,7 @@ def force_at(w: Packed, m: Motion, points: Vec, tx: float, ty: float, gx: float,
     """The resultant force at each of ``points`` (``(N, 2)``), no side memory kept."""
     s = _scratch(w)
     probe = m.interval < 0  # False, but not a literal: see walk()
-    sides = np.zeros(max(w.obstacles, 1))
+    sides = np.zeros((max(w.obstacles, 1), SIDE_COLUMNS))
     memory = np.zeros(max(w.obstacles, 1) + 1, dtype=np.int64)
     out = np.empty_like(points)
     for i in range(len(points)):
@@ -219,7 +219,7 @@ def _passes_within(
 @numba.njit(cache=True)
 def _forget(sides: Vec, memory: NDArray[np.int64]) -> None:
     for j in range(memory[0]):
-        sides[memory[1 + j]] = 0.0
+        sides[memory[1 + j], SIDE] = 0.0
     memory[0] = 0
 
 

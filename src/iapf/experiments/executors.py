@@ -105,7 +105,8 @@ class LocalProcesses:
         return f" (process {', '.join(dead)})" if dead else ""
 
     def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
-        queue = deque(chunked(episodes, self.chunk or auto_chunk(len(episodes), self.workers)))
+        size = self.chunk or auto_chunk(len(episodes), self.workers)
+        queue: deque[list[Episode]] = deque(chunked(episodes, size))
         suspects: deque[Episode] = deque()
         alone_deaths: dict[int, int] = {}  # episode index -> deaths while it ran by itself
         inflight: dict[Future[Records], list[Episode]] = {}
@@ -113,16 +114,27 @@ class LocalProcesses:
         self._pool = self._new_pool()
         while queue or suspects or inflight:
             alone = bool(suspects)
-            if alone:  # after a death: one episode at a time, by itself, until all are cleared
-                ep = suspects.popleft()
-                inflight[self._pool.submit(run_episodes, [ep])] = [ep]
-            else:
-                while queue and len(inflight) < 2 * self.workers:
-                    c = queue.popleft()
-                    inflight[self._pool.submit(run_episodes, c)] = c
-            self._note_processes()
-            done, _ = wait(inflight, return_when=FIRST_COMPLETED)
             lost: list[list[Episode]] = []
+            try:
+                if alone:  # after a death: one episode at a time, by itself, until all clear
+                    ep = suspects.popleft()
+                    inflight[self._pool.submit(run_episodes, [ep])] = [ep]
+                else:
+                    while queue and len(inflight) < 2 * self.workers:
+                        c = queue.popleft()
+                        inflight[self._pool.submit(run_episodes, c)] = c
+            except BrokenProcessPool:  # it broke before this chunk was sent: not a suspect
+                if alone:
+                    suspects.appendleft(ep)
+                else:
+                    queue.appendleft(c)
+                alone = False
+                lost.append([])
+            self._note_processes()
+            if lost:  # take what finished before the pool broke
+                done = {f for f in inflight if f.done()}
+            else:
+                done, _ = wait(inflight, return_when=FIRST_COMPLETED)
             for f in done:
                 c = inflight.pop(f)
                 try:
@@ -148,7 +160,9 @@ class LocalProcesses:
             self._seen.clear()
             self._pool = self._new_pool()
             eps = [ep for c in lost for ep in c]
-            if alone:
+            if not eps:
+                notify(f"a worker process died{who}; the pool starts again")
+            elif alone:
                 ep = eps[0]
                 alone_deaths[ep.index] = alone_deaths.get(ep.index, 0) + 1
                 if alone_deaths[ep.index] >= MAX_ALONE_DEATHS:
@@ -158,9 +172,7 @@ class LocalProcesses:
                     )
                     yield [error_record(ep, DIED)]
                 else:
-                    notify(
-                        f"a worker process died{who} running episode {_name(ep)}; it runs once more"
-                    )
+                    notify(f"a worker process died{who} running episode {_name(ep)}; it runs again")
                     suspects.appendleft(ep)
             else:
                 notify(
