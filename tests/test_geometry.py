@@ -439,6 +439,31 @@ def test_dilate_ascii() -> None:
     assert out.resolution == 2.0 and out.origin == (3.0, -1.0)
 
 
+def _dilate_by_footprint(g: OccupancyGrid, inflation: float) -> np.ndarray:
+    """The definition, the slow way: a binary dilation by every offset within reach."""
+    from scipy import ndimage
+
+    k = int(np.ceil(inflation / g.resolution + 0.5))
+    off = np.arange(-k, k + 1)
+    di, dj = np.meshgrid(off, off, indexing="ij")
+    gap = np.hypot(np.maximum(np.abs(di) - 0.5, 0), np.maximum(np.abs(dj) - 0.5, 0))
+    padded = np.pad(g.occupied, k, constant_values=True)
+    return ndimage.binary_dilation(padded, structure=gap * g.resolution <= inflation)[k:-k, k:-k]
+
+
+def test_dilate_equals_the_dilation_by_the_disc_of_squares() -> None:
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        occ = rng.random((int(rng.integers(1, 40)), int(rng.integers(1, 40)))) < rng.random() * 0.3
+        res = float(rng.choice([0.05, 0.1, 0.3, 1.0]))
+        inflation = float(rng.choice([0.15, 0.25, 0.3, 0.45, 0.5, 1.0, 2.0]))
+        inflation *= 1.0 if rng.random() < 0.7 else float(rng.random())
+        g = OccupancyGrid(occ, res)
+        np.testing.assert_array_equal(
+            dilate(g, inflation).occupied, _dilate_by_footprint(g, inflation)
+        )
+
+
 # --------------------------------------------------------------------------------------
 # brute-force references on random grids
 

@@ -8,8 +8,10 @@ the size of the map.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
@@ -20,6 +22,8 @@ from .packed import Packed, pack, packed_clearance, packed_nearest, packed_segme
 from .world import Nearest
 
 __all__ = ["GridWorld", "dilate"]
+
+INFLATIONS_KEPT = 8  # inflated grids a world keeps (the oldest goes first)
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,6 +47,7 @@ class GridWorld:
 
     grid: OccupancyGrid
     arrays: Packed = field(init=False, repr=False)
+    _inflated: dict[float, OccupancyGrid] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
         padded = np.pad(self.grid.occupied, 1, constant_values=True)
@@ -75,13 +80,21 @@ class GridWorld:
         )
 
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
-        """The grid inflated by ``inflation`` metres (only at the grid's own resolution)."""
+        """The grid inflated by ``inflation`` metres (only at the grid's own resolution).
+
+        Kept for the world's lifetime (the grids are read-only): a planner asks for the same
+        few inflations on every run, and a map's many start/goal pairs share them."""
         if abs(resolution - self.grid.resolution) > 1e-12:
             raise ParameterError(
                 f"a grid world rasterises only at its own resolution {self.grid.resolution}, "
                 f"got {resolution}"
             )
-        return dilate(self.grid, inflation)
+        key = float(inflation)
+        if key not in self._inflated:
+            if len(self._inflated) >= INFLATIONS_KEPT:
+                self._inflated.pop(next(iter(self._inflated)))
+            self._inflated[key] = dilate(self.grid, key)
+        return self._inflated[key]
 
 
 def _pack_grid(grid: OccupancyGrid, labels: NDArray[np.int32], count: int) -> Packed:
@@ -173,11 +186,48 @@ def dilate(grid: OccupancyGrid, inflation: float) -> OccupancyGrid:
     if inflation <= 0:
         return grid
     k = int(np.ceil(inflation / grid.resolution + 0.5))
-    off = np.arange(-k, k + 1)
-    di, dj = np.meshgrid(off, off, indexing="ij")
-    gap = np.hypot(np.maximum(np.abs(di) - 0.5, 0), np.maximum(np.abs(dj) - 0.5, 0))
-    footprint = gap * grid.resolution <= inflation
     # outside the map is blocked, so the map's edge inflates like any wall
     padded = np.pad(grid.occupied, k, constant_values=True)
-    grown = ndimage.binary_dilation(padded, structure=footprint)[k:-k, k:-k]
+    # the gap from a cell centre to the square (di, dj) cells away is
+    # hypot(max(|di| - 1/2, 0), max(|dj| - 1/2, 0)): the widest |dj| in reach, row by row
+    cells = inflation / grid.resolution
+    reach = np.full(2 * k + 1, -1, dtype=np.int64)
+    for di in range(-k, k + 1):
+        for dj in range(k + 1):
+            if math.hypot(max(abs(di) - 0.5, 0.0), max(dj - 0.5, 0.0)) <= cells:
+                reach[di + k] = dj
+    grown = _inflate(padded, reach, k)[k:-k, k:-k]
     return OccupancyGrid(grown, grid.resolution, grid.origin)
+
+
+@numba.njit(cache=True)
+def _inflate(blocked: NDArray[np.bool_], reach: NDArray[np.int64], k: int) -> NDArray[np.bool_]:
+    """Cells with a blocked square ``(di, dj)`` away where ``|dj| <= reach[di + k]``.
+
+    The gap grows with each offset, so for each row offset only the nearest blocked square
+    along that row matters: one pass finds it for every cell, a second tries the ``2k + 1``
+    rows around each cell.
+    """
+    rows, cols = blocked.shape
+    far = 2**40
+    along = np.empty((rows, cols), dtype=np.int64)  # cells to the row's nearest blocked one
+    for i in range(rows):
+        last = -far
+        for j in range(cols):
+            if blocked[i, j]:
+                last = j
+            along[i, j] = j - last
+        last = far
+        for j in range(cols - 1, -1, -1):
+            if blocked[i, j]:
+                last = j
+            along[i, j] = min(along[i, j], last - j)
+    out = np.zeros((rows, cols), dtype=np.bool_)
+    for i in range(rows):
+        lo, hi = max(-k, -i), min(k, rows - 1 - i)
+        for j in range(cols):
+            for di in range(lo, hi + 1):
+                if along[i + di, j] <= reach[di + k]:
+                    out[i, j] = True
+                    break
+    return out

@@ -21,7 +21,7 @@ from .astar import astar, turning_points
 from .config import IAPFConfig
 from .grid import OccupancyGrid
 from .gridsearch import GridPath
-from .gridworld import GridWorld, dilate
+from .gridworld import GridWorld
 from .jps import jps
 from .packed import Packed, packed_clearance, packed_segment_clearance
 from .shapes import ShapeWorld
@@ -49,8 +49,9 @@ class PlanningGrids:
 def planning_grids(world: World, radius: float, cfg: IAPFConfig) -> PlanningGrids:
     """Rasterise ``world`` for A*: obstacles inflated by ``radius + clearance_margin``."""
     if isinstance(world, GridWorld):
+        res = world.grid.resolution
         return PlanningGrids(
-            dilate(world.grid, radius + cfg.clearance_margin), dilate(world.grid, radius)
+            world.occupancy(res, radius + cfg.clearance_margin), world.occupancy(res, radius)
         )
     if isinstance(world, ShapeWorld):
         res = cfg.grid_resolution

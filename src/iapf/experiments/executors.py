@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import multiprocessing as mp
 import os
+import signal
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -96,13 +97,17 @@ class LocalProcesses:
         self._seen.update(getattr(self._pool, "_processes", None) or {})
 
     def _dead_workers(self) -> str:
+        """Which worker died and how; the survivors that the broken pool then terminates
+        (SIGTERM) are left out when another worker died otherwise."""
         self._note_processes()
-        dead = []
-        for pid, p in sorted(self._seen.items()):
-            code = p.exitcode
-            if code is not None and code != 0:
-                dead.append(f"{pid} ({f'signal {-code}' if code < 0 else f'exit code {code}'})")
-        return f" (process {', '.join(dead)})" if dead else ""
+        codes = {pid: p.exitcode for pid, p in sorted(self._seen.items())}
+        dead = {pid: c for pid, c in codes.items() if c is not None and c != 0}
+        first = {pid: c for pid, c in dead.items() if c != -signal.SIGTERM}
+        text = [
+            f"{pid} ({f'signal {-c}' if c < 0 else f'exit code {c}'})"
+            for pid, c in (first or dead).items()
+        ]
+        return f" (process {', '.join(text)})" if text else ""
 
     def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
         size = self.chunk or auto_chunk(len(episodes), self.workers)
