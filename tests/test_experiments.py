@@ -26,7 +26,7 @@ from iapf.experiments import (
 from iapf.experiments.floors import write_floors
 from iapf.experiments.records import CSV_NAME, KEY, VOLATILE, schema_for
 from iapf.experiments.suites import parse_int_list
-from iapf.experiments.summary import mean_interval, summarize, wilson
+from iapf.experiments.summary import mean_interval, paired, summarize, wilson
 from iapf.experiments.worker import run_episode
 from iapf.io.movingai import read_map, read_scen
 from iapf.scenarios import builtin_names
@@ -448,3 +448,50 @@ def test_summary_counts_rates_over_valid_episodes():
     assert apf.success.value == 0.0 and apf.length_ratio.n == 0
     with pytest.raises(IapfError, match="no column"):
         summarize(pa.table({"x": [1]}))
+
+
+def test_paired_comparison_counts_discordant_problems_and_tests_them():
+    rows = []
+    # five problems; the baseline (apf) reaches 1 and 2, iapf reaches 0, 1, 2, 3 and
+    # problem 4 has no path (left out of the pairs)
+    for i, (a, b) in enumerate(
+        [
+            ("trapped", "reached"),
+            ("reached", "reached"),
+            ("reached", "reached"),
+            ("collided", "reached"),
+            ("no path", "no path"),
+        ]
+    ):
+        for method, st in (("apf", a), ("iapf", b)):
+            rows.append(
+                {
+                    "episode": 2 * i + (method == "iapf"),
+                    "suite": "s",
+                    "scenario": f"p{i}",
+                    "seed": 0,
+                    "method": method,
+                    "params": "",
+                    "status": st,
+                    "length_ratio": None,
+                    "smoothness_sum": None,
+                    "jitter": None,
+                    "planning_time": 0.001,
+                }
+            )
+    table = pa.Table.from_pylist(rows)
+    groups = summarize(table)
+    (p,) = paired(table, groups)
+    assert (p.label, p.baseline, p.pairs, p.both, p.only_this, p.only_baseline) == (
+        "IAPF",
+        "Classic APF",
+        4,
+        2,
+        2,
+        0,
+    )
+    assert p.p_value == pytest.approx(0.5)  # two discordant pairs, both one way: 2 * 0.5^2
+    (q,) = paired(table, groups, baseline="IAPF")
+    assert (q.label, q.only_this, q.only_baseline) == ("Classic APF", 0, 2)
+    with pytest.raises(IapfError, match="--baseline: no group 'DWA'; groups are Classic APF"):
+        paired(table, groups, baseline="DWA")

@@ -96,7 +96,8 @@ def test_summarize_prints_every_group_with_intervals(results, capsys):
     assert main(["bench", "summarize", str(results)]) == 0
     out = capsys.readouterr().out
     assert "36 records of" in out  # (6 + 3) problems x (2 + 2) method and parameter sets
-    lines = [ln for ln in out.splitlines() if ln.startswith(("Classic APF", "IAPF"))]
+    table, _, pairs = out.partition("\n\n")
+    lines = [ln for ln in table.splitlines() if ln.startswith(("Classic APF", "IAPF"))]
     assert [ln.split("  ")[0] for ln in lines] == [
         "Classic APF eta=4",
         "Classic APF eta=8",
@@ -106,6 +107,9 @@ def test_summarize_prints_every_group_with_intervals(results, capsys):
     iapf = next(ln for ln in lines if ln.startswith("IAPF eta=8"))
     assert re.search(r"100\.0 \[\d+\.\d, 100\.0\]", iapf)  # reached all, Wilson interval
     assert "report:" in out
+    assert "McNemar's exact test" in pairs
+    iapf8 = next(ln for ln in pairs.splitlines() if ln.startswith("IAPF eta=8"))
+    assert iapf8.split()[2:6] == ["Classic", "APF", "eta=4", "9"]  # against the first, 9 pairs
 
 
 def test_summarize_json_is_strict_and_matches_the_records(results, capsys):
@@ -120,6 +124,9 @@ def test_summarize_json_is_strict_and_matches_the_records(results, capsys):
     assert g["episodes"] == len(apf4) == 9
     assert g["success"]["value"] == sum(r["status"] == "reached" for r in apf4) / 9
     assert g["length_ratio"]["value"] is None  # no reached episode: undefined, not NaN
+    vs = {p["label"]: p for p in data["paired"]}
+    assert set(vs) == {"Classic APF eta=8", "IAPF eta=4", "IAPF eta=8"}
+    assert vs["IAPF eta=4"]["baseline"] == "Classic APF eta=4" and vs["IAPF eta=4"]["pairs"] == 9
 
 
 def test_the_report_is_one_self_contained_page(results, tmp_path, capsys):
@@ -132,7 +139,7 @@ def test_the_report_is_one_self_contained_page(results, tmp_path, capsys):
     page = (out / "report.html").read_text()
     assert page.count("data:image/png;base64,") == 2
     assert not re.search(r"(src|href)=['\"]?(https?:|/|\.\.?/)", page)  # nothing outside
-    assert "IAPF eta=8 [floors:seeds=0-2]" in page and "Wilson" in page
+    assert "IAPF eta=8 [floors:seeds=0-2]" in page and "Wilson" in page and "McNemar" in page
     for name in ("rates.png", "distributions.png", "summary.csv", "summary.json"):
         assert (out / name).stat().st_size > 0
     with open(out / "summary.csv") as fh:

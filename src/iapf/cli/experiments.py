@@ -76,13 +76,14 @@ def bench_run(args: argparse.Namespace) -> int:
 def bench_summarize(args: argparse.Namespace) -> int:
     from ..experiments import load_records
     from ..experiments.report import write_report
-    from ..experiments.summary import format_table, summarize
+    from ..experiments.summary import format_paired, format_table, paired, summarize
 
     table = load_records(args.results)
     groups = summarize(table, by_suite=args.by_suite)
+    pairs = paired(table, groups, args.baseline)
     src = Path(args.results)
     out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
-    paths = {} if args.no_report else write_report(table, groups, out, str(src))
+    paths = {} if args.no_report else write_report(table, groups, out, str(src), pairs)
     if args.json:
         print(
             json.dumps(
@@ -90,6 +91,7 @@ def bench_summarize(args: argparse.Namespace) -> int:
                     {
                         "records": table.num_rows,
                         "groups": [g.as_dict() for g in groups],
+                        "paired": [p.as_dict() for p in pairs],
                         "files": {k: str(v) for k, v in paths.items()},
                     }
                 )
@@ -98,6 +100,12 @@ def bench_summarize(args: argparse.Namespace) -> int:
     else:
         print(f"{table.num_rows} records of {args.results}; 95% intervals in brackets")
         print(format_table(groups))
+        if pairs:
+            print(
+                "\nthe same problems and seeds, each method against the baseline "
+                "(McNemar's exact test of the success difference):"
+            )
+            print(format_paired(pairs))
         if paths:
             print(f"report: {paths['html']} (figures and tables: {out})")
     return EXIT_OK

@@ -117,6 +117,11 @@ def _bench_parser(sub: Any) -> None:
     s.add_argument("results", help="a results folder, records.csv or a .parquet file")
     s.add_argument("--out", help="folder for the report (default RESULTS/summary)")
     s.add_argument("--by-suite", action="store_true", help="one row per suite as well")
+    s.add_argument(
+        "--baseline",
+        help="the group the others are paired with, as its label is "
+        "printed: 'Classic APF', 'IAPF eta=4' (default: the first)",
+    )
     s.add_argument("--no-report", action="store_true", help="print the table only")
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 

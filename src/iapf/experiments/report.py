@@ -14,7 +14,15 @@ from typing import IO, Any
 import pyarrow as pa
 
 from ..io.files import atomic_write, json_safe, write_json, write_text
-from .summary import EXCLUDED, HEADERS, GroupSummary, table_rows
+from .summary import (
+    EXCLUDED,
+    HEADERS,
+    PAIRED_HEADERS,
+    GroupSummary,
+    Paired,
+    paired_rows,
+    table_rows,
+)
 
 __all__ = ["write_report"]
 
@@ -54,7 +62,11 @@ def _status_rows(groups: list[GroupSummary]) -> tuple[list[str], list[tuple[str,
 
 
 def _html(
-    table: pa.Table, groups: list[GroupSummary], figures: dict[str, Path], source: str
+    table: pa.Table,
+    groups: list[GroupSummary],
+    figures: dict[str, Path],
+    source: str,
+    pairs: list[Paired],
 ) -> str:
     suites = _distinct(table, "suite")
     hosts = (
@@ -87,6 +99,17 @@ def _html(
         "collision-free path), smoothness (sum of absolute heading changes), jitter "
         "(sign changes of the heading change) over the reached episodes, and for the "
         "planning time over the valid ones.</p>",
+        *(
+            [
+                "<h2>Paired with the baseline</h2>",
+                "<p class='note'>The episodes both ran (same suite, scenario and seed, valid for "
+                "both): where both reached the goal, where only one did, and McNemar's exact "
+                "test of the difference (two-sided).</p>",
+                _html_table(PAIRED_HEADERS, paired_rows(pairs)),
+            ]
+            if pairs
+            else []
+        ),
         "<h2>Outcomes</h2>",
         _html_table(status_head, status_rows),
         "<h2>Success and collision rates</h2>",
@@ -99,7 +122,11 @@ def _html(
 
 
 def write_report(
-    table: pa.Table, groups: list[GroupSummary], out: str | Path, source: str
+    table: pa.Table,
+    groups: list[GroupSummary],
+    out: str | Path,
+    source: str,
+    pairs: list[Paired] | None = None,
 ) -> dict[str, Path]:
     """Write ``summary.csv``, ``summary.json``, ``rates.png``, ``distributions.png`` and
     ``report.html`` into ``out``; returns their paths by name."""
@@ -153,8 +180,11 @@ def write_report(
             )
 
     paths["csv"] = atomic_write(folder / "summary.csv", body)
-    summary: list[dict[str, Any]] = [g.as_dict() for g in groups]
+    summary: dict[str, Any] = {
+        "groups": [g.as_dict() for g in groups],
+        "paired": [p.as_dict() for p in pairs or []],
+    }
     paths["json"] = write_json(folder / "summary.json", json_safe(summary))
-    page = _html(table, groups, paths, source)
+    page = _html(table, groups, paths, source, pairs or [])
     paths["html"] = write_text(folder / "report.html", page)
     return paths

@@ -5,7 +5,9 @@ a solvable problem (statuses ``no path``, ``invalid start``, ``invalid goal`` an
 ``error`` are counted apart). Their interval is Wilson's score interval. The path
 measures (length ratio to the shortest path, smoothness, jitter) are over the reached
 episodes, planning time over the valid ones; their interval is Student's t interval of
-the mean.
+the mean. :func:`paired` compares each group with a baseline on the episodes they share
+(same suite, scenario and seed): who reached the goal where the other did not, and
+McNemar's exact test of the difference.
 """
 
 from __future__ import annotations
@@ -22,7 +24,16 @@ from scipy import stats
 from ..errors import IapfError
 from ..planners import PLANNERS
 
-__all__ = ["Estimate", "GroupSummary", "summarize", "wilson", "mean_interval", "EXCLUDED"]
+__all__ = [
+    "Estimate",
+    "GroupSummary",
+    "Paired",
+    "summarize",
+    "paired",
+    "wilson",
+    "mean_interval",
+    "EXCLUDED",
+]
 
 EXCLUDED = ("no path", "invalid start", "invalid goal", "error")
 LEVEL = 0.95
@@ -211,14 +222,110 @@ def table_rows(groups: list[GroupSummary]) -> list[tuple[str, ...]]:
 
 
 def format_table(groups: list[GroupSummary]) -> str:
-    rows = [HEADERS, *table_rows(groups)]
-    widths = [max(len(r[i]) for r in rows) for i in range(len(HEADERS))]
+    return _format(HEADERS, table_rows(groups))
+
+
+def _format(headers: tuple[str, ...], body: list[tuple[str, ...]], left: int = 1) -> str:
+    rows = [headers, *body]
+    widths = [max(len(r[i]) for r in rows) for i in range(len(headers))]
     lines = [
         "  ".join(
-            c.ljust(w) if i == 0 else c.rjust(w)
+            c.ljust(w) if i < left else c.rjust(w)
             for i, (c, w) in enumerate(zip(r, widths, strict=True))
         )
         for r in rows
     ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class Paired:
+    """A group against the baseline on the problems both ran (valid for both)."""
+
+    label: str
+    baseline: str
+    pairs: int
+    both: int  # both reached
+    only_this: int  # this group reached, the baseline did not
+    only_baseline: int
+    p_value: float  # McNemar's exact test (two-sided binomial on the discordant pairs)
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def _outcomes(table: pa.Table, g: GroupSummary) -> dict[tuple[str, str, int], str]:
+    rows = table.select(["suite", "scenario", "seed", "method", "params", "status"]).to_pylist()
+    return {
+        (r["suite"], r["scenario"], r["seed"]): r["status"]
+        for r in rows
+        if r["method"] == g.method
+        and (r["params"] or "") == g.params
+        and (g.suite is None or r["suite"] == g.suite)
+    }
+
+
+def paired(
+    table: pa.Table, groups: list[GroupSummary], baseline: str | None = None
+) -> list[Paired]:
+    """Every group against the baseline (the group labelled ``baseline``, default the first;
+    per suite when the groups are split by suite) on their shared valid episodes."""
+    if not groups:
+        return []
+    first = groups[0]
+    if baseline is not None:
+        named = [g for g in groups if g.label == baseline or g.label.split(" [")[0] == baseline]
+        if not named:
+            labels = sorted({g.label.split(" [")[0] for g in groups})
+            raise IapfError(f"--baseline: no group {baseline!r}; groups are {', '.join(labels)}")
+        first = named[0]
+    out = []
+    for base in [g for g in groups if (g.method, g.params) == (first.method, first.params)]:
+        ref = _outcomes(table, base)
+        for g in groups:
+            if g is base or g.suite != base.suite:
+                continue
+            mine = _outcomes(table, g)
+            keys = [
+                k for k in mine if k in ref and mine[k] not in EXCLUDED and ref[k] not in EXCLUDED
+            ]
+            a = [mine[k] == "reached" for k in keys]
+            b = [ref[k] == "reached" for k in keys]
+            only_this = sum(x and not y for x, y in zip(a, b, strict=True))
+            only_base = sum(y and not x for x, y in zip(a, b, strict=True))
+            both = sum(x and y for x, y in zip(a, b, strict=True))
+            discordant = only_this + only_base
+            p = stats.binomtest(only_this, discordant).pvalue if discordant else 1.0
+            out.append(Paired(g.label, base.label, len(keys), both, only_this, only_base, float(p)))
+    return out
+
+
+PAIRED_HEADERS = (
+    "method",
+    "against",
+    "pairs",
+    "both reached",
+    "only this",
+    "only baseline",
+    "McNemar p",
+)
+
+
+def paired_rows(pairs: list[Paired]) -> list[tuple[str, ...]]:
+    return [
+        (
+            p.label,
+            p.baseline,
+            str(p.pairs),
+            str(p.both),
+            str(p.only_this),
+            str(p.only_baseline),
+            f"{p.p_value:.3g}",
+        )
+        for p in pairs
+    ]
+
+
+def format_paired(pairs: list[Paired]) -> str:
+    return _format(PAIRED_HEADERS, paired_rows(pairs), left=2)
