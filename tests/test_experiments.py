@@ -166,7 +166,7 @@ def test_grid_is_crossed_only_with_the_methods_that_have_the_parameter():
         ({"methods": ("iapf", "dwa")}, r"unknown method 'dwa'"),
         ({"grid": {"eta": [4, -1]}}, r"--grid: eta must be >= 0, got -1"),
         ({"grid": {"targets": ["global", "sideways"]}}, r"--grid: targets must be one of"),
-        ({"grid": {"robot.radius": [-0.1]}}, r"--grid: radius must be >= 0"),
+        ({"grid": {"robot.radius": [-0.1]}}, r"--grid: robot.radius must be >= 0"),
         ({"methods": ("apf",), "grid": {"global_planner": ["jps"]}}, "no method of apf has"),
         ({"seeds": (0, 1)}, "several --seeds need --perturb > 0"),
         ({"perturb": float("nan")}, "--perturb must be a distance"),

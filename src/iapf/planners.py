@@ -38,6 +38,13 @@ class Planner:
     config_type: type[APFConfig]
     run: Callable[[Scenario, Any], Trajectory]
     description: str
+    parameters: tuple[str, ...] | None = None  # the config fields it uses (None: all)
+
+    def uses(self, name: str) -> bool:
+        """Whether the parameter ``name`` can change this method's result."""
+        if self.parameters is not None:
+            return name in self.parameters
+        return name in self.config_type.field_names()
 
 
 def _run_apf(sc: Scenario, cfg: APFConfig) -> Trajectory:
@@ -69,7 +76,14 @@ PLANNERS: dict[str, Planner] = {
     "iapf": Planner(
         "iapf", "IAPF", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets"
     ),
-    "astar": Planner("astar", "A*", IAPFConfig, _run_astar, "A* alone on the inflated grid"),
+    "astar": Planner(
+        "astar",
+        "A*",
+        IAPFConfig,
+        _run_astar,
+        "A* alone on the inflated grid",
+        ("grid_resolution", "clearance_margin", "heuristic", "global_planner"),
+    ),
 }
 
 

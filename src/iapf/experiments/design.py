@@ -102,14 +102,14 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
         if key in grid:
             raise ParameterError(f"--grid: {key} is given twice")
         values = [_grid_value(key, v.strip()) for v in text.split(",")]
-        if len({repr(v) for v in values}) != len(values):
+        if any(a == b for i, a in enumerate(values) for b in values[i + 1 :]):
             raise ParameterError(f"--grid: {key} lists a value twice: {text}")
         grid[key] = values
     return grid
 
 
 def _applies(method: str, key: str) -> bool:
-    return key.startswith(ROBOT_PREFIX) or key in PLANNERS[method].config_type.field_names()
+    return key.startswith(ROBOT_PREFIX) or PLANNERS[method].uses(key)
 
 
 @dataclass(frozen=True)
@@ -126,6 +126,8 @@ class Design:
     def __post_init__(self) -> None:
         if not self.suites:
             raise ParameterError("name at least one suite")
+        if not self.methods:
+            raise ParameterError(f"--methods: name at least one of {', '.join(PLANNERS)}")
         for m in self.methods:
             if m not in PLANNERS:
                 raise ParameterError(
@@ -154,9 +156,12 @@ class Design:
                 robot = {k.removeprefix(ROBOT_PREFIX): v for k, v in params if k not in planner}
                 try:
                     default_config(m, planner)
-                    Robot().with_overrides(robot)
                 except ParameterError as exc:
                     raise ParameterError(f"--grid: {exc}") from None
+                try:
+                    Robot().with_overrides(robot)
+                except ParameterError as exc:
+                    raise ParameterError(f"--grid: {ROBOT_PREFIX}{exc}") from None
 
     def param_sets(self, method: str) -> list[tuple[tuple[str, Any], ...]]:
         """The grid's combinations of the parameters ``method`` has, in grid order."""
@@ -174,6 +179,14 @@ class Design:
         keys = [(p.suite, p.name) for p in out]
         if len(set(keys)) != len(keys):
             raise ParameterError("a suite is named twice")
+        seen: dict[tuple[Any, ...], Problem] = {}
+        for p in out:
+            other = seen.setdefault(p.source, p)
+            if other is not p:
+                raise ParameterError(
+                    f"suites {other.suite!r} and {p.suite!r} hold the same problem "
+                    f"({other.name}): it would run twice"
+                )
         return out
 
     def episodes(self) -> list[Episode]:

@@ -29,7 +29,7 @@ __all__ = ["Executor", "InProcess", "LocalProcesses", "DaskCluster", "chunked", 
 Notify = Callable[[str], None]
 Records = list[dict[str, Any]]
 MAX_ALONE_DEATHS = 2
-CONNECT_TIMEOUT = "5s"  # to reach a Dask scheduler
+CONNECT_SECONDS = 5  # to reach a Dask scheduler
 MAX_BREAKS = 6  # pool breaks in a row with no chunk completed: the workers cannot run
 DIED = "the worker process died while running this episode, every time it was tried"
 
@@ -109,6 +109,18 @@ class LocalProcesses:
         ]
         return f" (process {', '.join(text)})" if text else ""
 
+    def _pool_works(self) -> bool:
+        """Whether a worker of the (new) pool can run a trivial task."""
+        assert self._pool is not None
+        try:
+            self._pool.submit(os.getpid).result(timeout=120)
+            return True
+        except Exception:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._seen.clear()
+            self._pool = self._new_pool()
+            return False
+
     def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
         size = self.chunk or auto_chunk(len(episodes), self.workers)
         queue: deque[list[Episode]] = deque(chunked(episodes, size))
@@ -170,7 +182,10 @@ class LocalProcesses:
             elif alone:
                 ep = eps[0]
                 alone_deaths[ep.index] = alone_deaths.get(ep.index, 0) + 1
-                if alone_deaths[ep.index] >= MAX_ALONE_DEATHS:
+                if alone_deaths[ep.index] >= MAX_ALONE_DEATHS and not self._pool_works():
+                    suspects.appendleft(ep)  # no worker runs at all: not this episode's doing
+                    notify(f"a worker process died{who}, and a new one cannot run anything")
+                elif alone_deaths[ep.index] >= MAX_ALONE_DEATHS:
                     notify(
                         f"a worker process died{who} running episode {_name(ep)} by itself "
                         f"{MAX_ALONE_DEATHS} times; recorded as an error, the run goes on"
@@ -217,12 +232,7 @@ class DaskCluster:
             raise ParameterError(
                 "--scheduler needs Dask distributed: pip install 'iapf[dask]'"
             ) from None
-        try:
-            self.client = Client(address, timeout=CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise ParameterError(
-                f"--scheduler: cannot reach a Dask scheduler at {address}: {exc}"
-            ) from None
+        self.client = _connect(Client, address)
         self.address = address
         self.chunk = chunk
         self.workers = max(1, sum(w.get("nthreads", 1) for w in self._workers().values()))
@@ -268,6 +278,31 @@ class DaskCluster:
 
     def close(self) -> None:
         self.client.close()
+
+
+def _connect(client_type: Any, address: str) -> Any:
+    """A Dask client of the scheduler at ``address``, or one clear error within about
+    ``CONNECT_SECONDS``, whatever (if anything) answers there."""
+    import threading
+
+    out: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            out["client"] = client_type(address, timeout=f"{CONNECT_SECONDS}s")
+        except BaseException as exc:  # anything: a refused port, garbage, a bad address
+            out["error"] = exc
+
+    t = threading.Thread(target=connect, daemon=True, name="iapf-dask-connect")
+    t.start()
+    t.join(CONNECT_SECONDS + 5)
+    if "client" in out:
+        return out["client"]
+    why = out.get("error")
+    reason = f"{type(why).__name__}: {why}" if why is not None else "no answer"
+    raise ParameterError(
+        f"--scheduler: cannot reach a Dask scheduler at {address} ({reason[:200]})"
+    )
 
 
 def make_executor(workers: int | None, scheduler: str | None, chunk: int | None) -> Executor:

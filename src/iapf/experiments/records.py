@@ -196,8 +196,13 @@ class RecordStore:
         """Write the rows of the journal that no Parquet part holds yet."""
         files = self._part_files()
         in_parts: set[tuple[Any, ...]] = set()
-        for f in files:
-            in_parts.update(_keys(pq.read_table(f, columns=list(KEY))))
+        try:
+            for f in files:
+                in_parts.update(_keys(pq.read_table(f, columns=list(KEY))))
+        except (pa.ArrowInvalid, OSError):  # a damaged part: the journal has every row
+            for f in files:
+                f.unlink()
+            in_parts = set()
         extra = in_parts - self.done
         if extra:
             raise IapfError(
@@ -286,8 +291,11 @@ def _read_records_csv(path: Path) -> pa.Table:
     """A records CSV of any experiment: the standard columns typed as the schema says,
     the ``param.*`` columns as pyarrow infers them."""
     known = dict(_HEAD + _TAIL)
-    with open(path, newline="", encoding="utf-8") as fh:
-        header = next(csv.reader(fh), [])
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            header = next(csv.reader(fh), [])
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise IapfError(f"{path}: not a records CSV: {exc}") from None
     types = {n: known[n] for n in header if n in known}
     opts = pa_csv.ConvertOptions(column_types=types, null_values=[""], strings_can_be_null=True)
     table = pa_csv.read_csv(path, convert_options=opts)
@@ -298,25 +306,29 @@ def _read_records_csv(path: Path) -> pa.Table:
 
 
 def load_records(path: str | Path) -> pa.Table:
-    """All records of a results folder (its Parquet parts, else its CSV) or of one
-    ``.csv`` / ``.parquet`` file, as a pyarrow Table."""
+    """All records of a results folder or of one ``.csv`` / ``.parquet`` file (or Parquet
+    dataset folder), as a pyarrow Table.
+
+    A results folder is read from its CSV journal, which holds every record the moment it
+    is written (the Parquet parts follow in batches): a running or killed run's folder
+    gives everything recorded so far."""
     p = Path(path)
-    if p.is_dir() and (p / PARQUET_NAME).is_dir():
-        p = p / PARQUET_NAME
-    elif p.is_dir() and (p / CSV_NAME).exists():
+    if p.is_dir() and (p / CSV_NAME).exists():
         p = p / CSV_NAME
+    elif p.is_dir() and (p / PARQUET_NAME).is_dir():
+        p = p / PARQUET_NAME
     if not p.exists():
         raise IapfError(f"{path}: no such results folder or file")
     try:
         if p.is_dir():
             files = sorted(p.glob("part-*.parquet"))
             if not files:
-                raise IapfError(f"{p}: holds no Parquet parts yet")
+                raise IapfError(f"{p}: holds no Parquet parts")
             return pa.concat_tables([pq.read_table(f) for f in files])
         if p.suffix == ".parquet":
             return pq.read_table(p)
         if p.suffix == ".csv":
             return _read_records_csv(p)
-    except (pa.ArrowInvalid, OSError) as exc:
+    except (pa.ArrowInvalid, OSError, UnicodeDecodeError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import signal
+import socket
 import sys
 import time
 from collections import Counter
@@ -24,10 +26,12 @@ from ..io.files import write_json
 from .design import Design, Episode
 from .executors import Executor
 from .records import RecordStore, schema_for
+from .worker import git_revision
 
 __all__ = ["run_experiment", "RunReport", "Interrupted", "MANIFEST"]
 
 MANIFEST = "manifest.json"
+LOCK = ".lock"
 
 
 class Interrupted(Exception):
@@ -81,21 +85,34 @@ def _digest(episodes: list[Episode]) -> str:
     return h.hexdigest()
 
 
-def _check_manifest(folder: Path, design: Design, episodes: list[Episode]) -> None:
+def _check_manifest(
+    folder: Path, design: Design, episodes: list[Episode], notify: Callable[[str], None]
+) -> None:
     from .. import __version__
 
     path = folder / MANIFEST
+    revision = git_revision()
     wanted = {"design": design.as_dict(), "episodes": len(episodes), "digest": _digest(episodes)}
     if not path.exists():
         if (folder / "records.csv").exists():
             raise IapfError(f"{folder}: holds records but no {MANIFEST}; use another folder")
-        write_json(path, {**wanted, "iapf": __version__, "created": time.strftime("%FT%T%z")})
+        write_json(
+            path,
+            {
+                **wanted,
+                "iapf": __version__,
+                "git_revision": revision,
+                "created": time.strftime("%FT%T%z"),
+            },
+        )
         return
     try:
         have = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise IapfError(f"{path}: cannot read: {exc}") from None
-    theirs = have.get("design", {}) if isinstance(have, dict) else {}
+    if not isinstance(have, dict) or not isinstance(have.get("design"), dict):
+        raise IapfError(f"{path}: not a manifest of iapf bench run (no design table)")
+    theirs = have["design"]
     ours = json.loads(json.dumps(wanted["design"]))
     if theirs != ours:
         diff = [k for k in ours if theirs.get(k) != ours[k]]
@@ -108,6 +125,37 @@ def _check_manifest(folder: Path, design: Design, episodes: list[Episode]) -> No
             f"{folder}: the suites changed since the run started ({have.get('episodes')} "
             f"episodes then, {len(episodes)} now); give another --out"
         )
+    if have.get("git_revision", revision) != revision:
+        notify(
+            f"note: {folder} was started by iapf at revision {have['git_revision']}; this run "
+            f"is {revision} (each record names its own revision)"
+        )
+
+
+@contextmanager
+def _locked(folder: Path) -> Iterator[None]:
+    """Hold ``folder``'s lock for the run: a second run into it is refused at once."""
+    import fcntl
+
+    path = folder / LOCK
+    fh = open(path, "a+", encoding="utf-8")  # noqa: SIM115
+    try:
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            who = fh.read().strip() or "another process"
+            raise IapfError(
+                f"{folder} is in use by another iapf bench run ({who}); wait for it to end, "
+                "or give another --out"
+            ) from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"pid {os.getpid()} on {socket.gethostname()}\n")
+        fh.flush()
+        yield
+    finally:
+        fh.close()
 
 
 @contextmanager
@@ -155,8 +203,9 @@ def run_experiment(
     folder = Path(folder)
     episodes = design.episodes()
     schema = schema_for(design.grid)
+    if folder.exists() and not folder.is_dir():
+        raise IapfError(f"--out {folder}: exists and is not a folder")
     folder.mkdir(parents=True, exist_ok=True)
-    _check_manifest(folder, design, episodes)
     bar = None
 
     def say(msg: str) -> None:
@@ -167,31 +216,33 @@ def run_experiment(
         else:
             print(msg, file=sys.stderr)
 
-    with RecordStore(folder, schema) as store:
-        pending = [ep for ep in episodes if ep.key not in store.done]
-        report = RunReport(
-            str(folder),
-            len(episodes),
-            len(episodes) - len(pending),
-            executor=executor.name,
-            workers=executor.workers,
-        )
-        bar = _bar(len(episodes), report.already, progress)
-        t0 = time.perf_counter()
-        try:
-            with _sigterm_interrupts():
-                for rows in executor.run(pending, say) if pending else ():
-                    store.append(rows)
-                    report.recorded += len(rows)
-                    report.statuses.update(r["status"] for r in rows)
-                    if bar is not None:
-                        bar.update(len(rows))
-        except KeyboardInterrupt:
+    with _locked(folder):
+        _check_manifest(folder, design, episodes, say)
+        with RecordStore(folder, schema) as store:
+            pending = [ep for ep in episodes if ep.key not in store.done]
+            report = RunReport(
+                str(folder),
+                len(episodes),
+                len(episodes) - len(pending),
+                executor=executor.name,
+                workers=executor.workers,
+            )
+            bar = _bar(len(episodes), report.already, progress)
+            t0 = time.perf_counter()
+            try:
+                with _sigterm_interrupts():
+                    for rows in executor.run(pending, say) if pending else ():
+                        store.append(rows)
+                        report.recorded += len(rows)
+                        report.statuses.update(r["status"] for r in rows)
+                        if bar is not None:
+                            bar.update(len(rows))
+            except KeyboardInterrupt:
+                report.seconds = time.perf_counter() - t0
+                executor.close()
+                raise Interrupted(report) from None
+            finally:
+                if bar is not None:
+                    bar.close()
             report.seconds = time.perf_counter() - t0
-            executor.close()
-            raise Interrupted(report) from None
-        finally:
-            if bar is not None:
-                bar.close()
-        report.seconds = time.perf_counter() - t0
     return report

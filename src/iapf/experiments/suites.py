@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import functools
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,9 @@ PAIRS_FILE = "pairs.csv"
 PAIRS_HEADER = ("name", "map", "start_x", "start_y", "goal_x", "goal_y", "robot_radius")
 FLOOR_KEYS = {"seeds": None, "pairs": 1, "radius": 0.25, "size": (20.0, 20.0), "furniture": 3}
 MAX_SEEDS = 10_000_000
+MAX_PAIRS = 1000  # start/goal pairs per floor
+MAX_FURNITURE = 50  # most pieces per room
+MAX_FLOOR_SIDE = 500.0  # metres: a 0.1 m reachability grid of 5,000 x 5,000 cells
 
 
 @dataclass(frozen=True)
@@ -162,6 +166,8 @@ def parse_suite(spec: str) -> list[Problem]:
     """
     kind, colon, rest = spec.partition(":")
     if kind == "builtin":
+        if colon and not rest:
+            raise ParameterError(f"suite {spec!r}: name scenarios after the colon, or none")
         return _builtin_suite(spec, rest if colon else "")
     if kind == "floors":
         return _floor_suite(spec, rest)
@@ -187,6 +193,10 @@ def _exists(path: Path) -> None:
 
 def _builtin_suite(spec: str, names: str) -> list[Problem]:
     chosen = [n.strip() for n in names.split(",")] if names else list(builtin_names())
+    if not all(chosen):
+        raise ParameterError(f"suite {spec!r}: an empty scenario name; builtin alone is all")
+    if len(set(chosen)) != len(chosen):
+        raise ParameterError(f"suite {spec!r}: a scenario is named twice")
     for n in chosen:
         if n not in builtin_names():
             raise ParameterError(
@@ -198,10 +208,14 @@ def _builtin_suite(spec: str, names: str) -> list[Problem]:
 
 def _floor_suite(spec: str, options: str) -> list[Problem]:
     values: dict[str, Any] = dict(FLOOR_KEYS)
+    given: set[str] = set()
     for item in filter(None, (s.strip() for s in _split_options(options))):
         key, eq, text = item.partition("=")
         if not eq:
             raise ParameterError(f"suite {spec!r}: expected KEY=VALUE, got {item!r}")
+        if key in given:
+            raise ParameterError(f"suite {spec!r}: {key} is given twice")
+        given.add(key)
         if key not in FLOOR_KEYS:
             raise ParameterError(
                 f"suite {spec!r}: unknown key {key!r}{did_you_mean(key, FLOOR_KEYS)}; "
@@ -214,7 +228,17 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
 
     seeds = values["seeds"]
     pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
-    check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
+    try:
+        check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
+    except ParameterError as exc:
+        raise ParameterError(f"suite {spec!r}: {exc}") from None
+    for key, value, most in (
+        ("pairs", pairs, MAX_PAIRS),
+        ("furniture", furniture, MAX_FURNITURE),
+        ("size", max(size), MAX_FLOOR_SIDE),
+    ):
+        if value > most:
+            raise ParameterError(f"suite {spec!r}: {key} is at most {most:g}, got {value:g}")
     return [
         Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture))
         for s in seeds
@@ -226,7 +250,8 @@ def _split_options(text: str) -> list[str]:
     """Split ``seeds=0-3,7,pairs=2`` at the commas that start a new ``key=``."""
     items: list[str] = []
     for part in text.split(","):
-        if "=" in part or not items:
+        more_seeds = re.fullmatch(r"\s*\d+(\s*-\s*\d+)?\s*", part) is not None
+        if "=" in part or not items or not more_seeds:
             items.append(part)
         else:
             items[-1] += "," + part

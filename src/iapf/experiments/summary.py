@@ -151,6 +151,14 @@ def summarize(table: pa.Table, *, by_suite: bool = False) -> list[GroupSummary]:
         raise IapfError(f"these are not iapf records: no column {', '.join(missing)}")
     if table.num_rows == 0:
         raise IapfError("there are no records to summarise")
+    key = [c for c in ("suite", "scenario", "method", "params", "seed") if c in table.column_names]
+    if len(key) == 5:
+        n_keys = table.group_by(key, use_threads=False).aggregate([]).num_rows
+        if n_keys != table.num_rows:
+            raise IapfError(
+                f"{table.num_rows - n_keys} episodes are recorded more than once: "
+                "these records are not one experiment's"
+            )
     table = table.sort_by("episode")
     method = _column(table, "method").astype(str)
     params = np.array(["" if p is None else p for p in table.column("params").to_pylist()])

@@ -21,19 +21,28 @@ __all__ = ["run_episodes", "run_episode", "error_record", "git_revision", "init_
 
 @functools.cache
 def git_revision() -> str:
-    """The git commit of the iapf source this process runs, ``+dirty`` when it has
-    uncommitted changes; ``unknown`` when it is not a git checkout."""
-    here = Path(__file__).resolve().parent
+    """The git commit of the iapf source this process runs, ``+dirty`` when the package's
+    files have uncommitted changes; ``unknown`` when it is not a git checkout."""
+    package = Path(__file__).resolve().parents[1]  # .../iapf
     try:
         rev = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "HEAD"],
+            ["git", "-C", str(package), "rev-parse", "HEAD"],
             capture_output=True,
             text=True,
             timeout=10,
             check=True,
         ).stdout.strip()
         dirty = subprocess.run(
-            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no", "."],
+            [
+                "git",
+                "-C",
+                str(package),
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+                "--",
+                str(package),
+            ],
             capture_output=True,
             text=True,
             timeout=10,
@@ -77,6 +86,18 @@ def error_record(ep: Episode, message: str, seconds: float = float("nan")) -> di
     return row
 
 
+def _interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` was caused by a KeyboardInterrupt (its cause or context chain)."""
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return False
+
+
 def run_episode(ep: Episode) -> dict[str, Any]:
     """Plan one episode; an exception becomes an ``error`` record naming it."""
     from ..errors import IapfError
@@ -89,6 +110,8 @@ def run_episode(ep: Episode) -> dict[str, Any]:
     except IapfError as exc:
         return error_record(ep, str(exc), time.perf_counter() - t0)
     except Exception as exc:  # a bug: record it and go on with the run
+        if _interrupted(exc):  # Ctrl-C inside compiled code comes back as a SystemError
+            raise KeyboardInterrupt from None
         return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
     row = _base(ep)
     m = res.metrics.as_dict()
