@@ -495,3 +495,124 @@ def test_paired_comparison_counts_discordant_problems_and_tests_them():
     assert (q.label, q.only_this, q.only_baseline) == ("Classic APF", 0, 2)
     with pytest.raises(IapfError, match="--baseline: no group 'DWA'; groups are Classic APF"):
         paired(table, groups, baseline="DWA")
+
+
+# --- what a review found ---------------------------------------------------------------
+
+
+def test_a_folder_in_use_by_another_run_is_refused(tmp_path):
+    from iapf.experiments.runner import _locked
+
+    d = Design(("builtin:wall",), methods=("iapf",))
+    tmp_path.mkdir(exist_ok=True)
+    with _locked(tmp_path):
+        with pytest.raises(IapfError, match=r"is in use by another iapf bench run \(pid \d+ on"):
+            run_experiment(d, tmp_path, InProcess(), progress=False)
+    assert run_experiment(d, tmp_path, InProcess(), progress=False).complete  # free again
+
+
+def test_summaries_refuse_records_of_an_episode_given_twice():
+    row = {
+        "episode": 0,
+        "suite": "s",
+        "scenario": "p",
+        "method": "iapf",
+        "params": "",
+        "seed": 0,
+        "status": "reached",
+        "length_ratio": 1.0,
+        "smoothness_sum": 0.0,
+        "jitter": 0,
+        "planning_time": 0.001,
+    }
+    with pytest.raises(IapfError, match="1 episodes are recorded more than once"):
+        summarize(pa.Table.from_pylist([row, dict(row)]))
+
+
+def test_ctrl_c_inside_compiled_code_interrupts_and_is_no_error_record(monkeypatch):
+    import iapf.planners
+
+    def interrupted(*args, **kwargs):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:  # what numba hands back: a SystemError on top
+            raise SystemError("returned a result with an exception set") from exc
+
+    monkeypatch.setattr(iapf.planners, "plan", interrupted)
+    ep = Design(("builtin:wall",), methods=("iapf",)).episodes()[0]
+    with pytest.raises(KeyboardInterrupt):
+        run_episode(ep)
+
+
+def test_a_damaged_parquet_part_is_rebuilt_from_the_journal(tmp_path):
+    schema = schema_for({})
+    with RecordStore(tmp_path, schema) as store:
+        store.append(_rows(4, schema))
+    (tmp_path / "records.parquet" / "part-000000.parquet").write_bytes(b"\x00garbage")
+    with RecordStore(tmp_path, schema) as store:
+        assert len(store.done) == 4
+    table = load_records(tmp_path / "records.parquet")
+    assert sorted(table.column("episode").to_pylist()) == [0, 1, 2, 3]
+
+
+def test_a_results_folder_is_read_from_its_journal_while_parts_lag(tmp_path):
+    schema = schema_for({})
+    with RecordStore(tmp_path, schema) as store:
+        store.append(_rows(3, schema))  # flushed to the CSV, not yet to Parquet
+        assert not list((tmp_path / "records.parquet").glob("part-*"))
+        assert load_records(tmp_path).num_rows == 3
+
+
+def test_parameters_a_method_does_not_use_are_not_crossed_with_it():
+    with pytest.raises(ParameterError, match="no method of astar has parameter 'eta'"):
+        Design(("builtin:wall",), methods=("astar",), grid={"eta": [4, 8]})
+    d = Design(
+        ("builtin:wall",),
+        methods=("iapf", "astar"),
+        grid={"eta": [4, 8], "heuristic": ["octile", "euclidean"]},
+    )
+    astar = [e.params_text for e in d.episodes() if e.method == "astar"]
+    assert astar == ["heuristic=octile", "heuristic=euclidean"]
+
+
+def test_the_same_problem_through_two_suites_is_refused():
+    with pytest.raises(ParameterError, match=r"hold the same problem \(arena2:2\)"):
+        Design(
+            (str(DATA / "arena2.map"), str(DATA / "arena2.map.scen")), methods=("iapf",)
+        ).episodes()
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("floors:seeds=0-2,seeds=3", "seeds is given twice"),
+        ("floors:seeds=0-2,pairs", "expected KEY=VALUE, got 'pairs'"),
+        ("floors:seeds=0,pairs=5000", "pairs is at most 1000"),
+        ("floors:seeds=0,furniture=100", "furniture is at most 50"),
+        ("floors:seeds=0,size=1e9", "size is at most 500"),
+        ("floors:seeds=0,radius=-1", r"suite 'floors:seeds=0,radius=-1': robot_radius must be"),
+        ("builtin:", "name scenarios after the colon"),
+        ("builtin:wall,wall", "a scenario is named twice"),
+    ],
+)
+def test_suite_strings_that_would_misbehave_are_refused(spec, message):
+    with pytest.raises(ParameterError, match=message):
+        parse_suite(spec)
+
+
+def test_a_broken_scenario_file_in_a_folder_is_named_before_anything_runs(tmp_path):
+    write_floors(tmp_path, [1])
+    (tmp_path / "zz-broken.toml").write_text("[world]\nsize = [10, 10]\n")
+    with pytest.raises(ScenarioError, match=r"zz-broken.toml.*task"):
+        parse_suite(str(tmp_path))
+
+
+def test_atomic_writes_get_the_usual_permissions(tmp_path):
+    import os
+
+    from iapf.io.files import write_text
+
+    mask = os.umask(0)
+    os.umask(mask)
+    path = write_text(tmp_path / "x.txt", "x")
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask

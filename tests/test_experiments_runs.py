@@ -240,3 +240,61 @@ def test_a_different_design_in_the_same_folder_is_refused(tmp_path, capsys):
     )
     err = capsys.readouterr().err
     assert "holds another experiment (its grid differ" in err
+
+
+def test_a_server_that_is_not_dask_is_one_clear_error(tmp_path, capsys):
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+    port = server.getsockname()[1]
+
+    def answer_garbage() -> None:
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            conn.sendall(b"\xff" * 64)
+
+    threading.Thread(target=answer_garbage, daemon=True).start()
+    try:
+        args = [
+            "bench",
+            "run",
+            "builtin",
+            "--out",
+            str(tmp_path / "x"),
+            "--scheduler",
+            f"tcp://127.0.0.1:{port}",
+        ]
+        assert main(args) == 2
+    finally:
+        server.close()
+    err = capsys.readouterr().err
+    assert "cannot reach a Dask scheduler at tcp://127.0.0.1" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
+
+
+def test_suites_may_follow_the_grid(tmp_path, capsys):
+    out = str(tmp_path / "x")
+    assert (
+        main(
+            [
+                "bench",
+                "run",
+                "--grid",
+                "eta=4,8",
+                "builtin:wall",
+                "--out",
+                out,
+                "--workers",
+                "0",
+                "--json",
+            ]
+        )
+        == 0
+    )
+    assert json.loads(capsys.readouterr().out)["episodes"] == 4  # 2 methods x 2 eta values

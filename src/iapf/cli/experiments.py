@@ -22,8 +22,11 @@ def bench_run(args: argparse.Namespace) -> int:
     from ..experiments import Design, Interrupted, make_executor, parse_grid, run_experiment
     from ..experiments.suites import parse_int_list
 
+    # --grid takes several values, so suites written after it land in it: take them back
+    suites = list(args.suites) + [g for g in args.grid if "=" not in g]
+    args.grid = [g for g in args.grid if "=" in g]
     design = Design(
-        suites=tuple(args.suites),
+        suites=tuple(suites),
         methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()),
         grid=parse_grid(args.grid),
         seeds=tuple(parse_int_list(args.seeds, "--seeds")),
@@ -56,7 +59,8 @@ def bench_run(args: argparse.Namespace) -> int:
         resumed = f" ({report.already} were recorded before)" if report.already else ""
         where = {
             "in-process": "in this process",
-            "local processes": f"on {report.workers} local worker processes",
+            "local processes": f"on {report.workers} local worker process"
+            + ("es" if report.workers > 1 else ""),
             "dask": f"on {report.workers} Dask worker threads",
         }[report.executor]
         rate = (

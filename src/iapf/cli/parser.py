@@ -68,7 +68,7 @@ def _bench_parser(sub: Any) -> None:
     )
     r.add_argument(
         "suites",
-        nargs="+",
+        nargs="*",
         metavar="SUITE",
         help="builtin[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
         "furniture=F], a MovingAI .map.scen, a scenario .toml or a folder of them "
@@ -98,7 +98,11 @@ def _bench_parser(sub: Any) -> None:
         help="local worker processes (default: one per core; 0: in this process)",
     )
     r.add_argument("--scheduler", help="address of a Dask scheduler, tcp://HOST:PORT")
-    r.add_argument("--chunk", type=int, help="episodes per task (default: about 8 per worker)")
+    r.add_argument(
+        "--chunk",
+        type=int,
+        help="episodes per task (default: about 8 tasks per worker, 1 to 32 each)",
+    )
     r.add_argument(
         "--progress",
         choices=("auto", "on", "off"),

@@ -14,6 +14,7 @@ import math
 import multiprocessing as mp
 import os
 import signal
+import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -30,6 +31,7 @@ Notify = Callable[[str], None]
 Records = list[dict[str, Any]]
 MAX_ALONE_DEATHS = 2
 CONNECT_SECONDS = 5  # to reach a Dask scheduler
+CLOSE_SECONDS = 3.0  # for the workers to end when a run stops
 MAX_BREAKS = 6  # pool breaks in a row with no chunk completed: the workers cannot run
 DIED = "the worker process died while running this episode, every time it was tried"
 
@@ -88,6 +90,7 @@ class LocalProcesses:
         ctx = mp.get_context(self.start_method)
         if self.start_method == "forkserver":
             ctx.set_forkserver_preload(["iapf.experiments.worker", "iapf.planners"])
+            _start_fork_server()
         return ProcessPoolExecutor(
             self.workers, mp_context=ctx, initializer=init_worker, initargs=(os.getpid(),)
         )
@@ -203,12 +206,32 @@ class LocalProcesses:
         self.close()
 
     def close(self) -> None:
+        """Cancel what has not started; give the workers a moment to finish their chunk and
+        exit (a worker still starting needs the pool's semaphores), then terminate them."""
         if self._pool is not None:
+            procs = list((getattr(self._pool, "_processes", None) or {}).values())
             self._pool.shutdown(wait=False, cancel_futures=True)
-            for p in list((getattr(self._pool, "_processes", None) or {}).values()):
+            deadline = time.monotonic() + CLOSE_SECONDS
+            for p in procs:
+                p.join(max(deadline - time.monotonic(), 0.0))
                 if p.is_alive():
                     p.terminate()
             self._pool = None
+
+
+def _start_fork_server() -> None:
+    """Start the fork server with Ctrl-C ignored, as its workers are: Ctrl-C is the
+    driver's to handle (else the fork server prints a traceback of its own)."""
+    from multiprocessing import forkserver
+
+    try:
+        old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: the fork server starts when needed
+        return
+    try:
+        forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 def _name(ep: Episode) -> str:

@@ -313,6 +313,8 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
         Problem(spec, str(p.relative_to(folder).with_suffix("")), ("toml", str(p)))
         for p in sorted(folder.rglob("*.toml"))
     ]
+    for p in out:  # a broken file is bad input, found before the first episode
+        p.scenario()
     pairs = folder / PAIRS_FILE
     if pairs.exists():
         out.extend(_pairs_file(spec, folder, pairs))
@@ -354,11 +356,14 @@ def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
         map_path = folder / row[1].strip()
         if not map_path.exists():
             raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()!r}")
-        out.append(
-            Problem(
-                spec,
-                row[0].strip(),
-                ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]), radius),
-            )
+        problem = Problem(
+            spec,
+            row[0].strip(),
+            ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]), radius),
         )
+        try:  # the map reads and the points lie on it: checked before the first episode
+            problem.scenario()
+        except ScenarioError as exc:
+            raise ScenarioError(f"{path}:{i}: {exc}") from None
+        out.append(problem)
     return out

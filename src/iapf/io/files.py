@@ -15,6 +15,15 @@ from numpy.typing import NDArray
 __all__ = ["atomic_write", "write_text", "write_path_csv", "write_json", "json_safe"]
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _umask()
+
+
 def atomic_write(path: str | Path, write: Callable[[IO[str]], None]) -> Path:
     """Write through ``write(fh)`` to a temporary file beside ``path``, then rename it.
 
@@ -24,6 +33,7 @@ def atomic_write(path: str | Path, write: Callable[[IO[str]], None]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it, not mkstemp's 0600
         with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
             write(fh)
             fh.flush()
