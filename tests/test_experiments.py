@@ -616,3 +616,30 @@ def test_atomic_writes_get_the_usual_permissions(tmp_path):
     os.umask(mask)
     path = write_text(tmp_path / "x.txt", "x")
     assert path.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_retry_errors_runs_the_error_records_again(tmp_path, monkeypatch):
+    from iapf.experiments import worker
+
+    real = worker.run_episode
+
+    def failing(ep):
+        if ep.problem.name == "wall":
+            return worker.error_record(ep, "ScenarioError: the file was broken")
+        return real(ep)
+
+    d = Design(("builtin:wall,u-trap",), methods=("iapf",))
+    monkeypatch.setattr(worker, "run_episode", failing)
+    first = run_experiment(d, tmp_path, InProcess(), progress=False)
+    assert first.statuses == {"error": 1, "reached": 1}
+    monkeypatch.setattr(worker, "run_episode", real)  # the input was fixed
+    again = run_experiment(d, tmp_path, InProcess(), progress=False)
+    assert again.recorded == 0  # errors are records: a plain resume leaves them
+    messages: list[str] = []
+    fixed = run_experiment(
+        d, tmp_path, InProcess(), progress=False, retry_errors=True, notify=messages.append
+    )
+    assert (fixed.already, fixed.recorded, dict(fixed.statuses)) == (1, 1, {"reached": 1})
+    assert messages == ["1 episodes recorded as errors run again"]
+    for table in (load_records(tmp_path), load_records(tmp_path / "records.parquet")):
+        assert sorted(table.column("status").to_pylist()) == ["reached", "reached"]

@@ -40,7 +40,12 @@ def bench_run(args: argparse.Namespace) -> int:
 
     try:
         report = run_experiment(
-            design, args.out, executor, notify=notify, progress=_progress_flag(args)
+            design,
+            args.out,
+            executor,
+            notify=notify,
+            progress=_progress_flag(args),
+            retry_errors=args.retry_errors,
         )
     except Interrupted as stop:
         r = stop.report

@@ -92,6 +92,11 @@ def _bench_parser(sub: Any) -> None:
     r.add_argument("--limit", type=int, help="at most N problems from each suite")
     r.add_argument("--out", default="iapf-results", help="results folder (iapf-results)")
     r.add_argument(
+        "--retry-errors",
+        action="store_true",
+        help="run again the episodes recorded with status error (after a fix)",
+    )
+    r.add_argument(
         "--workers",
         type=int,
         default=None,

@@ -147,9 +147,13 @@ class RecordStore:
     Use as a context manager; :attr:`done` holds the keys already recorded when it opened.
     """
 
-    def __init__(self, folder: str | Path, schema: pa.Schema) -> None:
+    def __init__(
+        self, folder: str | Path, schema: pa.Schema, *, retry_errors: bool = False
+    ) -> None:
         self.folder = Path(folder)
         self.schema = schema
+        self.retry_errors = retry_errors
+        self.dropped = 0  # error records taken out to run again
         self.csv_path = self.folder / CSV_NAME
         self.parts = self.folder / PARQUET_NAME
         self.done: set[tuple[Any, ...]] = set()
@@ -173,6 +177,8 @@ class RecordStore:
         else:
             self._drop_cut_line()
         table = _read_csv(self.csv_path, self.schema)
+        if self.retry_errors:
+            table = self._drop_errors(table)
         self.done = set(_keys(table))
         if len(self.done) != table.num_rows:
             raise IapfError(f"{self.csv_path}: an episode is recorded twice")
@@ -180,6 +186,30 @@ class RecordStore:
         self._fh = open(self.csv_path, "a", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._fh)
         return self
+
+    def _drop_errors(self, table: pa.Table) -> pa.Table:
+        """Take the ``error`` records out of the journal (rewritten whole, then renamed) and
+        out of the Parquet parts (rebuilt from it), so that those episodes run again."""
+        keep = pc.invert(pc.equal(pc.fill_null(table.column("status"), ""), "error"))
+        kept = table.filter(keep)
+        self.dropped = table.num_rows - kept.num_rows
+        if not self.dropped:
+            return table
+        tmp = self.csv_path.with_name(f".{CSV_NAME}.tmp")
+        with (
+            open(self.csv_path, newline="", encoding="utf-8") as src,
+            open(tmp, "w", newline="", encoding="utf-8") as dst,
+        ):
+            reader, writer = csv.reader(src), csv.writer(dst)
+            writer.writerow(next(reader))
+            status = self.schema.names.index("status")
+            writer.writerows(row for row in reader if row[status] != "error")
+            dst.flush()
+            os.fsync(dst.fileno())
+        for f in self._part_files():  # the parts follow the journal: rebuilt from it below
+            f.unlink()
+        os.replace(tmp, self.csv_path)
+        return kept
 
     def _drop_cut_line(self) -> None:
         """Truncate a last line that a kill cut short (no newline at its end)."""

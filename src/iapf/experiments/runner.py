@@ -193,12 +193,14 @@ def run_experiment(
     *,
     notify: Callable[[str], None] | None = None,
     progress: bool | None = None,
+    retry_errors: bool = False,
 ) -> RunReport:
     """Run the episodes of ``design`` that ``folder`` has no record of, appending records.
 
     ``notify`` receives messages (a worker died); ``progress`` shows a bar with an ETA on
     stderr (``None``: when stderr is a terminal). Raises :class:`Interrupted` on Ctrl-C or
-    SIGTERM, after the records so far are safely written.
+    SIGTERM, after the records so far are safely written. With ``retry_errors`` the
+    episodes recorded with status ``error`` run again (their records are replaced).
     """
     folder = Path(folder)
     episodes = design.episodes()
@@ -218,7 +220,9 @@ def run_experiment(
 
     with _locked(folder):
         _check_manifest(folder, design, episodes, say)
-        with RecordStore(folder, schema) as store:
+        with RecordStore(folder, schema, retry_errors=retry_errors) as store:
+            if store.dropped:
+                say(f"{store.dropped} episodes recorded as errors run again")
             pending = [ep for ep in episodes if ep.key not in store.done]
             report = RunReport(
                 str(folder),
