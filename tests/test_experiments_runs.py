@@ -298,3 +298,31 @@ def test_suites_may_follow_the_grid(tmp_path, capsys):
         == 0
     )
     assert json.loads(capsys.readouterr().out)["episodes"] == 4  # 2 methods x 2 eta values
+
+
+def test_an_episode_that_kills_every_dask_worker_is_recorded_and_the_run_goes_on(tmp_path):
+    import cloudpickle
+    import dask_deadly
+    from distributed import Client, LocalCluster
+
+    from iapf.experiments import DaskCluster
+    from iapf.experiments.executors import DIED
+
+    cloudpickle.register_pickle_by_value(dask_deadly)
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        with Client(cluster.scheduler_address) as client:
+            client.register_plugin(dask_deadly.Deadly())
+        messages: list[str] = []
+        ex = DaskCluster(cluster.scheduler_address, chunk=3)
+        d = Design(("builtin",), methods=("apf", "iapf"))
+        report = run_experiment(d, tmp_path, ex, notify=messages.append, progress=False)
+        ex.close()
+    assert report.complete and report.statuses["error"] == 1
+    rows = {(r["scenario"], r["method"]): r for r in load_records(tmp_path).to_pylist()}
+    assert rows[("wall", "iapf")]["status"] == "error"
+    assert rows[("wall", "iapf")]["error"].startswith(DIED)
+    assert rows[("u-trap", "iapf")]["status"] == "reached"  # its chunk-mates ran again
+    assert any("they run again one at a time" in m for m in messages)
+    assert any("episode 5 (wall, iapf); recorded as an error" in m for m in messages)
