@@ -118,11 +118,9 @@ def _cell(value: Any) -> str:
 
 
 def _read_csv(path: Path, schema: pa.Schema) -> pa.Table:
-    opts = pa_csv.ConvertOptions(
-        column_types=schema, null_values=[""], strings_can_be_null=True, include_columns=None
-    )
+    """The journal of this experiment, typed exactly as ``schema`` says."""
     try:
-        table = pa_csv.read_csv(path, convert_options=opts)
+        table = _read_records_csv(path, dict(zip(schema.names, schema.types, strict=True)))
     except (pa.ArrowInvalid, OSError) as exc:
         raise IapfError(f"{path}: not a records file of this experiment: {exc}") from None
     if table.schema.names != schema.names:
@@ -130,10 +128,14 @@ def _read_csv(path: Path, schema: pa.Schema) -> pa.Table:
             f"{path}: its columns are not those of this experiment "
             f"(expected {len(schema.names)} columns starting {schema.names[:6]})"
         )
-    # "" is null in the CSV text: the parameter text of the defaults is "", not null
-    i = table.schema.get_field_index("params")
-    table = table.set_column(i, "params", pc.fill_null(table.column("params"), ""))
     return table.cast(schema)
+
+
+def _write_synced(table: pa.Table, path: Path) -> None:
+    """Write ``table`` as Parquet to ``path`` and make it durable before any rename."""
+    pq.write_table(table, path)
+    with open(path, "rb") as fh:
+        os.fsync(fh.fileno())
 
 
 def _keys(table: pa.Table) -> list[tuple[Any, ...]]:
@@ -248,9 +250,7 @@ class RecordStore:
         n = int(files[-1].stem.split("-")[1]) + 1 if files else 0
         final = self.parts / f"part-{n:06d}.parquet"
         tmp = final.with_suffix(".tmp")
-        pq.write_table(table, tmp)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
+        _write_synced(table, tmp)
         os.replace(tmp, final)
 
     # -- appending --------------------------------------------------------------------------
@@ -283,9 +283,11 @@ class RecordStore:
             os.fsync(self._fh.fileno())
             self._fh.close()
             self._fh = None
-        self.flush_parts()
-        if len(self._part_files()) > 1:
+        if len(self._part_files()) + bool(self._pending) > 1:
+            self._pending = []  # in the journal: the compacted part is built from it
             self._compact()
+        else:
+            self.flush_parts()
 
     # -- compaction: the parts of one run become one file ------------------------------------
 
@@ -296,10 +298,7 @@ class RecordStore:
         new, old = self._sibling(".new"), self._sibling(".old")
         shutil.rmtree(new, ignore_errors=True)
         new.mkdir()
-        table = _read_csv(self.csv_path, self.schema)
-        pq.write_table(table, new / "part-000000.parquet")
-        with open(new / "part-000000.parquet", "rb") as fh:
-            os.fsync(fh.fileno())
+        _write_synced(_read_csv(self.csv_path, self.schema), new / "part-000000.parquet")
         os.replace(self.parts, old)
         os.replace(new, self.parts)
         shutil.rmtree(old, ignore_errors=True)
@@ -317,19 +316,21 @@ class RecordStore:
         shutil.rmtree(old, ignore_errors=True)
 
 
-def _read_records_csv(path: Path) -> pa.Table:
-    """A records CSV of any experiment: the standard columns typed as the schema says,
-    the ``param.*`` columns as pyarrow infers them."""
-    known = dict(_HEAD + _TAIL)
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            header = next(csv.reader(fh), [])
-    except (UnicodeDecodeError, csv.Error) as exc:
-        raise IapfError(f"{path}: not a records CSV: {exc}") from None
-    types = {n: known[n] for n in header if n in known}
+def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -> pa.Table:
+    """A records CSV with the columns typed by ``types``; by default the standard columns
+    as the schema says and the ``param.*`` columns as pyarrow infers them."""
+    if types is None:
+        known = dict(_HEAD + _TAIL)
+        try:
+            with open(path, newline="", encoding="utf-8") as fh:
+                header = next(csv.reader(fh), [])
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise IapfError(f"{path}: not a records CSV: {exc}") from None
+        types = {n: known[n] for n in header if n in known}
     opts = pa_csv.ConvertOptions(column_types=types, null_values=[""], strings_can_be_null=True)
     table = pa_csv.read_csv(path, convert_options=opts)
     if "params" in table.column_names:
+        # "" is null in the CSV text: the parameter text of the defaults is "", not null
         i = table.schema.get_field_index("params")
         table = table.set_column(i, "params", pc.fill_null(table.column("params"), ""))
     return table
