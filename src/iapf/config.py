@@ -8,6 +8,7 @@ documented choices (see the README's "What the paper left open").
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import dataclass, fields, replace
 from typing import Any, Self
 
@@ -18,6 +19,22 @@ __all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES
 TARGET_MODES = ("global", "on-trap", "none")
 RHO_G_REFERENCES = ("target", "goal")
 GLOBAL_PLANNERS = ("astar", "jps")
+
+
+def parse_value(text: str) -> Any:
+    """A parameter value written on the command line: TOML (``4``, ``0.2``, ``true``,
+    ``"jps"``), or else the bare word as a string (``targets=on-trap``).
+
+    Examples
+    --------
+    >>> parse_value("4"), parse_value("0.25"), parse_value("on-trap")
+    (4, 0.25, 'on-trap')
+    """
+    text = text.strip()
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
 
 
 def _number(name: str, value: Any) -> float:

@@ -11,6 +11,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TypeVar
 
+from ..config import parse_value
 from ..errors import ParameterError, ScenarioError
 from ..planners import plan
 from ..result import PlanResult
@@ -65,10 +66,7 @@ def _parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
         key = key.strip()
         if not sep or not key:
             raise ParameterError(f"--set needs KEY=VALUE, got {item!r}")
-        try:
-            value = tomllib.loads(f"v = {text.strip()}")["v"]
-        except tomllib.TOMLDecodeError:
-            value = text.strip()  # a bare word: a string (targets=on-trap)
+        value = parse_value(text)
         table, dot, name = key.rpartition(".")
         if dot and table not in ("planner", "robot"):
             raise ParameterError(f"--set {key}: the table must be planner or robot")

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import tomllib
 import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -20,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..config import APFConfig, IAPFConfig, Robot
+from ..config import APFConfig, IAPFConfig, Robot, parse_value
 from ..errors import ParameterError, did_you_mean
 from ..planners import PLANNERS, default_config
 from ..scenarios import Scenario
@@ -56,7 +55,7 @@ class Episode:
     def scenario(self) -> Scenario:
         """The problem's scenario with the robot parameters and the seed's perturbation."""
         sc = self.problem.scenario()
-        robot = {k.removeprefix(ROBOT_PREFIX): v for k, v in self.params if k.startswith("robot.")}
+        robot = split_params(self.params)[1]
         if robot:
             sc = replace(sc, robot=sc.robot.with_overrides(robot))
         if self.perturb > 0:
@@ -64,14 +63,16 @@ class Episode:
         return sc
 
     def planner_params(self) -> dict[str, Any]:
-        return {k: v for k, v in self.params if not k.startswith(ROBOT_PREFIX)}
+        return split_params(self.params)[0]
 
 
-def _grid_value(key: str, text: str) -> Any:
-    try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
-        return text  # a bare word: a string (targets=on-trap)
+def split_params(
+    params: tuple[tuple[str, Any], ...],
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``params`` as planner overrides and robot overrides (``robot.`` taken off)."""
+    planner = {k: v for k, v in params if not k.startswith(ROBOT_PREFIX)}
+    robot = {k.removeprefix(ROBOT_PREFIX): v for k, v in params if k.startswith(ROBOT_PREFIX)}
+    return planner, robot
 
 
 def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
@@ -101,7 +102,7 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
             raise ParameterError(f"--grid: unknown parameter {key!r}{did_you_mean(key, known)}")
         if key in grid:
             raise ParameterError(f"--grid: {key} is given twice")
-        values = [_grid_value(key, v.strip()) for v in text.split(",")]
+        values = [parse_value(v) for v in text.split(",")]
         if any(a == b for i, a in enumerate(values) for b in values[i + 1 :]):
             raise ParameterError(f"--grid: {key} lists a value twice: {text}")
         grid[key] = values
@@ -152,8 +153,7 @@ class Design:
                 )
         for m in self.methods:  # every value is checked before the first episode runs
             for params in self.param_sets(m):
-                planner = {k: v for k, v in params if not k.startswith(ROBOT_PREFIX)}
-                robot = {k.removeprefix(ROBOT_PREFIX): v for k, v in params if k not in planner}
+                planner, robot = split_params(params)
                 try:
                     default_config(m, planner)
                 except ParameterError as exc:

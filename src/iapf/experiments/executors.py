@@ -119,10 +119,14 @@ class LocalProcesses:
             self._pool.submit(os.getpid).result(timeout=120)
             return True
         except Exception:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._seen.clear()
-            self._pool = self._new_pool()
+            self._restart_pool()
             return False
+
+    def _restart_pool(self) -> None:
+        assert self._pool is not None
+        self._pool.shutdown(wait=True, cancel_futures=True)
+        self._seen.clear()
+        self._pool = self._new_pool()
 
     def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
         size = self.chunk or auto_chunk(len(episodes), self.workers)
@@ -176,19 +180,18 @@ class LocalProcesses:
                     f"worker processes died{who} {breaks} times in a row without finishing an "
                     "episode; stopping (the records so far are kept: run again to resume)"
                 )
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._seen.clear()
-            self._pool = self._new_pool()
+            self._restart_pool()
             eps = [ep for c in lost for ep in c]
             if not eps:
                 notify(f"a worker process died{who}; the pool starts again")
             elif alone:
                 ep = eps[0]
                 alone_deaths[ep.index] = alone_deaths.get(ep.index, 0) + 1
-                if alone_deaths[ep.index] >= MAX_ALONE_DEATHS and not self._pool_works():
+                culprit = alone_deaths[ep.index] >= MAX_ALONE_DEATHS
+                if culprit and not self._pool_works():
                     suspects.appendleft(ep)  # no worker runs at all: not this episode's doing
                     notify(f"a worker process died{who}, and a new one cannot run anything")
-                elif alone_deaths[ep.index] >= MAX_ALONE_DEATHS:
+                elif culprit:
                     notify(
                         f"a worker process died{who} running episode {_name(ep)} by itself "
                         f"{MAX_ALONE_DEATHS} times; recorded as an error, the run goes on"
