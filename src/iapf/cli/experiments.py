@@ -6,9 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
 
-from ..errors import ParameterError
 from ..io.files import json_safe
 
 EXIT_OK, EXIT_INTERRUPTED = 0, 130
@@ -122,32 +120,20 @@ def bench_summarize(args: argparse.Namespace) -> int:
 
 def generate(args: argparse.Namespace) -> int:
     from ..experiments.floors import write_floors
-    from ..experiments.suites import parse_int_list
+    from ..experiments.suites import parse_int_list, parse_size
     from .problem import _progress
 
     seeds = parse_int_list(args.seeds, "--seeds")
-    try:
-        w, _, h = args.size.lower().partition("x")
-        size = (float(w), float(h or w))
-    except ValueError:
-        raise ParameterError(f"--size must be WIDTHxHEIGHT in metres, got {args.size!r}") from None
-    bar: Any = _progress(iter(()), len(seeds), "floors")
-    update = getattr(bar, "update", None)
-    try:
-        files = write_floors(
-            args.out,
-            seeds,
-            pairs=args.pairs,
-            robot_radius=args.robot_radius,
-            size=size,
-            furniture=args.furniture,
-            layout=args.format,
-            resolution=args.resolution,
-            progress=update,
-        )
-    finally:
-        if hasattr(bar, "close"):
-            bar.close()
+    files = write_floors(
+        args.out,
+        _progress(seeds, len(seeds), "floors"),
+        pairs=args.pairs,
+        robot_radius=args.robot_radius,
+        size=parse_size(args.size, "--size"),
+        furniture=args.furniture,
+        layout=args.format,
+        resolution=args.resolution,
+    )
     if args.json:
         print(
             json.dumps({"folder": args.out, "floors": len(seeds), "files": [str(f) for f in files]})

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Iterable
 from pathlib import Path
 from typing import IO
 
@@ -30,7 +30,7 @@ FORMATS = ("toml", "ros")
 
 def write_floors(
     folder: str | Path,
-    seeds: Sequence[int],
+    seeds: Iterable[int],
     *,
     pairs: int = 1,
     robot_radius: float = 0.25,
@@ -38,9 +38,9 @@ def write_floors(
     furniture: int = 3,
     layout: str = "toml",
     resolution: float = 0.05,
-    progress: Callable[[int], None] | None = None,
 ) -> list[Path]:
-    """Generate the floors of ``seeds`` into ``folder``; returns the files written.
+    """Generate the floors of ``seeds`` (any iterable, a progress bar say) into ``folder``;
+    returns the files written.
 
     Every file is written atomically; ``pairs.csv`` last, once every map it names exists.
     """
@@ -72,8 +72,6 @@ def write_floors(
                         repr(sc.robot.radius),
                     ]
                 )
-        if progress is not None:
-            progress(1)
     if layout == "ros":
 
         def body(fh: IO[str]) -> None:

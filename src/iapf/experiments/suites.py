@@ -28,7 +28,7 @@ from typing import Any
 from ..errors import ParameterError, ScenarioError, did_you_mean
 from ..scenarios import Scenario, builtin, builtin_names
 
-__all__ = ["Problem", "parse_suite", "parse_int_list", "PAIRS_FILE", "PAIRS_HEADER"]
+__all__ = ["Problem", "parse_suite", "parse_int_list", "parse_size", "PAIRS_FILE", "PAIRS_HEADER"]
 
 PAIRS_FILE = "pairs.csv"
 PAIRS_HEADER = ("name", "map", "start_x", "start_y", "goal_x", "goal_y", "robot_radius")
@@ -266,10 +266,24 @@ def _floor_value(spec: str, key: str, text: str) -> Any:
             return int(text)
         if key == "radius":
             return float(text)
-        w, _, h = text.lower().partition("x")
-        return (float(w), float(h or w))
     except ValueError:
         raise ParameterError(f"suite {spec!r}: bad value for {key}: {text!r}") from None
+    return parse_size(text, f"suite {spec!r}: size")
+
+
+def parse_size(text: str, what: str) -> tuple[float, float]:
+    """``"20x12"`` (or ``"20"``, square) as ``(width, height)`` in metres.
+
+    Examples
+    --------
+    >>> parse_size("16x12", "--size"), parse_size("20", "--size")
+    ((16.0, 12.0), (20.0, 20.0))
+    """
+    w, _, h = text.lower().partition("x")
+    try:
+        return (float(w), float(h or w))
+    except ValueError:
+        raise ParameterError(f"{what} must be WIDTHxHEIGHT in metres, got {text!r}") from None
 
 
 def _movingai_suite(spec: str, path: Path) -> list[Problem]:
