@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 import pyarrow as pa
+import pyarrow.compute as pc
 from numpy.typing import NDArray
 from scipy import stats
 
@@ -30,6 +31,7 @@ __all__ = [
     "Paired",
     "summarize",
     "paired",
+    "group_rows",
     "wilson",
     "mean_interval",
     "EXCLUDED",
@@ -263,15 +265,20 @@ class Paired:
         return asdict(self)
 
 
+def group_rows(table: pa.Table, g: GroupSummary) -> pa.Table:
+    """The records of group ``g``: its method and parameter set (and suite, if split)."""
+    sel = pc.and_(
+        pc.equal(table.column("method"), g.method),
+        pc.equal(pc.fill_null(table.column("params"), ""), g.params),
+    )
+    if g.suite is not None:
+        sel = pc.and_(sel, pc.equal(table.column("suite"), g.suite))
+    return table.filter(sel)
+
+
 def _outcomes(table: pa.Table, g: GroupSummary) -> dict[tuple[str, str, int], str]:
-    rows = table.select(["suite", "scenario", "seed", "method", "params", "status"]).to_pylist()
-    return {
-        (r["suite"], r["scenario"], r["seed"]): r["status"]
-        for r in rows
-        if r["method"] == g.method
-        and (r["params"] or "") == g.params
-        and (g.suite is None or r["suite"] == g.suite)
-    }
+    rows = group_rows(table, g).select(["suite", "scenario", "seed", "status"]).to_pylist()
+    return {(r["suite"], r["scenario"], r["seed"]): r["status"] for r in rows}
 
 
 def paired(

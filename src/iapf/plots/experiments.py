@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pyarrow as pa
 
-from ..experiments.summary import EXCLUDED, GroupSummary
+from ..experiments.summary import EXCLUDED, GroupSummary, group_rows
 from .style import _color, _style
 
 if TYPE_CHECKING:
@@ -71,13 +71,7 @@ def rates_figure(groups: list[GroupSummary]) -> Figure:
 
 
 def _values(table: pa.Table, g: GroupSummary, column: str, which: str) -> np.ndarray[Any, Any]:
-    sel = pa.compute.and_(
-        pa.compute.equal(table.column("method"), g.method),
-        pa.compute.equal(pa.compute.fill_null(table.column("params"), ""), g.params),
-    )
-    if g.suite is not None:
-        sel = pa.compute.and_(sel, pa.compute.equal(table.column("suite"), g.suite))
-    t = table.filter(sel)
+    t = group_rows(table, g)
     status = np.asarray(t.column("status").to_pylist(), dtype=object)
     keep = status == "reached" if which == "reached" else ~np.isin(status, EXCLUDED)
     x = np.asarray(t.column(column).cast(pa.float64()).to_numpy(zero_copy_only=False))[keep]
@@ -95,8 +89,6 @@ def _horizontal() -> dict[str, Any]:
 
 def distributions_figure(table: pa.Table, groups: list[GroupSummary]) -> Figure:
     """Box plots of length ratio, smoothness, jitter and planning time per group."""
-    import pyarrow.compute  # noqa: F401  (pa.compute)
-
     with _style():
         fig = _figure(11.0, 2 * _height(groups) + 0.6)
         axes = fig.subplots(2, 2).ravel()
