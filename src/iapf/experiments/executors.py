@@ -32,6 +32,7 @@ Records = list[dict[str, Any]]
 MAX_ALONE_DEATHS = 2
 CONNECT_SECONDS = 5  # to reach a Dask scheduler
 CLOSE_SECONDS = 3.0  # for the workers to end when a run stops
+WORKER_CHECK_SECONDS = 1.0  # between looks at a Dask cluster's workers
 MAX_BREAKS = 6  # pool breaks in a row with no chunk completed: the workers cannot run
 DIED = "the worker process died while running this episode, every time it was tried"
 
@@ -274,13 +275,21 @@ class DaskCluster:
         chunks = chunked(episodes, self.chunk or auto_chunk(len(episodes), self.workers))
         tasks = {self.client.submit(run_episodes, c, pure=False): c for c in chunks}
         known = set(self._workers())
-        pending = as_completed(list(tasks))
-        for f in pending:
-            c = tasks.pop(f)
+        checked = time.monotonic()
+
+        def report_departures() -> None:
+            # each look is a round trip to the scheduler: at most one a second, not one a task
+            nonlocal known, checked
             now = set(self._workers())
             for w in sorted(known - now):
                 notify(f"Dask worker {w} left the cluster; the scheduler runs its tasks elsewhere")
-            known = now
+            known, checked = now, time.monotonic()
+
+        pending = as_completed(list(tasks))
+        for f in pending:
+            c = tasks.pop(f)
+            if time.monotonic() - checked >= WORKER_CHECK_SECONDS:
+                report_departures()
             try:
                 yield f.result()
             except (KilledWorker, FutureCancelledError) as exc:
@@ -301,6 +310,7 @@ class DaskCluster:
                     yield [error_record(c[0], f"{DIED} ({exc})")]
             except Exception as exc:
                 yield [error_record(ep, f"{type(exc).__name__}: {exc}") for ep in c]
+        report_departures()
 
     def close(self) -> None:
         self.client.close()
