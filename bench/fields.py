@@ -39,7 +39,7 @@ from grid_search import machine
 import iapf
 from iapf.config import IAPFConfig
 from iapf.scenarios.gridfloor import indoor_grid
-from iapf.simulate import run_field
+from iapf.simulate import motion, run_field
 from iapf.targets import planning_grids
 from iapf.walk import Motion, force_at
 
@@ -48,9 +48,7 @@ RESULTS = ROOT / "bench" / "results"
 
 
 def _motion(cfg: IAPFConfig, radius: float = 0.0, step: float = 0.3) -> Motion:
-    t, r = cfg.trap_test(step)
-    return Motion(True, cfg.xi, cfg.eta, cfg.rho0, cfg.n, radius, False, step,
-                  cfg.tolerance(step), cfg.switching(step), True, t, r)
+    return motion(cfg, iapf.Robot(radius=radius, step=step))
 
 
 def free_points(world: iapf.World, n: int, seed: int, margin: float = 0.05) -> np.ndarray:

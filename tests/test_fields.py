@@ -305,12 +305,17 @@ def test_improved_force_is_negative_gradient_random_points() -> None:
 # tangential redirection
 
 
+def _paper(rep1, grad, f_att, sides):
+    """The paper's rule: an opposing F_rep1 turns all the way to the tangent."""
+    return redirect_tangential(rep1, grad, f_att, sides, ramp=0.0)
+
+
 def test_redirect_hand_computed() -> None:
     # grad = (-1, 0): the robot is left of the obstacle; F_rep1 = 10 * grad = (-10, 0).
     # F_att = (5, 1) points right and a little up: F_rep1 . F_att = -50 < 0, angle > 90 deg.
     # left of grad (grad turned +90 deg) = (-gy, gx) = (0, -1); (0, -1) . F_att = -1 < 0,
     # so the right side (-1) is taken: tangent = 10 * -(0, -1) = (0, 10).
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 1.0), np.zeros(1)
     )
     assert f.tolist() == [[0.0, 10.0]]
@@ -321,7 +326,7 @@ def test_redirect_hand_computed_left_side() -> None:
     # grad = (0, 1) (robot above the obstacle), F_rep1 = (0, 6), F_att = (-1, -3):
     # F_rep1 . F_att = -18 < 0. left of (0, 1) = (-1, 0); (-1, 0) . F_att = 1 > 0 -> side +1,
     # tangent = 6 * (-1, 0) = (-6, 0).
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[0.0, 6.0]]), np.array([[0.0, 1.0]]), vec(-1.0, -3.0), np.zeros(1)
     )
     assert f.tolist() == [[-6.0, 0.0]]
@@ -339,7 +344,7 @@ def test_redirect_properties(angle, mag, att_angle, att_mag) -> None:
     grad = np.array([[math.cos(angle), math.sin(angle)]])
     rep1 = mag * grad
     f_att = att_mag * vec(math.cos(att_angle), math.sin(att_angle))
-    f, s = redirect_tangential(rep1, grad, f_att, np.zeros(1))
+    f, s = _paper(rep1, grad, f_att, np.zeros(1))
     dot = float(rep1[0] @ f_att)
     if dot >= 0.0:  # angle at most 90 deg: untouched, no side remembered
         assert f.tolist() == rep1.tolist()
@@ -356,13 +361,13 @@ def test_redirect_tie_takes_the_left_side() -> None:
     # F_att = (5, 0) exactly antiparallel to F_rep1 = (-10, 0) (the collinear case of Fig. 1a):
     # both tangents (0, +-10) are perpendicular to F_att; the documented tie-break is the
     # left of grad = (-1, 0), i.e. (0, -1): side +1, force (0, -10).
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 0.0), np.zeros(1)
     )
     assert f.tolist() == [[0.0, -10.0]]
     assert s.tolist() == [1.0]
     # the same along another axis: grad = (0, 1), left = (-1, 0)
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[0.0, 3.0]]), np.array([[0.0, 1.0]]), vec(0.0, -7.0), np.zeros(1)
     )
     assert f.tolist() == [[-3.0, 0.0]]
@@ -372,13 +377,13 @@ def test_redirect_tie_takes_the_left_side() -> None:
 def test_redirect_memory_overrides_the_fresh_choice() -> None:
     # as in test_redirect_hand_computed the fresh side would be -1 (force (0, 10)); a
     # remembered +1 wins, giving 10 * (0, -1) = (0, -10), and is kept
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 1.0), np.ones(1)
     )
     assert f.tolist() == [[0.0, -10.0]]
     assert s.tolist() == [1.0]
     # a remembered -1 in a tie wins over the left-side tie-break
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 0.0), -np.ones(1)
     )
     assert f.tolist() == [[0.0, 10.0]]
@@ -390,14 +395,14 @@ def test_redirect_none_below_90_degrees() -> None:
     grad = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
     # (10, 0) . (5, 1) = 50 > 0 (acute); (0, 4) . (5, 1) = 4 > 0 (acute); zero force: 0
     sides = vec(1.0, -1.0, 0.0)
-    f, s = redirect_tangential(rep1, grad, vec(5.0, 1.0), sides)
+    f, s = _paper(rep1, grad, vec(5.0, 1.0), sides)
     assert f.tolist() == rep1.tolist()
     assert s.tolist() == [1.0, -1.0, 0.0]  # the memory is left as it was
 
 
 def test_redirect_none_at_exactly_90_degrees() -> None:
     # (0, 4) . (5, 0) = 0: the angle is 90 deg, not above it
-    f, s = redirect_tangential(
+    f, s = _paper(
         np.array([[0.0, 4.0]]), np.array([[0.0, 1.0]]), vec(5.0, 0.0), np.zeros(1)
     )
     assert f.tolist() == [[0.0, 4.0]]
@@ -410,9 +415,58 @@ def test_redirect_obstacles_independent() -> None:
     #   grad (-0.6, -0.8), rep1 = 5 * grad; left = (0.8, -0.6); turned = 5 * (0.8, -0.6)
     rep1 = np.array([[-10.0, 0.0], [3.0, 0.0], [-3.0, -4.0]])
     grad = np.array([[-1.0, 0.0], [1.0, 0.0], [-0.6, -0.8]])
-    f, s = redirect_tangential(rep1, grad, vec(5.0, 1.0), vec(0.0, 0.0, 1.0))
+    f, s = _paper(rep1, grad, vec(5.0, 1.0), vec(0.0, 0.0, 1.0))
     np.testing.assert_allclose(f, [[0.0, 10.0], [3.0, 0.0], [4.0, -3.0]], rtol=1e-15, atol=1e-15)
     assert s.tolist() == [-1.0, 0.0, 1.0]
+
+
+def test_redirect_ramp_hand_computed() -> None:
+    # grad = (-1, 0), F_rep1 = (-10, 0), F_att = (1, 1): c = cos 45 deg = 0.7071. With
+    # ramp 1 the force turns by 90 * 0.7071 = 63.64 deg from grad towards the tangent on
+    # F_att's side, (0, 1): 10 * (cos, sin) = (-4.4402, 8.9602); with ramp 0.5, c > 0.5, so
+    # all the way: (0, 10).
+    rep1, grad, f_att = np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(1.0, 1.0)
+    turn = 0.5 * math.pi * math.sqrt(0.5)
+    f, s = redirect_tangential(rep1, grad, f_att, np.zeros(1), ramp=1.0)
+    np.testing.assert_allclose(f, [[-10 * math.cos(turn), 10 * math.sin(turn)]], rtol=1e-14)
+    assert s.tolist() == [-1.0]
+    f, s = redirect_tangential(rep1, grad, f_att, np.zeros(1), ramp=0.5)
+    np.testing.assert_allclose(f, [[0.0, 10.0]], atol=1e-14)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    angle=st.floats(0.0, 2 * math.pi),
+    mag=st.floats(1e-3, 1e3),
+    att_angle=st.floats(0.0, 2 * math.pi),
+    ramp=st.floats(0.05, 1.0),
+)
+def test_redirect_ramp_properties(angle, mag, att_angle, ramp) -> None:
+    grad = np.array([[math.cos(angle), math.sin(angle)]])
+    f_att = vec(math.cos(att_angle), math.sin(att_angle))
+    f, s = redirect_tangential(mag * grad, grad, f_att, np.zeros(1), ramp=ramp)
+    c = -float(grad[0] @ f_att)  # how directly the obstacle lies ahead
+    assert np.hypot(*f[0]) == pytest.approx(mag, rel=1e-12)  # the magnitude is kept
+    if c <= 0.0:
+        assert f.tolist() == (mag * grad).tolist()
+        return
+    # turned from grad by 90 deg * min(c / ramp, 1), towards F_att's side
+    turned = math.degrees(math.acos(max(-1.0, min(1.0, float(f[0] @ grad[0]) / mag))))
+    assert turned == pytest.approx(90.0 * min(c / ramp, 1.0), abs=1e-6)
+    assert float(f[0] @ f_att) >= -1e-9 * mag
+
+
+def test_redirect_ramp_is_continuous_where_an_obstacle_comes_abreast() -> None:
+    # F_att sweeps through 90 deg to grad: the paper's rule jumps by 90 deg, the ramp not
+    grad = np.array([[0.0, 1.0]])
+    for eps in (1e-3, 1e-6):
+        before = vec(1.0, -eps)  # the obstacle just ahead of abreast: c = eps
+        after = vec(1.0, eps)
+        paper = [_paper(10 * grad, grad, a, np.zeros(1))[0][0] for a in (before, after)]
+        ramped = [redirect_tangential(10 * grad, grad, a, np.zeros(1), ramp=1.0)[0][0]
+                  for a in (before, after)]
+        assert np.hypot(*(paper[0] - paper[1])) > 14.0  # (10, 0) against (0, 10)
+        assert np.hypot(*(ramped[0] - ramped[1])) < 20 * eps
 
 
 # -- side memory in the compiled resultant: kept while the nearest point moves with the robot
@@ -437,10 +491,13 @@ def _resultant_at(x, y, q, sides, memory, remember=True):
         1.5,
         2.0,
         0.25,
+        0.0,  # the paper's redirection
         ids,
         dist,
         np.array([q[0]]),
         np.array([q[1]]),
+        np.ones(1),
+        1,
         1,
         sides,
         memory,

@@ -70,50 +70,96 @@ def _corridor(width: float, start, goal) -> iapf.Scenario:
     return iapf.Scenario("corridor", world, start, goal)
 
 
+def _inside(path, x0=6.5, x1=13.5):
+    return path[(path[:, 0] > x0) & (path[:, 0] < x1)]
+
+
 def test_narrow_corridor_classic_trapped_at_entrance_iapf_straight(runs):
     apf, imp = runs[("corridor", "apf")], runs[("corridor", "iapf")]
     assert apf.status is Status.TRAPPED and apf.path[-1][0] < 6.0  # before the entrance
-    inside = imp.path[(imp.path[:, 0] > 6.5) & (imp.path[:, 0] < 12.5)]
-    assert np.ptp(inside[:, 1]) < 0.02  # within 2 cm of the corridor's axis over 6 m
-    assert np.degrees(np.abs(iapf.metrics.heading_changes(inside)).max()) < 3.0
+    inside = _inside(imp.path, 6.5, 12.5)
+    assert len(inside) >= 20
+    # one straight line through the corridor: no turn above 0.1 deg, no wiggle
+    assert np.degrees(np.abs(iapf.metrics.heading_changes(inside)).max()) < 0.1
+    assert iapf.metrics.jitter(inside) == 0
+    assert imp.metrics.min_clearance > 0.3
 
 
 def test_narrow_corridor_off_axis_classic_zigzags_iapf_does_not():
     sc = _corridor(1.2, (2.0, 3.0), (18.0, 5.0))
     apf, imp = iapf.plan(sc, "apf"), iapf.plan(sc, "iapf")
-    assert imp.status is Status.REACHED
-    inside = lambda p: p[(p[:, 0] > 6.5) & (p[:, 0] < 13.5)]  # noqa: E731
+    assert apf.status is Status.REACHED and imp.status is Status.REACHED
     assert apf.metrics.smoothness_sum > 3 * imp.metrics.smoothness_sum
-    assert np.ptp(inside(imp.path)[:, 1]) < 0.05
+    assert apf.metrics.jitter >= 4 and apf.metrics.min_clearance < 0.2  # zig-zags into it
+    assert iapf.metrics.jitter(_inside(imp.path)) == 0
+    assert np.degrees(np.abs(iapf.metrics.heading_changes(_inside(imp.path))).max()) < 0.1
     assert imp.metrics.min_clearance > apf.metrics.min_clearance
 
 
-@pytest.mark.parametrize("start,goal", [((2.0, 4.0), (18.0, 4.0)), ((2.0, 3.0), (18.0, 5.0))])
-def test_wide_corridor_iapf_no_more_tortuous_than_classic(start, goal):
-    sc = _corridor(4.0, start, goal)  # a centred robot is beyond both walls' influence
+# The corridors of the README's table: 8 m long, rho0 = 1.5 m, on and off the axis.
+CORRIDORS = [(w, ends) for w in (1.2, 2.0, 2.6, 3.2, 4.0)
+             for ends in (((2.0, 4.0), (18.0, 4.0)), ((2.0, 3.0), (18.0, 5.0)))]
+
+
+@pytest.mark.parametrize("width,ends", CORRIDORS)
+def test_corridor_iapf_turns_no_more_than_classic_nor_astar(width, ends):
+    sc = _corridor(width, *ends)
     apf, imp = iapf.plan(sc, "apf"), iapf.plan(sc, "iapf")
     assert apf.status is Status.REACHED and imp.status is Status.REACHED
-    assert apf.metrics.smoothness_sum < 1e-3  # the classic method walks straight here
-    # no more tortuous: total turning within 0.3 degrees of the classic method's
-    assert imp.metrics.smoothness_sum <= apf.metrics.smoothness_sum + np.radians(0.3)
-    assert imp.metrics.jitter <= apf.metrics.jitter
+    reference = iapf.metrics.smoothness(imp.reference_path)[0]
+    assert imp.metrics.smoothness_sum <= apf.metrics.smoothness_sum + 1e-9
+    assert imp.metrics.smoothness_sum <= reference + 1e-9
+    assert imp.metrics.jitter <= iapf.metrics.jitter(imp.reference_path)
 
 
-# What the improved repulsion alone (no A* targets, rho_g to the goal) does and does not solve.
+@pytest.mark.parametrize("name", [c for c in CASES if c != "gnron"])
+def test_iapf_turns_less_than_the_astar_path_it_follows(runs, name):
+    imp = runs[(name, "iapf")]
+    ref_turn, _ = iapf.metrics.smoothness(imp.reference_path)
+    assert imp.metrics.smoothness_sum <= ref_turn + 1e-6
+    assert imp.metrics.jitter <= iapf.metrics.jitter(imp.reference_path)
+
+
+def test_gnron_turns_only_where_the_obstacle_ahead_turns_it(runs):
+    # the A* path is the straight line to the goal; the obstacle just beyond the goal lies
+    # dead ahead, and its redirected repulsion (the tangent, eq. 2) bends the last metre
+    imp = runs[("gnron", "iapf")]
+    assert iapf.metrics.smoothness(imp.reference_path)[0] == 0.0
+    bends = np.abs(iapf.metrics.heading_changes(imp.path))
+    assert imp.metrics.jitter <= 1 and imp.metrics.smoothness_sum < 0.5
+    assert np.all(bends[imp.path[1:-1, 0] < 8.5] < 1e-3)  # straight until 1.5 m (rho0) before
+
+
+@pytest.mark.parametrize("name", ["single-obstacle", "wall", "u-trap", "indoor"])
+def test_smoothness_does_not_grow_as_the_step_shrinks(name):
+    sc = iapf.builtin(name)
+    turns = []
+    for step in (0.3, 0.1, 0.05):
+        robot = iapf.Robot(radius=sc.robot.radius, step=step)
+        res = iapf.plan(iapf.Scenario(name, sc.world, sc.start, sc.goal, robot=robot), "iapf",
+                        max_iterations=int(round(60 / step)))
+        assert res.status is Status.REACHED
+        turns.append(res.metrics.smoothness_sum)
+    assert max(turns[1:]) <= turns[0] * 1.05 + 0.05
+
+
+# What the improved repulsion alone (no A* targets, rho_g to the goal) does and does not
+# solve, with the robot's steps guarded (the default) and with fixed steps as the paper has them.
 ALONE = {
-    "gnron": Status.REACHED,
-    "single-obstacle": Status.REACHED,
-    "corridor": Status.REACHED,
-    "wall": Status.COLLIDED,
-    "u-trap": Status.TRAPPED,
-    "indoor": Status.COLLIDED,
+    "gnron": (Status.REACHED, Status.REACHED),
+    "single-obstacle": (Status.REACHED, Status.REACHED),
+    "corridor": (Status.REACHED, Status.REACHED),
+    "wall": (Status.TRAPPED, Status.COLLIDED),
+    "u-trap": (Status.TRAPPED, Status.TRAPPED),
+    "indoor": (Status.TRAPPED, Status.TRAPPED),
 }
 
 
 @pytest.mark.parametrize("name", CASES)
 def test_improved_repulsion_alone(name):
-    res = iapf.plan(iapf.builtin(name), "iapf", targets="none")
-    assert res.status is ALONE[name]
+    guarded = iapf.plan(iapf.builtin(name), "iapf", targets="none")
+    fixed = iapf.plan(iapf.builtin(name), "iapf", targets="none", safe_steps=False)
+    assert (guarded.status, fixed.status) == ALONE[name]
 
 
 def test_on_trap_mode_escapes_the_u_after_detecting_the_trap():

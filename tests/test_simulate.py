@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import iapf
+import iapf.chain
 from iapf import APFConfig, IAPFConfig, Robot, Status
 from iapf.simulate import run_field
 
@@ -64,12 +65,23 @@ def test_iteration_limit():
     assert res.metrics.steps == 20
 
 
-def test_targets_switch_in_order_and_end_at_goal():
-    res = iapf.plan(iapf.builtin("u-trap"), "iapf")
-    assert np.array_equal(res.targets[-1], np.array(iapf.builtin("u-trap").goal))
-    assert res.metrics.targets_used == len(res.targets)
-    spacing = np.hypot(*np.diff(np.vstack([res.path[0], res.targets]), axis=0).T)
-    assert spacing.max() <= 3.0 + 1.5  # target_spacing, plus a centring move of at most rho0
+def test_targets_are_passed_in_order_along_a_clear_chain_ending_at_the_goal():
+    sc = iapf.builtin("u-trap")
+    res = iapf.plan(sc, "iapf")
+    assert np.array_equal(res.targets[-1], np.array(sc.goal))
+    assert res.metrics.targets_used == len(res.targets) == 3
+    chain = np.vstack([res.path[0], res.targets])
+    # the chain keeps the clearance margin (0.2 m) that its A* route kept
+    for a, b in zip(chain[:-1], chain[1:], strict=True):
+        assert sc.world.segment_clearance(a, b) >= 0.2
+    assert np.all(np.diff(res.target_index) >= 0)  # targets in order, none revisited
+    # every step was attracted to a point on the chain, lookahead (0.3 m) ahead of the robot
+    cum = iapf.chain.chain_lengths(chain)
+    on_chain = [min(np.hypot(*(p - iapf.chain.chain_point(chain, cum, s)[:2]))
+                    for s in np.linspace(0, cum[-1], 4000)) for p in res.attraction]
+    assert max(on_chain) < 0.01
+    ahead = np.hypot(*(res.attraction - res.path[:-1]).T)
+    assert np.all(ahead[:-3] == pytest.approx(0.3, abs=1e-9))
 
 
 def test_no_path_when_the_goal_is_walled_off():
@@ -108,10 +120,26 @@ def test_rho_g_to_target_turns_less_than_rho_g_to_goal(name):
 
 
 def test_settle_lateral_removes_zigzag_in_a_narrow_corridor():
+    # whole 0.3 m steps (no sub-steps) towards a point 3 m ahead: the field across the
+    # corridor is stiff, and a fixed step jumps past the line where its sideways part is 0
     walls = [(6.0, 0.0, 14.0, 3.4), (6.0, 4.6, 14.0, 8.0)]
     sc = iapf.Scenario("c", iapf.ShapeWorld((20.0, 8.0), rectangles=walls), (2.0, 3.0), (18.0, 5.0))
-    on, off = iapf.plan(sc, "iapf"), iapf.plan(sc, "iapf", settle_lateral=False)
-    assert on.metrics.smoothness_sum < off.metrics.smoothness_sum
+    coarse = {"substep": 0.3, "lookahead": 3.0}
+    on = iapf.plan(sc, "iapf", **coarse)
+    off = iapf.plan(sc, "iapf", settle_lateral=False, **coarse)
+    assert on.status is off.status is Status.REACHED
+    assert off.metrics.smoothness_sum > 20 * on.metrics.smoothness_sum
+
+
+def test_substeps_make_the_path_independent_of_the_step():
+    # a 0.3 m step is six sub-steps of 0.05 m: its points lie on the 0.05 m step's path
+    sc = iapf.builtin("u-trap")
+    coarse = iapf.plan(sc, "iapf")
+    fine = iapf.plan(iapf.Scenario("u", sc.world, sc.start, sc.goal, robot=Robot(step=0.05)),
+                     "iapf", max_iterations=3000)
+    assert coarse.status is fine.status is Status.REACHED
+    gaps = [np.hypot(*(fine.path - p).T).min() for p in coarse.path]
+    assert max(gaps) < 0.02
 
 
 def test_same_input_gives_identical_runs():

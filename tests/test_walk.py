@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 
 import iapf
-from iapf import IAPFConfig, Status
+from iapf import APFConfig, IAPFConfig, Robot, Status
 from iapf.fields import attraction, classic_repulsion, improved_repulsion, redirect_tangential
-from iapf.walk import Motion, force_at
+from iapf.simulate import motion
+from iapf.walk import force_at
 
 
 def _motion(cfg, improved=True, radius=0.0, step=0.3):
-    t, r = cfg.trap_test(step)
-    return Motion(improved, cfg.xi, cfg.eta, cfg.rho0, cfg.n if improved else 0.0, radius,
-                  False, step, cfg.tolerance(step), 0.45, True, t, r)
+    return motion(cfg if improved else APFConfig(**{k: getattr(cfg, k) for k in
+                  APFConfig.field_names()}), Robot(radius=radius, step=step))
 
 
 @pytest.mark.parametrize("improved", [False, True])
@@ -33,7 +33,8 @@ def test_force_at_equals_the_array_laws(improved):
         if improved:
             rep1, rep2 = improved_repulsion(near.distance, grad, p, target, cfg.eta, cfg.rho0,
                                             cfg.n)
-            rep1, _ = redirect_tangential(rep1, grad, att, np.zeros(len(near.ids)))
+            rep1, _ = redirect_tangential(rep1, grad, att, np.zeros(len(near.ids)),
+                                          ramp=cfg.redirect_ramp)
             expect = att + rep1.sum(axis=0) + rep2.sum(axis=0)
         else:
             expect = att + classic_repulsion(near.distance, grad, cfg.eta, cfg.rho0).sum(axis=0)

@@ -193,11 +193,11 @@ class IAPFConfig(APFConfig):
         What ``rho_g`` in ``rho_g**n`` is measured to once targets are used. ``target``
         (default) keeps the factor bounded by the target spacing; ``goal`` lets it grow to
         ``|X - Xg|**n``, which keeps the robot out of doors and passages far from the goal.
-    switch_radius : float or None
-        Distance at which the robot moves on to the next target. None: ``1.5 * step``.
-    target_spacing : float
-        Longest straight stretch between targets, metres; longer ones get extra targets
-        (the paper added two in its corridor).
+    lookahead : float
+        Metres ahead of the robot's progress along the chain of targets at which it is
+        attracted: the attraction point slides along the chain (the paper's targets, with
+        the switching made continuous), so ``rho_g`` stays at about this distance until the
+        last stretch, where it falls to 0 at the goal.
     grid_resolution : float
         Cell size of the A* grid of a shape world, metres.
     clearance_margin : float
@@ -213,19 +213,32 @@ class IAPFConfig(APFConfig):
     settle_lateral : bool
         Cut the sideways part of a step where it would overshoot the line on which the
         sideways force vanishes (keeps the robot straight in narrow corridors).
+    safe_steps : bool
+        Shorten a step whose segment, swept by the robot, would touch an obstacle, to the
+        longest part of it that keeps clear: the improved method never collides.
+    substep : float
+        Longest sub-step, metres: a step of the robot follows the field in equal sub-steps
+        no longer than this, so that the path does not depend on the step's length.
+    redirect_ramp : float
+        How an opposing ``F_rep1`` turns to the tangent (see
+        :func:`iapf.fields.redirect_tangential`): 0 all at once past 90 degrees [paper];
+        in (0, 1] by an angle that grows with how directly the obstacle lies ahead, so the
+        force does not jump as an obstacle comes abreast.
     """
 
     n: float = 2.0
     targets: str = "global"
     rho_g_reference: str = "target"
-    switch_radius: float | None = None
-    target_spacing: float = 3.0
+    lookahead: float = 0.3
     grid_resolution: float = 0.1
     clearance_margin: float = 0.2
     heuristic: str = "euclidean"
     global_planner: str = "astar"
     max_replans: int = 10
     settle_lateral: bool = True
+    safe_steps: bool = True
+    substep: float = 0.05
+    redirect_ramp: float = 1.0
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -237,9 +250,10 @@ class IAPFConfig(APFConfig):
             raise ParameterError(
                 f"rho_g_reference must be one of {RHO_G_REFERENCES}, got {self.rho_g_reference!r}"
             )
-        if self.switch_radius is not None:
-            _positive("switch_radius", self.switch_radius)
-        _positive("target_spacing", self.target_spacing)
+        _positive("lookahead", self.lookahead)
+        _positive("substep", self.substep)
+        if not 0.0 <= _number("redirect_ramp", self.redirect_ramp) <= 1.0:
+            raise ParameterError(f"redirect_ramp must be in [0, 1], got {self.redirect_ramp}")
         _positive("grid_resolution", self.grid_resolution)
         if _number("clearance_margin", self.clearance_margin) < 0:
             raise ParameterError(f"clearance_margin must be >= 0, got {self.clearance_margin}")
@@ -252,7 +266,3 @@ class IAPFConfig(APFConfig):
                 f"global_planner must be one of {GLOBAL_PLANNERS}, got {self.global_planner!r}"
             )
         _integer("max_replans", self.max_replans, 0)
-
-    def switching(self, step: float) -> float:
-        """Switching radius for a robot moving ``step`` metres per iteration."""
-        return self.switch_radius if self.switch_radius is not None else 1.5 * step

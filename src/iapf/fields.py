@@ -73,12 +73,24 @@ def _improved_magnitudes(
 
 @numba.njit(cache=True)
 def _turn(
-    fx: float, fy: float, gx: float, gy: float, ax: float, ay: float, side: float
+    fx: float,
+    fy: float,
+    gx: float,
+    gy: float,
+    ax: float,
+    ay: float,
+    side: float,
+    ramp: float,
 ) -> tuple[float, float, float]:
     """Tangential redirection of one ``F_rep1`` = (fx, fy) against ``F_att`` = (ax, ay).
 
     Returns the force and the side (+1 left of grad, -1 right; 0 when not opposed and no
-    side was kept). ``side`` is the remembered side (0: none).
+    side was kept). ``side`` is the remembered side (0: none). The force keeps its
+    magnitude and turns from ``grad`` towards the tangent by ``pi/2 * min(c / ramp, 1)``,
+    where ``c`` in (0, 1] is how directly it opposes ``F_att`` (the cosine of the angle
+    between ``-grad`` and ``F_att``): with ``ramp`` 0 it turns all the way as soon as the
+    angle passes 90 degrees (the paper's rule); with ``ramp`` 1 the turn grows with ``c``
+    and the force changes continuously as an obstacle comes abreast of the robot.
     """
     if fx * ax + fy * ay >= 0.0:
         return fx, fy, side
@@ -91,7 +103,12 @@ def _turn(
         else:
             side = 1.0 if dot_left > 0.0 else -1.0
     mag = math.hypot(fx, fy)
-    return mag * side * lx, mag * side * ly, side
+    c = -(gx * ax + gy * ay) / math.hypot(ax, ay)
+    if ramp <= 0.0 or c >= ramp:
+        return mag * side * lx, mag * side * ly, side
+    turn = 0.5 * math.pi * c / ramp
+    cos_t, sin_t = math.cos(turn), math.sin(turn)
+    return mag * (cos_t * gx + sin_t * side * lx), mag * (cos_t * gy + sin_t * side * ly), side
 
 
 # -- array functions (the documented, tested surface) ---------------------------------
@@ -175,12 +192,14 @@ def improved_repulsion(
 
 
 @numba.njit(cache=True)
-def _redirect_rows(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[Vec, Vec]:
+def _redirect_rows(
+    rep1: Vec, grad: Vec, f_att: Vec, sides: Vec, ramp: float
+) -> tuple[Vec, Vec]:
     out = np.empty_like(rep1)
     new_sides = np.empty_like(sides)
     for i in range(len(rep1)):
         fx, fy, s = _turn(
-            rep1[i, 0], rep1[i, 1], grad[i, 0], grad[i, 1], f_att[0], f_att[1], sides[i]
+            rep1[i, 0], rep1[i, 1], grad[i, 0], grad[i, 1], f_att[0], f_att[1], sides[i], ramp
         )
         out[i, 0] = fx
         out[i, 1] = fy
@@ -188,27 +207,37 @@ def _redirect_rows(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[Vec, V
     return out, new_sides
 
 
-def redirect_tangential(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec) -> tuple[Vec, Vec]:
-    """Turn each ``F_rep1`` that opposes ``F_att`` (angle > 90 deg) to its tangent.
+def redirect_tangential(
+    rep1: Vec, grad: Vec, f_att: Vec, sides: Vec, *, ramp: float = 1.0
+) -> tuple[Vec, Vec]:
+    """Turn each ``F_rep1`` that opposes ``F_att`` (angle > 90 deg) towards its tangent.
 
     The tangent keeps the magnitude and is perpendicular to ``grad``; its side is the one
     with a positive dot product with ``F_att``. ``sides`` (``(K,)``, +1 left of ``grad``,
     -1 right, 0 none yet) is the side already chosen for each obstacle: it is kept, so
     the robot does not chatter. A tie (``F_att`` parallel to ``grad``) takes the left
-    side. Returns the new forces and the updated sides.
+    side. With ``ramp`` 0 an opposing force turns all the way to the tangent [paper]; with
+    ``ramp`` r > 0 it turns by ``90 deg * min(c / r, 1)``, where ``c`` is the cosine of the
+    angle between ``-grad`` and ``F_att`` (1: the obstacle dead ahead), so the force does
+    not jump when an obstacle comes abreast. Returns the new forces and the updated sides.
 
     Examples
     --------
     >>> f, s = redirect_tangential(np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]),
-    ...                            np.array([5.0, 1.0]), np.zeros(1))
-    >>> f.tolist(), s.tolist()  # left of (-1, 0) is (0, -1); the side towards F_att is +y
-    ([[0.0, 10.0]], [-1.0])
+    ...                            np.array([5.0, 0.0]), np.zeros(1), ramp=0.0)
+    >>> (f + 0.0).tolist(), s.tolist()  # dead ahead: left of (-1, 0) is (0, -1); tie: left
+    ([[0.0, -10.0]], [1.0])
+    >>> f, _ = redirect_tangential(np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]),
+    ...                            np.array([1.0, 1.0]), np.zeros(1), ramp=1.0)
+    >>> np.round(f, 4).tolist()  # c = cos 45 deg: turned by 63.6 deg towards +y
+    [[-4.4402, 8.9602]]
     """
     return _redirect_rows(
         np.asarray(rep1, np.float64).reshape(-1, 2),
         np.asarray(grad, np.float64).reshape(-1, 2),
         np.asarray(f_att, np.float64),
         np.asarray(sides, np.float64),
+        float(ramp),
     )
 
 
@@ -248,24 +277,31 @@ def resultant(
     rho0: float,
     n: float,
     radius: float,
+    ramp: float,
     ids: NDArray[np.int64],
     dist: Vec,
     qx: Vec,
     qy: Vec,
+    weight: Vec,
+    main: int,
     k: int,
     sides: NDArray[np.float64],
     memory: NDArray[np.int64],
     remember: bool,
 ) -> tuple[float, float]:
-    """Attraction to the target (tx, ty) plus the repulsion of the ``k`` near obstacles.
+    """Attraction to the target (tx, ty) plus the repulsion of the ``k`` near points.
 
     ``ids, dist, qx, qy`` are the near obstacles' ids, distances (from the robot's centre)
-    and nearest points. The improved field measures ``rho_g`` to (rx, ry) (the target or
-    the goal, by ``rho_g_reference``) and turns opposing ``F_rep1`` to tangents.
-    ``sides[id]`` is the side memory: the side (+1, -1, 0), the nearest point and the robot
-    position when it was set; ``memory[0]`` counts the ids with a side, listed in
-    ``memory[1:]``. With ``remember`` the memory becomes the sides of this step (an
-    obstacle out of reach forgets its side); without it (a probe) nothing is written.
+    and nearest points: the first ``main`` are each obstacle's nearest point, the rest the
+    other sides of obstacles that reach round the robot (see
+    :func:`iapf.packed.packed_near_sides`), each repelling with its ``weight``. The
+    improved field measures ``rho_g`` to (rx, ry) (the target or the goal, by
+    ``rho_g_reference``) and turns opposing ``F_rep1`` towards tangents (``ramp``: see
+    :func:`redirect_tangential`). ``sides[id]`` is the side memory of the nearest points:
+    the side (+1, -1, 0), the nearest point and the robot position when it was set;
+    ``memory[0]`` counts the ids with a side, listed in ``memory[1:]``. With ``remember``
+    the memory becomes the sides of this step (an obstacle out of reach forgets its side);
+    without it (a probe) nothing is written. Other sides choose their side afresh.
 
     A side is kept while the nearest point moves with the robot. The nearest point of a
     convex piece moves at most as far as the robot does (a projection onto a convex set is
@@ -278,37 +314,41 @@ def resultant(
     fx, fy = ax, ay
     dx, dy = x - rx, y - ry
     rho_g = math.hypot(dx, dy)
-    new_sides = np.zeros(k)
+    new_sides = np.zeros(main)
     for j in range(k):
         d = dist[j]
         gx = (x - qx[j]) / d if d > 0.0 else 0.0
         gy = (y - qy[j]) / d if d > 0.0 else 0.0
         rho = d - radius
+        wj = weight[j]
         if not improved:
-            m = _classic_magnitude(rho, eta, rho0)
+            m = wj * _classic_magnitude(rho, eta, rho0)
             fx += m * gx
             fy += m * gy
             continue
         m1, m2 = _improved_magnitudes(rho, rho_g, eta, rho0, n)
-        i = ids[j]
-        kept = sides[i, SIDE]
-        if kept != 0.0:
-            moved = math.hypot(x - sides[i, AT_X], y - sides[i, AT_Y])
-            jumped = math.hypot(qx[j] - sides[i, NEAR_X], qy[j] - sides[i, NEAR_Y])
-            if jumped > moved + JUMP_SLACK:
-                kept = 0.0
-        r1x, r1y, s = _turn(m1 * gx, m1 * gy, gx, gy, ax, ay, kept)
-        new_sides[j] = s if rho <= rho0 else 0.0
-        fx += r1x
-        fy += r1y
+        kept = 0.0
+        if j < main:
+            i = ids[j]
+            kept = sides[i, SIDE]
+            if kept != 0.0:
+                moved = math.hypot(x - sides[i, AT_X], y - sides[i, AT_Y])
+                jumped = math.hypot(qx[j] - sides[i, NEAR_X], qy[j] - sides[i, NEAR_Y])
+                if jumped > moved + JUMP_SLACK:
+                    kept = 0.0
+        r1x, r1y, s = _turn(m1 * gx, m1 * gy, gx, gy, ax, ay, kept, ramp)
+        if j < main:
+            new_sides[j] = s if rho <= rho0 else 0.0
+        fx += wj * r1x
+        fy += wj * r1y
         if rho_g != 0.0:
-            fx += -m2 * (dx / rho_g)
-            fy += -m2 * (dy / rho_g)
+            fx += -wj * m2 * (dx / rho_g)
+            fy += -wj * m2 * (dy / rho_g)
     if improved and remember:
         for j in range(memory[0]):
             sides[memory[1 + j], SIDE] = 0.0
         count = 0
-        for j in range(k):
+        for j in range(main):
             if new_sides[j] != 0.0:
                 i = ids[j]
                 sides[i, SIDE] = new_sides[j]

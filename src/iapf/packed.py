@@ -26,6 +26,7 @@ __all__ = [
     "Packed",
     "pack",
     "packed_near",
+    "packed_near_sides",
     "packed_clearance",
     "packed_segment_clearance",
     "packed_raster",
@@ -292,6 +293,68 @@ def packed_near(
             qy[j - 1], qy[j] = qy[j], qy[j - 1]
             j -= 1
     return k
+
+
+SIDE_COS = -0.5
+"""A part faces the robot from the *other side* of its obstacle when the direction from
+it to the robot makes more than 120 degrees (cosine below this) with the direction from
+the obstacle's nearest point; its weight ramps from 0 there to 1 at 180 degrees."""
+
+
+@numba.njit(cache=True)
+def packed_near_sides(
+    w: Packed,
+    px: float,
+    py: float,
+    reach: float,
+    ids: Ids,
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+    weight: Vec,
+) -> tuple[int, int]:
+    """:func:`packed_near`, plus the nearest point of each obstacle on the robot's other
+    side: ``(k, total)`` with the ``k`` nearest points first and the other sides after them.
+
+    An obstacle that reaches round the robot (the two walls of a corridor on a grid map,
+    which are one blocked region) has a nearest point that jumps from one wall to the other
+    as the robot crosses the middle; its other side, where the direction to the robot turns
+    more than 120 degrees from the nearest one, is counted as well, weighted up from 0 at
+    120 degrees (``weight``), so the repulsion changes continuously. The arrays need room
+    for twice the obstacles.
+    """
+    k = packed_near(w, px, py, reach, ids, dist, qx, qy)
+    for j in range(k):
+        weight[j] = 1.0
+        weight[k + j] = 0.0
+        dist[k + j] = np.inf
+    cand = _candidates(w, px - reach, py - reach, px + reach, py + reach)
+    for p in cand:
+        d, x, y = _part_distance(w, p, px, py)
+        if d > reach or d <= 0.0:
+            continue
+        o = _owner(w, p)
+        j = 0
+        while ids[j] != o:
+            j += 1
+        if dist[j] <= 0.0 or d >= dist[k + j]:
+            continue
+        c = ((px - x) * (px - qx[j]) + (py - y) * (py - qy[j])) / (d * dist[j])
+        if c < SIDE_COS:
+            dist[k + j] = d
+            qx[k + j] = x
+            qy[k + j] = y
+            weight[k + j] = min((SIDE_COS - c) / (1.0 + SIDE_COS), 1.0)
+    total = k
+    for j in range(k):
+        if weight[k + j] > 0.0:
+            ids[total] = ids[j]
+            dist[total] = dist[k + j]
+            qx[total] = qx[k + j]
+            qy[total] = qy[k + j]
+            weight[total] = weight[k + j]
+            total += 1
+    return k, total
 
 
 @numba.njit(cache=True)

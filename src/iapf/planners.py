@@ -59,7 +59,7 @@ def _run_iapf(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
 def _run_astar(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
     start, goal = np.array(sc.start), np.array(sc.goal)
     grids = planning_grids(sc.world, sc.robot.radius, cfg)
-    route, grid = grid_route(sc.world, grids, start, goal, cfg)
+    route, grid, _ = grid_route(sc.world, grids, start, goal, cfg)
     if not route:
         return Trajectory(
             Status.NO_PATH, start[None], np.empty((0, 2)), 0, (), None, np.empty((0, 2))
@@ -112,7 +112,7 @@ def shortest_length(world: World, start: Vec, goal: Vec, radius: float, resoluti
         grid_resolution=resolution, clearance_margin=0.0, global_planner="jps", heuristic="octile"
     )
     grids = planning_grids(world, radius, cfg)
-    route, grid = grid_route(world, grids, start, goal, cfg)
+    route, grid, _ = grid_route(world, grids, start, goal, cfg)
     if not route:
         return float("inf")
     pts = grid.rc_to_xy(route.cells)
@@ -184,6 +184,7 @@ def plan(
         reference_path=traj.reference_path,
         forces=traj.forces,
         target_index=traj.target_index,
+        attraction=traj.attraction,
     )
 
 

@@ -38,7 +38,11 @@ class PlanResult:
     forces : (N - 1, 2) float64
         Resultant force at each step (empty for ``astar``).
     target_index : (N - 1,) int64 or None
-        The target each step was attracted to, as an index into ``targets`` (-1: the goal).
+        The target each step headed for, as an index into ``targets`` (-1: the goal, when
+        the run had no targets).
+    attraction : (N - 1, 2) float64 or None
+        The point each step was attracted to: the goal, or for the improved method with
+        targets the look-ahead point on the chain of targets.
     """
 
     status: Status
@@ -51,6 +55,7 @@ class PlanResult:
     reference_path: NDArray[np.float64] | None = None
     forces: NDArray[np.float64] | None = None
     target_index: NDArray[np.int64] | None = None
+    attraction: NDArray[np.float64] | None = None
 
     def __bool__(self) -> bool:
         return bool(self.status)

@@ -7,11 +7,13 @@ side memory, intermediate targets, a new A* search when trapped).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .chain import chain_lengths
 from .config import APFConfig, IAPFConfig, Robot
 from .fields import SIDE, SIDE_COLUMNS
 from .status import Status
@@ -62,6 +64,7 @@ class Trajectory:
     reference_path: Vec | None  # (M, 2) first A* path in metres, when targets were used
     forces: Vec  # (N - 1, 2) resultant force at each step
     target_index: NDArray[np.int64] | None = None  # (N - 1,) into targets; -1: the goal
+    attraction: Vec | None = None  # (N - 1, 2) the point each step was attracted to
 
 
 def motion(cfg: APFConfig, robot: Robot) -> Motion:
@@ -78,10 +81,13 @@ def motion(cfg: APFConfig, robot: Robot) -> Motion:
         imp is not None and imp.rho_g_reference == "goal",
         robot.step,
         cfg.tolerance(robot.step),
-        imp.switching(robot.step) if imp else 0.0,
+        imp.lookahead if imp else 0.0,
         imp is not None and imp.settle_lateral,
         interval,
         trap_radius,
+        imp is not None and imp.safe_steps,
+        max(1, math.ceil(robot.step / imp.substep - 1e-9)) if imp else 1,
+        imp.redirect_ramp if imp else 0.0,
     )
 
 
@@ -147,12 +153,14 @@ class _Run:
         self.path = np.empty((cfg.max_iterations + 1, 2))
         self.path[0] = start
         self.forces = np.empty((cfg.max_iterations, 2))
+        self.attraction = np.empty((cfg.max_iterations, 2))
         self.traps: list[TrapEvent] = []
         self.all_targets: list[Vec] = []
         self.reference: Vec | None = None
-        self.targets = self.goal[None, :].copy()
-        # k, k_max, check_from, path_len, forces_len, target, reached
-        # k, k_max, check_from, path_len, forces_len, target, reached, base
+        self.chain = self.goal[None, :].copy()
+        self.cum = np.zeros(1)
+        self.progress = np.zeros(1)
+        # k, k_max, check_from, path_len, forces_len, vertex, reached, base
         self.counters = np.array([0, cfg.max_iterations, 0, 1, 0, 0, 0, -1], dtype=np.int64)
         self.target_of = np.empty(cfg.max_iterations, dtype=np.int64)
         self.replans = 0
@@ -178,7 +186,9 @@ class _Run:
         targets, route = found
         if self.reference is None:
             self.reference = route
-        self.targets = np.ascontiguousarray(targets, dtype=np.float64)
+        self.chain = np.ascontiguousarray(np.vstack([self.x, targets]), dtype=np.float64)
+        self.cum = chain_lengths(self.chain)
+        self.progress[0] = 0.0
         self.counters[7] = len(self.all_targets)
         self.all_targets.extend(targets)
         self.counters[5] = 0
@@ -192,10 +202,13 @@ class _Run:
                 self.motion,
                 float(self.goal[0]),
                 float(self.goal[1]),
-                self.targets,
+                self.chain,
+                self.cum,
                 self.counters,
+                self.progress,
                 self.path,
                 self.forces,
+                self.attraction,
                 self.target_of,
                 self.state.sides,
                 self.state.memory,
@@ -213,6 +226,7 @@ class _Run:
             self.reference,
             self.forces[:nf].copy(),
             self.target_of[:nf].copy(),
+            self.attraction[:nf].copy(),
         )
 
 

@@ -38,27 +38,36 @@ __all__ = [
 ]
 
 
+MARGIN_FALLBACKS = (0.5, 0.25)
+"""Where the whole margin closes a passage, the route is searched again with these
+fractions of it, before the grid inflated by the radius alone."""
+
+
 @dataclass(frozen=True, eq=False)
 class PlanningGrids:
-    """The A* grid (radius + margin) and the tighter fallback grid (radius only)."""
+    """The A* grid (obstacles inflated by ``radius + clearance``) and the tight fallback
+    grid (``radius`` only)."""
 
     margin: OccupancyGrid
     tight: OccupancyGrid
+    radius: float = 0.0
+    clearance: float = 0.0
 
 
 def planning_grids(world: World, radius: float, cfg: IAPFConfig) -> PlanningGrids:
     """Rasterise ``world`` for A*: obstacles inflated by ``radius + clearance_margin``."""
     if isinstance(world, GridWorld):
         res = world.grid.resolution
-        return PlanningGrids(
-            world.occupancy(res, radius + cfg.clearance_margin), world.occupancy(res, radius)
-        )
-    if isinstance(world, ShapeWorld):
+    elif isinstance(world, ShapeWorld):
         res = cfg.grid_resolution
-        return PlanningGrids(
-            world.occupancy(res, radius + cfg.clearance_margin), world.occupancy(res, radius)
-        )
-    raise TypeError(f"cannot rasterise a {type(world).__name__}")
+    else:
+        raise TypeError(f"cannot rasterise a {type(world).__name__}")
+    return PlanningGrids(
+        world.occupancy(res, radius + cfg.clearance_margin),
+        world.occupancy(res, radius),
+        float(radius),
+        float(cfg.clearance_margin),
+    )
 
 
 def _free_cell(
@@ -85,23 +94,34 @@ def grid_route(
     start: NDArray[np.float64],
     goal: NDArray[np.float64],
     cfg: IAPFConfig,
-) -> tuple[GridPath, OccupancyGrid]:
-    """A* from the cell of ``start`` to the cell of ``goal``; returns the path and its grid."""
+) -> tuple[GridPath, OccupancyGrid, float]:
+    """A* from the cell of ``start`` to the cell of ``goal``: the path, its grid and the
+    margin that grid keeps beyond the radius.
+
+    The grid inflated by the whole margin first; where that closes a passage, by the
+    fractions :data:`MARGIN_FALLBACKS` of it, then by the radius alone, so that a route keeps
+    as much of the margin as the way allows.
+    """
     grid_s, s = _free_cell(grids, start)
     grid_g, g = _free_cell(grids, goal)
-    # the margin grid first; where the margin closes a passage, the radius-only grid
-    candidates = [grids.tight] if grids.tight in (grid_s, grid_g) else [grids.margin, grids.tight]
-    for grid in candidates:
+    candidates: list[tuple[OccupancyGrid | None, float]] = [(grids.tight, 0.0)]
+    if grids.tight not in (grid_s, grid_g):
+        fallbacks = [(None, f * grids.clearance) for f in MARGIN_FALLBACKS]
+        candidates = [(grids.margin, grids.clearance), *fallbacks, (grids.tight, 0.0)]
+    search = jps if cfg.global_planner == "jps" else astar
+    res = grids.margin.resolution
+    grid, margin = grids.tight, 0.0
+    for candidate, margin in candidates:
+        grid = candidate if candidate is not None else world.occupancy(res, grids.radius + margin)
         occ = grid.occupied
         if occ[s] or occ[g]:
             occ = occ.copy()
             occ[s] = False
             occ[g] = False
-        search = jps if cfg.global_planner == "jps" else astar
         route = search(occ, s, g, heuristic=cfg.heuristic)
         if route:
             break
-    return route, grid
+    return route, grid, margin
 
 
 def thin_by_sight(
@@ -233,7 +253,7 @@ def astar_targets(
 
     None when A* finds no path.
     """
-    route, grid = grid_route(world, grids, start, goal, cfg)
+    route, grid, margin = grid_route(world, grids, start, goal, cfg)
     if not route:
         return None
     path_xy = grid.rc_to_xy(route.cells)
@@ -242,8 +262,8 @@ def astar_targets(
     turns[-1] = goal
     if len(turns) == 1:
         turns = np.array([start, goal])
-    sight = radius + 0.5 * cfg.clearance_margin
+    # the chain keeps the margin that its route kept
+    sight = radius + margin
     thinned = thin_by_sight(world, turns, sight)
-    spaced = space_targets(thinned, cfg.target_spacing)
-    centred = centre_targets(world, spaced, sight, radius + cfg.rho0)
+    centred = centre_targets(world, thinned, sight, radius + cfg.rho0)
     return centred[1:], path_xy

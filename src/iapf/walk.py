@@ -4,6 +4,11 @@
 the goal reached, a collision, a trap (the position barely moved over the last ``t``
 steps, or the force vanished) or the iteration limit. The caller (:mod:`iapf.simulate`)
 owns everything that is not a step: planning targets, answering traps, building results.
+
+The improved method is attracted to a point that slides along the *chain* of its targets
+(the polyline from where the targets were planned, through every target, to the goal),
+``lookahead`` metres ahead of the robot's progress along it, and its steps are guarded:
+a step whose swept disc would touch an obstacle is shortened to one that keeps clear.
 """
 
 from __future__ import annotations
@@ -15,15 +20,28 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .chain import chain_carrot, chain_progress
 from .fields import SIDE, SIDE_COLUMNS, resultant
-from .packed import Packed, packed_near, packed_segment_clearance
+from .packed import Packed, packed_clearance, packed_near_sides, packed_segment_clearance
 
-__all__ = ["Motion", "walk", "force_at", "force_once", "LIMIT", "REACHED", "COLLIDED", "TRAPPED"]
+__all__ = [
+    "Motion",
+    "walk",
+    "force_at",
+    "force_once",
+    "LIMIT",
+    "REACHED",
+    "COLLIDED",
+    "TRAPPED",
+]
 
 Vec = NDArray[np.float64]
 
 LIMIT, REACHED, COLLIDED, TRAPPED = 0, 1, 2, 3
 SETTLE_EVALS = 8
+REVERSAL_COS = -0.866
+"""A sub-step that turns the robot back by more than 150 degrees is a trap: the field
+oscillates about a minimum."""
 
 
 class Motion(NamedTuple):
@@ -38,10 +56,13 @@ class Motion(NamedTuple):
     rho_g_to_goal: bool
     step: float
     tolerance: float
-    switch: float
+    lookahead: float
     settle: bool
     interval: int
     trap_radius: float
+    guard: bool
+    substeps: int
+    ramp: float
 
 
 class _Scratch(NamedTuple):
@@ -49,12 +70,15 @@ class _Scratch(NamedTuple):
     dist: Vec
     qx: Vec
     qy: Vec
+    weight: Vec
 
 
 @numba.njit(cache=True)
 def _scratch(w: Packed) -> _Scratch:
-    m = max(w.obstacles, 1)
-    return _Scratch(np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m))
+    m = 2 * max(w.obstacles, 1)  # each obstacle's nearest point and its other side
+    return _Scratch(
+        np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    )
 
 
 @numba.njit(cache=True)
@@ -72,7 +96,9 @@ def _force(
     memory: NDArray[np.int64],
     remember: bool,
 ) -> tuple[float, float]:
-    k = packed_near(w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy)
+    main, k = packed_near_sides(
+        w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight
+    )
     rx, ry = (gx, gy) if m.rho_g_to_goal else (tx, ty)
     return resultant(
         x,
@@ -87,10 +113,13 @@ def _force(
         m.rho0,
         m.n,
         m.radius,
+        m.ramp,
         s.ids,
         s.dist,
         s.qx,
         s.qy,
+        s.weight,
+        main,
         k,
         sides,
         memory,
@@ -216,6 +245,35 @@ def _passes_within(
     return math.hypot(ax + t * dx - px, ay + t * dy - py) <= tol
 
 
+GUARD_BISECTIONS = 12
+
+
+@numba.njit(cache=True)
+def _guard(w: Packed, m: Motion, x: float, y: float, nx_: float, ny_: float) -> tuple[float, float]:
+    """The step from (x, y) towards (nx_, ny_), shortened until its swept disc keeps clear.
+
+    The robot keeps a gap of ``min(length / 100, half its clearance now)`` beyond its radius
+    (so it is never left touching an obstacle); the longest such part of the step is found
+    by bisection (the clearance of a segment can only fall as it grows). The start of the
+    step is clear, so the result always is.
+    """
+    h = math.hypot(nx_ - x, ny_ - y)
+    now = packed_clearance(w, x, y, m.radius + 2.0 * h)
+    gap = min(0.01 * h, 0.5 * (now - m.radius))
+    keep = m.radius + gap
+    if packed_segment_clearance(w, x, y, nx_, ny_, keep + 1e-9) >= keep:
+        return nx_, ny_
+    lo, hi = 0.0, 1.0
+    for _ in range(GUARD_BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        px, py = x + mid * (nx_ - x), y + mid * (ny_ - y)
+        if packed_segment_clearance(w, x, y, px, py, keep + 1e-9) >= keep:
+            lo = mid
+        else:
+            hi = mid
+    return x + lo * (nx_ - x), y + lo * (ny_ - y)
+
+
 @numba.njit(cache=True)
 def _forget(sides: Vec, memory: NDArray[np.int64]) -> None:
     for j in range(memory[0]):
@@ -224,60 +282,111 @@ def _forget(sides: Vec, memory: NDArray[np.int64]) -> None:
 
 
 @numba.njit(cache=True)
+def _substep(
+    w: Packed,
+    m: Motion,
+    s: _Scratch,
+    x: float,
+    y: float,
+    tx: float,
+    ty: float,
+    gx: float,
+    gy: float,
+    sides: Vec,
+    memory: NDArray[np.int64],
+    remember: bool,
+) -> tuple[float, float, float, float, bool]:
+    """One sub-step of ``step / substeps`` metres along the force at (x, y), settled and
+    guarded: ``(x', y', fx, fy, moved)``; not moved when the force vanished or the guard
+    left no room."""
+    fx, fy = _force(w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember)
+    norm = math.hypot(fx, fy)
+    if not (norm > 1e-12) or not math.isfinite(norm):
+        return x, y, fx, fy, False
+    h = m.step / m.substeps
+    nx_, ny_ = x + h * fx / norm, y + h * fy / norm
+    if m.improved and m.settle:
+        nx_, ny_ = _settle(w, m, s, x, y, nx_, ny_, fx, fy, tx, ty, gx, gy, sides, memory)
+    if m.guard:
+        nx_, ny_ = _guard(w, m, x, y, nx_, ny_)
+    return nx_, ny_, fx, fy, not (nx_ == x and ny_ == y)
+
+
+@numba.njit(cache=True)
 def walk(
     w: Packed,
     m: Motion,
     gx: float,
     gy: float,
-    targets: Vec,
+    chain: Vec,
+    cum: Vec,
     state: NDArray[np.int64],
+    progress: Vec,
     path: Vec,
     forces: Vec,
+    attraction: Vec,
     target_of: NDArray[np.int64],
     sides: Vec,
     memory: NDArray[np.int64],
 ) -> int:
     """Step until an event; returns LIMIT, REACHED, COLLIDED or TRAPPED.
 
-    ``state`` = ``[k, k_max, check_from, path_len, forces_len, target, reached, base]`` is
-    read and written back: ``k`` the last iteration done, ``target`` the index in
-    ``targets`` of the current target. ``path`` and ``forces`` have room for ``k_max + 1``
-    and ``k_max`` rows; ``target_of[i]`` receives the target of step ``i`` as an index into
-    the run's list of all targets (``base + target``), or -1 when the run has no targets.
+    ``state`` = ``[k, k_max, check_from, path_len, forces_len, vertex, reached, base]`` is
+    read and written back: ``k`` the last iteration done, ``vertex`` the first vertex of
+    ``chain`` not yet passed. ``chain`` (``(K, 2)``, the goal last) is the polyline the
+    attraction point slides along, ``cum`` its cumulative lengths, and ``progress[0]`` the
+    robot's arc length along it; a chain of one point is the goal alone. An iteration moves
+    ``step`` along the field in ``substeps`` equal sub-steps and records where it ends.
+    ``path`` has room for ``k_max + 1`` rows, ``forces``, ``attraction`` and ``target_of``
+    for ``k_max``: at the start of step ``i``, ``forces[i]`` is the resultant force,
+    ``attraction[i]`` the point it attracts to and ``target_of[i]`` the target that point
+    heads for, as an index into the run's list of all targets (``base + vertex - 1``), or
+    -1 when the run has no targets.
     """
     s = _scratch(w)
     # True, but as a run-time value: a literal constant would compile every kernel it
     # reaches a second time for the probes' False
     remember = m.interval > 0
     k, k_max, check_from = state[0], state[1], state[2]
-    n, nf, ti, reached, base = state[3], state[4], state[5], state[6], state[7]
+    n, nf, vi, reached, base = state[3], state[4], state[5], state[6], state[7]
+    sigma = progress[0]
+    window = 2.0 * (m.lookahead + m.step)
+    last = len(chain) - 1
     x, y = path[n - 1, 0], path[n - 1, 1]
+    hx, hy = 0.0, 0.0
     code = LIMIT
     while k < k_max:
         k += 1
-        while (
-            ti < len(targets) - 1 and math.hypot(x - targets[ti, 0], y - targets[ti, 1]) <= m.switch
-        ):
-            ti += 1
-            reached += 1
-            # a side was chosen to reach the old target; the new one may lie the other way
-            _forget(sides, memory)
-        tx, ty = targets[ti, 0], targets[ti, 1]
-        fx, fy = _force(w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember)
-        norm = math.hypot(fx, fy)
-        stuck = not (norm > 1e-12) or not math.isfinite(norm)
-        if not stuck:
-            nx_, ny_ = x + m.step * fx / norm, y + m.step * fy / norm
-            if m.improved and m.settle:
-                nx_, ny_ = _settle(w, m, s, x, y, nx_, ny_, fx, fy, tx, ty, gx, gy, sides, memory)
-            forces[nf, 0] = fx
-            forces[nf, 1] = fy
-            target_of[nf] = base + ti if base >= 0 else -1
-            nf += 1
+        stuck = False
+        moved = False
+        for j in range(m.substeps):
+            sigma = chain_progress(chain, cum, x, y, sigma, window)
+            while vi < last and cum[vi] <= sigma:
+                vi += 1
+                if vi > 1:
+                    reached += 1
+                # a side was chosen to reach the old target; the next may lie the other way
+                _forget(sides, memory)
+            tx, ty, ahead = chain_carrot(chain, cum, x, y, sigma, m.lookahead)
+            nx_, ny_, fx, fy, ok = _substep(w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember)
+            dx, dy = nx_ - x, ny_ - y
+            if ok and m.improved and (dx * hx + dy * hy) < REVERSAL_COS * math.hypot(dx, dy):
+                ok = False  # the field turned the robot back: it oscillates about a minimum
+            if not ok:
+                stuck = True
+                break
+            hl = math.hypot(dx, dy)
+            hx, hy = dx / hl, dy / hl
+            if j == 0:
+                forces[nf, 0] = fx
+                forces[nf, 1] = fy
+                attraction[nf, 0] = tx
+                attraction[nf, 1] = ty
+                target_of[nf] = base + ahead - 1 if base >= 0 else -1
+                nf += 1
+            moved = True
             if packed_segment_clearance(w, x, y, nx_, ny_, m.radius + 1e-9) <= m.radius:
-                path[n, 0] = nx_
-                path[n, 1] = ny_
-                n += 1
+                x, y = nx_, ny_
                 code = COLLIDED
                 break
             if _passes_within(x, y, nx_, ny_, gx, gy, m.tolerance) and (
@@ -286,15 +395,15 @@ def walk(
                 # the robot stops at the goal on its way through the tolerance disc (the
                 # straight move to the goal must be clear too: the step's end is not it)
                 x, y = gx, gy
-                path[n, 0] = x
-                path[n, 1] = y
-                n += 1
                 code = REACHED
                 break
             x, y = nx_, ny_
+        if moved:
             path[n, 0] = x
             path[n, 1] = y
             n += 1
+        if code != LIMIT:
+            break
         due = (k - check_from) % m.interval == 0 and k - check_from >= m.interval
         if stuck or (
             due
@@ -306,5 +415,6 @@ def walk(
         ):
             code = TRAPPED
             break
-    state[0], state[3], state[4], state[5], state[6] = k, n, nf, ti, reached
+    state[0], state[3], state[4], state[5], state[6] = k, n, nf, vi, reached
+    progress[0] = sigma
     return code
