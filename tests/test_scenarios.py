@@ -107,8 +107,10 @@ def test_corridor_iapf_turns_no_more_than_classic_nor_astar(width, ends):
     apf, imp = iapf.plan(sc, "apf"), iapf.plan(sc, "iapf")
     assert apf.status is Status.REACHED and imp.status is Status.REACHED
     reference = iapf.metrics.smoothness(imp.reference_path)[0]
-    assert imp.metrics.smoothness_sum <= apf.metrics.smoothness_sum + 1e-9
-    assert imp.metrics.smoothness_sum <= reference + 1e-9
+    # within the turn that counts as straight (0.06 deg), where both walk straight
+    eps = iapf.metrics.HEADING_EPS
+    assert imp.metrics.smoothness_sum <= apf.metrics.smoothness_sum + eps
+    assert imp.metrics.smoothness_sum <= reference + eps
     assert imp.metrics.jitter <= iapf.metrics.jitter(imp.reference_path)
 
 

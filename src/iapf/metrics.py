@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .packed import packed_path_clearance
 from .world import World
 
 __all__ = [
@@ -96,10 +97,14 @@ def jitter(path: Path) -> int:
 
 
 def min_clearance(world: World, path: Path, radius: float) -> float:
-    """Smallest gap between the robot's boundary and an obstacle along the path's segments."""
-    if len(path) == 1:
-        return world.clearance(path[0]) - radius
-    return (
-        min(world.segment_clearance(a, b) for a, b in zip(path[:-1], path[1:], strict=True))
-        - radius
-    )
+    """Smallest gap between the robot's boundary and an obstacle along the path's segments.
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> w = ShapeWorld((10.0, 10.0), rectangles=[(4.0, 4.0, 6.0, 6.0)])
+    >>> min_clearance(w, np.array([[1.0, 3.0], [9.0, 3.0]]), 0.5)
+    0.5
+    """
+    pts = np.ascontiguousarray(np.asarray(path, dtype=np.float64).reshape(-1, 2))
+    return float(packed_path_clearance(world.arrays, pts)) - radius

@@ -30,6 +30,7 @@ __all__ = [
     "packed_clearance",
     "packed_segment_clearance",
     "packed_raster",
+    "packed_path_clearance",
     "packed_nearest",
 ]
 
@@ -326,6 +327,9 @@ def packed_near_sides(
     k = packed_near(w, px, py, reach, ids, dist, qx, qy)
     for j in range(k):
         weight[j] = 1.0
+    if len(w.part_box) == w.obstacles:
+        return k, k  # every obstacle is one part (a shape world): no other sides
+    for j in range(k):
         weight[k + j] = 0.0
         dist[k + j] = np.inf
     cand = _candidates(w, px - reach, py - reach, px + reach, py + reach)
@@ -396,6 +400,20 @@ def packed_segment_clearance(
         if best <= r or r >= reach or r > 1e12:
             return best
         r *= 4.0
+
+
+@numba.njit(cache=True)
+def packed_path_clearance(w: Packed, path: Vec) -> float:
+    """Distance from the polyline ``path`` (``(N, 2)``, N >= 1) to the nearest obstacle."""
+    best = packed_clearance(w, path[0, 0], path[0, 1], np.inf)
+    for i in range(len(path) - 1):
+        d = packed_segment_clearance(
+            w, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], best
+        )
+        best = min(best, d)
+        if best == 0.0:
+            break
+    return best
 
 
 @numba.njit(cache=True)

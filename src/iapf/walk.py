@@ -38,7 +38,7 @@ __all__ = [
 Vec = NDArray[np.float64]
 
 LIMIT, REACHED, COLLIDED, TRAPPED = 0, 1, 2, 3
-SETTLE_EVALS = 8
+SETTLE_EVALS = 2
 REVERSAL_COS = -0.866
 """A sub-step that turns the robot back by more than 150 degrees is a trap: the field
 oscillates about a minimum."""
@@ -82,10 +82,22 @@ def _scratch(w: Packed) -> _Scratch:
 
 
 @numba.njit(cache=True)
-def _force(
-    w: Packed,
+def _near(w: Packed, m: Motion, s: _Scratch, x: float, y: float) -> tuple[int, int, float]:
+    """The near points into ``s`` (see :func:`~iapf.packed.packed_near_sides`) and the gap
+    between the robot's boundary and the nearest of them (``rho0`` when none is in reach)."""
+    main, k = packed_near_sides(w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight)
+    gap = m.rho0
+    for j in range(main):
+        gap = min(gap, s.dist[j] - m.radius)
+    return main, k, gap
+
+
+@numba.njit(cache=True)
+def _field(
     m: Motion,
     s: _Scratch,
+    main: int,
+    k: int,
     x: float,
     y: float,
     tx: float,
@@ -96,9 +108,7 @@ def _force(
     memory: NDArray[np.int64],
     remember: bool,
 ) -> tuple[float, float]:
-    main, k = packed_near_sides(
-        w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight
-    )
+    """The resultant force at (x, y) from the near points that :func:`_near` found."""
     rx, ry = (gx, gy) if m.rho_g_to_goal else (tx, ty)
     return resultant(
         x,
@@ -125,6 +135,25 @@ def _force(
         memory,
         remember,
     )
+
+
+@numba.njit(cache=True)
+def _force(
+    w: Packed,
+    m: Motion,
+    s: _Scratch,
+    x: float,
+    y: float,
+    tx: float,
+    ty: float,
+    gx: float,
+    gy: float,
+    sides: Vec,
+    memory: NDArray[np.int64],
+    remember: bool,
+) -> tuple[float, float]:
+    main, k, _ = _near(w, m, s, x, y)
+    return _field(m, s, main, k, x, y, tx, ty, gx, gy, sides, memory, remember)
 
 
 @numba.njit(cache=True)
@@ -295,21 +324,25 @@ def _substep(
     sides: Vec,
     memory: NDArray[np.int64],
     remember: bool,
-) -> tuple[float, float, float, float, bool]:
+) -> tuple[float, float, float, float, bool, bool]:
     """One sub-step of ``step / substeps`` metres along the force at (x, y), settled and
-    guarded: ``(x', y', fx, fy, moved)``; not moved when the force vanished or the guard
-    left no room."""
-    fx, fy = _force(w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember)
+    guarded: ``(x', y', fx, fy, moved, clear)``; not moved when the force vanished or the
+    guard left no room; clear when the step is known to keep clear of every obstacle (no
+    obstacle within its length of the robot, or the guard checked it)."""
+    main, k, gap = _near(w, m, s, x, y)
+    fx, fy = _field(m, s, main, k, x, y, tx, ty, gx, gy, sides, memory, remember)
     norm = math.hypot(fx, fy)
     if not (norm > 1e-12) or not math.isfinite(norm):
-        return x, y, fx, fy, False
+        return x, y, fx, fy, False, True
     h = m.step / m.substeps
     nx_, ny_ = x + h * fx / norm, y + h * fy / norm
-    if m.improved and m.settle:
+    if m.improved and m.settle and k > 0:
         nx_, ny_ = _settle(w, m, s, x, y, nx_, ny_, fx, fy, tx, ty, gx, gy, sides, memory)
-    if m.guard:
+    clear = gap > h * (1.0 + 1e-9)  # the settled step keeps the length h
+    if m.guard and not clear:
         nx_, ny_ = _guard(w, m, x, y, nx_, ny_)
-    return nx_, ny_, fx, fy, not (nx_ == x and ny_ == y)
+        clear = True
+    return nx_, ny_, fx, fy, not (nx_ == x and ny_ == y), clear
 
 
 @numba.njit(cache=True)
@@ -368,7 +401,9 @@ def walk(
                 # a side was chosen to reach the old target; the next may lie the other way
                 _forget(sides, memory)
             tx, ty, ahead = chain_carrot(chain, cum, x, y, sigma, m.lookahead)
-            nx_, ny_, fx, fy, ok = _substep(w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember)
+            nx_, ny_, fx, fy, ok, clear = _substep(
+                w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember
+            )
             dx, dy = nx_ - x, ny_ - y
             if ok and m.improved and (dx * hx + dy * hy) < REVERSAL_COS * math.hypot(dx, dy):
                 ok = False  # the field turned the robot back: it oscillates about a minimum
@@ -385,7 +420,9 @@ def walk(
                 target_of[nf] = base + ahead - 1 if base >= 0 else -1
                 nf += 1
             moved = True
-            if packed_segment_clearance(w, x, y, nx_, ny_, m.radius + 1e-9) <= m.radius:
+            if not clear and packed_segment_clearance(w, x, y, nx_, ny_, m.radius + 1e-9) <= (
+                m.radius
+            ):
                 x, y = nx_, ny_
                 code = COLLIDED
                 break

@@ -14,6 +14,7 @@ from ..errors import IapfError, ParameterError, ScenarioError
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario, builtin
+from ..warmup import compile_kernels, compile_notice
 from .experiments import bench_run, bench_summarize, generate
 from .parser import EXIT_BAD_INPUT, _parser
 from .problem import _checked_plan, _progress, _scenario, _xy
@@ -41,9 +42,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         "bench run": bench_run,
         "bench summarize": bench_summarize,
         "generate": generate,
+        "compile": _compile,
     }
     try:
-        return commands[args.command](args)
+        with compile_notice():
+            return commands[args.command](args)
     except IapfError as exc:
         print(f"iapf: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -54,6 +57,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("iapf: interrupted", file=sys.stderr)
         return 130
+
+
+def _compile(args: argparse.Namespace) -> int:
+    seconds = compile_kernels()
+    if args.json:
+        print(json.dumps({"seconds": seconds}))
+    else:
+        print(f"compiled every kernel in {seconds:.1f} s (cached for later runs)")
+    return EXIT_OK
 
 
 def _plan(args: argparse.Namespace) -> int:

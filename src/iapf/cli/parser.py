@@ -45,6 +45,7 @@ _EXAMPLES = {
         "iapf generate --out floors --seeds 0-99 --pairs 2",
         "iapf generate --out rosfloors --seeds 0-9 --format ros --robot-radius 0.3",
     ],
+    "compile": ["iapf compile", "iapf compile --json"],
     "export": [
         "iapf export --scenario indoor --out indoor.yaml",
         "iapf export --scenario my_room.toml --resolution 0.05 --out room.yaml --image png",
@@ -241,6 +242,8 @@ def _parser() -> argparse.ArgumentParser:
         default=0.05,
         help="metres per cell of the ROS maps (default 0.05)",
     )
+
+    _command(sub, "compile", "compile every kernel now (a fresh install does it on first use)")
 
     x = _command(sub, "export", "write a scenario's map as a ROS map_server map (YAML + image)")
     x.add_argument("--scenario", required=True, help="TOML file or built-in name")

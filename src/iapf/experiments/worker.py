@@ -134,14 +134,9 @@ def run_episode(ep: Episode) -> dict[str, Any]:
 def warm_up() -> None:
     """Load every compiled kernel once per process, so that no episode's planning time
     includes compilation or cache loading."""
-    from ..planners import PLANNERS, plan
-    from ..scenarios import builtin
+    from ..warmup import compile_kernels
 
-    for sc in (builtin("single-obstacle"), builtin("u-trap")):
-        for method in PLANNERS:
-            plan(sc, method)
-            if method != "apf":
-                plan(sc, method, global_planner="jps", targets="on-trap")
+    compile_kernels()
 
 
 def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:

@@ -1,0 +1,121 @@
+"""Compiling the kernels ahead of use, and saying so when a command has to wait for it.
+
+Every loop of iapf is a numba kernel, compiled the first time it runs and cached on disk
+(next to the package's sources), so only the first run of a fresh install pays for it.
+:func:`compile_kernels` runs every kernel once on tiny problems, so that an install can do
+that work up front (``iapf compile``; ``make venv`` runs it); :func:`compile_notice`
+prints one line on stderr when a command has to compile for more than a second.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TextIO
+
+__all__ = ["compile_kernels", "compile_notice", "NOTICE_AFTER"]
+
+NOTICE_AFTER = 1.0
+"""Seconds of compiling before :func:`compile_notice` says so."""
+
+
+def compile_kernels() -> float:
+    """Compile (or load from the cache) every kernel iapf runs; returns the seconds taken.
+
+    Examples
+    --------
+    >>> compile_kernels() >= 0.0
+    True
+    """
+    import numpy as np
+
+    from .astar import astar
+    from .grid import OccupancyGrid
+    from .gridworld import GridWorld
+    from .jps import jps
+    from .planners import PLANNERS, plan
+    from .scenarios import Scenario, builtin
+    from .simulate import motion
+    from .walk import force_at
+
+    t0 = time.perf_counter()
+    occ = np.zeros((24, 24), dtype=bool)
+    occ[4:20, 11:13] = True
+    grid_world = GridWorld(OccupancyGrid(occ, 0.25))
+    scenarios = [
+        builtin("u-trap"),
+        Scenario("grid", grid_world, (1.0, 3.0), (5.0, 3.0)),
+    ]
+    for sc in scenarios:
+        for method in PLANNERS:
+            plan(sc, method)
+        plan(sc, "iapf", global_planner="jps", targets="on-trap")
+    for search in (astar, jps):
+        for heuristic in ("euclidean", "octile"):
+            search(occ, (0, 0), (23, 23), heuristic=heuristic)
+    cfg = PLANNERS["iapf"].config_type()
+    pts = np.array([[2.0, 2.0], [3.0, 3.0]])
+    force_at(scenarios[0].world.arrays, motion(cfg, scenarios[0].robot), pts, 5.0, 5.0, 5.0, 5.0)
+    return time.perf_counter() - t0
+
+
+@contextmanager
+def compile_notice(stream: TextIO | None = None, after: float = NOTICE_AFTER) -> Iterator[None]:
+    """Within this block, say once on ``stream`` (stderr) when numba has been compiling for
+    ``after`` seconds: a first run would otherwise look like a hang.
+
+    Examples
+    --------
+    >>> with compile_notice():
+    ...     pass
+    """
+    from numba.core import event
+
+    out = stream if stream is not None else sys.stderr
+    said = threading.Event()
+    state = {"depth": 0, "spent": 0.0, "since": 0.0}
+    timer: list[threading.Timer] = []
+
+    lock = threading.Lock()
+
+    def say() -> None:
+        with lock:
+            if said.is_set():
+                return
+            said.set()
+        print(
+            "iapf: compiling the planner's kernels (first run only; "
+            "'iapf compile' does it ahead) ...",
+            file=out,
+            flush=True,
+        )
+
+    class _Listener(event.Listener):
+        # the seconds spent compiling add up over the command's compilations; the notice
+        # comes once they pass `after`, while a compilation is still running
+        def on_start(self, ev: event.Event) -> None:
+            if state["depth"] == 0 and not said.is_set():
+                state["since"] = time.perf_counter()
+                timer[:] = [threading.Timer(max(after - state["spent"], 0.0), say)]
+                timer[0].daemon = True
+                timer[0].start()
+            state["depth"] += 1
+
+        def on_end(self, ev: event.Event) -> None:
+            state["depth"] -= 1
+            if state["depth"] == 0:
+                state["spent"] += time.perf_counter() - state["since"]
+                for t in timer:
+                    t.cancel()
+
+    listener = _Listener()
+    event.register("numba:compile", listener)
+    try:
+        yield
+    finally:
+        event.unregister("numba:compile", listener)
+        for t in timer:
+            t.cancel()
