@@ -58,6 +58,8 @@ class Packed(NamedTuple):
     nby: int
     bstart: Ids  # (nbx * nby + 1,) bucket j lists bitems[bstart[j] : bstart[j + 1]]
     bitems: Ids
+    part_c0: Ids  # (B + Q,) the first bucket column and row that each part is listed in
+    part_r0: Ids
 
 
 def pack(
@@ -107,6 +109,8 @@ def pack(
         int(nby),
         bstart,
         bitems,
+        c0,
+        r0,
     )
 
 
@@ -248,9 +252,7 @@ def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Id
             for q in range(w.bstart[j], w.bstart[j + 1]):
                 p = w.bitems[q]
                 # a part listed in several buckets counts in the first of them in the window
-                if c == max(_clamp_index((w.part_box[p, 0] - w.x0) / w.bucket, w.nbx), c0) and (
-                    r == max(_clamp_index((w.part_box[p, 1] - w.y0) / w.bucket, w.nby), r0)
-                ):
+                if c == max(w.part_c0[p], c0) and r == max(w.part_r0[p], r0):
                     out[m] = p
                     m += 1
     return out[:m]
