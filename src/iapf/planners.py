@@ -16,12 +16,13 @@ from numpy.typing import NDArray
 
 from .config import APFConfig, IAPFConfig
 from .errors import ParameterError
+from .grid import OccupancyGrid
 from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
 from .result import PlanResult
 from .scenarios.scenario import Scenario
 from .simulate import Trajectory, run_field
 from .status import Status
-from .targets import grid_route, planning_grids, thin_by_sight
+from .targets import PlanningGrids, grid_route, planning_grids, thin_by_sight
 from .world import World
 
 __all__ = ["plan", "PLANNERS", "Planner", "default_config", "shortest_length"]
@@ -36,7 +37,7 @@ class Planner:
     name: str
     label: str  # for tables and figures
     config_type: type[APFConfig]
-    run: Callable[[Scenario, Any], Trajectory]
+    run: Callable[..., Trajectory]  # (scenario, config, grids) -> Trajectory
     description: str
     parameters: tuple[str, ...] | None = None  # the config fields it uses (None: all)
 
@@ -47,18 +48,20 @@ class Planner:
         return name in self.config_type.field_names()
 
 
-def _run_apf(sc: Scenario, cfg: APFConfig) -> Trajectory:
+def _run_apf(sc: Scenario, cfg: APFConfig, grids: PlanningGrids | None = None) -> Trajectory:
     return run_field(sc.world, np.array(sc.start), np.array(sc.goal), sc.robot, cfg)
 
 
-def _run_iapf(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
-    grids = planning_grids(sc.world, sc.robot.radius, cfg) if cfg.targets != "none" else None
+def _run_iapf(sc: Scenario, cfg: IAPFConfig, grids: PlanningGrids | None = None) -> Trajectory:
+    if grids is None and cfg.targets != "none":
+        grids = planning_grids(sc.world, sc.robot.radius, cfg)
     return run_field(sc.world, np.array(sc.start), np.array(sc.goal), sc.robot, cfg, grids)
 
 
-def _run_astar(sc: Scenario, cfg: IAPFConfig) -> Trajectory:
+def _run_astar(sc: Scenario, cfg: IAPFConfig, grids: PlanningGrids | None = None) -> Trajectory:
     start, goal = np.array(sc.start), np.array(sc.goal)
-    grids = planning_grids(sc.world, sc.robot.radius, cfg)
+    if grids is None:
+        grids = planning_grids(sc.world, sc.robot.radius, cfg)
     route, grid, _ = grid_route(sc.world, grids, start, goal, cfg)
     if not route:
         return Trajectory(
@@ -104,14 +107,24 @@ def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFC
     return cfg.with_overrides(overrides)
 
 
-def shortest_length(world: World, start: Vec, goal: Vec, radius: float, resolution: float) -> float:
-    """Length of a near-shortest collision-free path: A* on the radius-inflated grid, then
-    string-pulled by exact line of sight. ``inf`` when there is none."""
+def shortest_length(
+    world: World,
+    start: Vec,
+    goal: Vec,
+    radius: float,
+    resolution: float,
+    tight: OccupancyGrid | None = None,
+) -> float:
+    """Length of a near-shortest collision-free path: A* on the radius-inflated grid
+    (``tight`` when given), then string-pulled by exact line of sight. ``inf`` when there
+    is none."""
     # any optimal search gives the same length: JPS is the fastest
     cfg = IAPFConfig(
         grid_resolution=resolution, clearance_margin=0.0, global_planner="jps", heuristic="octile"
     )
-    grids = planning_grids(world, radius, cfg)
+    if tight is None:
+        tight = planning_grids(world, radius, cfg).tight
+    grids = PlanningGrids(tight, tight, radius, 0.0)
     route, grid, _ = grid_route(world, grids, start, goal, cfg)
     if not route:
         return float("inf")
@@ -157,13 +170,18 @@ def plan(
     resolution = config.grid_resolution if isinstance(config, IAPFConfig) else 0.1
     status = None
     shortest = float("inf")
+    grids = None
     if scenario.world.clearance(start) <= radius:
         status = Status.INVALID_START
     elif scenario.world.clearance(goal) <= radius:
         status = Status.INVALID_GOAL
     else:
-        # checked before planning, for every method: is the goal reachable at all?
-        shortest = shortest_length(scenario.world, start, goal, radius, resolution)
+        # checked before planning, for every method: is the goal reachable at all? (on the
+        # radius-inflated grid that the planner falls back to, rasterised once for both)
+        if isinstance(config, IAPFConfig):
+            grids = planning_grids(scenario.world, radius, config)
+        tight = grids.tight if grids is not None else None
+        shortest = shortest_length(scenario.world, start, goal, radius, resolution, tight)
         if not np.isfinite(shortest):
             status = Status.NO_PATH
     t0 = time.perf_counter()
@@ -171,7 +189,7 @@ def plan(
         empty = np.empty((0, 2))
         traj = Trajectory(status, start[None], empty, 0, (), None, empty)
     else:
-        traj = planner.run(scenario, config)
+        traj = planner.run(scenario, config, grids)
     elapsed = time.perf_counter() - t0
     return PlanResult(
         status=traj.status,

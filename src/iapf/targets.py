@@ -105,7 +105,7 @@ def grid_route(
     grid_s, s = _free_cell(grids, start)
     grid_g, g = _free_cell(grids, goal)
     candidates: list[tuple[OccupancyGrid | None, float]] = [(grids.tight, 0.0)]
-    if grids.tight not in (grid_s, grid_g):
+    if grids.tight not in (grid_s, grid_g) and grids.clearance > 0.0:
         fallbacks = [(None, f * grids.clearance) for f in MARGIN_FALLBACKS]
         candidates = [(grids.margin, grids.clearance), *fallbacks, (grids.tight, 0.0)]
     search = jps if cfg.global_planner == "jps" else astar
