@@ -198,7 +198,7 @@ def print_tables(summary: list[dict[str, Any]], steps: list[dict[str, Any]]) -> 
     head = (f"{'suite':10} {'n':>4} {'IAPF ok':>7} {'coll':>4} {'APF ok':>6} {'coll':>4} | "
             f"{'turn IAPF':>9} {'A*':>6} {'jit IAPF':>8} {'A*':>5} | {'both':>4} "
             f"{'turn IAPF':>9} {'APF':>6} {'jit IAPF':>8} {'APF':>5} | {'>APF t/j':>8} "
-            f"{'>A* t/j':>8}")
+            f"{'>A* t/j':>8} {'clear':>5}")
     print(head)
     print("-" * len(head))
     for s in summary:
@@ -208,7 +208,8 @@ def print_tables(summary: list[dict[str, Any]], steps: list[dict[str, Any]]) -> 
               f"{s['both_reached']:4d} {s['iapf_turn_both']:9.2f} {s['apf_turn_both']:6.2f} "
               f"{s['iapf_jitter_both']:8.1f} {s['apf_jitter_both']:5.1f} | "
               f"{s['turns_more_than_apf']:3d}/{s['wiggles_more_than_apf']:<4d} "
-              f"{s['turns_more_than_astar']:3d}/{s['wiggles_more_than_astar']:<4d}")
+              f"{s['turns_more_than_astar']:3d}/{s['wiggles_more_than_astar']:<4d} "
+              f"{s['iapf_clearance']:5.2f}")
     print("\nIAPF against the step (problems reached at every step; turning in rad)")
     head = (f"{'suite':10} {'n':>4} " + " ".join(f"{'turn ' + str(s):>9}" for s in STEPS)
             + f" {'0.05@0.3':>9} " + " ".join(f"{'jit ' + str(s):>8}" for s in STEPS)

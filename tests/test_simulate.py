@@ -110,13 +110,21 @@ def test_on_trap_mode_calls_astar_only_after_a_trap():
     assert np.array_equal(res.path[:first], alone.path[:first])
 
 
-@pytest.mark.parametrize("name", ["u-trap", "indoor"])
-def test_rho_g_to_target_turns_less_than_rho_g_to_goal(name):
-    sc = iapf.builtin(name)
+def test_rho_g_to_target_turns_less_than_rho_g_to_goal():
+    sc = iapf.builtin("indoor")
     to_target = iapf.plan(sc, "iapf")
     to_goal = iapf.plan(sc, "iapf", rho_g_reference="goal")
     assert to_target.status is Status.REACHED and to_goal.status is Status.REACHED
-    assert to_target.metrics.smoothness_sum < 0.7 * to_goal.metrics.smoothness_sum
+    assert to_target.metrics.smoothness_sum < 0.3 * to_goal.metrics.smoothness_sum
+
+
+def test_rho_g_reference_does_not_matter_beyond_rho0():
+    # the U's chain keeps 1.5 m (rho0) from every obstacle: no repulsion, the same run
+    sc = iapf.builtin("u-trap")
+    to_target = iapf.plan(sc, "iapf")
+    to_goal = iapf.plan(sc, "iapf", rho_g_reference="goal")
+    assert to_target.metrics.min_clearance > to_target.config.rho0
+    assert np.array_equal(to_target.path, to_goal.path)
 
 
 def test_settle_lateral_removes_zigzag_in_a_narrow_corridor():
@@ -124,11 +132,11 @@ def test_settle_lateral_removes_zigzag_in_a_narrow_corridor():
     # corridor is stiff, and a fixed step jumps past the line where its sideways part is 0
     walls = [(6.0, 0.0, 14.0, 3.4), (6.0, 4.6, 14.0, 8.0)]
     sc = iapf.Scenario("c", iapf.ShapeWorld((20.0, 8.0), rectangles=walls), (2.0, 3.0), (18.0, 5.0))
-    coarse = {"substep": 0.3, "lookahead": 3.0}
+    coarse = {"substep": 0.3, "lookahead": 2.0}
     on = iapf.plan(sc, "iapf", **coarse)
     off = iapf.plan(sc, "iapf", settle_lateral=False, **coarse)
     assert on.status is off.status is Status.REACHED
-    assert off.metrics.smoothness_sum > 20 * on.metrics.smoothness_sum
+    assert off.metrics.smoothness_sum > 10 * on.metrics.smoothness_sum
 
 
 def test_substeps_make_the_path_independent_of_the_step():

@@ -1,11 +1,12 @@
-"""Intermediate target points from A* (paper §3): turning points, thinned and spaced.
+"""Intermediate target points from A* (paper §3): turning points, thinned and placed.
 
 The A* grid is the world rasterised with obstacles inflated by the robot radius plus a
-clearance margin. Its path's turning points are thinned by line of sight (a turning point
-is dropped when the straight segment around it keeps the robot at least
-``radius + margin / 2`` from every obstacle, checked exactly on the world), then long
-straight stretches get evenly spaced extra targets so that no two targets are more than
-``target_spacing`` apart (the paper's corridor sub-targets).
+clearance margin (half and a quarter of it, then none, where the margin closes the way).
+The path's turning points are thinned by line of sight (a turning point is dropped when
+the straight segment past it keeps the robot the margin its route kept from every
+obstacle, checked exactly on the world), then each inner target slides sideways to where
+its two segments keep clear by up to ``rho0``. The robot is attracted to a point that
+slides along this chain of targets (:mod:`iapf.chain`).
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from .grid import OccupancyGrid
 from .gridsearch import GridPath
 from .gridworld import GridWorld
 from .jps import jps
-from .packed import Packed, packed_clearance, packed_segment_clearance
+from .packed import Packed, packed_segment_clearance
 from .shapes import ShapeWorld
 from .world import World
 
@@ -32,7 +33,6 @@ __all__ = [
     "planning_grids",
     "grid_route",
     "thin_by_sight",
-    "space_targets",
     "astar_targets",
     "centre_targets",
 ]
@@ -165,14 +165,15 @@ def _thin(w: Packed, points: NDArray[np.float64], clearance: float) -> NDArray[n
 def centre_targets(
     world: World, points: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
-    """Slide each inner point sideways to where it is clear of obstacles by ``reach``.
+    """Slide each inner point sideways to where its two segments keep clear by ``reach``.
 
-    A shortest path hugs obstacles, so its turning points sit near corners and walls,
-    where the repulsion pushes the robot off the line it is attracted along. Each inner
-    point moves along the normal of its neighbours' chord, by the smallest offset (at most
-    ``reach``) that brings its clearance to ``reach`` or, where no offset does, that
-    maximises it (the middle of a corridor or a door). A move that would bring a segment
-    to its neighbours closer than ``clearance`` to an obstacle is not made.
+    A shortest path hugs obstacles, so its turning points sit near corners and walls, and
+    the segments between them graze what they turn round. Each inner point moves along
+    the normal of its neighbours' chord (by at most ``reach``) to where the nearer of its
+    two segments keeps the most clearance, up to ``reach`` (the smallest such move): the
+    middle of a door or a corridor where the way is narrow, a berth of ``reach`` round a
+    corner where there is room. A point moves only where that clearance grows and stays
+    at least ``clearance``.
 
     Examples
     --------
@@ -180,65 +181,92 @@ def centre_targets(
     >>> centre_targets(w, np.array([[1.0, 2.0], [5.0, 1.7], [9.0, 2.0]]), 0.1, 1.5).tolist()
     [[1.0, 2.0], [5.0, 2.0], [9.0, 2.0]]
     """
-    offsets = np.linspace(-reach, reach, 2 * int(np.ceil(reach / 0.05)) + 1)
-    offsets = offsets[np.argsort(np.abs(offsets), kind="stable")]
-    return _centre(world.arrays, np.array(points, dtype=np.float64), clearance, reach, offsets)
+    return _centre(world.arrays, np.array(points, dtype=np.float64), clearance, reach)
+
+
+CENTRE_COARSE, CENTRE_FINE = 12, 10
+"""The sideways search of :func:`centre_targets`: ``2 * CENTRE_COARSE + 1`` offsets across
+``[-reach, reach]``, then ``2 * CENTRE_FINE + 1`` across the coarse step around the best."""
+
+
+@numba.njit(cache=True)
+def _bottleneck(
+    w: Packed, ax: float, ay: float, px: float, py: float, bx: float, by: float, cap: float
+) -> float:
+    """The clearance of segments a-p and p-b together, up to ``cap``."""
+    c = min(packed_segment_clearance(w, ax, ay, px, py, cap), cap)
+    return min(c, packed_segment_clearance(w, px, py, bx, by, c))
+
+
+@numba.njit(cache=True)
+def _best_offset(
+    w: Packed,
+    out: NDArray[np.float64],
+    i: int,
+    nx: float,
+    ny: float,
+    lo: float,
+    hi: float,
+    count: int,
+    cap: float,
+) -> tuple[float, float]:
+    """The offset in ``[lo, hi]`` (``count`` steps each way from their middle, outwards) of
+    the greatest bottleneck, the first to reach ``cap``; with that bottleneck."""
+    mid = 0.5 * (lo + hi)
+    half = 0.5 * (hi - lo)
+    best_o, best_c = mid, -1.0
+    for k in range(count + 1):
+        for sign in (1.0, -1.0):
+            if k == 0 and sign < 0.0:
+                continue
+            o = mid + sign * half * k / count
+            c = _bottleneck(
+                w,
+                out[i - 1, 0],
+                out[i - 1, 1],
+                out[i, 0] + o * nx,
+                out[i, 1] + o * ny,
+                out[i + 1, 0],
+                out[i + 1, 1],
+                cap,
+            )
+            if c > best_c + 1e-12:
+                best_o, best_c = o, c
+            if best_c >= cap:
+                return best_o, best_c
+    return best_o, best_c
 
 
 @numba.njit(cache=True)
 def _centre(
-    w: Packed,
-    out: NDArray[np.float64],
-    clearance: float,
-    reach: float,
-    offsets: NDArray[np.float64],
+    w: Packed, out: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
-    clear = np.empty(len(offsets))
+    step = reach / CENTRE_COARSE
     for i in range(1, len(out) - 1):
         cx, cy = out[i + 1, 0] - out[i - 1, 0], out[i + 1, 1] - out[i - 1, 1]
         length = math.hypot(cx, cy)
         if length == 0.0:
             continue
         nx, ny = -cy / length, cx / length
-        # offsets go outwards from 0: the first that clears by reach is the answer
-        j = 0
-        while j < len(offsets):
-            px, py = out[i, 0] + offsets[j] * nx, out[i, 1] + offsets[j] * ny
-            clear[j] = min(packed_clearance(w, px, py, reach), reach)
-            if clear[j] >= reach:
-                break
-            j += 1
-        if j == len(offsets):  # none does: the most clearance, the smallest offset first
-            top = clear.max() - 1e-9
-            j = 0
-            while clear[j] < top:
-                j += 1
-        bx, by = out[i, 0] + offsets[j] * nx, out[i, 1] + offsets[j] * ny
-        if packed_segment_clearance(w, out[i - 1, 0], out[i - 1, 1], bx, by, clearance) >= (
-            clearance
-        ) and packed_segment_clearance(w, bx, by, out[i + 1, 0], out[i + 1, 1], clearance) >= (
-            clearance
-        ):
-            out[i, 0] = bx
-            out[i, 1] = by
+        now = _bottleneck(
+            w,
+            out[i - 1, 0],
+            out[i - 1, 1],
+            out[i, 0],
+            out[i, 1],
+            out[i + 1, 0],
+            out[i + 1, 1],
+            reach,
+        )
+        if now >= reach:
+            continue
+        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach)
+        if c < reach:
+            o, c = _best_offset(w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach)
+        if c > now + 1e-9 and c >= clearance:
+            out[i, 0] += o * nx
+            out[i, 1] += o * ny
     return out
-
-
-def space_targets(points: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
-    """Insert evenly spaced points so that no two consecutive points are over ``spacing`` apart.
-
-    Examples
-    --------
-    >>> space_targets(np.array([[0.0, 0.0], [7.0, 0.0]]), 3.0).round(4).tolist()
-    [[0.0, 0.0], [2.3333, 0.0], [4.6667, 0.0], [7.0, 0.0]]
-    """
-    out = [points[0]]
-    for a, b in zip(points[:-1], points[1:], strict=True):
-        pieces = int(np.ceil(float(np.hypot(*(b - a))) / spacing - 1e-9))
-        for k in range(1, pieces):
-            out.append(a + (b - a) * (k / pieces))
-        out.append(b)
-    return np.array(out, dtype=np.float64)
 
 
 def astar_targets(
