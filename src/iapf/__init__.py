@@ -14,6 +14,7 @@ from .astar import astar, turning_points
 from .config import APFConfig, IAPFConfig, Robot
 from .errors import IapfError, MapError, ParameterError, ScenarioError
 from .grid import OccupancyGrid, rc_to_xy, xy_to_rc
+from .gridquery import GridSearch
 from .gridsearch import GridPath, path_cost
 from .gridworld import GridWorld
 from .jps import jps
@@ -29,6 +30,7 @@ __version__ = "0.1.0"
 __all__ = [
     "APFConfig",
     "GridPath",
+    "GridSearch",
     "GridWorld",
     "IAPFConfig",
     "IapfError",

@@ -1,11 +1,20 @@
 """A* on 8-connected occupancy grids, and the turning points of its paths.
 
 Moves: see :mod:`iapf.gridsearch` (no corner cutting, the MovingAI rule). Heuristics:
-``"euclidean"`` (the paper's) and ``"octile"``; both are admissible and consistent, so
-both return optimal paths. The search itself is one compiled kernel over plain arrays.
+``"octile"`` (the default) and ``"euclidean"`` (the paper's, which the planner's
+:class:`~iapf.config.IAPFConfig` uses); both are admissible and consistent, so both return
+optimal paths. The search itself is one compiled kernel over plain arrays.
+
+Ties between nodes of equal f: with the octile heuristic, g and h are exact counts of
+straight and diagonal moves, so equal f values are equal floats, and among them the node
+pushed last is expanded first: the search runs straight along a plateau of equal f instead
+of widening it (:mod:`iapf.searchcore`). With the Euclidean heuristic, g is a float sum,
+as it always was, so its paths are those of earlier versions.
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
@@ -13,86 +22,113 @@ from numpy.typing import ArrayLike, NDArray
 
 from .gridsearch import (
     HEURISTICS,
+    INVALID_GOAL,
+    INVALID_START,
+    NO_PATH,
+    OVERFLOW,
+    REACHED,
+    SHARED_POOL,
     GridPath,
-    heuristic_cost,
+    as_cell,
+    as_heuristic,
+    as_occupied,
     path_cost,
-    run_search,
-    trace,
+    run,
 )
-from .heap import radix_key, radix_new, radix_pop, radix_push
+from .heap import radix_pop, radix_push
+from .searchcore import MARK, f_key, g_less, g_step, trace
 
 __all__ = ["GridPath", "astar", "turning_points", "path_cost", "HEURISTICS"]
 
+# the 8 moves in the order the kernels try them: up, down, left, right, then diagonals
+DR = (-1, 1, 0, 0, -1, -1, 1, 1)
+DC = (0, 0, -1, 1, -1, 1, -1, 1)
 
-@numba.njit(cache=True)
-def _search(
-    free: NDArray[np.bool_],
-    cols: int,
-    start: int,
-    goal: int,
-    octile: bool,
-    closed: NDArray[np.bool_],
-    g: NDArray[np.float64],
-    parent: NDArray[np.int32],
-    capacity: int,
-) -> int:
-    """A* over the flat, padded free mask; fills ``parent``; returns the expansions.
 
-    The mask has a blocked border, so no neighbour test needs a bounds check. ``g`` and
-    ``closed`` must be zero on entry: a zero g means "not reached yet" (only the start has
-    a true g of 0, and it is closed before any neighbour could be relaxed to it), so both
-    come from calloc'd memory that costs nothing until touched. Returns -1 when
-    ``capacity`` pushes were not enough (the caller retries with more).
+@numba.njit(cache=True, nogil=True)
+def moves(free: NDArray[np.bool_], node: int, cols: int) -> int:
+    """Bit k set when move k (order of ``DR``/``DC``) from ``node`` is legal."""
+    up = np.int64(free[node - cols])
+    down = np.int64(free[node + cols])
+    left = np.int64(free[node - 1])
+    right = np.int64(free[node + 1])
+    m = up | (down << 1) | (left << 2) | (right << 3)
+    m |= (up & left & np.int64(free[node - cols - 1])) << 4
+    m |= (up & right & np.int64(free[node - cols + 1])) << 5
+    m |= (down & left & np.int64(free[node + cols - 1])) << 6
+    m |= (down & right & np.int64(free[node + cols + 1])) << 7
+    return int(m)
+
+
+@numba.njit(cache=True, nogil=True)
+def _astar(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads) -> int:
+    """A* over the padded flat free mask; returns the expansions (-1: the heap was full).
+
+    Node records, costs and keys: :mod:`iapf.searchcore`. The moves are tried in the
+    order of ``DR``/``DC``, the order of every earlier version.
     """
-    offsets = np.array([-cols, cols, -1, 1, -cols - 1, -cols + 1, cols - 1, cols + 1])
-    keys, nodes, nxt, heads = radix_new(capacity)
-    scratch = np.zeros(1)
+    opened = np.int64(gen) << 32
+    closed = opened + MARK
+    gr, gc = goal // cols, goal % cols
+    heads[:] = -1
+    capacity = keys.size
+    rec[2 * start] = 0
+    rec[2 * start + 1] = opened | start
     last = np.uint64(0)
-    g[start] = 0.0
-    parent[start] = -1
-    used = radix_push(
-        keys,
-        nodes,
-        nxt,
-        heads,
-        0,
-        last,
-        radix_key(scratch, heuristic_cost(start, goal, cols, octile)),
-        start,
-    )
+    key = f_key(0, abs(start // cols - gr), abs(start % cols - gc), octile)
+    used, spare = radix_push(keys, nodes, nxt, heads, 0, -1, last, key, start)
     live = 1
     expanded = 0
     while live > 0:
-        node, last = radix_pop(keys, nodes, nxt, heads, last)
+        node, last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
         live -= 1
-        if closed[node]:
+        word = rec[2 * node + 1]
+        if word >= closed:
             continue  # a stale entry: the node was pushed again with a better g
-        closed[node] = True
+        rec[2 * node + 1] = word + MARK
         expanded += 1
         if node == goal:
             break
-        gn = g[node]
+        r, c = node // cols, node % cols
+        gn = rec[2 * node]
+        legal = moves(free, node, cols)
         for k in range(8):
-            nb = node + offsets[k]
-            if not free[nb] or closed[nb]:
+            if not (legal >> k) & 1:
                 continue
-            if k >= 4:
-                side = offsets[2 + (k & 1)]  # the horizontal part of the diagonal
-                if not (free[node + side] and free[nb - side]):
-                    continue  # no corner cutting: both orthogonal neighbours must be free
-                cand = gn + 1.4142135623730951
-            else:
-                cand = gn + 1.0
-            old = g[nb]
-            if old == 0.0 or cand < old:
-                if used == capacity:
+            nb = node + DR[k] * cols + DC[k]
+            word = rec[2 * nb + 1]
+            if word >= closed:
+                continue
+            cand = g_step(gn, 1, k >= 4, octile)
+            if word < opened or g_less(cand, rec[2 * nb], octile):
+                if spare < 0 and used == capacity:
                     return -1
-                g[nb] = cand
-                parent[nb] = node
-                key = radix_key(scratch, cand + heuristic_cost(nb, goal, cols, octile))
-                used = radix_push(keys, nodes, nxt, heads, used, last, key, nb)
+                rec[2 * nb] = cand
+                rec[2 * nb + 1] = opened | node
+                key = f_key(cand, abs(r + DR[k] - gr), abs(c + DC[k] - gc), octile)
+                used, spare = radix_push(keys, nodes, nxt, heads, used, spare, last, key, nb)
                 live += 1
     return expanded
+
+
+@numba.njit(cache=True, nogil=True)
+def search(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads):
+    """A* from ``start`` to ``goal`` (flat indices into the padded ``free`` mask).
+
+    Returns ``(code, expanded, cells, cost)``; see the codes of :mod:`iapf.gridsearch`.
+    """
+    none = np.empty((0, 2), dtype=np.int64)
+    if not free[start]:
+        return INVALID_START, 0, none, math.inf
+    if not free[goal]:
+        return INVALID_GOAL, 0, none, math.inf
+    expanded = _astar(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads)
+    if expanded < 0:
+        return OVERFLOW, 0, none, math.inf
+    if rec[2 * goal + 1] < (np.int64(gen) + 1) << 32:
+        return NO_PATH, expanded, none, math.inf
+    cells, cost = trace(rec, start, goal, cols)
+    return REACHED, expanded, cells, cost
 
 
 def astar(
@@ -100,9 +136,12 @@ def astar(
     start: ArrayLike,
     goal: ArrayLike,
     *,
-    heuristic: str = "euclidean",
+    heuristic: str = "octile",
 ) -> GridPath:
     """Shortest 8-connected path without corner cutting from ``start`` to ``goal``.
+
+    For many queries on one grid, :class:`iapf.GridSearch` is faster: it checks and pads
+    the grid once instead of on every call.
 
     Parameters
     ----------
@@ -110,8 +149,9 @@ def astar(
         True where a cell is blocked.
     start, goal : (row, col)
         Cells on the grid.
-    heuristic : {"euclidean", "octile"}
-        ``"euclidean"`` is the paper's choice; ``"octile"`` expands fewer nodes.
+    heuristic : {"octile", "euclidean"}
+        ``"octile"`` (default) expands fewer nodes; ``"euclidean"`` is the paper's choice.
+        Both give optimal paths; among equally short paths they may pick different ones.
 
     Examples
     --------
@@ -124,7 +164,19 @@ def astar(
     >>> bool(astar(grid, (0, 0), (1, 0)))
     False
     """
-    return run_search(occupied, start, goal, heuristic, _search, trace)
+    octile = as_heuristic(heuristic)
+    occ = as_occupied(occupied)
+    s = as_cell("start", start, occ.shape)
+    g = as_cell("goal", goal, occ.shape)
+    cols = occ.shape[1] + 2
+    scratch = SHARED_POOL.take((occ.shape[0] + 2) * cols)
+    try:
+        free = scratch.padded_free(occ)
+        flat_s = (s[0] + 1) * cols + s[1] + 1
+        flat_g = (g[0] + 1) * cols + g[1] + 1
+        return run(search, free, cols, flat_s, flat_g, scratch, octile)
+    finally:
+        SHARED_POOL.give(scratch)
 
 
 def turning_points(cells: ArrayLike) -> NDArray[np.int64]:

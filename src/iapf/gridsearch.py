@@ -1,28 +1,43 @@
-"""What the compiled grid searches share: the result type, input checks, scratch arrays.
+"""What the compiled grid searches share: the result type, input checks, scratch buffers.
 
 Moves: orthogonal cost 1, diagonal cost sqrt(2), and no corner cutting (a diagonal step
 needs both orthogonal neighbours free), the MovingAI benchmark's rule. The kernels work on
 the free mask padded with a blocked border and flattened, so that a neighbour is an index
 offset and needs no bounds check.
+
+Scratch buffers (:class:`Scratch`) are kept from one query to the next and never cleared:
+a node's ``g`` and ``parent`` count only when its ``mark`` holds the current search's
+generation, so a query costs what it explores, not what the map holds. Fresh buffers per
+query were the cause of the slowdown that BENCHMARKS.md describes ("Why A* slowed down in a
+busy process").
 """
 
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import SupportsIndex
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError
+from .heap import BUCKETS
+from .searchcore import MAX_GENERATION, SQRT2, pad_free
 from .status import Status
 
-__all__ = ["GridPath", "path_cost", "HEURISTICS", "SQRT2", "run_search"]
+__all__ = ["GridPath", "path_cost", "HEURISTICS", "SQRT2"]
 
-SQRT2 = math.sqrt(2.0)
 HEURISTICS = ("euclidean", "octile")
+MAX_CELLS = 2**31 - 2**20  # node indices are int32; the padded grid must stay below this
+
+# what a kernel returns as its first value
+REACHED, NO_PATH, INVALID_START, INVALID_GOAL, OVERFLOW = 0, 1, 2, 3, -1
+STATUSES = (Status.REACHED, Status.NO_PATH, Status.INVALID_START, Status.INVALID_GOAL)
+EMPTY_CELLS = np.empty((0, 2), dtype=np.int64)
+EMPTY_CELLS.flags.writeable = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,51 +68,70 @@ class GridPath:
         return bool(self.status)
 
 
-@numba.njit(cache=True)
-def heuristic_cost(node: int, goal: int, cols: int, octile: bool) -> float:
-    r = node // cols
-    dr = abs(r - goal // cols)
-    dc = abs(node - r * cols - goal % cols)
-    if octile:
-        return max(dr, dc) + 0.41421356237309515 * min(dr, dc)
-    return math.sqrt(dr * dr + dc * dc)
+class Scratch:
+    """Per-cell buffers of one search at a time, reused without clearing.
+
+    ``rec`` holds the node records of :mod:`iapf.searchcore` (g, mark and parent of each
+    cell), valid only where the mark is of the current generation ``gen``, so nothing
+    needs a reset. ``keys``, ``nodes``, ``nxt`` and ``heads`` hold the radix heap; ``free``
+    the padded free mask, for the searches that build it per query.
+    """
+
+    __slots__ = ("cells", "gen", "rec", "keys", "nodes", "nxt", "heads", "free")
+
+    def __init__(self, cells: int) -> None:
+        self.cells = cells
+        self.gen = 0
+        self.rec = np.zeros(2 * cells, dtype=np.int64)  # calloc: untouched pages stay free
+        self.heads = np.empty(BUCKETS, dtype=np.int32)
+        self.free = np.empty(0, dtype=np.bool_)
+        self.grow_heap(cells + 64)
+
+    def grow_heap(self, capacity: int) -> None:
+        self.keys = np.empty(capacity, dtype=np.uint64)
+        self.nodes = np.empty(capacity, dtype=np.int32)
+        self.nxt = np.empty(capacity, dtype=np.int32)
+
+    def next_generation(self) -> int:
+        """The generation of a new search: its marks exceed every mark left behind."""
+        self.gen += 2
+        if self.gen >= MAX_GENERATION:  # after a billion searches: start again, clean
+            self.rec[1::2] = 0
+            self.gen = 2
+        return self.gen
+
+    def padded_free(self, occ: NDArray[np.bool_]) -> NDArray[np.bool_]:
+        """``occ``'s padded free mask, written into this scratch's own buffer."""
+        n = (occ.shape[0] + 2) * (occ.shape[1] + 2)
+        if self.free.size < n:
+            self.free = np.empty(n, dtype=np.bool_)
+        pad_free(occ, self.free)
+        return self.free
 
 
-@numba.njit(cache=True)
-def trace(parent: NDArray[np.int32], start: int, goal: int, cols: int) -> NDArray[np.int64]:
-    """Cells (row, col) of the unpadded grid from ``start`` to ``goal``."""
-    length = 1
-    node = goal
-    while node != start:
-        node = parent[node]
-        length += 1
-    cells = np.empty((length, 2), dtype=np.int64)
-    node = goal
-    for i in range(length - 1, -1, -1):
-        cells[i, 0] = node // cols - 1
-        cells[i, 1] = node % cols - 1
-        node = parent[node]
-    return cells
+class ScratchPool:
+    """Scratch buffers lent to one search at a time, so that concurrent threads never share.
 
+    ``take`` hands out a pooled scratch with room for ``cells`` (or a new one) and ``give``
+    takes it back; both are single list operations, atomic under the GIL. At most ``keep``
+    are kept, and none over ``max_cells`` cells.
+    """
 
-class Workspace:
-    """Scratch arrays of one search over the grid padded with a blocked border."""
+    def __init__(self, keep: int = 2, max_cells: int = 2**62) -> None:
+        self.keep = keep
+        self.max_cells = max_cells
+        self.spare: list[Scratch] = []
 
-    def __init__(self, occ: NDArray[np.bool_]) -> None:
-        self.free = np.pad(~occ, 1, constant_values=False).ravel()
-        self.cols = occ.shape[1] + 2
-        n = self.free.size
-        self.closed = np.zeros(n, dtype=np.bool_)
-        self.g = np.zeros(n)
-        self.parent = np.empty(n, dtype=np.int32)
+    def take(self, cells: int) -> Scratch:
+        try:
+            s = self.spare.pop()
+        except IndexError:
+            return Scratch(cells)
+        return s if s.cells >= cells else Scratch(cells)
 
-    def reset(self) -> None:
-        """Back to the state of a new search."""
-        self.closed[:] = False
-        self.g[:] = 0.0
-
-    def flat(self, rc: tuple[int, int]) -> int:
-        return (rc[0] + 1) * self.cols + rc[1] + 1
+    def give(self, scratch: Scratch) -> None:
+        if scratch.cells <= self.max_cells and len(self.spare) < self.keep:
+            self.spare.append(scratch)
 
 
 def as_occupied(occupied: ArrayLike) -> NDArray[np.bool_]:
@@ -108,17 +142,38 @@ def as_occupied(occupied: ArrayLike) -> NDArray[np.bool_]:
         if not np.issubdtype(occ.dtype, np.integer) or not np.isin(occ, (0, 1)).all():
             raise ParameterError(f"occupied must be a bool (or 0/1) array, got dtype {occ.dtype}")
         occ = occ.astype(bool)
+    if (occ.shape[0] + 2) * (occ.shape[1] + 2) > MAX_CELLS:
+        raise ParameterError(f"occupied must have fewer than 2**31 cells, got shape {occ.shape}")
     return np.ascontiguousarray(occ)
 
 
-def as_cell(name: str, rc: ArrayLike, shape: tuple[int, ...]) -> tuple[int, int]:
+def as_cell(name: str, rc: object, shape: tuple[int, ...]) -> tuple[int, int]:
+    """``rc`` as a ``(row, col)`` of ints on a grid of ``shape``, or a ParameterError."""
+    r: int
+    c: int
     try:
-        r, c = (int(v) for v in np.asarray(rc).reshape(2))
+        pair: tuple[SupportsIndex, SupportsIndex] = rc  # type: ignore[assignment]
+        r, c = operator.index(pair[0]), operator.index(pair[1])
+        if len(pair) != 2:
+            raise ValueError
+
     except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a (row, col) pair, got {rc!r}") from None
+        try:  # anything with two numbers in it, as numpy reads it: [[3, 4]], (3.0, 4.0)
+            r, c = (int(v) for v in np.asarray(rc).reshape(2))
+        except (TypeError, ValueError):
+            raise ParameterError(f"{name} must be a (row, col) pair, got {rc!r}") from None
     if not (0 <= r < shape[0] and 0 <= c < shape[1]):
         raise ParameterError(f"{name} {(r, c)} lies outside the grid of shape {tuple(shape)}")
     return r, c
+
+
+def as_heuristic(heuristic: str) -> bool:
+    """True for ``"octile"``, False for ``"euclidean"``; a ParameterError otherwise."""
+    if heuristic == "octile":
+        return True
+    if heuristic == "euclidean":
+        return False
+    raise ParameterError(f"heuristic must be one of {HEURISTICS}, got {heuristic!r}")
 
 
 def path_cost(cells: ArrayLike) -> float:
@@ -136,44 +191,33 @@ def path_cost(cells: ArrayLike) -> float:
     return float(np.count_nonzero(d == 1) + SQRT2 * np.count_nonzero(d == 2))
 
 
-Kernel = Callable[..., int]
-"""A compiled search ``(free, cols, start, goal, octile, closed, g, parent, capacity)``
-returning the expansions, or -1 when ``capacity`` pushes were not enough."""
+SHARED_POOL = ScratchPool(keep=2, max_cells=2**22)
+"""The scratch of :func:`iapf.astar` and :func:`iapf.jps`: kept for grids up to about 2048²."""
 
 
-def run_search(
-    occupied: ArrayLike,
-    start: ArrayLike,
-    goal: ArrayLike,
-    heuristic: str,
-    kernel: Kernel,
-    tracer: Callable[[NDArray[np.int32], int, int, int], NDArray[np.int64]],
+def run(
+    kernel: Callable[..., tuple[int, int, NDArray[np.int64], float]],
+    free: NDArray[np.bool_],
+    cols: int,
+    start: int,
+    goal: int,
+    scratch: Scratch,
+    *more: object,
 ) -> GridPath:
-    """Validate, run the compiled ``kernel`` and build the result."""
-    if heuristic not in HEURISTICS:
-        raise ParameterError(f"heuristic must be one of {HEURISTICS}, got {heuristic!r}")
-    occ = as_occupied(occupied)
-    s = as_cell("start", start, occ.shape)
-    g = as_cell("goal", goal, occ.shape)
-    empty = np.empty((0, 2), dtype=np.int64)
-    if occ[s]:
-        return GridPath(Status.INVALID_START, empty, math.inf)
-    if occ[g]:
-        return GridPath(Status.INVALID_GOAL, empty, math.inf)
-    ws = Workspace(occ)
-    start_i, goal_i = ws.flat(s), ws.flat(g)
-    octile = heuristic == "octile"
-    expanded = -1
-    for capacity in (2 * ws.free.size + 64, 8 * ws.free.size + 64):
-        # rarely a node is re-pushed so often that the first bound is short: the second
-        # is the worst case (each node improved once from each of its 8 neighbours)
-        expanded = int(
-            kernel(ws.free, ws.cols, start_i, goal_i, octile, ws.closed, ws.g, ws.parent, capacity)
-        )
-        if expanded >= 0:
-            break
-        ws.reset()
-    if not ws.closed[goal_i]:
-        return GridPath(Status.NO_PATH, empty, math.inf, int(expanded))
-    cells = tracer(ws.parent, start_i, goal_i, ws.cols)
-    return GridPath(Status.REACHED, cells, path_cost(cells), int(expanded))
+    """Run a compiled search on ``scratch`` and build its result.
+
+    ``kernel(free, cols, start, goal, *more, rec, gen, keys, nodes, nxt, heads)`` returns
+    ``(code, expanded, cells, cost)``; when its heap ran out of room (``OVERFLOW``, rare:
+    the heap holds as many live entries as the grid has cells), it runs again with twice
+    the room.
+    """
+    while True:
+        code, expanded, cells, cost = kernel(
+            free, cols, start, goal, *more, scratch.rec, scratch.next_generation(),
+            scratch.keys, scratch.nodes, scratch.nxt, scratch.heads,
+        )  # fmt: skip
+        if code == REACHED:
+            return GridPath(Status.REACHED, cells, cost, expanded)
+        if code != OVERFLOW:
+            return GridPath(STATUSES[code], EMPTY_CELLS, math.inf, expanded)
+        scratch.grow_heap(2 * scratch.keys.size)

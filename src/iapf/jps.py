@@ -10,21 +10,42 @@ straight scan stops just past the end of a wall beside it (where the way round o
 Costs and paths are those of :func:`iapf.astar`: optimal, as the tests check against A*,
 Dijkstra and the MovingAI optimal lengths. Its jump points are the turning points of the
 path, the paper's natural intermediate targets.
+
+The same search runs on precomputed jump distances (:mod:`iapf.jumptable`, which
+:class:`iapf.GridSearch` builds once per grid) instead of scans, with the same result.
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .gridsearch import GridPath, heuristic_cost, run_search
-from .heap import radix_key, radix_new, radix_pop, radix_push
+from .gridsearch import (
+    INVALID_GOAL,
+    INVALID_START,
+    NO_PATH,
+    OVERFLOW,
+    REACHED,
+    SHARED_POOL,
+    GridPath,
+    as_cell,
+    as_heuristic,
+    as_occupied,
+    run,
+)
+from .heap import radix_pop, radix_push
+from .jumptable import DC, DR, table_jump
+from .searchcore import LOW, MARK, f_key, g_less, g_step, trace
 
 __all__ = ["jps"]
 
+NO_TABLE = np.zeros(0, dtype=np.int32)
 
-@numba.njit(cache=True)
+
+@numba.njit(cache=True, nogil=True)
 def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goal: int) -> int:
     """Scan from ``node`` along ``step`` (orthogonal); ``side`` is the perpendicular offset.
 
@@ -44,7 +65,7 @@ def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goa
             return n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, goal: int) -> int:
     """Scan diagonally by ``vert + horiz``; -1 when no jump point lies on the diagonal."""
     n = node
@@ -60,84 +81,20 @@ def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, go
             return n
 
 
-@numba.njit(cache=True)
-def _search(
-    free: NDArray[np.bool_],
-    cols: int,
-    start: int,
-    goal: int,
-    octile: bool,
-    closed: NDArray[np.bool_],
-    g: NDArray[np.float64],
-    parent: NDArray[np.int32],
-    capacity: int,
-) -> int:
-    """JPS over the flat, padded free mask; ``parent`` links jump points. See astar._search."""
-    verts = np.array([-cols, cols, 0, 0, -cols, -cols, cols, cols])
-    horizs = np.array([0, 0, -1, 1, -1, 1, -1, 1])
-    keys, nodes, nxt, heads = radix_new(capacity)
-    scratch = np.zeros(1)
-    last = np.uint64(0)
-    parent[start] = -1
-    used = radix_push(
-        keys,
-        nodes,
-        nxt,
-        heads,
-        0,
-        last,
-        radix_key(scratch, heuristic_cost(start, goal, cols, octile)),
-        start,
-    )
-    live = 1
-    expanded = 0
-    while live > 0:
-        node, last = radix_pop(keys, nodes, nxt, heads, last)
-        live -= 1
-        if closed[node]:
-            continue
-        closed[node] = True
-        expanded += 1
-        if node == goal:
-            break
-        gn = g[node]
-        p = parent[node]
-        # the direction we came from, as (vertical, horizontal) unit offsets
-        dv = 0
-        dh = 0
-        if p >= 0:
-            pr, pc = p // cols, p % cols
-            nr, nc = node // cols, node % cols
-            dv = cols * ((nr > pr) - (nr < pr))
-            dh = (nc > pc) - (nc < pc)
-        for k in range(8):
-            v = verts[k]
-            h = horizs[k]
-            if p >= 0 and not _successor(free, node, dv, dh, v, h):
-                continue
-            if v != 0 and h != 0:
-                jp = _scan_diagonal(free, node, v, h, goal)
-            else:
-                step = v + h
-                jp = _scan_straight(free, node, step, cols if h != 0 else 1, goal)
-            if jp == -1 or closed[jp]:
-                continue
-            # jump points lie on a straight line or a diagonal from the node
-            steps = abs(jp - node) // abs(v + h)
-            cand = gn + (steps * 1.4142135623730951 if v != 0 and h != 0 else float(steps))
-            old = g[jp]
-            if old == 0.0 or cand < old:
-                if used == capacity:
-                    return -1
-                g[jp] = cand
-                parent[jp] = node
-                key = radix_key(scratch, cand + heuristic_cost(jp, goal, cols, octile))
-                used = radix_push(keys, nodes, nxt, heads, used, last, key, jp)
-                live += 1
-    return expanded
+@numba.njit(cache=True, nogil=True)
+def _scan(free: NDArray[np.bool_], node: int, k: int, goal: int, cols: int) -> tuple[int, int]:
+    """The jump along move ``k`` by scanning: ``(jump point, steps)`` or ``(-1, 0)``."""
+    v, h = DR[k] * cols, DC[k]
+    if k >= 4:
+        jp = _scan_diagonal(free, node, v, h, goal)
+    else:
+        jp = _scan_straight(free, node, v + h, cols if h != 0 else 1, goal)
+    if jp == -1:
+        return -1, 0
+    return jp, abs(jp - node) // abs(v + h)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _successor(free: NDArray[np.bool_], node: int, dv: int, dh: int, v: int, h: int) -> bool:
     """Whether direction (v, h) is worth scanning from a node entered along (dv, dh).
 
@@ -158,34 +115,83 @@ def _successor(free: NDArray[np.bool_], node: int, dv: int, dh: int, v: int, h: 
     return (v == 0 or v == dv) and free[node + h] and not free[node + h - dv]
 
 
-@numba.njit(cache=True)
-def _trace_jumps(parent: NDArray[np.int32], start: int, goal: int, cols: int) -> NDArray[np.int64]:
-    """Every cell (row, col) of the unpadded grid along the jump points, start to goal."""
-    length = 1
-    node = goal
-    while node != start:
-        p = parent[node]
-        length += max(abs(node // cols - p // cols), abs(node % cols - p % cols))
-        node = p
-    cells = np.empty((length, 2), dtype=np.int64)
-    i = length - 1
-    node = goal
-    cells[i, 0] = node // cols - 1
-    cells[i, 1] = node % cols - 1
-    while node != start:
-        p = parent[node]
+@numba.njit(cache=True, nogil=True)
+def _jps(free, cols, start, goal, octile, table, rec, gen, keys, nodes, nxt, heads) -> int:
+    """JPS over the padded flat free mask; parents link jump points.
+
+    Scans when ``table`` is empty, else looks them up in it. Returns the expansions, or -1
+    when the heap ran out of room. Node records, costs and keys: :mod:`iapf.searchcore`.
+    """
+    opened = np.int64(gen) << 32
+    closed = opened + MARK
+    gr, gc = goal // cols, goal % cols
+    heads[:] = -1
+    capacity = keys.size
+    rec[2 * start] = 0
+    rec[2 * start + 1] = opened | start
+    last = np.uint64(0)
+    key = f_key(0, abs(start // cols - gr), abs(start % cols - gc), octile)
+    used, spare = radix_push(keys, nodes, nxt, heads, 0, -1, last, key, start)
+    live = 1
+    expanded = 0
+    while live > 0:
+        node, last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
+        live -= 1
+        word = rec[2 * node + 1]
+        if word >= closed:
+            continue
+        rec[2 * node + 1] = word + MARK
+        expanded += 1
+        if node == goal:
+            break
+        gn = rec[2 * node]
         r, c = node // cols, node % cols
-        pr, pc = p // cols, p % cols
-        sr = (pr > r) - (pr < r)
-        sc = (pc > c) - (pc < c)
-        while r != pr or c != pc:
-            r += sr
-            c += sc
-            i -= 1
-            cells[i, 0] = r - 1
-            cells[i, 1] = c - 1
-        node = p
-    return cells
+        dv = 0  # the direction we came from, as (vertical, horizontal) unit offsets
+        dh = 0
+        if node != start:
+            p = word & LOW
+            pr, pc = p // cols, p % cols
+            dv = cols * ((r > pr) - (r < pr))
+            dh = (c > pc) - (c < pc)
+        for k in range(8):
+            if node != start and not _successor(free, node, dv, dh, DR[k] * cols, DC[k]):
+                continue
+            if table.size > 0:
+                jp, steps = table_jump(table, node, r, c, k, gr, gc, cols)
+            else:
+                jp, steps = _scan(free, node, k, goal, cols)
+            if jp == -1:
+                continue
+            word = rec[2 * jp + 1]
+            if word >= closed:
+                continue
+            cand = g_step(gn, steps, k >= 4, octile)
+            if word < opened or g_less(cand, rec[2 * jp], octile):
+                if spare < 0 and used == capacity:
+                    return -1
+                rec[2 * jp] = cand
+                rec[2 * jp + 1] = opened | node
+                key = f_key(cand, abs(r + steps * DR[k] - gr), abs(c + steps * DC[k] - gc), octile)
+                used, spare = radix_push(keys, nodes, nxt, heads, used, spare, last, key, jp)
+                live += 1
+    return expanded
+
+
+@numba.njit(cache=True, nogil=True)
+def search(free, cols, start, goal, octile, table, rec, gen, keys, nodes, nxt, heads):
+    """JPS from ``start`` to ``goal``: ``(code, expanded, cells, cost)`` as astar.search."""
+    none = np.empty((0, 2), dtype=np.int64)
+    if not free[start]:
+        return INVALID_START, 0, none, math.inf
+    if not free[goal]:
+        return INVALID_GOAL, 0, none, math.inf
+    expanded = _jps(free, cols, start, goal, octile, table, rec, gen, keys, nodes, nxt, heads)
+    if expanded < 0:
+        return OVERFLOW, 0, none, math.inf
+    if rec[2 * goal + 1] < (np.int64(gen) + 1) << 32:
+        return NO_PATH, expanded, none, math.inf
+    cells, cost = trace(rec, start, goal, cols)
+    return REACHED, expanded, cells, cost
 
 
 def jps(
@@ -197,7 +203,9 @@ def jps(
 ) -> GridPath:
     """Shortest 8-connected path without corner cutting, by Jump Point Search.
 
-    Same arguments and result as :func:`iapf.astar`; ``expanded`` counts jump points.
+    Same arguments and result as :func:`iapf.astar`; ``expanded`` counts jump points. For
+    many queries on one grid, :meth:`iapf.GridSearch.jps` looks the scans up in a table
+    built once, and is faster still.
 
     Examples
     --------
@@ -208,4 +216,16 @@ def jps(
     >>> p.cells.tolist(), round(p.cost, 6)
     ([[1, 0], [0, 0], [0, 1], [0, 2], [0, 3], [1, 3]], 5.0)
     """
-    return run_search(occupied, start, goal, heuristic, _search, _trace_jumps)
+    octile = as_heuristic(heuristic)
+    occ = as_occupied(occupied)
+    s = as_cell("start", start, occ.shape)
+    g = as_cell("goal", goal, occ.shape)
+    cols = occ.shape[1] + 2
+    scratch = SHARED_POOL.take((occ.shape[0] + 2) * cols)
+    try:
+        free = scratch.padded_free(occ)
+        flat_s = (s[0] + 1) * cols + s[1] + 1
+        flat_g = (g[0] + 1) * cols + g[1] + 1
+        return run(search, free, cols, flat_s, flat_g, scratch, octile, NO_TABLE)
+    finally:
+        SHARED_POOL.give(scratch)

@@ -1,0 +1,141 @@
+"""Many searches on one fixed grid: :class:`GridSearch`.
+
+The grid is checked, copied, padded and preprocessed once; each query then costs what it
+explores. The preprocessing is JPS+'s table of jump distances (:mod:`iapf.jumptable`), so
+:meth:`GridSearch.jps` looks its scans up instead of walking them; :meth:`GridSearch.astar`
+runs the kernel of :func:`iapf.astar` on the padded grid. Scratch buffers are reused from one
+query to the next without being cleared (:class:`~iapf.gridsearch.Scratch`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .astar import search as astar_search
+from .gridsearch import GridPath, ScratchPool, as_cell, as_heuristic, as_occupied, run
+from .jps import search as jps_search
+from .jumptable import build_table
+from .searchcore import pad_free
+
+__all__ = ["GridSearch"]
+
+
+class GridSearch:
+    """A* and Jump Point Search over one fixed occupancy grid, built once, queried often.
+
+    Parameters
+    ----------
+    occupied : (H, W) bool (or 0/1) array
+        True where a cell is blocked. It is copied: changing the array later does not
+        change the search (build a new ``GridSearch`` for a new grid).
+
+    Notes
+    -----
+    Moves, costs and results are those of :func:`iapf.astar` and :func:`iapf.jps`: for the
+    same grid, cells and heuristic, ``GridSearch(grid).astar(s, g)`` returns the same path as
+    ``iapf.astar(grid, s, g)``, and ``.jps`` the same as ``iapf.jps``.
+
+    Building costs a pass over the grid and a table of 8 jump distances per cell (32 bytes
+    a cell, on top of the copy); the first query on an instance allocates its scratch
+    buffers (about 33 bytes a cell), later queries reuse them.
+
+    An instance is immutable. It may be shared between threads: each query borrows a
+    scratch of its own (from a small pool, or a new one when all are lent out), and the
+    compiled searches release the GIL, so queries in several threads run in parallel.
+
+    Examples
+    --------
+    >>> grid = np.array([[0, 0, 0, 0],
+    ...                  [0, 1, 1, 0],
+    ...                  [0, 0, 0, 0]], dtype=bool)
+    >>> search = GridSearch(grid)
+    >>> p = search.jps((1, 0), (1, 3))
+    >>> p.status.value, p.cells.tolist(), p.cost
+    ('reached', [[1, 0], [0, 0], [0, 1], [0, 2], [0, 3], [1, 3]], 5.0)
+    >>> search.astar((1, 0), (1, 3)).cost, search.astar((1, 1), (0, 0)).status.value
+    (5.0, 'invalid start')
+    """
+
+    __slots__ = ("_occupied", "_free", "_cols", "_cells", "_table", "_pool")
+    _occupied: NDArray[np.bool_]  # the caller's grid, copied, read-only
+    _free: NDArray[np.bool_]  # padded flat free mask (private: the kernels take it writable)
+    _cols: int  # padded width
+    _cells: int  # padded cells
+    _table: NDArray[np.int32]  # jump distances, iapf.jumptable
+    _pool: ScratchPool
+
+    def __init__(self, occupied: ArrayLike) -> None:
+        occ = as_occupied(occupied).copy()
+        occ.flags.writeable = False
+        rows, cols = occ.shape[0] + 2, occ.shape[1] + 2
+        free = np.empty(rows * cols, dtype=np.bool_)
+        pad_free(occ, free)
+        init = object.__setattr__
+        init(self, "_occupied", occ)
+        init(self, "_free", free)
+        init(self, "_cols", cols)
+        init(self, "_cells", rows * cols)
+        init(self, "_table", build_table(free, rows, cols))
+        init(self, "_pool", ScratchPool(keep=4))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"GridSearch is immutable: cannot set {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError(f"GridSearch is immutable: cannot delete {name!r}")
+
+    def __repr__(self) -> str:
+        rows, cols = self._occupied.shape
+        blocked = int(np.count_nonzero(self._occupied))
+        return f"GridSearch({rows}x{cols} cells, {blocked} blocked)"
+
+    @property
+    def occupied(self) -> NDArray[np.bool_]:
+        """The grid searched, ``(H, W)`` bool, read-only."""
+        return self._occupied
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(H, W)`` of the grid."""
+        rows, cols = self._occupied.shape
+        return rows, cols
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the grid, its padded copy and the jump table (not the scratch)."""
+        return int(self._occupied.nbytes + self._free.nbytes + self._table.nbytes)
+
+    def astar(self, start: ArrayLike, goal: ArrayLike, *, heuristic: str = "octile") -> GridPath:
+        """A* from ``start`` to ``goal``: the result of :func:`iapf.astar` on this grid.
+
+        Parameters
+        ----------
+        start, goal : (row, col)
+            Cells on the grid; a blocked one gives status ``INVALID_START`` or
+            ``INVALID_GOAL``, one outside the grid a ParameterError.
+        heuristic : {"octile", "euclidean"}
+            As in :func:`iapf.astar`.
+        """
+        return self._query(astar_search, start, goal, (as_heuristic(heuristic),))
+
+    def jps(self, start: ArrayLike, goal: ArrayLike, *, heuristic: str = "octile") -> GridPath:
+        """Jump Point Search on the jump table: the result of :func:`iapf.jps` on this grid.
+
+        Same parameters as :meth:`astar`; ``expanded`` counts jump points.
+        """
+        return self._query(jps_search, start, goal, (as_heuristic(heuristic), self._table))
+
+    def _query(self, kernel: Any, start: ArrayLike, goal: ArrayLike, more: tuple) -> GridPath:
+        shape = self._occupied.shape
+        r0, c0 = as_cell("start", start, shape)
+        r1, c1 = as_cell("goal", goal, shape)
+        cols = self._cols
+        scratch = self._pool.take(self._cells)
+        try:
+            s, g = (r0 + 1) * cols + c0 + 1, (r1 + 1) * cols + c1 + 1
+            return run(kernel, self._free, cols, s, g, scratch, *more)
+        finally:
+            self._pool.give(scratch)
