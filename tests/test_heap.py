@@ -7,7 +7,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from iapf.heap import radix_key, radix_new, radix_pop, radix_push
+from iapf.heap import radix_key, radix_new, radix_pop, radix_push, radix_start
 
 
 @numba.njit
@@ -16,31 +16,27 @@ def _drain(values: np.ndarray, interleave: int) -> tuple[np.ndarray, int]:
 
     Returns the popped values and the number of slots ever used.
     """
-    keys, nodes, nxt, heads = radix_new(len(values) + 1)
-    last = np.uint64(0)
-    used = 0
-    spare = -1
+    ent, nodes, heads = radix_new(len(values) + 1)
+    state = radix_start(heads)
     live = 0
     out = np.empty(len(values))
     n = 0
     floor = 0.0
     for i in range(len(values)):
-        used, spare = radix_push(
-            keys, nodes, nxt, heads, used, spare, last, radix_key(floor + values[i]), i
-        )
+        state = radix_push(ent, nodes, heads, state, radix_key(floor + values[i]), i)
         live += 1
         if interleave > 0 and i % interleave == 0:
-            node, last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
+            node, state = radix_pop(ent, nodes, heads, state)
             live -= 1
             out[n] = floor + values[node]
             floor = out[n]  # later keys never go below a popped one
             n += 1
     while live > 0:
-        node, last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
+        node, state = radix_pop(ent, nodes, heads, state)
         live -= 1
         out[n] = values[node]
         n += 1
-    return out[:n], used
+    return out[:n], state[0]
 
 
 @settings(max_examples=200, deadline=None)
@@ -73,15 +69,13 @@ def test_equal_keys_pop_last_in_first_out() -> None:
     # that lets an octile search run straight along a plateau of equal f
     @numba.njit
     def order() -> np.ndarray:
-        keys, nodes, nxt, heads = radix_new(8)
-        used, spare = 0, -1
-        last = np.uint64(0)
+        ent, nodes, heads = radix_new(8)
+        state = radix_start(heads)
         for node in range(4):
-            key = radix_key(0.0)
-            used, spare = radix_push(keys, nodes, nxt, heads, used, spare, last, key, node)
+            state = radix_push(ent, nodes, heads, state, radix_key(0.0), node)
         out = np.empty(4, dtype=np.int64)
         for i in range(4):
-            out[i], last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
+            out[i], state = radix_pop(ent, nodes, heads, state)
         return out
 
     assert order().tolist() == [3, 2, 1, 0]

@@ -15,6 +15,7 @@ as it always was, so its paths are those of earlier versions.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numba
 import numpy as np
@@ -35,8 +36,20 @@ from .gridsearch import (
     path_cost,
     run,
 )
-from .heap import radix_pop, radix_push
-from .searchcore import MARK, f_key, g_less, g_step, trace
+from .heap import radix_full, radix_pop, radix_push, radix_start
+from .nrtfree import refcount_free
+from .searchcore import (
+    MARK,
+    f_key,
+    g_less,
+    g_of,
+    g_step,
+    row_of,
+    set_node,
+    set_word,
+    trace,
+    word_of,
+)
 
 __all__ = ["GridPath", "astar", "turning_points", "path_cost", "HEURISTICS"]
 
@@ -45,7 +58,7 @@ DR = (-1, 1, 0, 0, -1, -1, 1, 1)
 DC = (0, 0, -1, 1, -1, 1, -1, 1)
 
 
-@numba.njit(cache=True, nogil=True)
+@refcount_free
 def moves(free: NDArray[np.bool_], node: int, cols: int) -> int:
     """Bit k set when move k (order of ``DR``/``DC``) from ``node`` is legal."""
     up = np.int64(free[node - cols])
@@ -60,59 +73,66 @@ def moves(free: NDArray[np.bool_], node: int, cols: int) -> int:
     return int(m)
 
 
-@numba.njit(cache=True, nogil=True)
-def _astar(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads) -> int:
-    """A* over the padded flat free mask; returns the expansions (-1: the heap was full).
+def kernel(octile: bool) -> Callable[..., int]:
+    """The compiled A* for one heuristic (a constant inside it, so it costs no branch).
 
-    Node records, costs and keys: :mod:`iapf.searchcore`. The moves are tried in the
-    order of ``DR``/``DC``, the order of every earlier version.
+    ``(free, cols, start, goal, rec, gen, ent, nodes, heads) -> expanded`` over the padded
+    flat free mask; -1 when the heap was full. Node records, costs and keys:
+    :mod:`iapf.searchcore`. The moves are tried in the order of ``DR``/``DC``, the order of
+    every earlier version.
     """
-    opened = np.int64(gen) << 32
-    closed = opened + MARK
-    gr, gc = goal // cols, goal % cols
-    heads[:] = -1
-    capacity = keys.size
-    rec[2 * start] = 0
-    rec[2 * start + 1] = opened | start
-    last = np.uint64(0)
-    key = f_key(0, abs(start // cols - gr), abs(start % cols - gc), octile)
-    used, spare = radix_push(keys, nodes, nxt, heads, 0, -1, last, key, start)
-    live = 1
-    expanded = 0
-    while live > 0:
-        node, last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
-        live -= 1
-        word = rec[2 * node + 1]
-        if word >= closed:
-            continue  # a stale entry: the node was pushed again with a better g
-        rec[2 * node + 1] = word + MARK
-        expanded += 1
-        if node == goal:
-            break
-        r, c = node // cols, node % cols
-        gn = rec[2 * node]
-        legal = moves(free, node, cols)
-        for k in range(8):
-            if not (legal >> k) & 1:
-                continue
-            nb = node + DR[k] * cols + DC[k]
-            word = rec[2 * nb + 1]
+
+    @refcount_free
+    def astar_kernel(free, cols, start, goal, rec, gen, ent, nodes, heads) -> int:
+        opened = gen << 32
+        closed = opened + MARK
+        inv = 1.0 / cols
+        gr, gc = goal // cols, goal % cols
+        set_node(rec, start, 0, opened | start)
+        key = f_key(0, abs(start // cols - gr), abs(start % cols - gc), octile)
+        state = radix_push(ent, nodes, heads, radix_start(heads), key, start)
+        live = 1
+        expanded = 0
+        while live > 0:
+            node, state = radix_pop(ent, nodes, heads, state)
+            live -= 1
+            word = word_of(rec, node)
             if word >= closed:
-                continue
-            cand = g_step(gn, 1, k >= 4, octile)
-            if word < opened or g_less(cand, rec[2 * nb], octile):
-                if spare < 0 and used == capacity:
-                    return -1
-                rec[2 * nb] = cand
-                rec[2 * nb + 1] = opened | node
-                key = f_key(cand, abs(r + DR[k] - gr), abs(c + DC[k] - gc), octile)
-                used, spare = radix_push(keys, nodes, nxt, heads, used, spare, last, key, nb)
-                live += 1
-    return expanded
+                continue  # a stale entry: the node was pushed again with a better g
+            set_word(rec, node, word + MARK)
+            expanded += 1
+            if node == goal:
+                break
+            r = row_of(node, inv)
+            c = node - r * cols
+            gn = g_of(rec, node)
+            legal = moves(free, node, cols)
+            for k in range(8):
+                if not (legal >> k) & 1:
+                    continue
+                nb = node + DR[k] * cols + DC[k]
+                word = word_of(rec, nb)
+                if word >= closed:
+                    continue
+                cand = g_step(gn, 1, k >= 4, octile)
+                if word < opened or g_less(cand, g_of(rec, nb), octile):
+                    if radix_full(ent, state):
+                        return -1
+                    set_node(rec, nb, cand, opened | node)
+                    key = f_key(cand, abs(r + DR[k] - gr), abs(c + DC[k] - gc), octile)
+                    state = radix_push(ent, nodes, heads, state, key, nb)
+                    live += 1
+        return expanded
+
+    return astar_kernel
+
+
+_octile = kernel(True)
+_euclidean = kernel(False)
 
 
 @numba.njit(cache=True, nogil=True)
-def search(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads):
+def search(free, cols, start, goal, octile, rec, gen, ent, nodes, heads):
     """A* from ``start`` to ``goal`` (flat indices into the padded ``free`` mask).
 
     Returns ``(code, expanded, cells, cost)``; see the codes of :mod:`iapf.gridsearch`.
@@ -122,10 +142,13 @@ def search(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads):
         return INVALID_START, 0, none, math.inf
     if not free[goal]:
         return INVALID_GOAL, 0, none, math.inf
-    expanded = _astar(free, cols, start, goal, octile, rec, gen, keys, nodes, nxt, heads)
+    if octile:
+        expanded = _octile(free, cols, start, goal, rec, gen, ent, nodes, heads)
+    else:
+        expanded = _euclidean(free, cols, start, goal, rec, gen, ent, nodes, heads)
     if expanded < 0:
         return OVERFLOW, 0, none, math.inf
-    if rec[2 * goal + 1] < (np.int64(gen) + 1) << 32:
+    if rec[2 * goal + 1] < (gen + 1) << 32:
         return NO_PATH, expanded, none, math.inf
     cells, cost = trace(rec, start, goal, cols)
     return REACHED, expanded, cells, cost

@@ -15,12 +15,29 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .astar import search as astar_search
+from .errors import ParameterError
 from .gridsearch import GridPath, ScratchPool, as_cell, as_heuristic, as_occupied, run
+from .jps import NO_DIST
 from .jps import search as jps_search
 from .jumptable import build_table
+from .landmarks import landmark_distances
 from .searchcore import pad_free
 
 __all__ = ["GridSearch"]
+
+LANDMARK_BYTES = 2**26  # the landmark distances of the default take at most 64 MiB
+MAX_LANDMARKS = 16
+
+
+def default_landmarks(cells: int) -> int:
+    """Landmarks for a padded grid of ``cells``: 16 up to about 724², fewer beyond.
+
+    Examples
+    --------
+    >>> default_landmarks(514 * 514), default_landmarks(1026 * 1026), default_landmarks(4100**2)
+    (16, 7, 0)
+    """
+    return min(MAX_LANDMARKS, LANDMARK_BYTES // (8 * cells))
 
 
 class GridSearch:
@@ -59,18 +76,26 @@ class GridSearch:
     (5.0, 'invalid start')
     """
 
-    __slots__ = ("_occupied", "_free", "_cols", "_cells", "_table", "_pool")
+    __slots__ = ("_occupied", "_free", "_cols", "_cells", "_table", "_dist", "_landmarks", "_pool")
     _occupied: NDArray[np.bool_]  # the caller's grid, copied, read-only
     _free: NDArray[np.bool_]  # padded flat free mask (private: the kernels take it writable)
     _cols: int  # padded width
     _cells: int  # padded cells
     _table: NDArray[np.int32]  # jump distances, iapf.jumptable
+    _dist: NDArray[np.float64]  # landmark distances, iapf.landmarks
+    _landmarks: int
     _pool: ScratchPool
 
-    def __init__(self, occupied: ArrayLike) -> None:
+    def __init__(self, occupied: ArrayLike, *, landmarks: int | None = None) -> None:
+        if landmarks is not None and (
+            isinstance(landmarks, bool) or not isinstance(landmarks, int) or landmarks < 0
+        ):
+            raise ParameterError(f"landmarks must be None or an int >= 0, got {landmarks!r}")
         occ = as_occupied(occupied).copy()
         occ.flags.writeable = False
         rows, cols = occ.shape[0] + 2, occ.shape[1] + 2
+        if landmarks is None:
+            landmarks = default_landmarks(rows * cols)
         free = np.empty(rows * cols, dtype=np.bool_)
         pad_free(occ, free)
         init = object.__setattr__
@@ -79,6 +104,10 @@ class GridSearch:
         init(self, "_cols", cols)
         init(self, "_cells", rows * cols)
         init(self, "_table", build_table(free, rows, cols))
+        if not free.any():
+            landmarks = 0
+        init(self, "_landmarks", landmarks)
+        init(self, "_dist", landmark_distances(free, cols, landmarks) if landmarks else NO_DIST)
         init(self, "_pool", ScratchPool(keep=4))
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -106,7 +135,9 @@ class GridSearch:
     @property
     def nbytes(self) -> int:
         """Bytes held by the grid, its padded copy and the jump table (not the scratch)."""
-        return int(self._occupied.nbytes + self._free.nbytes + self._table.nbytes)
+        return int(
+            self._occupied.nbytes + self._free.nbytes + self._table.nbytes + self._dist.nbytes
+        )
 
     def astar(self, start: ArrayLike, goal: ArrayLike, *, heuristic: str = "octile") -> GridPath:
         """A* from ``start`` to ``goal``: the result of :func:`iapf.astar` on this grid.
@@ -126,7 +157,8 @@ class GridSearch:
 
         Same parameters as :meth:`astar`; ``expanded`` counts jump points.
         """
-        return self._query(jps_search, start, goal, (as_heuristic(heuristic), self._table))
+        more = (as_heuristic(heuristic), self._table, self._dist, self._landmarks)
+        return self._query(jps_search, start, goal, more)
 
     def _query(self, kernel: Any, start: ArrayLike, goal: ArrayLike, more: tuple) -> GridPath:
         shape = self._occupied.shape

@@ -73,24 +73,23 @@ class Scratch:
 
     ``rec`` holds the node records of :mod:`iapf.searchcore` (g, mark and parent of each
     cell), valid only where the mark is of the current generation ``gen``, so nothing
-    needs a reset. ``keys``, ``nodes``, ``nxt`` and ``heads`` hold the radix heap; ``free``
+    needs a reset. ``ent``, ``nodes`` and ``heads`` hold the radix heap; ``free``
     the padded free mask, for the searches that build it per query.
     """
 
-    __slots__ = ("cells", "gen", "rec", "keys", "nodes", "nxt", "heads", "free")
+    __slots__ = ("cells", "gen", "rec", "ent", "nodes", "heads", "free")
 
     def __init__(self, cells: int) -> None:
         self.cells = cells
         self.gen = 0
         self.rec = np.zeros(2 * cells, dtype=np.int64)  # calloc: untouched pages stay free
-        self.heads = np.empty(BUCKETS, dtype=np.int32)
+        self.heads = np.empty(2 * BUCKETS, dtype=np.int64)
         self.free = np.empty(0, dtype=np.bool_)
         self.grow_heap(cells + 64)
 
     def grow_heap(self, capacity: int) -> None:
-        self.keys = np.empty(capacity, dtype=np.uint64)
+        self.ent = np.empty(2 * capacity, dtype=np.int64)
         self.nodes = np.empty(capacity, dtype=np.int32)
-        self.nxt = np.empty(capacity, dtype=np.int32)
 
     def next_generation(self) -> int:
         """The generation of a new search: its marks exceed every mark left behind."""
@@ -206,7 +205,7 @@ def run(
 ) -> GridPath:
     """Run a compiled search on ``scratch`` and build its result.
 
-    ``kernel(free, cols, start, goal, *more, rec, gen, keys, nodes, nxt, heads)`` returns
+    ``kernel(free, cols, start, goal, *more, rec, gen, ent, nodes, heads)`` returns
     ``(code, expanded, cells, cost)``; when its heap ran out of room (``OVERFLOW``, rare:
     the heap holds as many live entries as the grid has cells), it runs again with twice
     the room.
@@ -214,10 +213,10 @@ def run(
     while True:
         code, expanded, cells, cost = kernel(
             free, cols, start, goal, *more, scratch.rec, scratch.next_generation(),
-            scratch.keys, scratch.nodes, scratch.nxt, scratch.heads,
+            scratch.ent, scratch.nodes, scratch.heads,
         )  # fmt: skip
         if code == REACHED:
             return GridPath(Status.REACHED, cells, cost, expanded)
         if code != OVERFLOW:
             return GridPath(STATUSES[code], EMPTY_CELLS, math.inf, expanded)
-        scratch.grow_heap(2 * scratch.keys.size)
+        scratch.grow_heap(scratch.nodes.size * 2)

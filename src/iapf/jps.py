@@ -18,6 +18,7 @@ The same search runs on precomputed jump distances (:mod:`iapf.jumptable`, which
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numba
 import numpy as np
@@ -36,16 +37,34 @@ from .gridsearch import (
     as_occupied,
     run,
 )
-from .heap import radix_pop, radix_push
+from .heap import lowest_set_bit, radix_full, radix_key, radix_pop, radix_push, radix_start
 from .jumptable import DC, DR, table_jump
-from .searchcore import LOW, MARK, f_key, g_less, g_step, trace
+from .landmarks import alt_bound
+from .nrtfree import refcount_free
+from .searchcore import (
+    LOW,
+    MARK,
+    f_key,
+    g_less,
+    g_of,
+    g_step,
+    g_value,
+    h_value,
+    row_of,
+    set_node,
+    set_word,
+    trace,
+    word_of,
+)
 
 __all__ = ["jps"]
 
 NO_TABLE = np.zeros(0, dtype=np.int32)
+NO_DIST = np.zeros(0, dtype=np.float64)
+ALT_GAIN = 1.02  # landmark bounds are used when, at the start, they beat h by this factor
 
 
-@numba.njit(cache=True, nogil=True)
+@refcount_free
 def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goal: int) -> int:
     """Scan from ``node`` along ``step`` (orthogonal); ``side`` is the perpendicular offset.
 
@@ -65,7 +84,7 @@ def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goa
             return n
 
 
-@numba.njit(cache=True, nogil=True)
+@refcount_free
 def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, goal: int) -> int:
     """Scan diagonally by ``vert + horiz``; -1 when no jump point lies on the diagonal."""
     n = node
@@ -81,7 +100,7 @@ def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, go
             return n
 
 
-@numba.njit(cache=True, nogil=True)
+@refcount_free
 def _scan(free: NDArray[np.bool_], node: int, k: int, goal: int, cols: int) -> tuple[int, int]:
     """The jump along move ``k`` by scanning: ``(jump point, steps)`` or ``(-1, 0)``."""
     v, h = DR[k] * cols, DC[k]
@@ -94,101 +113,142 @@ def _scan(free: NDArray[np.bool_], node: int, k: int, goal: int, cols: int) -> t
     return jp, abs(jp - node) // abs(v + h)
 
 
-@numba.njit(cache=True, nogil=True)
-def _successor(free: NDArray[np.bool_], node: int, dv: int, dh: int, v: int, h: int) -> bool:
-    """Whether direction (v, h) is worth scanning from a node entered along (dv, dh).
+@refcount_free
+def _move(sr: int, sc: int) -> int:
+    """The index (order of ``DR``/``DC``) of the move by ``sr`` rows and ``sc`` columns."""
+    if sr == 0:
+        return 2 if sc < 0 else 3
+    if sc == 0:
+        return 0 if sr < 0 else 1
+    return 4 + 2 * (sr > 0) + (sc > 0)
+
+
+@refcount_free
+def _successors(free: NDArray[np.bool_], node: int, cols: int, sr: int, sc: int) -> int:
+    """The moves worth scanning from a node entered along (sr, sc), as a bit mask.
 
     Diagonal arrival: the diagonal and its two straight parts. Straight arrival: ahead,
     and towards a side only where that side is *forced* -- its cell is free but the one
-    behind it blocked (the end of a wall we just passed). Where the cell behind is free,
-    the path round that side through the cell behind is as short, so it is left to the
-    scans from behind.
+    behind it blocked (the end of a wall we just passed): the side and the diagonal
+    forward to it. Where the cell behind is free, the path round that side through the
+    cell behind is as short, so it is left to the scans from behind.
     """
-    if dv != 0 and dh != 0:
-        return (v == dv and h == 0) or (v == 0 and h == dh) or (v == dv and h == dh)
-    if dh != 0:
-        if v == 0:
-            return h == dh
-        return (h == 0 or h == dh) and free[node + v] and not free[node + v - dh]
-    if h == 0:
-        return v == dv
-    return (v == 0 or v == dv) and free[node + h] and not free[node + h - dv]
-
-
-@numba.njit(cache=True, nogil=True)
-def _jps(free, cols, start, goal, octile, table, rec, gen, keys, nodes, nxt, heads) -> int:
-    """JPS over the padded flat free mask; parents link jump points.
-
-    Scans when ``table`` is empty, else looks them up in it. Returns the expansions, or -1
-    when the heap ran out of room. Node records, costs and keys: :mod:`iapf.searchcore`.
-    """
-    opened = np.int64(gen) << 32
-    closed = opened + MARK
-    gr, gc = goal // cols, goal % cols
-    heads[:] = -1
-    capacity = keys.size
-    rec[2 * start] = 0
-    rec[2 * start + 1] = opened | start
-    last = np.uint64(0)
-    key = f_key(0, abs(start // cols - gr), abs(start % cols - gc), octile)
-    used, spare = radix_push(keys, nodes, nxt, heads, 0, -1, last, key, start)
-    live = 1
-    expanded = 0
-    while live > 0:
-        node, last, spare = radix_pop(keys, nodes, nxt, heads, spare, last)
-        live -= 1
-        word = rec[2 * node + 1]
-        if word >= closed:
-            continue
-        rec[2 * node + 1] = word + MARK
-        expanded += 1
-        if node == goal:
-            break
-        gn = rec[2 * node]
-        r, c = node // cols, node % cols
-        dv = 0  # the direction we came from, as (vertical, horizontal) unit offsets
-        dh = 0
-        if node != start:
-            p = word & LOW
-            pr, pc = p // cols, p % cols
-            dv = cols * ((r > pr) - (r < pr))
-            dh = (c > pc) - (c < pc)
-        for k in range(8):
-            if node != start and not _successor(free, node, dv, dh, DR[k] * cols, DC[k]):
-                continue
-            if table.size > 0:
-                jp, steps = table_jump(table, node, r, c, k, gr, gc, cols)
+    if sr != 0 and sc != 0:
+        return (1 << _move(sr, 0)) | (1 << _move(0, sc)) | (1 << _move(sr, sc))
+    back = -(sr * cols + sc)  # one cell back along the arrival
+    moves = 1 << _move(sr, sc)
+    for side in (-1, 1):
+        offset = side if sr != 0 else side * cols
+        if free[node + offset] and not free[node + offset + back]:
+            if sr != 0:
+                moves |= (1 << _move(0, side)) | (1 << _move(sr, side))
             else:
-                jp, steps = _scan(free, node, k, goal, cols)
-            if jp == -1:
-                continue
-            word = rec[2 * jp + 1]
+                moves |= (1 << _move(side, 0)) | (1 << _move(side, sc))
+    return moves
+
+
+def kernel(octile: bool, landmarks: bool) -> Callable[..., int]:
+    """The compiled JPS for one heuristic, with or without landmark bounds.
+
+    ``(free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads) ->
+    expanded`` over the padded flat free mask; parents link jump points. The scans are
+    walked when ``table`` is empty, else looked up in it (:mod:`iapf.jumptable`). With
+    ``landmarks``, h is the larger of the heuristic and the ``count`` landmark bounds of
+    ``dist`` (:mod:`iapf.landmarks`). Returns -1 when the heap ran out of room. Node
+    records, costs and keys: :mod:`iapf.searchcore`.
+    """
+
+    @refcount_free
+    def jps_kernel(free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads):
+        opened = gen << 32
+        closed = opened + MARK
+        inv = 1.0 / cols
+        gr, gc = goal // cols, goal % cols
+        set_node(rec, start, 0, opened | start)
+        key = f_key(0, abs(start // cols - gr), abs(start % cols - gc), octile)
+        state = radix_push(ent, nodes, heads, radix_start(heads), key, start)
+        live = 1
+        expanded = 0
+        while live > 0:
+            node, state = radix_pop(ent, nodes, heads, state)
+            live -= 1
+            word = word_of(rec, node)
             if word >= closed:
                 continue
-            cand = g_step(gn, steps, k >= 4, octile)
-            if word < opened or g_less(cand, rec[2 * jp], octile):
-                if spare < 0 and used == capacity:
-                    return -1
-                rec[2 * jp] = cand
-                rec[2 * jp + 1] = opened | node
-                key = f_key(cand, abs(r + steps * DR[k] - gr), abs(c + steps * DC[k] - gc), octile)
-                used, spare = radix_push(keys, nodes, nxt, heads, used, spare, last, key, jp)
-                live += 1
-    return expanded
+            set_word(rec, node, word + MARK)
+            expanded += 1
+            if node == goal:
+                break
+            gn = g_of(rec, node)
+            r = row_of(node, inv)
+            c = node - r * cols
+            todo = 255  # the start scans every way; a jump point only the canonical ones
+            if node != start:
+                p = word & LOW
+                pr = row_of(p, inv)
+                pc = p - pr * cols
+                todo = _successors(free, node, cols, (r > pr) - (r < pr), (c > pc) - (c < pc))
+            while todo:
+                k = lowest_set_bit(np.uint64(todo))
+                todo &= todo - 1
+                if table.size > 0:
+                    jp, steps = table_jump(table, node, r, c, k, gr, gc, cols)
+                else:
+                    jp, steps = _scan(free, node, k, goal, cols)
+                if jp == -1:
+                    continue
+                word = word_of(rec, jp)
+                if word >= closed:
+                    continue
+                cand = g_step(gn, steps, k >= 4, octile)
+                if word < opened or g_less(cand, g_of(rec, jp), octile):
+                    if radix_full(ent, state):
+                        return -1
+                    set_node(rec, jp, cand, opened | node)
+                    dr, dc = abs(r + steps * DR[k] - gr), abs(c + steps * DC[k] - gc)
+                    if landmarks:
+                        h = max(h_value(dr, dc, octile), alt_bound(dist, count, jp, goal))
+                        key = radix_key(g_value(cand, octile) + h)
+                    else:
+                        key = f_key(cand, dr, dc, octile)
+                    state = radix_push(ent, nodes, heads, state, key, jp)
+                    live += 1
+        return expanded
+
+    return jps_kernel
+
+
+_KERNELS = ((kernel(False, False), kernel(False, True)), (kernel(True, False), kernel(True, True)))
+_euclidean, _euclidean_alt = _KERNELS[0]
+_octile, _octile_alt = _KERNELS[1]
 
 
 @numba.njit(cache=True, nogil=True)
-def search(free, cols, start, goal, octile, table, rec, gen, keys, nodes, nxt, heads):
-    """JPS from ``start`` to ``goal``: ``(code, expanded, cells, cost)`` as astar.search."""
+def search(free, cols, start, goal, octile, table, dist, count, rec, gen, ent, nodes, heads):
+    """JPS from ``start`` to ``goal``: ``(code, expanded, cells, cost)`` as astar.search.
+
+    ``table`` (jump distances) and ``dist`` (landmark distances, ``count`` a cell) may be
+    empty.
+    """
     none = np.empty((0, 2), dtype=np.int64)
     if not free[start]:
         return INVALID_START, 0, none, math.inf
     if not free[goal]:
         return INVALID_GOAL, 0, none, math.inf
-    expanded = _jps(free, cols, start, goal, octile, table, rec, gen, keys, nodes, nxt, heads)
+    args = (free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads)
+    if count > 0:
+        # the landmark bounds cost a look-up per push: worth it only where they beat the
+        # heuristic, as round walls (rooms); on open maps the heuristic is close already
+        dr, dc = abs(start // cols - goal // cols), abs(start % cols - goal % cols)
+        if alt_bound(dist, count, start, goal) <= ALT_GAIN * h_value(dr, dc, octile):
+            count = 0
+    if octile:
+        expanded = _octile_alt(*args) if count > 0 else _octile(*args)
+    else:
+        expanded = _euclidean_alt(*args) if count > 0 else _euclidean(*args)
     if expanded < 0:
         return OVERFLOW, 0, none, math.inf
-    if rec[2 * goal + 1] < (np.int64(gen) + 1) << 32:
+    if rec[2 * goal + 1] < (gen + 1) << 32:
         return NO_PATH, expanded, none, math.inf
     cells, cost = trace(rec, start, goal, cols)
     return REACHED, expanded, cells, cost
@@ -226,6 +286,6 @@ def jps(
         free = scratch.padded_free(occ)
         flat_s = (s[0] + 1) * cols + s[1] + 1
         flat_g = (g[0] + 1) * cols + g[1] + 1
-        return run(search, free, cols, flat_s, flat_g, scratch, octile, NO_TABLE)
+        return run(search, free, cols, flat_s, flat_g, scratch, octile, NO_TABLE, NO_DIST, 0)
     finally:
         SHARED_POOL.give(scratch)

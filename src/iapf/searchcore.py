@@ -7,6 +7,10 @@ parent in the low 32. The mark is the search's generation ``gen`` while the node
 reached", so nothing is cleared between searches. Keeping g, mark and parent side by side
 costs one cache line per node visited, not three.
 
+The searches are compiled twice, once per heuristic (:func:`iapf.astar.kernel`), so that the
+choice costs no branch in their inner loops; the helpers here take ``octile`` as a
+constant then.
+
 **Costs.** With the Euclidean heuristic, g is a float64 (stored as its bits) summed one move
 at a time, as every earlier version did, so that its paths stay the same. With the octile
 heuristic, g is the exact pair (straight moves ``a``, diagonal moves ``b``) packed as
@@ -27,13 +31,50 @@ from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from .heap import radix_key
+from .nrtfree import refcount_free
 
-__all__ = ["float_of", "g_step", "g_less", "f_key", "trace", "pad_free"]
+__all__ = [
+    "f_key",
+    "float_of",
+    "g_less",
+    "g_of",
+    "g_step",
+    "pad_free",
+    "row_of",
+    "set_node",
+    "set_word",
+    "trace",
+    "word_of",
+]
 
 SQRT2 = math.sqrt(2.0)
 LOW = np.int64(0xFFFFFFFF)
-MARK = np.int64(1) << 32  # one generation, in a record's second word
+MARK = 1 << 32  # one generation, in a record's second word
 MAX_GENERATION = 2**31 - 4  # marks stay positive int64 halves
+
+
+@refcount_free
+def word_of(rec: NDArray[np.int64], n: int) -> int:
+    """Node ``n``'s mark and parent (an unsigned index: numba then adds no wrap-around)."""
+    return rec[np.uint64(2 * n + 1)]
+
+
+@refcount_free
+def g_of(rec: NDArray[np.int64], n: int) -> int:
+    """Node ``n``'s cost g, as bits."""
+    return rec[np.uint64(2 * n)]
+
+
+@refcount_free
+def set_word(rec: NDArray[np.int64], n: int, word: int) -> None:
+    rec[np.uint64(2 * n + 1)] = word
+
+
+@refcount_free
+def set_node(rec: NDArray[np.int64], n: int, g: int, word: int) -> None:
+    """Node ``n`` reached with cost ``g`` (bits) and mark and parent ``word``."""
+    rec[np.uint64(2 * n)] = g
+    rec[np.uint64(2 * n + 1)] = word
 
 
 @intrinsic
@@ -56,6 +97,17 @@ def bits_of(typingctx, x):
         return builder.bitcast(args[0], ir.IntType(64))
 
     return sig, codegen
+
+
+@numba.njit(cache=True, nogil=True)
+def row_of(node: int, inv_cols: float) -> int:
+    """``node // cols`` by a multiplication, with ``inv_cols = 1 / cols``.
+
+    Exact: ``(node + 0.5) / cols`` lies at least ``0.5 / cols`` from an integer, and the
+    float error stays below that for any node under 2**51. A 64-bit division costs tens of
+    cycles; the searches need a row for every node they expand.
+    """
+    return int((node + 0.5) * inv_cols)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -82,7 +134,24 @@ def g_less(a: int, b: int, octile: bool) -> bool:
 
 
 @numba.njit(cache=True, nogil=True)
-def f_key(g: int, dr: int, dc: int, octile: bool) -> np.uint64:
+def g_value(g: int, octile: bool) -> float:
+    """The cost ``g`` (bits) as a float."""
+    if octile:
+        return pair_value(g)
+    return float_of(g)  # type: ignore[call-arg]
+
+
+@numba.njit(cache=True, nogil=True)
+def h_value(dr: int, dc: int, octile: bool) -> float:
+    """The heuristic for ``dr`` rows and ``dc`` columns, as a float."""
+    if octile:
+        lo = min(dr, dc)
+        return pair_value(((max(dr, dc) - lo) << 32) + lo)
+    return math.sqrt(dr * dr + dc * dc)
+
+
+@numba.njit(cache=True, nogil=True)
+def f_key(g: int, dr: int, dc: int, octile: bool) -> int:
     """The heap key of ``g + h`` for a node ``dr`` rows and ``dc`` columns from the goal."""
     if octile:
         lo = min(dr, dc)
@@ -98,14 +167,16 @@ def trace(rec: NDArray[np.int64], start: int, goal: int, cols: int) -> tuple:
     jump point further away); every cell in between is filled in. The cost is counted from
     the moves, ``straight + sqrt(2) * diagonal``, exactly as :func:`iapf.path_cost` does.
     """
+    inv = 1.0 / cols
     length = 1
     straight = 0
     diagonal = 0
     node = goal
     while node != start:
         p = rec[2 * node + 1] & LOW
-        dr = abs(node // cols - p // cols)
-        dc = abs(node % cols - p % cols)
+        nr, pr = row_of(node, inv), row_of(p, inv)
+        dr = abs(nr - pr)
+        dc = abs((node - nr * cols) - (p - pr * cols))
         if dr != 0 and dc != 0:
             diagonal += dr
         else:
@@ -114,13 +185,15 @@ def trace(rec: NDArray[np.int64], start: int, goal: int, cols: int) -> tuple:
         node = p
     cells = np.empty((length, 2), dtype=np.int64)
     i = length - 1
-    r, c = goal // cols, goal % cols
+    r = row_of(goal, inv)
+    c = goal - r * cols
     cells[i, 0] = r - 1
     cells[i, 1] = c - 1
     node = goal
     while node != start:
         p = rec[2 * node + 1] & LOW
-        pr, pc = p // cols, p % cols
+        pr = row_of(p, inv)
+        pc = p - pr * cols
         sr = (pr > r) - (pr < r)
         sc = (pc > c) - (pc < c)
         while r != pr or c != pc:
