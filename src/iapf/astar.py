@@ -14,7 +14,6 @@ as it always was, so its paths are those of earlier versions.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import numba
@@ -23,11 +22,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from .gridsearch import (
     HEURISTICS,
-    INVALID_GOAL,
-    INVALID_START,
-    NO_PATH,
-    OVERFLOW,
-    REACHED,
     SHARED_POOL,
     GridPath,
     as_cell,
@@ -39,15 +33,19 @@ from .gridsearch import (
 from .heap import radix_full, radix_pop, radix_push, radix_start
 from .nrtfree import refcount_free
 from .searchcore import (
+    LOW,
     MARK,
+    REACHED,
+    canonical_moves,
+    endpoints,
     f_key,
     g_less,
     g_of,
     g_step,
+    outcome,
     row_of,
     set_node,
     set_word,
-    trace,
     word_of,
 )
 
@@ -107,6 +105,12 @@ def kernel(octile: bool) -> Callable[..., int]:
             c = node - r * cols
             gn = g_of(rec, node)
             legal = moves(free, node, cols)
+            if octile and node != start:
+                # canonical successors only (as JPS, with every cell a jump point): the
+                # same nodes are expanded, with fewer neighbours looked at and pushed
+                step = node - (word & LOW)
+                sr = int(step > 1) - int(step < -1)
+                legal &= canonical_moves(free, node, cols, sr, step - sr * cols)
             for k in range(8):
                 if not (legal >> k) & 1:
                     continue
@@ -131,27 +135,33 @@ _octile = kernel(True)
 _euclidean = kernel(False)
 
 
-@numba.njit(cache=True, nogil=True)
-def search(free, cols, start, goal, octile, rec, gen, ent, nodes, heads):
-    """A* from ``start`` to ``goal`` (flat indices into the padded ``free`` mask).
+# one entry point per heuristic, so that a program compiles only the kernel it uses
 
-    Returns ``(code, expanded, cells, cost)``; see the codes of :mod:`iapf.gridsearch`.
+
+@numba.njit(cache=True, nogil=True)
+def search_octile(free, cols, start, goal, rec, gen, ent, nodes, heads):
+    """A* (octile) from ``start`` to ``goal``, flat indices of the padded ``free`` mask.
+
+    Returns ``(code, expanded, cells, cost)``, the codes of :mod:`iapf.searchcore`.
     """
-    none = np.empty((0, 2), dtype=np.int64)
-    if not free[start]:
-        return INVALID_START, 0, none, math.inf
-    if not free[goal]:
-        return INVALID_GOAL, 0, none, math.inf
-    if octile:
+    code = endpoints(free, start, goal)
+    expanded = 0
+    if code == REACHED:
         expanded = _octile(free, cols, start, goal, rec, gen, ent, nodes, heads)
-    else:
+    return outcome(code, expanded, rec, gen, start, goal, cols)
+
+
+@numba.njit(cache=True, nogil=True)
+def search_euclidean(free, cols, start, goal, rec, gen, ent, nodes, heads):
+    """A* (Euclidean) from ``start`` to ``goal``: as :func:`search_octile`."""
+    code = endpoints(free, start, goal)
+    expanded = 0
+    if code == REACHED:
         expanded = _euclidean(free, cols, start, goal, rec, gen, ent, nodes, heads)
-    if expanded < 0:
-        return OVERFLOW, 0, none, math.inf
-    if rec[2 * goal + 1] < (gen + 1) << 32:
-        return NO_PATH, expanded, none, math.inf
-    cells, cost = trace(rec, start, goal, cols)
-    return REACHED, expanded, cells, cost
+    return outcome(code, expanded, rec, gen, start, goal, cols)
+
+
+SEARCHES = {True: search_octile, False: search_euclidean}  # by octile
 
 
 def astar(
@@ -197,7 +207,7 @@ def astar(
         free = scratch.padded_free(occ)
         flat_s = (s[0] + 1) * cols + s[1] + 1
         flat_g = (g[0] + 1) * cols + g[1] + 1
-        return run(search, free, cols, flat_s, flat_g, scratch, octile)
+        return run(SEARCHES[octile], free, cols, flat_s, flat_g, scratch)
     finally:
         SHARED_POOL.give(scratch)
 

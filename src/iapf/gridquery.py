@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .astar import search as astar_search
+from .astar import SEARCHES as ASTAR_SEARCHES
 from .errors import ParameterError
 from .gridsearch import GridPath, ScratchPool, as_cell, as_heuristic, as_occupied, run
 from .jps import NO_DIST
-from .jps import search as jps_search
+from .jps import TABLE_SEARCHES as JPS_SEARCHES
 from .jumptable import build_table
 from .landmarks import landmark_distances
 from .searchcore import pad_free
@@ -133,6 +133,11 @@ class GridSearch:
         return rows, cols
 
     @property
+    def landmarks(self) -> int:
+        """How many landmark distance fields sharpen :meth:`jps`'s heuristic."""
+        return self._landmarks
+
+    @property
     def nbytes(self) -> int:
         """Bytes held by the grid, its padded copy and the jump table (not the scratch)."""
         return int(
@@ -150,15 +155,15 @@ class GridSearch:
         heuristic : {"octile", "euclidean"}
             As in :func:`iapf.astar`.
         """
-        return self._query(astar_search, start, goal, (as_heuristic(heuristic),))
+        return self._query(ASTAR_SEARCHES[as_heuristic(heuristic)], start, goal, ())
 
     def jps(self, start: ArrayLike, goal: ArrayLike, *, heuristic: str = "octile") -> GridPath:
         """Jump Point Search on the jump table: the result of :func:`iapf.jps` on this grid.
 
         Same parameters as :meth:`astar`; ``expanded`` counts jump points.
         """
-        more = (as_heuristic(heuristic), self._table, self._dist, self._landmarks)
-        return self._query(jps_search, start, goal, more)
+        kernel = JPS_SEARCHES[as_heuristic(heuristic)]
+        return self._query(kernel, start, goal, (self._table, self._dist, self._landmarks))
 
     def _query(self, kernel: Any, start: ArrayLike, goal: ArrayLike, more: tuple) -> GridPath:
         shape = self._occupied.shape

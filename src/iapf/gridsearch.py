@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError
 from .heap import BUCKETS
-from .searchcore import MAX_GENERATION, SQRT2, pad_free
+from .searchcore import MAX_GENERATION, OVERFLOW, REACHED, SQRT2, pad_free
 from .status import Status
 
 __all__ = ["GridPath", "path_cost", "HEURISTICS", "SQRT2"]
@@ -33,8 +33,6 @@ __all__ = ["GridPath", "path_cost", "HEURISTICS", "SQRT2"]
 HEURISTICS = ("euclidean", "octile")
 MAX_CELLS = 2**31 - 2**20  # node indices are int32; the padded grid must stay below this
 
-# what a kernel returns as its first value
-REACHED, NO_PATH, INVALID_START, INVALID_GOAL, OVERFLOW = 0, 1, 2, 3, -1
 STATUSES = (Status.REACHED, Status.NO_PATH, Status.INVALID_START, Status.INVALID_GOAL)
 EMPTY_CELLS = np.empty((0, 2), dtype=np.int64)
 EMPTY_CELLS.flags.writeable = False
@@ -205,7 +203,8 @@ def run(
 ) -> GridPath:
     """Run a compiled search on ``scratch`` and build its result.
 
-    ``kernel(free, cols, start, goal, *more, rec, gen, ent, nodes, heads)`` returns
+    ``kernel(free, cols, start, goal, *more, rec, gen, ent, nodes, heads)`` (one of the
+    ``search_*`` functions of :mod:`iapf.astar` and :mod:`iapf.jps`) returns
     ``(code, expanded, cells, cost)``; when its heap ran out of room (``OVERFLOW``, rare:
     the heap holds as many live entries as the grid has cells), it runs again with twice
     the room.

@@ -17,7 +17,6 @@ The same search runs on precomputed jump distances (:mod:`iapf.jumptable`, which
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import numba
@@ -25,11 +24,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .gridsearch import (
-    INVALID_GOAL,
-    INVALID_START,
-    NO_PATH,
-    OVERFLOW,
-    REACHED,
     SHARED_POOL,
     GridPath,
     as_cell,
@@ -44,16 +38,19 @@ from .nrtfree import refcount_free
 from .searchcore import (
     LOW,
     MARK,
+    REACHED,
+    canonical_moves,
+    endpoints,
     f_key,
     g_less,
     g_of,
     g_step,
     g_value,
     h_value,
+    outcome,
     row_of,
     set_node,
     set_word,
-    trace,
     word_of,
 )
 
@@ -113,49 +110,16 @@ def _scan(free: NDArray[np.bool_], node: int, k: int, goal: int, cols: int) -> t
     return jp, abs(jp - node) // abs(v + h)
 
 
-@refcount_free
-def _move(sr: int, sc: int) -> int:
-    """The index (order of ``DR``/``DC``) of the move by ``sr`` rows and ``sc`` columns."""
-    if sr == 0:
-        return 2 if sc < 0 else 3
-    if sc == 0:
-        return 0 if sr < 0 else 1
-    return 4 + 2 * (sr > 0) + (sc > 0)
-
-
-@refcount_free
-def _successors(free: NDArray[np.bool_], node: int, cols: int, sr: int, sc: int) -> int:
-    """The moves worth scanning from a node entered along (sr, sc), as a bit mask.
-
-    Diagonal arrival: the diagonal and its two straight parts. Straight arrival: ahead,
-    and towards a side only where that side is *forced* -- its cell is free but the one
-    behind it blocked (the end of a wall we just passed): the side and the diagonal
-    forward to it. Where the cell behind is free, the path round that side through the
-    cell behind is as short, so it is left to the scans from behind.
-    """
-    if sr != 0 and sc != 0:
-        return (1 << _move(sr, 0)) | (1 << _move(0, sc)) | (1 << _move(sr, sc))
-    back = -(sr * cols + sc)  # one cell back along the arrival
-    moves = 1 << _move(sr, sc)
-    for side in (-1, 1):
-        offset = side if sr != 0 else side * cols
-        if free[node + offset] and not free[node + offset + back]:
-            if sr != 0:
-                moves |= (1 << _move(0, side)) | (1 << _move(sr, side))
-            else:
-                moves |= (1 << _move(side, 0)) | (1 << _move(side, sc))
-    return moves
-
-
-def kernel(octile: bool, landmarks: bool) -> Callable[..., int]:
-    """The compiled JPS for one heuristic, with or without landmark bounds.
+def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
+    """The compiled JPS for one heuristic, with or without landmarks and jump table.
 
     ``(free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads) ->
     expanded`` over the padded flat free mask; parents link jump points. The scans are
-    walked when ``table`` is empty, else looked up in it (:mod:`iapf.jumptable`). With
+    looked up in ``table`` when ``tabled`` (:mod:`iapf.jumptable`), else walked. With
     ``landmarks``, h is the larger of the heuristic and the ``count`` landmark bounds of
     ``dist`` (:mod:`iapf.landmarks`). Returns -1 when the heap ran out of room. Node
-    records, costs and keys: :mod:`iapf.searchcore`.
+    records, costs and keys: :mod:`iapf.searchcore`. The three choices are constants in
+    the compiled code, so they cost no branch.
     """
 
     @refcount_free
@@ -187,11 +151,11 @@ def kernel(octile: bool, landmarks: bool) -> Callable[..., int]:
                 p = word & LOW
                 pr = row_of(p, inv)
                 pc = p - pr * cols
-                todo = _successors(free, node, cols, (r > pr) - (r < pr), (c > pc) - (c < pc))
+                todo = canonical_moves(free, node, cols, (r > pr) - (r < pr), (c > pc) - (c < pc))
             while todo:
                 k = lowest_set_bit(np.uint64(todo))
                 todo &= todo - 1
-                if table.size > 0:
+                if tabled:
                     jp, steps = table_jump(table, node, r, c, k, gr, gc, cols)
                 else:
                     jp, steps = _scan(free, node, k, goal, cols)
@@ -218,40 +182,82 @@ def kernel(octile: bool, landmarks: bool) -> Callable[..., int]:
     return jps_kernel
 
 
-_KERNELS = ((kernel(False, False), kernel(False, True)), (kernel(True, False), kernel(True, True)))
-_euclidean, _euclidean_alt = _KERNELS[0]
-_octile, _octile_alt = _KERNELS[1]
+_scan_octile = kernel(True, False, False)
+_scan_euclidean = kernel(False, False, False)
+_table_octile = kernel(True, False, True)
+_table_octile_alt = kernel(True, True, True)
+_table_euclidean = kernel(False, False, True)
+_table_euclidean_alt = kernel(False, True, True)
+
+# one entry point per variant, so that a program compiles only the kernels it uses
 
 
 @numba.njit(cache=True, nogil=True)
-def search(free, cols, start, goal, octile, table, dist, count, rec, gen, ent, nodes, heads):
-    """JPS from ``start`` to ``goal``: ``(code, expanded, cells, cost)`` as astar.search.
+def search_octile(free, cols, start, goal, rec, gen, ent, nodes, heads):
+    """JPS (octile), scanning: ``(code, expanded, cells, cost)`` as in :mod:`iapf.astar`."""
+    code = endpoints(free, start, goal)
+    expanded = 0
+    if code == REACHED:
+        args = (free, cols, start, goal, NO_TABLE, NO_DIST, 0, rec, gen, ent, nodes, heads)
+        expanded = _scan_octile(*args)
+    return outcome(code, expanded, rec, gen, start, goal, cols)
 
-    ``table`` (jump distances) and ``dist`` (landmark distances, ``count`` a cell) may be
-    empty.
-    """
-    none = np.empty((0, 2), dtype=np.int64)
-    if not free[start]:
-        return INVALID_START, 0, none, math.inf
-    if not free[goal]:
-        return INVALID_GOAL, 0, none, math.inf
-    args = (free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads)
-    if count > 0:
-        # the landmark bounds cost a look-up per push: worth it only where they beat the
-        # heuristic, as round walls (rooms); on open maps the heuristic is close already
-        dr, dc = abs(start // cols - goal // cols), abs(start % cols - goal % cols)
-        if alt_bound(dist, count, start, goal) <= ALT_GAIN * h_value(dr, dc, octile):
-            count = 0
-    if octile:
-        expanded = _octile_alt(*args) if count > 0 else _octile(*args)
-    else:
-        expanded = _euclidean_alt(*args) if count > 0 else _euclidean(*args)
-    if expanded < 0:
-        return OVERFLOW, 0, none, math.inf
-    if rec[2 * goal + 1] < (gen + 1) << 32:
-        return NO_PATH, expanded, none, math.inf
-    cells, cost = trace(rec, start, goal, cols)
-    return REACHED, expanded, cells, cost
+
+@numba.njit(cache=True, nogil=True)
+def search_euclidean(free, cols, start, goal, rec, gen, ent, nodes, heads):
+    """JPS (Euclidean), scanning: as :func:`search_octile`."""
+    code = endpoints(free, start, goal)
+    expanded = 0
+    if code == REACHED:
+        args = (free, cols, start, goal, NO_TABLE, NO_DIST, 0, rec, gen, ent, nodes, heads)
+        expanded = _scan_euclidean(*args)
+    return outcome(code, expanded, rec, gen, start, goal, cols)
+
+
+@numba.njit(cache=True, nogil=True)
+def _use_landmarks(dist, count, start, goal, cols, octile) -> bool:
+    """Whether the landmark bounds pay: they cost a look-up per push, and beat the
+    heuristic only round walls (rooms); on open maps the heuristic is close already."""
+    if count == 0:
+        return False
+    dr, dc = abs(start // cols - goal // cols), abs(start % cols - goal % cols)
+    return alt_bound(dist, count, start, goal) > ALT_GAIN * h_value(dr, dc, octile)
+
+
+@numba.njit(cache=True, nogil=True)
+def search_table_octile(
+    free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads
+):
+    """JPS (octile) on a jump table and landmark distances: as :func:`search_octile`."""
+    code = endpoints(free, start, goal)
+    expanded = 0
+    if code == REACHED:
+        args = (free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads)
+        if _use_landmarks(dist, count, start, goal, cols, True):
+            expanded = _table_octile_alt(*args)
+        else:
+            expanded = _table_octile(*args)
+    return outcome(code, expanded, rec, gen, start, goal, cols)
+
+
+@numba.njit(cache=True, nogil=True)
+def search_table_euclidean(
+    free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads
+):
+    """JPS (Euclidean) on a jump table and landmark distances: as :func:`search_octile`."""
+    code = endpoints(free, start, goal)
+    expanded = 0
+    if code == REACHED:
+        args = (free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads)
+        if _use_landmarks(dist, count, start, goal, cols, False):
+            expanded = _table_euclidean_alt(*args)
+        else:
+            expanded = _table_euclidean(*args)
+    return outcome(code, expanded, rec, gen, start, goal, cols)
+
+
+SEARCHES = {True: search_octile, False: search_euclidean}  # by octile
+TABLE_SEARCHES = {True: search_table_octile, False: search_table_euclidean}
 
 
 def jps(
@@ -286,6 +292,6 @@ def jps(
         free = scratch.padded_free(occ)
         flat_s = (s[0] + 1) * cols + s[1] + 1
         flat_g = (g[0] + 1) * cols + g[1] + 1
-        return run(search, free, cols, flat_s, flat_g, scratch, octile, NO_TABLE, NO_DIST, 0)
+        return run(SEARCHES[octile], free, cols, flat_s, flat_g, scratch)
     finally:
         SHARED_POOL.give(scratch)

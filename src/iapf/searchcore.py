@@ -34,6 +34,7 @@ from .heap import radix_key
 from .nrtfree import refcount_free
 
 __all__ = [
+    "canonical_moves",
     "f_key",
     "float_of",
     "g_less",
@@ -49,6 +50,8 @@ __all__ = [
 
 SQRT2 = math.sqrt(2.0)
 LOW = np.int64(0xFFFFFFFF)
+# what a search returns as its first value
+REACHED, NO_PATH, INVALID_START, INVALID_GOAL, OVERFLOW = 0, 1, 2, 3, -1
 MARK = 1 << 32  # one generation, in a record's second word
 MAX_GENERATION = 2**31 - 4  # marks stay positive int64 halves
 
@@ -75,6 +78,44 @@ def set_node(rec: NDArray[np.int64], n: int, g: int, word: int) -> None:
     """Node ``n`` reached with cost ``g`` (bits) and mark and parent ``word``."""
     rec[np.uint64(2 * n)] = g
     rec[np.uint64(2 * n + 1)] = word
+
+
+@refcount_free
+def move_index(sr: int, sc: int) -> int:
+    """The index (order of ``DR``/``DC``) of the move by ``sr`` rows and ``sc`` columns."""
+    if sr == 0:
+        return 2 if sc < 0 else 3
+    if sc == 0:
+        return 0 if sr < 0 else 1
+    return 4 + 2 * (sr > 0) + (sc > 0)
+
+
+@refcount_free
+def canonical_moves(free: NDArray[np.bool_], node: int, cols: int, sr: int, sc: int) -> int:
+    """The canonical moves from a node entered along (sr, sc), as a bit mask.
+
+    An optimal path can always be ordered so that it follows these (Harabor and Grastien's
+    pruning rules without corner cutting); JPS scans along them, and A* with the octile
+    heuristic relaxes only them.
+
+    Diagonal arrival: the diagonal and its two straight parts. Straight arrival: ahead,
+    and towards a side only where that side is *forced* -- its cell is free but the one
+    behind it blocked (the end of a wall we just passed): the side and the diagonal
+    forward to it. Where the cell behind is free, the path round that side through the
+    cell behind is as short, so it is left to the scans from behind.
+    """
+    if sr != 0 and sc != 0:
+        return (1 << move_index(sr, 0)) | (1 << move_index(0, sc)) | (1 << move_index(sr, sc))
+    back = -(sr * cols + sc)  # one cell back along the arrival
+    moves = 1 << move_index(sr, sc)
+    for side in (-1, 1):
+        offset = side if sr != 0 else side * cols
+        if free[node + offset] and not free[node + offset + back]:
+            if sr != 0:
+                moves |= (1 << move_index(0, side)) | (1 << move_index(sr, side))
+            else:
+                moves |= (1 << move_index(side, 0)) | (1 << move_index(side, sc))
+    return moves
 
 
 @intrinsic
@@ -157,6 +198,33 @@ def f_key(g: int, dr: int, dc: int, octile: bool) -> int:
         lo = min(dr, dc)
         return radix_key(pair_value(g + ((max(dr, dc) - lo) << 32) + lo))
     return radix_key(float_of(g) + math.sqrt(dr * dr + dc * dc))  # type: ignore[call-arg]
+
+
+@numba.njit(cache=True, nogil=True)
+def endpoints(free: NDArray[np.bool_], start: int, goal: int) -> int:
+    """``REACHED`` when start and goal are free, else the code saying which is blocked."""
+    if not free[start]:
+        return INVALID_START
+    if not free[goal]:
+        return INVALID_GOAL
+    return REACHED
+
+
+@numba.njit(cache=True, nogil=True)
+def outcome(code: int, expanded: int, rec, gen: int, start: int, goal: int, cols: int):
+    """A search's answer ``(code, expanded, cells, cost)`` from its kernel's expansions.
+
+    ``code`` is that of :func:`endpoints`; ``expanded`` -1 means that the heap overflowed.
+    """
+    none = np.empty((0, 2), dtype=np.int64)
+    if code != REACHED:
+        return code, 0, none, math.inf
+    if expanded < 0:
+        return OVERFLOW, 0, none, math.inf
+    if rec[2 * goal + 1] < (gen + 1) << 32:
+        return NO_PATH, expanded, none, math.inf
+    cells, cost = trace(rec, start, goal, cols)
+    return REACHED, expanded, cells, cost
 
 
 @numba.njit(cache=True, nogil=True)
