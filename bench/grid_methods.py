@@ -1,4 +1,4 @@
-"""The planners under test, each behind one small adapter.
+"""The planners under test, each behind one small adapter, called with default arguments.
 
 An adapter has three parts, so that the benchmark times only what a user pays per query:
 ``prepare(occupied)`` builds whatever the planner needs once per map (timed separately, as
@@ -11,8 +11,6 @@ skipped, not as an error.
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -60,38 +58,61 @@ def _cells(path: Any) -> Cells:
 
 
 # --- iapf --------------------------------------------------------------------------------
+# every iapf method is called with its default arguments, as a user calls it
 
 
-def _iapf_astar(heuristic: str) -> Method:
+def _iapf_astar() -> Method:
     import iapf
 
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(iapf.astar(occ, s, g, heuristic=heuristic).cells)
+        return _cells(iapf.astar(occ, s, g).cells)
 
-    return Method(f"iapf A* {heuristic}", "iapf", "optimal, no corner cutting", False, _same, solve)
+    note = "iapf.astar(grid, s, g): defaults (octile heuristic); optimal, no corner cutting"
+    return Method("iapf.astar", "iapf", note, False, _same, solve)
 
 
-def jps_function() -> Callable[..., Any] | None:
-    """``iapf.jps`` as a function, or None while the package has none."""
+def _iapf_astar_euclidean() -> Method:
     import iapf
 
-    found = getattr(iapf, "jps", None)
-    if found is None and importlib.util.find_spec("iapf.jps") is not None:
-        found = importlib.import_module("iapf.jps")
-    if found is not None and not callable(found):  # the module, not the function
-        found = getattr(found, "jps", None)
-    return found if callable(found) else None
+    def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
+        return _cells(iapf.astar(occ, s, g, heuristic="euclidean").cells)
+
+    note = "iapf.astar(..., heuristic='euclidean'): the paper's heuristic, the planner's default"
+    return Method("iapf.astar euclidean", "iapf", note, False, _same, solve)
 
 
-def _iapf_jps() -> Method | str:
-    jps = jps_function()
-    if jps is None:
-        return "iapf JPS: skipped, iapf has no `jps` yet"
+def _iapf_jps() -> Method:
+    import iapf
 
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(jps(occ, s, g).cells)
+        return _cells(iapf.jps(occ, s, g).cells)
 
-    return Method("iapf JPS", "iapf", "optimal, no corner cutting", False, _same, solve)
+    note = "iapf.jps(grid, s, g): Jump Point Search, defaults; optimal, no corner cutting"
+    return Method("iapf.jps", "iapf", note, False, _same, solve)
+
+
+def _grid_search(kind: str) -> Method:
+    import iapf
+
+    def prepare(occ: NDArray[np.bool_]) -> Any:
+        return iapf.GridSearch(occ)
+
+    if kind == "astar":
+
+        def solve(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Cells:
+            return _cells(gs.astar(s, g).cells)
+
+        note = "GridSearch(grid).astar(s, g): A* on a grid built once (build = setup)"
+    else:
+
+        def solve(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Cells:
+            return _cells(gs.jps(s, g).cells)
+
+        note = (
+            "GridSearch(grid).jps(s, g): JPS on precomputed jump distances (JPS+) with "
+            "landmark bounds (ALT), built once (build = setup)"
+        )
+    return Method(f"GridSearch.{kind}", "iapf", note, False, prepare, solve)
 
 
 def _same(occ: NDArray[np.bool_]) -> NDArray[np.bool_]:
@@ -217,9 +238,11 @@ def _motion_planning() -> Method:
 
 
 FACTORIES: dict[str, Callable[[], Method | str]] = {
-    "iapf A* octile": lambda: _iapf_astar("octile"),
-    "iapf A* euclidean": lambda: _iapf_astar("euclidean"),
-    "iapf JPS": _iapf_jps,
+    "iapf.astar": _iapf_astar,
+    "iapf.astar euclidean": _iapf_astar_euclidean,
+    "iapf.jps": _iapf_jps,
+    "GridSearch.astar": lambda: _grid_search("astar"),
+    "GridSearch.jps": lambda: _grid_search("jps"),
     "pyastar2d": _pyastar2d,
     "pathfinding": _pathfinding,
     "networkx": _networkx,

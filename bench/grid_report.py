@@ -16,11 +16,14 @@ from grid_scoring import growth_exponent
 
 Record = dict[str, Any]
 REFERENCE = "pyastar2d"
-ASTARS = ("iapf A* octile", "iapf A* euclidean")
-JPS = "iapf JPS"
-GROWTH_METHODS = (*ASTARS, JPS, REFERENCE)
-ASTAR_TARGET = 1.0  # iapf A* median / pyastar2d median at most this
-JPS_TARGET = 1.0 / 3.0  # iapf JPS at least 3x faster than pyastar2d
+TARGETS = (  # method, largest median time as a multiple of pyastar2d's, in words
+    ("iapf.astar", 1.0, "≤ 1.0×"),
+    ("iapf.jps", 1.0 / 3.0, "≤ 0.333×"),
+    ("GridSearch.jps", 0.1, "≤ 0.1×"),
+)
+ALSO = ("GridSearch.astar", "iapf.astar euclidean")  # reported beside the targets
+GROWTH_METHODS = ("iapf.astar", "iapf.jps", "GridSearch.jps", REFERENCE)
+ADJACENT_TARGET_US = 10.0  # a GridSearch query to a neighbour cell
 
 
 def markdown_table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
@@ -124,18 +127,18 @@ def map_table(run: dict[str, Any], map_info: dict[str, Any]) -> str:
         "excess % max",
     ]
     shape = "×".join(str(n) for n in map_info["shape"])
-    title = f"### {name} ({shape}, {map_info['free_cells']:,} free cells)"
+    title = f"#### {name} ({shape}, {map_info['free_cells']:,} free cells)"
     notes = [f"- {n}" for n in map_info["notes"]]
     return "\n".join([title, "", markdown_table(headers, rows), "", *notes])
 
 
 def target_maps(run: dict[str, Any]) -> list[str]:
-    """The maps the targets are stated on: indoor 1024² and every 512² MovingAI map."""
+    """The maps the targets are stated on: the 1024² indoor floor and every MovingAI map."""
     out = []
     for m in run["maps"]:
         if m["kind"] == "indoor" and tuple(m["shape"]) == (1024, 1024):
             out.append(m["name"])
-        elif m["kind"] == "movingai" and tuple(m["shape"]) == (512, 512):
+        elif m["kind"] == "movingai":
             out.append(m["name"])
     return out
 
@@ -144,20 +147,15 @@ def target_table(run: dict[str, Any]) -> str:
     """Each target on each of its maps: our median, pyastar2d's, the ratio, met or not."""
     records = run["records"]
     rows = []
-    for method, bound, goal in [
-        (ASTARS[0], ASTAR_TARGET, "≤ 1.0×"),
-        (ASTARS[1], ASTAR_TARGET, "≤ 1.0×"),
-        (JPS, JPS_TARGET, "≤ 0.333× (3× faster)"),
-    ]:
+    for method, bound, goal in [*TARGETS, *((m, math.nan, "–") for m in ALSO)]:
         for name in target_maps(run):
             mine = _by(records, name, method)
             ref = _by(records, name, REFERENCE)
             if not mine or not ref:
-                rows.append([method, name, "–", _fmt(_median_ms(ref)), "–", goal, "not run"])
                 continue
             ratio = _ratio(records, name, method)
             optimal = f"{sum(r['match'] for r in mine)}/{len(mine)}"
-            met = "yes" if ratio <= bound else "no"
+            met = "–" if math.isnan(bound) else ("yes" if ratio <= bound else "**no**")
             rows.append(
                 [
                     method,
@@ -166,12 +164,66 @@ def target_table(run: dict[str, Any]) -> str:
                     _fmt(_median_ms(ref)),
                     _fmt(ratio) + "×",
                     goal,
-                    f"{met} (optimal {optimal})",
+                    met,
+                    optimal,
                 ]
             )
     if not rows:
-        return "No target map (indoor 1024², MovingAI 512²) in this run."
-    headers = ["method", "map", "median ms", "pyastar2d ms", "ratio", "target", "met"]
+        return "No target map (indoor 1024², MovingAI) in this run."
+    headers = ["method", "map", "median ms", "pyastar2d ms", "ratio", "target", "met", "optimal"]
+    return markdown_table(headers, rows)
+
+
+def adjacent_table(run: dict[str, Any]) -> str:
+    """The fixed cost: a query from a free cell to a free neighbour, per method, µs."""
+    methods = [x["name"] for x in run["methods"]]
+    maps = [m for m in run["maps"] if m.get("adjacent_us")]
+    shown = [x for x in methods if any(x in m["adjacent_us"] for m in maps)]
+    if not maps or not shown:
+        return "No adjacent-cell queries in this run."
+    rows = [
+        [m["name"], *(_fmt(m["adjacent_us"][x]) if x in m["adjacent_us"] else "–" for x in shown)]
+        for m in maps
+    ]
+    return markdown_table(["map", *[f"{x} µs" for x in shown]], rows)
+
+
+def grid_search_table(run: dict[str, Any]) -> str:
+    """GridSearch per map: build, memory, adjacent queries, median queries and ratios."""
+    records = run["records"]
+    rows = []
+    for m in run["maps"]:
+        gs = m.get("grid_search")
+        if not gs:
+            continue
+        adj = m.get("adjacent_us", {})
+        row = [
+            m["name"],
+            _fmt(gs["build_s"]),
+            _fmt(gs["nbytes"] / 2**20),
+            str(gs["landmarks"]),
+        ]
+        for method in ("GridSearch.astar", "GridSearch.jps"):
+            met = adj.get(method, math.nan) <= ADJACENT_TARGET_US
+            row.append(_fmt(adj.get(method, math.nan)) + ("" if met else " (**over 10**)"))
+        for method in ("GridSearch.astar", "GridSearch.jps"):
+            row.append(_fmt(_median_ms(_by(records, m["name"], method))))
+            row.append(_fmt(_ratio(records, m["name"], method)) + "×")
+        rows.append(row)
+    if not rows:
+        return "GridSearch did not run."
+    headers = [
+        "map",
+        "build s",
+        "MiB",
+        "landmarks",
+        "astar adjacent µs",
+        "jps adjacent µs",
+        "astar median ms",
+        "astar × pyastar2d",
+        "jps median ms",
+        "jps × pyastar2d",
+    ]
     return markdown_table(headers, rows)
 
 
@@ -238,14 +290,16 @@ def growth_table(run: dict[str, Any]) -> str:
     return "\n".join([markdown_table(headers, body), "", *words, caveat])
 
 
-def growth_plot(run: dict[str, Any], path: Path) -> None:
-    """Median time (bars: p10–p90) against cells on log-log axes."""
+def growth_plot(run: dict[str, Any], path: Path) -> bool:
+    """Median time (bars: p10–p90) against cells on log-log axes; False with < 2 floors."""
+    rows, exponents = growth_rows(run)
+    if len(rows) < 2:
+        return False
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows, exponents = growth_rows(run)
     fig, ax = plt.subplots(figsize=(7, 5), layout="constrained")
     for method in GROWTH_METHODS:
         pts = [(r["cells"], *r[method]) for r in rows if method in r]
@@ -274,15 +328,18 @@ def growth_plot(run: dict[str, Any], path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
     plt.close(fig)
+    return True
 
 
 def report(run: dict[str, Any]) -> str:
-    """The whole text report: machine, command, every map, targets, growth."""
+    """The whole text report: machine, command, targets, GridSearch, fixed cost, maps."""
     m = run["machine"]
+    load = run.get("load_average") or {}
     head = [
         "## Grid search benchmark",
         "",
         f"- machine: {m['cpu']}, {m['cores']} cores, {m['memory_gb']} GB, {m['platform']}",
+        f"- load average (1, 5, 15 min) at start {load.get('start')}, at end {load.get('end')}",
         f"- python {m['python']}; " + ", ".join(f"{k} {v}" for k, v in m["packages"].items() if v),
         f"- command: `{run['command']}`",
         f"- iapf at {m['git']}",
@@ -292,19 +349,25 @@ def report(run: dict[str, Any]) -> str:
         *[f"- {x['name']}: {x['note']}" for x in run["methods"]],
         *[f"- {n}" for n in run["notes"]],
         "",
-    ]
-    maps = [map_table(run, mi) + "\n" for mi in run["maps"]]
-    tail = [
-        "### Targets",
+        "### Targets (medians over each map's queries, ratios to pyastar2d in this run)",
         "",
         target_table(run),
         "",
         "pyastar2d charges 1 per diagonal step and cuts corners, so it solves an easier "
-        "problem than the optimal no-corner-cutting paths iapf returns; its costs above are "
+        "problem than the optimal no-corner-cutting paths iapf returns; its costs are "
         "re-scored with sqrt(2) diagonals.",
         "",
-        "### Growth (indoor floors)",
+        "### GridSearch: build once, query many times",
         "",
-        growth_table(run),
+        grid_search_table(run),
+        "",
+        "### Fixed cost: a query to a neighbour cell (median µs)",
+        "",
+        adjacent_table(run),
+        "",
     ]
+    maps = [map_table(run, mi) + "\n" for mi in run["maps"]]
+    tail = []
+    if len(growth_rows(run)[0]) >= 2:
+        tail = ["### Growth (indoor floors)", "", growth_table(run)]
     return "\n".join(head + maps + tail)

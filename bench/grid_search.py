@@ -1,29 +1,37 @@
-"""Grid path search: iapf against its Python peers, on the same maps and the same queries.
+"""Grid path search: iapf against its peers, every method in one process, as users call them.
 
 Three stages, as in OMPL's benchmarking: **run** every method on every query of every map
 and re-score each returned path here (cost, validity, corner cuts, against an independent
 optimal cost); **store** every per-query record with the machine in one JSON file;
-**summarise** the JSON into tables (printed) and a growth plot.
+**summarise** the JSON into tables (printed) and, with several floor sizes, a growth plot.
 
-Maps: seeded indoor floors (:func:`iapf.scenarios.gridfloor.indoor_grid`, seed 0) at 128²,
-512², 1024² and 2048², with pairs from :func:`~iapf.scenarios.gridfloor.query_pairs`; and
-the MovingAI maps of ``--movingai DIR``, with pairs taken from evenly spaced lines of each
-``.scen`` file so that short and long problems both occur.
+Maps: a seeded indoor floor (:func:`iapf.scenarios.gridfloor.indoor_grid`, seed 0) of
+1024² (``--sizes`` for more), with pairs from :func:`~iapf.scenarios.gridfloor.query_pairs`;
+and the MovingAI maps of ``--movingai DIR``, with pairs taken from evenly spaced lines of
+each ``.scen`` file so that short and long problems both occur.
 
-Isolation: each method runs in a child process of its own (``--in-process`` to run all in
-one), so that no method inherits another's memory and caches.
+One process, default arguments: every method runs in this process, beside the others, with
+the arguments a user would give it (``iapf.astar(grid, s, g)``), and the pure-Python peers
+build and drop their multi-gigabyte graphs in the same process, as in a user's busy one.
+The machine's speed drifts between and within runs (other work shares its cores), so the
+methods take turns query by query and repetition by repetition, and every ratio to
+pyastar2d compares times of the same queries taken in the same minutes.
 
-Timing: each method first answers one query untimed (numba compiles, caches fill); then
-each query is timed once with ``time.perf_counter``, and a query that took under 1 ms is
-run 4 more times and its median taken. Setup (building a graph or a grid object, once per
-map) is timed separately. Pure-Python peers are capped: on maps over 256² cells they get
-the first ``--slow-pairs`` queries, and on any map they stop once ``--slow-limit`` seconds
-have been spent; the tables say how many queries each method ran.
+Timing: each method first answers one query untimed (numba loads its kernels, caches
+fill); then, for each query, ``--repeats`` rounds in which every fast method answers once
+(in an order that rotates from query to query), each run timed with ``time.perf_counter``
+with the garbage collector paused; a method's time for the query is the median of its
+runs. Pure-Python peers answer each query once, on maps over 256² only the first
+``--slow-pairs`` queries, and stop once ``--slow-limit`` seconds are spent on a map.
+Setup (a graph, a grid object, ``GridSearch``'s build) is timed apart, once per map.
+
+Fixed cost: ``--adjacent`` queries per map from a free cell to a free neighbour, every fast
+method in turn, each the median of ``--adjacent-runs`` runs.
 
 Usage::
 
-    python bench/grid_search.py                 # full run
-    python bench/grid_search.py --quick         # 128² and 512² indoor floors, 5 pairs
+    python bench/grid_search.py                 # full run (make bench)
+    python bench/grid_search.py --quick         # 128² and 256² floors, 5 pairs, fast methods
     python bench/grid_search.py --summarise bench/results/grid_search.json
 """
 
@@ -39,7 +47,6 @@ import shlex
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from importlib import metadata
@@ -58,11 +65,10 @@ from iapf.scenarios.gridfloor import indoor_grid, query_pairs
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"
-SIZES = (128, 512, 1024, 2048)
-QUICK_SIZES = (128, 512)
+SIZES = (1024,)
+QUICK_SIZES = (128, 256)
+QUICK_METHODS = ("iapf.astar", "iapf.jps", "GridSearch.astar", "GridSearch.jps", "pyastar2d")
 SMALL_MAP_CELLS = 256 * 256  # slow peers run every query only on maps up to this size
-REPEAT_BELOW_S = 1e-3
-REPEATS = 5
 PACKAGES = (
     "iapf",
     "numpy",
@@ -75,12 +81,8 @@ PACKAGES = (
     "python-motion-planning",
     "matplotlib",
 )
-TIMING = (
-    "one untimed warm-up query per method and map; then one perf_counter run per query "
-    "with the garbage collector paused, "
-    f"median of {REPEATS} runs when a query takes under {REPEAT_BELOW_S * 1e3:g} ms; "
-    "setup (grid/graph objects, once per map) timed apart"
-)
+
+Query = tuple[tuple[int, int], tuple[int, int]]
 
 
 @dataclass
@@ -90,7 +92,7 @@ class Map:
     name: str
     kind: str  # "indoor" or "movingai"
     occupied: NDArray[np.bool_]
-    queries: list[tuple[tuple[int, int], tuple[int, int]]]
+    queries: list[Query]
     file_optimal: list[float | None]
     file_tolerance: list[float | None]
     notes: list[str] = field(default_factory=list)
@@ -106,16 +108,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "(default: ../shared/data/movingai beside the repository)",
     )
     p.add_argument("--pairs", type=int, default=20, help="queries per map (default 20)")
+    p.add_argument("--repeats", type=int, default=5, help="timed runs per query (default 5)")
+    p.add_argument("--adjacent", type=int, default=20, help="adjacent-cell queries per map")
+    p.add_argument("--adjacent-runs", type=int, default=21, help="runs per adjacent query")
+    p.add_argument("--builds", type=int, default=3, help="GridSearch builds timed per map")
     p.add_argument("--seed", type=int, default=0, help="seed of floors and pairs (default 0)")
     p.add_argument(
-        "--sizes",
-        type=int,
-        nargs="+",
-        default=list(SIZES),
-        help="indoor floor sides (default 128 512 1024 2048)",
+        "--sizes", type=int, nargs="+", default=list(SIZES), help="indoor floor sides"
     )
     p.add_argument(
-        "--quick", action="store_true", help="smoke run: indoor 128² and 512² only, 5 pairs"
+        "--quick",
+        action="store_true",
+        help="smoke run: indoor 128² and 256², 5 pairs, no MovingAI, fast methods only",
     )
     p.add_argument(
         "--slow-pairs",
@@ -147,13 +151,6 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--out", type=Path, default=RESULTS / "grid_search.json")
     p.add_argument("--plot", type=Path, default=RESULTS / "growth.png")
     p.add_argument(
-        "--in-process",
-        action="store_true",
-        help="run every method in this one process (default: each method in a process of "
-        "its own, so that one method's memory and caches do not slow another)",
-    )
-    p.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
-    p.add_argument(
         "--summarise",
         type=Path,
         metavar="JSON",
@@ -163,8 +160,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     if args.quick:
         args.sizes = list(QUICK_SIZES)
         args.pairs = 5
-    if args.pairs < 1:
-        p.error(f"--pairs must be >= 1, got {args.pairs}")
+        args.repeats = 3
+        args.adjacent = 5
+        args.builds = 1
+        args.movingai = args.movingai or "-"
+        args.methods = args.methods or list(QUICK_METHODS)
+    for name in ("pairs", "repeats", "adjacent_runs", "builds"):
+        if getattr(args, name) < 1:
+            p.error(f"--{name.replace('_', '-')} must be >= 1, got {getattr(args, name)}")
     return args
 
 
@@ -208,20 +211,27 @@ def movingai_maps(folder: Path, pairs: int) -> tuple[list[Map], list[str]]:
     return out, []
 
 
+def adjacent_queries(occ: NDArray[np.bool_], count: int, seed: int) -> list[Query]:
+    """``count`` queries from a random free cell to a free orthogonal neighbour."""
+    rng = np.random.default_rng(seed)
+    rows, cols = occ.shape
+    free = np.argwhere(~occ)
+    out: list[Query] = []
+    for _ in range(50 * count):
+        if len(out) == count or len(free) == 0:
+            break
+        r, c = (int(v) for v in free[rng.integers(len(free))])
+        dr, dc = ((0, 1), (1, 0), (0, -1), (-1, 0))[rng.integers(4)]
+        if 0 <= r + dr < rows and 0 <= c + dc < cols and not occ[r + dr, c + dc]:
+            out.append(((r, c), (r + dr, c + dc)))
+    return out
+
+
 # --- run -----------------------------------------------------------------------------------
 
 
-def timed(method: Method, state: Any, s: tuple[int, int], g: tuple[int, int]) -> tuple:
-    """(cells, seconds, runs) for one query under the timing protocol."""
-    cells, elapsed = _once(method, state, s, g)
-    if elapsed >= REPEAT_BELOW_S:
-        return cells, elapsed, 1
-    times = [elapsed] + [_once(method, state, s, g)[1] for _ in range(REPEATS - 1)]
-    return cells, statistics.median(times), REPEATS
-
-
 def _once(method: Method, state: Any, s: tuple[int, int], g: tuple[int, int]) -> tuple:
-    # the collector is paused, as timeit does, so that no method pays for another's garbage
+    """(cells, seconds) of one run; the collector is paused, as timeit does."""
     if method.reset:
         method.reset(state)
     gc.disable()
@@ -237,19 +247,19 @@ def _once(method: Method, state: Any, s: tuple[int, int], g: tuple[int, int]) ->
 def references(m: Map) -> tuple[list[float], list[NDArray[np.int64]], list[str]]:
     """Optimal no-corner-cutting cost of each query (scipy Dijkstra), and iapf's paths.
 
-    iapf's A* (octile) runs first, untimed, which also compiles it; its cost bounds the
+    iapf's A* runs first, untimed, which also loads its kernels; its cost bounds the
     Dijkstra search. Any disagreement between Dijkstra, iapf and the .scen file is noted.
     """
     graph = move_graph(m.occupied)
     costs, paths, notes = [], [], []
     for i, (s, g) in enumerate(m.queries):
-        ours = iapf.astar(m.occupied, s, g, heuristic="octile")
+        ours = iapf.astar(m.occupied, s, g)
         bound = ours.cost if math.isfinite(ours.cost) else math.inf
         best = optimal_cost(graph, m.occupied.shape, s, g, bound=bound)
         if not math.isfinite(best) and math.isfinite(bound):
             best = optimal_cost(graph, m.occupied.shape, s, g)
         if not cost_matches(ours.cost, best):
-            notes.append(f"query {i}: iapf A* cost {ours.cost} but Dijkstra says {best}")
+            notes.append(f"query {i}: iapf.astar cost {ours.cost} but Dijkstra says {best}")
         file_opt, tol = m.file_optimal[i], m.file_tolerance[i]
         if file_opt is not None and not cost_matches(best, file_opt, tol):
             notes.append(f"query {i}: Dijkstra cost {best} but the .scen file says {file_opt}")
@@ -258,34 +268,81 @@ def references(m: Map) -> tuple[list[float], list[NDArray[np.int64]], list[str]]
     return costs, paths, notes
 
 
-def run_method(
-    method: Method, m: Map, optimal: list[float], warm: tuple, args: argparse.Namespace
-) -> tuple[list[dict[str, Any]], float, list[str]]:
-    """Every allowed query of ``m`` with ``method``: records, setup seconds, notes."""
-    t0 = time.perf_counter()
-    state = method.prepare(m.occupied)
-    setup = time.perf_counter() - t0
-    method.solve(state, *warm)  # warm-up, untimed
+def allowed_queries(method: Method, m: Map, args: argparse.Namespace) -> tuple[list[int], str]:
+    """Which queries a method answers on ``m``, and a note when it is capped."""
     indices = list(range(len(m.queries)))
-    notes = []
     if method.slow and m.occupied.size > SMALL_MAP_CELLS and len(indices) > args.slow_pairs:
-        indices = indices[: args.slow_pairs]
-        notes.append(
-            f"{method.name}: first {args.slow_pairs} queries only (--slow-pairs, maps over 256²)"
-        )
-    records, spent = [], 0.0
-    for i in indices:
-        if method.slow and spent > args.slow_limit:
-            notes.append(
-                f"{method.name}: stopped after {len(records)} queries, "
-                f"{spent:.0f} s > --slow-limit {args.slow_limit:g} s"
-            )
-            break
-        s, g = m.queries[i]
-        cells, seconds, runs = timed(method, state, s, g)
-        spent += seconds * runs
-        records.append(record(m, method, i, cells, seconds, runs, optimal[i]))
-    return records, setup, notes
+        note = f"{method.name}: first {args.slow_pairs} queries only (--slow-pairs, maps over 256²)"
+        return indices[: args.slow_pairs], note
+    return indices, ""
+
+
+def timed_queries(
+    m: Map, methods: list[Method], states: dict[str, Any], args: argparse.Namespace
+) -> tuple[dict[tuple[str, int], list[float]], dict[tuple[str, int], Any], list[str]]:
+    """Every method on every allowed query, taking turns; run times and paths per query."""
+    times: dict[tuple[str, int], list[float]] = {}
+    cells: dict[tuple[str, int], Any] = {}
+    spent = {x.name: 0.0 for x in methods}
+    allowed = {x.name: allowed_queries(x, m, args) for x in methods}
+    notes = sorted({note for _, note in allowed.values() if note})
+    stopped: set[str] = set()
+    for i, (s, g) in enumerate(m.queries):
+        shift = i % len(methods)
+        order = methods[shift:] + methods[:shift]  # nobody always runs first, or last
+        for rep in range(args.repeats):
+            for method in order:
+                if i not in allowed[method.name][0] or method.name in stopped:
+                    continue
+                if method.slow and rep > 0:
+                    continue  # pure Python: one run per query
+                if method.slow and spent[method.name] > args.slow_limit:
+                    stopped.add(method.name)
+                    done = len({q for (n, q) in times if n == method.name})
+                    notes.append(
+                        f"{method.name}: stopped after {done} queries, "
+                        f"{spent[method.name]:.0f} s > --slow-limit {args.slow_limit:g} s"
+                    )
+                    continue
+                path, seconds = _once(method, states[method.name], s, g)
+                spent[method.name] += seconds
+                times.setdefault((method.name, i), []).append(seconds)
+                cells[(method.name, i)] = path
+    return times, cells, notes
+
+
+def adjacent_times(
+    m: Map, methods: list[Method], states: dict[str, Any], args: argparse.Namespace
+) -> dict[str, float]:
+    """Median over adjacent-cell queries of each fast method's median run, microseconds."""
+    queries = adjacent_queries(m.occupied, args.adjacent, args.seed)
+    fast = [x for x in methods if not x.slow]
+    per: dict[str, list[float]] = {x.name: [] for x in fast}
+    for s, g in queries:
+        runs: dict[str, list[float]] = {x.name: [] for x in fast}
+        for _ in range(args.adjacent_runs):
+            for method in fast:
+                runs[method.name].append(_once(method, states[method.name], s, g)[1])
+        for name, r in runs.items():
+            per[name].append(statistics.median(r))
+    return {name: statistics.median(v) * 1e6 for name, v in per.items() if v}
+
+
+def build_times(m: Map, builds: int) -> dict[str, Any]:
+    """GridSearch's build time (median of ``builds``), its memory and landmark count."""
+    seconds = []
+    gs = None
+    for _ in range(builds):
+        t0 = time.perf_counter()
+        gs = iapf.GridSearch(m.occupied)
+        seconds.append(time.perf_counter() - t0)
+    assert gs is not None
+    return {
+        "build_s": statistics.median(seconds),
+        "build_runs_s": seconds,
+        "nbytes": gs.nbytes,
+        "landmarks": gs.landmarks,
+    }
 
 
 def record(
@@ -314,11 +371,11 @@ def record(
     }
 
 
-def warm_query(m: Map, path: NDArray[np.int64], slow: bool) -> tuple:
+def warm_query(m: Map, path: NDArray[np.int64], slow: bool) -> Query:
     """The first query; for a pure-Python peer, a short hop along its path instead."""
     s, g = m.queries[0]
     if slow and len(path) > 1:
-        return s, tuple(int(v) for v in path[min(10, len(path) - 1)])
+        return s, tuple(int(v) for v in path[min(10, len(path) - 1)])  # type: ignore[return-value]
     return s, g
 
 
@@ -326,8 +383,7 @@ def run_map(m: Map, methods: list[Method], args: argparse.Namespace) -> tuple[li
     log(f"{m.name} {m.occupied.shape}: references ...")
     optimal, paths, ref_notes = references(m)
     m.notes.extend(ref_notes)
-    records: list[dict[str, Any]] = []
-    setup_s: dict[str, float] = {}
+    here = []
     for method in methods:
         if method.name == "networkx" and m.occupied.size > args.graph_max_cells:
             m.notes.append(
@@ -335,14 +391,30 @@ def run_map(m: Map, methods: list[Method], args: argparse.Namespace) -> tuple[li
                 f"{args.graph_max_cells:,}"
             )
             continue
-        log(f"  {method.name} ...")
-        warm = warm_query(m, paths[0], method.slow)
-        recs, setup, notes = run_method(method, m, optimal, warm, args)
-        records += recs
-        setup_s[method.name] = setup
-        m.notes.extend(notes)
-        med = statistics.median(r["ms"] for r in recs) if recs else math.nan
-        log(f"    {len(recs)} queries, median {med:.3f} ms, setup {setup:.2f} s")
+        here.append(method)
+    states: dict[str, Any] = {}
+    setup_s: dict[str, float] = {}
+    for method in here:
+        t0 = time.perf_counter()
+        states[method.name] = method.prepare(m.occupied)
+        setup_s[method.name] = time.perf_counter() - t0
+        method.solve(states[method.name], *warm_query(m, paths[0], method.slow))  # untimed
+    log(f"  {len(m.queries)} queries x {len(here)} methods, taking turns ...")
+    times, cells, notes = timed_queries(m, here, states, args)
+    m.notes.extend(notes)
+    records = [
+        record(m, x, i, cells[(x.name, i)], statistics.median(t), len(t), optimal[i])
+        for x in here
+        for i in range(len(m.queries))
+        if (t := times.get((x.name, i)))
+    ]
+    log("  adjacent cells ...")
+    adjacent = adjacent_times(m, here, states, args)
+    del states  # the peers' graphs go now, in this process, as a user's would
+    build = build_times(m, args.builds) if any(x.name.startswith("GridSearch") for x in here) else None
+    for x in here:
+        med = [r["ms"] for r in records if r["method"] == x.name]
+        log(f"    {x.name}: {len(med)} queries, median {statistics.median(med):.3f} ms")
     info = {
         "name": m.name,
         "kind": m.kind,
@@ -352,6 +424,8 @@ def run_map(m: Map, methods: list[Method], args: argparse.Namespace) -> tuple[li
         "queries": len(m.queries),
         "pairs": [[list(s), list(g)] for s, g in m.queries],
         "setup_s": setup_s,
+        "adjacent_us": adjacent,
+        "grid_search": build,
         "notes": m.notes,
     }
     return records, info
@@ -400,6 +474,14 @@ def machine() -> dict[str, Any]:
     }
 
 
+def load_average() -> list[float] | None:
+    """The 1, 5 and 15 minute load averages (other work sharing the cores), if known."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
+
+
 def _clean(value: Any) -> Any:
     """JSON without Infinity/NaN: non-finite floats become null."""
     if isinstance(value, float) and not math.isfinite(value):
@@ -417,6 +499,17 @@ def log(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
+def timing_note(args: argparse.Namespace) -> str:
+    return (
+        "every method in this one process, default arguments; one untimed warm-up query "
+        f"per method and map; then per query {args.repeats} rounds in which each fast "
+        "method runs once, in an order rotating from query to query (its time: the median "
+        "of its runs), pure-Python peers once per query; perf_counter, garbage collector "
+        f"paused; adjacent-cell queries: {args.adjacent} per map, median of "
+        f"{args.adjacent_runs} runs each; setup (graphs, grid objects, GridSearch) timed apart"
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     if args.summarise:
@@ -425,11 +518,10 @@ def main(argv: list[str] | None = None) -> int:
         growth_plot(stored, args.plot)
         return 0
     started = time.perf_counter()
-    if not args.in_process and not args.child:
-        return isolated(args, argv if argv is not None else sys.argv[1:], started)
+    load_before = load_average()
     maps = indoor_maps(args.sizes, args.pairs, args.seed)
     notes: list[str] = []
-    if not args.quick:
+    if args.movingai != "-":
         folder = Path(args.movingai) if args.movingai else ROOT.parent / "shared/data/movingai"
         more, more_notes = movingai_maps(folder, args.pairs)
         maps += more
@@ -446,7 +538,8 @@ def main(argv: list[str] | None = None) -> int:
     run = {
         "command": shlex.join([Path(sys.executable).name, *sys.argv]),
         "machine": machine(),
-        "timing": TIMING,
+        "load_average": {"start": load_before, "end": load_average()},
+        "timing": timing_note(args),
         "wall_s": time.perf_counter() - started,
         "methods": [{"name": x.name, "package": x.package, "note": x.note} for x in methods],
         "notes": notes,
@@ -456,63 +549,11 @@ def main(argv: list[str] | None = None) -> int:
     run = _clean(run)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(run, indent=1) + "\n")
-    if args.child:
-        return 0
     print(report(run))
-    print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}; plot: {args.plot}")
-    growth_plot(run, args.plot)
+    print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}")
+    if growth_plot(run, args.plot):
+        print(f"plot: {args.plot}")
     return 0
-
-
-def isolated(args: argparse.Namespace, argv: list[str], started: float) -> int:
-    """Run each method in a child process of its own, then merge the stored records.
-
-    In one process, a pure-Python peer that builds a multi-gigabyte graph leaves the
-    allocator and the caches in a state that slowed the next map's compiled searches two
-    to three times (iapf A* on the 1024² floor: 43.7 ms after the peers, 15.6 ms alone);
-    a process per method gives every method the same clean start.
-    """
-    names = args.methods or list(FACTORIES)
-    keep = [a for a in _strip(argv, ("--methods", "--out", "--plot"))]
-    runs = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for name in names:
-            out = Path(tmp) / f"{len(runs)}.json"
-            cmd = [sys.executable, __file__, *keep, "--child", "--methods", name, "--out",
-                   str(out)]
-            subprocess.run(cmd, check=True)
-            runs.append(json.loads(out.read_text()))
-    first = runs[0]
-    run = {
-        **first,
-        "command": shlex.join([Path(sys.executable).name, Path(__file__).name, *argv]),
-        "timing": TIMING + "; each method in a process of its own",
-        "wall_s": time.perf_counter() - started,
-        "methods": [m for r in runs for m in r["methods"]],
-        "notes": sorted({n for r in runs for n in r["notes"]}),
-        "records": [x for r in runs for x in r["records"]],
-    }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(run, indent=1) + "\n")
-    print(report(run))
-    print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}; plot: {args.plot}")
-    growth_plot(run, args.plot)
-    return 0
-
-
-def _strip(argv: list[str], options: tuple[str, ...]) -> list[str]:
-    """``argv`` without the given options and their values."""
-    out: list[str] = []
-    skipping = False
-    for a in argv:
-        if a in options:
-            skipping = True
-            continue
-        if skipping and not a.startswith("--"):
-            continue
-        skipping = False
-        out.append(a)
-    return out
 
 
 if __name__ == "__main__":

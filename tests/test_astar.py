@@ -308,6 +308,66 @@ def test_heuristics_on_an_open_grid() -> None:
         assert astar(occ, (0, 0), (9, 6), heuristic=h).cost == 3 + 6 * SQRT2
 
 
+def test_default_heuristic_is_octile() -> None:
+    occ, m = parse(MAPS[1])
+    assert same_path(astar(occ, m["S"], m["G"]), astar(occ, m["S"], m["G"], heuristic="octile"))
+
+
+# Paths of the Euclidean A* feed the planner's targets: they must not change with the
+# search's internals. These maps have several shortest paths; the cells below are what the
+# Euclidean A* returned before the scratch buffers, the radix heap and the octile tie-
+# breaking were reworked (revision 58a928e), and what it must keep returning.
+EUCLIDEAN_PATHS = [
+    (
+        """
+        S.......
+        ...##...
+        ...##...
+        .......G
+        """,
+        [[0, 0], [1, 1], [2, 1], [3, 2], [3, 3], [3, 4], [3, 5], [3, 6], [3, 7]],
+        [[0, 0], [1, 1], [2, 2], [3, 2], [3, 3], [3, 4], [3, 5], [3, 6], [3, 7]],
+    ),
+    (
+        """
+        S.........
+        .##.......
+        .##..###..
+        .....###..
+        .........G
+        """,
+        [[0, 0], [0, 1], [0, 2], [0, 3], [1, 4], [1, 5], [1, 6], [1, 7], [1, 8], [2, 8],
+         [3, 9], [4, 9]],  # fmt: skip
+        [[0, 0], [0, 1], [0, 2], [0, 3], [1, 4], [1, 5], [1, 6], [1, 7], [1, 8], [2, 9],
+         [3, 9], [4, 9]],  # fmt: skip
+    ),
+    (
+        """
+        ..........
+        .S..#.....
+        ....#.....
+        ....#...G.
+        ..........
+        """,
+        [[1, 1], [1, 2], [0, 3], [0, 4], [0, 5], [1, 6], [2, 7], [3, 8]],
+        [[1, 1], [0, 2], [0, 3], [0, 4], [0, 5], [1, 6], [2, 7], [3, 8]],
+    ),
+]
+
+
+@pytest.mark.parametrize(("art", "euclidean", "octile"), EUCLIDEAN_PATHS)
+def test_euclidean_paths_are_those_of_earlier_versions(art, euclidean, octile) -> None:
+    occ, p = plan(art, "euclidean")
+    assert p.cells.tolist() == euclidean
+    # the octile search ties differently (a straight run along the plateau), same cost
+    _, q = plan(art, "octile")
+    assert q.cells.tolist() == octile and q.cost == p.cost
+
+
+def same_path(a: GridPath, b: GridPath) -> bool:
+    return a.status is b.status and a.cells.tolist() == b.cells.tolist() and a.cost == b.cost
+
+
 # --------------------------------------------------------------------------------------
 # turning_points and path_cost
 

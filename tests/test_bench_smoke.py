@@ -154,15 +154,46 @@ def test_doctests_of_the_bench_helpers():
 
 def test_script_runs_end_to_end_on_a_small_floor(tmp_path, capsys):
     out, plot = tmp_path / "run.json", tmp_path / "growth.png"
-    args = ["--sizes", "64", "96", "--pairs", "3", "--methods", "iapf A* octile"]
+    methods = ["iapf.astar", "iapf.jps", "GridSearch.astar", "GridSearch.jps"]
+    args = ["--sizes", "64", "96", "--pairs", "3", "--repeats", "2", "--methods", *methods]
+    args += ["--adjacent", "2", "--adjacent-runs", "3", "--builds", "1"]
     args += ["--movingai", str(tmp_path / "none"), "--out", str(out), "--plot", str(plot)]
     assert grid_search.main(args) == 0
     run = json.loads(out.read_text())
-    assert len(run["records"]) == 6
+    assert len(run["records"]) == 2 * 3 * len(methods)  # maps x queries x methods
     assert all(r["valid"] and r["match"] and r["corner_cuts"] == 0 for r in run["records"])
+    assert all(r["runs"] == 2 for r in run["records"])  # every fast method, every round
+    for m in run["maps"]:
+        assert set(m["adjacent_us"]) == set(methods)
+        assert m["grid_search"]["build_s"] > 0 and m["grid_search"]["nbytes"] > 0
+    assert run["load_average"]["start"] is not None
     assert plot.stat().st_size > 0
     text = capsys.readouterr().out
-    assert "### indoor-64 (64×64" in text and "MovingAI maps skipped" in text
+    assert "#### indoor-64 (64×64" in text and "MovingAI maps skipped" in text
+    assert "### GridSearch: build once, query many times" in text
+
+
+def test_methods_take_turns_and_slow_peers_are_capped(tmp_path):
+    occ = np.zeros((300, 300), dtype=bool)  # over 256²: the slow peer gets 2 queries
+    queries = [((0, 0), (i, 299)) for i in range(5)]
+    m = grid_search.Map("t", "indoor", occ, queries, [None] * 5, [None] * 5)
+    calls: list[str] = []
+
+    def method(name: str, slow: bool) -> grid_search.Method:
+        def solve(state, s, g):
+            calls.append(name)
+            return None
+
+        return grid_search.Method(name, "x", "", slow, lambda o: o, solve)
+
+    fast, slow = method("a", False), method("b", True)
+    args = grid_search.parse_args(["--repeats", "3", "--slow-pairs", "2"])
+    states = {"a": occ, "b": occ}
+    times, _, notes = grid_search.timed_queries(m, [fast, slow], states, args)
+    assert len(times[("a", 4)]) == 3 and len(times[("b", 1)]) == 1
+    assert ("b", 2) not in times
+    assert notes == ["b: first 2 queries only (--slow-pairs, maps over 256²)"]
+    assert calls[:6] == ["a", "b", "a", "a", "b", "a"]  # query 0: a first; query 1: b first
 
 
 def test_experiment_benchmark_runs_end_to_end(tmp_path):

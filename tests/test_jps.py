@@ -93,3 +93,44 @@ def test_jps_lengths_match_the_benchmark(map_name: str, scen_name: str) -> None:
         if abs(iapf.jps(grid.occupied, e.start, e.goal).cost - e.optimal) > e.tolerance()
     ]
     assert bad == []
+
+
+# With global_planner="jps" the planner's targets come from the Euclidean JPS: its paths
+# must not change with the search's internals. Several shortest paths exist here; the
+# Euclidean cells are those of revision 58a928e, before the rework of the kernels.
+@pytest.mark.parametrize(
+    ("art", "euclidean", "octile"),
+    [
+        (
+            """
+            #..##....
+            .........
+            S#.##....
+            ....#...G
+            ........#
+            """,
+            [[2, 0], [3, 0], [4, 1], [4, 2], [4, 3], [4, 4], [4, 5], [3, 6], [3, 7], [3, 8]],
+            [[2, 0], [1, 0], [1, 1], [1, 2], [1, 3], [1, 4], [1, 5], [2, 6], [3, 7], [3, 8]],
+        ),
+        (
+            """
+            .........
+            .........
+            S.#....#G
+            .........
+            ........#
+            """,
+            [[2, 0], [3, 1], [3, 2], [3, 3], [3, 4], [3, 5], [3, 6], [3, 7], [3, 8], [2, 8]],
+            [[2, 0], [1, 1], [1, 2], [1, 3], [1, 4], [1, 5], [1, 6], [1, 7], [1, 8], [2, 8]],
+        ),
+    ],
+)
+def test_euclidean_paths_are_those_of_earlier_versions(art, euclidean, octile) -> None:
+    occ, m = parse(art)
+    e = iapf.jps(occ, m["S"], m["G"], heuristic="euclidean")
+    o = iapf.jps(occ, m["S"], m["G"])
+    assert e.cells.tolist() == euclidean
+    assert o.cells.tolist() == octile and o.cost == e.cost
+    # the jump table of GridSearch (without landmarks) gives the same cells
+    gs = iapf.GridSearch(occ, landmarks=0)
+    assert gs.jps(m["S"], m["G"], heuristic="euclidean").cells.tolist() == euclidean

@@ -25,82 +25,100 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .heap import radix_key, radix_new, radix_pop, radix_push, radix_start
+from .astar import DC, DR, moves
+from .gridsearch import Scratch
+from .heap import radix_full, radix_key, radix_pop, radix_push, radix_start
 from .nrtfree import refcount_free
-from .searchcore import pair_value
+from .searchcore import (
+    LOW,
+    MARK,
+    canonical_moves,
+    g_of,
+    pair_value,
+    set_node,
+    set_word,
+    word_of,
+)
 
 __all__ = ["UNREACHED", "landmark_distances", "alt_bound"]
 
 UNREACHED = 1e300
-DR = (-1, 1, 0, 0, -1, -1, 1, 1)
-DC = (0, 0, -1, 1, -1, 1, -1, 1)
 
 
-@numba.njit(cache=True, nogil=True)
-def _dijkstra(free: NDArray[np.bool_], cols: int, source: int, out: NDArray[np.float64]) -> None:
-    """Exact distances from ``source`` to every cell, into ``out`` (UNREACHED elsewhere)."""
-    n = free.size
-    cost = np.full(n, -1, dtype=np.int64)  # packed (straight, diagonal) pairs; -1: not reached
-    done = np.zeros(n, dtype=np.bool_)
-    ent, nodes, heads = radix_new(n + 64)
-    cost[source] = 0
+@refcount_free
+def _dijkstra(free, cols, source, rec, gen, ent, nodes, heads) -> int:
+    """Exact distances from ``source`` to every reachable cell, as node records.
+
+    Dijkstra is A* without a heuristic, so it too needs only canonical successors
+    (:func:`~iapf.searchcore.canonical_moves`). Returns the nodes settled, -1 when the heap
+    ran out of room.
+    """
+    opened = gen << 32
+    closed = opened + MARK
+    set_node(rec, source, 0, opened | source)
     state = radix_push(ent, nodes, heads, radix_start(heads), radix_key(0.0), source)
     live = 1
+    settled = 0
     while live > 0:
         node, state = radix_pop(ent, nodes, heads, state)
         live -= 1
-        if done[node]:
+        word = word_of(rec, node)
+        if word >= closed:
             continue
-        done[node] = True
+        set_word(rec, node, word + MARK)
+        settled += 1
+        g = g_of(rec, node)
+        legal = moves(free, node, cols)
+        if node != source:
+            step = node - (word & LOW)
+            sr = int(step > 1) - int(step < -1)
+            legal &= canonical_moves(free, node, cols, sr, step - sr * cols)
         for k in range(8):
-            nb = node + DR[k] * cols + DC[k]
-            if not free[nb] or done[nb]:
+            if not (legal >> k) & 1:
                 continue
-            if k >= 4 and not (free[node + DR[k] * cols] and free[node + DC[k]]):
-                continue  # no corner cutting
-            cand = cost[node] + (1 if k >= 4 else np.int64(1) << 32)
-            if cost[nb] < 0 or pair_value(cand) < pair_value(cost[nb]):
-                if 2 * state[0] == ent.size and state[1] < 0:  # room for every re-push
-                    extra_ent, extra_nodes, _ = radix_new(ent.size)  # doubles the room
-                    ent = np.concatenate((ent, extra_ent))
-                    nodes = np.concatenate((nodes, extra_nodes))
-                cost[nb] = cand
+            nb = node + DR[k] * cols + DC[k]
+            word = word_of(rec, nb)
+            if word >= closed:
+                continue
+            cand = g + (1 if k >= 4 else 1 << 32)
+            if word < opened or pair_value(cand) < pair_value(g_of(rec, nb)):
+                if radix_full(ent, state):
+                    return -1
+                set_node(rec, nb, cand, opened | node)
                 state = radix_push(ent, nodes, heads, state, radix_key(pair_value(cand)), nb)
                 live += 1
-    for i in range(n):
-        out[i] = pair_value(cost[i]) if cost[i] >= 0 else UNREACHED
+    return settled
 
 
 @numba.njit(cache=True, nogil=True)
+def _distances(free, cols, source, rec, gen, ent, nodes, heads, out) -> None:
+    """Distances from ``source`` into ``out`` (``UNREACHED`` where it cannot go)."""
+    if _dijkstra(free, cols, source, rec, gen, ent, nodes, heads) < 0:
+        raise MemoryError("landmark search: heap full")  # cannot happen: room for every cell
+    settled = (gen + 1) << 32
+    for i in range(free.size):
+        out[i] = pair_value(rec[2 * i]) if rec[2 * i + 1] >= settled else UNREACHED
+
+
 def landmark_distances(free: NDArray[np.bool_], cols: int, count: int) -> NDArray[np.float64]:
     """``count`` farthest-point landmarks' distances, node-major (see the module)."""
     n = free.size
-    dist = np.empty(count * n, dtype=np.float64)
+    scratch = Scratch(n)
+    scratch.grow_heap(8 * n + 64)  # each node pushed at most once per neighbour
+    dist = np.empty((n, count), dtype=np.float64)
     nearest = np.full(n, np.inf)  # distance to the nearest landmark chosen so far
     column = np.empty(n, dtype=np.float64)
-    first = 0
-    while first < n and not free[first]:
-        first += 1
-    _dijkstra(free, cols, first, column)
-    source = _farthest(free, column)
-    for j in range(count):
-        _dijkstra(free, cols, source, column)
-        for i in range(n):
-            dist[count * i + j] = column[i]
-            if column[i] < nearest[i]:
-                nearest[i] = column[i]
-        source = _farthest(free, nearest)
-    return dist
-
-
-@numba.njit(cache=True, nogil=True)
-def _farthest(free: NDArray[np.bool_], d: NDArray[np.float64]) -> int:
-    """The free cell of largest ``d`` (an unreached one first: it starts a new part)."""
-    best = -1
-    for i in range(d.size):
-        if free[i] and (best < 0 or d[i] > d[best]):
-            best = i
-    return best
+    source = int(np.argmax(free))  # the first free cell
+    for j in range(-1, count):
+        s = scratch
+        _distances(free, cols, source, s.rec, s.next_generation(), s.ent, s.nodes, s.heads, column)
+        if j >= 0:
+            dist[:, j] = column
+            np.minimum(nearest, column, out=nearest)
+        # the next landmark: the free cell farthest from those chosen (at first: from the
+        # first free cell); an unreached cell starts a part of the map none has reached
+        source = int(np.argmax(np.where(free, nearest if j >= 0 else column, -1.0)))
+    return dist.ravel()
 
 
 @refcount_free
