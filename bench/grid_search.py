@@ -411,7 +411,8 @@ def run_map(m: Map, methods: list[Method], args: argparse.Namespace) -> tuple[li
     log("  adjacent cells ...")
     adjacent = adjacent_times(m, here, states, args)
     del states  # the peers' graphs go now, in this process, as a user's would
-    build = build_times(m, args.builds) if any(x.name.startswith("GridSearch") for x in here) else None
+    built = any(x.name.startswith("GridSearch") for x in here)
+    build = build_times(m, args.builds) if built else None
     for x in here:
         med = [r["ms"] for r in records if r["method"] == x.name]
         log(f"    {x.name}: {len(med)} queries, median {statistics.median(med):.3f} ms")
