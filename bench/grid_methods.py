@@ -40,6 +40,9 @@ class Method:
         Pure-Python search: capped in queries and seconds per map.
     prepare, solve, reset
         See the module docstring.
+    call : optional
+        The bare call a user makes, ``(state, start, goal) -> whatever it returns``,
+        timed for the fixed cost of a query (``solve`` also converts the answer to cells).
     """
 
     name: str
@@ -49,6 +52,7 @@ class Method:
     prepare: Callable[[NDArray[np.bool_]], Any]
     solve: Callable[[Any, tuple[int, int], tuple[int, int]], Cells]
     reset: Callable[[Any], None] | None = None
+    call: Callable[[Any, tuple[int, int], tuple[int, int]], Any] | None = None
 
 
 def _cells(path: Any) -> Cells:
@@ -64,31 +68,40 @@ def _cells(path: Any) -> Cells:
 def _iapf_astar() -> Method:
     import iapf
 
+    def call(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return iapf.astar(occ, s, g)
+
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(iapf.astar(occ, s, g).cells)
+        return _cells(call(occ, s, g).cells)
 
     note = "iapf.astar(grid, s, g): defaults (octile heuristic); optimal, no corner cutting"
-    return Method("iapf.astar", "iapf", note, False, _same, solve)
+    return Method("iapf.astar", "iapf", note, False, _same, solve, call=call)
 
 
 def _iapf_astar_euclidean() -> Method:
     import iapf
 
+    def call(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return iapf.astar(occ, s, g, heuristic="euclidean")
+
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(iapf.astar(occ, s, g, heuristic="euclidean").cells)
+        return _cells(call(occ, s, g).cells)
 
     note = "iapf.astar(..., heuristic='euclidean'): the paper's heuristic, the planner's default"
-    return Method("iapf.astar euclidean", "iapf", note, False, _same, solve)
+    return Method("iapf.astar euclidean", "iapf", note, False, _same, solve, call=call)
 
 
 def _iapf_jps() -> Method:
     import iapf
 
+    def call(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return iapf.jps(occ, s, g)
+
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(iapf.jps(occ, s, g).cells)
+        return _cells(call(occ, s, g).cells)
 
     note = "iapf.jps(grid, s, g): Jump Point Search, defaults; optimal, no corner cutting"
-    return Method("iapf.jps", "iapf", note, False, _same, solve)
+    return Method("iapf.jps", "iapf", note, False, _same, solve, call=call)
 
 
 def _grid_search(kind: str) -> Method:
@@ -99,20 +112,24 @@ def _grid_search(kind: str) -> Method:
 
     if kind == "astar":
 
-        def solve(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Cells:
-            return _cells(gs.astar(s, g).cells)
+        def call(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Any:
+            return gs.astar(s, g)
 
         note = "GridSearch(grid).astar(s, g): A* on a grid built once (build = setup)"
     else:
 
-        def solve(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Cells:
-            return _cells(gs.jps(s, g).cells)
+        def call(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Any:
+            return gs.jps(s, g)
 
         note = (
             "GridSearch(grid).jps(s, g): JPS on precomputed jump distances (JPS+) with "
             "landmark bounds (ALT), built once (build = setup)"
         )
-    return Method(f"GridSearch.{kind}", "iapf", note, False, prepare, solve)
+
+    def solve(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Cells:
+        return _cells(call(gs, s, g).cells)
+
+    return Method(f"GridSearch.{kind}", "iapf", note, False, prepare, solve, call=call)
 
 
 def _same(occ: NDArray[np.bool_]) -> NDArray[np.bool_]:
@@ -128,15 +145,18 @@ def _pyastar2d() -> Method:
     def prepare(occ: NDArray[np.bool_]) -> NDArray[np.float32]:
         return np.where(occ, np.inf, 1.0).astype(np.float32)
 
+    def call(weights: NDArray[np.float32], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return pyastar2d.astar_path(weights, s, g, allow_diagonal=True)
+
     def solve(weights: NDArray[np.float32], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(pyastar2d.astar_path(weights, s, g, allow_diagonal=True))
+        return _cells(call(weights, s, g))
 
     note = (
         "C++ A*; diagonal step costs 1 and may cut corners: an easier problem. Its wrapper "
         "copies the weights and checks their minimum on every call; that is timed, as a "
         "caller pays it"
     )
-    return Method("pyastar2d", "pyastar2d", note, False, prepare, solve)
+    return Method("pyastar2d", "pyastar2d", note, False, prepare, solve, call=call)
 
 
 def _pathfinding() -> Method:

@@ -26,7 +26,8 @@ runs. Pure-Python peers answer each query once, on maps over 256² only the firs
 Setup (a graph, a grid object, ``GridSearch``'s build) is timed apart, once per map.
 
 Fixed cost: ``--adjacent`` queries per map from a free cell to a free neighbour, every fast
-method in turn, each the median of ``--adjacent-runs`` runs.
+method's bare call (what a user's line costs, without this script's conversion of the
+answer), in batches of ``--adjacent-runs`` calls between two clock reads, as ``timeit``.
 
 Usage::
 
@@ -314,17 +315,29 @@ def timed_queries(
 def adjacent_times(
     m: Map, methods: list[Method], states: dict[str, Any], args: argparse.Namespace
 ) -> dict[str, float]:
-    """Median over adjacent-cell queries of each fast method's median run, microseconds."""
+    """Microseconds per query to a neighbour cell, each fast method's bare call.
+
+    As ``timeit`` does: ``--adjacent-runs`` calls in a row between two clock reads, the
+    methods taking turns batch by batch (3 batches a query); per query the median batch,
+    then the median over the queries.
+    """
     queries = adjacent_queries(m.occupied, args.adjacent, args.seed)
     fast = [x for x in methods if not x.slow]
     per: dict[str, list[float]] = {x.name: [] for x in fast}
     for s, g in queries:
-        runs: dict[str, list[float]] = {x.name: [] for x in fast}
-        for _ in range(args.adjacent_runs):
+        batches: dict[str, list[float]] = {x.name: [] for x in fast}
+        for _ in range(3):
             for method in fast:
-                runs[method.name].append(_once(method, states[method.name], s, g)[1])
-        for name, r in runs.items():
-            per[name].append(statistics.median(r))
+                call = method.call or method.solve
+                state = states[method.name]
+                gc.disable()
+                t0 = time.perf_counter()
+                for _ in range(args.adjacent_runs):
+                    call(state, s, g)
+                batches[method.name].append((time.perf_counter() - t0) / args.adjacent_runs)
+                gc.enable()
+        for name, b in batches.items():
+            per[name].append(statistics.median(b))
     return {name: statistics.median(v) * 1e6 for name, v in per.items() if v}
 
 
@@ -506,8 +519,9 @@ def timing_note(args: argparse.Namespace) -> str:
         f"per method and map; then per query {args.repeats} rounds in which each fast "
         "method runs once, in an order rotating from query to query (its time: the median "
         "of its runs), pure-Python peers once per query; perf_counter, garbage collector "
-        f"paused; adjacent-cell queries: {args.adjacent} per map, median of "
-        f"{args.adjacent_runs} runs each; setup (graphs, grid objects, GridSearch) timed apart"
+        f"paused; adjacent-cell queries: {args.adjacent} per map, the bare call timed in 3 "
+        f"batches of {args.adjacent_runs} calls each, taking turns; setup (graphs, grid "
+        "objects, GridSearch) timed apart"
     )
 
 

@@ -34,6 +34,7 @@ HEURISTICS = ("euclidean", "octile")
 MAX_CELLS = 2**31 - 2**20  # node indices are int32; the padded grid must stay below this
 
 STATUSES = (Status.REACHED, Status.NO_PATH, Status.INVALID_START, Status.INVALID_GOAL)
+REACHED_STATUS = Status.REACHED
 EMPTY_CELLS = np.empty((0, 2), dtype=np.int64)
 EMPTY_CELLS.flags.writeable = False
 
@@ -64,6 +65,17 @@ class GridPath:
 
     def __bool__(self) -> bool:
         return bool(self.status)
+
+    @classmethod
+    def _of(cls, status: Status, cells: NDArray[np.int64], cost: float, expanded: int) -> GridPath:
+        """The same as the constructor, without its per-field ``object.__setattr__``.
+
+        A search on a built grid costs a few microseconds, and the frozen dataclass's
+        ``__init__`` was a quarter of that.
+        """
+        path = object.__new__(cls)
+        path.__dict__.update(status=status, cells=cells, cost=cost, expanded=expanded)
+        return path
 
 
 class Scratch:
@@ -210,12 +222,16 @@ def run(
     the room.
     """
     while True:
+        gen = scratch.gen + 2
+        if gen >= MAX_GENERATION:
+            gen = scratch.next_generation()
+        scratch.gen = gen
         code, expanded, cells, cost = kernel(
-            free, cols, start, goal, *more, scratch.rec, scratch.next_generation(),
-            scratch.ent, scratch.nodes, scratch.heads,
+            free, cols, start, goal, *more, scratch.rec, gen, scratch.ent, scratch.nodes,
+            scratch.heads,
         )  # fmt: skip
         if code == REACHED:
-            return GridPath(Status.REACHED, cells, cost, expanded)
+            return GridPath._of(REACHED_STATUS, cells, cost, expanded)
         if code != OVERFLOW:
-            return GridPath(STATUSES[code], EMPTY_CELLS, math.inf, expanded)
+            return GridPath._of(STATUSES[code], EMPTY_CELLS, math.inf, expanded)
         scratch.grow_heap(scratch.nodes.size * 2)

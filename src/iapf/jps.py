@@ -11,6 +11,14 @@ Costs and paths are those of :func:`iapf.astar`: optimal, as the tests check aga
 Dijkstra and the MovingAI optimal lengths. Its jump points are the turning points of the
 path, the paper's natural intermediate targets.
 
+With the octile heuristic, a jump point reached diagonally is not queued: its canonical
+moves (that diagonal and its two straight parts) are known the moment it is found, so its
+straight jump points are queued at once, with it as their parent, and the diagonal goes on
+("pruning intermediate nodes", Harabor and Grastien, "Improving Jump Point Search",
+ICAPS 2014). About half of the nodes a room map's search expanded were such points. The
+Euclidean search keeps every jump point in the queue, as earlier versions did, so that its
+paths (which feed the planner's targets with ``global_planner="jps"``) stay the same.
+
 The same search runs on precomputed jump distances (:mod:`iapf.jumptable`, which
 :class:`iapf.GridSearch` builds once per grid) instead of scans, with the same result.
 """
@@ -122,6 +130,34 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
     the compiled code, so they cost no branch.
     """
 
+    prune = octile  # intermediate diagonal jump points are not queued (see the module)
+
+    @refcount_free
+    def jump(free, table, node, r, c, k, goal, gr, gc, cols):
+        if tabled:
+            return table_jump(table, node, r, c, k, gr, gc, cols)
+        return _scan(free, node, k, goal, cols)
+
+    @refcount_free
+    def relax(rec, ent, nodes, heads, state, dist, count, jp, cand, parent, dr, dc, goal, gen):
+        """Queue ``jp`` with cost ``cand`` unless it is closed or no better; +1 when queued,
+        -1 when the heap is full."""
+        opened = gen << 32
+        word = word_of(rec, jp)
+        if word >= opened + MARK:
+            return state, 0
+        if word >= opened and not g_less(cand, g_of(rec, jp), octile):
+            return state, 0
+        if radix_full(ent, state):
+            return state, -1
+        set_node(rec, jp, cand, opened | parent)
+        if landmarks:
+            h = max(h_value(dr, dc, octile), alt_bound(dist, count, jp, goal))
+            key = radix_key(g_value(cand, octile) + h)
+        else:
+            key = f_key(cand, dr, dc, octile)
+        return radix_push(ent, nodes, heads, state, key, jp), 1
+
     @refcount_free
     def jps_kernel(free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads):
         opened = gen << 32
@@ -155,29 +191,67 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
             while todo:
                 k = lowest_set_bit(np.uint64(todo))
                 todo &= todo - 1
-                if tabled:
-                    jp, steps = table_jump(table, node, r, c, k, gr, gc, cols)
+                if prune and k >= 4:
+                    state, queued = diagonal(free, table, dist, count, rec, gen, ent, nodes,
+                                             heads, state, node, r, c, gn, k, goal,
+                                             cols)  # fmt: skip
                 else:
-                    jp, steps = _scan(free, node, k, goal, cols)
-                if jp == -1:
-                    continue
-                word = word_of(rec, jp)
-                if word >= closed:
-                    continue
-                cand = g_step(gn, steps, k >= 4, octile)
-                if word < opened or g_less(cand, g_of(rec, jp), octile):
-                    if radix_full(ent, state):
-                        return -1
-                    set_node(rec, jp, cand, opened | node)
+                    jp, steps = jump(free, table, node, r, c, k, goal, gr, gc, cols)
+                    if jp == -1:
+                        continue
                     dr, dc = abs(r + steps * DR[k] - gr), abs(c + steps * DC[k] - gc)
-                    if landmarks:
-                        h = max(h_value(dr, dc, octile), alt_bound(dist, count, jp, goal))
-                        key = radix_key(g_value(cand, octile) + h)
-                    else:
-                        key = f_key(cand, dr, dc, octile)
-                    state = radix_push(ent, nodes, heads, state, key, jp)
-                    live += 1
+                    cand = g_step(gn, steps, k >= 4, octile)
+                    state, queued = relax(rec, ent, nodes, heads, state, dist, count, jp, cand,
+                                          node, dr, dc, goal, gen)  # fmt: skip
+                if queued < 0:
+                    return -1
+                live += queued
         return expanded
+
+    @refcount_free
+    def diagonal(free, table, dist, count, rec, gen, ent, nodes, heads, state, node, r, c, gn,
+                 k, goal, cols):  # fmt: skip
+        """The diagonal jumps along move ``k`` from ``node``, its intermediates not queued.
+
+        A jump point on a diagonal is one from which a straight scan finds something. Its
+        canonical moves are that diagonal and its two straight parts, so its successors are
+        known at once: the straight jump points are queued (with it as their parent) and
+        the diagonal goes on, without the jump point itself going through the heap
+        (Harabor and Grastien, "Improving Jump Point Search", 2014). It is recorded as
+        reached with its cost, so that a later, no better arrival stops there. Returns the
+        heap state and the entries queued (-1: the heap is full).
+        """
+        opened = gen << 32
+        gr, gc = goal // cols, goal % cols
+        kv, kh = (0 if DR[k] < 0 else 1), (2 if DC[k] < 0 else 3)
+        queued = 0
+        g = gn
+        while True:
+            jp, steps = jump(free, table, node, r, c, k, goal, gr, gc, cols)
+            if jp == -1:
+                return state, queued
+            r, c = r + steps * DR[k], c + steps * DC[k]
+            g = g_step(g, steps, True, octile)
+            if jp == goal:
+                state, more = relax(rec, ent, nodes, heads, state, dist, count, jp, g, node,
+                                    0, 0, goal, gen)  # fmt: skip
+                return state, (more if more < 0 else queued + more)
+            word = word_of(rec, jp)
+            if word >= opened and not g_less(g, g_of(rec, jp), octile):
+                return state, queued  # reached before, as cheaply: its successors are known
+            set_node(rec, jp, g, opened | node)
+            for straight in (kv, kh):
+                far, more_steps = jump(free, table, jp, r, c, straight, goal, gr, gc, cols)
+                if far == -1:
+                    continue
+                fr, fc = r + more_steps * DR[straight], c + more_steps * DC[straight]
+                cand = g_step(g, more_steps, False, octile)
+                state, more = relax(rec, ent, nodes, heads, state, dist, count, far, cand, jp,
+                                    abs(fr - gr), abs(fc - gc), goal, gen)  # fmt: skip
+                if more < 0:
+                    return state, -1
+                queued += more
+            node = jp
 
     return jps_kernel
 
