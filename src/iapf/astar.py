@@ -5,11 +5,14 @@ Moves: see :mod:`iapf.gridsearch` (no corner cutting, the MovingAI rule). Heuris
 :class:`~iapf.config.IAPFConfig` uses); both are admissible and consistent, so both return
 optimal paths. The search itself is one compiled kernel over plain arrays.
 
-Ties between nodes of equal f: with the octile heuristic, g and h are exact counts of
-straight and diagonal moves, so equal f values are equal floats, and among them the node
-pushed last is expanded first: the search runs straight along a plateau of equal f instead
-of widening it (:mod:`iapf.searchcore`). With the Euclidean heuristic, g is a float sum,
-as it always was, so its paths are those of earlier versions.
+With the octile heuristic (the default), g and h are exact counts of straight and diagonal
+moves, so equal f values are equal floats, and among them the node pushed last is expanded
+first: the search runs straight along a plateau of equal f instead of widening it
+(:mod:`iapf.searchcore`). It also relaxes only a node's canonical successors (the moves JPS
+would scan, :func:`~iapf.searchcore.canonical_moves`): the same nodes are expanded, with
+far fewer neighbours looked at. With the Euclidean heuristic, g is a float sum over all
+8 moves, as it always was, so its paths are those of earlier versions (the planner's
+targets come from them).
 """
 
 from __future__ import annotations
@@ -174,7 +177,10 @@ def astar(
     """Shortest 8-connected path without corner cutting from ``start`` to ``goal``.
 
     For many queries on one grid, :class:`iapf.GridSearch` is faster: it checks and pads
-    the grid once instead of on every call.
+    the grid once instead of on every call. Between calls, this function keeps its scratch
+    buffers (about 36 bytes a cell, for grids up to about 2048²), so a query costs what it
+    explores plus one pass over the grid to pad it; calls from several threads each take
+    a scratch of their own.
 
     Parameters
     ----------
@@ -183,8 +189,11 @@ def astar(
     start, goal : (row, col)
         Cells on the grid.
     heuristic : {"octile", "euclidean"}
-        ``"octile"`` (default) expands fewer nodes; ``"euclidean"`` is the paper's choice.
-        Both give optimal paths; among equally short paths they may pick different ones.
+        ``"octile"`` (the default) expands fewer nodes and is 2-4 times faster;
+        ``"euclidean"`` is the paper's choice, this function's default before, and still
+        the default of :class:`~iapf.config.IAPFConfig` (the planner passes it
+        explicitly). Both give optimal paths; among equally short paths they may pick
+        different ones.
 
     Examples
     --------

@@ -1,10 +1,13 @@
 """Many searches on one fixed grid: :class:`GridSearch`.
 
 The grid is checked, copied, padded and preprocessed once; each query then costs what it
-explores. The preprocessing is JPS+'s table of jump distances (:mod:`iapf.jumptable`), so
-:meth:`GridSearch.jps` looks its scans up instead of walking them; :meth:`GridSearch.astar`
-runs the kernel of :func:`iapf.astar` on the padded grid. Scratch buffers are reused from one
-query to the next without being cleared (:class:`~iapf.gridsearch.Scratch`).
+explores, and nothing that grows with the map. Two preprocessings serve
+:meth:`GridSearch.jps`: JPS+'s table of jump distances (:mod:`iapf.jumptable`), so that
+scans are looked up instead of walked, and exact distances from a few landmarks
+(:mod:`iapf.landmarks`), whose bounds sharpen the heuristic where walls make the octile
+distance optimistic. :meth:`GridSearch.astar` runs the kernel of :func:`iapf.astar` on the
+padded grid. Scratch buffers are reused from one query to the next without being cleared
+(:class:`~iapf.gridsearch.Scratch`).
 """
 
 from __future__ import annotations
@@ -48,16 +51,24 @@ class GridSearch:
     occupied : (H, W) bool (or 0/1) array
         True where a cell is blocked. It is copied: changing the array later does not
         change the search (build a new ``GridSearch`` for a new grid).
+    landmarks : int, optional
+        Landmark distance fields for :meth:`jps` (8 bytes a cell each); by default 16,
+        fewer on grids over about 724² so that they take at most 64 MiB, none over about
+        2,900². ``0`` turns them off.
 
     Notes
     -----
-    Moves, costs and results are those of :func:`iapf.astar` and :func:`iapf.jps`: for the
-    same grid, cells and heuristic, ``GridSearch(grid).astar(s, g)`` returns the same path as
-    ``iapf.astar(grid, s, g)``, and ``.jps`` the same as ``iapf.jps``.
+    Moves, costs and statuses are those of :func:`iapf.astar` and :func:`iapf.jps`, and so
+    are the paths of :meth:`astar` (``GridSearch(grid).astar(s, g)`` returns exactly
+    ``iapf.astar(grid, s, g)``, for either heuristic) and of :meth:`jps` without
+    landmarks. With landmarks, :meth:`jps` expands fewer nodes and may return another of
+    several equally short paths.
 
-    Building costs a pass over the grid and a table of 8 jump distances per cell (32 bytes
-    a cell, on top of the copy); the first query on an instance allocates its scratch
-    buffers (about 33 bytes a cell), later queries reuse them.
+    Building (measured on 512² maps: 0.1-0.9 s, most of it the landmarks' Dijkstra
+    searches) copies and pads the grid, computes 8 jump distances a cell (32 bytes a
+    cell) and the landmark fields; :attr:`nbytes` says what it holds. The first query
+    allocates a scratch (about 36 bytes a cell, touched only where searched); later
+    queries reuse it.
 
     An instance is immutable. It may be shared between threads: each query borrows a
     scratch of its own (from a small pool, or a new one when all are lent out), and the

@@ -6,10 +6,11 @@ the free mask padded with a blocked border and flattened, so that a neighbour is
 offset and needs no bounds check.
 
 Scratch buffers (:class:`Scratch`) are kept from one query to the next and never cleared:
-a node's ``g`` and ``parent`` count only when its ``mark`` holds the current search's
-generation, so a query costs what it explores, not what the map holds. Fresh buffers per
-query were the cause of the slowdown that BENCHMARKS.md describes ("Why A* slowed down in a
-busy process").
+a node's record counts only when its mark holds the current search's generation, so a
+query costs what it explores, not what the map holds. The previous version allocated
+about 62 bytes a cell per query (padded copy, calloc'd ``g`` and ``closed``, a heap of
+twice the cells), whose cost depended on the allocator's state (BENCHMARKS.md, "Why the
+A* seemed slower in a busy process").
 """
 
 from __future__ import annotations

@@ -343,9 +343,10 @@ def jps(
 ) -> GridPath:
     """Shortest 8-connected path without corner cutting, by Jump Point Search.
 
-    Same arguments and result as :func:`iapf.astar`; ``expanded`` counts jump points. For
-    many queries on one grid, :meth:`iapf.GridSearch.jps` looks the scans up in a table
-    built once, and is faster still.
+    Same arguments and result as :func:`iapf.astar` (and the same scratch buffers);
+    ``expanded`` counts jump points. For many queries on one grid,
+    :meth:`iapf.GridSearch.jps` looks the scans up in a table built once, and is faster
+    still.
 
     Examples
     --------
