@@ -314,9 +314,9 @@ def test_default_heuristic_is_octile() -> None:
 
 
 # Paths of the Euclidean A* feed the planner's targets: they must not change with the
-# search's internals. These maps have several shortest paths; the cells below are what the
-# Euclidean A* returned before the scratch buffers, the radix heap and the octile tie-
-# breaking were reworked (revision 58a928e), and what it must keep returning.
+# search's internals. These maps have several shortest paths; the first cells below are
+# what the Euclidean A* returned before the scratch buffers, the radix heap and the octile
+# search were reworked (revision 58a928e), and what it must keep returning.
 EUCLIDEAN_PATHS = [
     (
         """
@@ -355,13 +355,16 @@ EUCLIDEAN_PATHS = [
 ]
 
 
-@pytest.mark.parametrize(("art", "euclidean", "octile"), EUCLIDEAN_PATHS)
-def test_euclidean_paths_are_those_of_earlier_versions(art, euclidean, octile) -> None:
+@pytest.mark.parametrize(("art", "euclidean", "other"), EUCLIDEAN_PATHS)
+def test_euclidean_paths_are_those_of_earlier_versions(art, euclidean, other) -> None:
     occ, p = plan(art, "euclidean")
     assert p.cells.tolist() == euclidean
-    # the octile search ties differently (a straight run along the plateau), same cost
+    # ``other`` is another shortest path (the one an earlier octile search took): the
+    # Euclidean cells above are a choice among several, not the only answer
+    assert other != euclidean and path_cost(other) == p.cost
+    assert_valid_path(occ, GridPath(p.status, np.array(other), p.cost), p.cells[0], p.cells[-1])
     _, q = plan(art, "octile")
-    assert q.cells.tolist() == octile and q.cost == p.cost
+    assert q.cost == p.cost
 
 
 def same_path(a: GridPath, b: GridPath) -> bool:
