@@ -1,4 +1,4 @@
-"""The planners under test, each behind one small adapter.
+"""The planners under test, each behind one small adapter, called with default arguments.
 
 An adapter has three parts, so that the benchmark times only what a user pays per query:
 ``prepare(occupied)`` builds whatever the planner needs once per map (timed separately, as
@@ -11,8 +11,6 @@ skipped, not as an error.
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -42,6 +40,9 @@ class Method:
         Pure-Python search: capped in queries and seconds per map.
     prepare, solve, reset
         See the module docstring.
+    call : optional
+        The bare call a user makes, ``(state, start, goal) -> whatever it returns``,
+        timed for the fixed cost of a query (``solve`` also converts the answer to cells).
     """
 
     name: str
@@ -51,6 +52,7 @@ class Method:
     prepare: Callable[[NDArray[np.bool_]], Any]
     solve: Callable[[Any, tuple[int, int], tuple[int, int]], Cells]
     reset: Callable[[Any], None] | None = None
+    call: Callable[[Any, tuple[int, int], tuple[int, int]], Any] | None = None
 
 
 def _cells(path: Any) -> Cells:
@@ -60,38 +62,74 @@ def _cells(path: Any) -> Cells:
 
 
 # --- iapf --------------------------------------------------------------------------------
+# every iapf method is called with its default arguments, as a user calls it
 
 
-def _iapf_astar(heuristic: str) -> Method:
+def _iapf_astar() -> Method:
     import iapf
 
+    def call(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return iapf.astar(occ, s, g)
+
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(iapf.astar(occ, s, g, heuristic=heuristic).cells)
+        return _cells(call(occ, s, g).cells)
 
-    return Method(f"iapf A* {heuristic}", "iapf", "optimal, no corner cutting", False, _same, solve)
+    note = "iapf.astar(grid, s, g): defaults (octile heuristic); optimal, no corner cutting"
+    return Method("iapf.astar", "iapf", note, False, _same, solve, call=call)
 
 
-def jps_function() -> Callable[..., Any] | None:
-    """``iapf.jps`` as a function, or None while the package has none."""
+def _iapf_astar_euclidean() -> Method:
     import iapf
 
-    found = getattr(iapf, "jps", None)
-    if found is None and importlib.util.find_spec("iapf.jps") is not None:
-        found = importlib.import_module("iapf.jps")
-    if found is not None and not callable(found):  # the module, not the function
-        found = getattr(found, "jps", None)
-    return found if callable(found) else None
-
-
-def _iapf_jps() -> Method | str:
-    jps = jps_function()
-    if jps is None:
-        return "iapf JPS: skipped, iapf has no `jps` yet"
+    def call(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return iapf.astar(occ, s, g, heuristic="euclidean")
 
     def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(jps(occ, s, g).cells)
+        return _cells(call(occ, s, g).cells)
 
-    return Method("iapf JPS", "iapf", "optimal, no corner cutting", False, _same, solve)
+    note = "iapf.astar(..., heuristic='euclidean'): the paper's heuristic, the planner's default"
+    return Method("iapf.astar euclidean", "iapf", note, False, _same, solve, call=call)
+
+
+def _iapf_jps() -> Method:
+    import iapf
+
+    def call(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return iapf.jps(occ, s, g)
+
+    def solve(occ: NDArray[np.bool_], s: tuple[int, int], g: tuple[int, int]) -> Cells:
+        return _cells(call(occ, s, g).cells)
+
+    note = "iapf.jps(grid, s, g): Jump Point Search, defaults; optimal, no corner cutting"
+    return Method("iapf.jps", "iapf", note, False, _same, solve, call=call)
+
+
+def _grid_search(kind: str) -> Method:
+    import iapf
+
+    def prepare(occ: NDArray[np.bool_]) -> Any:
+        return iapf.GridSearch(occ)
+
+    if kind == "astar":
+
+        def call(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Any:
+            return gs.astar(s, g)
+
+        note = "GridSearch(grid).astar(s, g): A* on a grid built once (build = setup)"
+    else:
+
+        def call(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Any:
+            return gs.jps(s, g)
+
+        note = (
+            "GridSearch(grid).jps(s, g): JPS on precomputed jump distances (JPS+) with "
+            "landmark bounds (ALT), built once (build = setup)"
+        )
+
+    def solve(gs: Any, s: tuple[int, int], g: tuple[int, int]) -> Cells:
+        return _cells(call(gs, s, g).cells)
+
+    return Method(f"GridSearch.{kind}", "iapf", note, False, prepare, solve, call=call)
 
 
 def _same(occ: NDArray[np.bool_]) -> NDArray[np.bool_]:
@@ -107,15 +145,18 @@ def _pyastar2d() -> Method:
     def prepare(occ: NDArray[np.bool_]) -> NDArray[np.float32]:
         return np.where(occ, np.inf, 1.0).astype(np.float32)
 
+    def call(weights: NDArray[np.float32], s: tuple[int, int], g: tuple[int, int]) -> Any:
+        return pyastar2d.astar_path(weights, s, g, allow_diagonal=True)
+
     def solve(weights: NDArray[np.float32], s: tuple[int, int], g: tuple[int, int]) -> Cells:
-        return _cells(pyastar2d.astar_path(weights, s, g, allow_diagonal=True))
+        return _cells(call(weights, s, g))
 
     note = (
         "C++ A*; diagonal step costs 1 and may cut corners: an easier problem. Its wrapper "
         "copies the weights and checks their minimum on every call; that is timed, as a "
         "caller pays it"
     )
-    return Method("pyastar2d", "pyastar2d", note, False, prepare, solve)
+    return Method("pyastar2d", "pyastar2d", note, False, prepare, solve, call=call)
 
 
 def _pathfinding() -> Method:
@@ -217,9 +258,11 @@ def _motion_planning() -> Method:
 
 
 FACTORIES: dict[str, Callable[[], Method | str]] = {
-    "iapf A* octile": lambda: _iapf_astar("octile"),
-    "iapf A* euclidean": lambda: _iapf_astar("euclidean"),
-    "iapf JPS": _iapf_jps,
+    "iapf.astar": _iapf_astar,
+    "iapf.astar euclidean": _iapf_astar_euclidean,
+    "iapf.jps": _iapf_jps,
+    "GridSearch.astar": lambda: _grid_search("astar"),
+    "GridSearch.jps": lambda: _grid_search("jps"),
     "pyastar2d": _pyastar2d,
     "pathfinding": _pathfinding,
     "networkx": _networkx,
