@@ -502,6 +502,7 @@ def _resultant_at(x, y, q, sides, memory, remember=True):
         sides,
         memory,
         remember,
+        np.empty(1),
     )
 
 

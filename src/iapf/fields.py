@@ -23,6 +23,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .nrtfree import refcount_free
+
 __all__ = [
     "attraction",
     "classic_repulsion",
@@ -49,20 +51,20 @@ JUMP_SLACK = 1e-6
 
 
 # -- the laws, once ----------------------------------------------------------------------
-@numba.njit(cache=True)
+@refcount_free
 def _gap(rho: float, rho0: float) -> tuple[float, float]:
     """``(r, 1/r - 1/rho0)`` with ``r`` clamped above 0; the second is 0 beyond ``rho0``."""
     r = max(rho, RHO_FLOOR)
     return r, (1.0 / r - 1.0 / rho0) if rho <= rho0 else 0.0
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _classic_magnitude(rho: float, eta: float, rho0: float) -> float:
     r, k = _gap(rho, rho0)
     return eta * k / (r * r)
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _improved_magnitudes(
     rho: float, rho_g: float, eta: float, rho0: float, n: float
 ) -> tuple[float, float]:
@@ -71,7 +73,7 @@ def _improved_magnitudes(
     return eta * k / (r * r) * rho_g**n, 0.5 * n * eta * k * k * rho_g ** (n - 1.0)
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _turn(
     fx: float,
     fy: float,
@@ -263,7 +265,7 @@ def improved_repulsive_potential(
 
 
 # -- the whole force at a point ----------------------------------------------------------
-@numba.njit(cache=True)
+@refcount_free
 def resultant(
     x: float,
     y: float,
@@ -288,6 +290,7 @@ def resultant(
     sides: NDArray[np.float64],
     memory: NDArray[np.int64],
     remember: bool,
+    new_sides: Vec,
 ) -> tuple[float, float]:
     """Attraction to the target (tx, ty) plus the repulsion of the ``k`` near points.
 
@@ -302,6 +305,7 @@ def resultant(
     ``memory[0]`` counts the ids with a side, listed in ``memory[1:]``. With ``remember``
     the memory becomes the sides of this step (an obstacle out of reach forgets its side);
     without it (a probe) nothing is written. Other sides choose their side afresh.
+    ``new_sides`` is scratch room for ``main`` sides.
 
     A side is kept while the nearest point moves with the robot. The nearest point of a
     convex piece moves at most as far as the robot does (a projection onto a convex set is
@@ -314,7 +318,8 @@ def resultant(
     fx, fy = ax, ay
     dx, dy = x - rx, y - ry
     rho_g = math.hypot(dx, dy)
-    new_sides = np.zeros(main)
+    for j in range(main):
+        new_sides[j] = 0.0
     for j in range(k):
         d = dist[j]
         gx = (x - qx[j]) / d if d > 0.0 else 0.0

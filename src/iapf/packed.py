@@ -19,6 +19,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .nrtfree import refcount_free
+
 if TYPE_CHECKING:
     from .world import Nearest
 
@@ -27,6 +29,9 @@ __all__ = [
     "pack",
     "packed_near",
     "packed_near_sides",
+    "part_buffer",
+    "clearance_in",
+    "segment_clearance_in",
     "packed_clearance",
     "packed_segment_clearance",
     "packed_raster",
@@ -128,13 +133,13 @@ def _bucket_lists(c0: Ids, c1: Ids, r0: Ids, r1: Ids, nbx: int, nby: int) -> tup
 
 
 # -- one part -----------------------------------------------------------------------------
-@numba.njit(cache=True)
+@refcount_free
 def _owner(w: Packed, p: int) -> int:
     nb = len(w.box_owner)
     return w.box_owner[p] if p < nb else w.poly_owner[p - nb]
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, float, float]:
     """Distance from (px, py) to part ``p`` and its nearest point ((0, px, py) inside)."""
     nb = len(w.box_owner)
@@ -164,7 +169,7 @@ def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, floa
     return best, qx, qy
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     dx, dy = bx - ax, by - ay
     len2 = dx * dx + dy * dy
@@ -173,7 +178,7 @@ def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: fl
     return math.hypot(px - (ax + t * dx), py - (ay + t * dy))
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _segments_gap(
     px: float, py: float, rx: float, ry: float, ax: float, ay: float, bx: float, by: float
 ) -> float:
@@ -190,7 +195,7 @@ def _segments_gap(
     )
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _segment_part(w: Packed, p: int, px: float, py: float, rx: float, ry: float) -> float:
     """Distance from segment p-r to part ``p`` (0 when they meet)."""
     nb = len(w.box_owner)
@@ -228,23 +233,34 @@ def _segment_part(w: Packed, p: int, px: float, py: float, rx: float, ry: float)
 
 
 # -- queries ----------------------------------------------------------------------------
-@numba.njit(cache=True)
+FEW_PARTS = 48
+"""Up to this many parts, a query tests every part's bounding box instead of the buckets."""
+
+
+@refcount_free
 def _clamp_index(v: float, count: int) -> int:
     """floor(v) clamped to 0 .. count - 1 (in floats first: v may be huge)."""
     return int(math.floor(min(max(v, 0.0), count - 1.0)))
 
 
-@numba.njit(cache=True)
-def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Ids:
-    """Parts listed in the buckets that the box covers, each once (in bucket order)."""
+@refcount_free
+def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float, out: Ids) -> int:
+    """Parts listed in the buckets that the box covers, each once (in bucket order), into
+    ``out`` (room for every part); returns how many. In a world of few parts: those whose
+    bounding box meets the box (looking at each is cheaper than walking the buckets)."""
+    parts = len(w.part_box)
+    if parts <= FEW_PARTS:
+        m = 0
+        for p in range(parts):
+            b = w.part_box[p]
+            if b[0] <= xhi and b[2] >= xlo and b[1] <= yhi and b[3] >= ylo:
+                out[m] = p
+                m += 1
+        return m
     c0 = _clamp_index((xlo - w.x0) / w.bucket, w.nbx)
     c1 = _clamp_index((xhi - w.x0) / w.bucket, w.nbx)
     r0 = _clamp_index((ylo - w.y0) / w.bucket, w.nby)
     r1 = _clamp_index((yhi - w.y0) / w.bucket, w.nby)
-    total = 0
-    for r in range(r0, r1 + 1):
-        total += w.bstart[r * w.nbx + c1 + 1] - w.bstart[r * w.nbx + c0]
-    out = np.empty(total, dtype=np.int64)
     m = 0
     for r in range(r0, r1 + 1):
         for c in range(c0, c1 + 1):
@@ -255,19 +271,35 @@ def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Id
                 if c == max(w.part_c0[p], c0) and r == max(w.part_r0[p], r0):
                     out[m] = p
                     m += 1
-    return out[:m]
+    return m
 
 
 @numba.njit(cache=True)
+def part_buffer(w: Packed) -> Ids:
+    """Scratch room for the candidate parts of one query (one slot a part)."""
+    return np.empty(max(len(w.part_box), 1), dtype=np.int64)
+
+
+@refcount_free
 def packed_near(
-    w: Packed, px: float, py: float, reach: float, ids: Ids, dist: Vec, qx: Vec, qy: Vec
+    w: Packed,
+    px: float,
+    py: float,
+    reach: float,
+    ids: Ids,
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+    buf: Ids,
 ) -> int:
     """Obstacles within ``reach`` (finite) of (px, py): ascending ids, exact distances and
-    nearest points, written to the arrays (room for every candidate part); returns how many.
+    nearest points, written to the arrays (room for every obstacle); returns how many.
+    ``buf`` is scratch room for the candidate parts (:func:`part_buffer`).
     """
-    cand = _candidates(w, px - reach, py - reach, px + reach, py + reach)
+    count = _candidates(w, px - reach, py - reach, px + reach, py + reach, buf)
     k = 0
-    for p in cand:
+    for i in range(count):
+        p = buf[i]
         d, x, y = _part_distance(w, p, px, py)
         if d > reach:
             continue
@@ -304,7 +336,7 @@ it to the robot makes more than 120 degrees (cosine below this) with the directi
 the obstacle's nearest point; its weight ramps from 0 there to 1 at 180 degrees."""
 
 
-@numba.njit(cache=True)
+@refcount_free
 def packed_near_sides(
     w: Packed,
     px: float,
@@ -315,6 +347,7 @@ def packed_near_sides(
     qx: Vec,
     qy: Vec,
     weight: Vec,
+    buf: Ids,
 ) -> tuple[int, int]:
     """:func:`packed_near`, plus the nearest point of each obstacle on the robot's other
     side: ``(k, total)`` with the ``k`` nearest points first and the other sides after them.
@@ -326,7 +359,7 @@ def packed_near_sides(
     120 degrees (``weight``), so the repulsion changes continuously. The arrays need room
     for twice the obstacles.
     """
-    k = packed_near(w, px, py, reach, ids, dist, qx, qy)
+    k = packed_near(w, px, py, reach, ids, dist, qx, qy, buf)
     for j in range(k):
         weight[j] = 1.0
     if len(w.part_box) == w.obstacles:
@@ -334,8 +367,9 @@ def packed_near_sides(
     for j in range(k):
         weight[k + j] = 0.0
         dist[k + j] = np.inf
-    cand = _candidates(w, px - reach, py - reach, px + reach, py + reach)
-    for p in cand:
+    count = _candidates(w, px - reach, py - reach, px + reach, py + reach, buf)
+    for i in range(count):
+        p = buf[i]
         d, x, y = _part_distance(w, p, px, py)
         if d > reach or d <= 0.0:
             continue
@@ -363,7 +397,7 @@ def packed_near_sides(
     return k, total
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _grow(w: Packed) -> float:
     """A first search radius: one bucket."""
     return w.bucket
@@ -373,11 +407,17 @@ def _grow(w: Packed) -> float:
 def packed_clearance(w: Packed, px: float, py: float, reach: float) -> float:
     """Distance to the nearest obstacle: exact when below ``reach`` (``inf`` searches
     windows of growing size until one holds a part within it)."""
+    return clearance_in(w, px, py, reach, part_buffer(w))
+
+
+@refcount_free
+def clearance_in(w: Packed, px: float, py: float, reach: float, buf: Ids) -> float:
+    """:func:`packed_clearance` with scratch room ``buf`` (:func:`part_buffer`)."""
     r = min(reach, _grow(w))
     while True:
         best = np.inf
-        for p in _candidates(w, px - r, py - r, px + r, py + r):
-            d = _part_distance(w, p, px, py)[0]
+        for i in range(_candidates(w, px - r, py - r, px + r, py + r, buf)):
+            d = _part_distance(w, buf[i], px, py)[0]
             if d < best:
                 best = d
         if best <= r or r >= reach or r > 1e12:
@@ -390,11 +430,20 @@ def packed_segment_clearance(
     w: Packed, px: float, py: float, rx: float, ry: float, reach: float
 ) -> float:
     """Distance from segment p-r to the nearest obstacle: exact when below ``reach``."""
+    return segment_clearance_in(w, px, py, rx, ry, reach, part_buffer(w))
+
+
+@refcount_free
+def segment_clearance_in(
+    w: Packed, px: float, py: float, rx: float, ry: float, reach: float, buf: Ids
+) -> float:
+    """:func:`packed_segment_clearance` with scratch room ``buf`` (:func:`part_buffer`)."""
     r = min(reach, _grow(w))
     while True:
         best = np.inf
-        for p in _candidates(w, min(px, rx) - r, min(py, ry) - r, max(px, rx) + r, max(py, ry) + r):
-            d = _segment_part(w, p, px, py, rx, ry)
+        lo_x, lo_y, hi_x, hi_y = min(px, rx) - r, min(py, ry) - r, max(px, rx) + r, max(py, ry) + r
+        for i in range(_candidates(w, lo_x, lo_y, hi_x, hi_y, buf)):
+            d = _segment_part(w, buf[i], px, py, rx, ry)
             if d < best:
                 best = d
                 if d == 0.0:
@@ -407,10 +456,11 @@ def packed_segment_clearance(
 @numba.njit(cache=True)
 def packed_path_clearance(w: Packed, path: Vec) -> float:
     """Distance from the polyline ``path`` (``(N, 2)``, N >= 1) to the nearest obstacle."""
-    best = packed_clearance(w, path[0, 0], path[0, 1], np.inf)
+    buf = part_buffer(w)
+    best = clearance_in(w, path[0, 0], path[0, 1], np.inf, buf)
     for i in range(len(path) - 1):
-        d = packed_segment_clearance(
-            w, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], best
+        d = segment_clearance_in(
+            w, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], best, buf
         )
         best = min(best, d)
         if best == 0.0:
@@ -453,5 +503,5 @@ def packed_nearest(w: Packed, xy: NDArray[np.float64], reach: float) -> Nearest:
     m = max(w.obstacles, 1)
     ids = np.empty(m, dtype=np.int64)
     dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
-    k = packed_near(w, x, y, float(reach), ids, dist, qx, qy)
+    k = packed_near(w, x, y, float(reach), ids, dist, qx, qy, part_buffer(w))
     return Nearest(ids[:k], dist[:k], np.stack([qx[:k], qy[:k]], axis=1))

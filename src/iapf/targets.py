@@ -24,7 +24,7 @@ from .grid import OccupancyGrid
 from .gridsearch import GridPath
 from .gridworld import GridWorld
 from .jps import jps
-from .packed import Packed, packed_segment_clearance
+from .packed import Packed, part_buffer, segment_clearance_in
 from .shapes import ShapeWorld
 from .world import World
 
@@ -147,12 +147,13 @@ def _thin(w: Packed, points: NDArray[np.float64], clearance: float) -> NDArray[n
     kept = [0]
     i = 0
     last = len(points) - 1
+    buf = part_buffer(w)
     while i < last:
         j = last
         while (
             j > i + 1
-            and packed_segment_clearance(
-                w, points[i, 0], points[i, 1], points[j, 0], points[j, 1], clearance
+            and segment_clearance_in(
+                w, points[i, 0], points[i, 1], points[j, 0], points[j, 1], clearance, buf
             )
             < clearance
         ):
@@ -191,11 +192,19 @@ CENTRE_COARSE, CENTRE_FINE = 12, 10
 
 @numba.njit(cache=True)
 def _bottleneck(
-    w: Packed, ax: float, ay: float, px: float, py: float, bx: float, by: float, cap: float
+    w: Packed,
+    ax: float,
+    ay: float,
+    px: float,
+    py: float,
+    bx: float,
+    by: float,
+    cap: float,
+    buf: NDArray[np.int64],
 ) -> float:
     """The clearance of segments a-p and p-b together, up to ``cap``."""
-    c = min(packed_segment_clearance(w, ax, ay, px, py, cap), cap)
-    return min(c, packed_segment_clearance(w, px, py, bx, by, c))
+    c = min(segment_clearance_in(w, ax, ay, px, py, cap, buf), cap)
+    return min(c, segment_clearance_in(w, px, py, bx, by, c, buf))
 
 
 @numba.njit(cache=True)
@@ -209,6 +218,7 @@ def _best_offset(
     hi: float,
     count: int,
     cap: float,
+    buf: NDArray[np.int64],
 ) -> tuple[float, float]:
     """The offset in ``[lo, hi]`` (``count`` steps each way from their middle, outwards) of
     the greatest bottleneck, the first to reach ``cap``; with that bottleneck."""
@@ -229,6 +239,7 @@ def _best_offset(
                 out[i + 1, 0],
                 out[i + 1, 1],
                 cap,
+                buf,
             )
             if c > best_c + 1e-12:
                 best_o, best_c = o, c
@@ -242,6 +253,7 @@ def _centre(
     w: Packed, out: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
     step = reach / CENTRE_COARSE
+    buf = part_buffer(w)
     for i in range(1, len(out) - 1):
         cx, cy = out[i + 1, 0] - out[i - 1, 0], out[i + 1, 1] - out[i - 1, 1]
         length = math.hypot(cx, cy)
@@ -257,12 +269,13 @@ def _centre(
             out[i + 1, 0],
             out[i + 1, 1],
             reach,
+            buf,
         )
         if now >= reach:
             continue
-        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach)
+        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach, buf)
         if c < reach:
-            o, c = _best_offset(w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach)
+            o, c = _best_offset(w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach, buf)
         if c > now + 1e-9 and c >= clearance:
             out[i, 0] += o * nx
             out[i, 1] += o * ny

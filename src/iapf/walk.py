@@ -22,7 +22,8 @@ from numpy.typing import NDArray
 
 from .chain import chain_carrot, chain_progress
 from .fields import SIDE, SIDE_COLUMNS, resultant
-from .packed import Packed, packed_clearance, packed_near_sides, packed_segment_clearance
+from .nrtfree import refcount_free
+from .packed import Packed, clearance_in, packed_near_sides, part_buffer, segment_clearance_in
 
 __all__ = [
     "Motion",
@@ -71,28 +72,38 @@ class _Scratch(NamedTuple):
     qx: Vec
     qy: Vec
     weight: Vec
+    sides: Vec  # the sides chosen at this step, per near point
+    parts: NDArray[np.int64]  # the candidate parts of a query
 
 
 @numba.njit(cache=True)
 def _scratch(w: Packed) -> _Scratch:
     m = 2 * max(w.obstacles, 1)  # each obstacle's nearest point and its other side
     return _Scratch(
-        np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+        np.empty(m, dtype=np.int64),
+        np.empty(m),
+        np.empty(m),
+        np.empty(m),
+        np.empty(m),
+        np.empty(m),
+        part_buffer(w),
     )
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _near(w: Packed, m: Motion, s: _Scratch, x: float, y: float) -> tuple[int, int, float]:
     """The near points into ``s`` (see :func:`~iapf.packed.packed_near_sides`) and the gap
     between the robot's boundary and the nearest of them (``rho0`` when none is in reach)."""
-    main, k = packed_near_sides(w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight)
+    main, k = packed_near_sides(
+        w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight, s.parts
+    )
     gap = m.rho0
     for j in range(main):
         gap = min(gap, s.dist[j] - m.radius)
     return main, k, gap
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _field(
     m: Motion,
     s: _Scratch,
@@ -134,10 +145,11 @@ def _field(
         sides,
         memory,
         remember,
+        s.sides,
     )
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _force(
     w: Packed,
     m: Motion,
@@ -189,7 +201,7 @@ def force_at(w: Packed, m: Motion, points: Vec, tx: float, ty: float, gx: float,
     return out
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _settle(
     w: Packed,
     m: Motion,
@@ -265,7 +277,7 @@ def _settle(
     return x + hi * px + along * ux, y + hi * py + along * uy
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _passes_within(
     ax: float, ay: float, bx: float, by: float, px: float, py: float, tol: float
 ) -> bool:
@@ -277,8 +289,10 @@ def _passes_within(
 GUARD_BISECTIONS = 12
 
 
-@numba.njit(cache=True)
-def _guard(w: Packed, m: Motion, x: float, y: float, nx_: float, ny_: float) -> tuple[float, float]:
+@refcount_free
+def _guard(
+    w: Packed, m: Motion, s: _Scratch, x: float, y: float, nx_: float, ny_: float
+) -> tuple[float, float]:
     """The step from (x, y) towards (nx_, ny_), shortened until its swept disc keeps clear.
 
     The robot keeps a gap of ``min(length / 100, half its clearance now)`` beyond its radius
@@ -287,30 +301,30 @@ def _guard(w: Packed, m: Motion, x: float, y: float, nx_: float, ny_: float) -> 
     step is clear, so the result always is.
     """
     h = math.hypot(nx_ - x, ny_ - y)
-    now = packed_clearance(w, x, y, m.radius + 2.0 * h)
+    now = clearance_in(w, x, y, m.radius + 2.0 * h, s.parts)
     gap = min(0.01 * h, 0.5 * (now - m.radius))
     keep = m.radius + gap
-    if packed_segment_clearance(w, x, y, nx_, ny_, keep + 1e-9) >= keep:
+    if segment_clearance_in(w, x, y, nx_, ny_, keep + 1e-9, s.parts) >= keep:
         return nx_, ny_
     lo, hi = 0.0, 1.0
     for _ in range(GUARD_BISECTIONS):
         mid = 0.5 * (lo + hi)
         px, py = x + mid * (nx_ - x), y + mid * (ny_ - y)
-        if packed_segment_clearance(w, x, y, px, py, keep + 1e-9) >= keep:
+        if segment_clearance_in(w, x, y, px, py, keep + 1e-9, s.parts) >= keep:
             lo = mid
         else:
             hi = mid
     return x + lo * (nx_ - x), y + lo * (ny_ - y)
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _forget(sides: Vec, memory: NDArray[np.int64]) -> None:
     for j in range(memory[0]):
         sides[memory[1 + j], SIDE] = 0.0
     memory[0] = 0
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _substep(
     w: Packed,
     m: Motion,
@@ -340,7 +354,7 @@ def _substep(
         nx_, ny_ = _settle(w, m, s, x, y, nx_, ny_, fx, fy, tx, ty, gx, gy, sides, memory)
     clear = gap > h * (1.0 + 1e-9)  # the settled step keeps the length h
     if m.guard and not clear:
-        nx_, ny_ = _guard(w, m, x, y, nx_, ny_)
+        nx_, ny_ = _guard(w, m, s, x, y, nx_, ny_)
         clear = True
     return nx_, ny_, fx, fy, not (nx_ == x and ny_ == y), clear
 
@@ -420,14 +434,14 @@ def walk(
                 target_of[nf] = base + ahead - 1 if base >= 0 else -1
                 nf += 1
             moved = True
-            if not clear and packed_segment_clearance(w, x, y, nx_, ny_, m.radius + 1e-9) <= (
+            if not clear and segment_clearance_in(w, x, y, nx_, ny_, m.radius + 1e-9, s.parts) <= (
                 m.radius
             ):
                 x, y = nx_, ny_
                 code = COLLIDED
                 break
             if _passes_within(x, y, nx_, ny_, gx, gy, m.tolerance) and (
-                packed_segment_clearance(w, x, y, gx, gy, m.radius + 1e-9) > m.radius
+                segment_clearance_in(w, x, y, gx, gy, m.radius + 1e-9, s.parts) > m.radius
             ):
                 # the robot stops at the goal on its way through the tolerance disc (the
                 # straight move to the goal must be clear too: the step's end is not it)
