@@ -16,7 +16,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from .nrtfree import refcount_free
+from .nrtfree import inlined
 
 __all__ = ["chain_lengths", "chain_progress", "chain_point", "chain_carrot"]
 
@@ -35,7 +35,7 @@ def chain_lengths(chain: Vec) -> Vec:
     return np.concatenate([[0.0], np.cumsum(steps)])
 
 
-@refcount_free
+@inlined
 def chain_progress(chain: Vec, cum: Vec, x: float, y: float, sigma: float, window: float) -> float:
     """Progress of (x, y) along the chain: the arc length of its nearest point in
     ``[sigma, sigma + window]`` (the earliest on ties), never less than ``sigma``."""
@@ -62,7 +62,7 @@ def chain_progress(chain: Vec, cum: Vec, x: float, y: float, sigma: float, windo
     return max(out, sigma)
 
 
-@refcount_free
+@inlined
 def chain_point(chain: Vec, cum: Vec, s: float) -> tuple[float, float, int]:
     """The point at arc length ``s`` along the chain (clamped to its ends) and the index of
     the vertex that ends its segment."""
@@ -81,7 +81,7 @@ def chain_point(chain: Vec, cum: Vec, s: float) -> tuple[float, float, int]:
     )
 
 
-@refcount_free
+@inlined
 def chain_carrot(
     chain: Vec, cum: Vec, x: float, y: float, sigma: float, lookahead: float
 ) -> tuple[float, float, int]:

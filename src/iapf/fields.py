@@ -23,7 +23,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .nrtfree import refcount_free
+from .nrtfree import inlined, refcount_free
 
 __all__ = [
     "attraction",
@@ -51,20 +51,20 @@ JUMP_SLACK = 1e-6
 
 
 # -- the laws, once ----------------------------------------------------------------------
-@refcount_free
+@inlined
 def _gap(rho: float, rho0: float) -> tuple[float, float]:
     """``(r, 1/r - 1/rho0)`` with ``r`` clamped above 0; the second is 0 beyond ``rho0``."""
     r = max(rho, RHO_FLOOR)
     return r, (1.0 / r - 1.0 / rho0) if rho <= rho0 else 0.0
 
 
-@refcount_free
+@inlined
 def _classic_magnitude(rho: float, eta: float, rho0: float) -> float:
     r, k = _gap(rho, rho0)
     return eta * k / (r * r)
 
 
-@refcount_free
+@inlined
 def _improved_magnitudes(
     rho: float, rho_g: float, eta: float, rho0: float, n: float
 ) -> tuple[float, float]:

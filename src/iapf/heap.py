@@ -31,7 +31,7 @@ from numba.core import types
 from numba.extending import intrinsic
 from numpy.typing import NDArray
 
-from .nrtfree import refcount_free
+from .nrtfree import inlined, refcount_free
 
 __all__ = [
     "BUCKETS",
@@ -74,7 +74,7 @@ def _float_bits(typingctx, x):
     return sig, codegen
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def radix_key(value: float) -> int:
     """The key of a non-negative float: its bits, which order as the numbers do."""
     return _float_bits(value)  # type: ignore[call-arg]
@@ -92,7 +92,7 @@ def _bit_length(typingctx, x):
     return sig, codegen
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def _bucket(key: int, last: int) -> int:
     return _bit_length(np.uint64(key ^ last))  # type: ignore[call-arg]
 
@@ -182,13 +182,13 @@ def radix_pop(
     return nodes[e], (used, e, occupied, last)
 
 
-@refcount_free
+@inlined
 def radix_full(ent: NDArray[np.int64], state: HeapState) -> bool:
     """Whether a push would find no slot left."""
     return state[1] < 0 and 2 * state[0] == ent.size
 
 
-@refcount_free
+@inlined
 def radix_start(heads: NDArray[np.int64]) -> HeapState:
     """Empty the heap (its arrays are reused as they are); the state of an empty heap."""
     for b in range(BUCKETS):

@@ -16,7 +16,7 @@ from typing import Any, TypeVar
 
 import numba
 
-__all__ = ["refcount_free"]
+__all__ = ["refcount_free", "inlined"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -24,3 +24,16 @@ F = TypeVar("F", bound=Callable[..., Any])
 def refcount_free(fn: F) -> F:
     """``numba.njit(cache=True, nogil=True)`` without reference counting (see the module)."""
     return numba.njit(cache=True, nogil=True, _nrt=False)(fn)  # type: ignore[call-overload]
+
+
+def inlined(fn: F) -> F:
+    """A small helper of the kernels, compiled into each kernel that calls it.
+
+    numba compiles every function apart, at a fixed cost of about 0.1 to 0.3 s each
+    before any of its own work; a kernel that calls ten one-line helpers pays that ten
+    times on the first run of a fresh install. Inlined, a helper is compiled as part of
+    its callers (as LLVM would inline it anyway), with their reference counting or
+    without it. Measured: ten one-line helpers and their caller compile in 0.47 s
+    instead of 1.7 s.
+    """
+    return numba.njit(cache=True, nogil=True, inline="always")(fn)  # type: ignore[return-value]

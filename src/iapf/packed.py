@@ -19,7 +19,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .nrtfree import refcount_free
+from .nrtfree import inlined, refcount_free
 
 if TYPE_CHECKING:
     from .world import Nearest
@@ -133,7 +133,7 @@ def _bucket_lists(c0: Ids, c1: Ids, r0: Ids, r1: Ids, nbx: int, nby: int) -> tup
 
 
 # -- one part -----------------------------------------------------------------------------
-@refcount_free
+@inlined
 def _owner(w: Packed, p: int) -> int:
     nb = len(w.box_owner)
     return w.box_owner[p] if p < nb else w.poly_owner[p - nb]
@@ -169,7 +169,7 @@ def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, floa
     return best, qx, qy
 
 
-@refcount_free
+@inlined
 def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     dx, dy = bx - ax, by - ay
     len2 = dx * dx + dy * dy
@@ -178,7 +178,7 @@ def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: fl
     return math.hypot(px - (ax + t * dx), py - (ay + t * dy))
 
 
-@refcount_free
+@inlined
 def _segments_gap(
     px: float, py: float, rx: float, ry: float, ax: float, ay: float, bx: float, by: float
 ) -> float:
@@ -237,7 +237,7 @@ FEW_PARTS = 48
 """Up to this many parts, a query tests every part's bounding box instead of the buckets."""
 
 
-@refcount_free
+@inlined
 def _clamp_index(v: float, count: int) -> int:
     """floor(v) clamped to 0 .. count - 1 (in floats first: v may be huge)."""
     return int(math.floor(min(max(v, 0.0), count - 1.0)))
@@ -397,7 +397,7 @@ def packed_near_sides(
     return k, total
 
 
-@refcount_free
+@inlined
 def _grow(w: Packed) -> float:
     """A first search radius: one bucket."""
     return w.bucket

@@ -31,7 +31,7 @@ from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from .heap import radix_key
-from .nrtfree import refcount_free
+from .nrtfree import inlined, refcount_free
 
 __all__ = [
     "canonical_moves",
@@ -56,31 +56,31 @@ MARK = 1 << 32  # one generation, in a record's second word
 MAX_GENERATION = 2**31 - 4  # marks stay positive int64 halves
 
 
-@refcount_free
+@inlined
 def word_of(rec: NDArray[np.int64], n: int) -> int:
     """Node ``n``'s mark and parent (an unsigned index: numba then adds no wrap-around)."""
     return rec[np.uint64(2 * n + 1)]
 
 
-@refcount_free
+@inlined
 def g_of(rec: NDArray[np.int64], n: int) -> int:
     """Node ``n``'s cost g, as bits."""
     return rec[np.uint64(2 * n)]
 
 
-@refcount_free
+@inlined
 def set_word(rec: NDArray[np.int64], n: int, word: int) -> None:
     rec[np.uint64(2 * n + 1)] = word
 
 
-@refcount_free
+@inlined
 def set_node(rec: NDArray[np.int64], n: int, g: int, word: int) -> None:
     """Node ``n`` reached with cost ``g`` (bits) and mark and parent ``word``."""
     rec[np.uint64(2 * n)] = g
     rec[np.uint64(2 * n + 1)] = word
 
 
-@refcount_free
+@inlined
 def move_index(sr: int, sc: int) -> int:
     """The index (order of ``DR``/``DC``) of the move by ``sr`` rows and ``sc`` columns."""
     if sr == 0:
@@ -140,7 +140,7 @@ def bits_of(typingctx, x):
     return sig, codegen
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def row_of(node: int, inv_cols: float) -> int:
     """``node // cols`` by a multiplication, with ``inv_cols = 1 / cols``.
 
@@ -151,13 +151,13 @@ def row_of(node: int, inv_cols: float) -> int:
     return int((node + 0.5) * inv_cols)
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def pair_value(pair: int) -> float:
     """``a + sqrt(2) b`` of a count pair packed as ``a << 32 | b``."""
     return (pair >> 32) + SQRT2 * (pair & LOW)
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def g_step(g: int, steps: int, diagonal: bool, octile: bool) -> int:
     """The cost ``g`` (bits) plus ``steps`` straight or diagonal moves."""
     if octile:
@@ -166,7 +166,7 @@ def g_step(g: int, steps: int, diagonal: bool, octile: bool) -> int:
     return bits_of(float_of(g) + step)  # type: ignore[call-arg]
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def g_less(a: int, b: int, octile: bool) -> bool:
     """Whether cost ``a`` is below cost ``b`` (both bits)."""
     if octile:
@@ -174,7 +174,7 @@ def g_less(a: int, b: int, octile: bool) -> bool:
     return float_of(a) < float_of(b)  # type: ignore[call-arg]
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def g_value(g: int, octile: bool) -> float:
     """The cost ``g`` (bits) as a float."""
     if octile:
@@ -182,7 +182,7 @@ def g_value(g: int, octile: bool) -> float:
     return float_of(g)  # type: ignore[call-arg]
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def h_value(dr: int, dc: int, octile: bool) -> float:
     """The heuristic for ``dr`` rows and ``dc`` columns, as a float."""
     if octile:
@@ -191,7 +191,7 @@ def h_value(dr: int, dc: int, octile: bool) -> float:
     return math.sqrt(dr * dr + dc * dc)
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def f_key(g: int, dr: int, dc: int, octile: bool) -> int:
     """The heap key of ``g + h`` for a node ``dr`` rows and ``dc`` columns from the goal."""
     if octile:

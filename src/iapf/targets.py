@@ -24,6 +24,7 @@ from .grid import OccupancyGrid
 from .gridsearch import GridPath
 from .gridworld import GridWorld
 from .jps import jps
+from .nrtfree import inlined
 from .packed import Packed, part_buffer, segment_clearance_in
 from .shapes import ShapeWorld
 from .world import World
@@ -190,7 +191,7 @@ CENTRE_COARSE, CENTRE_FINE = 12, 10
 ``[-reach, reach]``, then ``2 * CENTRE_FINE + 1`` across the coarse step around the best."""
 
 
-@numba.njit(cache=True)
+@inlined
 def _bottleneck(
     w: Packed,
     ax: float,
@@ -207,7 +208,7 @@ def _bottleneck(
     return min(c, segment_clearance_in(w, px, py, bx, by, c, buf))
 
 
-@numba.njit(cache=True)
+@inlined
 def _best_offset(
     w: Packed,
     out: NDArray[np.float64],

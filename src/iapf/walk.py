@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from .chain import chain_carrot, chain_progress
 from .fields import SIDE, SIDE_COLUMNS, resultant
-from .nrtfree import refcount_free
+from .nrtfree import inlined, refcount_free
 from .packed import Packed, clearance_in, packed_near_sides, part_buffer, segment_clearance_in
 
 __all__ = [
@@ -90,7 +90,7 @@ def _scratch(w: Packed) -> _Scratch:
     )
 
 
-@refcount_free
+@inlined
 def _near(w: Packed, m: Motion, s: _Scratch, x: float, y: float) -> tuple[int, int, float]:
     """The near points into ``s`` (see :func:`~iapf.packed.packed_near_sides`) and the gap
     between the robot's boundary and the nearest of them (``rho0`` when none is in reach)."""
@@ -103,7 +103,7 @@ def _near(w: Packed, m: Motion, s: _Scratch, x: float, y: float) -> tuple[int, i
     return main, k, gap
 
 
-@refcount_free
+@inlined
 def _field(
     m: Motion,
     s: _Scratch,
@@ -201,7 +201,7 @@ def force_at(w: Packed, m: Motion, points: Vec, tx: float, ty: float, gx: float,
     return out
 
 
-@refcount_free
+@inlined
 def _settle(
     w: Packed,
     m: Motion,
@@ -277,7 +277,7 @@ def _settle(
     return x + hi * px + along * ux, y + hi * py + along * uy
 
 
-@refcount_free
+@inlined
 def _passes_within(
     ax: float, ay: float, bx: float, by: float, px: float, py: float, tol: float
 ) -> bool:
@@ -289,7 +289,7 @@ def _passes_within(
 GUARD_BISECTIONS = 12
 
 
-@refcount_free
+@inlined
 def _guard(
     w: Packed, m: Motion, s: _Scratch, x: float, y: float, nx_: float, ny_: float
 ) -> tuple[float, float]:
@@ -317,7 +317,7 @@ def _guard(
     return x + lo * (nx_ - x), y + lo * (ny_ - y)
 
 
-@refcount_free
+@inlined
 def _forget(sides: Vec, memory: NDArray[np.int64]) -> None:
     for j in range(memory[0]):
         sides[memory[1 + j], SIDE] = 0.0
