@@ -34,7 +34,7 @@ from .gridsearch import (
     run,
 )
 from .heap import radix_full, radix_pop, radix_push, radix_start
-from .nrtfree import refcount_free
+from .nrtfree import inlined, refcount_free
 from .searchcore import (
     LOW,
     MARK,
@@ -59,7 +59,7 @@ DR = (-1, 1, 0, 0, -1, -1, 1, 1)
 DC = (0, 0, -1, 1, -1, 1, -1, 1)
 
 
-@refcount_free
+@inlined
 def moves(free: NDArray[np.bool_], node: int, cols: int) -> int:
     """Bit k set when move k (order of ``DR``/``DC``) from ``node`` is legal."""
     up = np.int64(free[node - cols])

@@ -31,7 +31,7 @@ from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from .heap import radix_key
-from .nrtfree import inlined, refcount_free
+from .nrtfree import inlined
 
 __all__ = [
     "canonical_moves",
@@ -90,7 +90,7 @@ def move_index(sr: int, sc: int) -> int:
     return 4 + 2 * (sr > 0) + (sc > 0)
 
 
-@refcount_free
+@inlined
 def canonical_moves(free: NDArray[np.bool_], node: int, cols: int, sr: int, sc: int) -> int:
     """The canonical moves from a node entered along (sr, sc), as a bit mask.
 
@@ -200,7 +200,7 @@ def f_key(g: int, dr: int, dc: int, octile: bool) -> int:
     return radix_key(float_of(g) + math.sqrt(dr * dr + dc * dc))  # type: ignore[call-arg]
 
 
-@numba.njit(cache=True, nogil=True)
+@inlined
 def endpoints(free: NDArray[np.bool_], start: int, goal: int) -> int:
     """``REACHED`` when start and goal are free, else the code saying which is blocked."""
     if not free[start]:
