@@ -12,9 +12,11 @@ import tomllib
 from dataclasses import dataclass, fields, replace
 from typing import Any, Self
 
+import numpy as np
+
 from .errors import ParameterError, did_you_mean
 
-__all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES"]
+__all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES", "RANGES"]
 
 TARGET_MODES = ("global", "on-trap", "none")
 RHO_G_REFERENCES = ("target", "goal")
@@ -37,25 +39,111 @@ def parse_value(text: str) -> Any:
         return text
 
 
+RANGES: dict[str, tuple[float, float]] = {
+    # the robot
+    "radius": (0.0, 100.0),
+    "step": (1e-4, 100.0),
+    # both methods
+    "xi": (1e-6, 1e12),
+    "eta": (0.0, 1e15),
+    "rho0": (1e-3, 100.0),
+    "max_iterations": (1, 1_000_000),
+    "trap_interval": (1, 1_000_000),
+    "trap_radius": (1e-6, 1e3),
+    "goal_tolerance": (1e-6, 1e3),
+    # the improved method
+    "n": (0.0, 10.0),
+    "switch_radius": (1e-6, 1e3),
+    "target_spacing": (0.01, 1e4),
+    "grid_resolution": (1e-3, 100.0),
+    "clearance_margin": (0.0, 100.0),
+    "max_replans": (0, 1000),
+}
+"""The closed range ``(low, high)`` of every numeric parameter (metres for lengths).
+
+The bounds keep the arithmetic finite and the work bounded: forces stay below about 1e200
+(``eta / rho**3 * rho_g**n`` with ``rho`` down to a picometre and ``rho_g`` up to the 1e15 m a
+map may span), a run holds at most a million steps (48 MB of path, forces and targets), a
+step of 0.1 mm still moves a robot, and the neighbour queries and the target centring look
+no further than 200 m (``rho0 + radius``)."""
+
+
 def _number(name: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ParameterError(f"{name} must be a number, got {value!r}")
-    v = float(value)
+        raise ParameterError(f"{name} must be a number, got {_shown(value)}")
+    try:
+        v = float(value)
+    except OverflowError:  # an int past float range (its digits may be too many to print)
+        raise ParameterError(
+            f"{name} must be finite, got an integer of {value.bit_length()} bits"
+        ) from None
     if not math.isfinite(v):
         raise ParameterError(f"{name} must be finite, got {value!r}")
     return v
 
 
+def _shown(value: Any) -> str:
+    """``repr(value)``, cut short: an error message is one readable line.
+
+    Examples
+    --------
+    >>> _shown("off"), _shown(2**63), _shown(10**400)
+    ("'off'", '9223372036854775808', 'an integer of 1329 bits')
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 192:
+        return f"an integer of {value.bit_length()} bits"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _bound(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) <= 1e7 else f"{x:g}"
+
+
+def _in_range(name: str, v: float, value: Any) -> None:
+    low, high = RANGES[name]
+    if not low <= v <= high:
+        raise ParameterError(
+            f"{name} must lie in [{_bound(low)}, {_bound(high)}], got {_shown(value)}"
+        )
+
+
 def _positive(name: str, value: Any) -> None:
-    if _number(name, value) <= 0:
-        raise ParameterError(f"{name} must be > 0, got {value}")
+    v = _number(name, value)
+    if v <= 0:
+        raise ParameterError(f"{name} must be > 0, got {_shown(value)}")
+    _in_range(name, v, value)
+
+
+def _non_negative(name: str, value: Any) -> None:
+    v = _number(name, value)
+    if v < 0:
+        raise ParameterError(f"{name} must be >= 0, got {_shown(value)}")
+    _in_range(name, v, value)
 
 
 def _integer(name: str, value: Any, minimum: int) -> None:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise ParameterError(f"{name} must be an integer, got {value!r}")
+        raise ParameterError(f"{name} must be an integer, got {_shown(value)}")
     if value < minimum:
-        raise ParameterError(f"{name} must be >= {minimum}, got {value}")
+        raise ParameterError(f"{name} must be >= {minimum}, got {_shown(value)}")
+    low, high = RANGES[name]
+    if value > high:
+        raise ParameterError(
+            f"{name} must lie in [{_bound(low)}, {_bound(high)}], got {_shown(value)}"
+        )
+
+
+def _boolean(name: str, value: Any) -> None:
+    # TOML's true and false (and Python's); "off", "no", "false" or 0 would be silent traps
+    if not isinstance(value, bool | np.bool_):
+        raise ParameterError(f"{name} must be true or false, got {_shown(value)}")
+
+
+def _choice(name: str, value: Any, choices: tuple[str, ...]) -> None:
+    if not isinstance(value, str) or value not in choices:
+        hint = did_you_mean(value, choices) if isinstance(value, str) else ""
+        raise ParameterError(f"{name} must be one of {choices}, got {_shown(value)}{hint}")
 
 
 class _Overridable:
@@ -107,8 +195,7 @@ class Robot(_Overridable):
     step: float = 0.3
 
     def __post_init__(self) -> None:
-        if _number("radius", self.radius) < 0:
-            raise ParameterError(f"radius must be >= 0, got {self.radius}")
+        _non_negative("radius", self.radius)
         _positive("step", self.step)
 
 
@@ -146,8 +233,7 @@ class APFConfig(_Overridable):
 
     def __post_init__(self) -> None:
         _positive("xi", self.xi)
-        if _number("eta", self.eta) < 0:
-            raise ParameterError(f"eta must be >= 0, got {self.eta}")
+        _non_negative("eta", self.eta)
         _positive("rho0", self.rho0)
         _integer("max_iterations", self.max_iterations, 1)
         if self.trap_interval is not None:
@@ -173,7 +259,7 @@ class APFConfig(_Overridable):
         interval = (
             self.trap_interval
             if self.trap_interval is not None
-            else 3 * math.ceil(radius / step - 1e-9)
+            else 3 * max(1, math.ceil(radius / step - 1e-9))  # at least one step to leave R
         )
         return interval, radius
 
@@ -229,29 +315,18 @@ class IAPFConfig(APFConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if _number("n", self.n) < 0:
-            raise ParameterError(f"n must be >= 0, got {self.n}")
-        if self.targets not in TARGET_MODES:
-            raise ParameterError(f"targets must be one of {TARGET_MODES}, got {self.targets!r}")
-        if self.rho_g_reference not in RHO_G_REFERENCES:
-            raise ParameterError(
-                f"rho_g_reference must be one of {RHO_G_REFERENCES}, got {self.rho_g_reference!r}"
-            )
+        _non_negative("n", self.n)
+        _choice("targets", self.targets, TARGET_MODES)
+        _choice("rho_g_reference", self.rho_g_reference, RHO_G_REFERENCES)
         if self.switch_radius is not None:
             _positive("switch_radius", self.switch_radius)
         _positive("target_spacing", self.target_spacing)
         _positive("grid_resolution", self.grid_resolution)
-        if _number("clearance_margin", self.clearance_margin) < 0:
-            raise ParameterError(f"clearance_margin must be >= 0, got {self.clearance_margin}")
-        if self.heuristic not in ("euclidean", "octile"):
-            raise ParameterError(
-                f"heuristic must be one of ('euclidean', 'octile'), got {self.heuristic!r}"
-            )
-        if self.global_planner not in GLOBAL_PLANNERS:
-            raise ParameterError(
-                f"global_planner must be one of {GLOBAL_PLANNERS}, got {self.global_planner!r}"
-            )
+        _non_negative("clearance_margin", self.clearance_margin)
+        _choice("heuristic", self.heuristic, ("euclidean", "octile"))
+        _choice("global_planner", self.global_planner, GLOBAL_PLANNERS)
         _integer("max_replans", self.max_replans, 0)
+        _boolean("settle_lateral", self.settle_lateral)
 
     def switching(self, step: float) -> float:
         """Switching radius for a robot moving ``step`` metres per iteration."""
