@@ -113,9 +113,15 @@ def as_occupied(occupied: ArrayLike) -> NDArray[np.bool_]:
 
 def as_cell(name: str, rc: ArrayLike, shape: tuple[int, ...]) -> tuple[int, int]:
     try:
-        r, c = (int(v) for v in np.asarray(rc).reshape(2))
+        values = np.asarray(rc).reshape(2)
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be a (row, col) pair, got {rc!r}") from None
+    # int() would raise OverflowError on inf and truncate -0.5 to the cell 0: refuse both
+    if values.dtype.kind not in "iuf" or not all(
+        math.isfinite(v) and float(v).is_integer() for v in values.tolist()
+    ):
+        raise ParameterError(f"{name} must be a (row, col) pair of integers, got {rc!r}")
+    r, c = (int(v) for v in values.tolist())
     if not (0 <= r < shape[0] and 0 <= c < shape[1]):
         raise ParameterError(f"{name} {(r, c)} lies outside the grid of shape {tuple(shape)}")
     return r, c
