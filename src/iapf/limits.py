@@ -1,27 +1,78 @@
-"""Limits on what a map or scenario file may declare, checked before anything is built.
+"""Limits that keep memory and time bounded, checked before anything is allocated.
 
 A header is a promise the reader cannot trust: ``height 1000000000`` in a MovingAI file or a PGM
 declaring 100000 x 100000 pixels would have the reader allocate gigabytes before it finds the
-data missing. Readers call :func:`check_cells` with the declared size first.
+data missing. Readers call :func:`check_cells` with the declared size first; whatever derives a
+grid from a size (rasterising a shape world, exporting a map) calls :func:`check_grid_size`;
+every file is opened through :func:`iapf.io.reading.open_regular` with one of the byte limits.
+
+The module is also ``iapf.io.limits`` (the same module object), where the readers find it.
+Every limit is read at call time, so tests and callers may change it.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
-from ..errors import MapError
+from .errors import MapError
 
-__all__ = ["MAX_CELLS", "MAX_SHAPE_INDEX", "MAX_INTEGER", "check_cells", "huge_integer_at"]
+__all__ = [
+    "MAX_CELLS",
+    "MAX_SHAPE_INDEX",
+    "MAX_INTEGER",
+    "MAX_TEXT_BYTES",
+    "MAX_IMAGE_BYTES",
+    "MAX_WORLD_SIDE",
+    "MAX_POLYGON_VERTICES",
+    "MAX_RASTER_WORK",
+    "check_cells",
+    "check_grid_size",
+    "map_text_bytes",
+    "huge_integer_at",
+]
 
-MAX_CELLS = 100_000_000
-"""The largest map (rows x cols) a reader accepts; a 10,000 x 10,000 grid at 1 byte a cell."""
+MAX_CELLS = 16_000_000
+"""The largest grid (rows x cols) iapf reads, rasterises or writes: 4,000 x 4,000 cells.
+
+Planning on a grid takes about 60 bytes a cell (the inflated copies, the distance index, the
+search's open list), so the largest map plans within 1.5 GB, and in a few seconds."""
+
+MAX_TEXT_BYTES = 16 * 2**20
+"""The largest TOML, YAML, ``.scen`` or ``pairs.csv`` file a reader opens (16 MiB): the pure-Python
+parsers take seconds and hundreds of bytes of memory per value on more."""
+
+MAX_IMAGE_BYTES = 256 * 2**20
+"""The largest image file a reader opens (256 MiB: 4,000 x 4,000 pixels of 64-bit RGBA, raw)."""
+
+MAX_WORLD_SIDE = 1e6
+"""The longest side of a shape world, metres (its obstacle index is checked as well)."""
+
+MAX_POLYGON_VERTICES = 10_000
+"""The most vertices of one polygon of a shape world: a query near a polygon looks at every
+edge, so a run beside one of 10,000 vertices takes seconds."""
+
+MAX_RASTER_WORK = 2e9
+"""The most cell tests rasterising a shape world may take (each box tests the cells of its
+bounding box, each polygon those cells times ten per edge): about 4 s."""
+
+
+def map_text_bytes() -> int:
+    """The largest MovingAI ``.map`` file: :data:`MAX_CELLS` cells, a line ending a row, a header.
+
+    Examples
+    --------
+    >>> map_text_bytes() > 3 * MAX_CELLS
+    True
+    """
+    return 3 * MAX_CELLS + 2**16
 
 
 def check_cells(rows: int, cols: int, where: str) -> None:
     """Raise :class:`~iapf.errors.MapError` if a ``rows x cols`` map exceeds :data:`MAX_CELLS`.
 
     ``where`` (a file name, perhaps with a key or line) prefixes the message. The limit is
-    read at call time, so tests and callers may change ``iapf.io.limits.MAX_CELLS``.
+    read at call time, so tests and callers may change ``iapf.limits.MAX_CELLS``.
 
     Examples
     --------
@@ -29,13 +80,40 @@ def check_cells(rows: int, cols: int, where: str) -> None:
     >>> check_cells(100_000, 100_000, "m.pgm")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    iapf.errors.MapError: m.pgm: map of 100000 x 100000 cells exceeds the limit of 100000000 ...
+    iapf.errors.MapError: m.pgm: map of 100000 x 100000 cells exceeds the limit of 16000000 ...
     """
     if rows * cols > MAX_CELLS:
         raise MapError(
             f"{where}: map of {rows} x {cols} cells exceeds the limit of {MAX_CELLS} cells "
-            "(iapf.io.limits.MAX_CELLS)"
+            "(iapf.limits.MAX_CELLS)"
         )
+
+
+def check_grid_size(width: float, height: float, resolution: float, where: str) -> tuple[int, int]:
+    """``(rows, cols)`` of a ``width x height`` m region in cells of ``resolution`` m, checked
+    against :data:`MAX_CELLS` before anything is allocated (no huge integer is ever printed).
+
+    Examples
+    --------
+    >>> check_grid_size(20.0, 10.0, 0.05, "indoor")
+    (200, 400)
+    >>> check_grid_size(20.0, 10.0, 1e-6, "indoor")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.MapError: indoor: 20 x 10 m at a resolution of 1e-06 m is 1e+07 x 2e+07 cells, ...
+    """
+    cols_f = width / resolution
+    rows_f = height / resolution
+    if not (rows_f * cols_f <= MAX_CELLS + 2 * (rows_f + cols_f) + 1):  # also inf and NaN
+        raise MapError(
+            f"{where}: {width:g} x {height:g} m at a resolution of {resolution:g} m is "
+            f"{rows_f:.3g} x {cols_f:.3g} cells, over the limit of {MAX_CELLS} cells "
+            "(iapf.limits.MAX_CELLS)"
+        )
+    cols = int(math.ceil(cols_f - 1e-9))
+    rows = int(math.ceil(rows_f - 1e-9))
+    check_cells(rows, cols, where)
+    return rows, cols
 
 
 MAX_SHAPE_INDEX = 10_000_000
