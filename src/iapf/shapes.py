@@ -5,13 +5,15 @@ The floor's border is a wall: four thin rectangles just outside it are obstacles
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import ParameterError, ScenarioError
+from . import limits
+from .errors import MapError, ParameterError, ScenarioError
 from .geometry import polygon_is_simple
 from .grid import OccupancyGrid
 from .packed import (
@@ -24,10 +26,91 @@ from .packed import (
 )
 from .world import Nearest
 
-__all__ = ["ShapeWorld"]
+__all__ = ["ShapeWorld", "index_entries", "raster_work"]
 
 _BORDER = 1.0  # border walls as drawn, and the margin of the bucket grid, metres
 BUCKET = 1.0  # side of a bucket of the obstacle index, metres
+POLYGON_EDGE_COST = 10  # a polygon edge costs the rasteriser about ten box tests
+
+
+def _is_number(v: object) -> bool:
+    """An int or float (numpy's too), not a bool: ``[true, 10]`` is no size."""
+    return not isinstance(v, bool | np.bool_) and isinstance(
+        v, int | float | np.integer | np.floating
+    )
+
+
+def _reals(values: object, count: int | None) -> tuple[float, ...] | None:
+    """``values`` as floats (perhaps not finite) when it is a sequence of ``count`` numbers."""
+    if isinstance(values, np.ndarray):
+        if values.ndim != 1 or values.dtype.kind not in "iuf":
+            return None
+        items = values.tolist()
+    elif isinstance(values, str | bytes) or not hasattr(values, "__len__"):
+        return None
+    else:
+        items = list(values)  # type: ignore[call-overload]
+    if (count is not None and len(items) != count) or not all(_is_number(v) for v in items):
+        return None
+    try:
+        return tuple(float(v) for v in items)
+    except OverflowError:  # an int past float range
+        return None
+
+
+def index_entries(width: float, height: float, part_boxes: NDArray[np.float64]) -> float:
+    """Entries of the obstacle index of a ``width x height`` floor holding parts with these
+    bounding boxes ``(N, 4)``: a bucket per ``BUCKET`` metres of the floor and its margin, and
+    one per bucket each part covers (as :func:`iapf.packed.pack` builds it). A float, so that
+    an absurd floor gives a large number, not an overflow.
+
+    Examples
+    --------
+    >>> index_entries(10.0, 5.0, np.array([[4.0, 0.0, 5.0, 3.0]]))
+    99.0
+    """
+    cols, rows = math.ceil(width / BUCKET) + 2, math.ceil(height / BUCKET) + 2
+    boxes = np.asarray(part_boxes, dtype=np.float64).reshape(-1, 4)
+    x0, y0 = np.maximum(boxes[:, 0], -BUCKET), np.maximum(boxes[:, 1], -BUCKET)
+    x1, y1 = np.minimum(boxes[:, 2], width + BUCKET), np.minimum(boxes[:, 3], height + BUCKET)
+    ok = (x1 >= x0) & (y1 >= y0)
+    covered = (np.floor((x1 - x0) / BUCKET) + 2) * (np.floor((y1 - y0) / BUCKET) + 2)
+    return float(rows) * float(cols) + float(covered[ok].sum())
+
+
+def raster_work(
+    part_boxes: NDArray[np.float64],
+    part_cost: NDArray[np.float64],
+    shape: tuple[int, int],
+    resolution: float,
+    inflation: float,
+) -> float:
+    """Cell tests :func:`iapf.packed.packed_raster` makes on a grid of ``shape`` (rows, cols)
+    from the origin: each part tests the cells of its inflated bounding box, at ``part_cost``
+    each (1 for a box, ``POLYGON_EDGE_COST`` per edge for a polygon)."""
+    rows, cols = shape
+    boxes = np.asarray(part_boxes, dtype=np.float64).reshape(-1, 4)
+    nx = (
+        np.clip(
+            np.minimum(boxes[:, 2] + inflation, cols * resolution)
+            - np.maximum(boxes[:, 0] - inflation, 0.0),
+            0.0,
+            None,
+        )
+        / resolution
+        + 1.0
+    )
+    ny = (
+        np.clip(
+            np.minimum(boxes[:, 3] + inflation, rows * resolution)
+            - np.maximum(boxes[:, 1] - inflation, 0.0),
+            0.0,
+            None,
+        )
+        / resolution
+        + 1.0
+    )
+    return float(np.sum(np.minimum(nx, cols) * np.minimum(ny, rows) * part_cost))
 
 
 def _rect_vertices(r: Sequence[float]) -> NDArray[np.float64]:
@@ -35,16 +118,20 @@ def _rect_vertices(r: Sequence[float]) -> NDArray[np.float64]:
     return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=np.float64)
 
 
+def _shown(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
 def _check_rectangle(i: int, r: Sequence[float], size: tuple[float, float]) -> tuple[float, ...]:
-    try:
-        vals = tuple(float(v) for v in r)
-    except (TypeError, ValueError):
+    vals = _reals(r, None)
+    if vals is None:
         raise ScenarioError(
-            f"rectangle {i} must be 4 numbers [xmin, ymin, xmax, ymax], got {r!r}"
-        ) from None
+            f"rectangle {i} must be 4 numbers [xmin, ymin, xmax, ymax], got {_shown(r)}"
+        )
     if len(vals) != 4 or not all(np.isfinite(vals)):
         raise ScenarioError(
-            f"rectangle {i} must be 4 finite numbers [xmin, ymin, xmax, ymax], got {list(r)}"
+            f"rectangle {i} must be 4 finite numbers [xmin, ymin, xmax, ymax], got {_shown(r)}"
         )
     x0, y0, x1, y1 = vals
     if not (x1 > x0 and y1 > y0):
@@ -53,14 +140,30 @@ def _check_rectangle(i: int, r: Sequence[float], size: tuple[float, float]) -> t
 
 
 def _check_polygon(i: int, p: ArrayLike) -> NDArray[np.float64]:
+    if isinstance(p, np.ndarray):
+        if p.dtype.kind not in "iuf":
+            raise ScenarioError(f"polygon {i} must hold numbers, got an array of {p.dtype}")
+    elif isinstance(p, str | bytes) or not hasattr(p, "__len__"):
+        raise ScenarioError(f"polygon {i} must be a list of [x, y] points, got {_shown(p)}")
+    else:
+        for k, point in enumerate(p):  # type: ignore[arg-type]
+            if _reals(point, 2) is None:
+                raise ScenarioError(
+                    f"polygon {i} must be a list of [x, y] points, got {_shown(point)} at {k}"
+                )
     try:
         v = np.array(p, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise ScenarioError(f"polygon {i} must be a list of [x, y] points: {exc}") from None
     if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
         raise ScenarioError(f"polygon {i} must have at least 3 [x, y] points, got shape {v.shape}")
     if not np.all(np.isfinite(v)):
         raise ScenarioError(f"polygon {i} has a non-finite coordinate")
+    if len(v) > limits.MAX_POLYGON_VERTICES:
+        raise ScenarioError(
+            f"polygon {i} has {len(v)} vertices, over the limit of {limits.MAX_POLYGON_VERTICES} "
+            "(iapf.limits.MAX_POLYGON_VERTICES)"
+        )
     if not polygon_is_simple(v):
         raise ScenarioError(f"polygon {i} is not simple: two of its edges cross")
     area = 0.5 * np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
@@ -94,18 +197,35 @@ class ShapeWorld:
     arrays: Packed = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        try:
-            w, h = (float(v) for v in self.size)
-        except (TypeError, ValueError):
-            raise ScenarioError(f"size must be [width, height], got {self.size!r}") from None
+        sides = _reals(self.size, 2)
+        if sides is None:
+            raise ScenarioError(
+                f"size must be [width, height], two numbers, got {_shown(self.size)}"
+            )
+        w, h = sides
         if not (np.isfinite(w) and np.isfinite(h) and w > 0 and h > 0):
             raise ScenarioError(f"size must be two numbers > 0, got {list(self.size)}")
+        if max(w, h) > limits.MAX_WORLD_SIDE:
+            raise ScenarioError(
+                f"size must be at most {limits.MAX_WORLD_SIDE:g} m a side, got [{w:g}, {h:g}] "
+                "(iapf.limits.MAX_WORLD_SIDE)"
+            )
         size = (w, h)
         for label, value in (("rectangles", self.rectangles), ("polygons", self.polygons)):
             if isinstance(value, str | bytes) or not hasattr(value, "__iter__"):
                 raise ScenarioError(f"{label} must be a list, got {value!r}")
         rects = tuple(_check_rectangle(i, r, size) for i, r in enumerate(self.rectangles))
         polys = tuple(_check_polygon(i, p) for i, p in enumerate(self.polygons))
+        part_boxes = np.array(
+            [*rects, *([*p.min(axis=0), *p.max(axis=0)] for p in polys)], dtype=np.float64
+        ).reshape(-1, 4)
+        entries = index_entries(w, h, part_boxes)
+        if entries > limits.MAX_SHAPE_INDEX:
+            raise ScenarioError(
+                f"a floor of {w:g} x {h:g} m with these obstacles needs an index of "
+                f"{entries:.0f} buckets, over the limit of {limits.MAX_SHAPE_INDEX} "
+                "(iapf.limits.MAX_SHAPE_INDEX)"
+            )
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "rectangles", rects)
         object.__setattr__(self, "polygons", polys)
@@ -187,7 +307,20 @@ class ShapeWorld:
         if not (np.isfinite(inflation) and inflation >= 0):
             raise ParameterError(f"inflation must be >= 0, got {inflation}")
         w, h = self.size
-        cols = int(np.ceil(w / resolution - 1e-9))
-        rows = int(np.ceil(h / resolution - 1e-9))
+        try:
+            rows, cols = limits.check_grid_size(w, h, resolution, "rasterising the world")
+        except MapError as exc:
+            raise ParameterError(f"{exc}; use a coarser grid_resolution") from None
+        a = self.arrays
+        cost = np.concatenate(
+            [np.ones(len(a.box)), POLYGON_EDGE_COST * np.diff(a.poly_start).astype(np.float64)]
+        )
+        work = raster_work(a.part_box, cost, (rows, cols), resolution, inflation)
+        if work > limits.MAX_RASTER_WORK:
+            raise ParameterError(
+                f"rasterising the world at {resolution:g} m takes {work:.2g} cell tests, over the "
+                f"limit of {limits.MAX_RASTER_WORK:.2g} (iapf.limits.MAX_RASTER_WORK): use a "
+                "coarser grid_resolution, or polygons of fewer vertices"
+            )
         occ = packed_raster(self.arrays, rows, cols, float(resolution), 0.0, 0.0, float(inflation))
         return OccupancyGrid(occ, resolution=resolution, origin=(0.0, 0.0))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -13,10 +12,11 @@ from ..config import APFConfig, IAPFConfig, Robot
 from ..errors import IapfError, MapError, ScenarioError, did_you_mean
 from ..gridworld import GridWorld
 from ..scenarios.scenario import Scenario
-from ..shapes import BUCKET, ShapeWorld
+from ..shapes import BUCKET, ShapeWorld, index_entries
 from ..world import World
 from . import limits
 from .movingai import read_map
+from .reading import load_toml
 
 __all__ = ["read_scenario", "scenario_from_dict", "scenario_to_toml"]
 
@@ -78,29 +78,29 @@ def _check_index_size(where: str, table: dict[str, Any]) -> None:
     if not (isinstance(size, list) and len(size) == 2 and all(_positive_number(v) for v in size)):
         return  # ShapeWorld says what is wrong with it
     w, h = float(size[0]), float(size[1])
+    if max(w, h) > limits.MAX_WORLD_SIDE:
+        raise ScenarioError(
+            f"{where}: [world] size must be at most {limits.MAX_WORLD_SIDE:g} m a side, "
+            f"got [{w:g}, {h:g}] (iapf.limits.MAX_WORLD_SIDE)"
+        )
     cols, rows = math.ceil(w / BUCKET) + 2, math.ceil(h / BUCKET) + 2
     try:
         limits.check_cells(rows - 2, cols - 2, f"{where}: [world] size")
     except MapError as exc:
         raise ScenarioError(str(exc)) from None
-    entries = rows * cols
+    boxes = []
     for key in ("rectangles", "polygons"):
         shapes = table.get(key, [])
         for shape in shapes if isinstance(shapes, list) else []:
             box = _box(shape)
-            if box is None:
-                continue
-            x0, y0 = max(box[0], -BUCKET), max(box[1], -BUCKET)
-            x1, y1 = min(box[2], w + BUCKET), min(box[3], h + BUCKET)
-            if x1 >= x0 and y1 >= y0:
-                entries += (math.floor((x1 - x0) / BUCKET) + 2) * (
-                    math.floor((y1 - y0) / BUCKET) + 2
-                )
+            if box is not None:
+                boxes.append(box)
+    entries = index_entries(w, h, np.array(boxes, dtype=np.float64).reshape(-1, 4))
     if entries > limits.MAX_SHAPE_INDEX:
         raise ScenarioError(
-            f"{where}: [world] a floor of {w} x {h} m with these obstacles needs an index of "
-            f"{entries} buckets, over the limit of {limits.MAX_SHAPE_INDEX} "
-            "(iapf.io.limits.MAX_SHAPE_INDEX)"
+            f"{where}: [world] a floor of {w:g} x {h:g} m with these obstacles needs an index of "
+            f"{entries:.0f} buckets, over the limit of {limits.MAX_SHAPE_INDEX} "
+            "(iapf.limits.MAX_SHAPE_INDEX)"
         )
 
 
@@ -187,24 +187,7 @@ def read_scenario(path: str | Path) -> Scenario:
     (9.0, 4.0)
     """
     path = Path(path)
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
-    except UnicodeDecodeError as exc:  # TOML is UTF-8 (TOML 1.0, "Spec")
-        raise ScenarioError(f"{path}: not valid TOML: not UTF-8 text: {exc}") from None
-    except ValueError as exc:  # an integer of more than 4300 digits
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
-    except RecursionError:  # tomllib parses nested arrays and tables recursively
-        raise ScenarioError(f"{path}: not valid TOML: arrays or tables nested too deeply") from None
-    huge = limits.huge_integer_at(data)
-    if huge is not None:  # TOML 1.0: integers are 64-bit, larger ones must be an error
-        raise ScenarioError(
-            f"{path}: key {huge!r}: integer beyond the 64-bit range (|n| <= {limits.MAX_INTEGER})"
-        )
+    data = load_toml(path, "scenario TOML", ScenarioError)
     return scenario_from_dict(data, where=str(path), base=path.parent)
 
 

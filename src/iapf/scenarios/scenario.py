@@ -18,12 +18,25 @@ __all__ = ["Scenario"]
 
 def _point(name: str, value: Any) -> tuple[float, float]:
     try:
-        arr = np.asarray(value, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise ScenarioError(f"{name} must be [x, y], got {value!r}") from None
+        raw = np.asarray(value)
+        # numbers only: asarray would read True as 1.0 and "3" as 3.0
+        if raw.dtype.kind not in "iuf" or any(isinstance(v, bool) for v in _items(value)):
+            raise TypeError
+        arr = raw.astype(np.float64).reshape(-1)
+    except (TypeError, ValueError, OverflowError):
+        raise ScenarioError(f"{name} must be [x, y], two numbers, got {_shown(value)}") from None
     if arr.shape != (2,) or not np.all(np.isfinite(arr)):
-        raise ScenarioError(f"{name} must be two finite numbers [x, y], got {value!r}")
+        raise ScenarioError(f"{name} must be two finite numbers [x, y], got {_shown(value)}")
     return (float(arr[0]), float(arr[1]))
+
+
+def _items(value: Any) -> list[Any]:
+    return list(value) if isinstance(value, list | tuple) else []
+
+
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,199 @@
+"""Reading input files: only regular files, every read capped by size, errors naming the file.
+
+A path can name anything: a FIFO (a read waits for a writer for ever), ``/dev/zero`` (it never
+ends), a directory, a symlink to any of these, or a regular file of gigabytes. Every reader of
+iapf opens its file through :func:`open_regular`, which refuses anything but a regular file of at
+most ``limit`` bytes before a byte is parsed. :func:`load_toml` and :func:`load_yaml` are the
+one TOML and the one YAML reader: size capped, parse errors on one line, integers past 64 bits
+refused.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import stat
+import tomllib
+from pathlib import Path
+from typing import IO, Any
+
+import yaml
+
+from ..errors import IapfError
+from . import limits
+
+__all__ = ["open_regular", "read_bytes", "read_text", "load_toml", "load_yaml", "file_kind"]
+
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def file_kind(mode: int) -> str:
+    """What a ``st_mode`` is, in words: ``"a FIFO"``, ``"a directory"``, ...
+
+    Examples
+    --------
+    >>> file_kind(stat.S_IFIFO), file_kind(stat.S_IFREG)
+    ('a FIFO', 'a regular file')
+    """
+    for test, name in _KINDS:
+        if test(mode):
+            return name
+    return "a regular file" if stat.S_ISREG(mode) else "not a file"
+
+
+def _size(n: int) -> str:
+    return f"{n:,} bytes"
+
+
+def open_regular(
+    path: str | Path, limit: int, what: str, error: type[IapfError] = IapfError
+) -> IO[bytes]:
+    """Open ``path`` for reading in binary, if it is a regular file of at most ``limit`` bytes.
+
+    Symlinks are followed (the target must be a regular file); a FIFO is opened without
+    waiting for a writer, then refused. Raises ``error`` naming the file and ``what`` it was
+    meant to be.
+
+    Examples
+    --------
+    >>> open_regular("/dev/zero", 100, "a map")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: /dev/zero: cannot read a map: a character device, not a regular file
+    """
+    where = f"{path}: cannot read {what}"
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
+    except OSError as exc:
+        raise error(f"{where}: {exc.strerror or exc}") from None
+    except ValueError as exc:  # a NUL byte in the name
+        raise error(f"{where}: {exc}") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise error(f"{where}: {file_kind(st.st_mode)}, not a regular file")
+        if st.st_size > limit:
+            raise error(
+                f"{path}: {what} of {_size(st.st_size)} exceeds the limit of {_size(limit)}"
+            )
+        os.set_blocking(fd, True)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def read_bytes(
+    path: str | Path, limit: int, what: str, error: type[IapfError] = IapfError
+) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes (see :func:`open_regular`)."""
+    with open_regular(path, limit, what, error) as fh:
+        try:
+            data = fh.read(limit + 1)
+        except OSError as exc:
+            raise error(f"{path}: cannot read {what}: {exc.strerror or exc}") from None
+    if len(data) > limit:  # it grew since it was opened
+        raise error(f"{path}: {what} exceeds the limit of {_size(limit)}")
+    return data
+
+
+def read_text(
+    path: str | Path,
+    limit: int,
+    what: str,
+    error: type[IapfError] = IapfError,
+    encoding: str = "utf-8",
+) -> str:
+    """The text of a regular file of at most ``limit`` bytes, decoded strictly."""
+    data = read_bytes(path, limit, what, error)
+    try:
+        return data.decode(encoding)
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise error(
+            f"{path}:{line}: cannot read {what}: not {encoding.upper()} text "
+            f"(byte 0x{data[exc.start]:02x} at offset {exc.start})"
+        ) from None
+
+
+def _check_integers(path: str | Path, doc: Any, error: type[IapfError]) -> None:
+    huge = limits.huge_integer_at(doc)
+    if huge is not None:  # TOML 1.0: integers are 64-bit; YAML readers do the same
+        raise error(
+            f"{path}: key {huge!r}: integer beyond the 64-bit range (|n| <= {limits.MAX_INTEGER})"
+        )
+
+
+def load_toml(path: str | Path, what: str, error: type[IapfError]) -> dict[str, Any]:
+    """Parse a TOML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors name it.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "c.toml")
+    >>> _ = open(f, "w").write("[planner]\\neta = 4\\n")
+    >>> load_toml(f, "config TOML", IapfError)
+    {'planner': {'eta': 4}}
+    """
+    text = read_text(path, limits.MAX_TEXT_BYTES, what, error)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:  # tomllib parses nested arrays and tables recursively
+        raise error(f"{path}: not valid TOML: arrays or tables nested too deeply") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise error(f"{path}: not valid TOML: {exc}") from None
+    _check_integers(path, data, error)
+    return data
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, with floats as YAML 1.2 (and map_server's yaml-cpp) read them.
+
+    YAML 1.1 takes ``5e-2`` and ``1e5`` for strings (its floats need a point and a signed
+    exponent); ROS map files are read by yaml-cpp, a YAML 1.2 parser, for which they are
+    numbers.
+    """
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def load_yaml(path: str | Path, what: str, error: type[IapfError]) -> Any:
+    """Parse a YAML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors on one line.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "m.yaml")
+    >>> _ = open(f, "w").write("resolution: 5e-2\\norigin: [-1, 2.5, 0]\\n")
+    >>> load_yaml(f, "map YAML", IapfError)
+    {'resolution': 0.05, 'origin': [-1, 2.5, 0]}
+    """
+    text = read_text(path, limits.MAX_TEXT_BYTES, what, error)
+    try:
+        doc = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        at = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
+        problem = " ".join(str(exc.problem or exc.context or "").split())
+        raise error(f"{path}{at}: not valid YAML: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise error(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
+    except RecursionError:  # PyYAML composes nested collections recursively
+        raise error(f"{path}: not valid YAML: collections nested too deeply") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise error(f"{path}: not valid YAML: {exc}") from None
+    _check_integers(path, doc, error)
+    return doc
