@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ..errors import MapError
 from ..grid import OccupancyGrid, grid_from_file
+from .reading import not_a_regular_file
 from .ros import read_channels
 
 __all__ = ["read_image_map", "IMAGE_SUFFIXES"]
@@ -77,12 +78,9 @@ def read_image_map(
     """
     path = Path(path)
     xy = _check_options(path, resolution, origin, threshold)
-    try:
-        exists = path.is_file()
-    except OSError as exc:  # e.g. a name too long for the file system
-        raise MapError(f"{path}: cannot use image file: {exc}") from None
-    if not exists:
-        raise MapError(f"{path}: image file does not exist")
+    problem = not_a_regular_file(path)
+    if problem is not None:
+        raise MapError(f"{path}: image file {problem}")
     rgb, _alpha = read_channels(path)
     occupied = rgb.mean(axis=2) / 255.0 < threshold
     return grid_from_file(path, occupied, float(resolution), xy)

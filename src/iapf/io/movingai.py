@@ -18,7 +18,8 @@ import numpy as np
 
 from ..errors import MapError
 from ..grid import OccupancyGrid, grid_from_file
-from .limits import check_cells
+from . import limits
+from .reading import read_text
 
 __all__ = ["read_map", "read_scen", "ScenEntry", "PASSABLE"]
 
@@ -73,10 +74,7 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
         or resolution <= 0
     ):
         raise MapError(f"{path}: resolution must be a finite number > 0, got {resolution!r}")
-    try:
-        text = path.read_text(encoding="ascii")
-    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: NUL in the name
-        raise MapError(f"{path}: cannot read MovingAI map: {exc}") from None
+    text = read_text(path, limits.map_text_bytes(), "MovingAI map", MapError, encoding="ascii")
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     header: dict[str, str] = {}
     i = 0
@@ -98,7 +96,7 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
         raise MapError(f"{path}: height and width must be integers, got {header}") from None
     if h <= 0 or w <= 0:
         raise MapError(f"{path}: height and width must be > 0, got {h} x {w}")
-    check_cells(h, w, str(path))
+    limits.check_cells(h, w, str(path))
     rows = lines[i + 1 : i + 1 + h]
     if len(rows) < h:
         raise MapError(f"{path}: expected {h} map rows, found {len(rows)}")
@@ -116,12 +114,10 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
 def read_scen(path: str | Path) -> list[ScenEntry]:
     """Read a MovingAI ``.scen`` file (``version 1``, nine tab-separated fields a line)."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError, ValueError) as exc:  # ValueError: NUL in the name
-        raise MapError(f"{path}: cannot read MovingAI scenario: {exc}") from None
+    text = read_text(path, limits.MAX_TEXT_BYTES, "MovingAI scenario", MapError)
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
-    if not lines or not lines[0].strip().lower().startswith("version"):
+    # the format has one version (1, also written 1.0); another would mean other fields
+    if " ".join(lines[0].split()).lower() not in ("version 1", "version 1.0"):
         raise MapError(f"{path}:1: expected 'version 1', got {lines[0][:40]!r}")
     out: list[ScenEntry] = []
     for n, ln in enumerate(lines[1:], start=2):

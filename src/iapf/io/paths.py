@@ -16,8 +16,8 @@ import yaml
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import IapfError
-from . import limits
 from .files import atomic_write
+from .reading import load_yaml
 
 __all__ = ["write_path_yaml", "read_path_yaml", "headings"]
 
@@ -109,20 +109,8 @@ def read_path_yaml(path: str | Path) -> NDArray[np.float64]:
     [[1.5, -2.0]]
     """
     path = Path(path)
-    try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise IapfError(f"{path}: cannot read path YAML: {exc}") from None
-    except RecursionError:  # PyYAML composes nested collections recursively
-        raise IapfError(f"{path}: cannot read path YAML: collections nested too deeply") from None
-    except ValueError as exc:  # an integer of more than 4300 digits
-        raise IapfError(f"{path}: cannot read path YAML: {exc}") from None
+    doc = load_yaml(path, "path YAML", IapfError, invalid="cannot read path YAML")
     if not isinstance(doc, dict) or not isinstance(doc.get("poses"), list):
         raise IapfError(f"{path}: expected a mapping with a list under key 'poses'")
-    huge = limits.huge_integer_at(doc)
-    if huge is not None:
-        raise IapfError(
-            f"{path}: key {huge!r}: integer beyond the 64-bit range (|n| <= {limits.MAX_INTEGER})"
-        )
     xy = [_position(path, i, pose) for i, pose in enumerate(doc["poses"])]
     return np.array(xy, dtype=np.float64).reshape(-1, 2)

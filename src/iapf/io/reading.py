@@ -14,6 +14,8 @@ import os
 import re
 import stat
 import tomllib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
 
@@ -22,7 +24,17 @@ import yaml
 from ..errors import IapfError
 from . import limits
 
-__all__ = ["open_regular", "read_bytes", "read_text", "load_toml", "load_yaml", "file_kind"]
+__all__ = [
+    "open_regular",
+    "read_bytes",
+    "read_text",
+    "load_toml",
+    "load_yaml",
+    "file_kind",
+    "not_a_regular_file",
+    "recording_inputs",
+    "check_not_input",
+]
 
 _KINDS = (
     (stat.S_ISDIR, "a directory"),
@@ -45,6 +57,73 @@ def file_kind(mode: int) -> str:
         if test(mode):
             return name
     return "a regular file" if stat.S_ISREG(mode) else "not a file"
+
+
+def not_a_regular_file(path: str | Path) -> str | None:
+    """Why ``path`` is no regular file to read, in words, or None when it is one.
+
+    Examples
+    --------
+    >>> not_a_regular_file("/dev/zero"), not_a_regular_file("/no/such/file")
+    ('is a character device, not a regular file', 'does not exist')
+    """
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return "does not exist"
+    except OSError as exc:  # a symlink loop, a name too long, no permission
+        return f"cannot be opened: {exc.strerror or exc}"
+    except ValueError as exc:  # a NUL byte in the name
+        return f"cannot be opened: {exc}"
+    if not stat.S_ISREG(st.st_mode):
+        return f"is {file_kind(st.st_mode)}, not a regular file"
+    return None
+
+
+_RECORDS: list[dict[tuple[int, int], str]] = []
+
+
+@contextmanager
+def recording_inputs() -> Iterator[dict[tuple[int, int], str]]:
+    """Within the block, every file opened by :func:`open_regular` is recorded by its device
+    and inode (so links and other spellings of a path are the same file), and
+    :func:`check_not_input` refuses to write over any of them: a command never overwrites
+    its own input.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "s.toml")
+    >>> _ = open(f, "w").write("x = 1\\n")
+    >>> with recording_inputs():
+    ...     _ = read_bytes(f, 100, "scenario TOML")
+    ...     check_not_input(f, "--out")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: --out .../s.toml is an input of this command (...); refusing ...
+    """
+    files: dict[tuple[int, int], str] = {}
+    _RECORDS.append(files)
+    try:
+        yield files
+    finally:
+        _RECORDS.remove(files)
+
+
+def check_not_input(path: str | Path, what: str = "output") -> None:
+    """Raise :class:`IapfError` if ``path`` is a file read within :func:`recording_inputs`."""
+    if not _RECORDS:
+        return
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return  # nothing there (or no name a file can have): nothing to overwrite
+    for files in _RECORDS:
+        name = files.get((st.st_dev, st.st_ino))
+        if name is not None:
+            raise IapfError(
+                f"{what} {path} is an input of this command ({name}); refusing to overwrite it"
+            )
 
 
 def _size(n: int) -> str:
@@ -82,6 +161,8 @@ def open_regular(
             raise error(
                 f"{path}: {what} of {_size(st.st_size)} exceeds the limit of {_size(limit)}"
             )
+        for files in _RECORDS:
+            files.setdefault((st.st_dev, st.st_ino), str(path))
         os.set_blocking(fd, True)
         return os.fdopen(fd, "rb")
     except BaseException:
@@ -117,8 +198,8 @@ def read_text(
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
         raise error(
-            f"{path}:{line}: cannot read {what}: not {encoding.upper()} text "
-            f"(byte 0x{data[exc.start]:02x} at offset {exc.start})"
+            f"{path}: cannot read {what}: not {encoding.upper()} text "
+            f"(byte 0x{data[exc.start]:02x} on line {line}, offset {exc.start})"
         ) from None
 
 
@@ -170,7 +251,9 @@ _Loader.add_implicit_resolver(
 )
 
 
-def load_yaml(path: str | Path, what: str, error: type[IapfError]) -> Any:
+def load_yaml(
+    path: str | Path, what: str, error: type[IapfError], *, invalid: str = "not valid YAML"
+) -> Any:
     """Parse a YAML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors on one line.
 
     Examples
@@ -186,14 +269,14 @@ def load_yaml(path: str | Path, what: str, error: type[IapfError]) -> Any:
         doc = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        at = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
         problem = " ".join(str(exc.problem or exc.context or "").split())
-        raise error(f"{path}{at}: not valid YAML: {problem}") from None
+        raise error(f"{path}: {invalid}: {problem}{at}") from None
     except yaml.YAMLError as exc:
-        raise error(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
+        raise error(f"{path}: {invalid}: {' '.join(str(exc).split())}") from None
     except RecursionError:  # PyYAML composes nested collections recursively
-        raise error(f"{path}: not valid YAML: collections nested too deeply") from None
+        raise error(f"{path}: {invalid}: collections nested too deeply") from None
     except ValueError as exc:  # an integer of more than 4300 digits
-        raise error(f"{path}: not valid YAML: {exc}") from None
+        raise error(f"{path}: {invalid}: {exc}") from None
     _check_integers(path, doc, error)
     return doc
