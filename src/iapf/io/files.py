@@ -1,18 +1,37 @@
-"""Writing files atomically, and writing paths (CSV, JSON)."""
+"""Writing files atomically, and writing paths (CSV, JSON).
+
+One writer for every file iapf writes: :func:`atomic_path` gives a temporary name beside the
+target, with the permissions ``open()`` would give (not ``mkstemp``'s 0600), and renames it over
+the target when the block succeeds; a failure or a kill leaves the old file or none, never a
+half-written one, and an error names the user's path, not the temporary one.
+"""
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["atomic_write", "write_text", "write_path_csv", "write_json", "json_safe"]
+from .reading import check_not_input
+
+__all__ = [
+    "atomic_path",
+    "atomic_write",
+    "write_text",
+    "write_bytes",
+    "write_path_csv",
+    "write_json",
+    "json_safe",
+    "json_text",
+]
 
 
 def _umask() -> int:
@@ -24,24 +43,73 @@ def _umask() -> int:
 _UMASK = _umask()
 
 
-def atomic_write(path: str | Path, write: Callable[[IO[str]], None]) -> Path:
+def _named(exc: OSError, path: Path) -> OSError:
+    """``exc`` with the user's path as its file name (not a temporary one)."""
+    out = OSError(exc.errno, exc.strerror or str(exc), str(path))
+    return out
+
+
+@contextmanager
+def atomic_path(path: str | Path, *, suffix: str = ".tmp") -> Iterator[Path]:
+    """A temporary file beside ``path`` to write; renamed over ``path`` when the block ends.
+
+    The temporary name ends in ``suffix`` (a movie writer picks its format from it). Any
+    exception removes the temporary file; an :class:`OSError` is raised again naming ``path``.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> target = Path(tempfile.mkdtemp()) / "a.txt"
+    >>> with atomic_path(target) as tmp:
+    ...     _ = tmp.write_text("done")
+    >>> target.read_text(), oct(target.stat().st_mode & 0o777) == oct(0o666 & ~_UMASK)
+    ('done', True)
+    """
+    path = Path(path)
+    check_not_input(path)  # within a command: never over a file it read
+    try:
+        if path.is_dir():
+            raise IsADirectoryError(21, "Is a directory", str(path))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    except OSError as exc:
+        raise _named(exc, path) from None
+    tmp = Path(name)
+    try:
+        try:
+            os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it, not mkstemp's 0600
+        finally:
+            os.close(fd)
+        yield tmp
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise _named(exc, path) from None
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def atomic_write(
+    path: str | Path, write: Callable[[IO[Any]], None], *, binary: bool = False
+) -> Path:
     """Write through ``write(fh)`` to a temporary file beside ``path``, then rename it.
 
+    ``fh`` is a text file (UTF-8, no newline translation), or a binary one when ``binary``.
     A failure or a kill leaves either the old file or none, never a half-written one.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it, not mkstemp's 0600
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            write(fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_path(path) as tmp:
+        if binary:
+            with open(tmp, "wb") as fh:
+                write(fh)
+                fh.flush()
+                os.fsync(fh.fileno())
+        else:
+            with open(tmp, "w", encoding="utf-8", newline="") as fh:
+                write(fh)
+                fh.flush()
+                os.fsync(fh.fileno())
     return path
 
 
@@ -54,21 +122,47 @@ def write_text(path: str | Path, text: str) -> Path:
     return atomic_write(path, body)
 
 
+def write_bytes(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` atomically."""
+
+    def body(fh: IO[bytes]) -> None:
+        fh.write(data)
+
+    return atomic_write(path, body, binary=True)
+
+
 def json_safe(data: Any) -> Any:
-    """``data`` with non-finite floats as None, for strict JSON.
+    """``data`` with non-finite floats as None and numpy values as Python ones, for strict JSON.
 
     Examples
     --------
-    >>> json_safe({"a": [1.0, float("nan")], "b": float("inf")})
-    {'a': [1.0, None], 'b': None}
+    >>> json_safe({"a": [1.0, float("nan")], "b": float("inf"), "c": np.int64(3)})
+    {'a': [1.0, None], 'b': None, 'c': 3}
     """
-    if isinstance(data, float):
-        return data if np.isfinite(data) else None
+    if isinstance(data, bool | np.bool_):
+        return bool(data)
+    if isinstance(data, float | np.floating):
+        return float(data) if math.isfinite(data) else None
+    if isinstance(data, np.integer):
+        return int(data)
+    if isinstance(data, np.ndarray):
+        return json_safe(data.tolist())
     if isinstance(data, dict):
         return {k: json_safe(v) for k, v in data.items()}
     if isinstance(data, list | tuple):
         return [json_safe(v) for v in data]
     return data
+
+
+def json_text(data: Any, *, indent: int | None = None) -> str:
+    """``data`` as strict JSON (RFC 8259): NaN and infinities become null, never ``NaN``.
+
+    Examples
+    --------
+    >>> json_text({"length_ratio": float("nan"), "shortest_length": float("inf")})
+    '{"length_ratio": null, "shortest_length": null}'
+    """
+    return json.dumps(json_safe(data), indent=indent, allow_nan=False)
 
 
 def write_path_csv(path: str | Path, xy: NDArray[np.float64]) -> Path:
@@ -83,5 +177,5 @@ def write_path_csv(path: str | Path, xy: NDArray[np.float64]) -> Path:
 
 
 def write_json(path: str | Path, data: Any) -> Path:
-    """Write ``data`` as indented JSON."""
-    return atomic_write(path, lambda fh: json.dump(data, fh, indent=2, allow_nan=True))
+    """Write ``data`` as indented strict JSON (see :func:`json_text`)."""
+    return write_text(path, json_text(data, indent=2))

@@ -23,8 +23,6 @@ from __future__ import annotations
 
 import io
 import math
-import os
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +36,8 @@ from PIL import Image
 from ..errors import MapError, did_you_mean
 from ..grid import OccupancyGrid, grid_from_file
 from . import limits
+from .files import write_bytes
+from .reading import load_yaml, not_a_regular_file, open_regular
 
 __all__ = ["read_ros_map", "write_ros_map", "ros_cell_values", "MODES", "UNKNOWN_POLICIES"]
 
@@ -69,26 +69,10 @@ class RosMapMeta:
 
 # -- reading the YAML ---------------------------------------------------------------------
 def _load_yaml(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MapError(f"{path}: cannot read map YAML: {exc}") from None
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise MapError(f"{path}: not valid YAML: {exc}") from None
-    except RecursionError:  # PyYAML composes nested collections recursively
-        raise MapError(f"{path}: not valid YAML: collections nested too deeply") from None
-    except ValueError as exc:  # an integer of more than 4300 digits
-        raise MapError(f"{path}: not valid YAML: {exc}") from None
+    doc = load_yaml(path, "map YAML", MapError)
     if not isinstance(doc, dict):
         raise MapError(
             f"{path}: expected a mapping of keys (image, resolution, ...), got {type(doc).__name__}"
-        )
-    huge = limits.huge_integer_at(doc)
-    if huge is not None:
-        raise MapError(
-            f"{path}: key {huge!r}: integer beyond the 64-bit range (|n| <= {limits.MAX_INTEGER})"
         )
     allowed = REQUIRED_KEYS + OPTIONAL_KEYS
     for key in doc:
@@ -129,14 +113,9 @@ def _image_path(path: Path, value: Any) -> Path:
     image = Path(value)
     if not image.is_absolute():
         image = path.parent / image
-    try:
-        exists = image.is_file()
-    except OSError as exc:  # e.g. a name too long for the file system
-        raise MapError(
-            f"{path}: key 'image': cannot use image file {str(image)!r}: {exc.strerror or exc}"
-        ) from None
-    if not exists:
-        raise MapError(f"{path}: key 'image': image file {str(image)!r} does not exist")
+    problem = not_a_regular_file(image)  # a directory, a FIFO, /dev/zero, a symlink loop ...
+    if problem is not None:
+        raise MapError(f"{path}: key 'image': image file {str(image)!r} {problem}")
     return image
 
 
@@ -172,38 +151,65 @@ def _meta(path: Path, doc: dict[str, Any]) -> RosMapMeta:
     )
 
 
+def read_ros_meta_image(yaml_path: str | Path) -> Path | None:
+    """The resolved image a map YAML names, or None when it is no readable map YAML."""
+    path = Path(yaml_path)
+    if not path.exists():
+        return None
+    try:
+        doc = load_yaml(path, "map YAML", MapError)
+    except MapError:
+        return None
+    value = doc.get("image") if isinstance(doc, dict) else None
+    if not isinstance(value, str) or not value.strip():
+        return None
+    image = Path(value)
+    return (image if image.is_absolute() else path.parent / image).resolve()
+
+
 # -- reading the image --------------------------------------------------------------------
 def read_channels(
     image: Path, context: str = ""
-) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
-    """Read an image as ``(rgb, alpha)``: ``(H, W, 3)`` and ``(H, W)`` floats on a 0..255 scale.
+) -> tuple[NDArray[np.generic], NDArray[np.generic] | None]:
+    """Read an image as ``(rgb, alpha)``: ``(H, W, 3)`` and ``(H, W)`` on a 0..255 scale.
 
-    ``alpha`` is None when the image has no alpha channel or transparency. 16-bit gray images
-    are scaled to 0..255. ``context`` (e.g. ``"map.yaml: key 'image': "``) prefixes errors.
+    ``alpha`` is None when the image has no alpha channel or transparency. 8-bit images come as
+    ``uint8`` (a byte a channel, not eight); 16-bit gray images are scaled to 0..255 floats,
+    the one gray channel seen three times (a view, not a copy). The file must be a regular
+    file of at most :data:`~iapf.limits.MAX_IMAGE_BYTES`. ``context`` (e.g.
+    ``"map.yaml: key 'image': "``) prefixes errors.
     """
     where = f"{context}{image}"
     try:
-        with warnings.catch_warnings():
-            # our own limit (iapf.io.limits.MAX_CELLS) decides what is too large, below
+        fh = open_regular(image, limits.MAX_IMAGE_BYTES, "image", MapError)
+    except MapError as exc:  # "m.yaml: key 'image': m.pgm: cannot read image: ..."
+        raise MapError(f"{context}{exc}") from None
+    try:
+        with fh, warnings.catch_warnings():
+            # our own limit (iapf.limits.MAX_CELLS) decides what is too large, below
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
-            im = Image.open(image)
-        with im:
-            width, height = im.size  # from the header; no pixel is decoded yet
-            limits.check_cells(height, width, where)
-            im.load()
-            if im.mode.startswith("I"):
-                gray = np.asarray(im, dtype=np.float64)
-                if gray.size and (gray.min() < 0 or gray.max() > 65535):
-                    raise MapError(f"{where}: unsupported {im.mode} pixel values")
-                return np.repeat((gray * (255.0 / 65535.0))[..., None], 3, axis=2), None
-            has_alpha = "A" in im.getbands() or "a" in im.getbands() or "transparency" in im.info
-            arr = np.asarray(im.convert("RGBA" if has_alpha else "RGB"), dtype=np.float64)
+            im = Image.open(fh)
+            with im:
+                width, height = im.size  # from the header; no pixel is decoded yet
+                limits.check_cells(height, width, where)
+                im.load()
+                if im.mode.startswith("I"):
+                    gray = np.asarray(im, dtype=np.float64)
+                    if gray.size and (gray.min() < 0 or gray.max() > 65535):
+                        raise MapError(f"{where}: unsupported {im.mode} pixel values")
+                    gray *= 255.0 / 65535.0
+                    if gray.ndim != 2 or not gray.size:
+                        raise MapError(f"{context}image {str(image)!r} is empty")
+                    return np.broadcast_to(gray[..., None], (*gray.shape, 3)), None
+                has_alpha = (
+                    "A" in im.getbands() or "a" in im.getbands() or "transparency" in im.info
+                )
+                arr = np.asarray(im.convert("RGBA" if has_alpha else "RGB"), dtype=np.uint8)
     except MapError:
         raise
     except Image.DecompressionBombError as exc:
         raise MapError(
-            f"{where}: {exc} (maps are limited to {limits.MAX_CELLS} cells, "
-            "iapf.io.limits.MAX_CELLS)"
+            f"{where}: {exc} (maps are limited to {limits.MAX_CELLS} cells, iapf.limits.MAX_CELLS)"
         ) from None
     except IMAGE_DECODER_ERRORS as exc:
         raise MapError(f"{context}cannot read image {str(image)!r}: {exc}") from None
@@ -300,23 +306,6 @@ def read_ros_map(yaml_path: str | Path, *, unknown: str = "occupied") -> Occupan
 
 
 # -- writing ------------------------------------------------------------------------------
-def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to a temporary file beside ``path``, then rename it over ``path``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def _encode_image(occupied: NDArray[np.bool_], image_format: str) -> bytes:
     pixels = np.where(occupied, WRITE_OCCUPIED, WRITE_FREE).astype(np.uint8)
     if image_format == "pgm":
@@ -360,6 +349,6 @@ def write_ros_map(grid: OccupancyGrid, yaml_path: str | Path, *, image_format: s
         "free_thresh": WRITE_FREE_THRESH,
         "mode": "trinary",
     }
-    atomic_write_bytes(image, _encode_image(np.asarray(grid.occupied), image_format))
+    write_bytes(image, _encode_image(np.asarray(grid.occupied), image_format))
     text = yaml.safe_dump(meta, sort_keys=False, default_flow_style=None)
-    return atomic_write_bytes(path, text.encode("utf-8"))
+    return write_bytes(path, text.encode("utf-8"))

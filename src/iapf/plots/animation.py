@@ -286,14 +286,10 @@ def _movie_legend(fig: Figure, ax: Axes) -> None:
 
 def _save_movie(movie: Any, writer: Any, path: Path) -> Path:
     """Write ``movie`` atomically: a temporary sibling (same suffix, for the writer), renamed."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
-    try:
+    from ..io.files import atomic_path
+
+    with atomic_path(path, suffix=path.suffix) as tmp:
         movie.save(
             str(tmp), writer=writer, dpi=ANIMATION_DPI, savefig_kwargs={"facecolor": "white"}
         )
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
     return path

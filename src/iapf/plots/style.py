@@ -1,4 +1,4 @@
-"""Shared look of the figures: colours, print font sizes, the bare Agg figure, atomic PNG saving."""
+"""Shared look of the figures: colours, print font sizes, the bare Agg figure, atomic saving."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import ParameterError
 from ..planners import PLANNERS
 from ..world import World
 
@@ -69,18 +70,48 @@ def _axis_labels(ax: Axes) -> None:
     ax.set_ylabel("y (m)")
 
 
-def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` as a PNG atomically: a failed save leaves no half-written file."""
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    # a sibling name, so the rename is atomic and the file gets the usual permissions
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    try:
-        fig.savefig(
-            tmp, dpi=DPI, format="png", facecolor="white", bbox_inches="tight", pad_inches=0.08
+FIGURE_FORMATS = {
+    ".png": "png",
+    ".pdf": "pdf",
+    ".svg": "svg",
+    ".jpg": "jpg",
+    ".jpeg": "jpg",
+    ".eps": "eps",
+    ".ps": "ps",
+    ".tif": "tiff",
+    ".tiff": "tiff",
+}
+"""Figure file suffixes (case-insensitive) and the format each is written in."""
+
+
+def figure_format(path: str | os.PathLike[str], what: str = "figure") -> str:
+    """The format a figure file's suffix names; ParameterError for any other suffix.
+
+    Examples
+    --------
+    >>> figure_format("fig.PDF"), figure_format("a/b.png")
+    ('pdf', 'png')
+    >>> figure_format("fig.txt")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: figure fig.txt: the suffix must name a format: .png, .pdf, ...
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in FIGURE_FORMATS:
+        raise ParameterError(
+            f"{what} {path}: the suffix must name a format: {', '.join(FIGURE_FORMATS)}"
         )
-        os.replace(tmp, out)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    return FIGURE_FORMATS[suffix]
+
+
+def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` atomically, in the format its suffix names."""
+    from ..io.files import atomic_path
+
+    out = Path(path)
+    fmt = figure_format(out)
+    with atomic_path(out) as tmp:
+        fig.savefig(
+            tmp, dpi=DPI, format=fmt, facecolor="white", bbox_inches="tight", pad_inches=0.08
+        )
     return out
