@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
+from . import limits
 from .errors import ParameterError
 from .grid import OccupancyGrid
 from .packed import Packed, pack, packed_clearance, packed_nearest, packed_segment_clearance
@@ -185,19 +186,45 @@ def dilate(grid: OccupancyGrid, inflation: float) -> OccupancyGrid:
     """
     if inflation <= 0:
         return grid
-    k = int(np.ceil(inflation / grid.resolution + 0.5))
+    rows, cols = grid.shape
+    cells = inflation / grid.resolution
+    # every cell centre lies within min(rows, cols) / 2 cells of the blocked outside: all blocked
+    if cells >= min(rows, cols) / 2:
+        return OccupancyGrid(np.ones(grid.shape, dtype=bool), grid.resolution, grid.origin)
+    k = int(np.ceil(cells + 0.5))
+    work = float(rows) * cols * (2 * k + 1)
+    if work > limits.MAX_INFLATION_WORK:
+        raise ParameterError(
+            f"inflating a map of {rows} x {cols} cells of {grid.resolution:g} m by {inflation:g} m "
+            f"({k} cells) takes {work:.2g} cell tests, over the limit of "
+            f"{limits.MAX_INFLATION_WORK:.2g} (iapf.limits.MAX_INFLATION_WORK): use a smaller "
+            "robot radius or clearance_margin, or a coarser map"
+        )
     # outside the map is blocked, so the map's edge inflates like any wall
     padded = np.pad(grid.occupied, k, constant_values=True)
     # the gap from a cell centre to the square (di, dj) cells away is
     # hypot(max(|di| - 1/2, 0), max(|dj| - 1/2, 0)): the widest |dj| in reach, row by row
-    cells = inflation / grid.resolution
-    reach = np.full(2 * k + 1, -1, dtype=np.int64)
-    for di in range(-k, k + 1):
-        for dj in range(k + 1):
-            if math.hypot(max(abs(di) - 0.5, 0.0), max(dj - 0.5, 0.0)) <= cells:
-                reach[di + k] = dj
+    reach = np.array([_reach(abs(di), cells, k) for di in range(-k, k + 1)], dtype=np.int64)
     grown = _inflate(padded, reach, k)[k:-k, k:-k]
     return OccupancyGrid(grown, grid.resolution, grid.origin)
+
+
+def _reach(di: int, cells: float, k: int) -> int:
+    """The largest ``dj`` in ``0..k`` with ``hypot(max(di - 1/2, 0), max(dj - 1/2, 0))`` at most
+    ``cells``, or -1: found from the square root, then settled by the same test."""
+
+    def inside(dj: int) -> bool:
+        return math.hypot(max(di - 0.5, 0.0), max(dj - 0.5, 0.0)) <= cells
+
+    if not inside(0):
+        return -1
+    a = max(di - 0.5, 0.0)
+    dj = min(k, int(math.sqrt(max(cells * cells - a * a, 0.0)) + 0.5))
+    while dj < k and inside(dj + 1):
+        dj += 1
+    while dj > 0 and not inside(dj):
+        dj -= 1
+    return dj
 
 
 @numba.njit(cache=True)

@@ -26,6 +26,7 @@ __all__ = [
     "MAX_WORLD_SIDE",
     "MAX_POLYGON_VERTICES",
     "MAX_RASTER_WORK",
+    "MAX_INFLATION_WORK",
     "check_cells",
     "check_grid_size",
     "map_text_bytes",
@@ -51,6 +52,10 @@ MAX_WORLD_SIDE = 1e6
 MAX_POLYGON_VERTICES = 10_000
 """The most vertices of one polygon of a shape world: a query near a polygon looks at every
 edge, so a run beside one of 10,000 vertices takes seconds."""
+
+MAX_INFLATION_WORK = 4e9
+"""The most cell tests inflating a grid map may take (cells times the rows of the robot's
+reach): about 4 s; a map of 4,000 x 4,000 cells inflates by 125 cells."""
 
 MAX_RASTER_WORK = 2e9
 """The most cell tests rasterising a shape world may take (each box tests the cells of its
