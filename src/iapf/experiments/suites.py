@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import csv
 import functools
+import io
 import math
 import re
 from dataclasses import dataclass
@@ -28,15 +29,21 @@ from typing import Any
 from ..errors import ParameterError, ScenarioError, did_you_mean
 from ..scenarios import Scenario, builtin, builtin_names
 
-__all__ = ["Problem", "parse_suite", "parse_int_list", "parse_size", "PAIRS_FILE", "PAIRS_HEADER"]
+__all__ = [
+    "Problem",
+    "check_scen_entry",
+    "parse_suite",
+    "parse_int_list",
+    "parse_real",
+    "parse_size",
+    "PAIRS_FILE",
+    "PAIRS_HEADER",
+]
 
 PAIRS_FILE = "pairs.csv"
 PAIRS_HEADER = ("name", "map", "start_x", "start_y", "goal_x", "goal_y", "robot_radius")
 FLOOR_KEYS = {"seeds": None, "pairs": 1, "radius": 0.25, "size": (20.0, 20.0), "furniture": 3}
 MAX_SEEDS = 10_000_000
-MAX_PAIRS = 1000  # start/goal pairs per floor
-MAX_FURNITURE = 50  # most pieces per room
-MAX_FLOOR_SIDE = 500.0  # metres: a 0.1 m reachability grid of 5,000 x 5,000 cells
 
 
 @dataclass(frozen=True)
@@ -119,6 +126,34 @@ def _toml(path: str) -> Scenario:
 # --- parsing suite strings --------------------------------------------------------------
 
 
+_REAL = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+_NATURAL = re.compile(r"[0-9]{1,18}")
+
+
+def parse_real(text: str, what: str) -> float:
+    """A decimal number as written on a command line: ``-1.5``, ``2``, ``5e-2``, ``.5``.
+
+    Stricter than ``float()``, which also takes ``1_0``, non-ASCII digits, ``nan`` and
+    ``infinity``: a number of a size, resolution or point must be finite and plain.
+
+    Examples
+    --------
+    >>> parse_real("-2.5e-1", "--origin"), parse_real(" 3 ", "--size")
+    (-0.25, 3.0)
+    >>> parse_real("1_0", "--size")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --size: expected a number, got '1_0'
+    """
+    t = text.strip()
+    if not _REAL.fullmatch(t):
+        raise ParameterError(f"{what}: expected a number, got {text[:40]!r}")
+    value = float(t)
+    if not math.isfinite(value):
+        raise ParameterError(f"{what}: must be finite, got {text[:40]!r}")
+    return value
+
+
 def parse_int_list(text: str, what: str) -> list[int]:
     """``"0-4"``, ``"1,5,9"`` or ``"0-2,7"`` as a list of integers >= 0, in order, no repeats.
 
@@ -134,14 +169,13 @@ def parse_int_list(text: str, what: str) -> list[int]:
     out: list[int] = []
     for part in text.split(","):
         part = part.strip()
-        lo, dash, hi = part.partition("-")
-        try:
-            a = int(lo)
-            b = int(hi) if dash else a
-        except ValueError:
+        lo, dash, hi = (p.strip() for p in part.partition("-"))
+        if not _NATURAL.fullmatch(lo) or (dash and not _NATURAL.fullmatch(hi)):
             raise ParameterError(
-                f"{what}: expected integers like 0-9 or 1,4,7, got {part!r}"
-            ) from None
+                f"{what}: expected integers like 0-9 or 1,4,7, got {part[:40]!r}"
+            )
+        a = int(lo)
+        b = int(hi) if dash else a
         if a < 0:
             raise ParameterError(f"{what}: {a} is negative")
         if b < a:
@@ -176,7 +210,9 @@ def parse_suite(spec: str) -> list[Problem]:
         return _folder_suite(spec, path)
     if path.suffix == ".toml":
         _exists(path)
-        return [Problem(spec, path.stem, ("toml", str(path)))]
+        problem = Problem(spec, path.stem, ("toml", str(path)))
+        problem.scenario()  # a broken file is bad input, found before the first episode
+        return [problem]
     if path.suffix in (".scen", ".map"):
         return _movingai_suite(spec, path)
     raise ParameterError(
@@ -228,17 +264,10 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
 
     seeds = values["seeds"]
     pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
-    try:
+    try:  # the limits of pairs, furniture and size too
         check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
     except ParameterError as exc:
         raise ParameterError(f"suite {spec!r}: {exc}") from None
-    for key, value, most in (
-        ("pairs", pairs, MAX_PAIRS),
-        ("furniture", furniture, MAX_FURNITURE),
-        ("size", max(size), MAX_FLOOR_SIDE),
-    ):
-        if value > most:
-            raise ParameterError(f"suite {spec!r}: {key} is at most {most:g}, got {value:g}")
     return [
         Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture))
         for s in seeds
@@ -263,11 +292,13 @@ def _floor_value(spec: str, key: str, text: str) -> Any:
         if key == "seeds":
             return parse_int_list(text, f"suite {spec!r}: seeds")
         if key in ("pairs", "furniture"):
+            if not _NATURAL.fullmatch(text):
+                raise ValueError(text)
             return int(text)
         if key == "radius":
-            return float(text)
-    except ValueError:
-        raise ParameterError(f"suite {spec!r}: bad value for {key}: {text!r}") from None
+            return parse_real(text, key)
+    except (ValueError, ParameterError):
+        raise ParameterError(f"suite {spec!r}: bad value for {key}: {text[:40]!r}") from None
     return parse_size(text, f"suite {spec!r}: size")
 
 
@@ -281,9 +312,11 @@ def parse_size(text: str, what: str) -> tuple[float, float]:
     """
     w, _, h = text.lower().partition("x")
     try:
-        return (float(w), float(h or w))
-    except ValueError:
-        raise ParameterError(f"{what} must be WIDTHxHEIGHT in metres, got {text!r}") from None
+        return (parse_real(w, what), parse_real(h or w, what))
+    except ParameterError:
+        raise ParameterError(
+            f"{what} must be WIDTHxHEIGHT in metres, got {text[:40]!r}"
+        ) from None
 
 
 def _movingai_suite(spec: str, path: Path) -> list[Problem]:
@@ -306,20 +339,29 @@ def _movingai_suite(spec: str, path: Path) -> list[Problem]:
     grid = read_map(map_path)
     out = []
     for e in read_scen(scen_path):
-        if (e.width, e.height) != (grid.shape[1], grid.shape[0]):
-            raise ScenarioError(
-                f"{scen_path}:{e.line}: map size {e.width}x{e.height} does not match "
-                f"{map_path} ({grid.shape[1]}x{grid.shape[0]})"
-            )
-        for label, rc in (("start", e.start), ("goal", e.goal)):
-            if not grid.contains_rc(rc):
-                raise ScenarioError(
-                    f"{scen_path}:{e.line}: {label} {rc[::-1]} lies outside the map"
-                )
+        check_scen_entry(e, grid, scen_path, map_path)
         out.append(
             Problem(spec, f"{map_path.stem}:{e.line}", ("movingai", str(map_path), e.start, e.goal))
         )
     return out
+
+
+def check_scen_entry(e: Any, grid: Any, scen_path: Path | str, map_path: Path | str) -> None:
+    """A ``.scen`` line whose size differs from the map's, or whose start or goal lies off the
+    map or on a blocked cell, is bad input (the file says where)."""
+    if (e.width, e.height) != (grid.shape[1], grid.shape[0]):
+        raise ScenarioError(
+            f"{scen_path}:{e.line}: map size {e.width}x{e.height} does not match "
+            f"{map_path} ({grid.shape[1]}x{grid.shape[0]})"
+        )
+    for label, rc in (("start", e.start), ("goal", e.goal)):
+        x, y = rc[1], rc[0]
+        if not grid.contains_rc(rc):
+            raise ScenarioError(f"{scen_path}:{e.line}: {label} ({x}, {y}) lies outside the map")
+        if grid.occupied[rc]:
+            raise ScenarioError(
+                f"{scen_path}:{e.line}: {label} ({x}, {y}) lies on a blocked cell of {map_path}"
+            )
 
 
 def _folder_suite(spec: str, folder: Path) -> list[Problem]:
@@ -345,11 +387,14 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
 
 def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
     """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it."""
+    from ..io import limits
+    from ..io.reading import read_text
+
+    text = read_text(path, limits.MAX_TEXT_BYTES, "pairs CSV", ScenarioError)
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc}") from None
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as exc:  # a NUL byte, a field over the csv module's limit
+        raise ScenarioError(f"{path}: not valid CSV: {exc}") from None
     if not rows or tuple(c.strip() for c in rows[0][:6]) != PAIRS_HEADER[:6]:
         raise ScenarioError(f"{path}:1: the header must be {','.join(PAIRS_HEADER)}")
     out = []

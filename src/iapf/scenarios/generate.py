@@ -25,7 +25,16 @@ from ..grid import OccupancyGrid
 from ..shapes import ShapeWorld
 from .scenario import Scenario
 
-__all__ = ["Door", "FloorPlan", "floor_plan", "random_floor"]
+__all__ = [
+    "Door",
+    "FloorPlan",
+    "floor_plan",
+    "random_floor",
+    "check_floor_arguments",
+    "MAX_PAIRS",
+    "MAX_FURNITURE",
+    "MAX_FLOOR_SIDE",
+]
 
 Rect = tuple[float, float, float, float]
 
@@ -39,6 +48,9 @@ RESOLUTION = 0.1  # grid of the passability and reachability checks, metres
 PIECE_TRIES = 30  # random placements tried for one piece of furniture
 POINT_TRIES = 100  # random points tried for one start or goal
 PAIR_TRIES = 200  # start/goal candidates tried for one pair before giving up
+MAX_PAIRS = 1000  # start/goal pairs per floor
+MAX_FURNITURE = 20  # most pieces per room: a 200 x 200 m floor with 20 a room takes about 8 s
+MAX_FLOOR_SIDE = 200.0  # metres: a 0.1 m reachability grid (and a 0.05 m map) of 4,000 cells
 
 
 @dataclass(frozen=True)
@@ -338,6 +350,15 @@ def check_floor_arguments(
         raise ParameterError(f"pairs must be >= 1, got {pairs}")
     if furniture < 0:
         raise ParameterError(f"furniture must be >= 0, got {furniture}")
+    # the work of a floor grows with its area times its furniture; both are bounded
+    for key, value, most in (
+        ("pairs", pairs, MAX_PAIRS),
+        ("furniture", furniture, MAX_FURNITURE),
+        ("size", max(w, h), MAX_FLOOR_SIDE),
+    ):
+        if value > most:
+            got = value if isinstance(value, int) else f"{value:g}"
+            raise ParameterError(f"{key} is at most {most:g}, got {got}")
     if isinstance(min_distance, bool) or not (
         isinstance(min_distance, int | float) and math.isfinite(min_distance)
     ):
