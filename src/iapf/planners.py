@@ -95,7 +95,9 @@ def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFC
     if not overrides:
         return cfg
     if method == "apf":
-        # scenario files may carry iapf-only keys; the classic method ignores those
+        # scenario files may carry iapf-only keys; the classic method ignores those, but
+        # their values must be valid all the same (global_planner = "bogus" is an error)
+        IAPFConfig().with_overrides(overrides)
         overrides = {
             k: v
             for k, v in overrides.items()
@@ -154,6 +156,7 @@ def plan(
         config = config.with_overrides(overrides)
     start, goal = np.array(scenario.start), np.array(scenario.goal)
     radius = scenario.robot.radius
+    _check_step_moves(scenario)
     resolution = config.grid_resolution if isinstance(config, IAPFConfig) else 0.1
     status = None
     shortest = float("inf")
@@ -205,3 +208,19 @@ def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) ->
         targets_used=traj.targets_reached + (1 if traj.status is Status.REACHED else 0),
         planning_time=elapsed,
     )
+
+
+STEP_PRECISION = 1e-12
+"""A step must exceed this fraction of the map's farthest coordinate: the rounding of a
+position there is about 2e-16 of it, so every step then moves the robot."""
+
+
+def _check_step_moves(scenario: Scenario) -> None:
+    """Refuse a step too short to change the robot's coordinates on this map (a map far from
+    the origin, UTM coordinates say): every step would be a zero move."""
+    reach = max(1.0, *(abs(v) for v in scenario.world.bounds))
+    if scenario.robot.step < STEP_PRECISION * reach:
+        raise ParameterError(
+            f"step {scenario.robot.step:g} m is too short to move a robot on a map that reaches "
+            f"{reach:g} m from the origin: at least {STEP_PRECISION * reach:g} m"
+        )

@@ -310,7 +310,7 @@ class ShapeWorld:
         try:
             rows, cols = limits.check_grid_size(w, h, resolution, "rasterising the world")
         except MapError as exc:
-            raise ParameterError(f"{exc}; use a coarser grid_resolution") from None
+            raise ParameterError(f"{exc}; use a coarser resolution") from None
         a = self.arrays
         cost = np.concatenate(
             [np.ones(len(a.box)), POLYGON_EDGE_COST * np.diff(a.poly_start).astype(np.float64)]
@@ -320,7 +320,7 @@ class ShapeWorld:
             raise ParameterError(
                 f"rasterising the world at {resolution:g} m takes {work:.2g} cell tests, over the "
                 f"limit of {limits.MAX_RASTER_WORK:.2g} (iapf.limits.MAX_RASTER_WORK): use a "
-                "coarser grid_resolution, or polygons of fewer vertices"
+                "coarser resolution, or polygons of fewer vertices"
             )
         occ = packed_raster(self.arrays, rows, cols, float(resolution), 0.0, 0.0, float(inflation))
         return OccupancyGrid(occ, resolution=resolution, origin=(0.0, 0.0))
