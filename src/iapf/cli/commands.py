@@ -3,23 +3,48 @@
 from __future__ import annotations
 
 import argparse
-import json
-import math
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..errors import IapfError, ParameterError, ScenarioError
+from ..errors import IapfError, ParameterError
+from ..io.files import json_text
+from ..io.reading import check_not_input, recording_inputs
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario, builtin
 from .experiments import bench_run, bench_summarize, generate
 from .parser import EXIT_BAD_INPUT, _parser
-from .problem import _checked_plan, _progress, _scenario, _xy
+from .problem import _checked_plan, _progress, _scenario, _xy, warn_unused
 
 EXIT_OK, EXIT_FAILED = 0, 1
+MAX_FPS = 100  # a GIF counts frame times in hundredths of a second
 CASES = ("gnron", "single-obstacle", "wall", "u-trap", "corridor")
+
+
+def emit(text: str) -> None:
+    """Print ``text`` on stdout. A reader that went away (``iapf ... | head``) is a normal
+    end: the rest of the output is dropped quietly, as other Unix tools do."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        _drop_stdout()
+
+
+def _drop_stdout() -> None:
+    # what is still buffered, and whatever follows, goes nowhere (not a second error at exit)
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # no file descriptor behind sys.stdout (a test's capture)
+        pass
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split("\n"))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -27,7 +52,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["bench"] and argv[1:2] and argv[1] not in ("run", "summarize", "-h", "--help"):
         argv.insert(1, "run")  # iapf bench SUITE ... is iapf bench run SUITE ...
-    args = _parser().parse_args(argv)
+    try:
+        args = _parser().parse_args(argv)
+    except BrokenPipeError:  # --help into a closed pipe
+        _drop_stdout()
+        return EXIT_OK
     if args.command == "bench":
         args.command = f"bench {args.bench_command}"
     commands = {
@@ -43,17 +72,37 @@ def main(argv: Sequence[str] | None = None) -> int:
         "generate": generate,
     }
     try:
-        return commands[args.command](args)
+        with recording_inputs():  # no command writes over a file it read
+            return commands[args.command](args)
     except IapfError as exc:
-        print(f"iapf: error: {exc}", file=sys.stderr)
+        print(f"iapf: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        _drop_stdout()
+        return EXIT_OK
     except OSError as exc:  # a file that cannot be written or read: the path is the input
         where = f"{exc.filename}: " if exc.filename else ""
-        print(f"iapf: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        print(f"iapf: error: {where}{_one_line(exc.strerror or exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("iapf: interrupted", file=sys.stderr)
         return 130
+
+
+def _outputs(*named: tuple[str, str | None]) -> None:
+    """Check the files a command will write, before it works: none is one of its inputs or a
+    folder, and no two are the same file."""
+    seen: dict[str, str] = {}
+    for option, path in named:
+        if path is None:
+            continue
+        check_not_input(path, option)
+        if Path(path).is_dir():
+            raise ParameterError(f"{option} {path} is a folder, not a file to write")
+        key = os.path.realpath(path)
+        if key in seen:
+            raise ParameterError(f"{option} and {seen[key]} name the same file {path}")
+        seen[key] = option
 
 
 def _plan(args: argparse.Namespace) -> int:
@@ -62,7 +111,13 @@ def _plan(args: argparse.Namespace) -> int:
     suffix = Path(args.out).suffix if args.out else ""
     if args.out and suffix not in (".csv", ".json", ".yaml", ".yml"):
         raise ParameterError(f"--out must end in .csv, .json or .yaml, got {args.out}")
+    if args.plot:
+        from ..plots.style import figure_format
+
+        figure_format(args.plot, "--plot")
     sc = _scenario(args)
+    warn_unused(args, args.method)
+    _outputs(("--out", args.out), ("--plot", args.plot))
     res = _checked_plan(sc, args.method)
     if suffix == ".csv":
         write_path_csv(args.out, res.path)
@@ -77,9 +132,9 @@ def _plan(args: argparse.Namespace) -> int:
 
         case_figure(sc, {args.method: res}, args.plot)
     if args.json:
-        print(json.dumps({"scenario": sc.name, **res.as_dict()}))
+        emit(json_text({"scenario": sc.name, **res.as_dict()}))
     else:
-        print(_table([(sc.name, res)]))
+        emit(_table([(sc.name, res)]))
     return EXIT_OK if res else EXIT_FAILED
 
 
@@ -115,10 +170,10 @@ def _demo(args: argparse.Namespace) -> int:
         figures.append(str(case_figure(sc, results, out / f"case_{name}.png")))
     if args.json:
         runs = [{"scenario": n, **_summary(r)} for n, r in rows]
-        print(json.dumps({"figures": figures, "runs": runs}))
+        emit(json_text({"figures": figures, "runs": runs}))
     else:
-        print(_table(rows))
-        print("\nfigures:\n  " + "\n  ".join(figures))
+        emit(_table(rows))
+        emit("\nfigures:\n  " + "\n  ".join(figures))
     return EXIT_OK
 
 
@@ -131,33 +186,54 @@ def _summary(r: PlanResult) -> dict[str, Any]:
 
 def _figure_done(args: argparse.Namespace, path: Path, sc: Scenario, **extra: Any) -> int:
     if args.json:
-        print(json.dumps({"figure": str(path), "scenario": sc.name, **extra}))
+        emit(json_text({"figure": str(path), "scenario": sc.name, **extra}))
     else:
-        print(f"wrote {path}")
+        emit(f"wrote {path}")
     return EXIT_OK
+
+
+def _figure(args: argparse.Namespace) -> Scenario:
+    """The scenario of a figure command, its --out checked first."""
+    from ..plots.style import figure_format
+
+    figure_format(args.out, "--out")
+    sc = _scenario(args)
+    _outputs(("--out", args.out))
+    return sc
 
 
 def _show(args: argparse.Namespace) -> int:
     from ..plots import show_figure
 
-    sc = _scenario(args)
+    sc = _figure(args)
     return _figure_done(args, show_figure(sc, args.out), sc)
 
 
 def _field(args: argparse.Namespace) -> int:
     from ..plots import field_figure
 
-    sc = _scenario(args)
+    sc = _figure(args)
     target = _xy("target", args.target) if args.target else None
+    if target is not None:
+        x0, y0, x1, y1 = sc.world.bounds
+        if not (x0 <= target[0] <= x1 and y0 <= target[1] <= y1):
+            raise ParameterError(
+                f"--target ({target[0]:g}, {target[1]:g}) lies outside the map "
+                f"[{x0:g}, {x1:g}] x [{y0:g}, {y1:g}]"
+            )
     return _figure_done(args, field_figure(sc, args.out, target=target), sc)
 
 
 def _animate(args: argparse.Namespace) -> int:
     from ..plots import animate
 
-    if args.fps < 1:
-        raise ParameterError(f"--fps must be >= 1, got {args.fps}")
+    if not 1 <= args.fps <= MAX_FPS:
+        raise ParameterError(f"--fps must lie in [1, {MAX_FPS}], got {args.fps}")
+    if Path(args.out).suffix.lower() not in (".gif", ".mp4"):
+        raise ParameterError(f"--out must end in .gif or .mp4, got {args.out}")
     sc = _scenario(args)
+    warn_unused(args, args.method)
+    _outputs(("--out", args.out))
     res = _checked_plan(sc, args.method)
     path = animate(sc, res, args.out, fps=args.fps)
     _figure_done(args, path, sc, status=res.status.value, steps=res.metrics.steps)
@@ -167,17 +243,28 @@ def _animate(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .. import load_scenario
     from ..gridworld import GridWorld
+    from ..io.maps import ROS_SUFFIXES
     from ..io.ros import write_ros_map
 
-    if not (math.isfinite(args.resolution) and args.resolution > 0):
+    if not args.resolution > 0:
         raise ParameterError(f"--resolution must be > 0, got {args.resolution}")
+    out = Path(args.out)
+    if out.suffix.lower() not in ROS_SUFFIXES:  # what iapf plan --map reads as a ROS map
+        raise ParameterError(f"--out must end in .yaml or .yml, got {args.out}")
     sc = load_scenario(args.scenario)
     world = sc.world
-    grid = world.grid if isinstance(world, GridWorld) else world.occupancy(args.resolution, 0.0)
+    image = out.with_name(f"{out.stem}.{args.image}")
+    _outputs(("--out", args.out), ("the image of --out", str(image)))
+    if not args.force:
+        _check_own_image(out, image)
+    try:  # checked against the cell limit before a cell is allocated
+        grid = world.grid if isinstance(world, GridWorld) else world.occupancy(args.resolution, 0.0)
+    except ParameterError as exc:
+        raise ParameterError(f"--resolution {args.resolution:g}: {exc}") from None
     path = write_ros_map(grid, args.out, image_format=args.image)
     if args.json:
-        print(
-            json.dumps(
+        emit(
+            json_text(
                 {
                     "map": str(path),
                     "scenario": sc.name,
@@ -188,14 +275,31 @@ def _export(args: argparse.Namespace) -> int:
             )
         )
     else:
-        print(f"wrote {path} ({grid.shape[1]} x {grid.shape[0]} cells of {grid.resolution} m)")
+        emit(f"wrote {path} ({grid.shape[1]} x {grid.shape[0]} cells of {grid.resolution} m)")
     return EXIT_OK
+
+
+def _check_own_image(out: Path, image: Path) -> None:
+    """An image that exists beside the YAML is replaced only when the YAML being replaced is
+    its map (a second export of the same map); another map's image (``u.pgm`` of a ``u.yaml``,
+    when writing ``u.yml``) is refused without --force."""
+    if not image.exists():
+        return
+    from ..io.ros import read_ros_meta_image
+
+    if read_ros_meta_image(out) == image.resolve():
+        return
+    raise ParameterError(
+        f"--out {out} would replace {image}, which {out} does not name as its image "
+        "(another map's, perhaps); use --force to replace it"
+    )
 
 
 def _scen(args: argparse.Namespace) -> int:
     import time
 
     from ..astar import astar
+    from ..experiments.suites import check_scen_entry
     from ..io.movingai import read_map, read_scen
     from ..jps import jps
 
@@ -205,20 +309,12 @@ def _scen(args: argparse.Namespace) -> int:
         if args.limit < 1:
             raise ParameterError(f"--limit must be >= 1, got {args.limit}")
         entries = entries[: args.limit]
+    for e in entries:  # every problem is checked before the first search
+        check_scen_entry(e, grid, args.scen, args.map)
     search = jps if args.search == "jps" else astar
     rows = []
     t0 = time.perf_counter()
     for e in _progress(entries, len(entries), "scenarios"):
-        if (e.width, e.height) != (grid.shape[1], grid.shape[0]):
-            raise ScenarioError(
-                f"{args.scen}:{e.line}: map size {e.width}x{e.height} does not match "
-                f"{args.map} ({grid.shape[1]}x{grid.shape[0]})"
-            )
-        for label, rc in (("start", e.start), ("goal", e.goal)):
-            if not grid.contains_rc(rc):
-                raise ScenarioError(
-                    f"{args.scen}:{e.line}: {label} {rc[::-1]} lies outside the map"
-                )
         res = search(grid.occupied, e.start, e.goal, heuristic=args.heuristic)
         ok = bool(res) and abs(res.cost - e.optimal) <= e.tolerance()
         rows.append(
@@ -236,8 +332,8 @@ def _scen(args: argparse.Namespace) -> int:
     elapsed = time.perf_counter() - t0
     matched = sum(bool(r["match"]) for r in rows)
     if args.json:
-        print(
-            json.dumps(
+        emit(
+            json_text(
                 {
                     "map": args.map,
                     "scen": args.scen,
@@ -251,8 +347,8 @@ def _scen(args: argparse.Namespace) -> int:
     else:
         for r in rows:
             if not r["match"]:
-                print(f"MISMATCH line {r['line']}: length {r['length']} optimal {r['optimal']}")
-        print(
+                emit(f"MISMATCH line {r['line']}: length {r['length']} optimal {r['optimal']}")
+        emit(
             f"{matched}/{len(rows)} lengths match the optimal lengths of {Path(args.scen).name} "
             f"({elapsed:.2f} s, {1e3 * elapsed / max(len(rows), 1):.2f} ms per problem)"
         )

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
-from ..io.files import json_safe
+from ..errors import ParameterError
+from ..io.files import json_text
 
 EXIT_OK, EXIT_INTERRUPTED = 0, 130
 
@@ -55,8 +55,10 @@ def bench_run(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
     finally:
         executor.close()
+    from .commands import emit
+
     if args.json:
-        print(json.dumps(json_safe(report.as_dict())))
+        emit(json_text(report.as_dict()))
     else:
         statuses = ", ".join(f"{n} {s}" for s, n in sorted(report.statuses.items()))
         resumed = f" ({report.already} were recorded before)" if report.already else ""
@@ -71,12 +73,12 @@ def bench_run(args: argparse.Namespace) -> int:
             if report.recorded
             else ""
         )
-        print(
+        emit(
             f"recorded {report.recorded} of {report.total} episodes{resumed}{rate}"
             + (f": {statuses}" if statuses else "")
         )
-        print(f"records: {Path(args.out) / 'records.csv'} and {Path(args.out) / 'records.parquet'}")
-        print(f"summary: iapf bench summarize {args.out}")
+        emit(f"records: {Path(args.out) / 'records.csv'} and {Path(args.out) / 'records.parquet'}")
+        emit(f"summary: iapf bench summarize {args.out}")
     return EXIT_OK
 
 
@@ -91,38 +93,41 @@ def bench_summarize(args: argparse.Namespace) -> int:
     src = Path(args.results)
     out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
     paths = {} if args.no_report else write_report(table, groups, out, str(src), pairs)
+    from .commands import emit
+
     if args.json:
-        print(
-            json.dumps(
-                json_safe(
-                    {
-                        "records": table.num_rows,
-                        "groups": [g.as_dict() for g in groups],
-                        "paired": [p.as_dict() for p in pairs],
-                        "files": {k: str(v) for k, v in paths.items()},
-                    }
-                )
+        emit(
+            json_text(
+                {
+                    "records": table.num_rows,
+                    "groups": [g.as_dict() for g in groups],
+                    "paired": [p.as_dict() for p in pairs],
+                    "files": {k: str(v) for k, v in paths.items()},
+                }
             )
         )
     else:
-        print(f"{table.num_rows} records of {args.results}; 95% intervals in brackets")
-        print(format_table(groups))
+        emit(f"{table.num_rows} records of {args.results}; 95% intervals in brackets")
+        emit(format_table(groups))
         if pairs:
-            print(
+            emit(
                 "\nthe same problems and seeds, each method against the baseline "
                 "(McNemar's exact test of the success difference):"
             )
-            print(format_paired(pairs))
+            emit(format_paired(pairs))
         if paths:
-            print(f"report: {paths['html']} (figures and tables: {out})")
+            emit(f"report: {paths['html']} (figures and tables: {out})")
     return EXIT_OK
 
 
 def generate(args: argparse.Namespace) -> int:
     from ..experiments.floors import write_floors
     from ..experiments.suites import parse_int_list, parse_size
+    from .commands import emit
     from .problem import _progress
 
+    if args.resolution is not None and args.format != "ros":
+        raise ParameterError("--resolution applies to --format ros (a TOML floor is exact)")
     seeds = parse_int_list(args.seeds, "--seeds")
     files = write_floors(
         args.out,
@@ -132,14 +137,16 @@ def generate(args: argparse.Namespace) -> int:
         size=parse_size(args.size, "--size"),
         furniture=args.furniture,
         layout=args.format,
-        resolution=args.resolution,
+        resolution=0.05 if args.resolution is None else args.resolution,
+        force=args.force,
+        names=seeds,
     )
     if args.json:
-        print(
-            json.dumps({"folder": args.out, "floors": len(seeds), "files": [str(f) for f in files]})
+        emit(
+            json_text({"folder": args.out, "floors": len(seeds), "files": [str(f) for f in files]})
         )
     else:
-        print(
+        emit(
             f"wrote {len(seeds)} floors x {args.pairs} pairs to {args.out} ({len(files)} files); "
             f"run them with: iapf bench run {args.out}"
         )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 from typing import Any
 
 from .. import __version__
@@ -85,11 +86,11 @@ def _bench_parser(sub: Any) -> None:
     r.add_argument("--seeds", default="0", help="seeds of the start/goal perturbation (0)")
     r.add_argument(
         "--perturb",
-        type=float,
+        type=_real,
         default=0.0,
         help="move start and goal up to this many metres, per seed (default 0)",
     )
-    r.add_argument("--limit", type=int, help="at most N problems from each suite")
+    r.add_argument("--limit", type=_natural, help="at most N problems from each suite")
     r.add_argument("--out", default="iapf-results", help="results folder (iapf-results)")
     r.add_argument(
         "--retry-errors",
@@ -98,14 +99,14 @@ def _bench_parser(sub: Any) -> None:
     )
     r.add_argument(
         "--workers",
-        type=int,
+        type=_natural,
         default=None,
         help="local worker processes (default: one per core; 0: in this process)",
     )
     r.add_argument("--scheduler", help="address of a Dask scheduler, tcp://HOST:PORT")
     r.add_argument(
         "--chunk",
-        type=int,
+        type=_natural,
         help="episodes per task (default: about 8 tasks per worker, 1 to 32 each)",
     )
     r.add_argument(
@@ -135,9 +136,36 @@ def _bench_parser(sub: Any) -> None:
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 
+# what looks like a negative number (-1.5,3 or -2,-1 or -.5 or -1e-3) is a value, not an option:
+# argparse's own test takes only -1 and -1.5, so --start -1.5,3 failed; -inf and -nan are
+# values too, for the checks to name them
+_NEGATIVE = re.compile(r"^-(?:[0-9]|\.[0-9]|inf|nan)", re.IGNORECASE)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE
+
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _real(text: str) -> float:
+    """An argparse type: a plain finite decimal number (not 1_0, nan or inf)."""
+    from ..experiments.suites import parse_real
+
+    try:
+        return parse_real(text, "")
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}") from None
+
+
+def _natural(text: str) -> int:
+    """An argparse type: a plain decimal integer >= 0 of at most 18 digits."""
+    if not re.fullmatch(r"[0-9]{1,18}", text.strip()):
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text[:40]!r}")
+    return int(text)
 
 
 def _command(sub: Any, name: str, text: str) -> argparse.ArgumentParser:
@@ -157,17 +185,21 @@ def _problem_arguments(cmd: argparse.ArgumentParser) -> None:
     src = cmd.add_mutually_exclusive_group(required=True)
     src.add_argument("--scenario", help=f"TOML file or built-in ({', '.join(builtin_names())})")
     src.add_argument("--map", help="ROS map_server .yaml, MovingAI .map, or an image")
-    cmd.add_argument("--start", help="X,Y in metres (with --map)")
-    cmd.add_argument("--goal", help="X,Y in metres (with --map)")
-    cmd.add_argument("--resolution", type=float, help="metres per cell (.map: 1, images: needed)")
+    cmd.add_argument(
+        "--start", help="X,Y in metres (with --map; with --scenario: instead of its own)"
+    )
+    cmd.add_argument(
+        "--goal", help="X,Y in metres (with --map; with --scenario: instead of its own)"
+    )
+    cmd.add_argument("--resolution", type=_real, help="metres per cell (.map: 1, images: needed)")
     cmd.add_argument("--origin", help="X,Y of an image map's lower-left corner (default 0,0)")
     cmd.add_argument(
         "--unknown",
         choices=("occupied", "free"),
-        default="occupied",
+        default=None,
         help="what unknown cells of a ROS map are (default occupied)",
     )
-    cmd.add_argument("--robot-radius", type=float, help="robot radius, metres")
+    cmd.add_argument("--robot-radius", type=_real, help="robot radius, metres")
     cmd.add_argument("--config", help="TOML file with [planner] and [robot] tables")
     cmd.add_argument(
         "--set",
@@ -192,12 +224,12 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument(
         "--out", help="write the path: PATH.csv (x,y), PATH.json or PATH.yaml (nav_msgs/Path)"
     )
-    q.add_argument("--plot", help="write a figure of the run to FIG.png")
+    q.add_argument("--plot", help="write a figure of the run: FIG.png, .pdf, .svg, .jpg, ...")
 
     s = _command(sub, "scen", "A* (or JPS) on a MovingAI scenario file")
     s.add_argument("map", help="MovingAI .map file")
     s.add_argument("scen", help="MovingAI .scen file")
-    s.add_argument("--limit", type=int, default=None, help="only the first N problems")
+    s.add_argument("--limit", type=_natural, default=None, help="only the first N problems")
     s.add_argument("--heuristic", default="euclidean", choices=("euclidean", "octile"))
     s.add_argument("--search", default="astar", choices=("astar", "jps"))
 
@@ -213,22 +245,22 @@ def _parser() -> argparse.ArgumentParser:
     a = _command(sub, "animate", "an animation of a run: the robot, its target, its force")
     _problem_arguments(a)
     a.add_argument("--method", default="iapf", choices=("iapf", "apf"))
-    a.add_argument("--fps", type=int, default=15, help="frames per second (default 15)")
+    a.add_argument("--fps", type=_natural, default=15, help="frames per second, 1-100 (15)")
     a.add_argument("--out", default="run.gif", help="run.gif, or run.mp4 with ffmpeg")
 
     _bench_parser(sub)
     g = _command(sub, "generate", "write seeded random indoor floors as scenario files or ROS maps")
     g.add_argument("--out", required=True, help="folder to write the floors into")
     g.add_argument("--seeds", required=True, help="floor seeds: 0-99, 1,5,9 or 0-4,10")
-    g.add_argument("--pairs", type=int, default=1, help="start/goal pairs per floor (default 1)")
+    g.add_argument("--pairs", type=_natural, default=1, help="start/goal pairs per floor (1)")
     g.add_argument(
         "--robot-radius",
-        type=float,
+        type=_real,
         default=0.25,
         help="pairs are reachable for this radius, metres (default 0.25)",
     )
     g.add_argument("--size", default="20x20", help="WIDTHxHEIGHT of a floor, metres (20x20)")
-    g.add_argument("--furniture", type=int, default=3, help="most pieces per room (default 3)")
+    g.add_argument("--furniture", type=_natural, default=3, help="most pieces per room (3)")
     g.add_argument(
         "--format",
         choices=("toml", "ros"),
@@ -237,14 +269,22 @@ def _parser() -> argparse.ArgumentParser:
     )
     g.add_argument(
         "--resolution",
-        type=float,
-        default=0.05,
-        help="metres per cell of the ROS maps (default 0.05)",
+        type=_real,
+        default=None,
+        help="metres per cell of the ROS maps (--format ros; default 0.05)",
+    )
+    g.add_argument(
+        "--force", action="store_true", help="replace floor files that the folder holds already"
     )
 
     x = _command(sub, "export", "write a scenario's map as a ROS map_server map (YAML + image)")
     x.add_argument("--scenario", required=True, help="TOML file or built-in name")
-    x.add_argument("--resolution", type=float, default=0.05, help="metres per cell (0.05)")
+    x.add_argument("--resolution", type=_real, default=0.05, help="metres per cell (0.05)")
     x.add_argument("--image", choices=("pgm", "png"), default="pgm", help="image format")
-    x.add_argument("--out", required=True, help="the YAML file to write")
+    x.add_argument("--out", required=True, help="the YAML file to write (MAP.yaml)")
+    x.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an image beside the YAML that another map (not this one) uses",
+    )
     return p

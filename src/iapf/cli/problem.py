@@ -1,23 +1,31 @@
-"""The problem a command works on: a scenario or a map, then --config, then --set."""
+"""The problem a command works on: a scenario or a map, then --config, then --set.
+
+Nothing the user typed is ignored: ``--start``/``--goal`` with ``--scenario`` replace the
+scenario's points (checked like its own), the map options (``--resolution``, ``--origin``,
+``--unknown``) are refused with ``--scenario``, every value of ``--config`` and ``--set`` is
+checked at once (naming the file or ``--set``), and a parameter the method does not use draws
+a warning that names it.
+"""
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
-import tomllib
 from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-from ..config import parse_value
-from ..errors import ParameterError, ScenarioError
-from ..planners import plan
+from ..config import IAPFConfig, Robot, parse_value
+from ..errors import IapfError, ParameterError, ScenarioError
+from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario
 
 T = TypeVar("T")
+
+MAP_OPTIONS = ("resolution", "origin", "unknown")
+ROBOT_USED = {"apf": ("radius", "step"), "iapf": ("radius", "step"), "astar": ("radius",)}
 
 
 def _progress(items: Iterable[T], total: int, what: str) -> Iterable[T]:
@@ -29,32 +37,61 @@ def _progress(items: Iterable[T], total: int, what: str) -> Iterable[T]:
     return tqdm(items, total=total, desc=what, unit="", leave=False)
 
 
+def warn(message: str) -> None:
+    """One line on stderr that does not stop the command."""
+    print(f"iapf: warning: {message}", file=sys.stderr)
+
+
 def _xy(name: str, text: str | None, need: str = "with --map") -> tuple[float, float]:
+    from ..experiments.suites import parse_real
+
     if text is None:
         raise ParameterError(f"--{name} X,Y is required {need}")
+    parts = text.split(",")
     try:
-        x, y = (float(v) for v in text.split(","))
-    except ValueError:
-        raise ParameterError(f"--{name} must be X,Y in metres, got {text!r}") from None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise ParameterError(f"--{name} must be finite, got {text!r}")
+        if len(parts) != 2:
+            raise ParameterError("two numbers")
+        x, y = (parse_real(v, f"--{name}") for v in parts)
+    except ParameterError as exc:
+        finite = "finite" in str(exc)
+        raise ParameterError(
+            f"--{name} must be {'finite' if finite else 'X,Y in metres'}, got {text[:60]!r}"
+        ) from None
     return x, y
 
 
+def _check_table(where: str, value: Any, name: str) -> dict[str, Any]:
+    if not isinstance(value, dict):
+        kind = "an array of tables" if isinstance(value, list) and value else type(value).__name__
+        raise ScenarioError(f"{where}: {name} must be a table [{name}], got {kind}")
+    return dict(value)
+
+
 def _read_config(path: str) -> tuple[dict[str, Any], dict[str, Any]]:
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    """``[planner]`` and ``[robot]`` of a config file, every key and value checked now."""
+    from ..io.reading import load_toml
+
+    data = load_toml(path, "config TOML", ScenarioError)
     unknown = set(data) - {"planner", "robot"}
     if unknown:
         raise ScenarioError(
             f"{path}: unknown table(s) {sorted(unknown)}; expected [planner], [robot]"
         )
-    return dict(data.get("planner", {})), dict(data.get("robot", {}))
+    planner = _check_table(path, data.get("planner", {}), "planner")
+    robot = _check_table(path, data.get("robot", {}), "robot")
+    _validate(planner, robot, path)
+    return planner, robot
+
+
+def _validate(planner: dict[str, Any], robot: dict[str, Any], where: str) -> None:
+    """Check overrides against every method's parameters (a value one method ignores must
+    still be a valid value), naming ``where`` they came from."""
+    for table, check in (("planner", IAPFConfig), ("robot", Robot)):
+        values = planner if table == "planner" else robot
+        try:
+            check().with_overrides(values)
+        except ParameterError as exc:
+            raise ParameterError(f"{where}: [{table}] {exc}") from None
 
 
 def _parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -65,11 +102,11 @@ def _parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
         key, sep, text = item.partition("=")
         key = key.strip()
         if not sep or not key:
-            raise ParameterError(f"--set needs KEY=VALUE, got {item!r}")
+            raise ParameterError(f"--set needs KEY=VALUE, got {item[:60]!r}")
         value = parse_value(text)
         table, dot, name = key.rpartition(".")
         if dot and table not in ("planner", "robot"):
-            raise ParameterError(f"--set {key}: the table must be planner or robot")
+            raise ParameterError(f"--set {key[:60]}: the table must be planner or robot")
         (robot if table == "robot" else planner)[name] = value
     return planner, robot
 
@@ -79,30 +116,87 @@ def _map_scenario(args: argparse.Namespace) -> Scenario:
     from ..io.maps import read_any_map
 
     origin = _xy("origin", args.origin) if args.origin else None
-    if args.resolution is not None and not (math.isfinite(args.resolution) and args.resolution > 0):
+    if args.resolution is not None and not args.resolution > 0:
         raise ParameterError(f"--resolution must be > 0, got {args.resolution}")
-    grid = read_any_map(args.map, resolution=args.resolution, origin=origin, unknown=args.unknown)
+    grid = read_any_map(
+        args.map, resolution=args.resolution, origin=origin, unknown=args.unknown or "occupied"
+    )
     return Scenario(
         Path(args.map).stem, GridWorld(grid), _xy("start", args.start), _xy("goal", args.goal)
     )
 
 
-def _scenario(args: argparse.Namespace) -> Scenario:
+def _named_scenario(args: argparse.Namespace) -> Scenario:
     from .. import load_scenario
 
-    sc = load_scenario(args.scenario) if args.scenario else _map_scenario(args)
+    if not args.scenario.strip():
+        raise ParameterError("--scenario needs a TOML file or a built-in name, got ''")
+    for option in MAP_OPTIONS:
+        if getattr(args, option, None) is not None:
+            raise ParameterError(
+                f"--{option} applies to --map only; the scenario {args.scenario} has its own map"
+            )
+    sc = load_scenario(args.scenario)
+    if args.start is None and args.goal is None:
+        return sc
+    start = _xy("start", args.start) if args.start is not None else sc.start
+    goal = _xy("goal", args.goal) if args.goal is not None else sc.goal
+    try:  # checked as the scenario's own points are: on the map, apart
+        return replace(sc, start=start, goal=goal)
+    except ScenarioError as exc:
+        raise ScenarioError(f"--start/--goal on {args.scenario}: {exc}") from None
+
+
+def _scenario(args: argparse.Namespace) -> Scenario:
+    """The problem of a command, with ``args.user_keys`` set: the parameters the user gave."""
+    sc = _named_scenario(args) if args.scenario is not None else _map_scenario(args)
     planner: dict[str, Any] = dict(sc.planner)
     robot = sc.robot
+    given: list[tuple[str, str]] = []  # (parameter, where), for the unused-parameter warning
     if args.config:
         extra_planner, extra_robot = _read_config(args.config)
         planner.update(extra_planner)
         robot = robot.with_overrides(extra_robot, where=args.config)
+        given += [(k, args.config) for k in extra_planner]
+        given += [(f"robot.{k}", args.config) for k in extra_robot]
     set_planner, set_robot = _parse_set(args.set)
+    _validate(set_planner, set_robot, "--set")
     planner.update(set_planner)
     robot = robot.with_overrides(set_robot, where="--set")
+    given += [(k, "--set") for k in set_planner] + [(f"robot.{k}", "--set") for k in set_robot]
     if args.robot_radius is not None:
-        robot = robot.with_overrides({"radius": args.robot_radius}, where="--robot-radius")
+        try:
+            robot = robot.with_overrides({"radius": args.robot_radius}, where="--robot-radius")
+        except ParameterError as exc:
+            raise ParameterError(f"--robot-radius: {exc}") from None
+    args.user_keys = given
+    try:  # the scenario's own values and the overrides together
+        IAPFConfig().with_overrides(planner)
+    except IapfError as exc:
+        raise ParameterError(f"{sc.name}: {exc}") from None
     return replace(sc, robot=robot, planner=planner)
+
+
+def warn_unused(args: argparse.Namespace, method: str) -> None:
+    """Warn about each parameter the user gave that ``method`` does not use.
+
+    A warning, not an error: one config file or ``--set`` list serves every method (a script
+    runs ``--method apf`` and ``--method iapf`` with the same options), and the value was
+    checked already.
+    """
+    unused = []
+    for key, where in getattr(args, "user_keys", []):
+        name = key.removeprefix("robot.")
+        used = (
+            name in ROBOT_USED[method] if key.startswith("robot.") else PLANNERS[method].uses(key)
+        )
+        if not used:
+            unused.append(f"{key} ({where})")
+    if unused:
+        warn(
+            f"--method {method} does not use {', '.join(dict.fromkeys(unused))}; "
+            "it has no effect on this run"
+        )
 
 
 def _checked_plan(sc: Scenario, method: str) -> PlanResult:
