@@ -41,14 +41,14 @@ def parse_value(text: str) -> Any:
 
 RANGES: dict[str, tuple[float, float]] = {
     # the robot
-    "radius": (0.0, 100.0),
+    "radius": (0.0, 10.0),
     "step": (1e-4, 100.0),
     # both methods
     "xi": (1e-6, 1e12),
     "eta": (0.0, 1e15),
-    "rho0": (1e-3, 100.0),
-    "max_iterations": (1, 1_000_000),
-    "trap_interval": (1, 1_000_000),
+    "rho0": (1e-3, 20.0),
+    "max_iterations": (1, 100_000),
+    "trap_interval": (1, 100_000),
     "trap_radius": (1e-6, 1e3),
     "goal_tolerance": (1e-6, 1e3),
     # the improved method
@@ -56,16 +56,17 @@ RANGES: dict[str, tuple[float, float]] = {
     "switch_radius": (1e-6, 1e3),
     "target_spacing": (0.01, 1e4),
     "grid_resolution": (1e-3, 100.0),
-    "clearance_margin": (0.0, 100.0),
-    "max_replans": (0, 1000),
+    "clearance_margin": (0.0, 10.0),
+    "max_replans": (0, 100),
 }
 """The closed range ``(low, high)`` of every numeric parameter (metres for lengths).
 
 The bounds keep the arithmetic finite and the work bounded: forces stay below about 1e200
 (``eta / rho**3 * rho_g**n`` with ``rho`` down to a picometre and ``rho_g`` up to the 1e15 m a
-map may span), a run holds at most a million steps (48 MB of path, forces and targets), a
-step of 0.1 mm still moves a robot, and the neighbour queries and the target centring look
-no further than 200 m (``rho0 + radius``)."""
+map may span), a run holds at most 100,000 steps (5 MB of path, forces and targets) and 100
+new searches, a step of 0.1 mm still moves a robot (near the origin: see
+:func:`iapf.planners.plan`), and the neighbour queries and the target centring look no further
+than 30 m (``rho0 + radius``)."""
 
 
 def _number(name: str, value: Any) -> float:

@@ -27,6 +27,7 @@ __all__ = [
     "MAX_POLYGON_VERTICES",
     "MAX_RASTER_WORK",
     "MAX_INFLATION_WORK",
+    "MAX_TARGETS",
     "check_cells",
     "check_grid_size",
     "map_text_bytes",
@@ -52,6 +53,10 @@ MAX_WORLD_SIDE = 1e6
 MAX_POLYGON_VERTICES = 10_000
 """The most vertices of one polygon of a shape world: a query near a polygon looks at every
 edge, so a run beside one of 10,000 vertices takes seconds."""
+
+MAX_TARGETS = 10_000
+"""The most intermediate targets one search may set (``target_spacing`` against the path's
+length): centring each looks at up to 1,201 offsets."""
 
 MAX_INFLATION_WORK = 4e9
 """The most cell tests inflating a grid map may take (cells times the rows of the robot's

@@ -17,8 +17,10 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from . import limits
 from .astar import astar, turning_points
 from .config import IAPFConfig
+from .errors import ParameterError
 from .grid import OccupancyGrid
 from .gridsearch import GridPath
 from .gridworld import GridWorld
@@ -212,6 +214,16 @@ def space_targets(points: NDArray[np.float64], spacing: float) -> NDArray[np.flo
     >>> space_targets(np.array([[0.0, 0.0], [7.0, 0.0]]), 3.0).round(4).tolist()
     [[0.0, 0.0], [2.3333, 0.0], [4.6667, 0.0], [7.0, 0.0]]
     """
+    # the count is known before a point is made: a spacing far below the path's length
+    # (1e-6 m on a 20 m path) would make millions of targets
+    legs = np.hypot(*np.diff(points, axis=0).T)
+    count = float(np.sum(np.ceil(legs / spacing - 1e-9))) + 1
+    if count > limits.MAX_TARGETS:
+        raise ParameterError(
+            f"target_spacing {spacing:g} m would set {count:.0f} targets on a path of "
+            f"{float(legs.sum()):.4g} m, over the limit of {limits.MAX_TARGETS} "
+            "(iapf.limits.MAX_TARGETS): use a larger target_spacing"
+        )
     out = [points[0]]
     for a, b in zip(points[:-1], points[1:], strict=True):
         pieces = int(np.ceil(float(np.hypot(*(b - a))) / spacing - 1e-9))
