@@ -28,6 +28,7 @@ __all__ = [
     "MAX_RASTER_WORK",
     "MAX_INFLATION_WORK",
     "MAX_TARGETS",
+    "MAX_SIGHT_WORK",
     "check_cells",
     "check_grid_size",
     "map_text_bytes",
@@ -57,6 +58,11 @@ edge, so a run beside one of 10,000 vertices takes seconds."""
 MAX_TARGETS = 10_000
 """The most intermediate targets one search may set (``target_spacing`` against the path's
 length): centring each looks at up to 1,201 offsets."""
+
+MAX_SIGHT_WORK = 2e8
+"""Obstacle parts the exact thinning of a path by line of sight may look at (about 2 s) before
+it gallops (:mod:`iapf.sightlines`); a 45,000-cell path through a maze took 12 s the exact way,
+one through a 4,000 x 4,000-cell maze hours."""
 
 MAX_INFLATION_WORK = 4e9
 """The most cell tests inflating a grid map may take (cells times the rows of the robot's

@@ -27,6 +27,7 @@ from .gridworld import GridWorld
 from .jps import jps
 from .packed import Packed, packed_clearance, packed_segment_clearance
 from .shapes import ShapeWorld
+from .sightlines import thin_bounded
 from .world import World
 
 __all__ = [
@@ -121,27 +122,9 @@ def thin_by_sight(
     """
     if len(points) <= 2:
         return points.copy()
-    return points[_thin(world.arrays, np.ascontiguousarray(points, np.float64), clearance)]
-
-
-@numba.njit(cache=True)
-def _thin(w: Packed, points: NDArray[np.float64], clearance: float) -> NDArray[np.int64]:
-    kept = [0]
-    i = 0
-    last = len(points) - 1
-    while i < last:
-        j = last
-        while (
-            j > i + 1
-            and packed_segment_clearance(
-                w, points[i, 0], points[i, 1], points[j, 0], points[j, 1], clearance
-            )
-            < clearance
-        ):
-            j -= 1
-        kept.append(j)
-        i = j
-    return np.array(kept, dtype=np.int64)
+    pts = np.ascontiguousarray(points, np.float64)
+    # exact while within a work budget (every ordinary path), then in O(n log n) sight lines
+    return points[thin_bounded(world.arrays, pts, clearance, limits.MAX_SIGHT_WORK)]
 
 
 def centre_targets(

@@ -33,6 +33,7 @@ __all__ = [
     "file_kind",
     "not_a_regular_file",
     "recording_inputs",
+    "unrecorded",
     "check_not_input",
 ]
 
@@ -108,6 +109,17 @@ def recording_inputs() -> Iterator[dict[tuple[int, int], str]]:
         yield files
     finally:
         _RECORDS.remove(files)
+
+
+@contextmanager
+def unrecorded() -> Iterator[None]:
+    """Within the block, files read are not inputs (a look at a file the command may replace)."""
+    saved = _RECORDS[:]
+    _RECORDS.clear()
+    try:
+        yield
+    finally:
+        _RECORDS[:] = saved
 
 
 def check_not_input(path: str | Path, what: str = "output") -> None:

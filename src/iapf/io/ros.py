@@ -37,7 +37,7 @@ from ..errors import MapError, did_you_mean
 from ..grid import OccupancyGrid, grid_from_file
 from . import limits
 from .files import write_bytes
-from .reading import load_yaml, not_a_regular_file, open_regular
+from .reading import load_yaml, not_a_regular_file, open_regular, unrecorded
 
 __all__ = ["read_ros_map", "write_ros_map", "ros_cell_values", "MODES", "UNKNOWN_POLICIES"]
 
@@ -157,7 +157,8 @@ def read_ros_meta_image(yaml_path: str | Path) -> Path | None:
     if not path.exists():
         return None
     try:
-        doc = load_yaml(path, "map YAML", MapError)
+        with unrecorded():  # a look at the map an export replaces: not an input
+            doc = load_yaml(path, "map YAML", MapError)
     except MapError:
         return None
     value = doc.get("image") if isinstance(doc, dict) else None
