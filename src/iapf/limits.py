@@ -23,6 +23,7 @@ __all__ = [
     "MAX_INTEGER",
     "MAX_TEXT_BYTES",
     "MAX_IMAGE_BYTES",
+    "MAX_RECORDS_BYTES",
     "MAX_WORLD_SIDE",
     "MAX_POLYGON_VERTICES",
     "MAX_RASTER_WORK",
@@ -47,6 +48,10 @@ parsers take seconds and hundreds of bytes of memory per value on more."""
 
 MAX_IMAGE_BYTES = 256 * 2**20
 """The largest image file a reader opens (256 MiB: 4,000 x 4,000 pixels of 64-bit RGBA, raw)."""
+
+MAX_RECORDS_BYTES = 2**30
+"""The largest records file (CSV journal or Parquet part) a summary or a resumed run reads
+(1 GiB: well over a million episodes)."""
 
 MAX_WORLD_SIDE = 1e6
 """The longest side of a shape world, metres (its obstacle index is checked as well)."""

@@ -168,6 +168,8 @@ class RecordStore:
 
     def __enter__(self) -> RecordStore:
         self.folder.mkdir(parents=True, exist_ok=True)
+        if self.csv_path.exists() or self.csv_path.is_symlink():
+            _regular(self.csv_path)
         self._finish_compaction()
         self.parts.mkdir(exist_ok=True)
         for tmp in self.parts.glob("*.tmp"):
@@ -316,9 +318,27 @@ class RecordStore:
         shutil.rmtree(old, ignore_errors=True)
 
 
+def _regular(path: Path) -> None:
+    """A records file must be a regular file (not a FIFO a read would wait on for ever, nor
+    ``/dev/zero``) of at most :data:`iapf.limits.MAX_RECORDS_BYTES`."""
+    from .. import limits
+    from ..io.reading import not_a_regular_file
+
+    problem = not_a_regular_file(path)
+    if problem is not None:
+        raise IapfError(f"{path}: records file {problem}")
+    size = path.stat().st_size
+    if size > limits.MAX_RECORDS_BYTES:
+        raise IapfError(
+            f"{path}: records file of {size:,} bytes exceeds the limit of "
+            f"{limits.MAX_RECORDS_BYTES:,} bytes (iapf.limits.MAX_RECORDS_BYTES)"
+        )
+
+
 def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -> pa.Table:
     """A records CSV with the columns typed by ``types``; by default the standard columns
     as the schema says and the ``param.*`` columns as pyarrow infers them."""
+    _regular(path)
     if types is None:
         known = dict(_HEAD + _TAIL)
         try:
@@ -355,8 +375,11 @@ def load_records(path: str | Path) -> pa.Table:
             files = sorted(p.glob("part-*.parquet"))
             if not files:
                 raise IapfError(f"{p}: holds no Parquet parts")
+            for f in files:
+                _regular(f)
             return pa.concat_tables([pq.read_table(f) for f in files])
         if p.suffix == ".parquet":
+            _regular(p)
             return pq.read_table(p)
         if p.suffix == ".csv":
             return _read_records_csv(p)

@@ -106,9 +106,12 @@ def _check_manifest(
             },
         )
         return
+    from .. import limits
+    from ..io.reading import read_text
+
     try:
-        have = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        have = json.loads(read_text(path, limits.MAX_TEXT_BYTES, "manifest"))
+    except (json.JSONDecodeError, RecursionError) as exc:
         raise IapfError(f"{path}: cannot read: {exc}") from None
     if not isinstance(have, dict) or not isinstance(have.get("design"), dict):
         raise IapfError(f"{path}: not a manifest of iapf bench run (no design table)")
@@ -137,7 +140,13 @@ def _locked(folder: Path) -> Iterator[None]:
     """Hold ``folder``'s lock for the run: a second run into it is refused at once."""
     import fcntl
 
+    from ..io.reading import not_a_regular_file
+
     path = folder / LOCK
+    for name in (LOCK, MANIFEST):  # a FIFO there would block the open for ever
+        problem = not_a_regular_file(folder / name)
+        if problem not in (None, "does not exist"):
+            raise IapfError(f"{folder / name}: {problem}; use another --out")
     fh = open(path, "a+", encoding="utf-8")  # noqa: SIM115
     try:
         try:
