@@ -17,7 +17,7 @@ from ..result import PlanResult
 from ..scenarios import Scenario, builtin
 from .experiments import bench_run, bench_summarize, generate
 from .parser import EXIT_BAD_INPUT, _parser
-from .problem import _checked_plan, _progress, _scenario, _xy, warn_unused
+from .problem import _checked_plan, _progress, _scenario, _xy, one_line, warn_unused
 
 EXIT_OK, EXIT_FAILED = 0, 1
 MAX_FPS = 100  # a GIF counts frame times in hundredths of a second
@@ -41,10 +41,6 @@ def _drop_stdout() -> None:
         os.close(devnull)
     except (OSError, ValueError):  # no file descriptor behind sys.stdout (a test's capture)
         pass
-
-
-def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split("\n"))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -75,14 +71,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         with recording_inputs():  # no command writes over a file it read
             return commands[args.command](args)
     except IapfError as exc:
-        print(f"iapf: error: {_one_line(exc)}", file=sys.stderr)
+        print(f"iapf: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:
         _drop_stdout()
         return EXIT_OK
     except OSError as exc:  # a file that cannot be written or read: the path is the input
         where = f"{exc.filename}: " if exc.filename else ""
-        print(f"iapf: error: {where}{_one_line(exc.strerror or exc)}", file=sys.stderr)
+        print(f"iapf: error: {where}{one_line(exc.strerror or exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("iapf: interrupted", file=sys.stderr)

@@ -34,7 +34,9 @@ def bench_run(args: argparse.Namespace) -> int:
     executor = make_executor(args.workers, args.scheduler, args.chunk)
 
     def notify(msg: str) -> None:
-        print(f"iapf: {msg}", file=sys.stderr)
+        from .problem import one_line
+
+        print(f"iapf: {one_line(msg)}", file=sys.stderr)
 
     try:
         report = run_experiment(

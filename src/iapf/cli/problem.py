@@ -37,9 +37,22 @@ def _progress(items: Iterable[T], total: int, what: str) -> Iterable[T]:
     return tqdm(items, total=total, desc=what, unit="", leave=False)
 
 
+def one_line(message: BaseException | str) -> str:
+    r"""The message on one line: a line break or a control character (in a file name, say) is
+    shown escaped, ``\n`` or ``\x1e``, as Python writes it in a string.
+
+    Examples
+    --------
+    >>> print(one_line("a\nb.toml: x\x1ey"))
+    a b.toml: x\x1ey
+    """
+    text = " ".join(str(message).split("\n"))
+    return "".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in text)
+
+
 def warn(message: str) -> None:
     """One line on stderr that does not stop the command."""
-    print(f"iapf: warning: {message}", file=sys.stderr)
+    print(f"iapf: warning: {one_line(message)}", file=sys.stderr)
 
 
 def _xy(name: str, text: str | None, need: str = "with --map") -> tuple[float, float]:
