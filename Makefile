@@ -33,9 +33,11 @@ bench: $(STAMP)
 	$(BIN)/python bench/fields.py
 	$(BIN)/python bench/experiments.py
 
-# fuzzing the file readers: 2000 cases per test (make test runs 50)
+# fuzzing the file readers (2000 cases per test) and the whole command line (10,000 cases);
+# make test runs 25-50 of each
 fuzz: $(STAMP)
 	IAPF_FUZZ_EXAMPLES=2000 $(BIN)/pytest tests/test_fuzz.py -q
+	IAPF_FUZZ_EXAMPLES=10000 $(BIN)/pytest tests/test_fuzz_cli.py -q --durations=1
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

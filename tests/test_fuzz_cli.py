@@ -114,6 +114,24 @@ def _sandbox(root: Path) -> None:
         fh.truncate(300 * 2**20)
     with open(root / "huge.map", "wb") as fh:
         fh.truncate(300 * 2**20)
+    (root / "fiforesults").mkdir()
+    os.mkfifo(root / "fiforesults" / "records.csv")
+    (root / "zeroresults").mkdir()
+    os.symlink("/dev/zero", root / "zeroresults" / "records.csv")
+    # a PNG whose header declares 100000 x 100000 pixels, and a 16-bit one
+    import struct
+    import zlib
+
+    data = bytearray((root / "img.png").read_bytes())
+    ihdr = bytearray(data[12:29])
+    ihdr[4:12] = struct.pack(">II", 100_000, 100_000)
+    data[12:29] = ihdr
+    data[29:33] = struct.pack(">I", zlib.crc32(bytes(ihdr)))
+    (root / "bomb.png").write_bytes(bytes(data))
+    Image.fromarray((pixels.astype(np.uint16) * 257)).save(root / "deep16.png")
+    ring = np.linspace(0, 2 * np.pi, 10_001, endpoint=False)
+    pts = ", ".join(f"[{5 + 2 * np.cos(a):.6f}, {3 + 2 * np.sin(a):.6f}]" for a in ring)
+    (root / "poly.toml").write_text(SCENARIO.replace("[[7, 1], [8, 1], [7.5, 2]]", f"[{pts}]"))
 
 
 def _snapshot(root: Path) -> dict[str, tuple[str, bytes | None]]:
@@ -171,6 +189,7 @@ BAD_FILES = [
     "loopimg.yaml", "v2.scen", "blocked.scen", "folder", "fifo", "fifo.toml", "zero.toml",
     "zero.yaml", "zero.png", "loop1", "loop.toml", "huge.toml", "huge.map", "missing.toml", "",
     "/dev/null", "/proc", "a\x00b.toml", "x" * 300 + ".toml", "/dev/zero", "results",
+    "fiforesults", "zeroresults", "bomb.png", "deep16.png", "poly.toml",
 ]
 OUTPUTS = ["out.csv", "out.json", "out.yaml", "new/sub/p.csv", "out.yml"]
 BAD_OUTPUTS = [
@@ -233,11 +252,11 @@ def _problem(draw: Any) -> list[str]:
         if _maybe(draw, 5):
             args += ["--goal", _pick(draw, POINTS, BAD_POINTS)]
     else:
-        name = _pick(draw, ["map.map", "m.yaml", "e.yaml", "img.png"], BAD_FILES)
+        name = _pick(draw, ["map.map", "m.yaml", "e.yaml", "img.png", "deep16.png"], BAD_FILES)
         args += ["--map", name]
-        if name in ("img.png", "map.map") and draw(st.integers(0, 5)):
-            args += ["--resolution", _pick(draw, ["1", "0.5" if name == "img.png" else "2"],
-                                           BAD_NUMBERS)]
+        if name in ("img.png", "deep16.png", "map.map") and draw(st.integers(0, 5)):
+            good = ["1", "2" if name == "map.map" else "0.5"]
+            args += ["--resolution", _pick(draw, good, BAD_NUMBERS)]
         # free on every map of the sandbox (8 x 6 m; m.yaml from (-1, -1))
         args += ["--start", _pick(draw, ["0.5,0.5", "1,0.5", "0.75,0.75"], BAD_POINTS)]
         args += ["--goal", _pick(draw, ["6.5,4.5", "6,4", "5.5,4.5"], BAD_POINTS)]
@@ -337,6 +356,8 @@ def argv(draw: Any) -> list[str]:
     elif command == "bench summarize":
         args = ["bench", "summarize", _pick(draw, ["results"], ["res", *BAD_FILES]),
                 "--no-report"]
+        if _maybe(draw, 5):
+            args += ["--by-suite"]
     else:
         args = [draw(st.text(max_size=8))]
     args += json_flag

@@ -68,7 +68,7 @@ def load_scenario(source: str | Path) -> Scenario:
     from .io.scenario_toml import read_scenario
 
     path = Path(source)
-    if path.suffix == ".toml" or path.exists():
+    if path.suffix == ".toml" or path.exists() or path.is_symlink():
         return read_scenario(path)
     if str(source) in builtin_names():
         return builtin(str(source))

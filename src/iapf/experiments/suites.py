@@ -223,7 +223,7 @@ def parse_suite(spec: str) -> list[Problem]:
 
 
 def _exists(path: Path) -> None:
-    if not path.exists():
+    if not (path.exists() or path.is_symlink()):  # a broken link is there, and an error
         raise ParameterError(f"suite {str(path)!r}: no such file or folder")
 
 
@@ -372,7 +372,7 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
     for p in out:  # a broken file is bad input, found before the first episode
         p.scenario()
     pairs = folder / PAIRS_FILE
-    if pairs.exists():
+    if pairs.exists() or pairs.is_symlink():  # a broken link is no reason to skip it
         out.extend(_pairs_file(spec, folder, pairs))
     if not out:
         raise ParameterError(
@@ -413,8 +413,8 @@ def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
         if radius < 0:
             raise ScenarioError(f"{path}:{i}: robot_radius must be >= 0, got {radius}")
         map_path = folder / row[1].strip()
-        if not map_path.exists():
-            raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()!r}")
+        if not (map_path.exists() or map_path.is_symlink()):
+            raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()[:60]!r}")
         problem = Problem(
             spec,
             row[0].strip(),
