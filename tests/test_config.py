@@ -52,3 +52,63 @@ def test_overrides_suggest_names_and_coerce_ints():
         APFConfig().with_overrides({"rho_0": 2.0})
     with pytest.raises(ParameterError, match="file.toml: unknown parameter 'stpe'"):
         Robot().with_overrides({"stpe": 0.2}, where="file.toml")
+
+
+# -- hostile values: every numeric parameter has a range, checked by name -----------------
+from iapf.config import RANGES  # noqa: E402
+
+
+def _make(name: str, value):
+    return Robot(**{name: value}) if name in ("radius", "step") else IAPFConfig(**{name: value})
+
+
+@pytest.mark.parametrize("name", sorted(RANGES))
+def test_every_parameter_takes_both_ends_of_its_range(name):
+    low, high = RANGES[name]
+    for value in (low, high):
+        value = int(value) if isinstance(low, int) and isinstance(high, int) else float(value)
+        if value == 0 and name not in ("radius", "eta", "n", "clearance_margin", "max_replans"):
+            continue  # an open lower end ("> 0")
+        _make(name, value)
+
+
+@pytest.mark.parametrize("name", sorted(RANGES))
+def test_every_parameter_refuses_values_past_its_range(name):
+    low, high = RANGES[name]
+    integral = isinstance(low, int) and isinstance(high, int)
+    beyond = [high + 1, high * 10, 2**62] if integral else [high * 1.5, 1e308, high * 1e6]
+    for value in beyond:
+        with pytest.raises(ParameterError, match=rf"^{name} must lie in \["):
+            _make(name, value)
+    below = [low - 1, -(2**62)] if integral else [low / 2 if low > 0 else -1e-9, -1e308]
+    for value in below:
+        with pytest.raises(ParameterError, match=rf"^{name} must (be >|be >=|lie in \[) ?"):
+            _make(name, value)
+    for value in (float("nan"), float("inf"), -float("inf"), True, "1", None, [1], 10**400):
+        if value is None and name in ("trap_interval", "trap_radius", "goal_tolerance",
+                                      "switch_radius"):
+            continue  # None: the documented default rule
+        with pytest.raises(ParameterError, match=rf"^{name} must (be|lie in)") as err:
+            _make(name, value)
+        assert len(str(err.value)) < 120  # no 400-digit echo
+
+
+@pytest.mark.parametrize("value", ["off", "no", "false", "0", 0, 1, "true", None, 2.0, [True]])
+def test_settle_lateral_takes_only_true_or_false(value):
+    with pytest.raises(ParameterError, match="settle_lateral must be true or false"):
+        IAPFConfig(settle_lateral=value)
+    assert IAPFConfig(settle_lateral=False).settle_lateral is False
+
+
+@pytest.mark.parametrize("name", ["targets", "rho_g_reference", "heuristic", "global_planner"])
+@pytest.mark.parametrize("value", ["bogus", "", 1, None, ["astar"], True])
+def test_choices_refuse_anything_else_by_name(name, value):
+    with pytest.raises(ParameterError, match=rf"^{name} must be one of"):
+        IAPFConfig(**{name: value})
+
+
+def test_trap_interval_is_at_least_one_step_of_the_circle():
+    # R far below the step (rho0 at its lowest) still gives t = 3, never 0
+    assert APFConfig(rho0=1e-3).trap_test(100.0)[0] == 3
+    assert APFConfig(trap_radius=1e-6).trap_test(100.0)[0] == 3
+    assert APFConfig().trap_test(0.3) == (6, 0.6)  # the default is unchanged

@@ -123,7 +123,8 @@ def as_cell(name: str, rc: ArrayLike, shape: tuple[int, ...]) -> tuple[int, int]
         raise ParameterError(f"{name} must be a (row, col) pair of integers, got {rc!r}")
     r, c = (int(v) for v in values.tolist())
     if not (0 <= r < shape[0] and 0 <= c < shape[1]):
-        raise ParameterError(f"{name} {(r, c)} lies outside the grid of shape {tuple(shape)}")
+        shown = tuple(values.tolist())  # as given: 1e+300, not its 301 digits
+        raise ParameterError(f"{name} {shown} lies outside the grid of shape {tuple(shape)}")
     return r, c
 
 
