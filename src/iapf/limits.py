@@ -125,7 +125,8 @@ def check_grid_size(width: float, height: float, resolution: float, where: str) 
     """
     cols_f = width / resolution
     rows_f = height / resolution
-    if not (rows_f * cols_f <= MAX_CELLS + 2 * (rows_f + cols_f) + 1):  # also inf and NaN
+    finite = math.isfinite(rows_f) and math.isfinite(cols_f)
+    if not (finite and rows_f * cols_f <= MAX_CELLS + 2 * (rows_f + cols_f) + 1):
         raise MapError(
             f"{where}: {width:g} x {height:g} m at a resolution of {resolution:g} m is "
             f"{rows_f:.3g} x {cols_f:.3g} cells, over the limit of {MAX_CELLS} cells "
