@@ -158,6 +158,7 @@ def plan(
     radius = scenario.robot.radius
     _check_step_moves(scenario)
     resolution = config.grid_resolution if isinstance(config, IAPFConfig) else 0.1
+    _check_grid_resolution(scenario.world, resolution)
     status = None
     shortest = float("inf")
     if scenario.world.clearance(start) <= radius:
@@ -208,6 +209,20 @@ def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) ->
         targets_used=traj.targets_reached + (1 if traj.status is Status.REACHED else 0),
         planning_time=elapsed,
     )
+
+
+def _check_grid_resolution(world: World, resolution: float) -> None:
+    """The planning grids of a shape world fit the cell limit: checked before any is made."""
+    from . import limits
+    from .errors import MapError
+    from .shapes import ShapeWorld
+
+    if isinstance(world, ShapeWorld):
+        w, h = world.size
+        try:
+            limits.check_grid_size(w, h, resolution, f"grid_resolution {resolution:g}")
+        except MapError as exc:
+            raise ParameterError(f"{exc}; use a coarser grid_resolution") from None
 
 
 STEP_PRECISION = 1e-12

@@ -103,7 +103,9 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
         if key in grid:
             raise ParameterError(f"--grid: {key} is given twice")
         values = [parse_value(v) for v in text.split(",")]
-        if any(a == b for i, a in enumerate(values) for b in values[i + 1 :]):
+        # true and 1 are equal in Python, but not the same value of a parameter
+        keyed = [(isinstance(v, bool), v) for v in values]
+        if any(a == b for i, a in enumerate(keyed) for b in keyed[i + 1 :]):
             raise ParameterError(f"--grid: {key} lists a value twice: {text}")
         grid[key] = values
     return grid
