@@ -9,6 +9,7 @@ a spacing, and a path thinned by line of sight.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -203,3 +204,26 @@ def test_thinning_is_exact_within_budget_and_bounded_beyond(monkeypatch):
         for a, b in zip(kept[:-1], kept[1:], strict=True):  # every segment is in sight
             assert world.segment_clearance(a, b) >= 0.25 or np.hypot(*(b - a)) <= 1.5
     assert len(exact) <= len(galloped) < len(pts)
+
+
+@pytest.mark.parametrize(
+    ("args", "pattern"),
+    [
+        (["bench", "run", "builtin", "--seeds", "0-9999999", "--perturb", "0.5"],
+         r"makes 2e\+07 episodes, over the limit of 1000000"),
+        (["bench", "run", "floors:seeds=0-9999999,pairs=1000"], r"makes 1e\+10 problems"),
+        (["bench", "run", "builtin", "--grid", *(f"{k}=1,2,3,4,5,6,7,8,9,10" for k in
+                                                ("eta", "rho0", "xi", "max_iterations",
+                                                 "trap_interval", "max_replans"))],
+         r"episodes, over the limit"),
+        (["bench", "run", "builtin", "--workers", "100000"], r"--workers is at most \d+"),
+        (["generate", "--seeds", "0-9999", "--pairs", "1000"], r"makes 1e\+07 scenarios"),
+    ],
+)
+def test_experiment_sizes_are_bounded_before_any_list_is_built(tmp_path, args, pattern,
+                                                               capsys):
+    from iapf.cli import main
+
+    assert main([*args, "--out", str(tmp_path / "r")]) == 2
+    assert re.search(pattern, capsys.readouterr().err)
+    assert not (tmp_path / "r").exists()

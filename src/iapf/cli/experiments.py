@@ -130,7 +130,10 @@ def generate(args: argparse.Namespace) -> int:
 
     if args.resolution is not None and args.format != "ros":
         raise ParameterError("--resolution applies to --format ros (a TOML floor is exact)")
+    from ..experiments.design import check_count
+
     seeds = parse_int_list(args.seeds, "--seeds")
+    check_count(len(seeds) * args.pairs, "--seeds times --pairs", "scenarios")
     files = write_floors(
         args.out,
         _progress(seeds, len(seeds), "floors"),

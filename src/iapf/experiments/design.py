@@ -29,6 +29,16 @@ __all__ = ["Design", "Episode", "parse_grid", "perturbed"]
 
 ROBOT_PREFIX = "robot."
 PERTURB_TRIES = 100
+MAX_EPISODES = 1_000_000  # an episode list of about 300 MB; a design is checked against it
+
+
+def check_count(count: int, what: str, noun: str = "episodes") -> None:
+    """Refuse a design of more than :data:`MAX_EPISODES`, before any list is built."""
+    if count > MAX_EPISODES:
+        raise ParameterError(
+            f"{what} makes {count:.3g} {noun}, over the limit of {MAX_EPISODES} "
+            "(iapf.experiments.design.MAX_EPISODES): split the experiment"
+        )
 
 
 @dataclass(frozen=True)
@@ -153,6 +163,10 @@ class Design:
                 raise ParameterError(
                     f"--grid: no method of {','.join(self.methods)} has parameter {key!r}"
                 )
+        sets = sum(
+            math.prod(len(self.grid[k]) for k in self.grid if _applies(m, k)) for m in self.methods
+        )
+        check_count(sets * len(self.seeds), "the parameter sets (--grid, --methods) times --seeds")
         for m in self.methods:  # every value is checked before the first episode runs
             for params in self.param_sets(m):
                 planner, robot = split_params(params)
@@ -194,8 +208,13 @@ class Design:
     def episodes(self) -> list[Episode]:
         """Every episode, problem by problem (so that a worker reuses a map or floor)."""
         sets = {m: self.param_sets(m) for m in self.methods}
+        problems = self.problems()
+        check_count(
+            len(problems) * sum(map(len, sets.values())) * len(self.seeds),
+            f"{len(problems)} problems times the parameter sets and seeds",
+        )
         out: list[Episode] = []
-        for problem in self.problems():
+        for problem in problems:
             for m in self.methods:
                 for params in sets[m]:
                     for seed in self.seeds:

@@ -355,4 +355,9 @@ def make_executor(workers: int | None, scheduler: str | None, chunk: int | None)
         workers = max(1, mp.cpu_count())
     if workers < 0:
         raise ParameterError(f"--workers must be >= 0, got {workers}")
+    most = max(4, 4 * mp.cpu_count())  # each is a whole interpreter; the work is CPU-bound
+    if workers > most:
+        raise ParameterError(
+            f"--workers is at most {most} on this machine (4 per core), got {workers}"
+        )
     return InProcess(chunk) if workers == 0 else LocalProcesses(workers, chunk)

@@ -266,6 +266,9 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
     pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
     try:  # the limits of pairs, furniture and size too
         check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
+        from .design import check_count
+
+        check_count(len(seeds) * pairs, "seeds times pairs", "problems")
     except ParameterError as exc:
         raise ParameterError(f"suite {spec!r}: {exc}") from None
     return [
