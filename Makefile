@@ -37,7 +37,8 @@ bench: $(STAMP)
 # make test runs 25-50 of each
 fuzz: $(STAMP)
 	IAPF_FUZZ_EXAMPLES=2000 $(BIN)/pytest tests/test_fuzz.py -q
-	IAPF_FUZZ_EXAMPLES=10000 $(BIN)/pytest tests/test_fuzz_cli.py -q --durations=1
+	IAPF_FUZZ_EXAMPLES=10000 IAPF_FUZZ_REPORT=out/fuzz-cli.json $(BIN)/pytest tests/test_fuzz_cli.py -q
+	cat out/fuzz-cli.json
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

@@ -277,7 +277,7 @@ def test_scen_versions_and_blocked_cells(tmp_path, capsys):
     for version in ("version 2", "version 0", "version 1.5", "version", "Version 2.0"):
         s = tmp_path / "v.scen"
         s.write_text(f"{version}\n0{line}")
-        _bad_input(["scen", str(m), str(s)], capsys, rf"v.scen:1: expected 'version 1', got")
+        _bad_input(["scen", str(m), str(s)], capsys, r"v.scen:1: expected 'version 1', got")
     s.write_text(f"version 1.0\n0{line}")
     assert _run(["scen", str(m), str(s)], capsys)[0] in (0, 1)  # read: version 1.0 is 1
     for fields, label, cell in (("1\t0\t3\t2", "start", "(1, 0)"), ("0\t0\t1\t0", "goal", "(1, 0)"),

@@ -37,6 +37,8 @@ from PIL import Image
 from iapf.cli import main
 
 EXAMPLES = int(os.environ.get("IAPF_FUZZ_EXAMPLES", "25"))
+REPORT = os.environ.get("IAPF_FUZZ_REPORT")  # a JSON summary of the run is written here
+STATS: dict[str, Any] = {"cases": 0, "exit": {}, "slowest_seconds": 0.0, "slowest": None}
 BOUND = 60.0  # seconds a case may take, compilation included
 FUZZ = settings(
     max_examples=EXAMPLES,
@@ -128,7 +130,7 @@ def _sandbox(root: Path) -> None:
     data[12:29] = ihdr
     data[29:33] = struct.pack(">I", zlib.crc32(bytes(ihdr)))
     (root / "bomb.png").write_bytes(bytes(data))
-    Image.fromarray((pixels.astype(np.uint16) * 257)).save(root / "deep16.png")
+    Image.fromarray(pixels.astype(np.uint16) * 257).save(root / "deep16.png")
     ring = np.linspace(0, 2 * np.pi, 10_001, endpoint=False)
     pts = ", ".join(f"[{5 + 2 * np.cos(a):.6f}, {3 + 2 * np.sin(a):.6f}]" for a in ring)
     (root / "poly.toml").write_text(SCENARIO.replace("[[7, 1], [8, 1], [7.5, 2]]", f"[{pts}]"))
@@ -151,6 +153,14 @@ def _snapshot(root: Path) -> dict[str, tuple[str, bytes | None]]:
                 size = p.stat().st_size
                 out[rel] = ("file", p.read_bytes() if size < 2**20 else str(size).encode())
     return out
+
+
+@pytest.fixture(scope="module", autouse=True)
+def report() -> Any:
+    yield
+    if REPORT:
+        Path(REPORT).parent.mkdir(parents=True, exist_ok=True)
+        Path(REPORT).write_text(json.dumps(STATS, indent=1) + "\n")
 
 
 @pytest.fixture(scope="module")
@@ -400,6 +410,11 @@ def run_case(root: Path, args: list[str]) -> None:
     finally:
         os.chdir(cwd)
     elapsed = time.perf_counter() - t0
+    STATS["cases"] += 1
+    key = f"argparse {code[1]}" if isinstance(code, tuple) else str(code)
+    STATS["exit"][key] = STATS["exit"].get(key, 0) + 1
+    if elapsed > STATS["slowest_seconds"]:
+        STATS["slowest_seconds"], STATS["slowest"] = round(elapsed, 2), args
     lines = err.getvalue().splitlines()
     where = f"argv={args!r} code={code!r} stderr={lines[-3:]!r}"
     assert elapsed < BOUND, f"took {elapsed:.0f} s: {where}"

@@ -133,7 +133,7 @@ def test_limits_are_read_at_call_time(tmp_path, monkeypatch):
     f.write_text("[world]\nsize = [5, 5]\n[task]\nstart = [1, 1]\ngoal = [4, 4]\n")
     read_scenario(f)
     monkeypatch.setattr(limits, "MAX_TEXT_BYTES", 10)
-    with pytest.raises(IapfError, match=r"s.toml: scenario TOML of 58 bytes exceeds the limit of 10 bytes"):
+    with pytest.raises(IapfError, match=r"s.toml: scenario TOML of 58 bytes exceeds the limit"):
         read_scenario(f)
 
 

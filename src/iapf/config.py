@@ -76,7 +76,7 @@ def _number(name: str, value: Any) -> float:
         v = float(value)
     except OverflowError:  # an int past float range (its digits may be too many to print)
         raise ParameterError(
-            f"{name} must be finite, got an integer of {value.bit_length()} bits"
+            f"{name} must be finite, got an integer of {int(value).bit_length()} bits"
         ) from None
     if not math.isfinite(v):
         raise ParameterError(f"{name} must be finite, got {value!r}")

@@ -220,8 +220,8 @@ def read_channels(
 
 
 def ros_cell_values(
-    rgb: NDArray[np.float64],
-    alpha: NDArray[np.float64] | None,
+    rgb: NDArray[Any],
+    alpha: NDArray[Any] | None,
     *,
     negate: bool,
     occupied_thresh: float,

@@ -351,14 +351,15 @@ def check_floor_arguments(
     if furniture < 0:
         raise ParameterError(f"furniture must be >= 0, got {furniture}")
     # the work of a floor grows with its area times its furniture; both are bounded
-    for key, value, most in (
+    limited: tuple[tuple[str, float, float], ...] = (
         ("pairs", pairs, MAX_PAIRS),
         ("furniture", furniture, MAX_FURNITURE),
         ("size", max(w, h), MAX_FLOOR_SIDE),
-    ):
-        if value > most:
-            got = value if isinstance(value, int) else f"{value:g}"
-            raise ParameterError(f"{key} is at most {most:g}, got {got}")
+    )
+    for key, amount, most in limited:
+        if amount > most:
+            shown = str(amount) if isinstance(amount, int) else f"{amount:g}"
+            raise ParameterError(f"{key} is at most {most:g}, got {shown}")
     if isinstance(min_distance, bool) or not (
         isinstance(min_distance, int | float) and math.isfinite(min_distance)
     ):
