@@ -162,9 +162,10 @@ def _real(text: str) -> float:
 
 
 def _natural(text: str) -> int:
-    """An argparse type: a plain decimal integer >= 0 of at most 18 digits."""
-    if not re.fullmatch(r"[0-9]{1,18}", text.strip()):
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text[:40]!r}")
+    """An argparse type: a plain decimal integer of at most 18 digits (its range is checked
+    by the command, which names it: ``--workers must be >= 0, got -1``)."""
+    if not re.fullmatch(r"-?[0-9]{1,18}", text.strip()):
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text[:40]!r}")
     return int(text)
 
 
