@@ -2,10 +2,11 @@
 
 One child process limits its address space to 2 GB (``resource.setrlimit(RLIMIT_AS)``: every
 allocation counts, touched or not) and runs each case through ``iapf.cli.main``: maps at the
-cell limit (4,000 x 4,000, 8-bit and 16-bit, and a serpentine maze whose path fills it), a
-10,000 x 10,000 PNG of 120 KB, a 1e-7 m resolution, the longest run and the densest targets
-the ranges allow, exports and ROS floors at the cell limit, /dev/zero as every kind of file, a
-polygon at the vertex limit. Each must end with exit 0, 1 or 2 and no traceback.
+cell limit (4,000 x 4,000, 8-bit and 16-bit; a 2,000 x 2,000 serpentine maze whose path fills
+it), a 10,000 x 10,000 PNG of 120 KB, a 1e-7 m resolution, the longest run and the densest
+targets the ranges allow, exports and ROS floors at the cell limit, /dev/zero as every kind of
+file, a polygon at the vertex limit, figures of the largest map with the widest influence
+zone. Each must end with exit 0, 1 or 2 and no traceback.
 """
 
 from __future__ import annotations
@@ -102,6 +103,10 @@ def test_worst_inputs_within_2_gb(files: Path) -> None:
         ["plan", "--scenario", "gnron", "--config", f"{d}/zero.toml"],
         ["plan", "--map", f"{d}/zero.yaml", "--start", "1,1", "--goal", "2,2"],
         ["plan", "--scenario", f"{d}/poly.toml", "--method", "astar"],
+        ["plan", "--map", f"{d}/free4000.png", "--resolution", "0.05", "--start", "15,15",
+         "--goal", "180,180", "--method", "astar", "--set", "rho0=20", "--plot", f"{d}/p.png"],
+        ["show", "--map", f"{d}/free4000.png", *big, "--robot-radius", "10", "--set", "rho0=20",
+         "--out", f"{d}/s.png"],
     ]
     r = subprocess.run(
         [sys.executable, "-c", CHILD.format(limit=LIMIT), json.dumps(cases)],

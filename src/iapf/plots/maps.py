@@ -14,7 +14,14 @@ from ..scenarios.scenario import Scenario
 from ..shapes import ShapeWorld
 from ..world import World
 from .style import OBSTACLE_COLOR, PANEL_WIDTH, _axis_labels, _new_figure, _save, _style
-from .world import _contour_buffer, _convex_buffer, _draw_endpoints, _is_convex, draw_world
+from .world import (
+    _contour_buffer,
+    _convex_buffer,
+    _draw_endpoints,
+    _is_convex,
+    display_grid,
+    draw_world,
+)
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -112,7 +119,7 @@ def _draw_inflated(ax: Axes, world: World, grow: float) -> None:
         ):
             ax.add_patch(Rectangle((x, y), bw, bh, facecolor=INFLATED_COLOR, lw=0, zorder=1))
         return
-    base = world.grid if isinstance(world, GridWorld) else world.occupancy(0.1, 0.0)
+    base = display_grid(world.grid if isinstance(world, GridWorld) else world.occupancy(0.1, 0.0))
     grown = dilate(base, grow).occupied & ~base.occupied
     rgba = np.zeros((*grown.shape, 4))
     rgba[grown] = to_rgba(INFLATED_COLOR)

@@ -130,10 +130,38 @@ def _distance_to_edges(pts: Vec, verts: Vec) -> Vec:
     return best
 
 
+DISPLAY_CELLS = 1200  # a grid drawn has at most this many cells a side: a figure has fewer pixels
+
+
+def display_grid(grid: OccupancyGrid) -> OccupancyGrid:
+    """``grid`` as drawn: at most :data:`DISPLAY_CELLS` a side, a cell blocked when any cell
+    it stands for is (a 4,000 x 4,000 map would be four times the figure's pixels and take
+    gigabytes in the image code). Smaller grids come back unchanged.
+
+    Examples
+    --------
+    >>> occ = np.zeros((3000, 10), bool); occ[2999, 0] = True
+    >>> g = display_grid(OccupancyGrid(occ, 0.1))
+    >>> g.shape, g.resolution, bool(g.occupied[-1, 0])
+    ((1000, 4), 0.30000000000000004, True)
+    """
+    rows, cols = grid.shape
+    f = -(-max(rows, cols) // DISPLAY_CELLS)
+    if f <= 1:
+        return grid
+    r, c = -(-rows // f), -(-cols // f)
+    # padded at the top (row 0) and the right, so that the origin (lower left) stays
+    padded = np.zeros((r * f, c * f), dtype=bool)
+    padded[r * f - rows :, :cols] = grid.occupied
+    small = padded.reshape(r, f, c, f).any(axis=(1, 3))
+    return OccupancyGrid(small, grid.resolution * f, grid.origin)
+
+
 def _draw_grid(ax: Axes, grid: OccupancyGrid, influence: float | None) -> None:
     """The occupancy as an image; free cells within ``influence`` of a blocked one shaded."""
     from matplotlib.colors import to_rgba
 
+    grid = display_grid(grid)
     occ = grid.occupied
     rgba = np.zeros((*occ.shape, 4))
     if influence is not None and occ.any():
@@ -145,8 +173,17 @@ def _draw_grid(ax: Axes, grid: OccupancyGrid, influence: float | None) -> None:
     ax.imshow(rgba, extent=(x0, x1, y0, y1), origin="upper", interpolation="nearest", zorder=1)
 
 
+ZONE_WORK = 2e8  # cells times stencil cells of the exact zone; past it, a distance transform
+
+
 def _grid_zone(occ: NDArray[np.bool_], resolution: float, influence: float) -> NDArray[np.bool_]:
-    """Cells whose centre lies within ``influence`` of a blocked square (map edge excepted)."""
+    """Cells whose centre lies within ``influence`` of a blocked square (map edge excepted).
+
+    Exact by a dilation while that is cheap; an influence of hundreds of cells is shaded from
+    the distance transform between cell centres instead (at most half a cell short)."""
+    reach = influence / resolution
+    if occ.size * (2 * reach + 2) ** 2 > ZONE_WORK:
+        return np.asarray(ndimage.distance_transform_edt(~occ) - 0.5 <= reach, dtype=bool)
     k = int(np.ceil(influence / resolution + 0.5))
     off = np.arange(-k, k + 1)
     di, dj = np.meshgrid(off, off, indexing="ij")
