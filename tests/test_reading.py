@@ -206,3 +206,25 @@ def test_not_a_regular_file_words():
     assert not_a_regular_file("/") == "is a directory, not a regular file"
     assert not_a_regular_file("a\x00b").startswith("cannot be opened")
     assert np.isfinite(limits.MAX_TEXT_BYTES)
+
+
+@pytest.mark.parametrize("kind", ["fifo", "link-to-dev-zero", "folder"])
+@pytest.mark.parametrize("name", ["records.csv", "manifest.json", ".lock"])
+def test_a_results_folder_holds_only_regular_files(tmp_path, kind, name, capsys):
+    from iapf.cli import main
+
+    out = tmp_path / "r"
+    out.mkdir()
+    if name != "manifest.json":  # a manifest, so that records.csv is read, not refused
+        assert main(["bench", "run", "builtin:gnron", "--methods", "apf", "--workers", "0",
+                     "--progress", "off", "--out", str(out)]) == 0
+        (out / name).unlink()
+    _make(kind, out / name)
+    for args in (["bench", "run", "builtin:gnron", "--methods", "apf", "--workers", "0",
+                  "--progress", "off", "--out", str(out)],
+                 ["bench", "summarize", str(out), "--no-report"]):
+        if args[1] == "summarize" and name != "records.csv":
+            continue
+        assert main(args) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and re.search(PROBLEM[kind].split(",")[0], err[0]), err

@@ -364,13 +364,15 @@ def load_records(path: str | Path) -> pa.Table:
     is written (the Parquet parts follow in batches): a running or killed run's folder
     gives everything recorded so far."""
     p = Path(path)
-    if p.is_dir() and (p / CSV_NAME).exists():
+    if p.is_dir() and ((p / CSV_NAME).exists() or (p / CSV_NAME).is_symlink()):
         p = p / CSV_NAME
     elif p.is_dir() and (p / PARQUET_NAME).is_dir():
         p = p / PARQUET_NAME
-    if not p.exists():
+    if not (p.exists() or p.is_symlink()):
         raise IapfError(f"{path}: no such results folder or file")
     try:
+        if p.suffix == ".csv":  # a records CSV (a folder of that name is refused as such)
+            return _read_records_csv(p)
         if p.is_dir():
             files = sorted(p.glob("part-*.parquet"))
             if not files:
@@ -381,8 +383,6 @@ def load_records(path: str | Path) -> pa.Table:
         if p.suffix == ".parquet":
             _regular(p)
             return pq.read_table(p)
-        if p.suffix == ".csv":
-            return _read_records_csv(p)
     except (pa.ArrowInvalid, OSError, UnicodeDecodeError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")
