@@ -153,7 +153,7 @@ def display_grid(grid: OccupancyGrid) -> OccupancyGrid:
     # padded at the top (row 0) and the right, so that the origin (lower left) stays
     padded = np.zeros((r * f, c * f), dtype=bool)
     padded[r * f - rows :, :cols] = grid.occupied
-    small = padded.reshape(r, f, c, f).any(axis=(1, 3))
+    small = np.asarray(padded.reshape(r, f, c, f).any(axis=(1, 3)), dtype=bool)
     return OccupancyGrid(small, grid.resolution * f, grid.origin)
 
 
