@@ -40,7 +40,7 @@ MAX_CELLS = 16_000_000
 """The largest grid (rows x cols) iapf reads, rasterises or writes: 4,000 x 4,000 cells.
 
 Planning on a grid takes about 60 bytes a cell (the inflated copies, the distance index, the
-search's open list), so the largest map plans within 1.5 GB, and in a few seconds."""
+search's open list), so the largest map plans within 1.7 GB of address space, in seconds."""
 
 MAX_TEXT_BYTES = 16 * 2**20
 """The largest TOML, YAML, ``.scen`` or ``pairs.csv`` file a reader opens (16 MiB): the pure-Python
