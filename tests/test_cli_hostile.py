@@ -473,6 +473,18 @@ def test_write_errors_name_the_users_path_not_a_temporary_one(tmp_path, where, c
     assert not [p for p in tmp_path.rglob(".*tmp")]
 
 
+@pytest.mark.parametrize(
+    "args",
+    [["plan", "--scenario", "gnron", "--out", "a\x00.csv"], ["generate", "--out", "\x00",
+      "--seeds", "0"], ["bench", "run", "builtin", "--out", "r\x00"], ["export", "--scenario",
+      "gnron", "--out", "e\x00.yaml"], ["show", "--scenario", "g\x00"], ["plan\x00"]],
+)
+def test_a_nul_byte_in_any_argument_is_one_line(tmp_path, args, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _bad_input(args, capsys, r"argument '.*\\x00.*' holds a NUL byte")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_single_file_suite_is_checked_before_the_first_episode(tmp_path, capsys):
     for text, pattern in (
         (SCENARIO.replace("[9.0, 5.0]", "[1.0, 1.0]"), r"start and goal are the same point"),

@@ -205,7 +205,7 @@ OUTPUTS = ["out.csv", "out.json", "out.yaml", "new/sub/p.csv", "out.yml"]
 BAD_OUTPUTS = [
     "out.png", "out.pdf", "out.svg", "out.txt", "out", "folder", "folder/x.csv", "room.toml",
     "m.yaml", "img.png", "m.pgm", "/proc/x.csv", "out.gif", "fifo", "zero.png", "cfg.toml",
-    "results", "",
+    "results", "", "a\x00.csv", "\x00",
 ]
 FIGURES = ["fig.png", "fig.pdf", "fig.svg", "sub/fig.png"]
 PARAMS = [

@@ -48,6 +48,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["bench"] and argv[1:2] and argv[1] not in ("run", "summarize", "-h", "--help"):
         argv.insert(1, "run")  # iapf bench SUITE ... is iapf bench run SUITE ...
+    for arg in argv:  # no file name or value can hold one (the OS passes none in argv)
+        if "\x00" in arg:
+            print(f"iapf: error: argument {one_line(repr(arg))} holds a NUL byte", file=sys.stderr)
+            return EXIT_BAD_INPUT
     try:
         args = _parser().parse_args(argv)
     except BrokenPipeError:  # --help into a closed pipe

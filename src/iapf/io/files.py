@@ -20,6 +20,7 @@ from typing import IO, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import IapfError
 from .reading import check_not_input
 
 __all__ = [
@@ -74,6 +75,8 @@ def atomic_path(path: str | Path, *, suffix: str = ".tmp") -> Iterator[Path]:
         fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
     except OSError as exc:
         raise _named(exc, path) from None
+    except ValueError as exc:  # a NUL byte in the name
+        raise IapfError(f"{path}: cannot write: {exc}") from None
     tmp = Path(name)
     try:
         try:
