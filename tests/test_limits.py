@@ -165,7 +165,8 @@ def test_rasterising_work_is_checked(monkeypatch):
     [({"size": (100000.0, 100000.0)}, "size is at most 200, got 100000"),
      ({"furniture": 1_000_000}, "furniture is at most 20, got 1000000"),
      ({"pairs": 1001}, "pairs is at most 1000, got 1001"),
-     ({"size": (201.0, 5.0)}, "size is at most 200, got 201")],
+     ({"size": (201.0, 5.0)}, "size is at most 200, got 201"),
+     ({"robot_radius": 11.0}, r"robot_radius must lie in \[0, 10\], got 11.0")],
 )
 def test_floor_sizes_are_bounded(kwargs, message):
     with pytest.raises(ParameterError, match=message):

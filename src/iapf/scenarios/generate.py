@@ -343,6 +343,10 @@ def check_floor_arguments(
         raise ParameterError(f"robot_radius must be a finite number, got {robot_radius!r}")
     if robot_radius < 0:
         raise ParameterError(f"robot_radius must be >= 0, got {robot_radius}")
+    try:  # the robot's own range, checked now (not when the floor is built, in a worker)
+        Robot(radius=float(robot_radius))
+    except ParameterError as exc:
+        raise ParameterError(f"robot_{exc}") from None
     for name, value in (("pairs", pairs), ("furniture", furniture)):
         if isinstance(value, bool) or not isinstance(value, int):
             raise ParameterError(f"{name} must be an integer, got {value!r}")
