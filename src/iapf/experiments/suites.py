@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import ParameterError, ScenarioError, did_you_mean
+from ..errors import IapfError, ParameterError, ScenarioError, did_you_mean
 from ..scenarios import Scenario, builtin, builtin_names
 
 __all__ = [
@@ -423,9 +423,9 @@ def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
             row[0].strip(),
             ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]), radius),
         )
-        try:  # the map reads and the points lie on it: checked before the first episode
+        try:  # the map reads, the points lie on it, the radius is one: checked now
             problem.scenario()
-        except ScenarioError as exc:
-            raise ScenarioError(f"{path}:{i}: {exc}") from None
+        except IapfError as exc:
+            raise type(exc)(f"{path}:{i}: {exc}") from None
         out.append(problem)
     return out
