@@ -157,23 +157,36 @@ def as_occupied(occupied: ArrayLike) -> NDArray[np.bool_]:
     return np.ascontiguousarray(occ)
 
 
+def _slow_cell(name: str, rc: object) -> tuple[int, int, tuple[object, ...]]:
+    """Anything with two numbers in it, as numpy reads it ([[3, 4]], (3.0, 4.0)): the ints
+    and the values as given; int() would raise OverflowError on inf and truncate -0.5 to
+    the cell 0, so both are refused."""
+    try:
+        values = np.asarray(rc).reshape(2)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a (row, col) pair, got {rc!r}") from None
+    if values.dtype.kind not in "iuf" or not all(
+        math.isfinite(v) and float(v).is_integer() for v in values.tolist()
+    ):
+        raise ParameterError(f"{name} must be a (row, col) pair of integers, got {rc!r}")
+    r, c = (int(v) for v in values.tolist())
+    return r, c, tuple(values.tolist())  # as given: 1e+300, not its 301 digits
+
+
 def as_cell(name: str, rc: object, shape: tuple[int, ...]) -> tuple[int, int]:
     """``rc`` as a ``(row, col)`` of ints on a grid of ``shape``, or a ParameterError."""
     r: int
     c: int
-    try:
+    try:  # the common case, fast: a pair of Python or numpy integers
         pair: tuple[SupportsIndex, SupportsIndex] = rc  # type: ignore[assignment]
         r, c = operator.index(pair[0]), operator.index(pair[1])
-        if len(pair) != 2:
-            raise ValueError
-
-    except (TypeError, ValueError):
-        try:  # anything with two numbers in it, as numpy reads it: [[3, 4]], (3.0, 4.0)
-            r, c = (int(v) for v in np.asarray(rc).reshape(2))
-        except (TypeError, ValueError):
-            raise ParameterError(f"{name} must be a (row, col) pair, got {rc!r}") from None
+        if len(pair) != 2 or not (-(2**63) <= r < 2**63 and -(2**63) <= c < 2**63):
+            raise ValueError  # the slow way, which names an odd pair as given
+        shown: tuple[object, ...] = (r, c)
+    except (TypeError, ValueError, IndexError):
+        r, c, shown = _slow_cell(name, rc)
     if not (0 <= r < shape[0] and 0 <= c < shape[1]):
-        raise ParameterError(f"{name} {(r, c)} lies outside the grid of shape {tuple(shape)}")
+        raise ParameterError(f"{name} {shown} lies outside the grid of shape {tuple(shape)}")
     return r, c
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from . import limits
 from .chain import chain_lengths
 from .config import APFConfig, IAPFConfig, Robot
 from .fields import SIDE, SIDE_COLUMNS
@@ -86,7 +87,7 @@ def motion(cfg: APFConfig, robot: Robot) -> Motion:
         interval,
         trap_radius,
         imp is not None and imp.safe_steps,
-        max(1, math.ceil(robot.step / imp.substep - 1e-9)) if imp else 1,
+        min(max(1, math.ceil(robot.step / imp.substep - 1e-9)), limits.MAX_SUBSTEPS) if imp else 1,
         imp.redirect_ramp if imp else 0.0,
     )
 

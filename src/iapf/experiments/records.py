@@ -168,6 +168,8 @@ class RecordStore:
 
     def __enter__(self) -> RecordStore:
         self.folder.mkdir(parents=True, exist_ok=True)
+        if self.csv_path.exists() or self.csv_path.is_symlink():
+            _regular(self.csv_path)
         self._finish_compaction()
         self.parts.mkdir(exist_ok=True)
         for tmp in self.parts.glob("*.tmp"):
@@ -316,9 +318,27 @@ class RecordStore:
         shutil.rmtree(old, ignore_errors=True)
 
 
+def _regular(path: Path) -> None:
+    """A records file must be a regular file (not a FIFO a read would wait on for ever, nor
+    ``/dev/zero``) of at most :data:`iapf.limits.MAX_RECORDS_BYTES`."""
+    from .. import limits
+    from ..io.reading import not_a_regular_file
+
+    problem = not_a_regular_file(path)
+    if problem is not None:
+        raise IapfError(f"{path}: records file {problem}")
+    size = path.stat().st_size
+    if size > limits.MAX_RECORDS_BYTES:
+        raise IapfError(
+            f"{path}: records file of {size:,} bytes exceeds the limit of "
+            f"{limits.MAX_RECORDS_BYTES:,} bytes (iapf.limits.MAX_RECORDS_BYTES)"
+        )
+
+
 def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -> pa.Table:
     """A records CSV with the columns typed by ``types``; by default the standard columns
     as the schema says and the ``param.*`` columns as pyarrow infers them."""
+    _regular(path)
     if types is None:
         known = dict(_HEAD + _TAIL)
         try:
@@ -344,22 +364,25 @@ def load_records(path: str | Path) -> pa.Table:
     is written (the Parquet parts follow in batches): a running or killed run's folder
     gives everything recorded so far."""
     p = Path(path)
-    if p.is_dir() and (p / CSV_NAME).exists():
+    if p.is_dir() and ((p / CSV_NAME).exists() or (p / CSV_NAME).is_symlink()):
         p = p / CSV_NAME
     elif p.is_dir() and (p / PARQUET_NAME).is_dir():
         p = p / PARQUET_NAME
-    if not p.exists():
+    if not (p.exists() or p.is_symlink()):
         raise IapfError(f"{path}: no such results folder or file")
     try:
+        if p.suffix == ".csv":  # a records CSV (a folder of that name is refused as such)
+            return _read_records_csv(p)
         if p.is_dir():
             files = sorted(p.glob("part-*.parquet"))
             if not files:
                 raise IapfError(f"{p}: holds no Parquet parts")
+            for f in files:
+                _regular(f)
             return pa.concat_tables([pq.read_table(f) for f in files])
         if p.suffix == ".parquet":
+            _regular(p)
             return pq.read_table(p)
-        if p.suffix == ".csv":
-            return _read_records_csv(p)
     except (pa.ArrowInvalid, OSError, UnicodeDecodeError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")
