@@ -105,6 +105,42 @@ def whole_runs(repeat: int) -> dict[str, Any]:
     return out
 
 
+def against_pyastar2d(repeat: int, floors: int) -> dict[str, Any]:
+    """A whole ``iapf.plan`` (global search, walk, measures) beside one pyastar2d query
+    between the same points on the same inflated planning grid, in this process, taking
+    turns, on the indoor map and on random floors like it. Medians; ratio = plan / query."""
+    try:
+        import pyastar2d
+    except ImportError:
+        return {}
+    from iapf.scenarios.generate import random_floor
+
+    problems = [iapf.builtin("indoor")] + [random_floor(seed)[0] for seed in range(floors)]
+    variants = {"default": {}, "octile": {"heuristic": "octile"}, "jps": {"global_planner": "jps"}}
+    rows = []
+    for sc in problems:
+        cfg = IAPFConfig(**dict(sc.planner))
+        grid = planning_grids(sc.world, sc.robot.radius, cfg).margin
+        weights = np.where(grid.occupied, np.inf, 1.0).astype(np.float32)
+        s, g = (tuple(int(v) for v in grid.xy_to_rc(np.array(p))) for p in (sc.start, sc.goal))
+        calls = {"pyastar2d": lambda: pyastar2d.astar_path(weights, s, g, allow_diagonal=True)}
+        for name, over in variants.items():
+            calls[name] = lambda over=over: iapf.plan(sc, "iapf", **over)
+        times: dict[str, list[float]] = {k: [] for k in calls}
+        for f in calls.values():
+            f()
+        for _ in range(repeat):
+            for k, f in calls.items():
+                t = time.perf_counter()
+                f()
+                times[k].append(time.perf_counter() - t)
+        med = {k: 1e3 * float(np.median(v)) for k, v in times.items()}
+        rows.append({"scenario": sc.name, "cells": int(grid.occupied.size), "ms": med,
+                     "ratio": {k: med[k] / med["pyastar2d"] for k in variants}})
+    return {"rows": rows, "median_ratio": {
+        k: float(np.median([r["ratio"][k] for r in rows])) for k in variants}}
+
+
 def per_step_vs_obstacles(counts: list[int], n: int) -> list[dict[str, Any]]:
     rows = []
     for count in counts:
@@ -184,12 +220,14 @@ def main() -> None:
     indoor = iapf.builtin("indoor").world
     eps = evals_per_second(indoor, free_points(indoor, n, seed=0), 3 if args.quick else 7)
     runs = whole_runs(reps)
+    versus = against_pyastar2d(5 if args.quick else 30, 3 if args.quick else 10)
     obstacles = per_step_vs_obstacles([10, 30, 100, 300, 1000], 20_000)
     cells = per_step_vs_cells([128, 512, 1024, 2048], 20_000)
     cold = {} if args.quick else cold_start()
     record = {"machine": machine(), "indoor_evals_per_second": eps, "whole_runs": runs,
               "per_step_vs_obstacles": obstacles, "per_step_vs_cells": cells,
-              "cold_start": cold, "command": " ".join(["python", *sys.argv])}
+              "cold_start": cold, "against_pyastar2d": versus,
+              "command": " ".join(["python", *sys.argv])}
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "fields.json").write_text(json.dumps(record, indent=2))
     per_step_plot(obstacles, cells, RESULTS / "per_step.png")
@@ -200,6 +238,18 @@ def main() -> None:
     for k, v in runs.items():
         print(f"{k:8} {v['status']:8} {v['steps']:5d} {v['rasterise_ms']:7.2f} "
               f"{v['run_field_ms']:7.2f} {v['run_with_raster_ms']:10.2f} {v['plan_ms']:7.2f}")
+    if versus:
+        print("\na whole iapf.plan beside one pyastar2d query on its planning grid (medians, ms)")
+        print(f"{'scenario':12} {'cells':>7} {'pyastar2d':>9} {'default':>8} {'octile':>8} "
+              f"{'jps':>8}   ratios")
+        for r in versus["rows"]:
+            m, q = r["ms"], r["ratio"]
+            print(f"{r['scenario']:12} {r['cells']:7d} {m['pyastar2d']:9.2f} {m['default']:8.2f} "
+                  f"{m['octile']:8.2f} {m['jps']:8.2f}   {q['default']:.2f} {q['octile']:.2f} "
+                  f"{q['jps']:.2f}")
+        mr = versus["median_ratio"]
+        print(f"median ratio: default (Euclidean A*) {mr['default']:.2f}x, octile A* "
+              f"{mr['octile']:.2f}x, JPS {mr['jps']:.2f}x")
     print("\nper-step cost against obstacles (100 x 100 m floor)")
     for r in obstacles:
         print(f"  {r['rectangles']:5d} rectangles: {r['us_per_eval']:6.2f} us per force")
