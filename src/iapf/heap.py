@@ -31,7 +31,7 @@ from numba.core import types
 from numba.extending import intrinsic
 from numpy.typing import NDArray
 
-from .nrtfree import inlined
+from .nrtfree import inlined, refcount_free
 
 __all__ = [
     "BUCKETS",
@@ -108,7 +108,7 @@ def lowest_set_bit(typingctx, x):
     return sig, codegen
 
 
-@inlined
+@refcount_free
 def radix_push(
     ent: NDArray[np.int64],
     nodes: NDArray[np.int32],
@@ -143,7 +143,7 @@ def radix_push(
     return used, spare, occupied | bit, last
 
 
-@inlined
+@refcount_free
 def radix_pop(
     ent: NDArray[np.int64],
     nodes: NDArray[np.int32],

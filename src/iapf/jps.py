@@ -42,7 +42,7 @@ from .gridsearch import (
 from .heap import lowest_set_bit, radix_full, radix_key, radix_pop, radix_push, radix_start
 from .jumptable import DC, DR, table_jump
 from .landmarks import alt_bound
-from .nrtfree import inlined, refcount_free
+from .nrtfree import refcount_free
 from .searchcore import (
     LOW,
     MARK,
@@ -69,7 +69,7 @@ NO_DIST = np.zeros(0, dtype=np.float64)
 ALT_GAIN = 1.02  # landmark bounds are used when, at the start, they beat h by this factor
 
 
-@inlined
+@refcount_free
 def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goal: int) -> int:
     """Scan from ``node`` along ``step`` (orthogonal); ``side`` is the perpendicular offset.
 
@@ -89,7 +89,7 @@ def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goa
             return n
 
 
-@inlined
+@refcount_free
 def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, goal: int) -> int:
     """Scan diagonally by ``vert + horiz``; -1 when no jump point lies on the diagonal."""
     n = node
@@ -105,7 +105,7 @@ def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, go
             return n
 
 
-@inlined
+@refcount_free
 def _scan(free: NDArray[np.bool_], node: int, k: int, goal: int, cols: int) -> tuple[int, int]:
     """The jump along move ``k`` by scanning: ``(jump point, steps)`` or ``(-1, 0)``."""
     v, h = DR[k] * cols, DC[k]
@@ -132,13 +132,13 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
 
     prune = octile  # intermediate diagonal jump points are not queued (see the module)
 
-    @inlined
+    @refcount_free
     def jump(free, table, node, r, c, k, goal, gr, gc, cols):
         if tabled:
             return table_jump(table, node, r, c, k, gr, gc, cols)
         return _scan(free, node, k, goal, cols)
 
-    @inlined
+    @refcount_free
     def relax(rec, ent, nodes, heads, state, dist, count, jp, cand, parent, dr, dc, goal, gen):
         """Queue ``jp`` with cost ``cand`` unless it is closed or no better; +1 when queued,
         -1 when the heap is full."""
@@ -208,7 +208,7 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
                 live += queued
         return expanded
 
-    @inlined
+    @refcount_free
     def diagonal(free, table, dist, count, rec, gen, ent, nodes, heads, state, node, r, c, gn,
                  k, goal, cols):  # fmt: skip
         """The diagonal jumps along move ``k`` from ``node``, its intermediates not queued.
@@ -299,9 +299,7 @@ def _use_landmarks(dist, count, start, goal, cols, octile) -> bool:
 
 
 @numba.njit(cache=True, nogil=True)
-def search_table_octile(
-    free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads
-):
+def search_table_octile(free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads):
     """JPS (octile) on a jump table and landmark distances: as :func:`search_octile`."""
     code = endpoints(free, start, goal)
     expanded = 0

@@ -24,7 +24,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .nrtfree import inlined
+from .nrtfree import refcount_free
 
 __all__ = ["build_table", "table_jump"]
 
@@ -88,13 +88,13 @@ def build_table(free: NDArray[np.bool_], rows: int, cols: int) -> NDArray[np.int
     return table
 
 
-@inlined
+@refcount_free
 def _reaches(table, n: int, k: int, ahead: int) -> bool:
     """Whether the straight scan from ``n`` along ``k`` passes a goal ``ahead`` cells on."""
     return ahead > 0 and ahead <= abs(table[8 * n + k])
 
 
-@inlined
+@refcount_free
 def table_jump(table, node: int, r: int, c: int, k: int, gr: int, gc: int, cols: int):
     """The jump from ``node`` (row ``r``, col ``c``) along move ``k``, towards goal ``(gr, gc)``.
 

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from .astar import DC, DR, moves
 from .gridsearch import Scratch
 from .heap import radix_full, radix_key, radix_pop, radix_push, radix_start
-from .nrtfree import inlined, refcount_free
+from .nrtfree import refcount_free
 from .searchcore import (
     LOW,
     MARK,
@@ -121,7 +121,7 @@ def landmark_distances(free: NDArray[np.bool_], cols: int, count: int) -> NDArra
     return dist.ravel()
 
 
-@inlined
+@refcount_free
 def alt_bound(dist: NDArray[np.float64], count: int, node: int, goal: int) -> float:
     """The largest landmark lower bound on the distance from ``node`` to ``goal``."""
     a = np.uint64(count * node)

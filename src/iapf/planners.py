@@ -120,9 +120,10 @@ def shortest_length(
     """Length of a near-shortest collision-free path: A* on the radius-inflated grid
     (``tight`` when given), then string-pulled by exact line of sight. ``inf`` when there
     is none."""
-    # any optimal search gives the same length: JPS is the fastest
+    # any optimal search gives the same length; A* (octile) rather than JPS so that a plain
+    # `iapf plan` never compiles the JPS kernels (about 15 s of a cold start)
     cfg = IAPFConfig(
-        grid_resolution=resolution, clearance_margin=0.0, global_planner="jps", heuristic="octile"
+        grid_resolution=resolution, clearance_margin=0.0, global_planner="astar", heuristic="octile"
     )
     if tight is None:
         tight = planning_grids(world, radius, cfg).tight
