@@ -30,6 +30,7 @@ __all__ = [
     "packed_near",
     "packed_near_sides",
     "part_buffer",
+    "found_buffer",
     "clearance_in",
     "segment_clearance_in",
     "packed_clearance",
@@ -280,6 +281,12 @@ def part_buffer(w: Packed) -> Ids:
     return np.empty(max(len(w.part_box), 1), dtype=np.int64)
 
 
+@numba.njit(cache=True)
+def found_buffer(w: Packed) -> Vec:
+    """Scratch room for the distance and nearest point of every candidate part of a query."""
+    return np.empty(3 * max(len(w.part_box), 1))
+
+
 @refcount_free
 def packed_near(
     w: Packed,
@@ -301,24 +308,37 @@ def packed_near(
     for i in range(count):
         p = buf[i]
         d, x, y = _part_distance(w, p, px, py)
-        if d > reach:
-            continue
-        o = _owner(w, p)
-        # parts of one obstacle: keep the nearest (the first on ties)
-        j = 0
-        while j < k and ids[j] != o:
-            j += 1
-        if j == k:
-            ids[k] = o
-            dist[k] = d
-            qx[k] = x
-            qy[k] = y
-            k += 1
-        elif d < dist[j]:
-            dist[j] = d
-            qx[j] = x
-            qy[j] = y
-    # ascending ids (k is small): insertion sort keeps equal keys in order
+        if d <= reach:
+            k = _keep_nearest(ids, dist, qx, qy, k, _owner(w, p), d, x, y)
+    _sort_by_id(ids, dist, qx, qy, k)
+    return k
+
+
+@inlined
+def _keep_nearest(
+    ids: Ids, dist: Vec, qx: Vec, qy: Vec, k: int, o: int, d: float, x: float, y: float
+) -> int:
+    """Point (x, y) at ``d`` of obstacle ``o`` kept if it is the obstacle's nearest so far (the
+    first on ties) among the ``k`` kept; returns the new count."""
+    j = 0
+    while j < k and ids[j] != o:
+        j += 1
+    if j == k:
+        ids[k] = o
+        dist[k] = d
+        qx[k] = x
+        qy[k] = y
+        return k + 1
+    if d < dist[j]:
+        dist[j] = d
+        qx[j] = x
+        qy[j] = y
+    return k
+
+
+@inlined
+def _sort_by_id(ids: Ids, dist: Vec, qx: Vec, qy: Vec, k: int) -> None:
+    """Ascending ids (k is small): insertion sort keeps equal keys in order."""
     for i in range(1, k):
         j = i
         while j > 0 and ids[j - 1] > ids[j]:
@@ -327,7 +347,6 @@ def packed_near(
             qx[j - 1], qx[j] = qx[j], qx[j - 1]
             qy[j - 1], qy[j] = qy[j], qy[j - 1]
             j -= 1
-    return k
 
 
 SIDE_COS = -0.5
@@ -348,6 +367,7 @@ def packed_near_sides(
     qy: Vec,
     weight: Vec,
     buf: Ids,
+    found: Vec,
 ) -> tuple[int, int]:
     """:func:`packed_near`, plus the nearest point of each obstacle on the robot's other
     side: ``(k, total)`` with the ``k`` nearest points first and the other sides after them.
@@ -357,9 +377,18 @@ def packed_near_sides(
     as the robot crosses the middle; its other side, where the direction to the robot turns
     more than 120 degrees from the nearest one, is counted as well, weighted up from 0 at
     120 degrees (``weight``), so the repulsion changes continuously. The arrays need room
-    for twice the obstacles.
+    for twice the obstacles; ``found`` is scratch room for three floats a part
+    (:func:`found_buffer`): each candidate's distance is computed once.
     """
-    k = packed_near(w, px, py, reach, ids, dist, qx, qy, buf)
+    count = _candidates(w, px - reach, py - reach, px + reach, py + reach, buf)
+    k = 0
+    for i in range(count):
+        p = buf[i]
+        d, x, y = _part_distance(w, p, px, py)
+        found[3 * i], found[3 * i + 1], found[3 * i + 2] = d, x, y
+        if d <= reach:
+            k = _keep_nearest(ids, dist, qx, qy, k, _owner(w, p), d, x, y)
+    _sort_by_id(ids, dist, qx, qy, k)
     for j in range(k):
         weight[j] = 1.0
     if len(w.part_box) == w.obstacles:
@@ -367,10 +396,9 @@ def packed_near_sides(
     for j in range(k):
         weight[k + j] = 0.0
         dist[k + j] = np.inf
-    count = _candidates(w, px - reach, py - reach, px + reach, py + reach, buf)
     for i in range(count):
         p = buf[i]
-        d, x, y = _part_distance(w, p, px, py)
+        d, x, y = found[3 * i], found[3 * i + 1], found[3 * i + 2]
         if d > reach or d <= 0.0:
             continue
         o = _owner(w, p)

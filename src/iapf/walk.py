@@ -23,7 +23,14 @@ from numpy.typing import NDArray
 from .chain import chain_carrot, chain_progress
 from .fields import SIDE, SIDE_COLUMNS, resultant
 from .nrtfree import inlined, refcount_free
-from .packed import Packed, clearance_in, packed_near_sides, part_buffer, segment_clearance_in
+from .packed import (
+    Packed,
+    clearance_in,
+    found_buffer,
+    packed_near_sides,
+    part_buffer,
+    segment_clearance_in,
+)
 
 __all__ = [
     "Motion",
@@ -74,6 +81,7 @@ class _Scratch(NamedTuple):
     weight: Vec
     sides: Vec  # the sides chosen at this step, per near point
     parts: NDArray[np.int64]  # the candidate parts of a query
+    found: Vec  # their distances and nearest points
 
 
 @numba.njit(cache=True)
@@ -87,6 +95,7 @@ def _scratch(w: Packed) -> _Scratch:
         np.empty(m),
         np.empty(m),
         part_buffer(w),
+        found_buffer(w),
     )
 
 
@@ -95,7 +104,7 @@ def _near(w: Packed, m: Motion, s: _Scratch, x: float, y: float) -> tuple[int, i
     """The near points into ``s`` (see :func:`~iapf.packed.packed_near_sides`) and the gap
     between the robot's boundary and the nearest of them (``rho0`` when none is in reach)."""
     main, k = packed_near_sides(
-        w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight, s.parts
+        w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight, s.parts, s.found
     )
     gap = m.rho0
     for j in range(main):
