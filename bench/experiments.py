@@ -19,7 +19,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import statistics
 import tempfile
@@ -28,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from grid_search import machine
+from jsonout import write_json
 
 from iapf.experiments import (
     DaskCluster,
@@ -135,7 +135,7 @@ def main() -> None:
         "dask_overhead_vs_local": overhead,
     }
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(out, indent=2) + "\n")
+    write_json(Path(args.out), out)
     print(f"wrote {args.out}")
 
 

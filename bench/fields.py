@@ -24,7 +24,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import subprocess
 import sys
@@ -35,6 +34,7 @@ from typing import Any
 
 import numpy as np
 from grid_search import machine
+from jsonout import write_json
 
 import iapf
 from iapf.config import IAPFConfig
@@ -229,7 +229,7 @@ def main() -> None:
               "cold_start": cold, "against_pyastar2d": versus,
               "command": " ".join(["python", *sys.argv])}
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / "fields.json").write_text(json.dumps(record, indent=2))
+    write_json(RESULTS / "fields.json", record)
     per_step_plot(obstacles, cells, RESULTS / "per_step.png")
     print(f"force evaluations on the indoor map: {eps:,.0f} per second (one core)")
     print("\nwhole IAPF run on the indoor map (medians, ms)")

@@ -22,7 +22,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import subprocess
 import sys
@@ -32,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from grid_search import machine
+from jsonout import write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"
@@ -88,7 +88,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as name:
         tmp = Path(name)
         if args.venv:
-            venv, install_s = args.venv, float("nan")
+            venv, install_s = args.venv, None
         else:
             venv, install_s = install(tmp)
         results = measure(venv / "bin" / "iapf", tmp)
@@ -96,8 +96,9 @@ def main() -> None:
               "install_seconds": install_s, "results": results,
               "load": os.getloadavg()}
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / "first_run.json").write_text(json.dumps(record, indent=2))
-    print(f"pip install into a new venv: {install_s:.1f} s; load average {os.getloadavg()[0]:.2f}")
+    write_json(RESULTS / "first_run.json", record)
+    installed = "reused" if install_s is None else f"{install_s:.1f} s"
+    print(f"pip install into a new venv: {installed}; load average {os.getloadavg()[0]:.2f}")
     print(f"iapf compile (fills the cache ahead): {results['iapf compile']['seconds']:.1f} s\n")
     print(f"{'command':14} {'cold':>7} {'notice':>6} {'warm':>7} {'after compile':>13}")
     for name, r in results.items():

@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import ctypes
 import gc
-import json
 import resource
 import statistics
 import sys
@@ -38,6 +37,7 @@ from typing import Any
 import numpy as np
 from grid_legacy import BYTES_PER_CELL, KeptBuffers, legacy_astar, legacy_astar_kept
 from grid_scoring import corner_free_edges
+from jsonout import write_json
 
 import iapf
 from iapf.scenarios.gridfloor import indoor_grid, query_pairs
@@ -219,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     text = table(results)
     print(("mallopt(M_MMAP_THRESHOLD, 128 KiB) first\n\n" if args.mallopt else "") + text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps({"mallopt": args.mallopt, "phases": results}, indent=1) + "\n")
+    write_json(args.out, {"mallopt": args.mallopt, "phases": results}, indent=1)
     return 0
 
 

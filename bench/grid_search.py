@@ -58,6 +58,7 @@ import numpy as np
 from grid_methods import FACTORIES, Method, load_methods
 from grid_report import growth_plot, report
 from grid_scoring import cost_matches, move_graph, optimal_cost, score_path
+from jsonout import write_json
 from numpy.typing import NDArray
 
 import iapf
@@ -563,7 +564,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     run = _clean(run)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(run, indent=1) + "\n")
+    write_json(args.out, run, indent=1)
     print(report(run))
     print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}")
     if growth_plot(run, args.plot):

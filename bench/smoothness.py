@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import multiprocessing as mp
 import subprocess
 import sys
@@ -40,6 +39,7 @@ from typing import Any
 
 import numpy as np
 from grid_search import machine
+from jsonout import write_json
 
 import iapf
 from iapf.experiments.suites import parse_suite
@@ -251,7 +251,7 @@ def main() -> None:
               "barn": str(barn), "seconds": time.perf_counter() - t0, "summary": summary,
               "steps": steps, "problems": rows, "step_problems": step_rows}
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / "smoothness.json").write_text(json.dumps(record, indent=1))
+    write_json(RESULTS / "smoothness.json", record, indent=1)
     print_tables(summary, steps)
     print(f"\n{time.perf_counter() - t0:.0f} s; records in {RESULTS / 'smoothness.json'}")
 
