@@ -10,20 +10,44 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .astar import astar, turning_points
-from .config import APFConfig, IAPFConfig, Robot
+# The old module names (iapf.shapes, iapf.config, ...; docs/architecture.md) are the moved
+# modules themselves. They are imported here so that they stay attributes of the package as
+# they were; iapf.astar and iapf.jps are then bound to the functions, as they always were.
+from . import (  # noqa: E402, F401, I001  (order matters: see above)
+    chain,
+    config,
+    fields,
+    geometry,
+    grid,
+    gridquery,
+    gridsearch,
+    gridworld,
+    heap,
+    jumptable,
+    landmarks,
+    packed,
+    searchcore,
+    shapes,
+    sightlines,
+    simulate,
+    targets,
+    walk,
+)
+from .astar import astar  # noqa: E402
 from .errors import IapfError, MapError, ParameterError, ScenarioError
-from .grid import OccupancyGrid, rc_to_xy, xy_to_rc
-from .gridquery import GridSearch
-from .gridsearch import GridPath, path_cost
-from .gridworld import GridWorld
-from .jps import jps
+from .field.config import APFConfig, IAPFConfig, Robot
+from .jps import jps  # noqa: E402
 from .metrics import Metrics
 from .planners import PLANNERS, plan
 from .result import PlanResult
-from .scenarios import Scenario, builtin, builtin_names
-from .shapes import ShapeWorld
+from .scenario import Scenario
+from .scenarios import builtin, builtin_names
+from .search.common import GridPath, path_cost, turning_points
+from .search.prepared import GridSearch
 from .status import Status
+from .world.grid import OccupancyGrid, rc_to_xy, xy_to_rc
+from .world.gridworld import GridWorld
+from .world.shapes import ShapeWorld
 
 __version__ = "0.1.0"
 

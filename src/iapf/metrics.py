@@ -7,8 +7,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .packed import packed_path_clearance
-from .world import World
+from .world.protocol import World
+from .world.queries import packed_path_clearance
 
 __all__ = [
     "Metrics",

@@ -14,16 +14,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .config import APFConfig, IAPFConfig
 from .errors import ParameterError
-from .grid import OccupancyGrid
+from .field.config import APFConfig, IAPFConfig
+from .field.simulate import Trajectory, run_field
+from .field.targets import PlanningGrids, grid_route, planning_grids, thin_by_sight
 from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
 from .result import PlanResult
-from .scenarios.scenario import Scenario
-from .simulate import Trajectory, run_field
+from .scenario import Scenario
 from .status import Status
-from .targets import PlanningGrids, grid_route, planning_grids, thin_by_sight
-from .world import World
+from .world.grid import OccupancyGrid
+from .world.protocol import World
 
 __all__ = ["plan", "PLANNERS", "Planner", "default_config", "shortest_length"]
 
@@ -234,7 +234,7 @@ def _check_grid_resolution(world: World, resolution: float) -> None:
     """The planning grids of a shape world fit the cell limit: checked before any is made."""
     from . import limits
     from .errors import MapError
-    from .shapes import ShapeWorld
+    from .world.shapes import ShapeWorld
 
     if isinstance(world, ShapeWorld):
         w, h = world.size

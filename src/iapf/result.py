@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .field.simulate import TrapEvent
 from .metrics import Metrics
-from .simulate import TrapEvent
 from .status import Status
 
 __all__ = ["PlanResult"]

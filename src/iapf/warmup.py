@@ -32,14 +32,14 @@ def compile_kernels() -> float:
     """
     import numpy as np
 
-    from .astar import astar
-    from .grid import OccupancyGrid
-    from .gridworld import GridWorld
-    from .jps import jps
+    from .field.simulate import motion
+    from .field.walk import force_at
     from .planners import PLANNERS, plan
     from .scenarios import Scenario, builtin
-    from .simulate import motion
-    from .walk import force_at
+    from .search.astar import astar
+    from .search.jps import jps
+    from .world.grid import OccupancyGrid
+    from .world.gridworld import GridWorld
 
     t0 = time.perf_counter()
     occ = np.zeros((24, 24), dtype=bool)

@@ -254,9 +254,9 @@ def _animate(args: argparse.Namespace) -> int:
 
 def _export(args: argparse.Namespace) -> int:
     from .. import load_scenario
-    from ..gridworld import GridWorld
     from ..io.maps import ROS_SUFFIXES
     from ..io.ros import write_ros_map
+    from ..world.gridworld import GridWorld
 
     if not args.resolution > 0:
         raise ParameterError(f"--resolution must be > 0, got {args.resolution}")
@@ -310,10 +310,10 @@ def _check_own_image(out: Path, image: Path) -> None:
 def _scen(args: argparse.Namespace) -> int:
     import time
 
-    from ..astar import astar
     from ..experiments.suites import check_scen_entry
     from ..io.movingai import read_map, read_scen
-    from ..jps import jps
+    from ..search.astar import astar
+    from ..search.jps import jps
 
     grid = read_map(args.map)
     entries = read_scen(args.scen)

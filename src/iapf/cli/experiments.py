@@ -86,8 +86,8 @@ def bench_run(args: argparse.Namespace) -> int:
 
 def bench_summarize(args: argparse.Namespace) -> int:
     from ..experiments import load_records
-    from ..experiments.report import write_report
     from ..experiments.summary import format_paired, format_table, paired, summarize
+    from ..plots.report import write_report
 
     table = load_records(args.results)
     groups = summarize(table, by_suite=args.by_suite)

@@ -16,8 +16,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-from ..config import IAPFConfig, Robot, parse_value
 from ..errors import IapfError, ParameterError, ScenarioError
+from ..field.config import IAPFConfig, Robot, parse_value
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario
@@ -125,8 +125,8 @@ def _parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
 
 
 def _map_scenario(args: argparse.Namespace) -> Scenario:
-    from ..gridworld import GridWorld
     from ..io.maps import read_any_map
+    from ..world.gridworld import GridWorld
 
     origin = _xy("origin", args.origin) if args.origin else None
     if args.resolution is not None and not args.resolution > 0:

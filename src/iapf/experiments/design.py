@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from ..config import APFConfig, IAPFConfig, Robot, parse_value
 from ..errors import ParameterError, did_you_mean
+from ..field.config import APFConfig, IAPFConfig, Robot, parse_value
 from ..planners import PLANNERS, default_config
 from ..scenarios import Scenario
 from .suites import Problem, parse_suite

@@ -92,8 +92,8 @@ def _floor(
 
 @functools.lru_cache(maxsize=8)
 def _grid_world(map_path: str) -> Any:
-    from ..gridworld import GridWorld
     from ..io.maps import read_any_map
+    from ..world.gridworld import GridWorld
 
     return GridWorld(read_any_map(map_path))
 
@@ -111,7 +111,7 @@ def _cell_scenario(
 def _map_scenario(
     name: str, map_path: str, start: tuple[float, float], goal: tuple[float, float], radius: float
 ) -> Scenario:
-    from ..config import Robot
+    from ..field.config import Robot
 
     return Scenario(name, _grid_world(map_path), start, goal, robot=Robot(radius=radius))
 

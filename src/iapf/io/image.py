@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import MapError
-from ..grid import OccupancyGrid, grid_from_file
+from ..world.grid import OccupancyGrid, grid_from_file
 from .reading import not_a_regular_file
 from .ros import read_channels
 

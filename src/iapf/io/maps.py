@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import MapError
-from ..grid import OccupancyGrid, grid_from_file
+from ..world.grid import OccupancyGrid, grid_from_file
 from .image import IMAGE_SUFFIXES, read_image_map
 from .movingai import read_map
 from .ros import read_ros_map

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import limits
 from ..errors import MapError
-from ..grid import OccupancyGrid, grid_from_file
-from . import limits
+from ..world.grid import OccupancyGrid, grid_from_file
 from .reading import read_text
 
 __all__ = ["read_map", "read_scen", "ScenEntry", "PASSABLE"]

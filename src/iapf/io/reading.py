@@ -21,8 +21,8 @@ from typing import IO, Any
 
 import yaml
 
+from .. import limits
 from ..errors import IapfError
-from . import limits
 
 __all__ = [
     "open_regular",

@@ -33,9 +33,9 @@ import yaml
 from numpy.typing import NDArray
 from PIL import Image
 
+from .. import limits
 from ..errors import MapError, did_you_mean
-from ..grid import OccupancyGrid, grid_from_file
-from . import limits
+from ..world.grid import OccupancyGrid, grid_from_file
 from .files import write_bytes
 from .reading import load_yaml, not_a_regular_file, open_regular, unrecorded
 

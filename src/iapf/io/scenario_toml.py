@@ -8,13 +8,13 @@ from typing import Any
 
 import numpy as np
 
-from ..config import APFConfig, IAPFConfig, Robot
+from .. import limits
 from ..errors import IapfError, MapError, ScenarioError, did_you_mean
-from ..gridworld import GridWorld
-from ..scenarios.scenario import Scenario
-from ..shapes import BUCKET, ShapeWorld, index_entries
-from ..world import World
-from . import limits
+from ..field.config import APFConfig, IAPFConfig, Robot
+from ..scenario import Scenario
+from ..world.gridworld import GridWorld
+from ..world.protocol import World
+from ..world.shapes import BUCKET, ShapeWorld, index_entries
 from .movingai import read_map
 from .reading import load_toml
 

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError
 from ..result import PlanResult
-from ..scenarios.scenario import Scenario
+from ..scenario import Scenario
 from .runs import _draw_reference
 from .style import TARGET_COLOR, Vec, _axis_labels, _label, _new_figure, _style
 from .world import _draw_endpoints, draw_world

@@ -10,12 +10,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
-from ..config import APFConfig, IAPFConfig
 from ..errors import ParameterError
-from ..fields import classic_repulsive_potential, improved_repulsive_potential
+from ..field.config import APFConfig, IAPFConfig
+from ..field.forces import classic_repulsive_potential, improved_repulsive_potential
 from ..planners import default_config
-from ..scenarios.scenario import Scenario
-from ..world import World
+from ..scenario import Scenario
+from ..world.protocol import World
 from .style import (
     OBSTACLE_COLOR,
     PANEL_WIDTH,
@@ -252,7 +252,7 @@ def _stride(xs: Vec, ys: Vec) -> int:
 
 def _draw_forces(ax: Axes, scenario: Scenario, cfg: APFConfig, aim: Vec, xs: Vec, ys: Vec) -> None:
     """Unit force directions at the free points of a coarse grid, longer where stronger."""
-    from ..simulate import resultant_force
+    from ..field.simulate import resultant_force
 
     goal = np.asarray(scenario.goal, np.float64)
     radius = float(scenario.robot.radius)

@@ -9,10 +9,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import ParameterError
-from ..gridworld import GridWorld, dilate
-from ..scenarios.scenario import Scenario
-from ..shapes import ShapeWorld
-from ..world import World
+from ..scenario import Scenario
+from ..world.gridworld import GridWorld, dilate
+from ..world.protocol import World
+from ..world.shapes import ShapeWorld
 from .style import OBSTACLE_COLOR, PANEL_WIDTH, _axis_labels, _new_figure, _save, _style
 from .world import (
     _contour_buffer,

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..result import PlanResult
-from ..scenarios.scenario import Scenario
+from ..scenario import Scenario
 from ..status import Status
 from .style import (
     OBSTACLE_COLOR,

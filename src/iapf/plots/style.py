@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError
 from ..planners import PLANNERS
-from ..world import World
+from ..world.protocol import World
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

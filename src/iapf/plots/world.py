@@ -8,11 +8,11 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
-from ..grid import OccupancyGrid
-from ..gridworld import GridWorld
-from ..scenarios.scenario import Scenario
-from ..shapes import ShapeWorld
-from ..world import World
+from ..scenario import Scenario
+from ..world.grid import OccupancyGrid
+from ..world.gridworld import GridWorld
+from ..world.protocol import World
+from ..world.shapes import ShapeWorld
 from .style import OBSTACLE_COLOR, ZONE_COLOR, Vec
 
 if TYPE_CHECKING:

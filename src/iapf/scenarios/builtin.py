@@ -7,10 +7,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..config import Robot
 from ..errors import ScenarioError
-from ..shapes import ShapeWorld
-from .scenario import Scenario
+from ..field.config import Robot
+from ..scenario import Scenario
+from ..world.shapes import ShapeWorld
 
 __all__ = ["BUILTIN", "builtin", "builtin_names"]
 

@@ -18,12 +18,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
-from ..astar import astar
-from ..config import Robot
 from ..errors import ParameterError, ScenarioError
-from ..grid import OccupancyGrid
-from ..shapes import ShapeWorld
-from .scenario import Scenario
+from ..field.config import Robot
+from ..scenario import Scenario
+from ..search.astar import astar
+from ..world.grid import OccupancyGrid
+from ..world.shapes import ShapeWorld
 
 __all__ = [
     "Door",
