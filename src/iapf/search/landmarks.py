@@ -25,7 +25,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..nrtfree import inlined, refcount_free
+from ..nrtfree import refcount_free
 from .astar import DC, DR, moves
 from .common import Scratch
 from .core import LOW, MARK, canonical_moves, g_of, pair_value, set_node, set_word, word_of
@@ -112,7 +112,7 @@ def landmark_distances(free: NDArray[np.bool_], cols: int, count: int) -> NDArra
     return dist.ravel()
 
 
-@inlined
+@refcount_free
 def alt_bound(dist: NDArray[np.float64], count: int, node: int, goal: int) -> float:
     """The largest landmark lower bound on the distance from ``node`` to ``goal``."""
     a = np.uint64(count * node)
