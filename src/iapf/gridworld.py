@@ -1,7 +1,11 @@
-"""The old name of :mod:`iapf.world.gridworld`: the same module object, kept for old imports."""
+"""Kept for compatibility: the old name of :mod:`iapf.world.gridworld`, the same module object.
+
+New code imports :mod:`iapf.world.gridworld`; this alias keeps old imports (and patches of
+its names) working: see docs/architecture.md.
+"""
 
 import sys
 
-from .world.gridworld import *  # noqa: F403
+from .world.gridworld import *  # noqa: F403  (the names, for type checkers)
 
 sys.modules[__name__] = sys.modules["iapf.world.gridworld"]

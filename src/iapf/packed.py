@@ -1,7 +1,11 @@
-"""The old name of :mod:`iapf.world.queries`: the same module object, kept for old imports."""
+"""Kept for compatibility: the old name of :mod:`iapf.world.queries`, the same module object.
+
+New code imports :mod:`iapf.world.queries`; this alias keeps old imports (and patches of
+its names) working: see docs/architecture.md.
+"""
 
 import sys
 
-from .world.queries import *  # noqa: F403
+from .world.queries import *  # noqa: F403  (the names, for type checkers)
 
 sys.modules[__name__] = sys.modules["iapf.world.queries"]
