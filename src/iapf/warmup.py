@@ -23,7 +23,8 @@ NOTICE_AFTER = 1.0
 
 
 def compile_kernels() -> float:
-    """Compile (or load from the cache) every kernel iapf runs; returns the seconds taken.
+    """Compile (or load from the cache) every kernel iapf runs: every registered planner on
+    a shape and a grid world, every registered search; returns the seconds taken.
 
     Examples
     --------
@@ -32,12 +33,12 @@ def compile_kernels() -> float:
     """
     import numpy as np
 
+    from .field.config import IAPFConfig
     from .field.simulate import motion
     from .field.walk import force_at
     from .planners import PLANNERS, plan
     from .scenarios import Scenario, builtin
-    from .search.astar import astar
-    from .search.jps import jps
+    from .search.registry import SEARCHES
     from .world.grid import OccupancyGrid
     from .world.gridworld import GridWorld
 
@@ -52,8 +53,10 @@ def compile_kernels() -> float:
     for sc in scenarios:
         for method in PLANNERS:
             plan(sc, method)
-        plan(sc, "iapf", global_planner="jps", targets="on-trap")
-    for search in (astar, jps):
+        for name in SEARCHES:  # every other search, as the iapf's global planner
+            if name != IAPFConfig().global_planner:
+                plan(sc, "iapf", global_planner=name, targets="on-trap")
+    for search in SEARCHES.values():
         for heuristic in ("euclidean", "octile"):
             search(occ, (0, 0), (23, 23), heuristic=heuristic)
     cfg = PLANNERS["iapf"].config_type()

@@ -1,4 +1,7 @@
-"""What each ``iapf`` command does (SPEC §6). Exit: 0 done, 1 planning failed, 2 bad input."""
+"""What each ``iapf`` command does (the README's "Command line").
+
+Exit status: 0 done, 1 planning failed, 2 bad input.
+"""
 
 from __future__ import annotations
 
@@ -17,31 +20,13 @@ from ..result import PlanResult
 from ..scenarios import Scenario, builtin
 from ..warmup import compile_kernels, compile_notice
 from .experiments import bench_run, bench_summarize, generate
+from .output import _drop_stdout, emit
 from .parser import EXIT_BAD_INPUT, _parser
 from .problem import _checked_plan, _progress, _scenario, _xy, one_line, warn_unused
 
 EXIT_OK, EXIT_FAILED = 0, 1
 MAX_FPS = 100  # a GIF counts frame times in hundredths of a second
 CASES = ("gnron", "single-obstacle", "wall", "u-trap", "corridor")
-
-
-def emit(text: str) -> None:
-    """Print ``text`` on stdout. A reader that went away (``iapf ... | head``) is a normal
-    end: the rest of the output is dropped quietly, as other Unix tools do."""
-    try:
-        print(text, flush=True)
-    except BrokenPipeError:
-        _drop_stdout()
-
-
-def _drop_stdout() -> None:
-    # what is still buffered, and whatever follows, goes nowhere (not a second error at exit)
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        os.close(devnull)
-    except (OSError, ValueError):  # no file descriptor behind sys.stdout (a test's capture)
-        pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -312,8 +297,7 @@ def _scen(args: argparse.Namespace) -> int:
 
     from ..experiments.suites import check_scen_entry
     from ..io.movingai import read_map, read_scen
-    from ..search.astar import astar
-    from ..search.jps import jps
+    from ..search.registry import get_search
 
     grid = read_map(args.map)
     entries = read_scen(args.scen)
@@ -323,7 +307,7 @@ def _scen(args: argparse.Namespace) -> int:
         entries = entries[: args.limit]
     for e in entries:  # every problem is checked before the first search
         check_scen_entry(e, grid, args.scen, args.map)
-    search = jps if args.search == "jps" else astar
+    search = get_search(args.search)
     rows = []
     t0 = time.perf_counter()
     for e in _progress(entries, len(entries), "scenarios"):

@@ -9,6 +9,7 @@ from typing import Any
 from .. import __version__
 from ..planners import PLANNERS
 from ..scenarios import builtin_names
+from ..search.registry import SEARCHES
 
 EXIT_BAD_INPUT = 2
 
@@ -233,7 +234,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("scen", help="MovingAI .scen file")
     s.add_argument("--limit", type=_natural, default=None, help="only the first N problems")
     s.add_argument("--heuristic", default="euclidean", choices=("euclidean", "octile"))
-    s.add_argument("--search", default="astar", choices=("astar", "jps"))
+    s.add_argument("--search", default="astar", choices=tuple(SEARCHES))
 
     w = _command(sub, "show", "the map, the obstacles inflated by the robot, start and goal")
     _problem_arguments(w)

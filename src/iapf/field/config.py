@@ -15,12 +15,12 @@ from typing import Any, Self
 import numpy as np
 
 from ..errors import ParameterError, did_you_mean
+from ..search.registry import SEARCHES
 
 __all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES", "RANGES"]
 
 TARGET_MODES = ("global", "on-trap", "none")
 RHO_G_REFERENCES = ("target", "goal")
-GLOBAL_PLANNERS = ("astar", "jps")
 
 
 def parse_value(text: str) -> Any:
@@ -339,7 +339,7 @@ class IAPFConfig(APFConfig):
         _positive("grid_resolution", self.grid_resolution)
         _non_negative("clearance_margin", self.clearance_margin)
         _choice("heuristic", self.heuristic, ("euclidean", "octile"))
-        _choice("global_planner", self.global_planner, GLOBAL_PLANNERS)
+        _choice("global_planner", self.global_planner, tuple(SEARCHES))
         _integer("max_replans", self.max_replans, 0)
         _boolean("settle_lateral", self.settle_lateral)
         _boolean("safe_steps", self.safe_steps)

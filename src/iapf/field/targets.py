@@ -20,9 +20,8 @@ from numpy.typing import NDArray
 
 from .. import limits
 from ..nrtfree import inlined
-from ..search.astar import astar, turning_points
-from ..search.common import GridPath
-from ..search.jps import jps
+from ..search.common import GridPath, turning_points
+from ..search.registry import get_search
 from ..world.grid import OccupancyGrid
 from ..world.gridworld import GridWorld
 from ..world.packed import Packed
@@ -112,7 +111,7 @@ def grid_route(
     if grids.tight not in (grid_s, grid_g) and grids.clearance > 0.0:
         fallbacks = [(None, f * grids.clearance) for f in MARGIN_FALLBACKS]
         candidates = [(grids.margin, grids.clearance), *fallbacks, (grids.tight, 0.0)]
-    search = jps if cfg.global_planner == "jps" else astar
+    search = get_search(cfg.global_planner)
     res = grids.margin.resolution
     grid, margin = grids.tight, 0.0
     for candidate, margin in candidates:
