@@ -1,14 +1,25 @@
 """The planner registry and :func:`plan`, the one entry point of the Python API.
 
-A planner is a function ``(scenario, config) -> PlanResult`` registered with its config
-class; adding a planner is one function and one line in :data:`PLANNERS`.
+A planner is a function ``(scenario, config, grids) -> Trajectory`` registered with its
+config class: adding one is that function and one call of :func:`register_planner`. Then
+:func:`plan`, ``iapf plan --method``, ``iapf bench run --methods``, the experiment workers
+(which warm every registered planner), ``iapf compile`` and the figures take it, and the
+contract test (tests/test_planners.py) runs it on every built-in scenario.
+
+Examples
+--------
+>>> sorted(PLANNERS)
+['apf', 'astar', 'iapf']
+>>> PLANNERS["iapf"].label
+'IAPF'
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -25,7 +36,14 @@ from .status import Status
 from .world.grid import OccupancyGrid
 from .world.protocol import World
 
-__all__ = ["plan", "PLANNERS", "Planner", "default_config", "shortest_length"]
+__all__ = [
+    "plan",
+    "PLANNERS",
+    "Planner",
+    "default_config",
+    "register_planner",
+    "shortest_length",
+]
 
 Vec = NDArray[np.float64]
 
@@ -40,6 +58,7 @@ class Planner:
     run: Callable[..., Trajectory]  # (scenario, config, grids) -> Trajectory
     description: str
     parameters: tuple[str, ...] | None = None  # the config fields it uses (None: all)
+    grid_path: bool = False  # its path steps from cell to cell, not in robot steps (figures)
 
     def uses(self, name: str) -> bool:
         """Whether the parameter ``name`` can change this method's result."""
@@ -72,22 +91,54 @@ def _run_astar(sc: Scenario, cfg: IAPFConfig, grids: PlanningGrids | None = None
     return Trajectory(Status.REACHED, path, np.empty((0, 2)), 0, (), pts, np.empty((0, 2)))
 
 
-PLANNERS: dict[str, Planner] = {
-    "apf": Planner(
+_PLANNERS: dict[str, Planner] = {}
+PLANNERS: Mapping[str, Planner] = MappingProxyType(_PLANNERS)
+"""The registered planners by name (read-only: add one with :func:`register_planner`)."""
+
+
+def register_planner(planner: Planner) -> Planner:
+    """Make ``planner`` a method of :func:`plan`, the command line and the experiments.
+
+    Examples
+    --------
+    >>> register_planner(PLANNERS["apf"]) is PLANNERS["apf"]
+    True
+    """
+    if not isinstance(planner, Planner):
+        raise ParameterError(f"register_planner takes a Planner, got {type(planner).__name__}")
+    if not planner.name.isidentifier():
+        raise ParameterError(f"planner name must be an identifier, got {planner.name!r}")
+    known = _PLANNERS.get(planner.name)
+    if known is not None and known != planner:
+        raise ParameterError(f"planner {planner.name!r} is already registered")
+    _PLANNERS[planner.name] = planner
+    return planner
+
+
+def unregister_planner(name: str) -> None:
+    """Remove the planner ``name`` (for tests that register one of their own)."""
+    _PLANNERS.pop(name, None)
+
+
+register_planner(
+    Planner(
         "apf", "Classic APF", APFConfig, _run_apf, "classic artificial potential field (Khatib)"
-    ),
-    "iapf": Planner(
-        "iapf", "IAPF", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets"
-    ),
-    "astar": Planner(
+    )
+)
+register_planner(
+    Planner("iapf", "IAPF", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets")
+)
+register_planner(
+    Planner(
         "astar",
         "A*",
         IAPFConfig,
         _run_astar,
         "A* alone on the inflated grid",
         ("grid_resolution", "clearance_margin", "heuristic", "global_planner"),
-    ),
-}
+        grid_path=True,
+    )
+)
 
 
 def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFConfig:
@@ -97,15 +148,13 @@ def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFC
     cfg = PLANNERS[method].config_type()
     if not overrides:
         return cfg
-    if method == "apf":
-        # scenario files may carry iapf-only keys; the classic method ignores those, but
-        # their values must be valid all the same (global_planner = "bogus" is an error)
+    own, full = cfg.field_names(), IAPFConfig.field_names()
+    if set(own) < set(full):
+        # scenario files may carry iapf keys that this method's config lacks (the classic
+        # method has no targets); it ignores those, but their values must be valid all the
+        # same (global_planner = "bogus" is an error)
         IAPFConfig().with_overrides(overrides)
-        overrides = {
-            k: v
-            for k, v in overrides.items()
-            if k in APFConfig.field_names() or k not in IAPFConfig.field_names()
-        }
+        overrides = {k: v for k, v in overrides.items() if k in own or k not in full}
     return cfg.with_overrides(overrides)
 
 

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..planners import PLANNERS
 from ..result import PlanResult
 from ..scenario import Scenario
 from ..status import Status
@@ -33,7 +34,9 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 
-_ORDER = ("apf", "iapf", "astar")
+def _grid_path(method: str) -> bool:
+    """Whether the method's path steps from cell to cell (A*), not in robot steps."""
+    return method in PLANNERS and PLANNERS[method].grid_path
 
 
 def draw_result(
@@ -80,7 +83,7 @@ def _draw_run(
 ) -> None:
     """:func:`draw_result` with the legend text of the trajectory given whole."""
     path = result.path
-    dots = result.method != "astar"  # A* paths step cell by cell: dots would merge
+    dots = not _grid_path(result.method)  # cell-by-cell paths: dots would merge
     # gid marks the trajectories, so that the legend can list them last
     ax.plot(
         path[:, 0],
@@ -119,7 +122,7 @@ def _draw_run(
 def _draw_reference(ax: Axes, result: PlanResult) -> None:
     """The A* path the targets came from: thin, dashed, grey."""
     ref = result.reference_path
-    if ref is not None and len(ref) > 1 and result.method != "astar":
+    if ref is not None and len(ref) > 1 and not _grid_path(result.method):
         ax.plot(
             ref[:, 0], ref[:, 1], "--", color="0.35", lw=1.0, zorder=4, label="A* reference path"
         )
@@ -158,7 +161,7 @@ def _draw_targets(ax: Axes, result: PlanResult, goal: tuple[float, float]) -> No
 def _title(result: PlanResult, label: str) -> str:
     """``"IAPF — reached (119 steps, clearance 0.70 m)"``."""
     m = result.metrics
-    size = f"{m.path_length:.1f} m" if result.method == "astar" else f"{m.steps} steps"
+    size = f"{m.path_length:.1f} m" if _grid_path(result.method) else f"{m.steps} steps"
     detail = f", clearance {m.min_clearance:.2f} m" if result.status is Status.REACHED else ""
     return f"{label} — {result.status.value} ({size}{detail})"
 
@@ -276,17 +279,17 @@ def case_figure(
 
 
 def _ordered(results: Mapping[str, PlanResult]) -> list[tuple[str, PlanResult]]:
-    """Known methods first (apf, iapf, astar), then the rest as given."""
+    """Registered methods first, in their order (apf, iapf, astar), then the rest as given."""
     if not results:
         raise ValueError("results must hold at least one run, got an empty mapping")
-    rank = {m: i for i, m in enumerate(_ORDER)}
-    return sorted(results.items(), key=lambda kv: rank.get(kv[0], len(_ORDER)))
+    rank = {m: i for i, m in enumerate(PLANNERS)}
+    return sorted(results.items(), key=lambda kv: rank.get(kv[0], len(rank)))
 
 
 def _influence(runs: list[tuple[str, PlanResult]]) -> float:
     """``rho0`` of the field runs (the first one's when they differ); 1.5 m for A* alone."""
     for method, result in runs:
-        if method != "astar" and hasattr(result.config, "rho0"):
+        if not _grid_path(method) and hasattr(result.config, "rho0"):
             return float(result.config.rho0)
     return float(getattr(runs[0][1].config, "rho0", 1.5))
 
