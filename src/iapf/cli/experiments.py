@@ -57,7 +57,7 @@ def bench_run(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
     finally:
         executor.close()
-    from .commands import emit
+    from .output import emit
 
     if args.json:
         emit(json_text(report.as_dict()))
@@ -95,7 +95,7 @@ def bench_summarize(args: argparse.Namespace) -> int:
     src = Path(args.results)
     out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
     paths = {} if args.no_report else write_report(table, groups, out, str(src), pairs)
-    from .commands import emit
+    from .output import emit
 
     if args.json:
         emit(
@@ -125,7 +125,7 @@ def bench_summarize(args: argparse.Namespace) -> int:
 def generate(args: argparse.Namespace) -> int:
     from ..experiments.floors import write_floors
     from ..experiments.suites import parse_int_list, parse_size
-    from .commands import emit
+    from .output import emit
     from .problem import _progress
 
     if args.resolution is not None and args.format != "ros":

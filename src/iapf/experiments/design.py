@@ -23,22 +23,12 @@ from ..errors import ParameterError, did_you_mean
 from ..field.config import APFConfig, IAPFConfig, Robot, parse_value
 from ..planners import PLANNERS, default_config
 from ..scenarios import Scenario
-from .suites import Problem, parse_suite
+from .suites import MAX_EPISODES, Problem, check_count, parse_suite
 
-__all__ = ["Design", "Episode", "parse_grid", "perturbed"]
+__all__ = ["Design", "Episode", "MAX_EPISODES", "check_count", "parse_grid", "perturbed"]
 
 ROBOT_PREFIX = "robot."
 PERTURB_TRIES = 100
-MAX_EPISODES = 1_000_000  # an episode list of about 300 MB; a design is checked against it
-
-
-def check_count(count: int, what: str, noun: str = "episodes") -> None:
-    """Refuse a design of more than :data:`MAX_EPISODES`, before any list is built."""
-    if count > MAX_EPISODES:
-        raise ParameterError(
-            f"{what} makes {count:.3g} {noun}, over the limit of {MAX_EPISODES} "
-            "(iapf.experiments.design.MAX_EPISODES): split the experiment"
-        )
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,18 @@ __all__ = [
     "PAIRS_HEADER",
 ]
 
+MAX_EPISODES = 1_000_000  # an episode list of about 300 MB; a design is checked against it
+
+
+def check_count(count: int, what: str, noun: str = "episodes") -> None:
+    """Refuse a design of more than :data:`MAX_EPISODES`, before any list is built."""
+    if count > MAX_EPISODES:
+        raise ParameterError(
+            f"{what} makes {count:.3g} {noun}, over the limit of {MAX_EPISODES} "
+            "(iapf.experiments.design.MAX_EPISODES): split the experiment"
+        )
+
+
 PAIRS_FILE = "pairs.csv"
 PAIRS_HEADER = ("name", "map", "start_x", "start_y", "goal_x", "goal_y", "robot_radius")
 FLOOR_KEYS = {"seeds": None, "pairs": 1, "radius": 0.25, "size": (20.0, 20.0), "furniture": 3}
@@ -74,6 +86,9 @@ class Problem:
 
 
 # --- building, cached per process -------------------------------------------------------
+# A worker builds each world once and plans many episodes on it: these bounded caches hold
+# the last few (a floor is a few hundred kB). What they hold cannot be changed: scenarios and
+# worlds are frozen, and a floor is a tuple.
 
 
 @functools.lru_cache(maxsize=16)
@@ -84,10 +99,12 @@ def _builtin(name: str) -> Scenario:
 @functools.lru_cache(maxsize=8)
 def _floor(
     seed: int, pairs: int, radius: float, size: tuple[float, float], furniture: int
-) -> list[Scenario]:
+) -> tuple[Scenario, ...]:
     from ..scenarios.generate import random_floor
 
-    return random_floor(seed, size=size, robot_radius=radius, pairs=pairs, furniture=furniture)
+    return tuple(
+        random_floor(seed, size=size, robot_radius=radius, pairs=pairs, furniture=furniture)
+    )
 
 
 @functools.lru_cache(maxsize=8)
@@ -171,9 +188,7 @@ def parse_int_list(text: str, what: str) -> list[int]:
         part = part.strip()
         lo, dash, hi = (p.strip() for p in part.partition("-"))
         if not _NATURAL.fullmatch(lo) or (dash and not _NATURAL.fullmatch(hi)):
-            raise ParameterError(
-                f"{what}: expected integers like 0-9 or 1,4,7, got {part[:40]!r}"
-            )
+            raise ParameterError(f"{what}: expected integers like 0-9 or 1,4,7, got {part[:40]!r}")
         a = int(lo)
         b = int(hi) if dash else a
         if a < 0:
@@ -266,8 +281,6 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
     pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
     try:  # the limits of pairs, furniture and size too
         check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
-        from .design import check_count
-
         check_count(len(seeds) * pairs, "seeds times pairs", "problems")
     except ParameterError as exc:
         raise ParameterError(f"suite {spec!r}: {exc}") from None
@@ -317,9 +330,7 @@ def parse_size(text: str, what: str) -> tuple[float, float]:
     try:
         return (parse_real(w, what), parse_real(h or w, what))
     except ParameterError:
-        raise ParameterError(
-            f"{what} must be WIDTHxHEIGHT in metres, got {text[:40]!r}"
-        ) from None
+        raise ParameterError(f"{what} must be WIDTHxHEIGHT in metres, got {text[:40]!r}") from None
 
 
 def _movingai_suite(spec: str, path: Path) -> list[Problem]:
