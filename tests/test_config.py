@@ -111,3 +111,19 @@ def test_trap_interval_is_at_least_one_step_of_the_circle():
     assert APFConfig(rho0=1e-3).trap_test(100.0)[0] == 3
     assert APFConfig(trap_radius=1e-6).trap_test(100.0)[0] == 3
     assert APFConfig().trap_test(0.3) == (6, 0.6)  # the default is unchanged
+
+
+def test_the_trap_test_looks_back_at_least_one_step_for_any_influence_distance():
+    # issue 12: a tiny rho0 once made the trap interval 0 (a ZeroDivisionError in the walk);
+    # rho0 has a range now, and t is at least 3 steps for every R and step
+    from dataclasses import replace
+
+    from iapf import builtin, plan
+
+    for rho0, step in [(1e-3, 2.0), (20.0, 0.01), (1e-3, 1e-3)]:
+        interval, radius = APFConfig(rho0=rho0).trap_test(step)
+        assert interval >= 3 and radius > 0
+    sc = replace(builtin("u-trap"), robot=Robot(step=2.0))
+    with pytest.raises(ParameterError, match=r"rho0 must lie in \[0.001, 20\], got 1e-12"):
+        plan(sc, "iapf", rho0=1e-12)
+    assert plan(sc, "iapf", rho0=1e-3).status is not None

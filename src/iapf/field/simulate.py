@@ -20,7 +20,24 @@ from .chain import chain_lengths
 from .config import APFConfig, IAPFConfig, Robot
 from .forces import SIDE, SIDE_COLUMNS
 from .targets import PlanningGrids, astar_targets
-from .walk import COLLIDED, LIMIT, REACHED, TRAPPED, Motion, force_once, walk
+from .walk import (
+    CHECK_FROM,
+    COLLIDED,
+    FORCES_LEN,
+    LIMIT,
+    MAX_STEPS,
+    PATH_LEN,
+    REACHED,
+    STATE_SLOTS,
+    STEP,
+    TARGET_BASE,
+    TARGETS_REACHED,
+    TRAPPED,
+    VERTEX,
+    Motion,
+    force_once,
+    walk,
+)
 
 __all__ = ["Trajectory", "TrapEvent", "run_field", "resultant_force", "FieldState"]
 
@@ -161,8 +178,10 @@ class _Run:
         self.chain = self.goal[None, :].copy()
         self.cum = np.zeros(1)
         self.progress = np.zeros(1)
-        # k, k_max, check_from, path_len, forces_len, vertex, reached, base
-        self.counters = np.array([0, cfg.max_iterations, 0, 1, 0, 0, 0, -1], dtype=np.int64)
+        self.counters = np.zeros(STATE_SLOTS, dtype=np.int64)  # walk()'s state
+        self.counters[MAX_STEPS] = cfg.max_iterations
+        self.counters[PATH_LEN] = 1  # the start
+        self.counters[TARGET_BASE] = -1  # no targets yet
         self.target_of = np.empty(cfg.max_iterations, dtype=np.int64)
         self.replans = 0
         self.state = FieldState(world.obstacle_count)
@@ -174,7 +193,7 @@ class _Run:
 
     @property
     def x(self) -> Vec:
-        return self.path[self.counters[3] - 1].copy()
+        return self.path[self.counters[PATH_LEN] - 1].copy()
 
     def retarget(self) -> bool:
         """Targets from A* between here and the goal; False when there is no path."""
@@ -190,9 +209,9 @@ class _Run:
         self.chain = np.ascontiguousarray(np.vstack([self.x, targets]), dtype=np.float64)
         self.cum = chain_lengths(self.chain)
         self.progress[0] = 0.0
-        self.counters[7] = len(self.all_targets)
+        self.counters[TARGET_BASE] = len(self.all_targets)
         self.all_targets.extend(targets)
-        self.counters[5] = 0
+        self.counters[VERTEX] = 0
         self.state.clear()
         return True
 
@@ -217,12 +236,12 @@ class _Run:
         )
 
     def result(self, status: Status) -> Trajectory:
-        n, nf = self.counters[3], self.counters[4]
+        n, nf = self.counters[PATH_LEN], self.counters[FORCES_LEN]
         return Trajectory(
             status,
             self.path[:n].copy(),
             np.array(self.all_targets) if self.all_targets else np.empty((0, 2)),
-            int(self.counters[6]),
+            int(self.counters[TARGETS_REACHED]),
             tuple(self.traps),
             self.reference,
             self.forces[:nf].copy(),
@@ -258,12 +277,14 @@ def run_field(
         code = run.walk()
         if code != TRAPPED:
             return run.result(_STATUS[code])
-        k = int(run.counters[0])
+        k = int(run.counters[STEP])
         x = run.x
         run.traps.append(TrapEvent(k, (float(x[0]), float(x[1]))))
         if not run.uses_targets or run.replans >= run.improved.max_replans:  # type: ignore[union-attr]
             return run.result(Status.TRAPPED)
         run.replans += 1
-        run.counters[2] = k  # the trap test looks back `interval` steps, never past a new plan
+        run.counters[CHECK_FROM] = (
+            k  # the trap test looks back `interval` steps, never past a new plan
+        )
         if not run.retarget():
             return run.result(Status.TRAPPED)

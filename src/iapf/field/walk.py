@@ -40,6 +40,10 @@ __all__ = [
 Vec = NDArray[np.float64]
 
 LIMIT, REACHED, COLLIDED, TRAPPED = 0, 1, 2, 3
+
+# The slots of the ``state`` array that :func:`walk` reads and writes back (its docstring)
+STEP, MAX_STEPS, CHECK_FROM, PATH_LEN, FORCES_LEN, VERTEX, TARGETS_REACHED, TARGET_BASE = range(8)
+STATE_SLOTS = 8
 SETTLE_EVALS = 2
 REVERSAL_COS = -0.866
 """A sub-step that turns the robot back by more than 150 degrees is a trap: the field
