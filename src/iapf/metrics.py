@@ -1,4 +1,7 @@
-"""The measures of SPEC §3, each a small function of a path (and the world)."""
+"""The measures of a run, each a small function of a path (and the world).
+
+The README's "Results, measured" says what each one means.
+"""
 
 from __future__ import annotations
 
@@ -27,7 +30,7 @@ round-off wiggles are not jitter."""
 
 @dataclass(frozen=True)
 class Metrics:
-    """Every measure of a run (SPEC §3). Lengths in metres, angles in radians."""
+    """Every measure of a run. Lengths in metres, angles in radians."""
 
     steps: int
     path_length: float

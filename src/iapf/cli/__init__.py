@@ -1,4 +1,4 @@
-"""The ``iapf`` command line (SPEC §6). Exit status: 0 done, 1 planning failed, 2 bad input.
+"""The ``iapf`` command line. Exit status: 0 done, 1 planning failed, 2 bad input.
 
 Every command takes ``--json`` (one JSON object on stdout, for scripts); the commands that
 plan take the problem from ``--scenario`` (a TOML file or a built-in name) or from

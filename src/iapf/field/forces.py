@@ -1,8 +1,8 @@
 """Potential-field forces and potentials: compiled kernels over plain arrays.
 
-Notation (SPEC §1): robot position ``x``, attraction point ``g`` (the goal or the current
-target), ``rho_g = |x - g|``; per obstacle ``i`` near the robot, ``rho[i]`` is the distance
-from the robot's boundary to the obstacle and ``grad[i]`` the unit vector from the
+Notation (the README's "The method"): robot position ``x``, attraction point ``g`` (the goal
+or the current target), ``rho_g = |x - g|``; per obstacle ``i`` near the robot, ``rho[i]``
+is the distance from the robot's boundary to the obstacle and ``grad[i]`` the unit vector from the
 obstacle's nearest point to the robot. Only obstacles with ``rho <= rho0`` contribute.
 
 - attraction: ``F_att = -xi (x - g)``
@@ -194,9 +194,7 @@ def improved_repulsion(
 
 
 @numba.njit(cache=True)
-def _redirect_rows(
-    rep1: Vec, grad: Vec, f_att: Vec, sides: Vec, ramp: float
-) -> tuple[Vec, Vec]:
+def _redirect_rows(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec, ramp: float) -> tuple[Vec, Vec]:
     out = np.empty_like(rep1)
     new_sides = np.empty_like(sides)
     for i in range(len(rep1)):

@@ -1,4 +1,4 @@
-"""Scenario files (SPEC §5): one TOML file, one planning problem."""
+"""Scenario files (the README's "Scenario files"): one TOML file, one planning problem."""
 
 from __future__ import annotations
 

@@ -1,7 +1,9 @@
 """Figures of worlds and planning runs: the classic APF beside the IAPF (the paper's Fig. 5).
 
-A leaf package: nothing in the package imports it, and it imports matplotlib only inside
-its functions, so ``import iapf`` (and ``import iapf.plots``) stays light. Figures are drawn
+Only the command line imports this package (docs/architecture.md), and it imports
+matplotlib only inside its functions, so ``import iapf`` (and ``import iapf.plots``) stays
+light. It draws what the layers below computed: :mod:`~iapf.plots.report` turns experiment
+summaries into figures. Figures are drawn
 on a bare :class:`matplotlib.figure.Figure` with the Agg canvas: no display, no pyplot state.
 
 Modules: :mod:`~iapf.plots.style` (colours, font sizes, the figure, atomic saving),

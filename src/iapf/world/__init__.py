@@ -6,8 +6,9 @@ segments, and rasters for the grid searches. Two implementations: :class:`ShapeW
 (rectangles and polygons, :mod:`~iapf.world.shapes`) and :class:`GridWorld` (an
 occupancy grid, :mod:`~iapf.world.gridworld`). Both become the same packed arrays
 (:mod:`~iapf.world.packed`) on which the compiled queries run (:mod:`~iapf.world.queries`);
-grids are inflated by :mod:`~iapf.world.inflation`, and :mod:`~iapf.world.grid` converts
-between world points and cells. This layer imports nothing of iapf but the foundation
+grids are inflated by :func:`~iapf.world.gridworld.dilate`, :mod:`~iapf.world.geometry`
+holds the exact numpy geometry of the shapes, and :mod:`~iapf.world.grid` converts between
+world points and cells. This layer imports nothing of iapf but the foundation
 (errors, limits, the kernel decorators).
 """
 
