@@ -27,7 +27,6 @@ from ..world.gridworld import GridWorld
 from ..world.packed import Packed
 from ..world.protocol import World
 from ..world.queries import part_buffer, segment_clearance_in
-from ..world.shapes import ShapeWorld
 from .config import IAPFConfig
 from .sightlines import thin_bounded
 
@@ -59,12 +58,8 @@ class PlanningGrids:
 
 def planning_grids(world: World, radius: float, cfg: IAPFConfig) -> PlanningGrids:
     """Rasterise ``world`` for A*: obstacles inflated by ``radius + clearance_margin``."""
-    if isinstance(world, GridWorld):
-        res = world.grid.resolution
-    elif isinstance(world, ShapeWorld):
-        res = cfg.grid_resolution
-    else:
-        raise TypeError(f"cannot rasterise a {type(world).__name__}")
+    # a grid world is searched at its own cells; any other world at the config's resolution
+    res = world.grid.resolution if isinstance(world, GridWorld) else cfg.grid_resolution
     return PlanningGrids(
         world.occupancy(res, radius + cfg.clearance_margin),
         world.occupancy(res, radius),
@@ -136,6 +131,7 @@ def thin_by_sight(
 
     Examples
     --------
+    >>> from iapf import ShapeWorld
     >>> w = ShapeWorld((10.0, 10.0))
     >>> thin_by_sight(w, np.array([[1.0, 1.0], [2.0, 2.0], [3.0, 2.0], [5.0, 5.0]]), 0.5).tolist()
     [[1.0, 1.0], [5.0, 5.0]]
@@ -162,6 +158,7 @@ def centre_targets(
 
     Examples
     --------
+    >>> from iapf import ShapeWorld
     >>> w = ShapeWorld((10.0, 4.0), rectangles=[(3.0, 0.0, 7.0, 1.5), (3.0, 2.5, 7.0, 4.0)])
     >>> centre_targets(w, np.array([[1.0, 2.0], [5.0, 1.7], [9.0, 2.0]]), 0.1, 1.5).tolist()
     [[1.0, 2.0], [5.0, 2.0], [9.0, 2.0]]

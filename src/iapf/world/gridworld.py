@@ -21,7 +21,7 @@ from ..errors import ParameterError
 from .grid import OccupancyGrid
 from .packed import Packed, pack
 from .protocol import Nearest
-from .queries import packed_clearance, packed_nearest, packed_segment_clearance
+from .queries import PackedQueries, packed_nearest
 
 __all__ = ["GridWorld", "dilate"]
 
@@ -29,7 +29,7 @@ INFLATIONS_KEPT = 8  # inflated grids a world keeps (the oldest goes first)
 
 
 @dataclass(frozen=True, eq=False)
-class GridWorld:
+class GridWorld(PackedQueries):
     """World view of an :class:`~iapf.grid.OccupancyGrid`.
 
     Its obstacles are the 8-connected regions of blocked cells, numbered in the order
@@ -70,16 +70,6 @@ class GridWorld:
         With an infinite ``reach``: the regions within the nearest one's distance.
         """
         return packed_nearest(self.arrays, xy, reach)
-
-    def clearance(self, xy: NDArray[np.float64]) -> float:
-        return float(packed_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
-
-    def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-        return float(
-            packed_segment_clearance(
-                self.arrays, float(a[0]), float(a[1]), float(b[0]), float(b[1]), np.inf
-            )
-        )
 
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """The grid inflated by ``inflation`` metres (only at the grid's own resolution).

@@ -408,3 +408,24 @@ def packed_nearest(w: Packed, xy: NDArray[np.float64], reach: float) -> Nearest:
     dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
     k = packed_near(w, x, y, float(reach), ids, dist, qx, qy, part_buffer(w))
     return Nearest(ids[:k], dist[:k], np.stack([qx[:k], qy[:k]], axis=1))
+
+
+class PackedQueries:
+    """``clearance`` and ``segment_clearance`` of the :class:`~iapf.world.protocol.World`
+    protocol for any world with packed ``arrays``: the one implementation that
+    :class:`~iapf.world.shapes.ShapeWorld` and :class:`~iapf.world.gridworld.GridWorld` share."""
+
+    __slots__ = ()
+    arrays: Packed
+
+    def clearance(self, xy: NDArray[np.float64]) -> float:
+        """Distance from ``xy`` to the nearest obstacle, metres (0 inside one)."""
+        return float(packed_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
+
+    def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+        """Smallest distance from the segment ``a``-``b`` to an obstacle, metres."""
+        return float(
+            packed_segment_clearance(
+                self.arrays, float(a[0]), float(a[1]), float(b[0]), float(b[1]), np.inf
+            )
+        )

@@ -18,7 +18,7 @@ from .geometry import polygon_is_simple
 from .grid import OccupancyGrid
 from .packed import Packed, pack
 from .protocol import Nearest
-from .queries import packed_clearance, packed_nearest, packed_raster, packed_segment_clearance
+from .queries import PackedQueries, packed_nearest, packed_raster
 
 __all__ = ["ShapeWorld", "index_entries", "raster_work"]
 
@@ -168,7 +168,7 @@ def _check_polygon(i: int, p: ArrayLike) -> NDArray[np.float64]:
 
 
 @dataclass(frozen=True, eq=False)
-class ShapeWorld:
+class ShapeWorld(PackedQueries):
     """A floor ``[0, width] x [0, height]`` with rectangles and simple polygons.
 
     Obstacle ids: rectangles first, then polygons, then the four border walls
@@ -276,16 +276,6 @@ class ShapeWorld:
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
         # a shape world has few obstacles: an infinite reach lists them all
         return packed_nearest(self.arrays, xy, reach if np.isfinite(reach) else 1e300)
-
-    def clearance(self, xy: NDArray[np.float64]) -> float:
-        return float(packed_clearance(self.arrays, float(xy[0]), float(xy[1]), np.inf))
-
-    def segment_clearance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-        return float(
-            packed_segment_clearance(
-                self.arrays, float(a[0]), float(a[1]), float(b[0]), float(b[1]), np.inf
-            )
-        )
 
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """Rasterise: a cell is blocked when its centre is within ``inflation`` of an obstacle.
