@@ -105,9 +105,13 @@ def test_on_trap_mode_calls_astar_only_after_a_trap():
     sc = iapf.builtin("wall")
     res = iapf.plan(sc, "iapf", targets="on-trap")
     alone = iapf.plan(sc, "iapf", targets="none")
-    n = min(len(res.path), len(alone.path))
-    first = res.trap_events[0].iteration if res.trap_events else n
-    assert np.array_equal(res.path[:first], alone.path[:first])
+    # both runs meet the wall's trap at the same step (issue 12: once neither did, and the
+    # test compared two identical paths); only then does on-trap ask A* for targets
+    assert alone.status is Status.TRAPPED and res.status is Status.REACHED
+    first = res.trap_events[0].iteration
+    assert first == alone.trap_events[0].iteration
+    assert np.array_equal(res.path[: first + 1], alone.path[: first + 1])
+    assert len(res.path) > first + 1 and len(res.targets) > 0 and len(alone.targets) == 0
 
 
 def test_rho_g_to_target_turns_less_than_rho_g_to_goal():
