@@ -16,6 +16,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -148,14 +149,22 @@ def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFC
     cfg = PLANNERS[method].config_type()
     if not overrides:
         return cfg
-    own, full = cfg.field_names(), IAPFConfig.field_names()
-    if set(own) < set(full):
+    ignored = _iapf_only_keys(PLANNERS[method])
+    if ignored is not None:
         # scenario files may carry iapf keys that this method's config lacks (the classic
         # method has no targets); it ignores those, but their values must be valid all the
         # same (global_planner = "bogus" is an error)
         IAPFConfig().with_overrides(overrides)
-        overrides = {k: v for k, v in overrides.items() if k in own or k not in full}
+        overrides = {k: v for k, v in overrides.items() if k not in ignored}
     return cfg.with_overrides(overrides)
+
+
+@functools.cache
+def _iapf_only_keys(planner: Planner) -> frozenset[str] | None:
+    """The keys of :class:`IAPFConfig` that the planner's config lacks, when its keys are a
+    part of IAPFConfig's (the classic config); None otherwise."""
+    own, full = set(planner.config_type.field_names()), set(IAPFConfig.field_names())
+    return frozenset(full - own) if own < full else None
 
 
 def shortest_length(
