@@ -1,4 +1,7 @@
-"""The measures of SPEC §3, each a small function of a path (and the world)."""
+"""The measures of a run, each a small function of a path (and the world).
+
+The README's "Results, measured" says what each one means.
+"""
 
 from __future__ import annotations
 
@@ -7,8 +10,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .packed import packed_path_clearance
-from .world import World
+from .world.protocol import World
+from .world.queries import packed_path_clearance
 
 __all__ = [
     "Metrics",
@@ -27,7 +30,7 @@ round-off wiggles are not jitter."""
 
 @dataclass(frozen=True)
 class Metrics:
-    """Every measure of a run (SPEC §3). Lengths in metres, angles in radians."""
+    """Every measure of a run. Lengths in metres, angles in radians."""
 
     steps: int
     path_length: float

@@ -1,4 +1,4 @@
-"""The built-in scenarios: the five problem cases of SPEC §2 and the paper's indoor map.
+"""The built-in scenarios: the five problem cases of the README and the paper's indoor map.
 
 Each is small enough to read: rectangles are ``(xmin, ymin, xmax, ymax)`` in metres.
 """
@@ -7,10 +7,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..config import Robot
 from ..errors import ScenarioError
-from ..shapes import ShapeWorld
-from .scenario import Scenario
+from ..field.config import Robot
+from ..scenario import Scenario
+from ..world.shapes import ShapeWorld
 
 __all__ = ["BUILTIN", "builtin", "builtin_names"]
 
