@@ -101,3 +101,27 @@ def test_random_floors_are_reached_without_collision(suite):
         res = iapf.plan(sc, "iapf")
         assert res.status is Status.REACHED, sc.name
         _assert_clear(sc.world, res.path, sc.robot.radius)
+
+
+@pytest.mark.parametrize(
+    ("rect", "start", "goal", "robot", "params"),
+    [
+        # a 1 m step curving round a box's corner in sub-steps: the chord between the
+        # step's ends cut the corner (found by the property test above)
+        ((14.0, 1.0, 15.0, 2.0), (17.0, 1.0), (13.0, 2.0), Robot(radius=0.0, step=1.0),
+         {"eta": 1.0, "rho0": 0.5, "targets": "on-trap", "max_iterations": 400}),
+        # the move to the goal from a sub-step round a box: the chord from the step's start
+        # to the goal crossed the box
+        ((1.0, 1.0, 2.0, 3.0), (1.0, 0.5), (2.0, 4.0), Robot(radius=0.0, step=2.0),
+         {"xi": 1.0, "eta": 0.0, "rho0": 1.0, "n": 0.0, "max_iterations": 2}),
+    ],
+)
+def test_recorded_path_never_cuts_a_corner_its_sub_steps_went_round(
+    rect, start, goal, robot, params
+):
+    world = iapf.ShapeWorld((20.0, 20.0), rectangles=[rect])
+    res = iapf.plan(iapf.Scenario("corner", world, start, goal, robot=robot), "iapf", **params)
+    assert res.status is not Status.COLLIDED
+    assert len(res.path) >= 3
+    for a, b in zip(res.path[:-1], res.path[1:], strict=True):
+        assert world.segment_clearance(a, b) > robot.radius

@@ -351,16 +351,17 @@ def _substep(
     sides: Vec,
     memory: NDArray[np.int64],
     remember: bool,
-) -> tuple[float, float, float, float, bool, bool]:
+) -> tuple[float, float, float, float, bool, bool, float]:
     """One sub-step of ``step / substeps`` metres along the force at (x, y), settled and
-    guarded: ``(x', y', fx, fy, moved, clear)``; not moved when the force vanished or the
-    guard left no room; clear when the step is known to keep clear of every obstacle (no
-    obstacle within its length of the robot, or the guard checked it)."""
+    guarded: ``(x', y', fx, fy, moved, clear, gap)``; not moved when the force vanished or
+    the guard left no room; clear when the step is known to keep clear of every obstacle (no
+    obstacle within its length of the robot, or the guard checked it); ``gap`` the robot's
+    clearance at (x, y) beyond its radius, up to ``rho0``."""
     main, k, gap = _near(w, m, s, x, y)
     fx, fy = _field(m, s, main, k, x, y, tx, ty, gx, gy, sides, memory, remember)
     norm = math.hypot(fx, fy)
     if not (norm > 1e-12) or not math.isfinite(norm):
-        return x, y, fx, fy, False, True
+        return x, y, fx, fy, False, True, gap
     h = m.step / m.substeps
     nx_, ny_ = x + h * fx / norm, y + h * fy / norm
     if m.improved and m.settle and k > 0:
@@ -369,7 +370,29 @@ def _substep(
     if m.guard and not clear:
         nx_, ny_ = _guard(w, m, s, x, y, nx_, ny_)
         clear = True
-    return nx_, ny_, fx, fy, not (nx_ == x and ny_ == y), clear
+    return nx_, ny_, fx, fy, not (nx_ == x and ny_ == y), clear, gap
+
+
+@inlined
+def _chord_clear(
+    w: Packed,
+    m: Motion,
+    s: _Scratch,
+    ax: float,
+    ay: float,
+    bx: float,
+    by: float,
+    low: float,
+    travelled: float,
+) -> bool:
+    """Whether the recorded segment from the step's start (ax, ay) to (bx, by) keeps the
+    robot clear, ``low`` being the least gap at the sub-steps' starts so far and
+    ``travelled`` the length of the sub-steps to (bx, by). A point of the chord lies within
+    ``travelled / 2`` of one of its ends, and each end within a sub-step of a start whose
+    gap is known, so most chords need no query."""
+    if low - m.step / m.substeps > 0.5 * travelled * (1.0 + 1e-9):
+        return True
+    return segment_clearance_in(w, ax, ay, bx, by, m.radius + 1e-9, s.parts) > m.radius
 
 
 @numba.njit(cache=True)
@@ -419,6 +442,11 @@ def walk(
         k += 1
         stuck = False
         moved = False
+        # the path records where each step ends: a step ends early rather than record a
+        # chord that cuts a corner its sub-steps went round
+        ax, ay = x, y
+        low = np.inf
+        travelled = 0.0
         for j in range(m.substeps):
             sigma = chain_progress(chain, cum, x, y, sigma, window)
             while vi < last and cum[vi] <= sigma:
@@ -428,9 +456,10 @@ def walk(
                 # a side was chosen to reach the old target; the next may lie the other way
                 _forget(sides, memory)
             tx, ty, ahead = chain_carrot(chain, cum, x, y, sigma, m.lookahead)
-            nx_, ny_, fx, fy, ok, clear = _substep(
+            nx_, ny_, fx, fy, ok, clear, gap = _substep(
                 w, m, s, x, y, tx, ty, gx, gy, sides, memory, remember
             )
+            low = min(low, gap)
             dx, dy = nx_ - x, ny_ - y
             if ok and m.improved and (dx * hx + dy * hy) < REVERSAL_COS * math.hypot(dx, dy):
                 ok = False  # the field turned the robot back: it oscillates about a minimum
@@ -458,9 +487,15 @@ def walk(
             ):
                 # the robot stops at the goal on its way through the tolerance disc (the
                 # straight move to the goal must be clear too: the step's end is not it)
+                to_goal = travelled + math.hypot(gx - x, gy - y)
+                if j > 0 and not _chord_clear(w, m, s, ax, ay, gx, gy, low, to_goal):
+                    break  # the step ends here; the next one starts with the move to the goal
                 x, y = gx, gy
                 code = REACHED
                 break
+            if j > 0 and not _chord_clear(w, m, s, ax, ay, nx_, ny_, low, travelled + hl):
+                break  # the step ends at (x, y), whose chord was clear
+            travelled += hl
             x, y = nx_, ny_
         if moved:
             path[n, 0] = x
