@@ -1,0 +1,1 @@
+"""Online navigation (SPEC §7): drive a simulated robot closed loop."""

@@ -1,0 +1,163 @@
+"""What the robot knows: its own occupancy map, marked by laser hits and cleared along rays.
+
+As Nav2's obstacle layer: every beam clears the cells it crosses up to one cell short of
+its hit (or up to ``clear_range`` when it hits nothing), then every hit within
+``mark_range`` marks its cell occupied, so that a scan's own hits are never cleared by
+its neighbouring beams. The map starts from the prior (``known = "map"``: the robot's
+map; ``"none"``: all unknown), and scans overwrite it: an obstacle only in the map is
+cleared once the robot sees through it, and a person who walked away stops blocking.
+Cells hold ROS ``OccupancyGrid`` values: -1 unknown, 0 free, 100 occupied.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_robot import OccupancyGrid, ParameterError
+from .messages import Scan
+
+__all__ = ["BeliefMap", "UNKNOWN", "FREE", "OCCUPIED"]
+
+UNKNOWN, FREE, OCCUPIED = -1, 0, 100
+Vec = NDArray[np.float64]
+
+
+class BeliefMap:
+    """The robot's occupancy map (the robot's state, updated in place for speed).
+
+    Parameters
+    ----------
+    shape : (rows, cols)
+    resolution : float
+        Cell side, metres.
+    origin : (x, y)
+        World position of the lower-left corner, as :class:`~iapf.grid.OccupancyGrid`.
+    prior : OccupancyGrid, optional
+        The map the robot starts with, of the same shape: its blocked cells occupied, the
+        rest free. None: everything unknown.
+
+    Examples
+    --------
+    >>> b = BeliefMap((4, 6), 1.0, (0.0, 0.0))
+    >>> scan = Scan(0.0, 0.0, 1.0, 0.05, 10.0, np.array([4.2]))
+    >>> b.update(np.array([0.5, 1.5, 0.0]), scan)
+    >>> b.cells[2].tolist()  # row 2 holds y in [1, 2): cleared up to a cell short of the hit
+    [0, 0, 0, 0, 100, -1]
+    """
+
+    def __init__(
+        self,
+        shape: tuple[int, int],
+        resolution: float,
+        origin: tuple[float, float],
+        prior: OccupancyGrid | None = None,
+        *,
+        mark_range: float = math.inf,
+        clear_range: float = math.inf,
+    ) -> None:
+        if not (math.isfinite(resolution) and resolution > 0):
+            raise ParameterError(f"resolution must be > 0, got {resolution}")
+        if mark_range <= 0 or clear_range <= 0:
+            raise ParameterError(
+                f"mark_range and clear_range must be > 0, got {mark_range}, {clear_range}"
+            )
+        self.resolution = float(resolution)
+        self.origin = (float(origin[0]), float(origin[1]))
+        self.mark_range, self.clear_range = float(mark_range), float(clear_range)
+        self.cells = np.full(shape, UNKNOWN, dtype=np.int8)
+        if prior is not None:
+            if prior.shape != tuple(shape):
+                raise ParameterError(
+                    f"prior must have the map's shape {tuple(shape)}, got {prior.shape}"
+                )
+            self.cells[:] = np.where(prior.occupied, OCCUPIED, FREE)
+
+    def update(self, pose: Vec, scan: Scan) -> None:
+        """Clear along every beam of ``scan`` taken at ``pose``, then mark its hits."""
+        _update(
+            self.cells,
+            self.resolution,
+            self.origin[0],
+            self.origin[1],
+            float(pose[0]),
+            float(pose[1]),
+            float(pose[2]),
+            scan.angles(),
+            np.ascontiguousarray(scan.ranges),
+            scan.range_max,
+            self.mark_range,
+            self.clear_range,
+        )
+
+    def occupancy(self, *, unknown_is_free: bool = True) -> OccupancyGrid:
+        """The map as a grid of blocked cells (unknown cells free unless told otherwise)."""
+        blocked = self.cells == OCCUPIED
+        if not unknown_is_free:
+            blocked |= self.cells == UNKNOWN
+        return OccupancyGrid(blocked, self.resolution, self.origin)
+
+    def snapshot(self) -> NDArray[np.int8]:
+        """A copy of the cells (for figures and bags)."""
+        return self.cells.copy()
+
+
+@numba.njit(cache=True)
+def _cell(x: float, y: float, res: float, ox: float, oy: float, rows: int) -> tuple[int, int]:
+    return rows - 1 - int(math.floor((y - oy) / res)), int(math.floor((x - ox) / res))
+
+
+@numba.njit(cache=True)
+def _clear_ray(
+    cells: NDArray[np.int8], res: float, ox: float, oy: float, px: float, py: float,
+    dx: float, dy: float, length: float,
+) -> None:
+    """Free the cells the segment from (px, py) along (dx, dy) crosses before ``length``."""
+    rows, cols = cells.shape
+    gx, gy = (px - ox) / res, (py - oy) / res
+    cx, cy = int(math.floor(gx)), int(math.floor(gy))
+    sx = 1 if dx > 0.0 else -1
+    sy = 1 if dy > 0.0 else -1
+    tx = ((cx + (sx > 0)) - gx) * res / dx if dx != 0.0 else np.inf
+    ty = ((cy + (sy > 0)) - gy) * res / dy if dy != 0.0 else np.inf
+    ddx = res / abs(dx) if dx != 0.0 else np.inf
+    ddy = res / abs(dy) if dy != 0.0 else np.inf
+    t = 0.0
+    while t < length:
+        if 0 <= cx < cols and 0 <= cy < rows:
+            cells[rows - 1 - cy, cx] = 0
+        if tx < ty:
+            t = tx
+            tx += ddx
+            cx += sx
+        else:
+            t = ty
+            ty += ddy
+            cy += sy
+
+
+@numba.njit(cache=True)
+def _update(
+    cells: NDArray[np.int8], res: float, ox: float, oy: float, px: float, py: float,
+    yaw: float, angles: Vec, ranges: Vec, range_max: float, mark_range: float,
+    clear_range: float,
+) -> None:
+    rows, cols = cells.shape
+    for b in range(len(angles)):
+        r = ranges[b]
+        length = min(r - res, clear_range) if math.isfinite(r) else min(range_max, clear_range)
+        if length > 0.0:
+            _clear_ray(
+                cells, res, ox, oy, px, py, math.cos(yaw + angles[b]), math.sin(yaw + angles[b]),
+                length,
+            )
+    for b in range(len(angles)):
+        r = ranges[b]
+        if math.isfinite(r) and r <= mark_range:
+            a = yaw + angles[b]
+            i, j = _cell(px + r * math.cos(a), py + r * math.sin(a), res, ox, oy, rows)
+            if 0 <= i < rows and 0 <= j < cols:
+                cells[i, j] = 100

@@ -1,0 +1,216 @@
+"""A 2-D laser scanner, ray-cast exactly against the true world and the moving discs.
+
+One compiled kernel serves shape worlds and grid worlds alike: both are packed into boxes
+and polygons (:mod:`iapf.packed`), and a beam walks the packed world's bucket grid cell by
+cell (Amanatides and Woo, 1987), testing only the parts listed in the buckets it crosses,
+and stops in the first bucket whose exit lies beyond the nearest hit. Boxes are hit by the
+slab method, polygons edge by edge, discs by the quadratic: the ranges are the exact
+distances along each beam (to rounding). Range noise is Gaussian, drawn from a generator
+seeded by ``(seed, step)``, so a scan is a pure function of the world, the pose and the
+step number.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_world import Packed, ParameterError
+from .messages import Scan
+
+__all__ = ["Laser", "cast_rays", "sense"]
+
+Vec = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Laser:
+    """A scanner at the robot's centre (defaults: a Hokuyo UST-10LX-like 270 deg, 1081
+    beams, 10 m).
+
+    Attributes
+    ----------
+    beams : int
+        Number of beams, >= 2, spread evenly over ``fov`` (both ends included).
+    fov : float
+        Field of view, radians, centred on the robot's heading; at most 2 pi.
+    range_min, range_max : float
+        Metres; a beam with nothing within ``range_max`` reads ``inf``.
+    noise : float
+        Standard deviation of the Gaussian range noise, metres (0: exact).
+
+    Examples
+    --------
+    >>> Laser(beams=3, fov=math.pi).angles().tolist() == [-math.pi / 2, 0.0, math.pi / 2]
+    True
+    """
+
+    beams: int = 1081
+    fov: float = 1.5 * math.pi
+    range_min: float = 0.05
+    range_max: float = 10.0
+    noise: float = 0.01
+
+    def __post_init__(self) -> None:
+        if isinstance(self.beams, bool) or not isinstance(self.beams, int) or self.beams < 2:
+            raise ParameterError(f"beams must be an integer >= 2, got {self.beams!r}")
+        for name in ("fov", "range_min", "range_max", "noise"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"laser {name} must be a finite number, got {v!r}")
+            object.__setattr__(self, name, float(v))
+        if not 0 < self.fov <= 2 * math.pi:
+            raise ParameterError(f"fov must lie in (0, 2 pi], got {self.fov}")
+        if not 0 <= self.range_min < self.range_max:
+            raise ParameterError(
+                f"range_min and range_max must satisfy 0 <= range_min < range_max, "
+                f"got {self.range_min} and {self.range_max}"
+            )
+        if self.noise < 0:
+            raise ParameterError(f"noise must be >= 0, got {self.noise}")
+
+    @property
+    def increment(self) -> float:
+        """Angle between neighbouring beams, radians (a full circle does not repeat its
+        first beam)."""
+        full = self.fov >= 2 * math.pi - 1e-12
+        return self.fov / (self.beams if full else self.beams - 1)
+
+    def angles(self) -> Vec:
+        """Beam angles in the robot's frame, ``(beams,)``."""
+        return -0.5 * self.fov + self.increment * np.arange(self.beams)
+
+
+@numba.njit(cache=True)
+def _ray_box(w: Packed, p: int, ox: float, oy: float, dx: float, dy: float) -> float:
+    t0, t1 = 0.0, np.inf
+    for dim in range(2):
+        o = ox if dim == 0 else oy
+        d = dx if dim == 0 else dy
+        lo, hi = w.box[p, dim], w.box[p, dim + 2]
+        if d == 0.0:
+            if o < lo or o > hi:
+                return np.inf
+        else:
+            ta, tb = (lo - o) / d, (hi - o) / d
+            t0 = max(t0, min(ta, tb))
+            t1 = min(t1, max(ta, tb))
+    return t0 if t0 <= t1 else np.inf
+
+
+@numba.njit(cache=True)
+def _ray_polygon(w: Packed, q: int, ox: float, oy: float, dx: float, dy: float) -> float:
+    best = np.inf
+    for e in range(w.poly_start[q], w.poly_start[q + 1]):
+        ex, ey = w.bx[e] - w.ax[e], w.by[e] - w.ay[e]
+        den = dx * ey - dy * ex
+        if den == 0.0:
+            continue  # parallel: a grazing beam meets the neighbouring edges instead
+        rx, ry = w.ax[e] - ox, w.ay[e] - oy
+        t = (rx * ey - ry * ex) / den
+        s = (rx * dy - ry * dx) / den
+        if t >= 0.0 and 0.0 <= s <= 1.0 and t < best:
+            best = t
+    return best
+
+
+@numba.njit(cache=True)
+def _ray_world(w: Packed, ox: float, oy: float, dx: float, dy: float, reach: float) -> float:
+    """Distance along the unit direction (dx, dy) to the first part, ``inf`` beyond reach."""
+    gx, gy = (ox - w.x0) / w.bucket, (oy - w.y0) / w.bucket
+    cx = int(math.floor(min(max(gx, 0.0), w.nbx - 1.0)))
+    cy = int(math.floor(min(max(gy, 0.0), w.nby - 1.0)))
+    sx = 1 if dx > 0.0 else -1
+    sy = 1 if dy > 0.0 else -1
+    tx = ((cx + (sx > 0)) - gx) * w.bucket / dx if dx != 0.0 else np.inf
+    ty = ((cy + (sy > 0)) - gy) * w.bucket / dy if dy != 0.0 else np.inf
+    ddx = w.bucket / abs(dx) if dx != 0.0 else np.inf
+    ddy = w.bucket / abs(dy) if dy != 0.0 else np.inf
+    nb = len(w.box_owner)
+    best = np.inf
+    while True:
+        j = cy * w.nbx + cx
+        for i in range(w.bstart[j], w.bstart[j + 1]):
+            p = w.bitems[i]
+            t = _ray_box(w, p, ox, oy, dx, dy) if p < nb else _ray_polygon(w, p - nb, ox, oy, dx, dy)
+            best = min(best, t)
+        leave = min(tx, ty)
+        if best <= leave or leave > reach:
+            break
+        if tx < ty:
+            cx += sx
+            tx += ddx
+        else:
+            cy += sy
+            ty += ddy
+        if cx < 0 or cy < 0 or cx >= w.nbx or cy >= w.nby:
+            break
+    return best if best <= reach else np.inf
+
+
+@numba.njit(cache=True)
+def cast_rays(
+    w: Packed, discs: Vec, ox: float, oy: float, yaw: float, angles: Vec, reach: float
+) -> Vec:
+    """Exact distance along each beam to the world or a disc (``discs``: ``(P, 3)`` rows
+    ``x, y, r``); ``inf`` where nothing lies within ``reach``."""
+    out = np.empty(len(angles))
+    for b in range(len(angles)):
+        dx, dy = math.cos(yaw + angles[b]), math.sin(yaw + angles[b])
+        best = _ray_world(w, ox, oy, dx, dy, reach)
+        for k in range(len(discs)):
+            fx, fy = ox - discs[k, 0], oy - discs[k, 1]
+            half = dx * fx + dy * fy
+            c = fx * fx + fy * fy - discs[k, 2] * discs[k, 2]
+            disc = half * half - c
+            if disc < 0.0:
+                continue
+            t = 0.0 if c <= 0.0 else -half - math.sqrt(disc)
+            if 0.0 <= t < best and t <= reach:
+                best = t
+        out[b] = best
+    return out
+
+
+def sense(
+    world: Packed, discs: Vec, pose: Vec, laser: Laser, *, seed: int, step: int, time: float
+) -> Scan:
+    """The scan of ``laser`` at ``pose``: exact ranges plus the seeded noise of ``step``.
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> w = ShapeWorld((10.0, 4.0)).arrays
+    >>> s = sense(w, np.empty((0, 3)), np.array([2.0, 2.0, 0.0]),
+    ...           Laser(beams=3, fov=math.pi, noise=0.0), seed=0, step=0, time=0.0)
+    >>> s.ranges.tolist()  # to the right wall, ahead, to the left wall
+    [2.0, 8.0, 2.0]
+    """
+    angles = laser.angles()
+    ranges = cast_rays(
+        world,
+        np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        angles,
+        laser.range_max,
+    )
+    if laser.noise > 0:
+        rng = np.random.default_rng((seed, step))
+        hit = np.isfinite(ranges)
+        noisy = ranges[hit] + rng.normal(0.0, laser.noise, int(hit.sum()))
+        ranges[hit] = np.clip(noisy, 0.0, laser.range_max)
+    return Scan(
+        float(angles[0]),
+        float(angles[-1]),
+        laser.increment,
+        laser.range_min,
+        laser.range_max,
+        ranges,
+        float(time),
+    )

@@ -1,0 +1,128 @@
+"""What passes between the world and the robot, shaped like the ROS messages (SPEC §7).
+
+:class:`Twist` is a velocity or a command (``geometry_msgs/Twist`` in the robot's frame),
+:class:`Scan` a laser scan (``sensor_msgs/LaserScan``). Poses are ``(x, y, yaw)``: metres,
+and radians counter-clockwise from +x (REP 103).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_robot import ParameterError
+
+__all__ = ["Twist", "Scan", "Command", "PROBLEMS", "scan_points", "wrap_angle"]
+
+Vec = NDArray[np.float64]
+PROBLEMS = ("", "trapped", "blocked")
+"""What a controller may report with a command: nothing, a trap, no safe motion."""
+
+
+def wrap_angle(a: float) -> float:
+    """``a`` in ``(-pi, pi]``.
+
+    Examples
+    --------
+    >>> round(wrap_angle(3 * math.pi / 2), 6)
+    -1.570796
+    """
+    return math.pi - (math.pi - a) % (2.0 * math.pi)
+
+
+@dataclass(frozen=True)
+class Twist:
+    """A velocity in the robot's frame: forward ``linear_x`` and sideways ``linear_y``
+    (m/s; a unicycle has ``linear_y = 0``) and ``angular_z`` (rad/s, counter-clockwise).
+
+    Examples
+    --------
+    >>> Twist(0.5, 0.0, -0.2).as_array().tolist()
+    [0.5, 0.0, -0.2]
+    """
+
+    linear_x: float = 0.0
+    linear_y: float = 0.0
+    angular_z: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("linear_x", "linear_y", "angular_z"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"{name} must be a finite number, got {v!r}")
+            object.__setattr__(self, name, float(v))
+
+    def as_array(self) -> Vec:
+        """``[linear_x, linear_y, angular_z]``."""
+        return np.array([self.linear_x, self.linear_y, self.angular_z])
+
+
+@dataclass(frozen=True)
+class Command:
+    """What a controller answers: the twist to drive, and a problem it met (``""``,
+    ``"trapped"``: a local minimum; ``"blocked"``: no safe motion towards the plan), which
+    the loop may answer by replanning (Nav2's controller exceptions, as a value)."""
+
+    twist: Twist
+    problem: str = ""
+
+    def __post_init__(self) -> None:
+        if self.problem not in PROBLEMS:
+            raise ParameterError(f"problem must be one of {PROBLEMS}, got {self.problem!r}")
+
+
+@dataclass(frozen=True, eq=False)
+class Scan:
+    """One laser scan, as ``sensor_msgs/LaserScan``: beam ``i`` points at
+    ``angle_min + i * angle_increment`` in the robot's frame; ``ranges`` is ``(B,)``
+    metres, ``inf`` where nothing is hit within ``range_max``.
+
+    Examples
+    --------
+    >>> s = Scan(-0.5, 0.5, 0.5, 0.05, 10.0, np.array([1.0, np.inf, 2.0]))
+    >>> s.angles().tolist()
+    [-0.5, 0.0, 0.5]
+    """
+
+    angle_min: float
+    angle_max: float
+    angle_increment: float
+    range_min: float
+    range_max: float
+    ranges: Vec
+    time: float = 0.0
+
+    def __post_init__(self) -> None:
+        r = np.asarray(self.ranges, dtype=np.float64)
+        if r.ndim != 1 or len(r) < 1:
+            raise ParameterError(f"ranges must be a non-empty 1-D array, got shape {r.shape}")
+        expected = int(round((self.angle_max - self.angle_min) / self.angle_increment)) + 1
+        if len(r) != expected:
+            raise ParameterError(
+                f"ranges must hold {expected} beams for angles {self.angle_min} .. "
+                f"{self.angle_max} by {self.angle_increment}, got {len(r)}"
+            )
+        r.setflags(write=False)
+        object.__setattr__(self, "ranges", r)
+
+    def angles(self) -> Vec:
+        """The angle of every beam in the robot's frame, ``(B,)`` radians."""
+        return self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+
+
+def scan_points(scan: Scan, pose: Vec) -> Vec:
+    """World points ``(M, 2)`` of the beams that hit something, for a robot at ``pose``.
+
+    Examples
+    --------
+    >>> s = Scan(0.0, math.pi / 2, math.pi / 2, 0.05, 10.0, np.array([2.0, np.inf]))
+    >>> scan_points(s, np.array([1.0, 1.0, 0.0])).tolist()
+    [[3.0, 1.0]]
+    """
+    hit = np.isfinite(scan.ranges)
+    a = scan.angles()[hit] + pose[2]
+    r = scan.ranges[hit]
+    return np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1)

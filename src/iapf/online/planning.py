@@ -1,0 +1,177 @@
+"""Global planning on the robot's own map: A* or JPS on the map inflated by the radius.
+
+The map is inflated by ``radius + margin`` (exactly, :func:`iapf.gridworld.dilate`); where
+that closes every way, by the radius alone. The cells around the robot (within the
+inflation, unless occupied) and the goal's cell are opened, since the robot stands there
+validly. :func:`path_blocked` tells whether an occupied cell has come within the radius of
+the path ahead: the loop's trigger to replan.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_robot import OccupancyGrid, ParameterError, astar, dilate, jps
+
+__all__ = ["PlanningConfig", "plan_path", "path_blocked", "nearest_index", "PLANNERS"]
+
+Vec = NDArray[np.float64]
+PLANNERS = ("jps", "astar")
+
+
+@dataclass(frozen=True)
+class PlanningConfig:
+    """How the loop plans and replans.
+
+    Attributes
+    ----------
+    planner : {"jps", "astar"}
+    margin : float
+        Inflation beyond the robot radius, metres.
+    horizon : float
+        How far along the path the blocked test looks, metres.
+    confirm_steps : int
+        Consecutive control steps that must find the path blocked before a replan
+        (hysteresis: a noisy hit or a passing person does not trigger one).
+    cooldown : float
+        Seconds between two replans, whatever triggers them.
+    no_path_patience : float
+        Seconds the robot waits and retries while its map holds no path, before the run
+        ends with ``no_path``.
+    """
+
+    planner: str = "jps"
+    margin: float = 0.1
+    horizon: float = 4.0
+    confirm_steps: int = 3
+    cooldown: float = 1.0
+    no_path_patience: float = 5.0
+
+    def __post_init__(self) -> None:
+        if self.planner not in PLANNERS:
+            raise ParameterError(f"planner must be one of {PLANNERS}, got {self.planner!r}")
+        for name in ("margin", "horizon", "cooldown", "no_path_patience"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not v >= 0:
+                raise ParameterError(f"{name} must be a number >= 0, got {v!r}")
+            object.__setattr__(self, name, float(v))
+        if isinstance(self.confirm_steps, bool) or not isinstance(self.confirm_steps, int) or (
+            self.confirm_steps < 1
+        ):
+            raise ParameterError(f"confirm_steps must be an integer >= 1, got {self.confirm_steps!r}")
+
+
+def _open_around(occ: NDArray[np.bool_], raw: NDArray[np.bool_], grid: OccupancyGrid,
+                 xy: Vec, reach: float) -> tuple[int, int]:
+    """Open the cells within ``reach`` of ``xy`` that are not occupied themselves."""
+    rows, cols = occ.shape
+    r0, c0 = (int(v) for v in grid.xy_to_rc(xy))
+    r0, c0 = min(max(r0, 0), rows - 1), min(max(c0, 0), cols - 1)
+    k = int(math.ceil(reach / grid.resolution))
+    rs = slice(max(r0 - k, 0), min(r0 + k + 1, rows))
+    cs = slice(max(c0 - k, 0), min(c0 + k + 1, cols))
+    centres = grid.rc_to_xy(np.stack(np.mgrid[rs, cs], axis=-1))
+    near = np.hypot(centres[..., 0] - xy[0], centres[..., 1] - xy[1]) <= reach
+    occ[rs, cs] &= ~(near & ~raw[rs, cs])
+    occ[r0, c0] = False
+    return r0, c0
+
+
+def plan_path(
+    grid: OccupancyGrid, start: Vec, goal: Vec, radius: float, cfg: PlanningConfig
+) -> Vec | None:
+    """A path ``(K, 2)`` from ``start`` to ``goal`` on ``grid`` (the robot's occupied
+    cells) kept ``radius + margin`` clear where it can be; None when there is none.
+
+    Examples
+    --------
+    >>> occ = np.zeros((10, 10), bool); occ[2:10, 5] = True
+    >>> p = plan_path(OccupancyGrid(occ, 1.0), np.array([1.5, 1.5]), np.array([8.5, 1.5]),
+    ...               0.3, PlanningConfig())
+    >>> p[0].tolist(), p[-1].tolist(), bool(p[:, 1].max() >= 8.5)  # round the wall's top
+    ([1.5, 1.5], [8.5, 1.5], True)
+    """
+    raw = grid.occupied
+    search = jps if cfg.planner == "jps" else astar
+    for inflation in (radius + cfg.margin, radius):
+        occ = dilate(grid, inflation).occupied.copy()
+        s = _open_around(occ, raw, grid, start, inflation)
+        g = _open_around(occ, raw, grid, goal, 0.0)
+        route = search(occ, s, g)
+        if route:
+            path = grid.rc_to_xy(route.cells)
+            path[0], path[-1] = start, goal
+            return path
+        if inflation == radius:
+            break
+    return None
+
+
+@numba.njit(cache=True)
+def _blocked(
+    cells: NDArray[np.bool_], res: float, ox: float, oy: float, path: Vec, first: int,
+    radius: float, horizon: float,
+) -> int:
+    rows, cols = cells.shape
+    k = int(math.ceil(radius / res)) + 1
+    travelled = 0.0
+    for i in range(first, len(path) - 1):
+        ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
+        seg = math.hypot(bx - ax, by - ay)
+        n = max(1, int(math.ceil(seg / (0.5 * res))))
+        for m in range(n + 1):
+            px, py = ax + (bx - ax) * m / n, ay + (by - ay) * m / n
+            c0 = int(math.floor((px - ox) / res))
+            b0 = int(math.floor((py - oy) / res))
+            for b in range(max(b0 - k, 0), min(b0 + k + 1, rows)):
+                for c in range(max(c0 - k, 0), min(c0 + k + 1, cols)):
+                    if cells[rows - 1 - b, c]:
+                        qx = min(max(px, ox + c * res), ox + (c + 1) * res)
+                        qy = min(max(py, oy + b * res), oy + (b + 1) * res)
+                        if math.hypot(px - qx, py - qy) < radius:
+                            return i
+        travelled += seg
+        if travelled > horizon:
+            break
+    return -1
+
+
+def path_blocked(grid: OccupancyGrid, path: Vec, first: int, radius: float, horizon: float) -> bool:
+    """True when an occupied cell lies within ``radius`` of the path from vertex ``first``
+    on, over the next ``horizon`` metres.
+
+    Examples
+    --------
+    >>> occ = np.zeros((5, 5), bool); occ[2, 2] = True
+    >>> g = OccupancyGrid(occ, 1.0)
+    >>> path_blocked(g, np.array([[0.5, 2.5], [4.5, 2.5]]), 0, 0.3, 10.0)
+    True
+    >>> path_blocked(g, np.array([[0.5, 0.5], [4.5, 0.5]]), 0, 0.3, 10.0)
+    False
+    """
+    return (
+        _blocked(
+            grid.occupied, grid.resolution, grid.origin[0], grid.origin[1],
+            np.ascontiguousarray(path, dtype=np.float64), int(first), float(radius),
+            float(horizon),
+        )
+        >= 0
+    )
+
+
+def nearest_index(path: Vec, xy: Vec, first: int, window: int = 60) -> int:
+    """Index of the path vertex nearest ``xy`` among ``first .. first + window``
+    (progress along the path never goes back).
+
+    Examples
+    --------
+    >>> nearest_index(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]), np.array([1.2, 0.3]), 0)
+    1
+    """
+    seg = path[first : first + window + 1]
+    return first + int(np.argmin(np.hypot(seg[:, 0] - xy[0], seg[:, 1] - xy[1])))

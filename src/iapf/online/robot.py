@@ -1,0 +1,156 @@
+"""Robots: a disc footprint, velocity and acceleration limits, exact motion along arcs.
+
+Two kinds (SPEC §7): ``unicycle`` (differential drive; commands ``(v, omega)``) and
+``holonomic`` (the paper's point, moving in any direction; commands ``(vx, vy)`` in its
+frame, and ``omega`` if it wants to turn). A command is first clipped to the speed limits,
+then the velocity moves towards it by at most ``a_max * dt`` (``alpha_max * dt`` for
+``omega``); within a physics sub-step the velocity is constant, and the pose follows the
+exact arc that a constant velocity in the robot's frame draws.
+
+The defaults are a Jackal-class indoor robot (Clearpath Jackal: 0.51 x 0.43 m, top speed
+2.0 m/s): radius 0.3 m, v_max 1.0 m/s indoors, omega_max 2.0 rad/s, a_max 1.5 m/s^2,
+alpha_max 3.0 rad/s^2, no reversing.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_robot import ParameterError
+from .messages import Twist
+
+__all__ = ["RobotModel", "KINDS", "limit_velocity", "integrate", "HOLONOMIC"]
+
+Vec = NDArray[np.float64]
+KINDS = ("unicycle", "holonomic")
+V_MAX, V_MIN, OMEGA_MAX, A_MAX, ALPHA_MAX, HOLONOMIC = range(6)
+"""Columns of :meth:`RobotModel.limits`, the array the kernels take."""
+
+
+def _check(name: str, value: object, low: float, *, strict: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ParameterError(f"{name} must be a finite number, got {value!r}")
+    v = float(value)
+    if v < low or (strict and v == low):
+        raise ParameterError(f"{name} must be {'>' if strict else '>='} {low:g}, got {value}")
+    return v
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    """A disc robot with velocity and acceleration limits.
+
+    Attributes
+    ----------
+    kind : {"unicycle", "holonomic"}
+    radius : float
+        Footprint radius, metres.
+    v_max : float
+        Top linear speed, m/s (for a holonomic robot: of the speed vector).
+    v_min : float
+        Lowest forward speed of a unicycle, m/s (<= 0; 0: it never reverses).
+    omega_max : float
+        Top turn rate, rad/s.
+    a_max, alpha_max : float
+        Linear (m/s^2) and angular (rad/s^2) acceleration limits.
+
+    Examples
+    --------
+    >>> m = RobotModel()
+    >>> t = m.limit(Twist(0.0, 0.0, 0.0), Twist(5.0, 1.0, 9.0), 0.1)  # a_max, alpha_max * dt
+    >>> round(t.linear_x, 9), t.linear_y, round(t.angular_z, 9)
+    (0.15, 0.0, 0.3)
+    >>> RobotModel(v_max=-1.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: v_max must be > 0, got -1.0
+    """
+
+    kind: str = "unicycle"
+    radius: float = 0.3
+    v_max: float = 1.0
+    v_min: float = 0.0
+    omega_max: float = 2.0
+    a_max: float = 1.5
+    alpha_max: float = 3.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ParameterError(f"kind must be one of {KINDS}, got {self.kind!r}")
+        object.__setattr__(self, "radius", _check("radius", self.radius, 0.0, strict=False))
+        for name in ("v_max", "omega_max", "a_max", "alpha_max"):
+            object.__setattr__(self, name, _check(name, getattr(self, name), 0.0))
+        v_min = _check("v_min", self.v_min, -math.inf, strict=False)
+        if v_min > 0 or v_min < -self.v_max:
+            raise ParameterError(f"v_min must lie in [-v_max, 0] = [{-self.v_max}, 0], got {v_min}")
+        object.__setattr__(self, "v_min", v_min)
+
+    @property
+    def holonomic(self) -> bool:
+        """True for the holonomic point."""
+        return self.kind == "holonomic"
+
+    def limits(self) -> Vec:
+        """The limits as the kernels take them: ``[v_max, v_min, omega_max, a_max,
+        alpha_max, holonomic]``."""
+        return np.array(
+            [self.v_max, self.v_min, self.omega_max, self.a_max, self.alpha_max, self.holonomic],
+            dtype=np.float64,
+        )
+
+    def limit(self, velocity: Twist, command: Twist, dt: float) -> Twist:
+        """The velocity after ``dt`` seconds of driving ``command`` from ``velocity``."""
+        out = limit_velocity(self.limits(), velocity.as_array(), command.as_array(), float(dt))
+        return Twist(float(out[0]), float(out[1]), float(out[2]))
+
+
+@numba.njit(cache=True)
+def limit_velocity(lim: Vec, velocity: Vec, command: Vec, dt: float) -> Vec:
+    """``command`` clipped to the speed limits, reached from ``velocity`` within the
+    acceleration limits over ``dt`` (``(3,)`` arrays in the robot's frame)."""
+    out = np.empty(3)
+    w = min(max(command[2], -lim[OMEGA_MAX]), lim[OMEGA_MAX])
+    dw = min(max(w - velocity[2], -lim[ALPHA_MAX] * dt), lim[ALPHA_MAX] * dt)
+    out[2] = min(max(velocity[2] + dw, -lim[OMEGA_MAX]), lim[OMEGA_MAX])
+    if lim[HOLONOMIC] == 0.0:
+        vx = min(max(command[0], lim[V_MIN]), lim[V_MAX])
+        dv = min(max(vx - velocity[0], -lim[A_MAX] * dt), lim[A_MAX] * dt)
+        out[0] = min(max(velocity[0] + dv, lim[V_MIN]), lim[V_MAX])
+        out[1] = 0.0
+        return out
+    cx, cy = command[0], command[1]
+    speed = math.hypot(cx, cy)
+    if speed > lim[V_MAX]:
+        cx, cy = cx * lim[V_MAX] / speed, cy * lim[V_MAX] / speed
+    dx, dy = cx - velocity[0], cy - velocity[1]
+    dn = math.hypot(dx, dy)
+    reach = lim[A_MAX] * dt
+    if dn > reach:
+        dx, dy = dx * reach / dn, dy * reach / dn
+    out[0], out[1] = velocity[0] + dx, velocity[1] + dy
+    speed = math.hypot(out[0], out[1])
+    if speed > lim[V_MAX]:  # only by round-off
+        out[0], out[1] = out[0] * lim[V_MAX] / speed, out[1] * lim[V_MAX] / speed
+    return out
+
+
+@numba.njit(cache=True)
+def integrate(
+    x: float, y: float, yaw: float, vx: float, vy: float, w: float, dt: float
+) -> tuple[float, float, float]:
+    """The pose after ``dt`` seconds at the constant robot-frame velocity ``(vx, vy, w)``:
+    the exact arc (a straight line when ``w`` is 0)."""
+    th = yaw + w * dt
+    if abs(w * dt) < 1e-9:  # the arc's series to second order: exact in floating point
+        c, s = math.cos(yaw + 0.5 * w * dt), math.sin(yaw + 0.5 * w * dt)
+        nx, ny = x + (vx * c - vy * s) * dt, y + (vx * s + vy * c) * dt
+    else:
+        ds, dc = math.sin(th) - math.sin(yaw), math.cos(th) - math.cos(yaw)
+        nx = x + (vx * ds + vy * dc) / w
+        ny = y + (-vx * dc + vy * ds) / w
+    return nx, ny, math.pi - (math.pi - th) % (2.0 * math.pi)
