@@ -112,8 +112,15 @@ def _cell(x: float, y: float, res: float, ox: float, oy: float, rows: int) -> tu
 
 @numba.njit(cache=True)
 def _clear_ray(
-    cells: NDArray[np.int8], res: float, ox: float, oy: float, px: float, py: float,
-    dx: float, dy: float, length: float,
+    cells: NDArray[np.int8],
+    res: float,
+    ox: float,
+    oy: float,
+    px: float,
+    py: float,
+    dx: float,
+    dy: float,
+    length: float,
 ) -> None:
     """Free the cells the segment from (px, py) along (dx, dy) crosses before ``length``."""
     rows, cols = cells.shape
@@ -141,8 +148,17 @@ def _clear_ray(
 
 @numba.njit(cache=True)
 def _update(
-    cells: NDArray[np.int8], res: float, ox: float, oy: float, px: float, py: float,
-    yaw: float, angles: Vec, ranges: Vec, range_max: float, mark_range: float,
+    cells: NDArray[np.int8],
+    res: float,
+    ox: float,
+    oy: float,
+    px: float,
+    py: float,
+    yaw: float,
+    angles: Vec,
+    ranges: Vec,
+    range_max: float,
+    mark_range: float,
     clear_range: float,
 ) -> None:
     rows, cols = cells.shape
@@ -151,7 +167,14 @@ def _update(
         length = min(r - res, clear_range) if math.isfinite(r) else min(range_max, clear_range)
         if length > 0.0:
             _clear_ray(
-                cells, res, ox, oy, px, py, math.cos(yaw + angles[b]), math.sin(yaw + angles[b]),
+                cells,
+                res,
+                ox,
+                oy,
+                px,
+                py,
+                math.cos(yaw + angles[b]),
+                math.sin(yaw + angles[b]),
                 length,
             )
     for b in range(len(angles)):

@@ -136,7 +136,11 @@ def _ray_world(w: Packed, ox: float, oy: float, dx: float, dy: float, reach: flo
         j = cy * w.nbx + cx
         for i in range(w.bstart[j], w.bstart[j + 1]):
             p = w.bitems[i]
-            t = _ray_box(w, p, ox, oy, dx, dy) if p < nb else _ray_polygon(w, p - nb, ox, oy, dx, dy)
+            t = (
+                _ray_box(w, p, ox, oy, dx, dy)
+                if p < nb
+                else _ray_polygon(w, p - nb, ox, oy, dx, dy)
+            )
             best = min(best, t)
         leave = min(tx, ty)
         if best <= leave or leave > reach:

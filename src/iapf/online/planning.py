@@ -60,14 +60,19 @@ class PlanningConfig:
             if isinstance(v, bool) or not isinstance(v, int | float) or not v >= 0:
                 raise ParameterError(f"{name} must be a number >= 0, got {v!r}")
             object.__setattr__(self, name, float(v))
-        if isinstance(self.confirm_steps, bool) or not isinstance(self.confirm_steps, int) or (
-            self.confirm_steps < 1
+        if (
+            isinstance(self.confirm_steps, bool)
+            or not isinstance(self.confirm_steps, int)
+            or (self.confirm_steps < 1)
         ):
-            raise ParameterError(f"confirm_steps must be an integer >= 1, got {self.confirm_steps!r}")
+            raise ParameterError(
+                f"confirm_steps must be an integer >= 1, got {self.confirm_steps!r}"
+            )
 
 
-def _open_around(occ: NDArray[np.bool_], raw: NDArray[np.bool_], grid: OccupancyGrid,
-                 xy: Vec, reach: float) -> tuple[int, int]:
+def _open_around(
+    occ: NDArray[np.bool_], raw: NDArray[np.bool_], grid: OccupancyGrid, xy: Vec, reach: float
+) -> tuple[int, int]:
     """Open the cells within ``reach`` of ``xy`` that are not occupied themselves."""
     rows, cols = occ.shape
     r0, c0 = (int(v) for v in grid.xy_to_rc(xy))
@@ -114,8 +119,14 @@ def plan_path(
 
 @numba.njit(cache=True)
 def _blocked(
-    cells: NDArray[np.bool_], res: float, ox: float, oy: float, path: Vec, first: int,
-    radius: float, horizon: float,
+    cells: NDArray[np.bool_],
+    res: float,
+    ox: float,
+    oy: float,
+    path: Vec,
+    first: int,
+    radius: float,
+    horizon: float,
 ) -> int:
     rows, cols = cells.shape
     k = int(math.ceil(radius / res)) + 1
@@ -156,8 +167,13 @@ def path_blocked(grid: OccupancyGrid, path: Vec, first: int, radius: float, hori
     """
     return (
         _blocked(
-            grid.occupied, grid.resolution, grid.origin[0], grid.origin[1],
-            np.ascontiguousarray(path, dtype=np.float64), int(first), float(radius),
+            grid.occupied,
+            grid.resolution,
+            grid.origin[0],
+            grid.origin[1],
+            np.ascontiguousarray(path, dtype=np.float64),
+            int(first),
+            float(radius),
             float(horizon),
         )
         >= 0

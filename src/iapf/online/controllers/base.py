@@ -1,0 +1,161 @@
+"""The controller contract (Nav2's ``nav2_core::Controller``), goal and progress checkers.
+
+A controller turns (pose, velocity, scan, plan) into a command and nothing else: checking
+the goal and progress, replanning and the clock belong to the loop around it
+(:mod:`iapf.online.drive`). Every controller of :data:`CONTROLLERS` passes one contract
+test (``tests/test_online_controllers.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, fields, replace
+from typing import Any, Protocol, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core_robot import ParameterError
+from ..messages import Command, Scan, Twist
+from ..robot import RobotModel
+
+__all__ = [
+    "Controller",
+    "GoalChecker",
+    "ProgressChecker",
+    "configure",
+    "check_params",
+]
+
+Vec = NDArray[np.float64]
+P = TypeVar("P")
+
+
+class Controller(Protocol):
+    """What every controller offers (the shape of Nav2's controller plugins)."""
+
+    name: str
+
+    def set_plan(self, path: Vec) -> None:
+        """Take a new global path, ``(K, 2)`` metres, from the robot to the goal."""
+        ...
+
+    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+        """The command for the robot at ``pose`` ``(x, y, yaw)`` moving at ``velocity``."""
+        ...
+
+    def reset(self) -> None:
+        """Forget everything but the configuration (a new run)."""
+        ...
+
+
+Factory = Callable[[RobotModel, float, Mapping[str, Any]], Controller]
+"""``factory(robot, dt, overrides)``: a configured controller for a control period ``dt``."""
+
+
+def check_params(obj: object) -> None:
+    """Every float field of a frozen parameter dataclass must be finite and >= 0."""
+    for f in fields(obj):  # type: ignore[arg-type]
+        v = getattr(obj, f.name)
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ParameterError(f"{f.name} must be a number, got {v!r}")
+        if not math.isfinite(v) or v < 0:
+            raise ParameterError(f"{f.name} must be a finite number >= 0, got {v!r}")
+
+
+def configure(defaults: P, overrides: Mapping[str, Any], where: str) -> P:
+    """``defaults`` with ``overrides`` applied; an unknown name says which are known.
+
+    Examples
+    --------
+    >>> configure(GoalChecker(), {"xy_tolerance": 0.5}, "goal").xy_tolerance
+    0.5
+    >>> configure(GoalChecker(), {"speed": 0.5}, "goal")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: unknown goal parameter 'speed' (known: xy_tolerance)
+    """
+    from ...errors import did_you_mean
+
+    names = [f.name for f in fields(defaults)]  # type: ignore[arg-type]
+    for key in overrides:
+        if key not in names:
+            hint = did_you_mean(key, names) or f" (known: {', '.join(names)})"
+            raise ParameterError(f"unknown {where} parameter {key!r}{hint}")
+    values = {
+        k: float(v)
+        if isinstance(getattr(defaults, k), float)
+        and isinstance(v, int)
+        and not isinstance(v, bool)
+        else v
+        for k, v in overrides.items()
+    }
+    return replace(defaults, **values)  # type: ignore[type-var]
+
+
+@dataclass(frozen=True)
+class GoalChecker:
+    """Reached when the robot's centre is within ``xy_tolerance`` metres of the goal
+    (Nav2's SimpleGoalChecker default 0.25; the heading is not checked).
+
+    Examples
+    --------
+    >>> GoalChecker().is_reached(np.array([1.0, 1.2, 0.0]), (1.0, 1.0))
+    True
+    """
+
+    xy_tolerance: float = 0.25
+
+    def __post_init__(self) -> None:
+        check_params(self)
+        if self.xy_tolerance == 0:
+            raise ParameterError("xy_tolerance must be > 0, got 0")
+
+    def is_reached(self, pose: Vec, goal: tuple[float, float]) -> bool:
+        """True when ``pose`` is within the tolerance of ``goal``."""
+        return math.hypot(pose[0] - goal[0], pose[1] - goal[1]) <= self.xy_tolerance
+
+
+class ProgressChecker:
+    """Nav2's SimpleProgressChecker: the robot must move ``radius`` metres (0.5) from
+    where it last did within ``allowance`` seconds (10).
+
+    Examples
+    --------
+    >>> p = ProgressChecker()
+    >>> p.check(np.zeros(3), 0.0), p.check(np.zeros(3), 9.9), p.check(np.zeros(3), 10.1)
+    (True, True, False)
+    >>> p.check(np.array([0.6, 0.0, 0.0]), 10.2)
+    True
+    """
+
+    def __init__(self, radius: float = 0.5, allowance: float = 10.0) -> None:
+        if not (radius > 0 and allowance > 0):
+            raise ParameterError(
+                f"progress radius and allowance must be > 0, got {radius}, {allowance}"
+            )
+        self.radius, self.allowance = float(radius), float(allowance)
+        self.reset()
+
+    def reset(self) -> None:
+        """Start afresh at the next pose checked."""
+        self._baseline: tuple[float, float, float] | None = None
+
+    def check(self, pose: Vec, time: float) -> bool:
+        """False when the robot has not made progress in time (then the baseline restarts)."""
+        if (
+            self._baseline is None
+            or math.hypot(pose[0] - self._baseline[0], pose[1] - self._baseline[1]) > self.radius
+        ):
+            self._baseline = (float(pose[0]), float(pose[1]), float(time))
+            return True
+        if time - self._baseline[2] > self.allowance:
+            self._baseline = (float(pose[0]), float(pose[1]), float(time))
+            return False
+        return True
+
+
+def stop(problem: str = "") -> Command:
+    """A command to stand still."""
+    return Command(Twist(0.0, 0.0, 0.0), problem)

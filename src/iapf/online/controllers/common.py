@@ -1,0 +1,208 @@
+"""What the controllers share: following a path, obstacles from the scan, distances.
+
+All of it works on the robot's side only: the plan, the pose and the scan.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from ..messages import Scan
+
+__all__ = ["PathFollower", "scan_obstacles", "min_distance", "simplify", "space"]
+
+Vec = NDArray[np.float64]
+
+
+class PathFollower:
+    """The global path and how far along it the robot is (never going back)."""
+
+    def __init__(self) -> None:
+        self.path = np.empty((0, 2))
+        self.index = 0
+
+    def set_path(self, path: Vec) -> None:
+        self.path = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
+        self.index = 0
+
+    @property
+    def empty(self) -> bool:
+        return len(self.path) == 0
+
+    def advance(self, xy: Vec, window: float = 2.0) -> int:
+        """Move the index to the nearest vertex within ``window`` metres of path ahead."""
+        i, travelled = self.index, 0.0
+        best, best_d = i, math.inf
+        while i < len(self.path):
+            d = math.hypot(self.path[i, 0] - xy[0], self.path[i, 1] - xy[1])
+            if d < best_d:
+                best, best_d = i, d
+            if i + 1 < len(self.path):
+                travelled += math.hypot(*(self.path[i + 1] - self.path[i]))
+            if travelled > window:
+                break
+            i += 1
+        self.index = best
+        return best
+
+    def carrot(self, xy: Vec, lookahead: float) -> Vec:
+        """The first point of the path ahead at least ``lookahead`` from ``xy`` (the
+        segment crossing interpolated), or the path's end."""
+        p = self.path
+        for i in range(self.index, len(p) - 1):
+            if math.hypot(p[i + 1, 0] - xy[0], p[i + 1, 1] - xy[1]) >= lookahead:
+                a, b = p[i], p[i + 1]
+                # solve |a + t (b - a) - xy| = lookahead for the larger root in [0, 1]
+                d, f = b - a, a - xy
+                qa, qb, qc = d @ d, 2 * (f @ d), f @ f - lookahead * lookahead
+                disc = qb * qb - 4 * qa * qc
+                t = (-qb + math.sqrt(max(disc, 0.0))) / (2 * qa) if qa > 0 else 1.0
+                return a + min(max(t, 0.0), 1.0) * d
+        return p[-1].copy()
+
+    def remaining(self, xy: Vec) -> float:
+        """Length of the path ahead, from ``xy``."""
+        p = self.path[self.index :]
+        if len(p) == 0:
+            return 0.0
+        return float(math.hypot(*(p[0] - xy[:2])) + np.sum(np.hypot(*np.diff(p, axis=0).T)))
+
+
+@numba.njit(cache=True)
+def _point_segment(
+    px: float, py: float, ax: float, ay: float, bx: float, by: float
+) -> tuple[float, float, float]:
+    dx, dy = bx - ax, by - ay
+    l2 = dx * dx + dy * dy
+    t = 0.0 if l2 == 0.0 else min(max(((px - ax) * dx + (py - ay) * dy) / l2, 0.0), 1.0)
+    qx, qy = ax + t * dx, ay + t * dy
+    return math.hypot(px - qx, py - qy), qx, qy
+
+
+@numba.njit(cache=True)
+def _clusters(
+    x: float,
+    y: float,
+    yaw: float,
+    angles: Vec,
+    ranges: Vec,
+    gap: float,
+    reach: float,
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+) -> int:
+    k = 0
+    best, bx, by = np.inf, 0.0, 0.0
+    lx, ly = 0.0, 0.0
+    open_ = False
+    for b in range(len(ranges) + 1):
+        r = ranges[b] if b < len(ranges) else np.inf
+        if math.isfinite(r):
+            a = yaw + angles[b]
+            hx, hy = x + r * math.cos(a), y + r * math.sin(a)
+            if open_ and math.hypot(hx - lx, hy - ly) <= gap + 2.0 * r * abs(angles[1] - angles[0]):
+                d, cx, cy = _point_segment(x, y, lx, ly, hx, hy)
+            else:
+                if open_ and best <= reach and k < len(dist):
+                    dist[k], qx[k], qy[k] = best, bx, by
+                    k += 1
+                open_ = True
+                d, cx, cy = math.hypot(hx - x, hy - y), hx, hy
+                best = np.inf
+            if d < best:
+                best, bx, by = d, cx, cy
+            lx, ly = hx, hy
+        elif open_:
+            if best <= reach and k < len(dist):
+                dist[k], qx[k], qy[k] = best, bx, by
+                k += 1
+            open_ = False
+    return k
+
+
+def scan_obstacles(
+    scan: Scan, pose: Vec, gap: float, reach: float, most: int = 64
+) -> tuple[Vec, Vec, Vec]:
+    """The sensed obstacles within ``reach`` of the robot: runs of neighbouring beams whose
+    hits lie within ``gap`` (plus the beams' spread) of each other, each with its nearest
+    point on the polyline through its hits. Returns distances and nearest points
+    ``(dist (K,), qx (K,), qy (K,))``.
+
+    Examples
+    --------
+    >>> s = Scan(-0.1, 0.1, 0.1, 0.05, 10.0, np.array([1.0, 1.0, np.inf]))
+    >>> d, qx, qy = scan_obstacles(s, np.zeros(3), 0.3, 5.0)
+    >>> len(d), round(float(d[0]), 3)   # the two hits are one obstacle, nearest at its chord
+    (1, 0.999)
+    """
+    dist, qx, qy = np.empty(most), np.empty(most), np.empty(most)
+    k = _clusters(
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        scan.angles(),
+        np.ascontiguousarray(scan.ranges),
+        gap,
+        reach,
+        dist,
+        qx,
+        qy,
+    )
+    return dist[:k], qx[:k], qy[:k]
+
+
+@numba.njit(cache=True)
+def min_distance(points: Vec, x: float, y: float) -> float:
+    """Distance from (x, y) to the nearest of ``points`` ``(M, 2)`` (``inf`` if none)."""
+    best = np.inf
+    for i in range(len(points)):
+        best = min(best, (points[i, 0] - x) ** 2 + (points[i, 1] - y) ** 2)
+    return math.sqrt(best)
+
+
+def simplify(path: Vec, tolerance: float) -> Vec:
+    """Ramer-Douglas-Peucker: the fewest vertices whose polyline stays within
+    ``tolerance`` of ``path``.
+
+    Examples
+    --------
+    >>> simplify(np.array([[0.0, 0.0], [1.0, 0.05], [2.0, 0.0], [2.0, 2.0]]), 0.1).tolist()
+    [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]
+    """
+    keep = np.zeros(len(path), dtype=bool)
+    keep[[0, -1]] = True
+    stack = [(0, len(path) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a, b = path[i], path[j]
+        d = b - a
+        n = math.hypot(*d)
+        seg = path[i + 1 : j] - a
+        off = np.abs(seg[:, 0] * d[1] - seg[:, 1] * d[0]) / n if n > 0 else np.hypot(*seg.T)
+        m = int(np.argmax(off))
+        if off[m] > tolerance:
+            keep[i + 1 + m] = True
+            stack += [(i, i + 1 + m), (i + 1 + m, j)]
+    return path[keep]
+
+
+def space(points: Vec, spacing: float) -> Vec:
+    """Insert evenly spaced points so that no two neighbours are over ``spacing`` apart.
+
+    Examples
+    --------
+    >>> space(np.array([[0.0, 0.0], [3.0, 0.0]]), 2.0).tolist()
+    [[0.0, 0.0], [1.5, 0.0], [3.0, 0.0]]
+    """
+    out = [points[0]]
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        pieces = max(1, math.ceil(math.hypot(*(b - a)) / spacing - 1e-9))
+        out += [a + (b - a) * (k / pieces) for k in range(1, pieces + 1)]
+    return np.array(out)

@@ -1,0 +1,235 @@
+"""``iapf``: the paper's improved potential field as a real-time controller.
+
+Targets are the turning points of the global path (simplified within
+``simplify_tolerance``, then spaced at most ``target_spacing`` apart: the paper's
+corridor sub-targets), switched within ``switch_radius`` or once the robot is nearer the
+next one than the current one is. The obstacles are the sensed ones: runs of neighbouring
+laser hits (:func:`~iapf.online.controllers.common.scan_obstacles`), each with its exact
+nearest point. The force is the core's compiled law (:func:`iapf.fields.resultant`): eq.
+2 and 3 with ``rho_g`` measured to the current target, tangential redirection with the
+side kept per obstacle while the obstacle is matched from scan to scan (its nearest point
+moved no further than the robot did, plus ``match_slack``). Trap detection as the paper's
+§2.3: every ``trap_interval`` seconds, a robot less than ``trap_radius`` from where it was
+reports ``trapped`` (the loop replans). The force's direction becomes the command: a
+holonomic robot moves along it; a unicycle turns towards it (``heading_gain``) and drives
+at ``v_max cos^2`` of its heading error, slowed near the goal (stopping within
+``decel * a_max``) and near obstacles ahead (down to ``min_speed_scale`` at contact,
+from ``slow_distance``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core_robot import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, ParameterError, resultant
+from ..messages import Command, Scan, Twist, wrap_angle
+from ..robot import RobotModel
+from .base import check_params, configure, stop
+from .common import PathFollower, scan_obstacles, simplify, space
+
+__all__ = ["FieldParams", "FieldController", "make_iapf"]
+
+Vec = NDArray[np.float64]
+SLOTS = 64  # obstacles the side memory can follow at once
+
+
+@dataclass(frozen=True)
+class FieldParams:
+    """Parameters of the field controllers (``iapf`` and ``apf``); paper values for
+    ``xi``, ``eta`` and ``n``, the rest ours (README, "Online navigation")."""
+
+    xi: float = 25.0
+    eta: float = 8.0
+    rho0: float = 1.0
+    n: float = 2.0
+    target_spacing: float = 2.0
+    simplify_tolerance: float = 0.1
+    switch_radius: float = 0.6
+    heading_gain: float = 3.0
+    slow_distance: float = 0.5
+    min_speed_scale: float = 0.3
+    decel: float = 0.8
+    trap_interval: float = 3.0
+    trap_radius: float = 0.3
+    cluster_gap: float = 0.3
+    match_slack: float = 0.15
+
+    def __post_init__(self) -> None:
+        check_params(self)
+        for name in ("xi", "rho0", "target_spacing", "switch_radius", "decel", "trap_interval"):
+            if getattr(self, name) <= 0:
+                raise ParameterError(f"{name} must be > 0, got {getattr(self, name)}")
+
+
+class FieldController:
+    """A potential-field controller; ``improved`` selects eq. 1-3 (IAPF) or Khatib (APF)."""
+
+    def __init__(self, robot: RobotModel, dt: float, params: FieldParams, improved: bool) -> None:
+        self.name = "iapf" if improved else "apf"
+        self.robot, self.dt, self.params, self.improved = robot, float(dt), params, improved
+        self.follower = PathFollower()
+        self.reset()
+
+    def reset(self) -> None:
+        self.follower.set_path(np.empty((0, 2)))
+        self.targets = np.empty((0, 2))
+        self.target_index = 0
+        self.sides = np.zeros((SLOTS, SIDE_COLUMNS))
+        self.memory = np.zeros(SLOTS + 1, dtype=np.int64)
+        self.history: list[tuple[float, float]] = []
+        self.last_force = np.zeros(2)
+
+    def set_plan(self, path: Vec) -> None:
+        path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+        self.follower.set_path(path)
+        if len(path) < 2:
+            self.targets = path.copy()
+        else:
+            pts = space(simplify(path, self.params.simplify_tolerance), self.params.target_spacing)
+            self.targets = pts[1:]
+        self.target_index = 0
+        self._forget_sides()
+        self.history.clear()
+
+    @property
+    def target(self) -> Vec | None:
+        """The current target point, if there is a plan."""
+        return self.targets[self.target_index] if len(self.targets) else None
+
+    def _forget_sides(self) -> None:
+        self.sides[:, SIDE] = 0.0
+        self.memory[0] = 0
+
+    def _switch(self, xy: Vec) -> None:
+        p = self.params
+        while self.target_index < len(self.targets) - 1:
+            t, nxt = self.targets[self.target_index], self.targets[self.target_index + 1]
+            near = math.hypot(*(xy - t)) <= p.switch_radius
+            passed = (
+                math.hypot(*(xy - nxt)) < math.hypot(*(t - nxt)) and math.hypot(*(xy - t)) < 2.0
+            )
+            if not (near or passed):
+                return
+            self.target_index += 1
+            self._forget_sides()
+
+    def _match(self, qx: Vec, qy: Vec, x: float, y: float) -> NDArray[np.int64]:
+        """Side-memory slots of the sensed obstacles: the remembered one whose nearest
+        point moved no further than the robot did (plus slack), else a free slot."""
+        kept = [int(i) for i in self.memory[1 : 1 + self.memory[0]]]
+        used: set[int] = set()
+        ids = np.empty(len(qx), dtype=np.int64)
+        for j in range(len(qx)):
+            best, best_d = -1, math.inf
+            for i in kept:
+                if i in used:
+                    continue
+                jump = math.hypot(qx[j] - self.sides[i, NEAR_X], qy[j] - self.sides[i, NEAR_Y])
+                moved = math.hypot(x - self.sides[i, AT_X], y - self.sides[i, AT_Y])
+                if jump <= moved + self.params.match_slack and jump < best_d:
+                    best, best_d = i, jump
+            if best >= 0:  # the same obstacle: let the kernel keep its side
+                self.sides[best, NEAR_X], self.sides[best, NEAR_Y] = qx[j], qy[j]
+                self.sides[best, AT_X], self.sides[best, AT_Y] = x, y
+            else:
+                best = next(i for i in range(SLOTS) if i not in used and i not in kept)
+                self.sides[best, SIDE] = 0.0
+            used.add(best)
+            ids[j] = best
+        return ids
+
+    def _trapped(self, xy: Vec, goal: Vec) -> bool:
+        self.history.append((float(xy[0]), float(xy[1])))
+        steps = max(1, round(self.params.trap_interval / self.dt))
+        if len(self.history) <= steps:
+            return False
+        old = self.history[-1 - steps]
+        self.history = self.history[-1 - steps :]
+        near_goal = math.hypot(*(xy - goal)) <= self.params.switch_radius
+        if math.hypot(xy[0] - old[0], xy[1] - old[1]) < self.params.trap_radius and not near_goal:
+            self.history.clear()
+            return True
+        return False
+
+    def force(self, pose: Vec, scan: Scan) -> tuple[Vec, Vec]:
+        """The resultant force at ``pose`` and the sensed distances (from the centre)."""
+        p, r = self.params, self.robot.radius
+        x, y = float(pose[0]), float(pose[1])
+        tx, ty = (float(v) for v in self.targets[self.target_index])
+        dist, qx, qy = scan_obstacles(scan, pose, p.cluster_gap, p.rho0 + r, SLOTS)
+        ids = self._match(qx, qy, x, y)
+        fx, fy = resultant(
+            x,
+            y,
+            tx,
+            ty,
+            tx,
+            ty,
+            self.improved,
+            p.xi,
+            p.eta,
+            p.rho0,
+            p.n,
+            r,
+            ids,
+            dist,
+            qx,
+            qy,
+            len(dist),
+            self.sides,
+            self.memory,
+            True,
+        )
+        bearing = np.arctan2(qy - y, qx - x) - pose[2]
+        ahead = np.abs((bearing + math.pi) % (2 * math.pi) - math.pi) < 0.6 * math.pi
+        return np.array([fx, fy]), dist[ahead] - r
+
+    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+        if len(self.targets) == 0:
+            return stop()
+        pose = np.asarray(pose, dtype=np.float64)
+        xy = pose[:2]
+        self._switch(xy)
+        f, gaps = self.force(pose, scan)
+        self.last_force = f
+        problem = "trapped" if self._trapped(xy, self.targets[-1]) else ""
+        norm = math.hypot(*f)
+        if norm == 0.0 or not math.isfinite(norm):
+            return stop(problem or "trapped")
+        return Command(self._twist(pose, f / norm, gaps), problem)
+
+    def _twist(self, pose: Vec, direction: Vec, gaps: Vec) -> Twist:
+        p, m = self.params, self.robot
+        self.follower.advance(pose[:2])
+        to_goal = max(self.follower.remaining(pose[:2]), math.hypot(*(self.targets[-1] - pose[:2])))
+        speed = min(m.v_max, math.sqrt(2.0 * p.decel * m.a_max * to_goal))
+        if len(gaps):
+            closest = max(float(gaps.min()), 0.0)
+            speed *= min(
+                1.0, p.min_speed_scale + (1 - p.min_speed_scale) * closest / p.slow_distance
+            )
+        if m.holonomic:
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            vx, vy = speed * direction
+            return Twist(c * vx + s * vy, -s * vx + c * vy, 0.0)
+        err = wrap_angle(math.atan2(direction[1], direction[0]) - pose[2])
+        omega = min(max(p.heading_gain * err, -m.omega_max), m.omega_max)
+        return Twist(speed * max(math.cos(err), 0.0) ** 2, 0.0, omega)
+
+
+def make_iapf(robot: RobotModel, dt: float, overrides: Mapping[str, Any]) -> FieldController:
+    """The ``iapf`` controller (improved field, eq. 1-3, tangential redirection).
+
+    Examples
+    --------
+    >>> c = make_iapf(RobotModel(), 0.05, {"eta": 4.0})
+    >>> c.name, c.params.eta
+    ('iapf', 4.0)
+    """
+    return FieldController(robot, dt, configure(FieldParams(), overrides, "iapf"), True)

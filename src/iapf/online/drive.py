@@ -1,0 +1,258 @@
+"""``drive``: a robot driven closed loop through an online scenario.
+
+Each control step: the truth senses (:func:`~iapf.online.sim.sense`), the robot's side
+decides (:class:`~iapf.online.navigator.Navigator`, timed), the truth moves
+(:func:`~iapf.online.sim.step`). The run ends when the goal is reached, the robot touches
+something (static or moving), the time limit passes, the robot is stuck or has no path.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Mapping
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .belief import BeliefMap
+from .controllers import GoalChecker, ProgressChecker, make_controller
+from .core_world import GridWorld, ParameterError, Scenario, ScenarioError, World
+from .laser import Laser
+from .messages import Twist
+from .navigator import Navigator
+from .pedestrians import Crowd, random_pedestrians
+from .planning import PlanningConfig
+from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, measure
+from .robot import RobotModel
+from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
+from .sim import Truth, initial_state, sense, step
+
+__all__ = ["drive", "resolve_scenario", "BELIEF_RESOLUTION"]
+
+Vec = NDArray[np.float64]
+BELIEF_RESOLUTION = 0.1
+"""Cell side of the robot's map over a shape world, metres (a grid world's own otherwise)."""
+
+
+def resolve_scenario(scenario: OnlineScenario | Scenario | str | Path) -> OnlineScenario:
+    """An online scenario from itself, a built-in online name, an offline scenario or
+    name, or a TOML file (``[[pedestrians]]``, ``[online]``, ``[laser]``)."""
+    if isinstance(scenario, OnlineScenario):
+        return scenario
+    if isinstance(scenario, Scenario):
+        return OnlineScenario.from_scenario(scenario)
+    if str(scenario) in online_names():
+        return online_builtin(str(scenario))
+    from .scenario_toml import read_online_scenario
+
+    return read_online_scenario(scenario)
+
+
+def _prior(world: World, res: float) -> Any:
+    if isinstance(world, GridWorld):
+        return world.grid
+    return world.occupancy(res, 0.0)
+
+
+def _belief(sc: OnlineScenario, known: str) -> BeliefMap:
+    res = sc.truth.grid.resolution if isinstance(sc.truth, GridWorld) else BELIEF_RESOLUTION
+    grid = _prior(sc.known_map, res)
+    return BeliefMap(grid.shape, grid.resolution, grid.origin, grid if known == "map" else None)
+
+
+def _people(sc: OnlineScenario, pedestrians: int | None, seed: int) -> Crowd:
+    extra = sc.random_people if pedestrians is None else pedestrians
+    people = list(sc.people if pedestrians is None else ())
+    if extra:
+        away = [sc.start[:2], sc.goal]
+        people += random_pedestrians(sc.truth.arrays, sc.truth.bounds, int(extra), seed, away)
+    return Crowd(tuple(people))
+
+
+class _Recorder:
+    """Rows of the trajectory as the run goes."""
+
+    def __init__(self, record: bool, map_every: int) -> None:
+        self.rows: dict[str, list[Any]] = {
+            k: []
+            for k in (
+                "time",
+                "pose",
+                "velocity",
+                "command",
+                "step_ms",
+                "target",
+                "people",
+                "people_velocity",
+                "clearance_static",
+                "clearance_moving",
+                "scans",
+                "maps",
+            )
+        }
+        self.record, self.map_every = record, map_every
+
+    def add(
+        self,
+        state: Any,
+        cmd: Twist,
+        ms: float,
+        target: Vec | None,
+        after: Any,
+        scan: Any,
+        belief: BeliefMap,
+    ) -> None:
+        r = self.rows
+        r["time"].append(state.time)
+        r["pose"].append(state.pose)
+        r["velocity"].append(state.velocity)
+        r["command"].append(cmd.as_array())
+        r["step_ms"].append(ms)
+        r["target"].append(target if target is not None else np.full(2, np.nan))
+        r["people"].append(state.people_pos)
+        r["people_velocity"].append(state.people_vel)
+        r["clearance_static"].append(after.clearance_static)
+        r["clearance_moving"].append(after.clearance_moving)
+        if self.record:
+            r["scans"].append(scan.ranges)
+            if (len(r["time"]) - 1) % self.map_every == 0:
+                r["maps"].append(belief.snapshot())
+
+    def trajectory(self, crowd: Crowd, angles: Vec) -> DriveTrajectory:
+        r = self.rows
+        n, p = len(r["time"]), len(crowd)
+
+        def arr(key: str, shape: tuple[int, ...]) -> Vec:
+            return np.array(r[key], dtype=np.float64).reshape(shape)
+
+        return DriveTrajectory(
+            arr("time", (n,)),
+            arr("pose", (n, 3)),
+            arr("velocity", (n, 3)),
+            arr("command", (n, 3)),
+            arr("step_ms", (n,)),
+            arr("target", (n, 2)),
+            arr("people", (n, p, 2)),
+            arr("people_velocity", (n, p, 2)),
+            crowd.radius.copy(),
+            arr("clearance_static", (n,)),
+            arr("clearance_moving", (n,)),
+            np.array(r["scans"]) if self.record else None,
+            angles if self.record else None,
+            np.array(r["maps"], dtype=np.int8) if self.record else None,
+            self.map_every if self.record else 0,
+        )
+
+
+def drive(
+    scenario: OnlineScenario | Scenario | str | Path,
+    controller: str = "iapf",
+    *,
+    known: str | None = None,
+    pedestrians: int | None = None,
+    seed: int = 0,
+    robot: RobotModel | None = None,
+    laser: Laser | None = None,
+    params: Mapping[str, Any] | None = None,
+    planning: PlanningConfig | None = None,
+    goal_tolerance: float = 0.25,
+    time_limit: float | None = None,
+    rate: float = 20.0,
+    record: bool = False,
+    map_every: int = 10,
+) -> DriveResult:
+    """Drive a simulated robot through ``scenario`` with ``controller``.
+
+    Parameters
+    ----------
+    scenario : OnlineScenario, Scenario, str or Path
+        An online scenario, a built-in one's name (``indoor-box``, ``indoor-door``,
+        ``corridor-people``, ``lab-crowd``), an offline scenario (or its name), or a TOML
+        file.
+    controller : {"iapf", "apf", "dwa", "rpp"}
+    known : {"map", "none"}, optional
+        What the robot knows at the start (default: the scenario's).
+    pedestrians : int, optional
+        Replace the scenario's people with this many seeded random social pedestrians.
+    seed : int
+        Seeds the laser noise and random pedestrians: a run replays bit for bit.
+    robot, laser : optional
+        Replace the scenario's robot model or laser.
+    params : mapping, optional
+        Overrides of the controller's parameters (unknown names are errors).
+    planning : PlanningConfig, optional
+    goal_tolerance : float
+        The goal checker's xy tolerance, metres.
+    time_limit : float, optional
+        Seconds (default: the scenario's).
+    rate : float
+        Control rate, Hz.
+    record : bool
+        Keep every scan and the robot's map every ``map_every`` steps (for figures, bags).
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> sc = OnlineScenario("room", ShapeWorld((6.0, 4.0)), ShapeWorld((6.0, 4.0)),
+    ...                     (1.0, 2.0, 0.0), (5.0, 2.0))
+    >>> res = drive(sc, "iapf")
+    >>> bool(res), res.status.value, res.measures.time_s < 8.0
+    (True, 'reached', True)
+    """
+    sc = resolve_scenario(scenario)
+    known = sc.known if known is None else known
+    if known not in KNOWN:
+        raise ParameterError(f"known must be one of {KNOWN}, got {known!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ParameterError(f"seed must be an integer, got {seed!r}")
+    model = robot or sc.robot
+    crowd = _people(sc, pedestrians, seed)
+    truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
+    limit = sc.time_limit if time_limit is None else float(time_limit)
+    if not (limit > 0 and math.isfinite(limit)):
+        raise ParameterError(f"time_limit must be > 0 seconds, got {time_limit}")
+    ctrl = make_controller(controller, model, truth.dt, params)
+    nav = Navigator(
+        _belief(sc, known),
+        ctrl,
+        sc.goal,
+        model.radius,
+        planning or PlanningConfig(),
+        GoalChecker(goal_tolerance),
+        ProgressChecker(),
+    )
+    state = initial_state(truth, sc.start)
+    rec = _Recorder(record, max(1, int(map_every)))
+    status, hit = DriveStatus.TIMEOUT, ""
+    for _ in range(int(math.ceil(limit * rate))):
+        scan = sense(truth, state)
+        t0 = _time.perf_counter()
+        cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time)
+        ms = (_time.perf_counter() - t0) * 1e3
+        if end:
+            status = DriveStatus(end)
+            break
+        after = step(truth, state, cmd.twist)
+        rec.add(state, cmd.twist, ms, getattr(ctrl, "target", None), after, scan, nav.belief)
+        state = after
+        if state.contact:
+            status, hit = DriveStatus.COLLIDED, state.contact
+            break
+    events = nav.events + [DriveEvent(state.time, status.value, "", 0.0, hit)]
+    rec.add(state, Twist(), 0.0, None, state, sense(truth, state), nav.belief)
+    tr = rec.trajectory(crowd, truth.laser.angles())
+    return DriveResult(
+        status,
+        hit,
+        sc.name,
+        ctrl.name,
+        sc.goal,
+        tr,
+        tuple(events),
+        tuple(nav.plans),
+        measure(tr, state.time, nav.replans, nav.plan_ms),
+    )

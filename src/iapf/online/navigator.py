@@ -1,0 +1,136 @@
+"""The robot's side of the loop: its map, its plan, its controller and their checks.
+
+Each control step (:meth:`Navigator.tick`) updates the robot's map from the scan, checks
+the goal, decides whether to replan (the path ahead blocked for ``confirm_steps`` steps in
+a row, a trap or a blocked report from the controller, or no progress; never within
+``cooldown`` seconds of the last plan), and asks the controller for a command. Like a
+Nav2 navigator it owns the goal and progress checkers; unlike the simulator it never sees
+the truth: only poses, velocities and scans come in.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .belief import BeliefMap
+from .controllers import Controller, GoalChecker, ProgressChecker
+from .controllers.base import stop
+from .controllers.common import PathFollower
+from .messages import Command, Scan, Twist
+from .planning import PlanningConfig, path_blocked, plan_path
+from .result import DriveEvent
+
+__all__ = ["Navigator", "MAX_PROGRESS_FAILURES"]
+
+Vec = NDArray[np.float64]
+MAX_PROGRESS_FAILURES = 3
+"""Progress failures in a row (each answered by a replan) before the robot is stuck."""
+
+
+class Navigator:
+    """Plan, follow, replan: the robot's state between control steps."""
+
+    def __init__(
+        self,
+        belief: BeliefMap,
+        controller: Controller,
+        goal: tuple[float, float],
+        radius: float,
+        planning: PlanningConfig,
+        goal_checker: GoalChecker,
+        progress: ProgressChecker,
+    ) -> None:
+        self.belief, self.controller, self.goal = belief, controller, goal
+        self.radius, self.cfg, self.goal_checker, self.progress = (
+            radius,
+            planning,
+            goal_checker,
+            progress,
+        )
+        self.follower = PathFollower()
+        self.plan: Vec | None = None
+        self.plans: list[tuple[float, Vec]] = []
+        self.events: list[DriveEvent] = []
+        self.replans = 0
+        self.plan_ms = 0.0
+        self.last_plan_time = -math.inf
+        self.no_path_since: float | None = None
+        self.blocked_steps = 0
+        self.progress_failures = 0
+        self.problem = ""
+
+    def _plan(self, pose: Vec, now: float, reason: str) -> None:
+        t0 = _time.perf_counter()
+        path = plan_path(
+            self.belief.occupancy(),
+            np.asarray(pose[:2], dtype=np.float64),
+            np.array(self.goal),
+            self.radius,
+            self.cfg,
+        )
+        ms = (_time.perf_counter() - t0) * 1e3
+        self.last_plan_time, self.plan_ms = now, self.plan_ms + ms
+        kind = "plan" if not self.plans and reason == "start" else "replan"
+        if kind == "replan":
+            self.replans += 1
+        if path is None:
+            self.events.append(DriveEvent(now, kind, reason, ms, "no path on the robot's map"))
+            self.plan = None
+            self.no_path_since = now if self.no_path_since is None else self.no_path_since
+            return
+        length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+        self.events.append(DriveEvent(now, kind, reason, ms, f"{length:.2f} m"))
+        self.plan, self.no_path_since = path, None
+        self.plans.append((now, path))
+        self.follower.set_path(path)
+        self.controller.set_plan(path)
+        self.blocked_steps = 0
+        self.problem = ""
+
+    def _trigger(self, pose: Vec, now: float) -> str:
+        """Why the plan should change now ("" if it should not)."""
+        if self.plan is None:
+            return "no_path"
+        self.follower.advance(pose[:2])
+        occ = self.belief.occupancy()
+        blocked = path_blocked(occ, self.plan, self.follower.index, self.radius, self.cfg.horizon)
+        self.blocked_steps = self.blocked_steps + 1 if blocked else 0
+        reason = "blocked" if self.blocked_steps >= self.cfg.confirm_steps else ""
+        if self.problem:
+            reason = self.problem
+        if not self.progress.check(pose, now):
+            self.progress_failures += 1
+            self.events.append(
+                DriveEvent(now, "progress_failure", "", 0.0, f"{self.progress_failures}")
+            )
+            reason = "no_progress"
+        elif math.hypot(*(pose[:2] - self.progress_anchor)) > self.progress.radius:
+            self.progress_failures, self.progress_anchor = 0, pose[:2].copy()
+        return reason
+
+    def tick(self, pose: Vec, velocity: Twist, scan: Scan, now: float) -> tuple[Command, str]:
+        """The command for this control step and, when the run ends here, why:
+        ``reached``, ``stuck`` or ``no_path`` (else "")."""
+        pose = np.asarray(pose, dtype=np.float64)
+        self.belief.update(pose, scan)
+        if self.goal_checker.is_reached(pose, self.goal):
+            return stop(), "reached"
+        if not self.plans and self.plan is None and self.no_path_since is None:
+            self.progress_anchor = pose[:2].copy()
+            self._plan(pose, now, "start")
+        else:
+            reason = self._trigger(pose, now)
+            if self.progress_failures >= MAX_PROGRESS_FAILURES:
+                return stop(), "stuck"
+            if reason and now - self.last_plan_time >= self.cfg.cooldown:
+                self._plan(pose, now, reason)
+        if self.plan is None:
+            waited = now - (self.no_path_since if self.no_path_since is not None else now)
+            return stop(), "no_path" if waited >= self.cfg.no_path_patience else ""
+        cmd = self.controller.compute_velocity_commands(pose, velocity, scan)
+        self.problem = cmd.problem
+        return cmd, ""

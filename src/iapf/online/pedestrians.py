@@ -1,0 +1,364 @@
+"""Moving obstacles: discs that bounce, walk waypoint loops, or walk as people.
+
+Three kinds:
+
+- ``bounce``: constant velocity, reflected off walls (the velocity's normal part flips
+  at the wall's nearest point); it ignores everyone.
+- ``loop``: constant speed along a closed loop of waypoints; it ignores everyone.
+- ``social``: the social force model of D. Helbing and P. Molnar, "Social force model
+  for pedestrian dynamics", Phys. Rev. E 51(5), 4282-4286 (1995): a driving term towards
+  the next waypoint, ``(v0 e - v) / tau``; the repulsion of every other person and of
+  the robot from the elliptical potential ``V0 exp(-b / sigma)`` whose semi-minor axis
+  ``b`` accounts for the other's step ``|v_b| dt``; the repulsion of walls,
+  ``U0 exp(-d / R)``; forces from behind (outside ``2 phi``) weighted by ``c``; speed
+  capped at 1.3 v0. Parameters as published: tau 0.5 s, V0 2.1 m^2/s^2, sigma 0.3 m,
+  dt 2 s, U0 10 m^2/s^2, R 0.2 m, phi 100 deg, c 0.5. The 1995 model's pedestrians are
+  points; ours have bodies, so distances are measured between the bodies (the centres'
+  distance less both radii; to a wall, less the person's radius), as Helbing, Farkas and
+  Vicsek (Nature 407, 2000) do: measured between centres, the repulsion balances a
+  person's drive 0.3 m from a standing robot's centre, well inside its body.
+
+Why not a package: ``pysocialforce`` (last release 2020) implements the later extended
+model on its own world type; ``pyrvo`` (ORCA) is an alpha that pulls in a whole
+simulator; neither takes our packed worlds or grid maps, nor the robot as an agent.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_world import (
+    Packed,
+    ParameterError,
+    packed_clearance,
+    packed_near,
+    packed_segment_clearance,
+)
+
+__all__ = ["Pedestrian", "Crowd", "step_people", "random_pedestrians", "PEDESTRIAN_KINDS", "SOCIAL"]
+
+Vec = NDArray[np.float64]
+PEDESTRIAN_KINDS = ("bounce", "loop", "social")
+SOCIAL = np.array(
+    [0.5, 2.1, 0.3, 2.0, 10.0, 0.2, math.cos(math.radians(100.0)), 0.5, 1.3, 2.0, 0.5]
+)
+"""Helbing-Molnar parameters: tau, V0, sigma, dt, U0, R, cos(phi), c, speed cap factor,
+wall reach (m), waypoint switching radius (m)."""
+
+
+def _xy(name: str, value: object) -> tuple[float, float]:
+    try:
+        a = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        a = np.empty(0)
+    if a.shape != (2,) or not np.all(np.isfinite(a)):
+        raise ParameterError(f"{name} must be two finite numbers [x, y], got {value!r}")
+    return float(a[0]), float(a[1])
+
+
+@dataclass(frozen=True)
+class Pedestrian:
+    """One moving disc.
+
+    Attributes
+    ----------
+    kind : {"bounce", "loop", "social"}
+    start : (x, y)
+    velocity : (vx, vy)
+        ``bounce`` only, m/s.
+    waypoints : sequence of (x, y)
+        ``loop`` and ``social``: visited in turn, then from the first again.
+    speed : float
+        ``loop``: the speed; ``social``: the desired speed v0, m/s.
+    radius : float
+
+    Examples
+    --------
+    >>> Pedestrian("loop", (1.0, 1.0), waypoints=((4.0, 1.0), (1.0, 1.0))).speed
+    1.2
+    >>> Pedestrian("run", (1.0, 1.0))
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: pedestrian kind must be one of ('bounce', 'loop', 'social'), got 'run'
+    """
+
+    kind: str
+    start: tuple[float, float]
+    velocity: tuple[float, float] = (0.0, 0.0)
+    waypoints: tuple[tuple[float, float], ...] = ()
+    speed: float = 1.2
+    radius: float = 0.25
+
+    def __post_init__(self) -> None:
+        if self.kind not in PEDESTRIAN_KINDS:
+            raise ParameterError(
+                f"pedestrian kind must be one of {PEDESTRIAN_KINDS}, got {self.kind!r}"
+            )
+        object.__setattr__(self, "start", _xy("pedestrian start", self.start))
+        object.__setattr__(self, "velocity", _xy("pedestrian velocity", self.velocity))
+        if isinstance(self.waypoints, str) or not isinstance(self.waypoints, Sequence):
+            raise ParameterError(f"waypoints must be a list of [x, y], got {self.waypoints!r}")
+        wps = tuple(_xy("pedestrian waypoint", p) for p in self.waypoints)
+        if self.kind != "bounce" and not wps:
+            raise ParameterError(f"a {self.kind} pedestrian needs at least one waypoint")
+        object.__setattr__(self, "waypoints", wps)
+        for name in ("speed", "radius"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v < math.inf:
+                raise ParameterError(f"pedestrian {name} must be a number > 0, got {v!r}")
+            object.__setattr__(self, name, float(v))
+
+
+@dataclass(frozen=True, eq=False)
+class Crowd:
+    """Pedestrians as the kernels take them (``N`` people, ``M`` waypoints in all)."""
+
+    people: tuple[Pedestrian, ...] = ()
+    kind: NDArray[np.int64] = field(init=False, repr=False)  # (N,) index into PEDESTRIAN_KINDS
+    radius: Vec = field(init=False, repr=False)  # (N,)
+    speed: Vec = field(init=False, repr=False)  # (N,)
+    waypoints: Vec = field(init=False, repr=False)  # (M, 2)
+    first: NDArray[np.int64] = field(init=False, repr=False)  # (N + 1,) waypoints of person i
+
+    def __post_init__(self) -> None:
+        people = tuple(self.people)
+        object.__setattr__(self, "people", people)
+        object.__setattr__(
+            self, "kind", np.array([PEDESTRIAN_KINDS.index(p.kind) for p in people], dtype=np.int64)
+        )
+        object.__setattr__(self, "radius", np.array([p.radius for p in people], dtype=np.float64))
+        object.__setattr__(self, "speed", np.array([p.speed for p in people], dtype=np.float64))
+        wps = [w for p in people for w in p.waypoints]
+        object.__setattr__(self, "waypoints", np.array(wps, dtype=np.float64).reshape(-1, 2))
+        object.__setattr__(
+            self, "first", np.cumsum([0] + [len(p.waypoints) for p in people]).astype(np.int64)
+        )
+
+    def __len__(self) -> int:
+        return len(self.people)
+
+    def initial(self) -> tuple[Vec, Vec, NDArray[np.int64]]:
+        """Positions ``(N, 2)``, velocities ``(N, 2)`` and waypoint indices ``(N,)`` at t = 0."""
+        pos = np.array([p.start for p in self.people], dtype=np.float64).reshape(-1, 2)
+        vel = np.array([p.velocity for p in self.people], dtype=np.float64).reshape(-1, 2)
+        return pos, vel, np.zeros(len(self.people), dtype=np.int64)
+
+
+@numba.njit(cache=True)
+def _repulsion(
+    rx: float, ry: float, bodies: float, bvx: float, bvy: float, prm: Vec
+) -> tuple[float, float]:
+    """``-grad V0 exp(-b / sigma)`` at ``r = r_a - r_b`` (shortened by ``bodies``, the two
+    radii) for a person b walking at bv."""
+    d0 = math.hypot(rx, ry)
+    if d0 == 0.0:
+        return 0.0, 0.0
+    shrink = max(d0 - bodies, 1e-3) / d0
+    rx, ry = rx * shrink, ry * shrink
+    s = math.hypot(bvx, bvy) * prm[3]
+    ex, ey = (bvx / math.hypot(bvx, bvy), bvy / math.hypot(bvx, bvy)) if s > 0.0 else (0.0, 0.0)
+    d1 = math.hypot(rx, ry)
+    qx, qy = rx - s * ex, ry - s * ey
+    d2 = math.hypot(qx, qy)
+    b2 = (d1 + d2) ** 2 - s * s
+    if d1 == 0.0 or d2 == 0.0 or b2 <= 0.0:
+        return 0.0, 0.0
+    b = 0.5 * math.sqrt(b2)
+    k = prm[1] / prm[2] * math.exp(-b / prm[2]) * (d1 + d2) / (4.0 * b)
+    return k * (rx / d1 + qx / d2), k * (ry / d1 + qy / d2)
+
+
+@numba.njit(cache=True)
+def _weight(ex: float, ey: float, fx: float, fy: float, prm: Vec) -> float:
+    """1 for a force whose source lies within phi of the walking direction, else c."""
+    return 1.0 if -(ex * fx + ey * fy) >= math.hypot(fx, fy) * prm[6] else prm[7]
+
+
+@numba.njit(cache=True)
+def _social(
+    w: Packed,
+    i: int,
+    radius: Vec,
+    pos: Vec,
+    vel: Vec,
+    gx: float,
+    gy: float,
+    v0: float,
+    robot: Vec,
+    prm: Vec,
+    ids: NDArray[np.int64],
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+) -> tuple[float, float]:
+    """The social force on person ``i`` walking to (gx, gy)."""
+    px, py = pos[i, 0], pos[i, 1]
+    d = math.hypot(gx - px, gy - py)
+    ex, ey = ((gx - px) / d, (gy - py) / d) if d > 0.0 else (0.0, 0.0)
+    ax = (v0 * ex - vel[i, 0]) / prm[0]
+    ay = (v0 * ey - vel[i, 1]) / prm[0]
+    for j in range(len(pos) + 1):
+        if j == i:
+            continue
+        if j < len(pos):
+            fx, fy = _repulsion(
+                px - pos[j, 0], py - pos[j, 1], radius[i] + radius[j], vel[j, 0], vel[j, 1], prm
+            )
+        else:
+            fx, fy = _repulsion(
+                px - robot[0], py - robot[1], radius[i] + robot[4], robot[2], robot[3], prm
+            )
+        wt = _weight(ex, ey, fx, fy, prm)
+        ax += wt * fx
+        ay += wt * fy
+    k = packed_near(w, px, py, prm[9], ids, dist, qx, qy)
+    for j in range(k):
+        if dist[j] > 0.0:
+            gap = max(dist[j] - radius[i], 1e-3)
+            m = prm[4] / prm[5] * math.exp(-gap / prm[5]) / dist[j]
+            fx, fy = m * (px - qx[j]), m * (py - qy[j])
+            wt = _weight(ex, ey, fx, fy, prm)
+            ax += wt * fx
+            ay += wt * fy
+    return ax, ay
+
+
+@numba.njit(cache=True)
+def _bounce(
+    w: Packed,
+    px: float,
+    py: float,
+    vx: float,
+    vy: float,
+    r: float,
+    dt: float,
+    ids: NDArray[np.int64],
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+) -> tuple[float, float, float, float]:
+    nx, ny = px + vx * dt, py + vy * dt
+    k = packed_near(w, nx, ny, r, ids, dist, qx, qy)
+    for j in range(k):
+        gx, gy = nx - qx[j], ny - qy[j]
+        g = math.hypot(gx, gy)
+        if g > 0.0:
+            gx, gy = gx / g, gy / g
+            dot = vx * gx + vy * gy
+            if dot < 0.0:  # moving into this wall: reflect, and stay put this step
+                vx, vy = vx - 2.0 * dot * gx, vy - 2.0 * dot * gy
+                nx, ny = px, py
+    return nx, ny, vx, vy
+
+
+@numba.njit(cache=True)
+def step_people(
+    w: Packed,
+    kind: NDArray[np.int64],
+    radius: Vec,
+    speed: Vec,
+    wps: Vec,
+    first: NDArray[np.int64],
+    pos: Vec,
+    vel: Vec,
+    target: NDArray[np.int64],
+    robot: Vec,
+    dt: float,
+    prm: Vec,
+) -> tuple[Vec, Vec, NDArray[np.int64]]:
+    """The crowd ``dt`` seconds later (new arrays; the inputs are not changed).
+
+    ``robot`` is ``[x, y, vx, vy, radius]`` (world frame): social people avoid it too.
+    """
+    n = len(pos)
+    npos, nvel, ntarget = pos.copy(), vel.copy(), target.copy()
+    m = max(w.obstacles, 1)
+    ids = np.empty(m, dtype=np.int64)
+    dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
+    for i in range(n):
+        if kind[i] == 0:
+            npos[i, 0], npos[i, 1], nvel[i, 0], nvel[i, 1] = _bounce(
+                w, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], radius[i], dt, ids, dist, qx, qy
+            )
+            continue
+        count = first[i + 1] - first[i]
+        g = first[i] + target[i]
+        gx, gy = wps[g, 0], wps[g, 1]
+        if kind[i] == 1:
+            d = math.hypot(gx - pos[i, 0], gy - pos[i, 1])
+            if d <= speed[i] * dt:  # arrive, and turn towards the next waypoint
+                npos[i, 0], npos[i, 1] = gx, gy
+                ntarget[i] = (target[i] + 1) % count
+            else:
+                nvel[i, 0], nvel[i, 1] = (
+                    speed[i] * (gx - pos[i, 0]) / d,
+                    speed[i] * (gy - pos[i, 1]) / d,
+                )
+                npos[i, 0], npos[i, 1] = pos[i, 0] + nvel[i, 0] * dt, pos[i, 1] + nvel[i, 1] * dt
+            continue
+        ax, ay = _social(w, i, radius, pos, vel, gx, gy, speed[i], robot, prm, ids, dist, qx, qy)
+        vx, vy = vel[i, 0] + ax * dt, vel[i, 1] + ay * dt
+        cap = prm[8] * speed[i]
+        s = math.hypot(vx, vy)
+        if s > cap:
+            vx, vy = vx * cap / s, vy * cap / s
+        nvel[i, 0], nvel[i, 1] = vx, vy
+        npos[i, 0], npos[i, 1] = pos[i, 0] + vx * dt, pos[i, 1] + vy * dt
+        if math.hypot(gx - npos[i, 0], gy - npos[i, 1]) <= prm[10]:
+            ntarget[i] = (target[i] + 1) % count
+    return npos, nvel, ntarget
+
+
+def random_pedestrians(
+    world: Packed,
+    bounds: tuple[float, float, float, float],
+    count: int,
+    seed: int,
+    keep_away: Sequence[tuple[float, float]] = (),
+    *,
+    radius: float = 0.25,
+) -> tuple[Pedestrian, ...]:
+    """``count`` social pedestrians walking back and forth between two seeded points in
+    sight of each other, on free floor, at least 1.5 m from each point of ``keep_away``.
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> people = random_pedestrians(ShapeWorld((10.0, 10.0)).arrays, (0, 0, 10, 10), 2, 7)
+    >>> len(people), people[0].kind, people == random_pedestrians(
+    ...     ShapeWorld((10.0, 10.0)).arrays, (0, 0, 10, 10), 2, 7)
+    (2, 'social', True)
+    """
+    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
+        raise ParameterError(f"pedestrians must be an integer >= 0, got {count!r}")
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = bounds
+    people: list[Pedestrian] = []
+    for _ in range(200 * max(count, 1)):
+        if len(people) == count:
+            break
+        a, b = rng.uniform((x0, y0), (x1, y1), size=(2, 2))
+        ok = all(packed_clearance(world, p[0], p[1], 1.0) >= radius + 0.3 for p in (a, b))
+        ok = ok and float(np.hypot(*(b - a))) >= 3.0
+        ok = ok and packed_segment_clearance(world, a[0], a[1], b[0], b[1], 1.0) >= radius + 0.2
+        ok = ok and all(math.hypot(a[0] - k[0], a[1] - k[1]) >= 1.5 for k in keep_away)
+        if ok:
+            speed = float(np.clip(rng.normal(1.2, 0.2), 0.6, 1.6))
+            people.append(
+                Pedestrian(
+                    "social",
+                    (float(a[0]), float(a[1])),
+                    waypoints=((float(b[0]), float(b[1])), (float(a[0]), float(a[1]))),
+                    speed=speed,
+                    radius=radius,
+                )
+            )
+    if len(people) < count:
+        raise ParameterError(f"found room for only {len(people)} of {count} pedestrians")
+    return tuple(people)

@@ -1,0 +1,261 @@
+"""The simulator: a pure, seeded step function over the truth.
+
+``state' = step(truth, state, command)`` advances one control period (``1 / rate``
+seconds) in ``substeps`` physics sub-steps. In each sub-step the robot's velocity moves
+towards the command within the limits (:func:`~iapf.online.robot.limit_velocity`), the
+pose follows the exact arc, the people move (:func:`~iapf.online.pedestrians.step_people`),
+and the swept footprint is checked against the truth: the arc is cut into chords whose
+sagitta is below 1 micrometre, each chord's distance to the world is exact
+(:func:`iapf.packed.packed_segment_clearance`), and the distance to each person is the
+exact minimum over the piece of two linear motions. The first contact ends the motion:
+the state keeps the last pose before it and says what was hit. :func:`sense` is the laser
+at a state (noise seeded by ``(seed, step)``). Nothing here is ever read by the robot.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_world import Packed, ParameterError, World, packed_segment_clearance
+from .laser import Laser
+from .laser import sense as _sense
+from .messages import Scan, Twist
+from .pedestrians import SOCIAL, Crowd, step_people
+from .robot import RobotModel, integrate, limit_velocity
+
+__all__ = ["Truth", "SimState", "step", "sense", "initial_state", "CONTACTS", "SAGITTA"]
+
+Vec = NDArray[np.float64]
+CONTACTS = ("", "static", "moving")
+SAGITTA = 1e-6
+"""Largest gap (metres) between the robot's arc and the chords that are checked."""
+
+
+@dataclass(frozen=True, eq=False)
+class Truth:
+    """The simulated world: what decides sensing and collisions.
+
+    Attributes
+    ----------
+    world : World
+        The true static world (a shape or grid world).
+    crowd : Crowd
+    robot : RobotModel
+    laser : Laser
+    rate : float
+        Control rate, Hz (20, as Nav2's default controller frequency).
+    substeps : int
+        Physics sub-steps per control period.
+    seed : int
+        Seeds the laser noise.
+    """
+
+    world: World
+    crowd: Crowd = field(default_factory=Crowd)
+    robot: RobotModel = field(default_factory=RobotModel)
+    laser: Laser = field(default_factory=Laser)
+    rate: float = 20.0
+    substeps: int = 5
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.rate, int | float) and 0 < self.rate <= 1000):
+            raise ParameterError(f"rate must lie in (0, 1000] Hz, got {self.rate!r}")
+        if (
+            isinstance(self.substeps, bool)
+            or not isinstance(self.substeps, int)
+            or self.substeps < 1
+        ):
+            raise ParameterError(f"substeps must be an integer >= 1, got {self.substeps!r}")
+
+    @property
+    def dt(self) -> float:
+        """The control period, seconds."""
+        return 1.0 / float(self.rate)
+
+
+@dataclass(frozen=True, eq=False)
+class SimState:
+    """Everything that changes: time, the robot, the people, and the last period's contact
+    and smallest clearances (to the world and to the people, from the robot's boundary)."""
+
+    time: float
+    step: int
+    pose: Vec  # (3,) x, y, yaw
+    velocity: Vec  # (3,) robot frame
+    people_pos: Vec  # (N, 2)
+    people_vel: Vec  # (N, 2)
+    people_target: NDArray[np.int64]  # (N,)
+    contact: str = ""
+    clearance_static: float = math.inf
+    clearance_moving: float = math.inf
+
+    def __post_init__(self) -> None:
+        for name in ("pose", "velocity", "people_pos", "people_vel", "people_target"):
+            arr = np.array(getattr(self, name))
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+
+def initial_state(truth: Truth, pose: tuple[float, float, float]) -> SimState:
+    """The robot at rest at ``pose``, the people at their starts."""
+    pos, vel, target = truth.crowd.initial()
+    return SimState(0.0, 0, np.array(pose, dtype=np.float64), np.zeros(3), pos, vel, target)
+
+
+@numba.njit(cache=True)
+def _closest_approach(ax: float, ay: float, ux: float, uy: float) -> float:
+    """Smallest |a + t u| over t in [0, 1]."""
+    uu = ux * ux + uy * uy
+    t = 0.0 if uu == 0.0 else min(max(-(ax * ux + ay * uy) / uu, 0.0), 1.0)
+    return math.hypot(ax + t * ux, ay + t * uy)
+
+
+@numba.njit(cache=True)
+def _pieces(v: float, w: float, h: float) -> int:
+    """Chords per sub-step so that the arc stays within SAGITTA of them."""
+    turn = abs(w * h)
+    if turn == 0.0 or v == 0.0:
+        return 1
+    radius = abs(v / w)
+    if radius <= SAGITTA:
+        return 1
+    phi = 2.0 * math.acos(1.0 - SAGITTA / radius)
+    return min(max(1, int(math.ceil(turn / phi))), 256)
+
+
+@numba.njit(cache=True)
+def _advance(
+    w: Packed,
+    lim: Vec,
+    radius: float,
+    pose: Vec,
+    vel: Vec,
+    cmd: Vec,
+    h: float,
+    substeps: int,
+    kind: NDArray[np.int64],
+    pr: Vec,
+    speed: Vec,
+    wps: Vec,
+    first: NDArray[np.int64],
+    ppos: Vec,
+    pvel: Vec,
+    ptarget: NDArray[np.int64],
+    prm: Vec,
+) -> tuple[Vec, Vec, Vec, Vec, NDArray[np.int64], int, float, float]:
+    x, y, yaw = pose[0], pose[1], pose[2]
+    v = vel.copy()
+    contact = 0
+    clear_s, clear_m = np.inf, np.inf
+    reach = radius + 2.0
+    for _ in range(substeps):
+        v = limit_velocity(lim, v, cmd, h)
+        c, s = math.cos(yaw), math.sin(yaw)
+        robot = np.array([x, y, v[0] * c - v[1] * s, v[0] * s + v[1] * c, radius])
+        npos, nvel, ntarget = step_people(
+            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, h, prm
+        )
+        n = _pieces(math.hypot(v[0], v[1]), v[2], h)
+        px, py, pyaw = x, y, yaw
+        for k in range(n):
+            qx, qy, qyaw = integrate(px, py, pyaw, v[0], v[1], v[2], h / n)
+            d = packed_segment_clearance(w, px, py, qx, qy, reach) - radius
+            clear_s = min(clear_s, d)
+            if d < 0.0:
+                contact = 1
+            for j in range(len(ppos)):
+                a0 = (k / n, (k + 1) / n)
+                ox = ppos[j, 0] + (npos[j, 0] - ppos[j, 0]) * a0[0]
+                oy = ppos[j, 1] + (npos[j, 1] - ppos[j, 1]) * a0[0]
+                ex = ppos[j, 0] + (npos[j, 0] - ppos[j, 0]) * a0[1]
+                ey = ppos[j, 1] + (npos[j, 1] - ppos[j, 1]) * a0[1]
+                gap = _closest_approach(
+                    px - ox, py - oy, (qx - ex) - (px - ox), (qy - ey) - (py - oy)
+                )
+                gap -= radius + pr[j]
+                clear_m = min(clear_m, gap)
+                if gap < 0.0 and contact == 0:
+                    contact = 2
+            if contact:
+                break
+            px, py, pyaw = qx, qy, qyaw
+        ppos, pvel, ptarget = npos, nvel, ntarget
+        if contact:
+            v[:] = 0.0
+            break
+        x, y, yaw = px, py, pyaw
+    return np.array([x, y, yaw]), v, ppos, pvel, ptarget, contact, clear_s, clear_m
+
+
+def step(truth: Truth, state: SimState, command: Twist) -> SimState:
+    """The state one control period after ``state`` with ``command`` held.
+
+    A run that has made contact does not move any more.
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> t = Truth(ShapeWorld((10.0, 10.0)))
+    >>> s = step(t, initial_state(t, (5.0, 5.0, 0.0)), Twist(1.0, 0.0, 0.0))
+    >>> round(s.time, 9), s.velocity.tolist(), s.contact  # 5 sub-steps of 0.015 m/s each
+    (0.05, [0.075, 0.0, 0.0], '')
+    """
+    if state.contact:
+        return state
+    crowd, dt = truth.crowd, truth.dt
+    pose, vel, ppos, pvel, ptarget, contact, cs, cm = _advance(
+        truth.world.arrays,
+        truth.robot.limits(),
+        truth.robot.radius,
+        state.pose,
+        state.velocity,
+        command.as_array(),
+        dt / truth.substeps,
+        truth.substeps,
+        crowd.kind,
+        crowd.radius,
+        crowd.speed,
+        crowd.waypoints,
+        crowd.first,
+        state.people_pos,
+        state.people_vel,
+        state.people_target,
+        SOCIAL,
+    )
+    return replace(
+        state,
+        time=(state.step + 1) * dt,
+        step=state.step + 1,
+        pose=pose,
+        velocity=vel,
+        people_pos=ppos,
+        people_vel=pvel,
+        people_target=ptarget,
+        contact=CONTACTS[contact],
+        clearance_static=float(cs),
+        clearance_moving=float(cm),
+    )
+
+
+def people_discs(truth: Truth, state: SimState) -> Vec:
+    """The people as ``(N, 3)`` rows ``x, y, r``."""
+    return np.column_stack([state.people_pos, truth.crowd.radius]).reshape(-1, 3)
+
+
+def sense(truth: Truth, state: SimState) -> Scan:
+    """The laser scan at ``state`` (a pure function of the truth, the state and the seed)."""
+    return _sense(
+        truth.world.arrays,
+        people_discs(truth, state),
+        state.pose,
+        truth.laser,
+        seed=truth.seed,
+        step=state.step,
+        time=state.time,
+    )
