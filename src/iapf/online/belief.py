@@ -39,6 +39,9 @@ class BeliefMap:
     prior : OccupancyGrid, optional
         The map the robot starts with, of the same shape: its blocked cells occupied, the
         rest free. None: everything unknown.
+    mark_range, clear_range : float
+        Hits up to ``mark_range`` mark; beams clear up to ``clear_range`` metres (6 m,
+        twice Nav2's default raytrace range; the laser reads 10 m).
 
     Examples
     --------
@@ -57,7 +60,7 @@ class BeliefMap:
         prior: OccupancyGrid | None = None,
         *,
         mark_range: float = math.inf,
-        clear_range: float = math.inf,
+        clear_range: float = 6.0,
     ) -> None:
         if not (math.isfinite(resolution) and resolution > 0):
             raise ParameterError(f"resolution must be > 0, got {resolution}")

@@ -126,6 +126,8 @@ def _pieces(v: float, w: float, h: float) -> int:
     if radius <= SAGITTA:
         return 1
     phi = 2.0 * math.acos(1.0 - SAGITTA / radius)
+    if phi <= 0.0:  # so wide an arc that its sagitta rounds to 0
+        return 1
     return min(max(1, int(math.ceil(turn / phi))), 256)
 
 

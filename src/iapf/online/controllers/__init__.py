@@ -12,13 +12,17 @@ from ..core_robot import ParameterError
 from ..robot import RobotModel
 from .apf import make_apf
 from .base import Controller, Factory, GoalChecker, ProgressChecker
+from .dwa import make_dwa
 from .iapf import make_iapf
+from .rpp import make_rpp
 
 __all__ = ["CONTROLLERS", "make_controller", "Controller", "GoalChecker", "ProgressChecker"]
 
 CONTROLLERS: dict[str, Factory] = {
     "iapf": make_iapf,
     "apf": make_apf,
+    "dwa": make_dwa,
+    "rpp": make_rpp,
 }
 
 

@@ -22,11 +22,12 @@ class PathFollower:
     """The global path and how far along it the robot is (never going back)."""
 
     def __init__(self) -> None:
-        self.path = np.empty((0, 2))
-        self.index = 0
+        self.set_path(np.empty((0, 2)))
 
     def set_path(self, path: Vec) -> None:
         self.path = np.ascontiguousarray(path, dtype=np.float64).reshape(-1, 2)
+        seg = np.hypot(*np.diff(self.path, axis=0).T) if len(self.path) > 1 else np.zeros(0)
+        self.along = np.concatenate([[0.0], np.cumsum(seg)])  # arc length at each vertex
         self.index = 0
 
     @property
@@ -35,19 +36,12 @@ class PathFollower:
 
     def advance(self, xy: Vec, window: float = 2.0) -> int:
         """Move the index to the nearest vertex within ``window`` metres of path ahead."""
-        i, travelled = self.index, 0.0
-        best, best_d = i, math.inf
-        while i < len(self.path):
-            d = math.hypot(self.path[i, 0] - xy[0], self.path[i, 1] - xy[1])
-            if d < best_d:
-                best, best_d = i, d
-            if i + 1 < len(self.path):
-                travelled += math.hypot(*(self.path[i + 1] - self.path[i]))
-            if travelled > window:
-                break
-            i += 1
-        self.index = best
-        return best
+        if self.empty:
+            return 0
+        stop = int(np.searchsorted(self.along, self.along[self.index] + window, side="right"))
+        ahead = self.path[self.index : max(stop, self.index + 1)]
+        self.index += int(np.argmin((ahead[:, 0] - xy[0]) ** 2 + (ahead[:, 1] - xy[1]) ** 2))
+        return self.index
 
     def carrot(self, xy: Vec, lookahead: float) -> Vec:
         """The first point of the path ahead at least ``lookahead`` from ``xy`` (the
@@ -66,10 +60,12 @@ class PathFollower:
 
     def remaining(self, xy: Vec) -> float:
         """Length of the path ahead, from ``xy``."""
-        p = self.path[self.index :]
-        if len(p) == 0:
+        if self.empty:
             return 0.0
-        return float(math.hypot(*(p[0] - xy[:2])) + np.sum(np.hypot(*np.diff(p, axis=0).T)))
+        p = self.path[self.index]
+        return math.hypot(p[0] - xy[0], p[1] - xy[1]) + float(
+            self.along[-1] - self.along[self.index]
+        )
 
 
 @numba.njit(cache=True)

@@ -1,0 +1,230 @@
+"""``dwa``: the Dynamic Window Approach (D. Fox, W. Burgard, S. Thrun, "The dynamic window
+approach to collision avoidance", IEEE Robotics & Automation Magazine 4(1), 1997), as
+Nav2's DWB and PythonRobotics do it.
+
+Each control step samples ``v_samples x w_samples`` commands in the window the robot can
+reach within ``window_time`` (for a holonomic robot: ``(vx, vy)`` pairs), simulates each
+for ``sim_time`` seconds in steps of ``sim_dt`` under the acceleration limits (DWB's
+trajectory generator), and scores the survivors with critics: obstacle (rejects a
+trajectory whose footprint comes within ``margin`` of a laser point; otherwise ``max(0, safe - clearance) /
+safe``), path distance (metres from the end pose to the plan), goal distance (metres from
+the end pose to the carrot: the plan's point ``carrot`` metres ahead), heading (radians
+between the end heading and the direction to the carrot) and speed (``1 - v / v_max``).
+Weights (ours, tuned on the built-in scenarios): obstacle 2, path 1, goal 1.5, heading
+0.6, speed 0.8. No surviving trajectory: stop and report ``blocked``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core_robot import ParameterError
+from ..messages import Command, Scan, Twist, scan_points
+from ..robot import RobotModel, integrate, limit_velocity
+from .base import check_params, configure, stop
+from .common import PathFollower
+
+__all__ = ["DWAParams", "DWAController", "make_dwa", "local_points"]
+
+Vec = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DWAParams:
+    """Parameters of ``dwa`` (DWB's sampling: 20 x 20; our weights)."""
+
+    v_samples: int = 20
+    w_samples: int = 20
+    window_time: float = 0.25
+    sim_time: float = 1.7
+    sim_dt: float = 0.1
+    safe: float = 0.5
+    margin: float = 0.05
+    carrot: float = 2.5
+    w_obstacle: float = 2.0
+    w_path: float = 1.0
+    w_goal: float = 1.5
+    w_heading: float = 0.6
+    w_speed: float = 0.8
+    point_spacing: float = 0.05
+
+    def __post_init__(self) -> None:
+        check_params(self)
+        for name in ("v_samples", "w_samples"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or v < 2:
+                raise ParameterError(f"{name} must be an integer >= 2, got {v!r}")
+        if self.sim_dt <= 0 or self.sim_time < self.sim_dt:
+            raise ParameterError(
+                f"sim_dt must be > 0 and <= sim_time, got {self.sim_dt} and {self.sim_time}"
+            )
+
+
+@numba.njit(cache=True)
+def _thin(points: Vec, x: float, y: float, reach: float, spacing: float) -> Vec:
+    """Points within ``reach`` of (x, y), dropping each that lies within ``spacing`` of
+    the last one kept (neighbouring beams on a wall)."""
+    out = np.empty_like(points)
+    k = 0
+    for i in range(len(points)):
+        if math.hypot(points[i, 0] - x, points[i, 1] - y) > reach:
+            continue
+        if (
+            k > 0
+            and math.hypot(points[i, 0] - out[k - 1, 0], points[i, 1] - out[k - 1, 1]) < spacing
+        ):
+            continue
+        out[k] = points[i]
+        k += 1
+    return out[:k]
+
+
+def local_points(scan: Scan, pose: Vec, reach: float, spacing: float) -> Vec:
+    """The laser's hits within ``reach`` of the robot, ``(M, 2)``, thinned to ``spacing``."""
+    return _thin(scan_points(scan, pose), float(pose[0]), float(pose[1]), reach, spacing)
+
+
+@numba.njit(cache=True)
+def _clearance(points: Vec, x: float, y: float) -> float:
+    best = np.inf
+    for i in range(len(points)):
+        best = min(best, (points[i, 0] - x) ** 2 + (points[i, 1] - y) ** 2)
+    return math.sqrt(best)
+
+
+@numba.njit(cache=True)
+def _score(
+    lim: Vec,
+    radius: float,
+    pose: Vec,
+    vel: Vec,
+    samples: Vec,
+    steps: int,
+    sim_dt: float,
+    points: Vec,
+    path: Vec,
+    carrot: Vec,
+    wts: Vec,
+    safe: float,
+    margin: float,
+) -> Vec:
+    """The cost of each sampled command (``inf``: its trajectory meets an obstacle)."""
+    costs = np.empty(len(samples))
+    for s in range(len(samples)):
+        v = vel.copy()
+        x, y, yaw = pose[0], pose[1], pose[2]
+        clear = np.inf
+        for _ in range(steps):
+            v = limit_velocity(lim, v, samples[s], sim_dt)
+            x, y, yaw = integrate(x, y, yaw, v[0], v[1], v[2], sim_dt)
+            clear = min(clear, _clearance(points, x, y) - radius)
+            if clear <= margin:
+                break
+        if clear <= margin:
+            costs[s] = np.inf
+            continue
+        path_d = _clearance(path, x, y)
+        goal_d = math.hypot(carrot[0] - x, carrot[1] - y)
+        if lim[5] != 0.0:  # holonomic: the direction of motion is the heading
+            c, sn = math.cos(yaw), math.sin(yaw)
+            yaw = math.atan2(v[0] * sn + v[1] * c, v[0] * c - v[1] * sn) if v[0] or v[1] else yaw
+        head = math.atan2(carrot[1] - y, carrot[0] - x) - yaw
+        head = abs(math.pi - (math.pi - head) % (2.0 * math.pi))
+        speed = 1.0 - math.hypot(samples[s, 0], samples[s, 1]) / lim[0]
+        obstacle = max(0.0, safe - clear) / safe
+        costs[s] = (
+            wts[0] * obstacle + wts[1] * path_d + wts[2] * goal_d + wts[3] * head + wts[4] * speed
+        )
+    return costs
+
+
+class DWAController:
+    """Dynamic Window Approach over the laser's points and the global plan."""
+
+    def __init__(self, robot: RobotModel, dt: float, params: DWAParams) -> None:
+        self.name = "dwa"
+        self.robot, self.dt, self.params = robot, float(dt), params
+        self.follower = PathFollower()
+        p = params
+        self._weights = np.array([p.w_obstacle, p.w_path, p.w_goal, p.w_heading, p.w_speed])
+        self.target: Vec | None = None
+
+    def reset(self) -> None:
+        self.follower.set_path(np.empty((0, 2)))
+        self.target = None
+
+    def set_plan(self, path: Vec) -> None:
+        self.follower.set_path(path)
+
+    def _samples(self, vel: Vec) -> Vec:
+        m, p, t = self.robot, self.params, self.params.window_time
+        if m.holonomic:
+            a = np.linspace(vel[0] - m.a_max * t, vel[0] + m.a_max * t, p.v_samples)
+            b = np.linspace(vel[1] - m.a_max * t, vel[1] + m.a_max * t, p.w_samples)
+            grid = np.stack(np.meshgrid(a, b, indexing="ij"), axis=-1).reshape(-1, 2)
+            speed = np.hypot(grid[:, 0], grid[:, 1])
+            grid = grid[speed <= m.v_max + 1e-9]
+            return np.column_stack([grid, np.zeros(len(grid))])
+        v = np.linspace(
+            max(m.v_min, vel[0] - m.a_max * t), min(m.v_max, vel[0] + m.a_max * t), p.v_samples
+        )
+        w = np.linspace(
+            max(-m.omega_max, vel[2] - m.alpha_max * t),
+            min(m.omega_max, vel[2] + m.alpha_max * t),
+            p.w_samples,
+        )
+        grid = np.stack(np.meshgrid(v, w, indexing="ij"), axis=-1).reshape(-1, 2)
+        return np.column_stack([grid[:, 0], np.zeros(len(grid)), grid[:, 1]])
+
+    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+        if self.follower.empty:
+            return stop()
+        p, m = self.params, self.robot
+        pose = np.asarray(pose, dtype=np.float64)
+        self.follower.advance(pose[:2])
+        carrot = self.follower.carrot(pose[:2], p.carrot)
+        self.target = carrot
+        i = self.follower.index
+        stop_at = int(np.searchsorted(self.follower.along, self.follower.along[i] + 2 * p.carrot))
+        path = np.ascontiguousarray(self.follower.path[i : max(stop_at, i + 1)])
+        reach = m.v_max * p.sim_time + m.radius + p.safe
+        points = local_points(scan, pose, reach, p.point_spacing)
+        samples = self._samples(velocity.as_array())
+        costs = _score(
+            m.limits(),
+            m.radius,
+            pose,
+            velocity.as_array(),
+            samples,
+            max(1, round(p.sim_time / p.sim_dt)),
+            p.sim_dt,
+            points,
+            path,
+            carrot,
+            self._weights,
+            p.safe,
+            p.margin,
+        )
+        best = int(np.argmin(costs))
+        if not np.isfinite(costs[best]):
+            return stop("blocked")
+        c = samples[best]
+        return Command(Twist(float(c[0]), float(c[1]), float(c[2])))
+
+
+def make_dwa(robot: RobotModel, dt: float, overrides: Mapping[str, Any]) -> DWAController:
+    """The ``dwa`` controller.
+
+    Examples
+    --------
+    >>> make_dwa(RobotModel(), 0.05, {"sim_time": 2.0}).params.sim_time
+    2.0
+    """
+    return DWAController(robot, dt, configure(DWAParams(), overrides, "dwa"))
