@@ -6,7 +6,8 @@ Each control step samples ``v_samples x w_samples`` commands in the window the r
 reach within ``window_time`` (for a holonomic robot: ``(vx, vy)`` pairs), simulates each
 for ``sim_time`` seconds in steps of ``sim_dt`` under the acceleration limits (DWB's
 trajectory generator), and scores the survivors with critics: obstacle (rejects a
-trajectory whose footprint comes within ``margin`` of a laser point; otherwise ``max(0, safe - clearance) /
+trajectory whose footprint comes within ``margin`` of a laser point, or within 0.9 of
+the present clearance when that is smaller; otherwise ``max(0, safe - clearance) /
 safe``), path distance (metres from the end pose to the plan), goal distance (metres from
 the end pose to the carrot: the plan's point ``carrot`` metres ahead), heading (radians
 between the end heading and the direction to the carrot) and speed (``1 - v / v_max``).
@@ -117,6 +118,8 @@ def _score(
 ) -> Vec:
     """The cost of each sampled command (``inf``: its trajectory meets an obstacle)."""
     costs = np.empty(len(samples))
+    # already within the margin (a door post): reject only what comes closer still
+    margin = min(margin, 0.9 * (_clearance(points, pose[0], pose[1]) - radius))
     for s in range(len(samples)):
         v = vel.copy()
         x, y, yaw = pose[0], pose[1], pose[2]
