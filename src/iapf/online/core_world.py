@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from ..errors import ParameterError, ScenarioError
 from ..gridworld import GridWorld
+from ..io.maps import read_any_map
+from ..io.scenario_toml import scenario_from_dict
 from ..packed import Packed, packed_clearance, packed_near, packed_segment_clearance
 from ..scenarios import Scenario, builtin, builtin_names
 from ..shapes import ShapeWorld
@@ -27,4 +29,6 @@ __all__ = [
     "packed_clearance",
     "packed_near",
     "packed_segment_clearance",
+    "read_any_map",
+    "scenario_from_dict",
 ]

@@ -19,12 +19,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .belief import BeliefMap
-from .controllers import GoalChecker, ProgressChecker, make_controller
+from .controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
 from .core_world import GridWorld, ParameterError, Scenario, ScenarioError, World
 from .laser import Laser
 from .messages import Twist
 from .navigator import Navigator
-from .pedestrians import Crowd, random_pedestrians
+from .pedestrians import Crowd, Pedestrian, random_pedestrians
 from .planning import PlanningConfig
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, measure
 from .robot import RobotModel
@@ -85,6 +85,7 @@ class _Recorder:
                 "velocity",
                 "command",
                 "step_ms",
+                "step_cpu_ms",
                 "target",
                 "people",
                 "people_velocity",
@@ -100,7 +101,7 @@ class _Recorder:
         self,
         state: Any,
         cmd: Twist,
-        ms: float,
+        ms: tuple[float, float],
         target: Vec | None,
         after: Any,
         scan: Any,
@@ -111,7 +112,8 @@ class _Recorder:
         r["pose"].append(state.pose)
         r["velocity"].append(state.velocity)
         r["command"].append(cmd.as_array())
-        r["step_ms"].append(ms)
+        r["step_ms"].append(ms[0])
+        r["step_cpu_ms"].append(ms[1])
         r["target"].append(target if target is not None else np.full(2, np.nan))
         r["people"].append(state.people_pos)
         r["people_velocity"].append(state.people_vel)
@@ -135,6 +137,7 @@ class _Recorder:
             arr("velocity", (n, 3)),
             arr("command", (n, 3)),
             arr("step_ms", (n,)),
+            arr("step_cpu_ms", (n,)),
             arr("target", (n, 2)),
             arr("people", (n, p, 2)),
             arr("people_velocity", (n, p, 2)),
@@ -146,6 +149,25 @@ class _Recorder:
             np.array(r["maps"], dtype=np.int8) if self.record else None,
             self.map_every if self.record else 0,
         )
+
+
+_WARM: set[tuple[str, str]] = set()
+
+
+def _warm_up(controller: str, model: RobotModel) -> None:
+    """Load the compiled kernels once per process, so no timed step pays for it."""
+    key = (controller, model.kind)
+    if key in _WARM or controller not in CONTROLLERS:
+        return
+    _WARM.add(key)
+    from .core_world import ShapeWorld
+
+    room = ShapeWorld((4.0, 3.0), rectangles=[(2.5, 0.0, 3.0, 1.2)])
+    people = (Pedestrian("social", (3.5, 2.5), waypoints=((0.5, 2.5),)),)
+    tiny = OnlineScenario(
+        "warm-up", room, room, (0.5, 0.5, 0.0), (3.5, 0.5), people=people, robot=model
+    )
+    drive(tiny, controller, time_limit=0.2, record=True)
 
 
 def drive(
@@ -204,6 +226,7 @@ def drive(
     (True, 'reached', True)
     """
     sc = resolve_scenario(scenario)
+    _warm_up(controller, robot or sc.robot)
     known = sc.known if known is None else known
     if known not in KNOWN:
         raise ParameterError(f"known must be one of {KNOWN}, got {known!r}")
@@ -230,9 +253,9 @@ def drive(
     status, hit = DriveStatus.TIMEOUT, ""
     for _ in range(int(math.ceil(limit * rate))):
         scan = sense(truth, state)
-        t0 = _time.perf_counter()
+        t0, c0 = _time.perf_counter(), _time.thread_time()
         cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time)
-        ms = (_time.perf_counter() - t0) * 1e3
+        ms = ((_time.perf_counter() - t0) * 1e3, (_time.thread_time() - c0) * 1e3)
         if end:
             status = DriveStatus(end)
             break
@@ -243,7 +266,7 @@ def drive(
             status, hit = DriveStatus.COLLIDED, state.contact
             break
     events = nav.events + [DriveEvent(state.time, status.value, "", 0.0, hit)]
-    rec.add(state, Twist(), 0.0, None, state, sense(truth, state), nav.belief)
+    rec.add(state, Twist(), (0.0, 0.0), None, state, sense(truth, state), nav.belief)
     tr = rec.trajectory(crowd, truth.laser.angles())
     return DriveResult(
         status,

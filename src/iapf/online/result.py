@@ -61,7 +61,8 @@ class DriveTrajectory:
 
     ``time (N,)``; ``pose (N, 3)`` x, y, yaw before the step; ``velocity (N, 3)`` and
     ``command (N, 3)`` robot-frame ``(vx, vy, omega)``; ``step_ms (N,)`` the robot's
-    compute time (map update, planning, controller); ``target (N, 2)`` the controller's
+    compute time (map update, planning, controller; ``step_cpu_ms`` the same in CPU time,
+    which a busy machine's preemption does not inflate); ``target (N, 2)`` the controller's
     current target (NaN when it has none); ``people (N, P, 2)`` and ``people_velocity
     (N, P, 2)``; ``clearance_static (N,)``, ``clearance_moving (N,)`` over each step.
     ``scans`` ``(N, B)`` ranges and ``maps`` (the robot's map every ``map_every`` steps)
@@ -73,6 +74,7 @@ class DriveTrajectory:
     velocity: Vec
     command: Vec
     step_ms: Vec
+    step_cpu_ms: Vec
     target: Vec
     people: Vec
     people_velocity: Vec
@@ -104,6 +106,7 @@ class DriveMeasures:
     replan_ms_total: float
     step_ms_mean: float
     step_ms_p99: float
+    step_cpu_ms_p99: float
 
     @property
     def min_clearance_m(self) -> float:
@@ -118,7 +121,7 @@ def measure(tr: DriveTrajectory, end_time: float, replans: int, replan_ms: float
     --------
     >>> z = np.zeros((3, 3)); t = np.array([0.0, 0.05, 0.1])
     >>> p = np.array([[0.0, 0, 0], [0.05, 0, 0], [0.1, 0, 0]])
-    >>> tr = DriveTrajectory(t, p, z, z, np.ones(3), z[:, :2], np.zeros((3, 0, 2)),
+    >>> tr = DriveTrajectory(t, p, z, z, np.ones(3), np.ones(3), z[:, :2], np.zeros((3, 0, 2)),
     ...     np.zeros((3, 0, 2)), np.zeros(0), np.ones(3), np.full(3, np.inf))
     >>> measure(tr, 0.1, 0, 0.0).length_m
     0.1
@@ -144,6 +147,7 @@ def measure(tr: DriveTrajectory, end_time: float, replans: int, replan_ms: float
         replan_ms_total=float(replan_ms),
         step_ms_mean=float(np.mean(ms)),
         step_ms_p99=float(np.percentile(ms, 99)),
+        step_cpu_ms_p99=float(np.percentile(tr.step_cpu_ms if len(tr) else ms, 99)),
     )
 
 

@@ -1,0 +1,201 @@
+"""A drive as a ROS 2 bag (MCAP, written with ``rosbags``): it opens in Foxglove or RViz.
+
+Topics: ``/scan`` (``sensor_msgs/LaserScan``, frame ``base_link``), ``/odom``
+(``nav_msgs/Odometry``, ``map`` to ``base_link``), ``/tf`` (the same transform),
+``/cmd_vel`` (``geometry_msgs/Twist``), ``/plan`` (``nav_msgs/Path``, at each plan) and
+``/map`` (``nav_msgs/OccupancyGrid``: the robot's own map, as recorded). A path ending in
+``.mcap`` gets a single MCAP file; any other path a rosbag2 folder (``ros2 bag play``).
+Both are written beside the target and renamed into place: nothing is half-written.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .core_world import ParameterError
+from .result import DriveResult
+
+__all__ = ["write_bag"]
+
+
+def _stamp(types: Any, t: float) -> Any:
+    sec = int(math.floor(t))
+    return types["builtin_interfaces/msg/Time"](
+        sec=sec, nanosec=int(round((t - sec) * 1e9)) % 1_000_000_000
+    )
+
+
+def _pose(types: Any, x: float, y: float, yaw: float) -> Any:
+    g = types
+    return g["geometry_msgs/msg/Pose"](
+        position=g["geometry_msgs/msg/Point"](x=float(x), y=float(y), z=0.0),
+        orientation=g["geometry_msgs/msg/Quaternion"](
+            x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)
+        ),
+    )
+
+
+def _messages(
+    res: DriveResult, types: Any, resolution: float, origin: tuple[float, float]
+) -> list[tuple[str, float, Any]]:
+    g, tr = types, res.trajectory
+    hdr = g["std_msgs/msg/Header"]
+    vec = g["geometry_msgs/msg/Vector3"]
+    out: list[tuple[str, float, Any]] = []
+    for i in range(len(tr)):
+        t = float(tr.time[i])
+        x, y, yaw = tr.pose[i]
+        vx, vy, w = tr.velocity[i]
+        twist = g["geometry_msgs/msg/Twist"](
+            linear=vec(x=vx, y=vy, z=0.0), angular=vec(x=0.0, y=0.0, z=w)
+        )
+        cov = np.zeros(36)
+        out.append(
+            (
+                "/odom",
+                t,
+                g["nav_msgs/msg/Odometry"](
+                    header=hdr(stamp=_stamp(g, t), frame_id="map"),
+                    child_frame_id="base_link",
+                    pose=g["geometry_msgs/msg/PoseWithCovariance"](
+                        pose=_pose(g, x, y, yaw), covariance=cov
+                    ),
+                    twist=g["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=cov),
+                ),
+            )
+        )
+        tf = g["geometry_msgs/msg/TransformStamped"](
+            header=hdr(stamp=_stamp(g, t), frame_id="map"),
+            child_frame_id="base_link",
+            transform=g["geometry_msgs/msg/Transform"](
+                translation=vec(x=x, y=y, z=0.0), rotation=_pose(g, 0, 0, yaw).orientation
+            ),
+        )
+        out.append(("/tf", t, g["tf2_msgs/msg/TFMessage"](transforms=[tf])))
+        cx, cy, cw = tr.command[i]
+        out.append(
+            (
+                "/cmd_vel",
+                t,
+                g["geometry_msgs/msg/Twist"](
+                    linear=vec(x=cx, y=cy, z=0.0), angular=vec(x=0.0, y=0.0, z=cw)
+                ),
+            )
+        )
+        if tr.scans is not None and tr.scan_angles is not None and i < len(tr.scans):
+            a = tr.scan_angles
+            out.append(
+                (
+                    "/scan",
+                    t,
+                    g["sensor_msgs/msg/LaserScan"](
+                        header=hdr(stamp=_stamp(g, t), frame_id="base_link"),
+                        angle_min=float(a[0]),
+                        angle_max=float(a[-1]),
+                        angle_increment=float(a[1] - a[0]),
+                        time_increment=0.0,
+                        scan_time=float(tr.time[1] - tr.time[0]) if len(tr) > 1 else 0.05,
+                        range_min=0.0,
+                        range_max=float(
+                            np.max(
+                                np.where(np.isfinite(tr.scans[i]), tr.scans[i], 0.0), initial=1.0
+                            )
+                        ),
+                        ranges=np.asarray(tr.scans[i], dtype=np.float32),
+                        intensities=np.zeros(0, np.float32),
+                    ),
+                )
+            )
+    for t, path in res.plans:
+        poses = [
+            g["geometry_msgs/msg/PoseStamped"](
+                header=hdr(stamp=_stamp(g, t), frame_id="map"), pose=_pose(g, px, py, 0.0)
+            )
+            for px, py in path
+        ]
+        out.append(
+            (
+                "/plan",
+                t,
+                g["nav_msgs/msg/Path"](header=hdr(stamp=_stamp(g, t), frame_id="map"), poses=poses),
+            )
+        )
+    if tr.maps is not None:
+        for k, cells in enumerate(tr.maps):
+            t = float(tr.time[min(k * tr.map_every, len(tr) - 1)])
+            rows, cols = cells.shape
+            info = g["nav_msgs/msg/MapMetaData"](
+                map_load_time=_stamp(g, t),
+                resolution=float(resolution),
+                width=cols,
+                height=rows,
+                origin=_pose(g, origin[0], origin[1], 0.0),
+            )
+            out.append(
+                (
+                    "/map",
+                    t,
+                    g["nav_msgs/msg/OccupancyGrid"](
+                        header=hdr(stamp=_stamp(g, t), frame_id="map"),
+                        info=info,
+                        data=np.ascontiguousarray(np.flipud(cells)).reshape(-1).astype(np.int8),
+                    ),
+                )
+            )
+    out.sort(key=lambda m: m[1])
+    return out
+
+
+TOPICS = {
+    "/odom": "nav_msgs/msg/Odometry",
+    "/tf": "tf2_msgs/msg/TFMessage",
+    "/cmd_vel": "geometry_msgs/msg/Twist",
+    "/scan": "sensor_msgs/msg/LaserScan",
+    "/plan": "nav_msgs/msg/Path",
+    "/map": "nav_msgs/msg/OccupancyGrid",
+}
+
+
+def write_bag(
+    res: DriveResult, path: str | Path, *, resolution: float, origin: tuple[float, float]
+) -> Path:
+    """Write ``res`` (recorded with ``record=True`` for scans and maps) as a bag.
+
+    ``resolution`` and ``origin`` are those of the robot's map.
+    """
+    try:
+        from rosbags.rosbag2 import StoragePlugin, Writer
+        from rosbags.typesys import Stores, get_typestore
+    except ImportError:
+        raise ParameterError("--bag needs the rosbags package: pip install 'iapf[ros]'") from None
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    msgs = _messages(res, store.types, resolution, origin)
+    work = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}."))
+    try:
+        folder = work / "bag"
+        with Writer(folder, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+            conns = {
+                tp: writer.add_connection(tp, ty, typestore=store) for tp, ty in TOPICS.items()
+            }
+            for topic, t, msg in msgs:
+                writer.write(
+                    conns[topic], int(round(t * 1e9)), store.serialize_cdr(msg, TOPICS[topic])
+                )
+        if target.suffix == ".mcap":
+            (mcap,) = folder.glob("*.mcap")
+            mcap.replace(target)
+        else:
+            if target.exists():
+                shutil.rmtree(target)
+            folder.replace(target)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return target

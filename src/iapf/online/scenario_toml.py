@@ -1,0 +1,159 @@
+"""Online scenario files: a scenario TOML (SPEC §5) with the online tables.
+
+On top of ``[world]``, ``[task]``, ``[robot]`` and ``[planner]``: ``task.start`` may be
+``[x, y, yaw]``; ``[robot]`` also takes the online model's keys (``kind``, ``v_max``,
+``v_min``, ``omega_max``, ``a_max``, ``alpha_max``; ``radius`` defaults to 0.3 m);
+``[online]`` takes ``known`` (``map`` or ``none``), ``time_limit`` (s), ``truth_only``
+and ``map_only`` (rectangles only in the truth, or only on the robot's map); ``[laser]``
+takes the :class:`~iapf.online.laser.Laser` fields; and people come as ``[[pedestrians]]``
+tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields) or as
+``pedestrians = N``, N seeded random social pedestrians.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import fields
+from pathlib import Path
+from typing import Any
+
+from .core_world import ScenarioError, scenario_from_dict
+from .laser import Laser
+from .pedestrians import Pedestrian
+from .robot import RobotModel
+from .scenarios import OnlineScenario
+
+__all__ = ["read_online_scenario", "online_from_dict"]
+
+_ROBOT_KEYS = tuple(f.name for f in fields(RobotModel) if f.name != "radius")
+_ONLINE_KEYS = ("known", "time_limit", "truth_only", "map_only")
+
+
+def _table(where: str, data: dict[str, Any], key: str) -> dict[str, Any]:
+    value = data.pop(key, {})
+    if not isinstance(value, dict):
+        raise ScenarioError(f"{where}: {key} must be a table, got {type(value).__name__}")
+    return value
+
+
+def _rects(where: str, key: str, value: Any) -> list[tuple[float, float, float, float]]:
+    if not isinstance(value, list):
+        raise ScenarioError(f"{where}: [online] {key} must be a list of rectangles")
+    out = []
+    for i, r in enumerate(value):
+        ok = (
+            isinstance(r, list)
+            and len(r) == 4
+            and all(
+                isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+                for v in r
+            )
+        )
+        if not ok or not (r[2] > r[0] and r[3] > r[1]):
+            raise ScenarioError(
+                f"{where}: [online] {key}[{i}] must be [xmin, ymin, xmax, ymax] with "
+                f"xmax > xmin and ymax > ymin, got {r!r}"
+            )
+        out.append((float(r[0]), float(r[1]), float(r[2]), float(r[3])))
+    return out
+
+
+def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
+    if isinstance(value, int) and not isinstance(value, bool):
+        if value < 0:
+            raise ScenarioError(f"{where}: pedestrians must be >= 0, got {value}")
+        return (), value
+    if not isinstance(value, list) or not all(isinstance(p, dict) for p in value):
+        raise ScenarioError(f"{where}: pedestrians must be N or [[pedestrians]] tables")
+    allowed = [f.name for f in fields(Pedestrian)]
+    people = []
+    for i, p in enumerate(value):
+        for key in p:
+            if key not in allowed:
+                raise ScenarioError(
+                    f"{where}: [[pedestrians]] {i}: unknown key {key!r} (known: {', '.join(allowed)})"
+                )
+        try:
+            people.append(
+                Pedestrian(
+                    **{
+                        k: tuple(map(tuple, v)) if k == "waypoints" and isinstance(v, list) else v
+                        for k, v in p.items()
+                    }
+                )
+            )
+        except (TypeError, ValueError) as exc:
+            raise ScenarioError(f"{where}: [[pedestrians]] {i}: {exc}") from None
+    return tuple(people), 0
+
+
+def online_from_dict(
+    data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None
+) -> OnlineScenario:
+    """An online scenario from parsed TOML tables; errors name ``where`` and the key."""
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    people, random_people = _people(where, data.pop("pedestrians", []))
+    online = _table(where, data, "online")
+    laser_t = _table(where, data, "laser")
+    robot_t = data.get("robot", {}) if isinstance(data.get("robot"), dict) else {}
+    model_t = {k: robot_t.pop(k) for k in list(robot_t) if k in _ROBOT_KEYS}
+    task = data.get("task")
+    yaw = None
+    if isinstance(task, dict) and isinstance(task.get("start"), list) and len(task["start"]) == 3:
+        yaw = task["start"][2]
+        task["start"] = task["start"][:2]
+        if isinstance(yaw, bool) or not isinstance(yaw, int | float) or not math.isfinite(yaw):
+            raise ScenarioError(f"{where}: [task] start yaw must be a finite number, got {yaw!r}")
+    for key in online:
+        if key not in _ONLINE_KEYS:
+            raise ScenarioError(
+                f"{where}: unknown key [online] {key!r} (known: {', '.join(_ONLINE_KEYS)})"
+            )
+    sc = scenario_from_dict(data, where=where, base=base)
+    try:
+        model = RobotModel(radius=robot_t.get("radius", RobotModel.radius), **model_t)
+        laser = Laser(**laser_t)
+        return OnlineScenario.from_scenario(
+            sc,
+            yaw=None if yaw is None else float(yaw),
+            truth_only=_rects(where, "truth_only", online.get("truth_only", [])),
+            map_only=_rects(where, "map_only", online.get("map_only", [])),
+            known=online.get("known", "map"),
+            people=people,
+            random_people=random_people,
+            robot=model,
+            laser=laser,
+            time_limit=online.get("time_limit", 120.0),
+        )
+    except TypeError as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
+    except ValueError as exc:
+        msg = str(exc)
+        raise ScenarioError(msg if msg.startswith(where) else f"{where}: {msg}") from None
+
+
+def read_online_scenario(path: str | Path) -> OnlineScenario:
+    """Read an online scenario TOML file.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "s.toml")
+    >>> text = ('[world]\\nsize = [10, 5]\\n[task]\\nstart = [1, 1, 0.5]\\ngoal = [9, 4]\\n'
+    ...         '[[pedestrians]]\\nkind = "bounce"\\nstart = [5, 2]\\nvelocity = [0.5, 0]\\n')
+    >>> sc = read_online_scenario(f) if open(f, "w").write(text) else None
+    >>> sc.start, sc.people[0].kind
+    ((1.0, 1.0, 0.5), 'bounce')
+    """
+    path = Path(path)
+    if not path.exists():
+        raise ScenarioError(f"{path}: no such scenario file")
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    return online_from_dict(data, where=str(path), base=path.parent)
