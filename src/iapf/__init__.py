@@ -46,6 +46,7 @@ __all__ = [
     "__version__",
     "astar",
     "builtin",
+    "drive",
     "builtin_names",
     "jps",
     "load_scenario",
@@ -76,3 +77,18 @@ def load_scenario(source: str | Path) -> Scenario:
         f"{source}: no such scenario file, and not a built-in scenario "
         f"({', '.join(builtin_names())})"
     )
+
+
+def drive(scenario: object, controller: str = "iapf", **options: object) -> object:
+    """Drive a simulated robot online through ``scenario``: :func:`iapf.online.drive`.
+
+    Returns a :class:`~iapf.online.DriveResult` (truthy only when the goal was reached).
+
+    Examples
+    --------
+    >>> drive("corridor-people", "iapf", time_limit=1.0).status.value
+    'timeout'
+    """
+    from .online import drive as _drive
+
+    return _drive(scenario, controller, **options)  # type: ignore[arg-type]

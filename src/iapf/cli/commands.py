@@ -14,6 +14,7 @@ from ..errors import IapfError, ParameterError, ScenarioError
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario, builtin
+from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
 from .parser import EXIT_BAD_INPUT, _parser
 from .problem import _checked_plan, _progress, _scenario, _xy
@@ -41,6 +42,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "bench run": bench_run,
         "bench summarize": bench_summarize,
         "generate": generate,
+        "drive": drive_command,
     }
     try:
         return commands[args.command](args)

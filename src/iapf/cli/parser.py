@@ -8,6 +8,8 @@ from typing import Any
 from .. import __version__
 from ..planners import PLANNERS
 from ..scenarios import builtin_names
+from .drive import EXAMPLES as DRIVE_EXAMPLES
+from .drive import add_drive_parser
 
 EXIT_BAD_INPUT = 2
 
@@ -45,6 +47,7 @@ _EXAMPLES = {
         "iapf generate --out floors --seeds 0-99 --pairs 2",
         "iapf generate --out rosfloors --seeds 0-9 --format ros --robot-radius 0.3",
     ],
+    "drive": DRIVE_EXAMPLES,
     "export": [
         "iapf export --scenario indoor --out indoor.yaml",
         "iapf export --scenario my_room.toml --resolution 0.05 --out room.yaml --image png",
@@ -247,4 +250,5 @@ def _parser() -> argparse.ArgumentParser:
     x.add_argument("--resolution", type=float, default=0.05, help="metres per cell (0.05)")
     x.add_argument("--image", choices=("pgm", "png"), default="pgm", help="image format")
     x.add_argument("--out", required=True, help="the YAML file to write")
+    add_drive_parser(sub, _command)
     return p

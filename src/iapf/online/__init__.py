@@ -1,1 +1,43 @@
-"""Online navigation (SPEC §7): drive a simulated robot closed loop."""
+"""Online navigation (SPEC §7): drive a simulated robot closed loop.
+
+A robot (:class:`RobotModel`) with a laser (:class:`Laser`) senses a true world with
+moving people (:class:`Pedestrian`), keeps its own map, plans on it and is driven by one
+of four controllers (``iapf``, ``apf``, ``dwa``, ``rpp``) behind one Nav2-shaped
+interface, twenty times a second. :func:`drive` runs it and returns a
+:class:`DriveResult`.
+
+>>> from iapf.online import drive
+>>> res = drive("corridor-people", "iapf", time_limit=2.0)
+>>> res.status.value, len(res.trajectory) > 0
+('timeout', True)
+"""
+
+from __future__ import annotations
+
+from .controllers import CONTROLLERS, make_controller
+from .drive import drive
+from .laser import Laser
+from .messages import Command, Scan, Twist
+from .pedestrians import Pedestrian
+from .result import DriveMeasures, DriveResult, DriveStatus
+from .robot import RobotModel
+from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
+
+__all__ = [
+    "CONTROLLERS",
+    "Command",
+    "DriveMeasures",
+    "DriveResult",
+    "DriveStatus",
+    "KNOWN",
+    "Laser",
+    "OnlineScenario",
+    "Pedestrian",
+    "RobotModel",
+    "Scan",
+    "Twist",
+    "drive",
+    "make_controller",
+    "online_builtin",
+    "online_names",
+]

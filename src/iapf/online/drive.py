@@ -31,7 +31,7 @@ from .robot import RobotModel
 from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
 from .sim import Truth, initial_state, sense, step
 
-__all__ = ["drive", "resolve_scenario", "BELIEF_RESOLUTION"]
+__all__ = ["drive", "resolve_scenario", "belief_geometry", "BELIEF_RESOLUTION"]
 
 Vec = NDArray[np.float64]
 BELIEF_RESOLUTION = 0.1
@@ -56,6 +56,13 @@ def _prior(world: World, res: float) -> Any:
     if isinstance(world, GridWorld):
         return world.grid
     return world.occupancy(res, 0.0)
+
+
+def belief_geometry(sc: OnlineScenario) -> tuple[float, tuple[float, float]]:
+    """Resolution and origin of the robot's map for ``sc``."""
+    res = sc.truth.grid.resolution if isinstance(sc.truth, GridWorld) else BELIEF_RESOLUTION
+    grid = _prior(sc.known_map, res)
+    return grid.resolution, grid.origin
 
 
 def _belief(sc: OnlineScenario, known: str) -> BeliefMap:

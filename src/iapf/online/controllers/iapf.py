@@ -10,8 +10,11 @@ nearest point. The force is the core's compiled law (:func:`iapf.fields.resultan
 side kept per obstacle while the obstacle is matched from scan to scan (its nearest point
 moved no further than the robot did, plus ``match_slack``). Trap detection as the paper's
 §2.3: every ``trap_interval`` seconds, a robot less than ``trap_radius`` from where it was
-reports ``trapped`` (the loop replans). The force's direction becomes the command: a
-holonomic robot moves along it; a unicycle turns towards it (``heading_gain``) and drives
+reports ``trapped`` (the loop replans). The force's direction, low-pass filtered with the
+time constant ``direction_filter`` (one scan's flicker of a tangent does not jerk the
+robot), becomes the command: a
+holonomic robot moves along it; a unicycle turns towards it (``heading_gain``, never
+faster than it can stop turning at the heading within ``decel * alpha_max``) and drives
 at ``v_max cos^2`` of its heading error, slowed near the goal (stopping within
 ``decel * a_max``) and near obstacles ahead (down to ``min_speed_scale`` at contact,
 from ``slow_distance``).
@@ -59,6 +62,7 @@ class FieldParams:
     trap_radius: float = 0.3
     cluster_gap: float = 0.3
     match_slack: float = 0.15
+    direction_filter: float = 0.15
 
     def __post_init__(self) -> None:
         check_params(self)
@@ -84,6 +88,7 @@ class FieldController:
         self.memory = np.zeros(SLOTS + 1, dtype=np.int64)
         self.history: list[tuple[float, float]] = []
         self.last_force = np.zeros(2)
+        self.direction = np.zeros(2)
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -202,7 +207,11 @@ class FieldController:
         norm = math.hypot(*f)
         if norm == 0.0 or not math.isfinite(norm):
             return stop(problem or "trapped")
-        return Command(self._twist(pose, f / norm, gaps), problem)
+        # a first-order filter of the direction: one scan's flicker does not jerk the robot
+        a = self.dt / (self.params.direction_filter + self.dt)
+        d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm
+        self.direction = d / max(math.hypot(*d), 1e-12)
+        return Command(self._twist(pose, self.direction, gaps), problem)
 
     def _twist(self, pose: Vec, direction: Vec, gaps: Vec) -> Twist:
         p, m = self.params, self.robot
@@ -219,7 +228,9 @@ class FieldController:
             vx, vy = speed * direction
             return Twist(c * vx + s * vy, -s * vx + c * vy, 0.0)
         err = wrap_angle(math.atan2(direction[1], direction[0]) - pose[2])
-        omega = min(max(p.heading_gain * err, -m.omega_max), m.omega_max)
+        # no faster than the robot can stop turning at the heading: no overshoot
+        rate = min(p.heading_gain * abs(err), math.sqrt(2.0 * p.decel * m.alpha_max * abs(err)))
+        omega = math.copysign(min(rate, m.omega_max), err)
         return Twist(speed * max(math.cos(err), 0.0) ** 2, 0.0, omega)
 
 

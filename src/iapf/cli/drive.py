@@ -1,0 +1,228 @@
+"""``iapf drive``: drive a simulated robot online (SPEC §7). Exit 0 reached, 1 not, 2 bad input.
+
+``--start -2.25,3`` works (ROS map origins are usually negative): the drive parser takes
+any argument that starts with a minus and a digit as a value, not an option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from ..config import parse_value
+from ..errors import ParameterError
+from ..io.files import atomic_write
+from ..online import KNOWN, CONTROLLERS, drive, online_names
+from ..online.drive import resolve_scenario
+from ..online.result import DriveResult
+
+__all__ = ["add_drive_parser", "drive_command", "EXAMPLES"]
+
+EXAMPLES = [
+    "iapf drive --scenario indoor-box",
+    "iapf drive --scenario lab-crowd --controller dwa --json",
+    "iapf drive --scenario corridor-people --animate run.gif --plot run.png --bag run.mcap",
+    "iapf drive --map world.yaml --start -2.25,3,1.57 --goal -2.25,13 --known none",
+    "iapf drive --scenario indoor --pedestrians 10 --seed 3 --set robot.v_max=0.8 --set eta=4",
+]
+SUFFIXES = {"out": (".csv",), "animate": (".gif", ".mp4"), "plot": (".png",), "bag": None}
+TABLES = ("robot", "laser", "planning", "drive")
+NEGATIVE = re.compile(r"^-(\d|\.\d)")
+
+
+def add_drive_parser(sub: Any, command: Any) -> None:
+    """Register ``drive`` on the subparsers ``sub`` (``command`` makes a subcommand)."""
+    d = command(sub, "drive", "drive a simulated robot online: laser, limits, people, replanning")
+    d._negative_number_matcher = NEGATIVE  # "-2.25,3" is a value, not an option
+    src = d.add_mutually_exclusive_group(required=True)
+    src.add_argument(
+        "--scenario", help=f"online ({', '.join(online_names())}), offline or a TOML file"
+    )
+    src.add_argument("--map", help="ROS map_server .yaml, MovingAI .map, or an image")
+    d.add_argument("--start", help="X,Y[,YAW] in metres and radians (with --map)")
+    d.add_argument("--goal", help="X,Y in metres (with --map)")
+    d.add_argument("--resolution", type=float, help="metres per cell of an image map")
+    d.add_argument("--origin", help="X,Y of an image map's lower-left corner")
+    d.add_argument("--controller", default="iapf", choices=tuple(CONTROLLERS))
+    d.add_argument(
+        "--known", choices=KNOWN, help="what the robot knows at the start (default: the scenario's)"
+    )
+    d.add_argument(
+        "--pedestrians", type=int, help="N seeded random people instead of the scenario's"
+    )
+    d.add_argument(
+        "--seed", type=int, default=0, help="seeds the laser noise and random people (0)"
+    )
+    d.add_argument("--robot-radius", type=float, help="robot radius, metres")
+    d.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="controller parameter (eta=4), robot.KEY, laser.KEY, planning.KEY or "
+        "drive.KEY (time_limit, goal_tolerance, rate); repeatable",
+    )
+    d.add_argument("--out", help="the trajectory as CSV (run.csv)")
+    d.add_argument("--animate", help="an animation: run.gif, or run.mp4 with ffmpeg")
+    d.add_argument("--plot", help="a figure of the run and of v and omega: run.png")
+    d.add_argument("--bag", help="a ROS 2 bag: run.mcap (one MCAP file) or a folder")
+
+
+def _numbers(name: str, text: str | None, counts: tuple[int, ...]) -> tuple[float, ...]:
+    if text is None:
+        raise ParameterError(f"--{name} is required with --map")
+    try:
+        vals = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        vals = ()
+    if len(vals) not in counts or not all(math.isfinite(v) for v in vals):
+        shape = "X,Y[,YAW]" if 3 in counts else "X,Y"
+        raise ParameterError(f"--{name} must be {shape} (finite numbers), got {text!r}")
+    return vals
+
+
+def _sets(items: list[str]) -> dict[str, dict[str, Any]]:
+    out: dict[str, dict[str, Any]] = {t: {} for t in (*TABLES, "controller")}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ParameterError(f"--set needs KEY=VALUE, got {item!r}")
+        table, dot, name = key.rpartition(".")
+        if dot and table not in TABLES:
+            raise ParameterError(f"--set {key}: the table must be one of {', '.join(TABLES)}")
+        out[table if dot else "controller"][name] = parse_value(text)
+    return out
+
+
+def _scenario(args: argparse.Namespace) -> Any:
+    from ..online import OnlineScenario
+    from ..online.core_world import GridWorld, read_any_map
+
+    if args.scenario:
+        if args.start or args.goal:
+            raise ParameterError("--start and --goal go with --map; a scenario has its own")
+        return resolve_scenario(args.scenario)
+    start = _numbers("start", args.start, (2, 3))
+    goal = _numbers("goal", args.goal, (2,))
+    origin = _numbers("origin", args.origin, (2,)) if args.origin else None
+    grid = read_any_map(args.map, resolution=args.resolution, origin=origin, unknown="occupied")
+    world = GridWorld(grid)
+    yaw = start[2] if len(start) == 3 else math.atan2(goal[1] - start[1], goal[0] - start[0])
+    return OnlineScenario(
+        Path(args.map).stem, world, world, (start[0], start[1], yaw), (goal[0], goal[1])
+    )
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    for name, allowed in SUFFIXES.items():
+        value = getattr(args, name)
+        if value and allowed and Path(value).suffix.lower() not in allowed:
+            raise ParameterError(f"--{name} must end in {' or '.join(allowed)}, got {value}")
+
+
+def _write_csv(path: str, res: DriveResult) -> None:
+    tr = res.trajectory
+
+    def body(fh: Any) -> None:
+        fh.write("t,x,y,yaw,v,vy,omega,cmd_v,cmd_vy,cmd_omega,step_ms\n")
+        for i in range(len(tr)):
+            row = [tr.time[i], *tr.pose[i], *tr.velocity[i], *tr.command[i], tr.step_ms[i]]
+            fh.write(",".join(repr(float(v)) for v in row) + "\n")
+
+    atomic_write(path, body)
+
+
+def drive_command(args: argparse.Namespace) -> int:
+    """Run ``iapf drive``; returns the exit status."""
+    from dataclasses import replace
+
+    from ..online.laser import Laser
+    from ..online.planning import PlanningConfig
+    from ..online.robot import RobotModel
+
+    _check_outputs(args)
+    sets = _sets(args.set)
+    sc = _scenario(args)
+    robot = sc.robot
+    if args.robot_radius is not None:
+        sets["robot"]["radius"] = args.robot_radius
+    if sets["robot"]:
+        robot = _replace(RobotModel, robot, sets["robot"], "robot")
+    laser = _replace(Laser, sc.laser, sets["laser"], "laser") if sets["laser"] else sc.laser
+    planning = _replace(PlanningConfig, PlanningConfig(), sets["planning"], "planning")
+    if robot is not sc.robot:
+        sc = replace(sc, robot=robot)  # validates start and goal for the new radius
+    if args.pedestrians is not None and args.pedestrians < 0:
+        raise ParameterError(f"--pedestrians must be >= 0, got {args.pedestrians}")
+    extra = sets["drive"]
+    unknown = set(extra) - {"time_limit", "goal_tolerance", "rate"}
+    if unknown:
+        raise ParameterError(
+            f"--set drive.{sorted(unknown)[0]}: known are time_limit, goal_tolerance, rate"
+        )
+    record = bool(args.animate or args.bag)
+    res = drive(
+        sc,
+        args.controller,
+        known=args.known,
+        pedestrians=args.pedestrians,
+        seed=args.seed,
+        laser=laser,
+        params=sets["controller"],
+        planning=planning,
+        record=record,
+        **extra,
+    )
+    _outputs(args, sc, res)
+    if args.json:
+        print(json.dumps(res.as_dict()))
+    else:
+        m = res.measures
+        what = f" ({res.collided_with})" if res.collided_with else ""
+        print(
+            f"{sc.name}: {res.controller} {res.status.value}{what} in {m.time_s:.1f} s, "
+            f"{m.length_m:.1f} m, clearance {m.min_clearance_m:.2f} m, {m.replans} replans, "
+            f"step {m.step_ms_mean:.2f} ms mean, {m.step_ms_p99:.2f} ms p99"
+        )
+    return 0 if res else 1
+
+
+def _replace(cls: Any, current: Any, values: dict[str, Any], table: str) -> Any:
+    from dataclasses import fields, replace
+
+    names = [f.name for f in fields(cls)]
+    for key in values:
+        if key not in names:
+            raise ParameterError(f"--set {table}.{key}: unknown (known: {', '.join(names)})")
+    fixed = {
+        k: float(v)
+        if isinstance(getattr(current, k), float) and isinstance(v, int) and not isinstance(v, bool)
+        else v
+        for k, v in values.items()
+    }
+    return replace(current, **fixed)
+
+
+def _outputs(args: argparse.Namespace, sc: Any, res: DriveResult) -> None:
+    from ..online.drive import belief_geometry
+
+    if args.out:
+        _write_csv(args.out, res)
+    if args.plot:
+        from ..plots.online import drive_figure
+
+        drive_figure(sc, res, args.plot)
+    if args.animate:
+        from ..plots.online import drive_animation
+
+        drive_animation(sc, res, args.animate)
+    if args.bag:
+        from ..online.bag import write_bag
+
+        resolution, origin = belief_geometry(sc)
+        write_bag(res, args.bag, resolution=resolution, origin=origin)
