@@ -10,7 +10,7 @@ of the core, nor the simulator.
 from __future__ import annotations
 
 from ..astar import astar
-from ..errors import IapfError, ParameterError
+from ..errors import IapfError, ParameterError, did_you_mean
 from ..fields import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, resultant
 from ..grid import OccupancyGrid
 from ..gridworld import dilate
@@ -27,6 +27,7 @@ __all__ = [
     "SIDE",
     "SIDE_COLUMNS",
     "astar",
+    "did_you_mean",
     "dilate",
     "jps",
     "resultant",

@@ -16,7 +16,7 @@ from typing import Any, Protocol, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core_robot import ParameterError
+from ..core_robot import ParameterError, did_you_mean
 from ..messages import Command, Scan, Twist
 from ..robot import RobotModel
 
@@ -76,8 +76,6 @@ def configure(defaults: P, overrides: Mapping[str, Any], where: str) -> P:
     ...
     iapf.errors.ParameterError: unknown goal parameter 'speed' (known: xy_tolerance)
     """
-    from ...errors import did_you_mean
-
     names = [f.name for f in fields(defaults)]  # type: ignore[arg-type]
     for key in overrides:
         if key not in names:

@@ -1,0 +1,61 @@
+"""The robot's own map: marking by hits, clearing along rays (iapf.online.belief)."""
+
+import math
+
+import numpy as np
+
+from iapf.grid import OccupancyGrid
+from iapf.online.belief import FREE, OCCUPIED, UNKNOWN, BeliefMap
+from iapf.online.messages import Scan
+
+
+def _grid(art: str) -> np.ndarray:
+    return np.array([[c == "#" for c in row] for row in art.split()], bool)
+
+
+def _scan(ranges, angle_min=0.0, inc=1.0):
+    r = np.array(ranges, float)
+    return Scan(angle_min, angle_min + inc * (len(r) - 1), inc, 0.05, 8.0, r)
+
+
+def test_a_hit_marks_its_cell_and_the_ray_clears_up_to_a_cell_short():
+    b = BeliefMap((3, 8), 1.0, (0.0, 0.0))
+    b.update(np.array([0.5, 1.5, 0.0]), _scan([5.2]))
+    assert b.cells[1].tolist() == [FREE] * 5 + [OCCUPIED, UNKNOWN, UNKNOWN]
+    assert (b.cells[[0, 2]] == UNKNOWN).all()
+
+
+def test_a_beam_that_hits_nothing_clears_to_its_range():
+    b = BeliefMap((1, 12), 1.0, (0.0, 0.0), clear_range=20.0)
+    b.update(np.array([0.5, 0.5, 0.0]), _scan([math.inf]))
+    assert b.cells[0].tolist() == [FREE] * 9 + [UNKNOWN] * 3  # range_max 8 m: x < 8.5
+
+
+def test_a_person_who_walked_away_is_cleared_and_a_map_only_obstacle_too():
+    prior = OccupancyGrid(_grid("""
+        ........
+        ...#....
+        ........
+    """), 1.0)
+    b = BeliefMap((3, 8), 1.0, (0.0, 0.0), prior)
+    assert b.cells[1, 3] == OCCUPIED
+    b.update(np.array([0.5, 1.5, 0.0]), _scan([2.5]))  # someone at x = 3 ... marked
+    assert b.cells[1, 3] == OCCUPIED
+    b.update(np.array([0.5, 1.5, 0.0]), _scan([6.5]))  # ... gone: the ray passes
+    assert b.cells[1, 3] == FREE and b.cells[1, 7] == OCCUPIED
+
+
+def test_hits_of_one_scan_are_not_cleared_by_its_other_beams():
+    b = BeliefMap((9, 9), 0.5, (0.0, 0.0))
+    # two beams: a short one hits at (2.25, 2.25); a long one passes just by it
+    pose = np.array([0.25, 0.25, 0.0])
+    a = math.atan2(2.0, 2.0)
+    b.update(pose, _scan([math.hypot(2.0, 2.0), 4.0], angle_min=a, inc=0.01))
+    hit = b.occupancy().xy_to_rc([2.25, 2.25])
+    assert b.cells[hit[0], hit[1]] == OCCUPIED
+
+
+def test_occupancy_treats_unknown_as_free_unless_told():
+    b = BeliefMap((2, 2), 1.0, (0.0, 0.0))
+    assert not b.occupancy().occupied.any()
+    assert b.occupancy(unknown_is_free=False).occupied.all()

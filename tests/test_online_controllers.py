@@ -1,0 +1,67 @@
+"""One contract test for every registered controller (iapf.online.controllers)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from iapf.errors import ParameterError
+from iapf.online import drive
+from iapf.online.controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
+from iapf.online.laser import Laser, sense
+from iapf.online.messages import Command, Twist
+from iapf.online.robot import RobotModel
+from iapf.online.scenarios import OnlineScenario
+from iapf.shapes import ShapeWorld
+
+ROOM = ShapeWorld((8.0, 5.0))
+WALL = ShapeWorld((10.0, 6.0), rectangles=[(4.5, 0.0, 5.5, 3.8)])
+
+
+def _scan(world, pose):
+    return sense(world.arrays, np.empty((0, 3)), np.asarray(pose, float), Laser(noise=0.0),
+                 seed=0, step=0, time=0.0)
+
+
+@pytest.mark.parametrize("name", sorted(CONTROLLERS))
+def test_contract(name):
+    robot = RobotModel()
+    c = make_controller(name, robot, 0.05)
+    pose = np.array([1.0, 2.5, 0.0])
+    idle = c.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose))
+    assert isinstance(idle, Command) and idle.twist == Twist()  # no plan: stand still
+    c.set_plan(np.array([[1.0, 2.5], [4.0, 2.5], [7.0, 2.5]]))
+    cmd = c.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose))
+    assert cmd.twist.linear_x >= 0.0 and abs(cmd.twist.linear_y) < 1e-12
+    assert abs(cmd.twist.linear_x) <= robot.v_max and abs(cmd.twist.angular_z) <= robot.omega_max
+    again = make_controller(name, robot, 0.05)
+    again.set_plan(np.array([[1.0, 2.5], [4.0, 2.5], [7.0, 2.5]]))
+    assert again.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose)) == cmd  # deterministic
+    c.reset()
+    assert c.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose)).twist == Twist()
+
+
+@pytest.mark.parametrize("name", sorted(CONTROLLERS))
+@pytest.mark.parametrize("kind", ["unicycle", "holonomic"])
+def test_every_controller_drives_round_a_wall(name, kind):
+    robot = RobotModel(kind=kind)
+    sc = OnlineScenario("wall", WALL, WALL, (1.5, 1.5, 0.0), (8.5, 1.5), robot=robot,
+                        laser=Laser(fov=2 * math.pi, beams=360) if kind == "holonomic" else Laser(beams=360))
+    res = drive(sc, name, time_limit=40.0)
+    assert res.status.value == "reached", (name, kind, res.status, res.collided_with)
+    assert res.measures.min_clearance_static_m > 0.0
+
+
+@pytest.mark.parametrize("name", sorted(CONTROLLERS))
+def test_unknown_parameters_name_the_controller(name):
+    with pytest.raises(ParameterError, match=f"unknown {name} parameter 'zeta'"):
+        make_controller(name, RobotModel(), 0.05, {"zeta": 1.0})
+
+
+def test_goal_and_progress_checkers():
+    assert not GoalChecker(0.25).is_reached(np.array([0.0, 0.3, 0.0]), (0.0, 0.0))
+    p = ProgressChecker(0.5, 10.0)
+    assert all(p.check(np.array([0.01 * k, 0.0, 0.0]), float(k)) for k in range(10))
+    assert not p.check(np.array([0.1, 0.0, 0.0]), 10.5)
+    with pytest.raises(ParameterError):
+        ProgressChecker(0.0, 10.0)
