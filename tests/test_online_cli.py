@@ -1,0 +1,67 @@
+"""``iapf drive``: options, exit status, outputs (iapf.cli.drive)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from iapf.cli import main
+from iapf.grid import OccupancyGrid
+from iapf.io.ros import write_ros_map
+
+
+def _run(capsys, *args):
+    code = main(["drive", *args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_and_exit_zero_when_reached(capsys, tmp_path):
+    out = tmp_path / "run.csv"
+    code, text, _ = _run(capsys, "--scenario", "corridor-people", "--json", "--out", str(out))
+    d = json.loads(text)
+    assert code == 0 and d["status"] == "reached"
+    for key in ("status", "time_s", "length_m", "min_clearance_m", "replans", "step_ms_mean", "step_ms_p99"):
+        assert key in d
+    rows = out.read_text().splitlines()
+    assert rows[0].startswith("t,x,y,yaw,v") and len(rows) > 100
+
+
+def test_exit_one_when_not_reached(capsys):
+    code, text, _ = _run(capsys, "--scenario", "corridor-people", "--set", "drive.time_limit=1")
+    assert code == 1 and "timeout" in text
+
+
+def test_negative_coordinates_on_a_ros_map(capsys, tmp_path):
+    occ = np.zeros((40, 30), bool)
+    occ[20, 5:25] = True
+    write_ros_map(OccupancyGrid(occ, 0.25, origin=(-5.0, -2.0)), tmp_path / "m.yaml")
+    code, text, err = _run(capsys, "--map", str(tmp_path / "m.yaml"), "--start", "-2.25,1,1.57",
+                           "--goal", "-2.25,6.5", "--known", "none", "--json")
+    assert code == 0, err
+    assert json.loads(text)["status"] == "reached"
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--scenario", "nowhere"], "no such scenario"),
+        (["--scenario", "corridor-people", "--set", "etta=1"], "unknown iapf parameter 'etta'"),
+        (["--scenario", "corridor-people", "--set", "robot.speed=1"], "--set robot.speed: unknown"),
+        (["--scenario", "corridor-people", "--plot", "x.jpg"], "--plot must end in .png"),
+        (["--scenario", "corridor-people", "--start", "1,1"], "--start and --goal go with --map"),
+        (["--scenario", "corridor-people", "--robot-radius", "2"], "lies inside an obstacle"),
+        (["--map", "m.yaml", "--start", "a,b", "--goal", "1,1"], "--start must be X,Y"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_two(capsys, tmp_path, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = _run(capsys, *args)
+    assert code == 2 and message in err and err.count("\n") == 1 and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_help_lists_the_examples(capsys):
+    with pytest.raises(SystemExit):
+        main(["drive", "--help"])
+    assert "iapf drive --scenario indoor-box" in capsys.readouterr().out
