@@ -1,9 +1,10 @@
 """What the robot knows: its own occupancy map, marked by laser hits and cleared along rays.
 
-As Nav2's obstacle layer: every beam clears the cells it crosses up to one cell short of
-its hit (or up to ``clear_range`` when it hits nothing), then every hit within
-``mark_range`` marks its cell occupied, so that a scan's own hits are never cleared by
-its neighbouring beams. The map starts from the prior (``known = "map"``: the robot's
+As Nav2's obstacle layer: beams clear the cells they cross up to one cell short of their
+hit (or up to ``clear_range`` when they hit nothing), then every hit within ``mark_range``
+marks its cell occupied, so that a scan's own hits are never cleared by its neighbouring
+beams. Neighbouring beams cross the same cells, so only every k-th beam clears, k chosen
+so that the clearing beams are at most 0.7 cells apart at ``clear_range``. The map starts from the prior (``known = "map"``: the robot's
 map; ``"none"``: all unknown), and scans overwrite it: an obstacle only in the map is
 cleared once the robot sees through it, and a person who walked away stops blocking.
 Cells hold ROS ``OccupancyGrid`` values: -1 unknown, 0 free, 100 occupied.
@@ -40,8 +41,8 @@ class BeliefMap:
         The map the robot starts with, of the same shape: its blocked cells occupied, the
         rest free. None: everything unknown.
     mark_range, clear_range : float
-        Hits up to ``mark_range`` mark; beams clear up to ``clear_range`` metres (6 m,
-        twice Nav2's default raytrace range; the laser reads 10 m).
+        Hits up to ``mark_range`` mark; beams clear up to ``clear_range`` metres (4 m,
+        Nav2's default raytrace range is 3 m; the laser reads 10 m).
 
     Examples
     --------
@@ -60,7 +61,7 @@ class BeliefMap:
         prior: OccupancyGrid | None = None,
         *,
         mark_range: float = math.inf,
-        clear_range: float = 6.0,
+        clear_range: float = 4.0,
     ) -> None:
         if not (math.isfinite(resolution) and resolution > 0):
             raise ParameterError(f"resolution must be > 0, got {resolution}")
@@ -165,7 +166,11 @@ def _update(
     clear_range: float,
 ) -> None:
     rows, cols = cells.shape
-    for b in range(len(angles)):
+    # clearing beams at most 0.7 cells apart where clearing ends: neighbours cross the same
+    # cells, so every k-th beam clears (all of them mark)
+    spread = abs(angles[1] - angles[0]) * min(clear_range, range_max) if len(angles) > 1 else 0.0
+    stride = max(1, int(0.7 * res / spread)) if spread > 0.0 else 1
+    for b in range(0, len(angles), stride):
         r = ranges[b]
         length = min(r - res, clear_range) if math.isfinite(r) else min(range_max, clear_range)
         if length > 0.0:

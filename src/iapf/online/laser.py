@@ -5,13 +5,14 @@ and polygons (:mod:`iapf.packed`), and a beam walks the packed world's bucket gr
 cell (Amanatides and Woo, 1987), testing only the parts listed in the buckets it crosses,
 and stops in the first bucket whose exit lies beyond the nearest hit. Boxes are hit by the
 slab method, polygons edge by edge, discs by the quadratic: the ranges are the exact
-distances along each beam (to rounding). Range noise is Gaussian, drawn from a generator
-seeded by ``(seed, step)``, so a scan is a pure function of the world, the pose and the
-step number.
+distances along each beam (to rounding). Range noise is Gaussian, a counter-based hash of
+``(seed, step, beam)`` (SplitMix64 and Box-Muller), so a scan is a pure function of the
+world, the pose and the step number.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -82,7 +83,14 @@ class Laser:
 
     def angles(self) -> Vec:
         """Beam angles in the robot's frame, ``(beams,)``."""
-        return -0.5 * self.fov + self.increment * np.arange(self.beams)
+        return _angles(self.fov, self.increment, self.beams)
+
+
+@functools.lru_cache(maxsize=16)
+def _angles(fov: float, increment: float, beams: int) -> Vec:
+    a = -0.5 * fov + increment * np.arange(beams)
+    a.setflags(write=False)
+    return a
 
 
 @numba.njit(cache=True)
@@ -157,11 +165,42 @@ def _ray_world(w: Packed, ox: float, oy: float, dx: float, dy: float, reach: flo
 
 
 @numba.njit(cache=True)
+def _unit(key: np.uint64) -> float:
+    """A uniform number in (0, 1) from ``key`` (SplitMix64, Steele et al. 2014)."""
+    z = key + np.uint64(0x9E3779B97F4A7C15)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    z = z ^ (z >> np.uint64(31))
+    return (float(z >> np.uint64(11)) + 0.5) / 9007199254740992.0
+
+
+@numba.njit(cache=True)
+def _gauss(seed: int, step: int, beam: int) -> float:
+    """A standard normal number that depends only on (seed, step, beam) (Box-Muller)."""
+    key = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(step) * np.uint64(65537)
+    key = key * np.uint64(4099) + np.uint64(beam)
+    u1 = _unit(key * np.uint64(2))
+    u2 = _unit(key * np.uint64(2) + np.uint64(1))
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@numba.njit(cache=True)
 def cast_rays(
-    w: Packed, discs: Vec, ox: float, oy: float, yaw: float, angles: Vec, reach: float
+    w: Packed,
+    discs: Vec,
+    ox: float,
+    oy: float,
+    yaw: float,
+    angles: Vec,
+    reach: float,
+    noise: float = 0.0,
+    seed: int = 0,
+    step: int = 0,
 ) -> Vec:
     """Exact distance along each beam to the world or a disc (``discs``: ``(P, 3)`` rows
-    ``x, y, r``); ``inf`` where nothing lies within ``reach``."""
+    ``x, y, r``); ``inf`` where nothing lies within ``reach``. With ``noise`` > 0 each hit
+    gets Gaussian noise of that deviation, a pure function of ``(seed, step, beam)``,
+    clipped to ``[0, reach]``."""
     out = np.empty(len(angles))
     for b in range(len(angles)):
         dx, dy = math.cos(yaw + angles[b]), math.sin(yaw + angles[b])
@@ -176,6 +215,8 @@ def cast_rays(
             t = 0.0 if c <= 0.0 else -half - math.sqrt(disc)
             if 0.0 <= t < best and t <= reach:
                 best = t
+        if noise > 0.0 and best < np.inf:
+            best = min(max(best + noise * _gauss(seed, step, b), 0.0), reach)
         out[b] = best
     return out
 
@@ -203,12 +244,10 @@ def sense(
         float(pose[2]),
         angles,
         laser.range_max,
+        laser.noise,
+        int(seed),
+        int(step),
     )
-    if laser.noise > 0:
-        rng = np.random.default_rng((seed, step))
-        hit = np.isfinite(ranges)
-        noisy = ranges[hit] + rng.normal(0.0, laser.noise, int(hit.sum()))
-        ranges[hit] = np.clip(noisy, 0.0, laser.range_max)
     return Scan(
         float(angles[0]),
         float(angles[-1]),

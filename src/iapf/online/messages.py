@@ -7,6 +7,7 @@ and radians counter-clockwise from +x (REP 103).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -108,9 +109,15 @@ class Scan:
         r.setflags(write=False)
         object.__setattr__(self, "ranges", r)
 
+    @functools.cached_property
+    def _angles(self) -> Vec:
+        a = self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+        a.setflags(write=False)
+        return a
+
     def angles(self) -> Vec:
-        """The angle of every beam in the robot's frame, ``(B,)`` radians."""
-        return self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+        """The angle of every beam in the robot's frame, ``(B,)`` radians (read-only)."""
+        return self._angles
 
 
 def scan_points(scan: Scan, pose: Vec) -> Vec:

@@ -16,12 +16,12 @@ import time as _time
 import numpy as np
 from numpy.typing import NDArray
 
-from .belief import BeliefMap
+from .belief import OCCUPIED, BeliefMap
 from .controllers import Controller, GoalChecker, ProgressChecker
 from .controllers.base import stop
 from .controllers.common import PathFollower
 from .messages import Command, Scan, Twist
-from .planning import PlanningConfig, path_blocked, plan_path
+from .planning import PlanningConfig, cells_block_path, plan_path
 from .result import DriveEvent
 
 __all__ = ["Navigator", "MAX_PROGRESS_FAILURES"]
@@ -96,8 +96,17 @@ class Navigator:
         if self.plan is None:
             return "no_path"
         self.follower.advance(pose[:2])
-        occ = self.belief.occupancy()
-        blocked = path_blocked(occ, self.plan, self.follower.index, self.radius, self.cfg.horizon)
+        b = self.belief
+        blocked = cells_block_path(
+            b.cells,
+            OCCUPIED,
+            b.resolution,
+            b.origin,
+            self.plan,
+            self.follower.index,
+            self.radius,
+            self.cfg.horizon,
+        )
         self.blocked_steps = self.blocked_steps + 1 if blocked else 0
         reason = "blocked" if self.blocked_steps >= self.cfg.confirm_steps else ""
         if self.problem:

@@ -41,7 +41,15 @@ from .core_world import (
     packed_segment_clearance,
 )
 
-__all__ = ["Pedestrian", "Crowd", "step_people", "random_pedestrians", "PEDESTRIAN_KINDS", "SOCIAL"]
+__all__ = [
+    "Pedestrian",
+    "Crowd",
+    "step_people",
+    "people_step",
+    "random_pedestrians",
+    "PEDESTRIAN_KINDS",
+    "SOCIAL",
+]
 
 Vec = NDArray[np.float64]
 PEDESTRIAN_KINDS = ("bounce", "loop", "social")
@@ -276,11 +284,33 @@ def step_people(
 
     ``robot`` is ``[x, y, vx, vy, radius]`` (world frame): social people avoid it too.
     """
+    m = max(w.obstacles, 1)
+    scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m))
+    return people_step(
+        w, kind, radius, speed, wps, first, pos, vel, target, robot, dt, prm, scratch
+    )
+
+
+@numba.njit(cache=True)
+def people_step(
+    w: Packed,
+    kind: NDArray[np.int64],
+    radius: Vec,
+    speed: Vec,
+    wps: Vec,
+    first: NDArray[np.int64],
+    pos: Vec,
+    vel: Vec,
+    target: NDArray[np.int64],
+    robot: Vec,
+    dt: float,
+    prm: Vec,
+    scratch: tuple[NDArray[np.int64], Vec, Vec, Vec],
+) -> tuple[Vec, Vec, NDArray[np.int64]]:
+    """:func:`step_people` with the caller's scratch arrays (room for every obstacle)."""
+    ids, dist, qx, qy = scratch
     n = len(pos)
     npos, nvel, ntarget = pos.copy(), vel.copy(), target.copy()
-    m = max(w.obstacles, 1)
-    ids = np.empty(m, dtype=np.int64)
-    dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
     for i in range(n):
         if kind[i] == 0:
             npos[i, 0], npos[i, 1], nvel[i, 0], nvel[i, 1] = _bounce(

@@ -18,7 +18,14 @@ from numpy.typing import NDArray
 
 from .core_robot import OccupancyGrid, ParameterError, astar, dilate, jps
 
-__all__ = ["PlanningConfig", "plan_path", "path_blocked", "nearest_index", "PLANNERS"]
+__all__ = [
+    "PlanningConfig",
+    "plan_path",
+    "path_blocked",
+    "cells_block_path",
+    "nearest_index",
+    "PLANNERS",
+]
 
 Vec = NDArray[np.float64]
 PLANNERS = ("jps", "astar")
@@ -119,7 +126,8 @@ def plan_path(
 
 @numba.njit(cache=True)
 def _blocked(
-    cells: NDArray[np.bool_],
+    cells: NDArray[np.int8],
+    level: int,
     res: float,
     ox: float,
     oy: float,
@@ -141,7 +149,7 @@ def _blocked(
             b0 = int(math.floor((py - oy) / res))
             for b in range(max(b0 - k, 0), min(b0 + k + 1, rows)):
                 for c in range(max(c0 - k, 0), min(c0 + k + 1, cols)):
-                    if cells[rows - 1 - b, c]:
+                    if cells[rows - 1 - b, c] >= level:
                         qx = min(max(px, ox + c * res), ox + (c + 1) * res)
                         qy = min(max(py, oy + b * res), oy + (b + 1) * res)
                         if math.hypot(px - qx, py - qy) < radius:
@@ -167,11 +175,39 @@ def path_blocked(grid: OccupancyGrid, path: Vec, first: int, radius: float, hori
     """
     return (
         _blocked(
-            grid.occupied,
+            grid.occupied.view(np.int8),
+            1,
             grid.resolution,
             grid.origin[0],
             grid.origin[1],
             np.ascontiguousarray(path, dtype=np.float64),
+            int(first),
+            float(radius),
+            float(horizon),
+        )
+        >= 0
+    )
+
+
+def cells_block_path(
+    cells: NDArray[np.int8],
+    level: int,
+    resolution: float,
+    origin: tuple[float, float],
+    path: Vec,
+    first: int,
+    radius: float,
+    horizon: float,
+) -> bool:
+    """:func:`path_blocked` on raw map cells: a cell ``>= level`` is occupied."""
+    return (
+        _blocked(
+            cells,
+            int(level),
+            float(resolution),
+            float(origin[0]),
+            float(origin[1]),
+            path,
             int(first),
             float(radius),
             float(horizon),

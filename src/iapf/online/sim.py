@@ -25,7 +25,7 @@ from .core_world import Packed, ParameterError, World, packed_segment_clearance
 from .laser import Laser
 from .laser import sense as _sense
 from .messages import Scan, Twist
-from .pedestrians import SOCIAL, Crowd, step_people
+from .pedestrians import SOCIAL, Crowd, people_step
 from .robot import RobotModel, integrate, limit_velocity
 
 __all__ = ["Truth", "SimState", "step", "sense", "initial_state", "CONTACTS", "SAGITTA"]
@@ -156,12 +156,14 @@ def _advance(
     contact = 0
     clear_s, clear_m = np.inf, np.inf
     reach = radius + 2.0
+    m = max(w.obstacles, 1)
+    scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m))
     for _ in range(substeps):
         v = limit_velocity(lim, v, cmd, h)
         c, s = math.cos(yaw), math.sin(yaw)
         robot = np.array([x, y, v[0] * c - v[1] * s, v[0] * s + v[1] * c, radius])
-        npos, nvel, ntarget = step_people(
-            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, h, prm
+        npos, nvel, ntarget = people_step(
+            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, h, prm, scratch
         )
         n = _pieces(math.hypot(v[0], v[1]), v[2], h)
         px, py, pyaw = x, y, yaw
