@@ -16,6 +16,7 @@ venv: $(STAMP)
 
 demo: $(STAMP)
 	$(BIN)/iapf demo --out out/demo
+	$(BIN)/iapf drive --scenario lab-crowd --animate out/demo/drive_lab-crowd.gif --plot out/demo/drive_lab-crowd.png
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests
@@ -32,6 +33,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/grid_search.py
 	$(BIN)/python bench/fields.py
 	$(BIN)/python bench/experiments.py
+	$(BIN)/python bench/online.py
 
 # fuzzing the file readers: 2000 cases per test (make test runs 50)
 fuzz: $(STAMP)

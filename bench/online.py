@@ -162,14 +162,16 @@ def main() -> None:
     for k in ("wall_ms", "cpu_ms"):
         s = steps[k]
         print(
-            f"  {k:8} median {s['median']:.3f}  mean {s['mean']:.3f}  p99 {s['p99']:.3f}  max {s['max']:.3f}"
+            f"  {k:8} median {s['median']:.3f}  mean {s['mean']:.3f}  "
+            f"p99 {s['p99']:.3f}  max {s['max']:.3f}"
         )
     print(
         f"ten people: {rt['simulated_s']:.1f} s simulated in {rt['wall_s']:.2f} s wall = "
         f"{rt['times_real_time']:.0f}x real time ({rt['status']})\n"
     )
     print(
-        "| scenario | controller | status | time (s) | clearance static / moving (m) | replans | step p99 (ms) |"
+        "| scenario | controller | status | time (s) | clearance static / moving (m) | replans "
+        "| step p99 (ms) |"
     )
     print("|---|---|---|--:|--:|--:|--:|")
     for r in rows:

@@ -32,11 +32,14 @@ def test_a_beam_that_hits_nothing_clears_to_its_range():
 
 
 def test_a_person_who_walked_away_is_cleared_and_a_map_only_obstacle_too():
-    prior = OccupancyGrid(_grid("""
+    prior = OccupancyGrid(
+        _grid("""
         ........
         ...#....
         ........
-    """), 1.0)
+    """),
+        1.0,
+    )
     b = BeliefMap((3, 8), 1.0, (0.0, 0.0), prior)
     assert b.cells[1, 3] == OCCUPIED
     b.update(np.array([0.5, 1.5, 0.0]), _scan([2.5]))  # someone at x = 3 ... marked

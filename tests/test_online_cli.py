@@ -21,7 +21,15 @@ def test_json_and_exit_zero_when_reached(capsys, tmp_path):
     code, text, _ = _run(capsys, "--scenario", "corridor-people", "--json", "--out", str(out))
     d = json.loads(text)
     assert code == 0 and d["status"] == "reached"
-    for key in ("status", "time_s", "length_m", "min_clearance_m", "replans", "step_ms_mean", "step_ms_p99"):
+    for key in (
+        "status",
+        "time_s",
+        "length_m",
+        "min_clearance_m",
+        "replans",
+        "step_ms_mean",
+        "step_ms_p99",
+    ):
         assert key in d
     rows = out.read_text().splitlines()
     assert rows[0].startswith("t,x,y,yaw,v") and len(rows) > 100
@@ -36,8 +44,18 @@ def test_negative_coordinates_on_a_ros_map(capsys, tmp_path):
     occ = np.zeros((40, 30), bool)
     occ[20, 5:25] = True
     write_ros_map(OccupancyGrid(occ, 0.25, origin=(-5.0, -2.0)), tmp_path / "m.yaml")
-    code, text, err = _run(capsys, "--map", str(tmp_path / "m.yaml"), "--start", "-2.25,1,1.57",
-                           "--goal", "-2.25,6.5", "--known", "none", "--json")
+    code, text, err = _run(
+        capsys,
+        "--map",
+        str(tmp_path / "m.yaml"),
+        "--start",
+        "-2.25,1,1.57",
+        "--goal",
+        "-2.25,6.5",
+        "--known",
+        "none",
+        "--json",
+    )
     assert code == 0, err
     assert json.loads(text)["status"] == "reached"
 

@@ -19,8 +19,15 @@ WALL = ShapeWorld((10.0, 6.0), rectangles=[(4.5, 0.0, 5.5, 3.8)])
 
 
 def _scan(world, pose):
-    return sense(world.arrays, np.empty((0, 3)), np.asarray(pose, float), Laser(noise=0.0),
-                 seed=0, step=0, time=0.0)
+    return sense(
+        world.arrays,
+        np.empty((0, 3)),
+        np.asarray(pose, float),
+        Laser(noise=0.0),
+        seed=0,
+        step=0,
+        time=0.0,
+    )
 
 
 @pytest.mark.parametrize("name", sorted(CONTROLLERS))
@@ -45,8 +52,15 @@ def test_contract(name):
 @pytest.mark.parametrize("kind", ["unicycle", "holonomic"])
 def test_every_controller_drives_round_a_wall(name, kind):
     robot = RobotModel(kind=kind)
-    sc = OnlineScenario("wall", WALL, WALL, (1.5, 1.5, 0.0), (8.5, 1.5), robot=robot,
-                        laser=Laser(fov=2 * math.pi, beams=360) if kind == "holonomic" else Laser(beams=360))
+    sc = OnlineScenario(
+        "wall",
+        WALL,
+        WALL,
+        (1.5, 1.5, 0.0),
+        (8.5, 1.5),
+        robot=robot,
+        laser=Laser(fov=2 * math.pi, beams=360) if kind == "holonomic" else Laser(beams=360),
+    )
     res = drive(sc, name, time_limit=40.0)
     assert res.status.value == "reached", (name, kind, res.status, res.collided_with)
     assert res.measures.min_clearance_static_m > 0.0

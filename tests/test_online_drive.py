@@ -42,7 +42,9 @@ def test_statuses_no_path_timeout_and_moving_collision():
     assert drive("corridor-people", "iapf", time_limit=1.0).status is DriveStatus.TIMEOUT
     lane = ShapeWorld((10.0, 1.0))  # too narrow to let a blind runner pass
     runner = (Pedestrian("bounce", (9.0, 0.5), velocity=(-2.0, 0.0)),)
-    hit = drive(OnlineScenario("hit", lane, lane, (1.0, 0.5, 0.0), (9.5, 0.5), people=runner), "iapf")
+    hit = drive(
+        OnlineScenario("hit", lane, lane, (1.0, 0.5, 0.0), (9.5, 0.5), people=runner), "iapf"
+    )
     assert hit.status is DriveStatus.COLLIDED and hit.collided_with == "moving" and not hit
 
 
@@ -51,10 +53,20 @@ def test_a_drive_replays_bit_for_bit_and_reports_its_measures():
     b = drive("corridor-people", "iapf", time_limit=4.0, seed=3)
     assert np.array_equal(a.trajectory.pose, b.trajectory.pose)
     d = json.loads(json.dumps(a.as_dict()))
-    for key in ("status", "time_s", "length_m", "min_clearance_m", "replans", "step_ms_mean", "step_ms_p99"):
+    for key in (
+        "status",
+        "time_s",
+        "length_m",
+        "min_clearance_m",
+        "replans",
+        "step_ms_mean",
+        "step_ms_p99",
+    ):
         assert key in d
     assert a.measures.time_s == pytest.approx(4.0)
-    assert a.measures.length_m == pytest.approx(float(np.sum(np.hypot(*np.diff(a.trajectory.pose[:, :2], axis=0).T))))
+    assert a.measures.length_m == pytest.approx(
+        float(np.sum(np.hypot(*np.diff(a.trajectory.pose[:, :2], axis=0).T)))
+    )
 
 
 def test_known_none_and_random_pedestrians():

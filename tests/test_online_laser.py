@@ -21,8 +21,11 @@ def _cast(world, x, y, yaw, angles, reach=50.0, discs=NONE):
 
 
 def test_hand_cases_box_polygon_disc():
-    w = ShapeWorld((10.0, 6.0), rectangles=[(6.0, 2.0, 7.0, 4.0)],
-                   polygons=[[(2.0, 4.5), (4.0, 4.5), (3.0, 5.5)]])
+    w = ShapeWorld(
+        (10.0, 6.0),
+        rectangles=[(6.0, 2.0, 7.0, 4.0)],
+        polygons=[[(2.0, 4.5), (4.0, 4.5), (3.0, 5.5)]],
+    )
     r = _cast(w, 3.0, 3.0, 0.0, [0.0, math.pi / 2, math.pi, -math.pi / 2])
     assert r.tolist() == pytest.approx([3.0, 1.5, 3.0, 3.0])  # box, polygon edge, walls
     d = _cast(w, 3.0, 3.0, 0.0, [0.0], discs=np.array([[4.0, 3.0, 0.25]]))
@@ -89,14 +92,18 @@ def test_ranges_equal_an_independent_intersection(data, a):
     size = (12.0, 9.0)
     rects = [
         (x, y, x + data.draw(st.floats(0.2, 3.0)), y + data.draw(st.floats(0.2, 3.0)))
-        for x, y in data.draw(st.lists(st.tuples(st.floats(0.5, 8.5), st.floats(0.5, 5.5)), max_size=4))
+        for x, y in data.draw(
+            st.lists(st.tuples(st.floats(0.5, 8.5), st.floats(0.5, 5.5)), max_size=4)
+        )
     ]
     cx, cy = data.draw(st.floats(2.0, 10.0)), data.draw(st.floats(2.0, 7.0))
     tri = [(cx, cy), (cx + 1.0, cy + 0.3), (cx + 0.4, cy + 1.2)]
     discs = [(data.draw(st.floats(1, 11)), data.draw(st.floats(1, 8)), 0.3)]
     w = ShapeWorld(size, rectangles=rects, polygons=[tri])
     x, y = data.draw(st.floats(0.1, 11.9)), data.draw(st.floats(0.1, 8.9))
-    inside = w.clearance(np.array([x, y])) == 0.0 or math.hypot(x - discs[0][0], y - discs[0][1]) <= 0.3
+    inside = (
+        w.clearance(np.array([x, y])) == 0.0 or math.hypot(x - discs[0][0], y - discs[0][1]) <= 0.3
+    )
     if inside:
         return
     got = float(_cast(w, x, y, 0.0, [a], discs=np.array(discs))[0])

@@ -6,10 +6,26 @@ from pathlib import Path
 import iapf.online
 
 ONLINE = Path(iapf.online.__file__).parent
-ROBOT_SIDE = ["navigator", "belief", "planning", "messages", "robot", "result", "core_robot",
-              *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py"))]
-TRUTH_SIDE = {"sim", "laser", "pedestrians", "scenarios", "scenario_toml", "drive", "bag",
-              "core_world"}
+ROBOT_SIDE = [
+    "navigator",
+    "belief",
+    "planning",
+    "messages",
+    "robot",
+    "result",
+    "core_robot",
+    *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
+]
+TRUTH_SIDE = {
+    "sim",
+    "laser",
+    "pedestrians",
+    "scenarios",
+    "scenario_toml",
+    "drive",
+    "bag",
+    "core_world",
+}
 CORE_ALLOWED = {"astar", "jps", "fields", "grid", "gridworld", "errors"}  # through core_robot
 
 
@@ -40,7 +56,7 @@ def _closure(start: str) -> set[str]:
         seen.add(m)
         for name in _imports(m):
             if name.startswith("iapf.online."):
-                rest = name[len("iapf.online."):]
+                rest = name[len("iapf.online.") :]
                 for cand in (rest, rest.rsplit(".", 1)[0]):
                     if (ONLINE / (cand.replace(".", "/") + ".py")).exists():
                         todo.append(cand)

@@ -48,7 +48,10 @@ def test_importing_iapf_online_does_not_load_matplotlib():
     import sys
 
     code = "import iapf, iapf.online, iapf.cli, sys; print('matplotlib' in sys.modules)"
-    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip() == "False"
+    assert (
+        subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip()
+        == "False"
+    )
 
 
 TOML = """
@@ -79,7 +82,10 @@ def test_an_online_scenario_file(tmp_path: Path):
     sc = read_online_scenario(tmp_path / "hall.toml")
     assert sc.start == (1.0, 2.0, 0.5) and sc.known == "none" and sc.robot.kind == "holonomic"
     assert sc.laser.beams == 360 and sc.people[0].waypoints == ((3.0, 1.0), (3.0, 3.0))
-    assert sc.truth.clearance(np.array([8.5, 3.5])) == 0.0 and sc.known_map.clearance(np.array([8.5, 3.5])) > 0
+    assert (
+        sc.truth.clearance(np.array([8.5, 3.5])) == 0.0
+        and sc.known_map.clearance(np.array([8.5, 3.5])) > 0
+    )
     (tmp_path / "n.toml").write_text(TOML.replace("PEOPLE", "2"))
     assert read_online_scenario(tmp_path / "n.toml").random_people == 2
 
@@ -89,14 +95,18 @@ def test_an_online_scenario_file(tmp_path: Path):
     [
         (("PEOPLE", "-1"), "pedestrians must be >= 0"),
         (("PEOPLE", '[{kind = "run", start = [1, 1]}]'), "pedestrian kind must be one of"),
-        (("known = \"none\"", "known = \"all\""), "known must be one of"),
+        (('known = "none"', 'known = "all"'), "known must be one of"),
         (("time_limit = 30", "time_limt = 30"), "unknown key [online] 'time_limt'"),
         (("beams = 360", "beams = 1"), "beams must be an integer >= 2"),
         (("v_max = 0.8", "v_max = -1"), "v_max must be > 0"),
     ],
 )
 def test_bad_online_files_name_the_problem(tmp_path: Path, edit, message):
-    text = TOML.replace("PEOPLE", "0").replace(*edit) if edit[0] != "PEOPLE" else TOML.replace(*edit)
+    text = (
+        TOML.replace("PEOPLE", "0").replace(*edit) if edit[0] != "PEOPLE" else TOML.replace(*edit)
+    )
     (tmp_path / "bad.toml").write_text(text)
-    with pytest.raises(ScenarioError, match="bad.toml: .*" + message.replace("[", r"\[").replace("]", r"\]")):
+    with pytest.raises(
+        ScenarioError, match="bad.toml: .*" + message.replace("[", r"\[").replace("]", r"\]")
+    ):
         read_online_scenario(tmp_path / "bad.toml")

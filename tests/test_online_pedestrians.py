@@ -16,8 +16,20 @@ def _run(world, crowd, seconds, dt=0.01, robot=FAR):
     pos, vel, tgt = crowd.initial()
     track = [pos]
     for _ in range(round(seconds / dt)):
-        pos, vel, tgt = step_people(world.arrays, crowd.kind, crowd.radius, crowd.speed,
-                                    crowd.waypoints, crowd.first, pos, vel, tgt, robot, dt, SOCIAL)
+        pos, vel, tgt = step_people(
+            world.arrays,
+            crowd.kind,
+            crowd.radius,
+            crowd.speed,
+            crowd.waypoints,
+            crowd.first,
+            pos,
+            vel,
+            tgt,
+            robot,
+            dt,
+            SOCIAL,
+        )
         track.append(pos)
     return np.array(track), vel
 
@@ -38,17 +50,29 @@ def test_a_loop_walker_visits_its_waypoints_in_turn():
     track, _ = _run(w, crowd, 2.0)
     assert track[200, 0].tolist() == pytest.approx([4.0, 2.0])  # 2 m at 1 m/s
     inputs = crowd.initial()
-    step_people(w.arrays, crowd.kind, crowd.radius, crowd.speed, crowd.waypoints, crowd.first,
-                *inputs, FAR, 0.1, SOCIAL)
+    step_people(
+        w.arrays,
+        crowd.kind,
+        crowd.radius,
+        crowd.speed,
+        crowd.waypoints,
+        crowd.first,
+        *inputs,
+        FAR,
+        0.1,
+        SOCIAL,
+    )
     assert inputs[0].tolist() == [[2.0, 2.0]]  # the step is pure
 
 
 def test_social_walkers_reach_their_waypoint_and_avoid_each_other():
     w = ShapeWorld((16.0, 4.0))
-    crowd = Crowd((
-        Pedestrian("social", (1.0, 2.0), waypoints=((15.0, 2.05),), speed=1.2),
-        Pedestrian("social", (15.0, 2.0), waypoints=((1.0, 1.95),), speed=1.2),
-    ))
+    crowd = Crowd(
+        (
+            Pedestrian("social", (1.0, 2.0), waypoints=((15.0, 2.05),), speed=1.2),
+            Pedestrian("social", (15.0, 2.0), waypoints=((1.0, 1.95),), speed=1.2),
+        )
+    )
     track, _ = _run(w, crowd, 16.0)
     gap = np.hypot(*(track[:, 0] - track[:, 1]).T) - 0.5
     assert gap.min() > 0.0  # they pass without touching

@@ -46,7 +46,10 @@ def test_a_command_within_reach_is_reached_exactly():
 
 @settings(max_examples=40, deadline=None)
 @given(
-    v=st.floats(-1, 1), vy=st.floats(-1, 1), w=st.floats(-3, 3), yaw=st.floats(-4, 4),
+    v=st.floats(-1, 1),
+    vy=st.floats(-1, 1),
+    w=st.floats(-3, 3),
+    yaw=st.floats(-4, 4),
     dt=st.floats(0.001, 1.0),
 )
 def test_integrate_matches_fine_euler_steps(v, vy, w, yaw, dt):

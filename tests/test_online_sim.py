@@ -14,7 +14,9 @@ from iapf.online.robot import RobotModel, integrate, limit_velocity
 from iapf.online.sim import Truth, initial_state, sense, step
 from iapf.shapes import ShapeWorld
 
-WORLD = ShapeWorld((8.0, 6.0), rectangles=[(4.0, 2.0, 5.0, 4.0)], polygons=[[(1.0, 4.5), (2.5, 4.5), (1.5, 5.5)]])
+WORLD = ShapeWorld(
+    (8.0, 6.0), rectangles=[(4.0, 2.0, 5.0, 4.0)], polygons=[[(1.0, 4.5), (2.5, 4.5), (1.5, 5.5)]]
+)
 
 
 def test_step_is_pure_and_replays_bit_for_bit():
@@ -44,7 +46,9 @@ def _independent(truth, state, cmd, samples=60):
             stat = min(stat, WORLD.clearance(np.array([px, py])) - m.radius)
             ppl = pos + vel * h * k / samples
             if len(ppl):
-                mov = min(mov, float(np.min(np.hypot(ppl[:, 0] - px, ppl[:, 1] - py) - 0.3 - m.radius)))
+                mov = min(
+                    mov, float(np.min(np.hypot(ppl[:, 0] - px, ppl[:, 1] - py) - 0.3 - m.radius))
+                )
         x, y, yaw = integrate(x, y, yaw, v[0], v[1], v[2], h)
         pos = pos + vel * h
     return stat, mov
@@ -53,13 +57,18 @@ def _independent(truth, state, cmd, samples=60):
 @settings(max_examples=40, deadline=None)
 @given(
     start=st.tuples(st.floats(0.6, 7.4), st.floats(0.6, 5.4), st.floats(-3.2, 3.2)),
-    commands=st.lists(st.tuples(st.floats(-0.2, 1.0), st.floats(-2.0, 2.0)), min_size=1, max_size=25),
+    commands=st.lists(
+        st.tuples(st.floats(-0.2, 1.0), st.floats(-2.0, 2.0)), min_size=1, max_size=25
+    ),
 )
 def test_contacts_agree_with_an_independent_swept_footprint(start, commands):
     people = Crowd((Pedestrian("bounce", (3.0, 1.0), velocity=(0.0, 0.6), radius=0.3),))
     truth = Truth(WORLD, people, RobotModel(radius=0.3))
     s = initial_state(truth, start)
-    if WORLD.clearance(np.array(start[:2])) <= 0.3 or math.hypot(start[0] - 3.0, start[1] - 1.0) <= 0.6:
+    if (
+        WORLD.clearance(np.array(start[:2])) <= 0.3
+        or math.hypot(start[0] - 3.0, start[1] - 1.0) <= 0.6
+    ):
         return
     for v, w in commands:
         cmd = Twist(v, 0.0, w)

@@ -16,7 +16,7 @@ from typing import Any
 from ..config import parse_value
 from ..errors import ParameterError
 from ..io.files import atomic_write
-from ..online import KNOWN, CONTROLLERS, drive, online_names
+from ..online import CONTROLLERS, KNOWN, drive, online_names
 from ..online.drive import resolve_scenario
 from ..online.result import DriveResult
 

@@ -4,9 +4,10 @@ As Nav2's obstacle layer: beams clear the cells they cross up to one cell short 
 hit (or up to ``clear_range`` when they hit nothing), then every hit within ``mark_range``
 marks its cell occupied, so that a scan's own hits are never cleared by its neighbouring
 beams. Neighbouring beams cross the same cells, so only every k-th beam clears, k chosen
-so that the clearing beams are at most 0.7 cells apart at ``clear_range``. The map starts from the prior (``known = "map"``: the robot's
-map; ``"none"``: all unknown), and scans overwrite it: an obstacle only in the map is
-cleared once the robot sees through it, and a person who walked away stops blocking.
+so that the clearing beams are at most 0.7 cells apart at ``clear_range``. The map starts
+from the prior (``known = "map"``: the robot's map; ``"none"``: all unknown), and scans
+overwrite it: an obstacle only in the map is cleared once the robot sees through it, and
+a person who walked away stops blocking.
 Cells hold ROS ``OccupancyGrid`` values: -1 unknown, 0 free, 100 occupied.
 """
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 import time as _time
 from collections.abc import Mapping
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +19,7 @@ from numpy.typing import NDArray
 
 from .belief import BeliefMap
 from .controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
-from .core_world import GridWorld, ParameterError, Scenario, ScenarioError, World
+from .core_world import GridWorld, ParameterError, Scenario, World
 from .laser import Laser
 from .messages import Twist
 from .navigator import Navigator

@@ -88,7 +88,7 @@ class Laser:
 
 @functools.lru_cache(maxsize=16)
 def _angles(fov: float, increment: float, beams: int) -> Vec:
-    a = -0.5 * fov + increment * np.arange(beams)
+    a = np.asarray(-0.5 * fov + increment * np.arange(beams), dtype=np.float64)
     a.setflags(write=False)
     return a
 

@@ -111,7 +111,9 @@ class Scan:
 
     @functools.cached_property
     def _angles(self) -> Vec:
-        a = self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+        a = np.asarray(
+            self.angle_min + self.angle_increment * np.arange(len(self.ranges)), np.float64
+        )
         a.setflags(write=False)
         return a
 

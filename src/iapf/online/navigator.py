@@ -62,6 +62,7 @@ class Navigator:
         self.blocked_steps = 0
         self.progress_failures = 0
         self.problem = ""
+        self.progress_anchor = np.zeros(2)
 
     def _plan(self, pose: Vec, now: float, reason: str) -> None:
         t0 = _time.perf_counter()

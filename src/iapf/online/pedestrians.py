@@ -90,10 +90,10 @@ class Pedestrian:
     --------
     >>> Pedestrian("loop", (1.0, 1.0), waypoints=((4.0, 1.0), (1.0, 1.0))).speed
     1.2
-    >>> Pedestrian("run", (1.0, 1.0))
+    >>> Pedestrian("run", (1.0, 1.0))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    iapf.errors.ParameterError: pedestrian kind must be one of ('bounce', 'loop', 'social'), got 'run'
+    iapf.errors.ParameterError: pedestrian kind must be one of ('bounce', ... got 'run'
     """
 
     kind: str

@@ -87,7 +87,7 @@ def _open_around(
     k = int(math.ceil(reach / grid.resolution))
     rs = slice(max(r0 - k, 0), min(r0 + k + 1, rows))
     cs = slice(max(c0 - k, 0), min(c0 + k + 1, cols))
-    centres = grid.rc_to_xy(np.stack(np.mgrid[rs, cs], axis=-1))
+    centres = grid.rc_to_xy(np.stack(list(np.mgrid[rs, cs]), axis=-1))
     near = np.hypot(centres[..., 0] - xy[0], centres[..., 1] - xy[1]) <= reach
     occ[rs, cs] &= ~(near & ~raw[rs, cs])
     occ[r0, c0] = False

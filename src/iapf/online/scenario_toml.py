@@ -71,18 +71,16 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
     for i, p in enumerate(value):
         for key in p:
             if key not in allowed:
+                known = ", ".join(allowed)
                 raise ScenarioError(
-                    f"{where}: [[pedestrians]] {i}: unknown key {key!r} (known: {', '.join(allowed)})"
+                    f"{where}: [[pedestrians]] {i}: unknown key {key!r} (known: {known})"
                 )
         try:
-            people.append(
-                Pedestrian(
-                    **{
-                        k: tuple(map(tuple, v)) if k == "waypoints" and isinstance(v, list) else v
-                        for k, v in p.items()
-                    }
-                )
-            )
+            args: dict[str, Any] = {
+                k: tuple(map(tuple, v)) if k == "waypoints" and isinstance(v, list) else v
+                for k, v in p.items()
+            }
+            people.append(Pedestrian(**args))
         except (TypeError, ValueError) as exc:
             raise ScenarioError(f"{where}: [[pedestrians]] {i}: {exc}") from None
     return tuple(people), 0

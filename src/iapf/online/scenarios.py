@@ -47,7 +47,7 @@ def with_obstacles(world: World, rectangles: Sequence[Sequence[float]]) -> World
     if isinstance(world, GridWorld):
         g = world.grid
         occ = g.occupied.copy()
-        centres = g.rc_to_xy(np.stack(np.indices(occ.shape), axis=-1))
+        centres = g.rc_to_xy(np.stack(list(np.indices(occ.shape)), axis=-1))
         for x0, y0, x1, y1 in rectangles:
             occ |= (
                 (centres[..., 0] >= x0)

@@ -227,6 +227,8 @@ def _animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
     )
     title = ax.set_title("")
 
+    scans, maps, angles = tr.scans, tr.maps, tr.scan_angles
+
     def update(i: int) -> tuple[Any, ...]:
         x, y, yaw = tr.pose[i]
         body.center = (x, y)
@@ -235,11 +237,11 @@ def _animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
             [y, y + 1.6 * max(radius, 0.2) * np.sin(yaw)],
         )
         trail.set_data(tr.pose[: i + 1, 0], tr.pose[: i + 1, 1])
-        r = tr.scans[i]
-        a = tr.scan_angles + yaw
+        r = scans[i]
+        a = angles + yaw
         ok = np.isfinite(r)
         hits.set_data(x + r[ok] * np.cos(a[ok]), y + r[ok] * np.sin(a[ok]))
-        image.set_data(_rgba(tr.maps[min(i // max(tr.map_every, 1), len(tr.maps) - 1)]))
+        image.set_data(_rgba(maps[min(i // max(tr.map_every, 1), len(maps) - 1)]))
         p = _plan_at(res, float(tr.time[i]))
         plan.set_data(*(p.T if p is not None else ([], [])))
         t = tr.target[i]
