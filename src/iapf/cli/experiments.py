@@ -6,8 +6,12 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..io.files import json_safe
+
+if TYPE_CHECKING:
+    import pyarrow as pa
 
 EXIT_OK, EXIT_INTERRUPTED = 0, 130
 
@@ -23,13 +27,15 @@ def bench_run(args: argparse.Namespace) -> int:
     # --grid takes several values, so suites written after it land in it: take them back
     suites = list(args.suites) + [g for g in args.grid if "=" not in g]
     args.grid = [g for g in args.grid if "=" in g]
+    methods = args.methods or ("iapf,apf,dwa,rpp" if args.drive else "apf,iapf")
     design = Design(
         suites=tuple(suites),
-        methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()),
-        grid=parse_grid(args.grid),
+        methods=tuple(m.strip() for m in methods.split(",") if m.strip()),
+        grid=parse_grid(args.grid, drive=args.drive),
         seeds=tuple(parse_int_list(args.seeds, "--seeds")),
         perturb=args.perturb,
         limit=args.limit,
+        drive=args.drive,
     )
     executor = make_executor(args.workers, args.scheduler, args.chunk)
 
@@ -86,6 +92,10 @@ def bench_summarize(args: argparse.Namespace) -> int:
     from ..experiments.summary import format_paired, format_table, paired, summarize
 
     table = load_records(args.results)
+    from ..experiments.drive_summary import is_drive_records
+
+    if is_drive_records(table):
+        return _summarize_drives(args, table)
     groups = summarize(table, by_suite=args.by_suite)
     pairs = paired(table, groups, args.baseline)
     src = Path(args.results)
@@ -115,6 +125,56 @@ def bench_summarize(args: argparse.Namespace) -> int:
             print(format_paired(pairs))
         if paths:
             print(f"report: {paths['html']} (figures and tables: {out})")
+    return EXIT_OK
+
+
+def _summarize_drives(args: argparse.Namespace, table: pa.Table) -> int:
+    """``iapf bench summarize`` of online records: rates, score, figures, the gallery."""
+    from ..experiments.drive_summary import format_drive_table, summarize_drives
+    from ..experiments.gallery import replay_worst
+    from ..experiments.report import write_drive_report
+    from ..experiments.summary import format_paired, paired
+
+    groups = summarize_drives(table, by_suite=args.by_suite)
+    pairs = paired(table, groups, args.baseline)
+    src = Path(args.results)
+    out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
+    paths: dict[str, Path] = {}
+    notes: list[str] = []
+    if not args.no_report:
+        if args.gallery < 0:
+            from ..errors import ParameterError
+
+            raise ParameterError(f"--gallery must be >= 0, got {args.gallery}")
+        gallery, notes = replay_worst(src, table, groups, args.gallery)
+        paths = write_drive_report(table, groups, out, str(src), pairs, gallery, notes)
+    if args.json:
+        print(
+            json.dumps(
+                json_safe(
+                    {
+                        "records": table.num_rows,
+                        "groups": [g.as_dict() for g in groups],
+                        "paired": [p.as_dict() for p in pairs],
+                        "files": {k: str(v) for k, v in paths.items()},
+                        "notes": notes,
+                    }
+                )
+            )
+        )
+        return EXIT_OK
+    print(f"{table.num_rows} online records of {args.results}; 95% intervals in brackets")
+    print(format_drive_table(groups))
+    if pairs:
+        print(
+            "\nthe same problems and seeds, each controller against the baseline "
+            "(McNemar's exact test of the success difference):"
+        )
+        print(format_paired(pairs))
+    for note in notes:
+        print(f"note: {note}", file=sys.stderr)
+    if paths:
+        print(f"report: {paths['html']} (figures and tables: {out})")
     return EXIT_OK
 
 

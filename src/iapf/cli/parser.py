@@ -41,6 +41,8 @@ _EXAMPLES = {
         "iapf bench run floors:seeds=0-99,pairs=2 --grid eta=4,8,16 rho0=1,2 --out results",
         "iapf bench run 8room_000.map.scen --limit 200 --workers 2 --out rooms",
         "iapf bench run builtin --seeds 0-9 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
+        "iapf bench run barn:../data/barn --drive --methods iapf,apf,dwa,rpp --out barn",
+        "iapf bench run floors:seeds=0-49,people=10 --drive --seeds 0-2 --grid robot.v_max=0.8,1",
         "iapf bench summarize results",
     ],
     "generate": [
@@ -73,19 +75,35 @@ def _bench_parser(sub: Any) -> None:
         "suites",
         nargs="*",
         metavar="SUITE",
-        help="builtin[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
-        "furniture=F], a MovingAI .map.scen, a scenario .toml or a folder of them "
-        "(with pairs.csv for maps)",
+        help="builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
+        "furniture=F,people=N], barn[:DIR], a MovingAI .map.scen, a scenario .toml or a "
+        "folder of them (with pairs.csv for maps; with barn.csv: BARN worlds)",
     )
-    r.add_argument("--methods", default="apf,iapf", help=f"of {','.join(PLANNERS)} (apf,iapf)")
+    r.add_argument(
+        "--drive",
+        action="store_true",
+        help="online episodes: drive each problem closed loop with the controllers of "
+        "--methods (BARN worlds under BARN's protocol)",
+    )
+    r.add_argument(
+        "--methods",
+        help=f"planning: of {','.join(PLANNERS)} (apf,iapf); with --drive: controllers, "
+        "of iapf,apf,dwa,rpp (all four)",
+    )
     r.add_argument(
         "--grid",
         nargs="+",
         default=[],
         metavar="KEY=V1,V2",
-        help="parameter values to cross: eta=4,8,16 rho0=1,2 robot.radius=0.2,0.3",
+        help="parameter values to cross: eta=4,8,16 rho0=1,2 robot.radius=0.2,0.3; with "
+        "--drive: controller parameters, robot.KEY, laser.KEY, planning.KEY",
     )
-    r.add_argument("--seeds", default="0", help="seeds of the start/goal perturbation (0)")
+    r.add_argument(
+        "--seeds",
+        default="0",
+        help="seeds of the start/goal perturbation; with --drive: of the laser's noise and "
+        "the people (0)",
+    )
     r.add_argument(
         "--perturb",
         type=float,
@@ -135,6 +153,14 @@ def _bench_parser(sub: Any) -> None:
         "printed: 'Classic APF', 'IAPF eta=4' (default: the first)",
     )
     s.add_argument("--no-report", action="store_true", help="print the table only")
+    s.add_argument(
+        "--gallery",
+        type=int,
+        default=3,
+        metavar="N",
+        help="online records: replay the N worst episodes of each controller and draw their "
+        "first and last frames (default 3; 0: none)",
+    )
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 

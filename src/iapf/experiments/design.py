@@ -6,6 +6,10 @@ metres, resampled until both lie on the free floor); the planners themselves are
 deterministic, so with ``perturb = 0`` there is one seed. A grid parameter that a method
 does not have (``global_planner`` for the classic APF) is not crossed with it: that method
 runs once per combination of the parameters it does have.
+
+With ``drive = True`` the episodes are online (:mod:`iapf.experiments.driving`): the
+methods are controllers, the grid takes controller, ``robot.``, ``laser.`` and
+``planning.`` keys, and every seed is a run of its own (the laser's noise and the people).
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ class Episode:
     params: tuple[tuple[str, Any], ...]
     seed: int
     perturb: float = 0.0
+    drive: bool = False
 
     @property
     def params_text(self) -> str:
@@ -75,10 +80,11 @@ def split_params(
     return planner, robot
 
 
-def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
+def parse_grid(items: Sequence[str], *, drive: bool = False) -> dict[str, list[Any]]:
     """``["eta=4,8,16", "rho0=1,2"]`` as ``{"eta": [4, 8, 16], "rho0": [1, 2]}``.
 
-    Keys are planner parameters of any method, or ``robot.radius`` / ``robot.step``;
+    Keys are planner parameters of any method, or ``robot.radius`` / ``robot.step``
+    (``drive``: controller parameters, ``robot.``, ``laser.`` and ``planning.`` keys);
     values are TOML (numbers, ``true``, bare words as strings).
 
     Examples
@@ -90,8 +96,13 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
     ...
     iapf.errors.ParameterError: --grid: unknown parameter 'etta' (did you mean 'eta'?)
     """
-    known = set(IAPFConfig.field_names()) | set(APFConfig.field_names())
-    known |= {ROBOT_PREFIX + k for k in Robot.field_names()}
+    if drive:
+        from .driving import drive_parameter_names
+
+        known = drive_parameter_names()
+    else:
+        known = set(IAPFConfig.field_names()) | set(APFConfig.field_names())
+        known |= {ROBOT_PREFIX + k for k in Robot.field_names()}
     grid: dict[str, list[Any]] = {}
     for item in items:
         key, eq, text = item.partition("=")
@@ -109,13 +120,26 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
     return grid
 
 
-def _applies(method: str, key: str) -> bool:
+def _applies(method: str, key: str, drive: bool = False) -> bool:
+    if drive:
+        from .driving import drive_applies
+
+        return drive_applies(method, key)
     return key.startswith(ROBOT_PREFIX) or PLANNERS[method].uses(key)
+
+
+def _methods(drive: bool) -> tuple[str, ...]:
+    if drive:
+        from ..online import CONTROLLERS
+
+        return tuple(CONTROLLERS)
+    return tuple(PLANNERS)
 
 
 @dataclass(frozen=True)
 class Design:
-    """What to run: suites x methods x grid x seeds. ``limit`` caps the problems per suite."""
+    """What to run: suites x methods x grid x seeds. ``limit`` caps the problems per suite;
+    ``drive`` makes the episodes online (the methods are controllers)."""
 
     suites: tuple[str, ...]
     methods: tuple[str, ...] = ("apf", "iapf")
@@ -123,23 +147,32 @@ class Design:
     seeds: tuple[int, ...] = (0,)
     perturb: float = 0.0
     limit: int | None = None
+    drive: bool = False
 
     def __post_init__(self) -> None:
         if not self.suites:
             raise ParameterError("name at least one suite")
+        kinds = _methods(self.drive)
+        what = "controller" if self.drive else "method"
         if not self.methods:
-            raise ParameterError(f"--methods: name at least one of {', '.join(PLANNERS)}")
+            raise ParameterError(f"--methods: name at least one of {', '.join(kinds)}")
         for m in self.methods:
-            if m not in PLANNERS:
+            if m not in kinds:
                 raise ParameterError(
-                    f"--methods: unknown method {m!r}{did_you_mean(m, PLANNERS)}; "
-                    f"methods are {', '.join(PLANNERS)}"
+                    f"--methods: unknown {what} {m!r}{did_you_mean(m, kinds)}; "
+                    f"{what}s are {', '.join(kinds)}"
+                    + ("" if self.drive or m not in _methods(True) else " (online: --drive)")
                 )
         if len(set(self.methods)) != len(self.methods):
-            raise ParameterError(f"--methods: a method is named twice in {','.join(self.methods)}")
+            raise ParameterError(f"--methods: a {what} is named twice in {','.join(self.methods)}")
         if not (math.isfinite(self.perturb) and self.perturb >= 0):
             raise ParameterError(f"--perturb must be a distance >= 0 in metres, got {self.perturb}")
-        if len(self.seeds) > 1 and self.perturb == 0:
+        if self.drive and self.perturb:
+            raise ParameterError(
+                "--perturb moves the start and goal of planning episodes; online episodes "
+                "vary with --seeds (the laser's noise and the people) on the suites' own points"
+            )
+        if len(self.seeds) > 1 and self.perturb == 0 and not self.drive:
             raise ParameterError(
                 "several --seeds need --perturb > 0: the planners are deterministic, so "
                 "without a perturbation every seed would repeat the same episode"
@@ -147,12 +180,20 @@ class Design:
         if self.limit is not None and self.limit < 1:
             raise ParameterError(f"--limit must be >= 1, got {self.limit}")
         for key in self.grid:
-            if not any(_applies(m, key) for m in self.methods):
+            if not any(_applies(m, key, self.drive) for m in self.methods):
                 raise ParameterError(
-                    f"--grid: no method of {','.join(self.methods)} has parameter {key!r}"
+                    f"--grid: no {what} of {','.join(self.methods)} has parameter {key!r}"
                 )
         for m in self.methods:  # every value is checked before the first episode runs
             for params in self.param_sets(m):
+                if self.drive:
+                    from .driving import check_drive_params
+
+                    try:
+                        check_drive_params(m, params)
+                    except ParameterError as exc:
+                        raise ParameterError(f"--grid: {exc}") from None
+                    continue
                 planner, robot = split_params(params)
                 try:
                     default_config(m, planner)
@@ -163,9 +204,22 @@ class Design:
                 except ParameterError as exc:
                     raise ParameterError(f"--grid: {ROBOT_PREFIX}{exc}") from None
 
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Design:
+        """The design that :meth:`as_dict` wrote (a results folder's manifest)."""
+        return cls(
+            suites=tuple(d["suites"]),
+            methods=tuple(d["methods"]),
+            grid={k: list(v) for k, v in d.get("grid", {}).items()},
+            seeds=tuple(d.get("seeds", (0,))),
+            perturb=float(d.get("perturb", 0.0)),
+            limit=d.get("limit"),
+            drive=bool(d.get("drive", False)),
+        )
+
     def param_sets(self, method: str) -> list[tuple[tuple[str, Any], ...]]:
         """The grid's combinations of the parameters ``method`` has, in grid order."""
-        keys = [k for k in self.grid if _applies(method, k)]
+        keys = [k for k in self.grid if _applies(method, k, self.drive)]
         return [
             tuple(zip(keys, values, strict=True))
             for values in itertools.product(*(self.grid[k] for k in keys))
@@ -179,6 +233,12 @@ class Design:
         keys = [(p.suite, p.name) for p in out]
         if len(set(keys)) != len(keys):
             raise ParameterError("a suite is named twice")
+        if not self.drive:
+            crowded = next((p for p in out if p.people), None)
+            if crowded is not None:
+                raise ParameterError(
+                    f"suite {crowded.suite!r}: people walk only in online episodes (--drive)"
+                )
         seen: dict[tuple[Any, ...], Problem] = {}
         for p in out:
             other = seen.setdefault(p.source, p)
@@ -197,11 +257,13 @@ class Design:
             for m in self.methods:
                 for params in sets[m]:
                     for seed in self.seeds:
-                        out.append(Episode(len(out), problem, m, params, seed, self.perturb))
+                        out.append(
+                            Episode(len(out), problem, m, params, seed, self.perturb, self.drive)
+                        )
         return out
 
     def as_dict(self) -> dict[str, Any]:
-        return {
+        out: dict[str, Any] = {
             "suites": list(self.suites),
             "methods": list(self.methods),
             "grid": self.grid,
@@ -209,6 +271,9 @@ class Design:
             "perturb": self.perturb,
             "limit": self.limit,
         }
+        if self.drive:  # absent for planning: the manifests written before it still match
+            out["drive"] = True
+        return out
 
 
 def perturbed(sc: Scenario, seed: int, radius: float, name: str) -> Scenario:

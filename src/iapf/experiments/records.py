@@ -36,7 +36,9 @@ __all__ = [
     "load_records",
     "KEY",
     "VOLATILE",
+    "DRIVE_VOLATILE",
     "MEASURES",
+    "DRIVE_MEASURES",
     "CSV_NAME",
     "PARQUET_NAME",
 ]
@@ -87,6 +89,57 @@ VOLATILE = ("planning_time", "episode_time", "host", "worker")
 """Columns that depend on where and when an episode ran; every other column is the same
 whatever the executor and the worker count."""
 
+DRIVE_MEASURES: tuple[tuple[str, pa.DataType], ...] = (
+    ("collided_with", pa.string()),  # static, moving or empty
+    ("time_s", pa.float64()),  # simulated seconds to the goal (or to the end)
+    ("score", pa.float64()),  # BARN's score; nan outside BARN
+    ("t_opt", pa.float64()),  # BARN's optimal time, seconds
+    ("length_m", pa.float64()),
+    ("final_distance_m", pa.float64()),  # from the last pose to the goal
+    ("min_clearance_static", pa.float64()),
+    ("min_clearance_moving", pa.float64()),
+    ("replans", pa.int64()),
+    ("steps", pa.int64()),  # control steps
+    ("mean_abs_accel", pa.float64()),
+    ("mean_abs_alpha", pa.float64()),
+    ("people", pa.int64()),
+    ("known", pa.string()),  # what the robot knew at the start: map or none
+    ("protocol", pa.string()),  # barn, floor or scenario
+)
+_DRIVE_TAIL: tuple[tuple[str, pa.DataType], ...] = (
+    ("status", pa.string()),
+    ("error", pa.string()),
+    *DRIVE_MEASURES,
+    ("start_x", pa.float64()),
+    ("start_y", pa.float64()),
+    ("start_yaw", pa.float64()),
+    ("goal_x", pa.float64()),
+    ("goal_y", pa.float64()),
+    ("robot_radius", pa.float64()),
+    ("v_max", pa.float64()),
+    ("step_ms_mean", pa.float64()),  # the robot's compute time per control step, wall clock
+    ("step_ms_p99", pa.float64()),
+    ("step_cpu_ms_mean", pa.float64()),  # the same in CPU time
+    ("step_cpu_ms_p99", pa.float64()),
+    ("replan_ms", pa.float64()),  # all global planning of the episode
+    ("episode_time", pa.float64()),
+    ("version", pa.string()),
+    ("git_revision", pa.string()),
+    ("host", pa.string()),
+    ("worker", pa.string()),
+)
+DRIVE_VOLATILE = (
+    "step_ms_mean",
+    "step_ms_p99",
+    "step_cpu_ms_mean",
+    "step_cpu_ms_p99",
+    "replan_ms",
+    "episode_time",
+    "host",
+    "worker",
+)
+"""The volatile columns of online records (compute times, where it ran)."""
+
 
 def _value_type(key: str, values: Sequence[Any]) -> pa.DataType:
     if all(isinstance(v, bool) for v in values):
@@ -100,11 +153,12 @@ def _value_type(key: str, values: Sequence[Any]) -> pa.DataType:
     raise IapfError(f"--grid: the values of {key} mix types: {list(values)}")
 
 
-def schema_for(grid: dict[str, list[Any]]) -> pa.Schema:
+def schema_for(grid: dict[str, list[Any]], *, drive: bool = False) -> pa.Schema:
     """The record schema of an experiment with this parameter grid: one ``param.KEY``
-    column per grid parameter, between the key columns and the outcome."""
+    column per grid parameter, between the key columns and the outcome (the online
+    measures with ``drive``)."""
     params = [(f"param.{k}", _value_type(k, v)) for k, v in grid.items()]
-    return pa.schema([*_HEAD, *params, *_TAIL])
+    return pa.schema([*_HEAD, *params, *(_DRIVE_TAIL if drive else _TAIL)])
 
 
 def _cell(value: Any) -> str:
@@ -320,7 +374,7 @@ def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -
     """A records CSV with the columns typed by ``types``; by default the standard columns
     as the schema says and the ``param.*`` columns as pyarrow infers them."""
     if types is None:
-        known = dict(_HEAD + _TAIL)
+        known = dict(_HEAD + _TAIL + _DRIVE_TAIL)
         try:
             with open(path, newline="", encoding="utf-8") as fh:
                 header = next(csv.reader(fh), [])

@@ -204,7 +204,7 @@ def run_experiment(
     """
     folder = Path(folder)
     episodes = design.episodes()
-    schema = schema_for(design.grid)
+    schema = schema_for(design.grid, drive=design.drive)
     if folder.exists() and not folder.is_dir():
         raise IapfError(f"--out {folder}: exists and is not a folder")
     folder.mkdir(parents=True, exist_ok=True)

@@ -12,7 +12,16 @@ line:
   its start/goal pairs; cells become world points at their centres, 1 m per cell;
 - ``DIR`` — every scenario TOML in the folder, and the map/start/goal rows of its
   ``pairs.csv`` (the layout :func:`iapf.experiments.generate.write_floors` writes);
-- ``FILE.toml`` — one scenario file.
+- ``FILE.toml`` — one scenario file;
+- ``barn`` (the folder named by the environment variable ``IAPF_BARN``), ``barn:DIR``, or a
+  folder holding ``barn.csv`` beside its ``pairs.csv`` — BARN worlds (the Benchmark for
+  Autonomous Robot Navigation): the folder's map rows, each with BARN's optimal time, which
+  online episodes drive under BARN's protocol (:mod:`iapf.experiments.driving`);
+- ``online`` or ``online:lab-crowd,indoor-box`` — the built-in online scenarios (for
+  ``--drive``; planned offline, they are their true worlds).
+
+Floors take ``people=N`` too: N seeded random people walk the floor in online episodes
+(offline planning has no people, so it refuses ``people`` > 0).
 """
 
 from __future__ import annotations
@@ -20,6 +29,7 @@ from __future__ import annotations
 import csv
 import functools
 import math
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,11 +38,30 @@ from typing import Any
 from ..errors import ParameterError, ScenarioError, did_you_mean
 from ..scenarios import Scenario, builtin, builtin_names
 
-__all__ = ["Problem", "parse_suite", "parse_int_list", "parse_size", "PAIRS_FILE", "PAIRS_HEADER"]
+__all__ = [
+    "Problem",
+    "parse_suite",
+    "parse_int_list",
+    "parse_size",
+    "PAIRS_FILE",
+    "PAIRS_HEADER",
+    "BARN_FILE",
+    "BARN_ENV",
+]
 
 PAIRS_FILE = "pairs.csv"
 PAIRS_HEADER = ("name", "map", "start_x", "start_y", "goal_x", "goal_y", "robot_radius")
-FLOOR_KEYS = {"seeds": None, "pairs": 1, "radius": 0.25, "size": (20.0, 20.0), "furniture": 3}
+BARN_FILE = "barn.csv"  # name,cylinders,ref_length_m,optimal_time_s
+BARN_ENV = "IAPF_BARN"  # the BARN folder that the suite name ``barn`` alone stands for
+FLOOR_KEYS = {
+    "seeds": None,
+    "pairs": 1,
+    "radius": 0.25,
+    "size": (20.0, 20.0),
+    "furniture": 3,
+    "people": 0,
+}
+MAX_PEOPLE = 500  # people per floor
 MAX_SEEDS = 10_000_000
 MAX_PAIRS = 1000  # start/goal pairs per floor
 MAX_FURNITURE = 50  # most pieces per room
@@ -47,22 +76,29 @@ class Problem:
     name: str
     source: tuple[Any, ...]
 
+    @property
+    def people(self) -> int:
+        """The random people of an online episode on this problem (floors' ``people``)."""
+        return int(self.source[7]) if self.source[0] == "floor" else 0
+
     def scenario(self) -> Scenario:
         """The scenario, built (or taken from this process's cache) where this runs."""
         kind = self.source[0]
         if kind == "builtin":
             return _builtin(self.source[1])
         if kind == "floor":
-            _, seed, pair, pairs, radius, size, furniture = self.source
+            _, seed, pair, pairs, radius, size, furniture = self.source[:7]
             return _floor(seed, pairs, radius, size, furniture)[pair]
         if kind == "movingai":
             _, map_path, start_rc, goal_rc = self.source
             return _cell_scenario(self.name, map_path, start_rc, goal_rc)
         if kind == "toml":
             return _toml(self.source[1])
-        if kind == "map":
-            _, map_path, start, goal, radius = self.source
+        if kind in ("map", "barn"):
+            _, map_path, start, goal, radius = self.source[:5]
             return _map_scenario(self.name, map_path, start, goal, radius)
+        if kind == "online":
+            return _online_as_offline(self.source[1])
         raise ScenarioError(f"unknown problem source {kind!r}")
 
 
@@ -107,6 +143,15 @@ def _map_scenario(
     from ..config import Robot
 
     return Scenario(name, _grid_world(map_path), start, goal, robot=Robot(radius=radius))
+
+
+def _online_as_offline(name: str) -> Scenario:
+    from ..config import Robot
+    from ..online import online_builtin
+
+    sc = online_builtin(name)
+    robot = Robot(radius=sc.robot.radius)
+    return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=robot)
 
 
 @functools.lru_cache(maxsize=64)
@@ -169,8 +214,20 @@ def parse_suite(spec: str) -> list[Problem]:
         if colon and not rest:
             raise ParameterError(f"suite {spec!r}: name scenarios after the colon, or none")
         return _builtin_suite(spec, rest if colon else "")
+    if kind == "online":
+        return _online_suite(spec, rest if colon else "")
     if kind == "floors":
         return _floor_suite(spec, rest)
+    if kind == "barn":
+        folder = rest if colon else os.environ.get(BARN_ENV, "")
+        if not folder:
+            raise ParameterError(
+                f"suite {spec!r}: name the BARN folder (barn:DIR, or the folder itself), or "
+                f"set {BARN_ENV} to it"
+            )
+        if not (Path(folder) / BARN_FILE).is_file():
+            raise ParameterError(f"suite {spec!r}: {folder} holds no {BARN_FILE}")
+        return _folder_suite(spec, Path(folder))
     path = Path(spec)
     if path.is_dir():
         return _folder_suite(spec, path)
@@ -180,8 +237,8 @@ def parse_suite(spec: str) -> list[Problem]:
     if path.suffix in (".scen", ".map"):
         return _movingai_suite(spec, path)
     raise ParameterError(
-        f"suite {spec!r}: expected builtin[:NAMES], floors:seeds=A-B[,...], a MovingAI "
-        ".map/.scen file, a scenario .toml file or a folder of them"
+        f"suite {spec!r}: expected builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,...], "
+        "barn[:DIR], a MovingAI .map/.scen file, a scenario .toml file or a folder of them"
         + ("" if path.exists() or kind in ("builtin", "floors") else " (no such file)")
     )
 
@@ -206,6 +263,22 @@ def _builtin_suite(spec: str, names: str) -> list[Problem]:
     return [Problem(spec, n, ("builtin", n)) for n in chosen]
 
 
+def _online_suite(spec: str, names: str) -> list[Problem]:
+    from ..online import online_names
+
+    known = online_names()
+    chosen = [n.strip() for n in names.split(",")] if names else list(known)
+    if len(set(chosen)) != len(chosen):
+        raise ParameterError(f"suite {spec!r}: a scenario is named twice")
+    for n in chosen:
+        if n not in known:
+            raise ParameterError(
+                f"suite {spec!r}: no built-in online scenario {n!r}{did_you_mean(n, known)}; "
+                f"there are {', '.join(known)}"
+            )
+    return [Problem(spec, n, ("online", n)) for n in chosen]
+
+
 def _floor_suite(spec: str, options: str) -> list[Problem]:
     values: dict[str, Any] = dict(FLOOR_KEYS)
     given: set[str] = set()
@@ -226,7 +299,7 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
         raise ParameterError(f"suite {spec!r}: floors need seeds=A-B (for example seeds=0-99)")
     from ..scenarios.generate import check_floor_arguments
 
-    seeds = values["seeds"]
+    seeds, people = values["seeds"], values["people"]
     pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
     try:
         check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
@@ -236,11 +309,14 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
         ("pairs", pairs, MAX_PAIRS),
         ("furniture", furniture, MAX_FURNITURE),
         ("size", max(size), MAX_FLOOR_SIDE),
+        ("people", people, MAX_PEOPLE),
     ):
         if value > most:
             raise ParameterError(f"suite {spec!r}: {key} is at most {most:g}, got {value:g}")
+    if people < 0:
+        raise ParameterError(f"suite {spec!r}: people must be >= 0, got {people}")
     return [
-        Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture))
+        Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture, people))
         for s in seeds
         for k in range(pairs)
     ]
@@ -262,7 +338,7 @@ def _floor_value(spec: str, key: str, text: str) -> Any:
     try:
         if key == "seeds":
             return parse_int_list(text, f"suite {spec!r}: seeds")
-        if key in ("pairs", "furniture"):
+        if key in ("pairs", "furniture", "people"):
             return int(text)
         if key == "radius":
             return float(text)
@@ -331,7 +407,9 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
         p.scenario()
     pairs = folder / PAIRS_FILE
     if pairs.exists():
-        out.extend(_pairs_file(spec, folder, pairs))
+        barn = folder / BARN_FILE
+        times = _barn_times(barn) if barn.is_file() else None
+        out.extend(_pairs_file(spec, folder, pairs, times))
     if not out:
         raise ParameterError(
             f"suite {spec!r}: the folder holds no scenario .toml files and no {PAIRS_FILE}"
@@ -343,8 +421,33 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
     return out
 
 
-def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
-    """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it."""
+def _barn_times(path: Path) -> dict[str, float]:
+    """BARN's optimal time of each world in ``barn.csv`` (``name,...,optimal_time_s``)."""
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc}") from None
+    out: dict[str, float] = {}
+    for i, row in enumerate(rows, start=2):
+        try:
+            name, t = row["name"].strip(), float(row["optimal_time_s"])
+        except (KeyError, AttributeError, TypeError, ValueError):
+            raise ScenarioError(
+                f"{path}:{i}: expected name,cylinders,ref_length_m,optimal_time_s with a "
+                f"number of seconds, got {list(row.values())}"
+            ) from None
+        if not (math.isfinite(t) and t > 0):
+            raise ScenarioError(f"{path}:{i}: optimal_time_s must be > 0, got {t}")
+        out[name] = t
+    return out
+
+
+def _pairs_file(
+    spec: str, folder: Path, path: Path, times: dict[str, float] | None = None
+) -> list[Problem]:
+    """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it.
+    With BARN's optimal ``times`` (by name), every row is a BARN world and needs one."""
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             rows = list(csv.reader(fh))
@@ -370,11 +473,15 @@ def _pairs_file(spec: str, folder: Path, path: Path) -> list[Problem]:
         map_path = folder / row[1].strip()
         if not map_path.exists():
             raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()!r}")
-        problem = Problem(
-            spec,
-            row[0].strip(),
-            ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]), radius),
-        )
+        name = row[0].strip()
+        source: tuple[Any, ...] = ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]))
+        if times is not None:
+            if name not in times:
+                raise ScenarioError(f"{path}:{i}: {name} has no optimal time in {BARN_FILE}")
+            source = ("barn", *source[1:], radius, times[name])
+        else:
+            source = (*source, radius)
+        problem = Problem(spec, name, source)
         try:  # the map reads and the points lie on it: checked before the first episode
             problem.scenario()
         except ScenarioError as exc:

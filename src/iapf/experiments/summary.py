@@ -13,8 +13,9 @@ McNemar's exact test of the difference.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import pyarrow as pa
@@ -265,7 +266,20 @@ class Paired:
         return asdict(self)
 
 
-def group_rows(table: pa.Table, g: GroupSummary) -> pa.Table:
+class Group(Protocol):
+    """What pairing and selecting records need of a group (planning or online)."""
+
+    @property
+    def method(self) -> str: ...
+    @property
+    def params(self) -> str: ...
+    @property
+    def suite(self) -> str | None: ...
+    @property
+    def label(self) -> str: ...
+
+
+def group_rows(table: pa.Table, g: Group) -> pa.Table:
     """The records of group ``g``: its method and parameter set (and suite, if split)."""
     sel = pc.and_(
         pc.equal(table.column("method"), g.method),
@@ -276,14 +290,12 @@ def group_rows(table: pa.Table, g: GroupSummary) -> pa.Table:
     return table.filter(sel)
 
 
-def _outcomes(table: pa.Table, g: GroupSummary) -> dict[tuple[str, str, int], str]:
+def _outcomes(table: pa.Table, g: Group) -> dict[tuple[str, str, int], str]:
     rows = group_rows(table, g).select(["suite", "scenario", "seed", "status"]).to_pylist()
     return {(r["suite"], r["scenario"], r["seed"]): r["status"] for r in rows}
 
 
-def paired(
-    table: pa.Table, groups: list[GroupSummary], baseline: str | None = None
-) -> list[Paired]:
+def paired(table: pa.Table, groups: Sequence[Group], baseline: str | None = None) -> list[Paired]:
     """Every group against the baseline (the group labelled ``baseline``, default the first;
     per suite when the groups are split by suite) on their shared valid episodes."""
     if not groups:

@@ -99,9 +99,15 @@ def _interrupted(exc: BaseException) -> bool:
 
 
 def run_episode(ep: Episode) -> dict[str, Any]:
-    """Plan one episode; an exception becomes an ``error`` record naming it."""
+    """Plan (or, for an online episode, drive) one episode; an exception becomes an
+    ``error`` record naming it."""
     from ..errors import IapfError
     from ..planners import plan
+
+    if ep.drive:
+        from .driving import run_drive_episode
+
+        return run_drive_episode(ep)
 
     t0 = time.perf_counter()
     try:
@@ -146,7 +152,13 @@ def warm_up() -> None:
 
 def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
     """Records of ``episodes``, in order: the unit of work sent to a worker."""
-    warm_up()
+    if any(not ep.drive for ep in episodes):
+        warm_up()
+    if any(ep.drive for ep in episodes):
+        from . import driving
+
+        for method in dict.fromkeys(ep.method for ep in episodes if ep.drive):
+            driving.warm_up(method)
     return [run_episode(ep) for ep in episodes]
 
 

@@ -1,0 +1,193 @@
+"""Summaries of online records: per controller and parameter set, the rates and the score.
+
+Rates are over the *valid* episodes (all but ``error``), with Wilson's 95% interval:
+success (reached), collision (and its two kinds: ``static``, ``moving``) and timeout — as
+BARN counts it, every failure that is not a collision: our ``timeout``, ``stuck`` (no
+progress three times in a row) and ``no_path`` (none on the robot's map for 5 s), split
+in the outcome table. The score (BARN's, over the valid episodes with an optimal time)
+and the time to goal (over the reached ones) are means with Student's t 95% interval;
+compute time per control step is the mean of the episodes' means and the median of
+their 99th percentiles. :func:`iapf.experiments.summary.paired` pairs these groups
+with a baseline as it does planning groups.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+
+from ..errors import IapfError
+from .summary import Estimate, _format, mean_interval, wilson
+
+__all__ = [
+    "DriveSummary",
+    "is_drive_records",
+    "summarize_drives",
+    "format_drive_table",
+    "drive_table_rows",
+    "DRIVE_HEADERS",
+    "FAILED_OTHERWISE",
+    "drive_label",
+]
+
+FAILED_OTHERWISE = ("timeout", "stuck", "no_path")
+"""The statuses BARN counts as a timeout: no success and no collision."""
+EXCLUDED = ("error",)
+
+
+def drive_label(method: str) -> str:
+    from .driving import LABELS
+
+    return LABELS.get(method, method)
+
+
+@dataclass(frozen=True)
+class DriveSummary:
+    """The summary of one controller and parameter set (and suite, when split by suite)."""
+
+    method: str
+    params: str
+    suite: str | None
+    episodes: int
+    valid: int
+    statuses: dict[str, int]
+    success: Estimate
+    collision: Estimate
+    collision_static: Estimate
+    collision_moving: Estimate
+    timeout: Estimate
+    score: Estimate
+    time_s: Estimate
+    median_time_s: float
+    step_ms: Estimate
+    step_ms_p99: float
+
+    @property
+    def label(self) -> str:
+        parts = [drive_label(self.method)] + ([self.params] if self.params else [])
+        if self.suite is not None:
+            parts.append(f"[{self.suite}]")
+        return " ".join(parts)
+
+    def as_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["label"] = self.label
+        return d
+
+
+def is_drive_records(table: pa.Table) -> bool:
+    """Whether ``table`` holds online records (``iapf bench run --drive``)."""
+    return {"time_s", "score", "collided_with"} <= set(table.column_names)
+
+
+def _floats(table: pa.Table, name: str) -> np.ndarray[Any, np.dtype[np.float64]]:
+    return np.asarray(table.column(name).cast(pa.float64()).to_numpy(zero_copy_only=False))
+
+
+def _strings(table: pa.Table, name: str) -> np.ndarray[Any, Any]:
+    return np.array(["" if v is None else str(v) for v in table.column(name).to_pylist()])
+
+
+def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSummary]:
+    """One :class:`DriveSummary` per controller and parameter set, in the order of the
+    records (and per suite when ``by_suite``)."""
+    needed = ("method", "params", "suite", "status", "time_s", "score", "step_ms_mean")
+    missing = [c for c in needed if c not in table.column_names]
+    if missing:
+        raise IapfError(f"these are not online iapf records: no column {', '.join(missing)}")
+    if table.num_rows == 0:
+        raise IapfError("there are no records to summarise")
+    table = table.sort_by("episode")
+    method, params = _strings(table, "method"), _strings(table, "params")
+    suite, status = _strings(table, "suite"), _strings(table, "status")
+    hit = _strings(table, "collided_with")
+    t, score = _floats(table, "time_s"), _floats(table, "score")
+    step, p99 = _floats(table, "step_ms_mean"), _floats(table, "step_ms_p99")
+    keys: dict[tuple[str, str, str | None], None] = {}
+    for m, p, s in zip(method, params, suite, strict=True):
+        keys.setdefault((m, p, s if by_suite else None), None)
+    out = []
+    for m, p, s in keys:
+        sel = (method == m) & (params == p) & ((suite == s) if s is not None else True)
+        st = status[sel]
+        valid = ~np.isin(st, EXCLUDED)
+        n = int(valid.sum())
+        reached = st == "reached"
+        collided = st == "collided"
+
+        def rate(mask: np.ndarray[Any, Any], n: int = n) -> Estimate:
+            return wilson(int(mask.sum()), n)
+
+        out.append(
+            DriveSummary(
+                method=m,
+                params=p,
+                suite=s,
+                episodes=int(sel.sum()),
+                valid=n,
+                statuses={
+                    str(k): int(v) for k, v in zip(*np.unique(st, return_counts=True), strict=True)
+                },
+                success=rate(reached),
+                collision=rate(collided),
+                collision_static=rate(collided & (hit[sel] == "static")),
+                collision_moving=rate(collided & (hit[sel] == "moving")),
+                timeout=rate(np.isin(st, FAILED_OTHERWISE)),
+                score=mean_interval(score[sel][valid]),
+                time_s=mean_interval(t[sel][reached]),
+                median_time_s=float(np.median(t[sel][reached])) if reached.any() else math.nan,
+                step_ms=mean_interval(step[sel][valid]),
+                step_ms_p99=float(np.median(p99[sel][valid])) if n else math.nan,
+            )
+        )
+    return out
+
+
+DRIVE_HEADERS = (
+    "controller",
+    "n",
+    "success %",
+    "collision %",
+    "static/moving",
+    "timeout %",
+    "score",
+    "time to goal s",
+    "step ms",
+    "p99",
+)
+
+
+def _count(e: Estimate) -> int:
+    return int(round(e.value * e.n)) if e.n else 0
+
+
+def _short(e: Estimate, digits: int = 2) -> str:
+    return "-" if e.n == 0 or not math.isfinite(e.value) else f"{e.value:.{digits}f}"
+
+
+def drive_table_rows(groups: list[DriveSummary]) -> list[tuple[str, ...]]:
+    """The printed table's cells, one tuple per group (see :data:`DRIVE_HEADERS`)."""
+    return [
+        (
+            g.label,
+            str(g.valid),
+            g.success.text(100, 1),
+            g.collision.text(100, 1),
+            f"{_count(g.collision_static)}/{_count(g.collision_moving)}",
+            g.timeout.text(100, 1),
+            g.score.text(1, 3),
+            g.time_s.text(1, 1),
+            _short(g.step_ms),
+            "-" if not math.isfinite(g.step_ms_p99) else f"{g.step_ms_p99:.2f}",
+        )
+        for g in groups
+    ]
+
+
+def format_drive_table(groups: list[DriveSummary]) -> str:
+    """The summary as a text table."""
+    return _format(DRIVE_HEADERS, drive_table_rows(groups))

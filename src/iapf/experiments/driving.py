@@ -1,0 +1,338 @@
+"""Online episodes: a problem of a suite driven closed loop by a controller (issue 14).
+
+An online episode is one :func:`iapf.online.drive`: a problem of any suite, a controller
+(``iapf``, ``apf``, ``dwa``, ``rpp``), the parameter values it takes from the grid, and a
+seed (the laser's noise and the random people). What the robot is given depends on where
+the problem comes from — its *protocol*:
+
+- **BARN** (a folder with ``barn.csv``): BARN's own rules (the challenge's ``run.py``):
+  the start pose facing +y (yaw 1.57), no prior map (``known = "none"``: only the map's
+  outline), a 270-degree laser, success within 1 m of the goal with no collision in under
+  100 s of simulated time, and the score ``success * t_opt / clip(t, 2 t_opt, 8 t_opt)``
+  (:func:`barn_score`) with ``t_opt`` from ``barn.csv``.
+- **Floors** (``floors:...``): the map of walls and doors is known, the furniture is not
+  (the robot must see it and replan), and ``people=N`` seeded random social pedestrians
+  walk the floor; the robot starts facing its goal; Nav2's goal tolerance (0.25 m) and a
+  120 s limit.
+- **Anything else** (built-in cases, ``online`` scenarios, maps, TOML files): the
+  scenario's own knowledge, people and limits; facing the goal; 0.25 m.
+
+Grid keys: any controller's parameter (crossed only with the controllers that have it),
+``robot.KEY`` (:class:`~iapf.online.RobotModel`), ``laser.KEY``
+(:class:`~iapf.online.Laser`) and ``planning.KEY``
+(:class:`~iapf.online.planning.PlanningConfig`).
+
+>>> barn_score(True, 20.0, 6.0), barn_score(True, 5.0, 6.0), barn_score(False, 5.0, 6.0)
+(0.3, 0.5, 0.0)
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields, replace
+from typing import Any
+
+import numpy as np
+
+from ..errors import IapfError, ParameterError
+from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, drive, make_controller
+from ..online.planning import PlanningConfig
+from ..online.result import DriveResult
+from .suites import Problem
+
+__all__ = [
+    "Protocol",
+    "barn_score",
+    "controller_parameters",
+    "drive_applies",
+    "drive_parameter_names",
+    "split_drive_params",
+    "check_drive_params",
+    "online_problem",
+    "run_drive_episode",
+    "replay",
+    "warm_up",
+    "LABELS",
+    "TABLES",
+    "BARN_START_YAW",
+    "BARN_TIME_LIMIT",
+    "BARN_GOAL_TOLERANCE",
+]
+
+TABLES = ("robot", "laser", "planning")
+"""Prefixes of the grid keys that are not the controller's: ``robot.v_max`` and so on."""
+LABELS = {"iapf": "IAPF", "apf": "APF", "dwa": "DWA", "rpp": "RPP"}
+BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1.57)
+BARN_TIME_LIMIT = 100.0  # seconds of simulated time
+BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
+NAV_GOAL_TOLERANCE = 0.25  # Nav2's SimpleGoalChecker default
+FLOOR_TIME_LIMIT = 120.0
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """The rules of an episode: who made them, the goal tolerance, BARN's optimal time
+    (``nan`` outside BARN: no score)."""
+
+    name: str
+    goal_tolerance: float
+    t_opt: float = math.nan
+
+
+def barn_score(reached: bool, time_s: float, t_opt: float) -> float:
+    """BARN's score of one trial: ``success * t_opt / clip(t, 2 t_opt, 8 t_opt)``, at most
+    0.5 (``nan`` without an optimal time).
+
+    Examples
+    --------
+    >>> barn_score(True, 60.0, 6.0), barn_score(True, 12.0, 6.0), barn_score(True, 9.0, math.nan)
+    (0.125, 0.5, nan)
+    """
+    if not math.isfinite(t_opt):
+        return math.nan
+    if not reached:
+        return 0.0
+    return t_opt / min(max(time_s, 2.0 * t_opt), 8.0 * t_opt)
+
+
+@functools.cache
+def controller_parameters(name: str) -> tuple[str, ...]:
+    """The parameter names of controller ``name`` (the fields of its ``params``)."""
+    params = getattr(make_controller(name, RobotModel(), 0.05), "params", None)
+    return tuple(f.name for f in fields(params)) if params is not None else ()
+
+
+def _table_fields() -> dict[str, tuple[str, ...]]:
+    return {
+        "robot": tuple(f.name for f in fields(RobotModel)),
+        "laser": tuple(f.name for f in fields(Laser)),
+        "planning": tuple(f.name for f in fields(PlanningConfig)),
+    }
+
+
+def drive_parameter_names() -> set[str]:
+    """Every key ``--grid`` takes for online episodes."""
+    names = {p for c in CONTROLLERS for p in controller_parameters(c)}
+    names |= {f"{t}.{k}" for t, ks in _table_fields().items() for k in ks}
+    return names
+
+
+def drive_applies(method: str, key: str) -> bool:
+    """Whether grid key ``key`` changes controller ``method``'s episodes."""
+    table, dot, _ = key.partition(".")
+    return bool(dot) and table in TABLES or key in controller_parameters(method)
+
+
+def split_drive_params(params: Sequence[tuple[str, Any]]) -> dict[str, dict[str, Any]]:
+    """``params`` by table: ``controller``, ``robot``, ``laser``, ``planning``.
+
+    Examples
+    --------
+    >>> split_drive_params((("eta", 4), ("robot.v_max", 1.5)))["robot"]
+    {'v_max': 1.5}
+    """
+    out: dict[str, dict[str, Any]] = {t: {} for t in ("controller", *TABLES)}
+    for key, value in params:
+        table, dot, name = key.partition(".")
+        if dot and table in TABLES:
+            out[table][name] = value
+        else:
+            out["controller"][key] = value
+    return out
+
+
+def _coerce(current: Any, values: Mapping[str, Any]) -> dict[str, Any]:
+    """Grid integers where a float field is meant (``v_max=1``) become floats."""
+    return {
+        k: float(v)
+        if isinstance(getattr(current, k, None), float)
+        and isinstance(v, int)
+        and not isinstance(v, bool)
+        else v
+        for k, v in values.items()
+    }
+
+
+def _robot(base: RobotModel, values: Mapping[str, Any]) -> RobotModel:
+    return replace(base, **_coerce(base, values)) if values else base
+
+
+def check_drive_params(method: str, params: Sequence[tuple[str, Any]]) -> None:
+    """Raise :class:`ParameterError` naming the first value that the controller, the robot,
+    the laser or the planner refuses."""
+    parts = split_drive_params(params)
+    for table, cls in (("robot", RobotModel), ("laser", Laser), ("planning", PlanningConfig)):
+        try:
+            cls(**_coerce(cls(), parts[table]))
+        except (TypeError, ValueError) as exc:
+            raise ParameterError(f"{table}.{exc}") from None
+    make_controller(method, RobotModel(), 0.05, parts["controller"])
+
+
+# --- the online problem of a suite's problem ---------------------------------------------
+
+
+@functools.lru_cache(maxsize=8)
+def _floor_walls(seed: int, radius: float, size: tuple[float, float], furniture: int) -> Any:
+    """The walls and doors of a random floor without its furniture: what the robot knows."""
+    from ..scenarios.generate import floor_plan
+
+    return floor_plan(seed, size=size, robot_radius=radius, furniture=furniture).world(
+        furniture=False
+    )
+
+
+def _facing(start: tuple[float, float], goal: tuple[float, float]) -> tuple[float, float, float]:
+    return (start[0], start[1], math.atan2(goal[1] - start[1], goal[0] - start[0]))
+
+
+def online_problem(
+    problem: Problem, robot: Mapping[str, Any], laser: Mapping[str, Any]
+) -> tuple[OnlineScenario, Protocol]:
+    """The online scenario of ``problem`` under its protocol (see the module docstring),
+    with the grid's ``robot`` and ``laser`` values."""
+    kind = problem.source[0]
+    if kind == "barn":
+        from ..online.core_world import GridWorld
+
+        sc = problem.scenario()
+        assert isinstance(sc.world, GridWorld)
+        t_opt = float(problem.source[5])
+        online = OnlineScenario(
+            problem.name,
+            sc.world,
+            sc.world,
+            (sc.start[0], sc.start[1], BARN_START_YAW),
+            sc.goal,
+            known="none",
+            robot=_robot(RobotModel(radius=sc.robot.radius), robot),
+            laser=replace(Laser(), **_coerce(Laser(), laser)),
+            time_limit=BARN_TIME_LIMIT,
+            description="BARN world: no prior map, 270-degree laser, 1 m, 100 s",
+        )
+        return online, Protocol("barn", BARN_GOAL_TOLERANCE, t_opt)
+    if kind == "floor":
+        _, seed, _, _, radius, size, furniture, people = problem.source
+        sc = problem.scenario()
+        online = OnlineScenario(
+            problem.name,
+            sc.world,
+            _floor_walls(seed, radius, size, furniture),
+            _facing(sc.start, sc.goal),
+            sc.goal,
+            known="map",
+            random_people=int(people),
+            robot=_robot(RobotModel(radius=sc.robot.radius), robot),
+            laser=replace(Laser(), **_coerce(Laser(), laser)),
+            time_limit=FLOOR_TIME_LIMIT,
+            description=sc.description + f" Walls known, furniture not; {people} random people.",
+        )
+        return online, Protocol("floor", NAV_GOAL_TOLERANCE)
+    if kind in ("online", "toml"):
+        from ..online.drive import resolve_scenario
+
+        online = resolve_scenario(problem.source[1])
+        base = online.robot
+    else:
+        sc = problem.scenario()
+        online = OnlineScenario.from_scenario(sc)
+        base = RobotModel(radius=sc.robot.radius)
+    online = replace(
+        online,
+        robot=_robot(base, robot),
+        laser=replace(online.laser, **_coerce(online.laser, laser)),
+    )
+    return online, Protocol("scenario", NAV_GOAL_TOLERANCE)
+
+
+# --- running one -------------------------------------------------------------------------
+
+
+def _drive(ep: Any, *, record: bool = False) -> tuple[OnlineScenario, Protocol, DriveResult]:
+    parts = split_drive_params(ep.params)
+    sc, protocol = online_problem(ep.problem, parts["robot"], parts["laser"])
+    planning = PlanningConfig(**_coerce(PlanningConfig(), parts["planning"]))
+    res = drive(
+        sc,
+        ep.method,
+        seed=ep.seed,
+        params=parts["controller"],
+        planning=planning,
+        goal_tolerance=protocol.goal_tolerance,
+        record=record,
+    )
+    return sc, protocol, res
+
+
+def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, Any]:
+    m, tr = res.measures, res.trajectory
+    end = tr.pose[-1] if len(tr) else np.array([*sc.start])
+    reached = bool(res)
+    return {
+        "status": res.status.value,
+        "error": None,
+        "collided_with": res.collided_with or None,
+        "time_s": m.time_s,
+        "score": barn_score(reached, m.time_s, protocol.t_opt),
+        "t_opt": protocol.t_opt,
+        "length_m": m.length_m,
+        "final_distance_m": float(math.hypot(end[0] - sc.goal[0], end[1] - sc.goal[1])),
+        "min_clearance_static": m.min_clearance_static_m,
+        "min_clearance_moving": m.min_clearance_moving_m,
+        "replans": m.replans,
+        "steps": max(len(tr) - 1, 0),
+        "mean_abs_accel": m.mean_abs_accel,
+        "mean_abs_alpha": m.mean_abs_alpha,
+        "people": int(tr.people.shape[1]),
+        "known": sc.known,
+        "protocol": protocol.name,
+        "start_x": sc.start[0],
+        "start_y": sc.start[1],
+        "start_yaw": sc.start[2],
+        "goal_x": sc.goal[0],
+        "goal_y": sc.goal[1],
+        "robot_radius": sc.robot.radius,
+        "v_max": sc.robot.v_max,
+        "step_ms_mean": m.step_ms_mean,
+        "step_ms_p99": m.step_ms_p99,
+        "step_cpu_ms_mean": float(np.mean(tr.step_cpu_ms[:-1])) if len(tr) > 1 else 0.0,
+        "step_cpu_ms_p99": m.step_cpu_ms_p99,
+        "replan_ms": m.replan_ms_total,
+    }
+
+
+def run_drive_episode(ep: Any) -> dict[str, Any]:
+    """Drive one online episode; an exception becomes an ``error`` record naming it."""
+    from .worker import _base, _interrupted, error_record
+
+    t0 = time.perf_counter()
+    try:
+        sc, protocol, res = _drive(ep)
+    except IapfError as exc:
+        return error_record(ep, str(exc), time.perf_counter() - t0)
+    except Exception as exc:  # a bug: record it and go on with the run
+        if _interrupted(exc):
+            raise KeyboardInterrupt from None
+        return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
+    row = _base(ep)
+    row.update(_row(sc, protocol, res))
+    row["episode_time"] = time.perf_counter() - t0
+    return row
+
+
+def replay(ep: Any) -> tuple[OnlineScenario, DriveResult]:
+    """Drive ``ep`` again with every scan and map recorded (the figures of a failure): a
+    drive is a pure function of its episode, so it replays the record bit for bit."""
+    sc, _, res = _drive(ep, record=True)
+    return sc, res
+
+
+@functools.cache
+def warm_up(method: str) -> None:
+    """Load controller ``method``'s compiled kernels once per process."""
+    from ..online.drive import _warm_up
+
+    _warm_up(method, RobotModel())
