@@ -31,6 +31,7 @@ from ..messages import Command, Scan, Twist, scan_points
 from ..robot import RobotModel, integrate, limit_velocity
 from .base import check_params, configure, stop
 from .common import PathFollower
+from .points import DistanceGrid, distance_grid, grid_clearance
 
 __all__ = ["DWAParams", "DWAController", "make_dwa", "local_points"]
 
@@ -101,6 +102,13 @@ def _clearance(points: Vec, x: float, y: float) -> float:
 
 
 @numba.njit(cache=True)
+def _ramp(v: float, target: float, step: float, lo: float, hi: float) -> float:
+    """``v`` moved towards ``target`` (clipped to ``[lo, hi]``) by at most ``step``."""
+    t = min(max(target, lo), hi)
+    return min(max(v + min(max(t - v, -step), step), lo), hi)
+
+
+@numba.njit(cache=True)
 def _score(
     lim: Vec,
     radius: float,
@@ -109,25 +117,31 @@ def _score(
     samples: Vec,
     steps: int,
     sim_dt: float,
-    points: Vec,
+    points: DistanceGrid,
     path: Vec,
     carrot: Vec,
     wts: Vec,
     safe: float,
     margin: float,
 ) -> Vec:
-    """The cost of each sampled command (``inf``: its trajectory meets an obstacle)."""
+    """The cost of each sampled command (``inf``: its trajectory meets an obstacle).
+    Clearances come from ``points`` (exact below its cap, ``radius + safe``: farther
+    obstacles cost nothing)."""
     costs = np.empty(len(samples))
     # already within the margin (a door post): reject only what comes closer still
-    margin = min(margin, 0.9 * (_clearance(points, pose[0], pose[1]) - radius))
+    margin = min(margin, 0.9 * (grid_clearance(points, pose[0], pose[1]) - radius))
     for s in range(len(samples)):
         v = vel.copy()
         x, y, yaw = pose[0], pose[1], pose[2]
         clear = np.inf
         for _ in range(steps):
-            v = limit_velocity(lim, v, samples[s], sim_dt)
+            if lim[5] == 0.0:  # a unicycle: the ramp of limit_velocity, without arrays
+                v[0] = _ramp(v[0], samples[s, 0], lim[3] * sim_dt, lim[1], lim[0])
+                v[2] = _ramp(v[2], samples[s, 2], lim[4] * sim_dt, -lim[2], lim[2])
+            else:
+                v = limit_velocity(lim, v, samples[s], sim_dt)
             x, y, yaw = integrate(x, y, yaw, v[0], v[1], v[2], sim_dt)
-            clear = min(clear, _clearance(points, x, y) - radius)
+            clear = min(clear, grid_clearance(points, x, y) - radius)
             if clear <= margin:
                 break
         if clear <= margin:
@@ -198,7 +212,9 @@ class DWAController:
         stop_at = int(np.searchsorted(self.follower.along, self.follower.along[i] + 2 * p.carrot))
         path = np.ascontiguousarray(self.follower.path[i : max(stop_at, i + 1)])
         reach = m.v_max * p.sim_time + m.radius + p.safe
-        points = local_points(scan, pose, reach, p.point_spacing)
+        hits = local_points(scan, pose, reach, p.point_spacing)
+        span = m.v_max * p.sim_time + 0.1  # the trajectories stay within it
+        points = distance_grid(hits, float(pose[0]), float(pose[1]), span, m.radius + p.safe)
         samples = self._samples(velocity.as_array())
         costs = _score(
             m.limits(),

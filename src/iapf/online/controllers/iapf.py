@@ -18,6 +18,15 @@ faster than it can stop turning at the heading within ``decel * alpha_max``) and
 at ``v_max cos^2`` of its heading error, slowed near the goal (stopping within
 ``decel * a_max``) and near obstacles ahead (down to ``min_speed_scale`` at contact,
 from ``slow_distance``).
+
+Speed regulation by clearance: the speed is the largest (of the command, then of
+fewer and fewer fractions of it) at which the robot could still stop — braking at
+``decel * a_max`` after this control period — before its footprint comes within
+``stop_margin`` of a laser hit along the arc it would drive
+(:func:`~iapf.online.controllers.points.free_arc`); none: it turns in place, which a
+disc can always do. The field decides where to go; this decides how fast it is safe to
+go there, so that a robot pushed towards a post in a narrow gap turns away from it
+instead of creeping into it.
 """
 
 from __future__ import annotations
@@ -31,15 +40,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, ParameterError, resultant
-from ..messages import Command, Scan, Twist, wrap_angle
+from ..messages import Command, Scan, Twist, scan_points, wrap_angle
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_obstacles, simplify, space
+from .points import PointGrid, free_arc, point_grid
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
 
 Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
+SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
 
 
 @dataclass(frozen=True)
@@ -63,6 +74,7 @@ class FieldParams:
     cluster_gap: float = 0.3
     match_slack: float = 0.15
     direction_filter: float = 0.15
+    stop_margin: float = 0.03
 
     def __post_init__(self) -> None:
         check_params(self)
@@ -211,7 +223,33 @@ class FieldController:
         a = self.dt / (self.params.direction_filter + self.dt)
         d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm
         self.direction = d / max(math.hypot(*d), 1e-12)
-        return Command(self._twist(pose, self.direction, gaps), problem)
+        twist = self._twist(pose, self.direction, gaps)
+        return Command(self._regulate(pose, velocity, twist, scan), problem)
+
+    def _regulate(self, pose: Vec, velocity: Twist, twist: Twist, scan: Scan) -> Twist:
+        """``twist`` at the largest safe fraction of its speed (see the module docstring)."""
+        m, p = self.robot, self.params
+        v = math.hypot(twist.linear_x, twist.linear_y)
+        if v == 0.0:
+            return twist
+        brake = p.decel * m.a_max
+        reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + m.radius + 0.2
+        hits = scan_points(scan, pose)
+        grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, m.radius + 0.2)
+        now = math.hypot(velocity.linear_x, velocity.linear_y)
+        heading = float(pose[2]) + math.atan2(twist.linear_y, twist.linear_x)
+        for scale in SPEED_STEPS:
+            u = v * scale
+            nxt = max(u, now - m.a_max * self.dt)
+            need = nxt * self.dt + nxt * nxt / (2 * brake) + 0.01
+            kappa = 0.0 if m.holonomic else twist.angular_z / max(u, 1e-6)
+            if self._free(grid, pose, heading, kappa, need) >= need - 1e-9:
+                return Twist(twist.linear_x * scale, twist.linear_y * scale, twist.angular_z)
+        return Twist(0.0, 0.0, twist.angular_z)
+
+    def _free(self, grid: PointGrid, pose: Vec, heading: float, kappa: float, need: float) -> float:
+        clearance = self.robot.radius + self.params.stop_margin
+        return free_arc(grid, float(pose[0]), float(pose[1]), heading, kappa, need, clearance, 0.02)
 
     def _twist(self, pose: Vec, direction: Vec, gaps: Vec) -> Twist:
         p, m = self.params, self.robot

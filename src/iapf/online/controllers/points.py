@@ -1,0 +1,217 @@
+"""The scan's points near the robot, bucketed for fast clearance queries.
+
+A controller asks the same question thousands of times a step (DWA: 400 trajectories x
+17 poses; the safety check of ``iapf``: a few arcs): how far is this pose from the
+nearest laser hit? :class:`PointGrid` buckets the hits into square cells of side ``cap``
+around the robot, so that the nearest hit within ``cap`` is among the 3 x 3 cells around
+the query: :func:`nearest` is exact below ``cap`` and returns ``cap`` beyond it (which is
+all a critic that ignores far obstacles needs). :func:`free_arc` walks a constant-velocity
+arc and returns how far the footprint gets before it comes within a margin of a hit.
+:class:`DistanceGrid` is the same question answered ahead of time, as a costmap is: the
+distance to the nearest hit at the corners of a fine grid (exact there, capped), read by
+its nearest hit at the nodes of a fine grid, and a query the exact distance to the
+nearest of its four nodes' hits (:func:`grid_clearance`): a few nanoseconds, and never
+less than the true distance by construction, rarely more (see the tests).
+
+Robot side only: the points come from the scan.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "PointGrid",
+    "point_grid",
+    "nearest",
+    "free_arc",
+    "DistanceGrid",
+    "distance_grid",
+    "grid_clearance",
+]
+
+Vec = NDArray[np.float64]
+Ids = NDArray[np.int64]
+
+
+class PointGrid(NamedTuple):
+    """Points ``(M, 2)`` bucketed in an ``nx x ny`` grid of cells ``cell`` wide from
+    ``(x0, y0)``; bucket ``j`` holds ``points[items[start[j] : start[j + 1]]]``."""
+
+    points: Vec
+    start: Ids
+    items: Ids
+    x0: float
+    y0: float
+    cell: float
+    nx: int
+    ny: int
+
+
+@numba.njit(cache=True)
+def _buckets(points: Vec, x0: float, y0: float, cell: float, nx: int, ny: int) -> tuple[Ids, Ids]:
+    where = np.full(len(points), -1, dtype=np.int64)
+    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    for i in range(len(points)):
+        cx = int(math.floor((points[i, 0] - x0) / cell))
+        cy = int(math.floor((points[i, 1] - y0) / cell))
+        if 0 <= cx < nx and 0 <= cy < ny:
+            where[i] = cy * nx + cx
+            start[where[i] + 1] += 1
+    for j in range(nx * ny):
+        start[j + 1] += start[j]
+    fill = start[:-1].copy()
+    items = np.empty(start[-1], dtype=np.int64)
+    for i in range(len(points)):
+        if where[i] >= 0:
+            items[fill[where[i]]] = i
+            fill[where[i]] += 1
+    return start, items
+
+
+def point_grid(points: Vec, x: float, y: float, reach: float, cap: float) -> PointGrid:
+    """The points within ``reach`` (plus ``cap``) of ``(x, y)``, in cells of side ``cap``.
+
+    Examples
+    --------
+    >>> g = point_grid(np.array([[1.0, 0.0], [5.0, 5.0]]), 0.0, 0.0, 2.0, 0.5)
+    >>> nearest(g, 0.8, 0.0), nearest(g, 0.0, 0.0)   # exact below the cap, the cap beyond
+    (0.19999999999999996, 0.5)
+    """
+    if not cap > 0:
+        raise ValueError(f"cap must be > 0, got {cap}")
+    half = reach + cap
+    n = max(1, int(math.ceil(2 * half / cap)))
+    x0, y0 = x - half, y - half
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    start, items = _buckets(pts, x0, y0, cap, n, n)
+    return PointGrid(pts, start, items, float(x0), float(y0), float(cap), n, n)
+
+
+@numba.njit(cache=True)
+def nearest(g: PointGrid, x: float, y: float) -> float:
+    """Distance from ``(x, y)`` to the nearest point, or ``g.cell`` when none is nearer."""
+    cx = int(math.floor((x - g.x0) / g.cell))
+    cy = int(math.floor((y - g.y0) / g.cell))
+    best = g.cell * g.cell
+    for by in range(max(cy - 1, 0), min(cy + 2, g.ny)):
+        for bx in range(max(cx - 1, 0), min(cx + 2, g.nx)):
+            j = by * g.nx + bx
+            for k in range(g.start[j], g.start[j + 1]):
+                p = g.items[k]
+                d = (g.points[p, 0] - x) ** 2 + (g.points[p, 1] - y) ** 2
+                if d < best:
+                    best = d
+    return math.sqrt(best)
+
+
+@numba.njit(cache=True)
+def free_arc(
+    g: PointGrid,
+    x: float,
+    y: float,
+    yaw: float,
+    curvature: float,
+    length: float,
+    clearance: float,
+    ds: float,
+) -> float:
+    """Arc length along the path of constant ``curvature`` (1/m, counter-clockwise > 0)
+    from the pose that the centre travels while every point stays more than
+    ``clearance`` away; ``length`` when it gets that far. A start already within
+    ``clearance`` may still move where the clearance grows (away from the hit)."""
+    n = max(1, int(math.ceil(length / ds)))
+    h = length / n
+    now = nearest(g, x, y)
+    for k in range(1, n + 1):
+        s = k * h
+        if abs(curvature * s) < 1e-9:
+            px, py = x + s * math.cos(yaw), y + s * math.sin(yaw)
+        else:
+            px = x + (math.sin(yaw + curvature * s) - math.sin(yaw)) / curvature
+            py = y - (math.cos(yaw + curvature * s) - math.cos(yaw)) / curvature
+        d = nearest(g, px, py)
+        if d <= clearance and d <= now:
+            return (k - 1) * h
+        now = d if d <= clearance else now
+    return length
+
+
+class DistanceGrid(NamedTuple):
+    """For each node ``(x0 + i cell, y0 + j cell)`` of an ``(ny, nx)`` grid, the index of
+    its nearest point within ``cap`` (``-1``: none)."""
+
+    points: Vec
+    label: Ids
+    x0: float
+    y0: float
+    cell: float
+    cap: float
+
+
+@numba.njit(cache=True)
+def _stamp(points: Vec, label: Ids, x0: float, y0: float, cell: float, cap: float) -> None:
+    ny, nx = label.shape
+    best = np.full((ny, nx), cap * cap)
+    k = int(math.ceil(cap / cell))
+    for i in range(len(points)):
+        px, py = points[i, 0], points[i, 1]
+        ci = int(round((px - x0) / cell))
+        cj = int(round((py - y0) / cell))
+        if ci < -k or cj < -k or ci >= nx + k or cj >= ny + k:
+            continue
+        for j in range(max(cj - k, 0), min(cj + k + 1, ny)):
+            dy = y0 + j * cell - py
+            for c in range(max(ci - k, 0), min(ci + k + 1, nx)):
+                dx = x0 + c * cell - px
+                d = dx * dx + dy * dy
+                if d < best[j, c]:
+                    best[j, c] = d
+                    label[j, c] = i
+
+
+def distance_grid(
+    points: Vec, x: float, y: float, reach: float, cap: float, cell: float = 0.05
+) -> DistanceGrid:
+    """The nearest of ``points`` (within ``cap``) at the nodes of a grid ``cell`` apart
+    covering ``reach`` around ``(x, y)``.
+
+    Examples
+    --------
+    >>> g = distance_grid(np.array([[1.0, 0.0]]), 0.0, 0.0, 2.0, 0.75)
+    >>> round(grid_clearance(g, 0.7, 0.01), 4), grid_clearance(g, -1.0, 0.0)
+    (0.3002, 0.75)
+    """
+    if not (cap > 0 and cell > 0):
+        raise ValueError(f"cap and cell must be > 0, got {cap}, {cell}")
+    n = max(2, int(math.ceil(2 * reach / cell)) + 1)
+    x0, y0 = x - reach, y - reach
+    label = np.full((n, n), -1, dtype=np.int64)
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    _stamp(pts, label, x0, y0, cell, cap)
+    return DistanceGrid(pts, label, float(x0), float(y0), float(cell), float(cap))
+
+
+@numba.njit(cache=True)
+def grid_clearance(g: DistanceGrid, x: float, y: float) -> float:
+    """The distance from ``(x, y)`` to the nearest of the points nearest to the four
+    nodes around it (``cap`` when there is none within it, or outside the grid)."""
+    ny, nx = g.label.shape
+    i = int(math.floor((x - g.x0) / g.cell))
+    j = int(math.floor((y - g.y0) / g.cell))
+    if i < 0 or j < 0 or i >= nx - 1 or j >= ny - 1:
+        return g.cap
+    best = g.cap * g.cap
+    for jj in range(j, j + 2):
+        for ii in range(i, i + 2):
+            p = g.label[jj, ii]
+            if p >= 0:
+                d = (g.points[p, 0] - x) ** 2 + (g.points[p, 1] - y) ** 2
+                if d < best:
+                    best = d
+    return math.sqrt(best)
