@@ -43,15 +43,17 @@ class BeliefMap:
         rest free. None: everything unknown.
     mark_range, clear_range : float
         Hits up to ``mark_range`` mark; beams clear up to ``clear_range`` metres (4 m,
-        Nav2's default raytrace range is 3 m; the laser reads 10 m).
+        Nav2's default raytrace range is 3 m; the laser reads 10 m). Marks beyond the
+        clearing range may stay when what made them has gone (a person far away): the
+        navigator clears the map when they leave it without a path.
 
     Examples
     --------
     >>> b = BeliefMap((4, 6), 1.0, (0.0, 0.0))
-    >>> scan = Scan(0.0, 0.0, 1.0, 0.05, 10.0, np.array([4.2]))
+    >>> scan = Scan(0.0, 0.0, 1.0, 0.05, 10.0, np.array([3.2]))
     >>> b.update(np.array([0.5, 1.5, 0.0]), scan)
     >>> b.cells[2].tolist()  # row 2 holds y in [1, 2): cleared up to a cell short of the hit
-    [0, 0, 0, 0, 100, -1]
+    [0, 0, 0, 100, -1, -1]
     """
 
     def __init__(
@@ -80,6 +82,12 @@ class BeliefMap:
                     f"prior must have the map's shape {tuple(shape)}, got {prior.shape}"
                 )
             self.cells[:] = np.where(prior.occupied, OCCUPIED, FREE)
+        self._start = self.cells.copy()
+
+    def reset(self) -> None:
+        """Forget what the scans marked and cleared: back to the prior (Nav2's clear-costmap
+        recovery, for a map that people have left marks on)."""
+        self.cells[:] = self._start
 
     def update(self, pose: Vec, scan: Scan) -> None:
         """Clear along every beam of ``scan`` taken at ``pose``, then mark its hits."""

@@ -6,6 +6,12 @@ a row, a trap or a blocked report from the controller, or no progress; never wit
 ``cooldown`` seconds of the last plan), and asks the controller for a command. Like a
 Nav2 navigator it owns the goal and progress checkers; unlike the simulator it never sees
 the truth: only poses, velocities and scans come in.
+
+When a plan finds no path on the robot's map, the map is first cleared back to its prior
+and marked with the scan of this step only, and the plan tried again (Nav2's
+clear-costmap recovery): people who stood in a door leave marks that no beam may clear
+for a long time, and a door closed on the map by them is the commonest "no path" among
+people. Once per failure streak; then the robot waits and retries as before.
 """
 
 from __future__ import annotations
@@ -64,15 +70,23 @@ class Navigator:
         self.problem = ""
         self.progress_anchor = np.zeros(2)
 
-    def _plan(self, pose: Vec, now: float, reason: str) -> None:
-        t0 = _time.perf_counter()
-        path = plan_path(
+    def _search(self, pose: Vec) -> Vec | None:
+        return plan_path(
             self.belief.occupancy(),
             np.asarray(pose[:2], dtype=np.float64),
             np.array(self.goal),
             self.radius,
             self.cfg,
         )
+
+    def _plan(self, pose: Vec, now: float, reason: str, scan: Scan | None = None) -> None:
+        t0 = _time.perf_counter()
+        path = self._search(pose)
+        if path is None and scan is not None and self.no_path_since is None:
+            self.belief.reset()  # the clear-costmap recovery (see the module docstring)
+            self.belief.update(pose, scan)
+            self.events.append(DriveEvent(now, "clear_map", reason, 0.0, "no path: map cleared"))
+            path = self._search(pose)
         ms = (_time.perf_counter() - t0) * 1e3
         self.last_plan_time, self.plan_ms = now, self.plan_ms + ms
         kind = "plan" if not self.plans and reason == "start" else "replan"
@@ -137,7 +151,7 @@ class Navigator:
             if self.progress_failures >= MAX_PROGRESS_FAILURES:
                 return stop(), "stuck"
             if reason and now - self.last_plan_time >= self.cfg.cooldown:
-                self._plan(pose, now, reason)
+                self._plan(pose, now, reason, scan)
         if self.plan is None:
             waited = now - (self.no_path_since if self.no_path_since is not None else now)
             return stop(), "no_path" if waited >= self.cfg.no_path_patience else ""

@@ -36,7 +36,6 @@ from numpy.typing import NDArray
 from .core_world import (
     Packed,
     ParameterError,
-    packed_clearance,
     packed_near,
     packed_segment_clearance,
 )
@@ -53,6 +52,7 @@ __all__ = [
 
 Vec = NDArray[np.float64]
 PEDESTRIAN_KINDS = ("bounce", "loop", "social")
+WALK_GAP = 0.5  # metres from a random person's walk to the walls (see random_pedestrians)
 SOCIAL = np.array(
     [0.5, 2.1, 0.3, 2.0, 10.0, 0.2, math.cos(math.radians(100.0)), 0.5, 1.3, 2.0, 0.5]
 )
@@ -355,7 +355,17 @@ def random_pedestrians(
     radius: float = 0.25,
 ) -> tuple[Pedestrian, ...]:
     """``count`` social pedestrians walking back and forth between two seeded points in
-    sight of each other, on free floor, at least 1.5 m from each point of ``keep_away``.
+    sight of each other, on free floor, at least 1.5 m from each point of ``keep_away``
+    and starting at least 1 m from each other.
+
+    The first point is drawn uniformly over ``bounds``, the second from it: a uniform
+    direction and a length of 2 to 8 m (two independent uniform points on an indoor floor
+    of small rooms are rarely in sight of each other: 10 people found no room on one
+    random floor in four). The walk keeps ``WALK_GAP`` (0.5 m) from every wall: with the
+    published wall repulsion a person cannot pass a door narrower than about 2 m straight
+    on (1.4 m wide, the two posts push back 3.1 m/s^2 against a drive of 2.4 m/s^2 0.4 m
+    before it), so a walk through a door ends with the person standing in front of it
+    for good, and the door shut for the robot: an artefact of the model, not a crowd.
 
     Examples
     --------
@@ -370,14 +380,19 @@ def random_pedestrians(
     rng = np.random.default_rng(seed)
     x0, y0, x1, y1 = bounds
     people: list[Pedestrian] = []
-    for _ in range(200 * max(count, 1)):
+    for _ in range(400 * max(count, 1)):
         if len(people) == count:
             break
-        a, b = rng.uniform((x0, y0), (x1, y1), size=(2, 2))
-        ok = all(packed_clearance(world, p[0], p[1], 1.0) >= radius + 0.3 for p in (a, b))
-        ok = ok and float(np.hypot(*(b - a))) >= 3.0
-        ok = ok and packed_segment_clearance(world, a[0], a[1], b[0], b[1], 1.0) >= radius + 0.2
+        a = rng.uniform((x0, y0), (x1, y1))
+        heading, length = rng.uniform(-math.pi, math.pi), rng.uniform(2.0, 8.0)
+        b = a + length * np.array([math.cos(heading), math.sin(heading)])
+        if not (x0 <= b[0] <= x1 and y0 <= b[1] <= y1):
+            continue
+        gap = packed_segment_clearance(world, a[0], a[1], b[0], b[1], 1.0) - radius
+        ok = gap >= WALK_GAP
         ok = ok and all(math.hypot(a[0] - k[0], a[1] - k[1]) >= 1.5 for k in keep_away)
+        # nobody starts inside or against someone else
+        ok = ok and all(math.hypot(a[0] - q.start[0], a[1] - q.start[1]) >= 1.0 for q in people)
         if ok:
             speed = float(np.clip(rng.normal(1.2, 0.2), 0.6, 1.6))
             people.append(

@@ -49,7 +49,9 @@ class PlanningConfig:
         Seconds between two replans, whatever triggers them.
     no_path_patience : float
         Seconds the robot waits and retries while its map holds no path, before the run
-        ends with ``no_path``.
+        ends with ``no_path`` (15: a person standing in the only door is a wait, not a
+        failure; Nav2's default behaviour tree retries six times with a 5 s wait among its
+        recoveries).
     """
 
     planner: str = "jps"
@@ -57,7 +59,7 @@ class PlanningConfig:
     horizon: float = 4.0
     confirm_steps: int = 3
     cooldown: float = 1.0
-    no_path_patience: float = 5.0
+    no_path_patience: float = 15.0
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:

@@ -44,8 +44,10 @@ class DriveStatus(StrEnum):
 @dataclass(frozen=True)
 class DriveEvent:
     """Something the loop did or met at ``time``: ``plan``, ``replan`` (``reason``:
-    ``blocked``, ``trapped``, ``no_progress``, ``no_path``), ``progress_failure``, ``no_path``
-    and the end (``reached``, ``collided``, ``timeout``, ``stuck``); ``ms`` is the planning
+    ``blocked``, ``trapped``, ``no_progress``, ``no_path``), ``clear_map`` (no path on the
+    robot's map: cleared to its prior before the plan is tried again),
+    ``progress_failure``, ``no_path`` and the end (``reached``, ``collided``, ``timeout``,
+    ``stuck``); ``ms`` is the planning
     time of a plan, ``detail`` free text (the length of a plan, what was hit)."""
 
     time: float

@@ -13,7 +13,14 @@ from numpy.typing import NDArray
 
 from ..messages import Scan
 
-__all__ = ["PathFollower", "scan_obstacles", "min_distance", "simplify", "space"]
+__all__ = [
+    "PathFollower",
+    "scan_obstacles",
+    "scan_clusters",
+    "min_distance",
+    "simplify",
+    "space",
+]
 
 Vec = NDArray[np.float64]
 
@@ -88,37 +95,63 @@ def _clusters(
     ranges: Vec,
     gap: float,
     reach: float,
-    dist: Vec,
-    qx: Vec,
-    qy: Vec,
+    out: Vec,
 ) -> int:
+    """Rows ``dist, qx, qy, cx, cy, span`` of ``out``, one per cluster within ``reach``:
+    distance and nearest point, centroid of the hits, distance from first to last hit."""
     k = 0
     best, bx, by = np.inf, 0.0, 0.0
     lx, ly = 0.0, 0.0
+    fx, fy, sx, sy, count = 0.0, 0.0, 0.0, 0.0, 0
     open_ = False
     for b in range(len(ranges) + 1):
         r = ranges[b] if b < len(ranges) else np.inf
+        joined = False
         if math.isfinite(r):
             a = yaw + angles[b]
             hx, hy = x + r * math.cos(a), y + r * math.sin(a)
-            if open_ and math.hypot(hx - lx, hy - ly) <= gap + 2.0 * r * abs(angles[1] - angles[0]):
-                d, cx, cy = _point_segment(x, y, lx, ly, hx, hy)
-            else:
-                if open_ and best <= reach and k < len(dist):
-                    dist[k], qx[k], qy[k] = best, bx, by
-                    k += 1
-                open_ = True
-                d, cx, cy = math.hypot(hx - x, hy - y), hx, hy
-                best = np.inf
-            if d < best:
-                best, bx, by = d, cx, cy
-            lx, ly = hx, hy
-        elif open_:
-            if best <= reach and k < len(dist):
-                dist[k], qx[k], qy[k] = best, bx, by
+            joined = open_ and math.hypot(hx - lx, hy - ly) <= gap + 2.0 * r * abs(
+                angles[1] - angles[0]
+            )
+        if open_ and not joined:  # the cluster ends before this beam
+            if best <= reach and k < len(out):
+                out[k, 0], out[k, 1], out[k, 2] = best, bx, by
+                out[k, 3], out[k, 4] = sx / count, sy / count
+                out[k, 5] = math.hypot(lx - fx, ly - fy)
                 k += 1
             open_ = False
+        if not math.isfinite(r):
+            continue
+        if joined:
+            d, cx, cy = _point_segment(x, y, lx, ly, hx, hy)
+        else:
+            open_ = True
+            d, cx, cy = math.hypot(hx - x, hy - y), hx, hy
+            best = np.inf
+            fx, fy, sx, sy, count = hx, hy, 0.0, 0.0, 0
+        if d < best:
+            best, bx, by = d, cx, cy
+        sx, sy, count = sx + hx, sy + hy, count + 1
+        lx, ly = hx, hy
     return k
+
+
+def scan_clusters(scan: Scan, pose: Vec, gap: float, reach: float, most: int = 64) -> Vec:
+    """The sensed obstacles within ``reach`` of the robot (see :func:`scan_obstacles`) as
+    rows ``(K, 6)``: distance from the centre, nearest point ``x, y``, centroid of the
+    hits ``x, y``, and the distance from the first hit to the last (its size, seen)."""
+    out = np.empty((most, 6))
+    k = _clusters(
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        scan.angles(),
+        np.ascontiguousarray(scan.ranges),
+        gap,
+        reach,
+        out,
+    )
+    return out[:k]
 
 
 def scan_obstacles(
@@ -136,20 +169,8 @@ def scan_obstacles(
     >>> len(d), round(float(d[0]), 3)   # the two hits are one obstacle, nearest at its chord
     (1, 0.999)
     """
-    dist, qx, qy = np.empty(most), np.empty(most), np.empty(most)
-    k = _clusters(
-        float(pose[0]),
-        float(pose[1]),
-        float(pose[2]),
-        scan.angles(),
-        np.ascontiguousarray(scan.ranges),
-        gap,
-        reach,
-        dist,
-        qx,
-        qy,
-    )
-    return dist[:k], qx[:k], qy[:k]
+    c = scan_clusters(scan, pose, gap, reach, most)
+    return c[:, 0].copy(), c[:, 1].copy(), c[:, 2].copy()
 
 
 @numba.njit(cache=True)

@@ -43,14 +43,16 @@ from ..core_robot import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, Paramet
 from ..messages import Command, Scan, Twist, scan_points, wrap_angle
 from ..robot import RobotModel
 from .base import check_params, configure, stop
-from .common import PathFollower, scan_obstacles, simplify, space
+from .common import PathFollower, scan_clusters, simplify, space
 from .points import PointGrid, free_arc, point_grid
+from .tracks import Tracker, anticipate
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
 
 Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
 SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
+TRACK_REACH = 4.0  # metres: clusters followed for their motion
 
 
 @dataclass(frozen=True)
@@ -75,6 +77,7 @@ class FieldParams:
     match_slack: float = 0.15
     direction_filter: float = 0.15
     stop_margin: float = 0.03
+    anticipation: float = 1.0
 
     def __post_init__(self) -> None:
         check_params(self)
@@ -101,6 +104,7 @@ class FieldController:
         self.history: list[tuple[float, float]] = []
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
+        self.tracker = Tracker(self.dt)
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -174,12 +178,28 @@ class FieldController:
             return True
         return False
 
+    def _obstacles(self, scan: Scan, pose: Vec) -> tuple[Vec, Vec, Vec]:
+        """The sensed obstacles within ``rho0`` of the robot's boundary (the nearest
+        ``SLOTS``), moving ones at their anticipated nearest points (module docstring)."""
+        p, r = self.params, self.robot.radius
+        reach = p.rho0 + r
+        found = scan_clusters(scan, pose, p.cluster_gap, max(reach, TRACK_REACH), 4 * SLOTS)
+        q = found[:, 1:3]
+        vel = self.tracker.update(found[:, 3:5], found[:, 5])
+        if p.anticipation > 0 and vel.any():
+            q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
+        dist = np.hypot(q[:, 0] - pose[0], q[:, 1] - pose[1])
+        near = np.flatnonzero(dist <= reach)
+        near = near[np.argsort(dist[near], kind="stable")[:SLOTS]]
+        near.sort()
+        return dist[near], np.ascontiguousarray(q[near, 0]), np.ascontiguousarray(q[near, 1])
+
     def force(self, pose: Vec, scan: Scan) -> tuple[Vec, Vec]:
         """The resultant force at ``pose`` and the sensed distances (from the centre)."""
         p, r = self.params, self.robot.radius
         x, y = float(pose[0]), float(pose[1])
         tx, ty = (float(v) for v in self.targets[self.target_index])
-        dist, qx, qy = scan_obstacles(scan, pose, p.cluster_gap, p.rho0 + r, SLOTS)
+        dist, qx, qy = self._obstacles(scan, pose)
         ids = self._match(qx, qy, x, y)
         fx, fy = resultant(
             x,
