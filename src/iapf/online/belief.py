@@ -99,7 +99,7 @@ class BeliefMap:
             float(pose[0]),
             float(pose[1]),
             float(pose[2]),
-            scan.angles(),
+            *scan.units(),
             np.ascontiguousarray(scan.ranges),
             scan.range_max,
             self.mark_range,
@@ -168,36 +168,30 @@ def _update(
     px: float,
     py: float,
     yaw: float,
-    angles: Vec,
+    ca: Vec,
+    sa: Vec,
     ranges: Vec,
     range_max: float,
     mark_range: float,
     clear_range: float,
 ) -> None:
     rows, cols = cells.shape
+    cy, sy = math.cos(yaw), math.sin(yaw)
     # clearing beams at most 0.7 cells apart where clearing ends: neighbours cross the same
     # cells, so every k-th beam clears (all of them mark)
-    spread = abs(angles[1] - angles[0]) * min(clear_range, range_max) if len(angles) > 1 else 0.0
+    step = math.atan2(ca[0] * sa[1] - sa[0] * ca[1], ca[0] * ca[1] + sa[0] * sa[1])
+    spread = abs(step) * min(clear_range, range_max) if len(ca) > 1 else 0.0
     stride = max(1, int(0.7 * res / spread)) if spread > 0.0 else 1
-    for b in range(0, len(angles), stride):
+    for b in range(0, len(ca), stride):
         r = ranges[b]
         length = min(r - res, clear_range) if math.isfinite(r) else min(range_max, clear_range)
         if length > 0.0:
-            _clear_ray(
-                cells,
-                res,
-                ox,
-                oy,
-                px,
-                py,
-                math.cos(yaw + angles[b]),
-                math.sin(yaw + angles[b]),
-                length,
-            )
-    for b in range(len(angles)):
+            dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
+            _clear_ray(cells, res, ox, oy, px, py, dx, dy, length)
+    for b in range(len(ca)):
         r = ranges[b]
         if math.isfinite(r) and r <= mark_range:
-            a = yaw + angles[b]
-            i, j = _cell(px + r * math.cos(a), py + r * math.sin(a), res, ox, oy, rows)
+            dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
+            i, j = _cell(px + r * dx, py + r * dy, res, ox, oy, rows)
             if 0 <= i < rows and 0 <= j < cols:
                 cells[i, j] = 100

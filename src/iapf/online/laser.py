@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .core_world import Packed, ParameterError
-from .messages import Scan
+from .messages import Scan, beam_units
 
 __all__ = ["Laser", "cast_rays", "sense"]
 
@@ -201,9 +201,29 @@ def cast_rays(
     ``x, y, r``); ``inf`` where nothing lies within ``reach``. With ``noise`` > 0 each hit
     gets Gaussian noise of that deviation, a pure function of ``(seed, step, beam)``,
     clipped to ``[0, reach]``."""
-    out = np.empty(len(angles))
-    for b in range(len(angles)):
-        dx, dy = math.cos(yaw + angles[b]), math.sin(yaw + angles[b])
+    return _cast(w, discs, ox, oy, yaw, np.cos(angles), np.sin(angles), reach, noise, seed, step)
+
+
+@numba.njit(cache=True)
+def _cast(
+    w: Packed,
+    discs: Vec,
+    ox: float,
+    oy: float,
+    yaw: float,
+    ca: Vec,
+    sa: Vec,
+    reach: float,
+    noise: float,
+    seed: int,
+    step: int,
+) -> Vec:
+    """:func:`cast_rays` with the beams' directions in the robot's frame as ``cos`` and
+    ``sin`` (a laser's, computed once)."""
+    out = np.empty(len(ca))
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    for b in range(len(ca)):
+        dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
         best = _ray_world(w, ox, oy, dx, dy, reach)
         for k in range(len(discs)):
             fx, fy = ox - discs[k, 0], oy - discs[k, 1]
@@ -236,13 +256,15 @@ def sense(
     [2.0, 8.0, 2.0]
     """
     angles = laser.angles()
-    ranges = cast_rays(
+    ca, sa = beam_units(float(angles[0]), laser.increment, laser.beams)
+    ranges = _cast(
         world,
         np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
         float(pose[0]),
         float(pose[1]),
         float(pose[2]),
-        angles,
+        ca,
+        sa,
         laser.range_max,
         laser.noise,
         int(seed),

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from .core_robot import ParameterError
 
-__all__ = ["Twist", "Scan", "Command", "PROBLEMS", "scan_points", "wrap_angle"]
+__all__ = ["Twist", "Scan", "Command", "PROBLEMS", "scan_points", "wrap_angle", "beam_units"]
 
 Vec = NDArray[np.float64]
 PROBLEMS = ("", "trapped", "blocked")
@@ -121,6 +121,22 @@ class Scan:
         """The angle of every beam in the robot's frame, ``(B,)`` radians (read-only)."""
         return self._angles
 
+    def units(self) -> tuple[Vec, Vec]:
+        """``cos`` and ``sin`` of every beam's angle in the robot's frame (read-only, shared
+        by the scans of one laser): a beam's direction at heading ``yaw`` is their rotation
+        by ``yaw``, two products instead of two trigonometric calls per beam."""
+        return beam_units(self.angle_min, self.angle_increment, len(self.ranges))
+
+
+@functools.lru_cache(maxsize=16)
+def beam_units(angle_min: float, increment: float, beams: int) -> tuple[Vec, Vec]:
+    """``cos`` and ``sin`` of ``angle_min + increment * arange(beams)``, read-only."""
+    a = angle_min + increment * np.arange(beams, dtype=np.float64)
+    c, s = np.cos(a), np.sin(a)
+    c.setflags(write=False)
+    s.setflags(write=False)
+    return c, s
+
 
 def scan_points(scan: Scan, pose: Vec) -> Vec:
     """World points ``(M, 2)`` of the beams that hit something, for a robot at ``pose``.
@@ -132,6 +148,8 @@ def scan_points(scan: Scan, pose: Vec) -> Vec:
     [[3.0, 1.0]]
     """
     hit = np.isfinite(scan.ranges)
-    a = scan.angles()[hit] + pose[2]
+    ca, sa = scan.units()
+    c, s = math.cos(pose[2]), math.sin(pose[2])
     r = scan.ranges[hit]
-    return np.stack([pose[0] + r * np.cos(a), pose[1] + r * np.sin(a)], axis=1)
+    ux, uy = ca[hit], sa[hit]
+    return np.stack([pose[0] + r * (c * ux - s * uy), pose[1] + r * (s * ux + c * uy)], axis=1)

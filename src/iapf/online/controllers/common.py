@@ -91,7 +91,8 @@ def _clusters(
     x: float,
     y: float,
     yaw: float,
-    angles: Vec,
+    ca: Vec,
+    sa: Vec,
     ranges: Vec,
     gap: float,
     reach: float,
@@ -104,15 +105,15 @@ def _clusters(
     lx, ly = 0.0, 0.0
     fx, fy, sx, sy, count = 0.0, 0.0, 0.0, 0.0, 0
     open_ = False
+    cy_, sy_ = math.cos(yaw), math.sin(yaw)
+    spread = abs(math.atan2(ca[0] * sa[1] - sa[0] * ca[1], ca[0] * ca[1] + sa[0] * sa[1]))
     for b in range(len(ranges) + 1):
         r = ranges[b] if b < len(ranges) else np.inf
         joined = False
         if math.isfinite(r):
-            a = yaw + angles[b]
-            hx, hy = x + r * math.cos(a), y + r * math.sin(a)
-            joined = open_ and math.hypot(hx - lx, hy - ly) <= gap + 2.0 * r * abs(
-                angles[1] - angles[0]
-            )
+            hx = x + r * (cy_ * ca[b] - sy_ * sa[b])
+            hy = y + r * (sy_ * ca[b] + cy_ * sa[b])
+            joined = open_ and math.hypot(hx - lx, hy - ly) <= gap + 2.0 * r * spread
         if open_ and not joined:  # the cluster ends before this beam
             if best <= reach and k < len(out):
                 out[k, 0], out[k, 1], out[k, 2] = best, bx, by
@@ -145,7 +146,7 @@ def scan_clusters(scan: Scan, pose: Vec, gap: float, reach: float, most: int = 6
         float(pose[0]),
         float(pose[1]),
         float(pose[2]),
-        scan.angles(),
+        *scan.units(),
         np.ascontiguousarray(scan.ranges),
         gap,
         reach,

@@ -55,7 +55,7 @@ class DWAParams:
     w_goal: float = 1.5
     w_heading: float = 0.6
     w_speed: float = 0.8
-    point_spacing: float = 0.05
+    point_spacing: float = 0.1
 
     def __post_init__(self) -> None:
         check_params(self)
@@ -109,6 +109,41 @@ def _ramp(v: float, target: float, step: float, lo: float, hi: float) -> float:
 
 
 @numba.njit(cache=True)
+def _roll(
+    lim: Vec,
+    x: float,
+    y: float,
+    yaw: float,
+    v: float,
+    w: float,
+    command: Vec,
+    steps: int,
+    dt: float,
+    points: DistanceGrid,
+    radius: float,
+    margin: float,
+) -> tuple[float, float, float, float, float, float]:
+    """A unicycle's trajectory under ``command`` (the ramp of :func:`limit_velocity`, each
+    step along the chord at the mid-step heading, turned by rotations rather than trig):
+    the end pose and velocity and the least clearance, stopping at the margin."""
+    c, sn = math.cos(yaw), math.sin(yaw)
+    ch, sh, turned = 1.0, 0.0, 0.0
+    clear = np.inf
+    for _ in range(steps):
+        v = _ramp(v, command[0], lim[3] * dt, lim[1], lim[0])
+        w = _ramp(w, command[2], lim[4] * dt, -lim[2], lim[2])
+        if w != turned:
+            ch, sh, turned = math.cos(0.5 * w * dt), math.sin(0.5 * w * dt), w
+        cm, sm = c * ch - sn * sh, sn * ch + c * sh
+        x, y = x + v * dt * cm, y + v * dt * sm
+        c, sn = cm * ch - sm * sh, sm * ch + cm * sh
+        clear = min(clear, grid_clearance(points, x, y) - radius)
+        if clear <= margin:
+            break
+    return x, y, math.atan2(sn, c), v, w, clear
+
+
+@numba.njit(cache=True)
 def _score(
     lim: Vec,
     radius: float,
@@ -134,16 +169,17 @@ def _score(
         v = vel.copy()
         x, y, yaw = pose[0], pose[1], pose[2]
         clear = np.inf
-        for _ in range(steps):
-            if lim[5] == 0.0:  # a unicycle: the ramp of limit_velocity, without arrays
-                v[0] = _ramp(v[0], samples[s, 0], lim[3] * sim_dt, lim[1], lim[0])
-                v[2] = _ramp(v[2], samples[s, 2], lim[4] * sim_dt, -lim[2], lim[2])
-            else:
+        if lim[5] == 0.0:
+            x, y, yaw, v[0], v[2], clear = _roll(
+                lim, x, y, yaw, v[0], v[2], samples[s], steps, sim_dt, points, radius, margin
+            )
+        else:
+            for _ in range(steps):
                 v = limit_velocity(lim, v, samples[s], sim_dt)
-            x, y, yaw = integrate(x, y, yaw, v[0], v[1], v[2], sim_dt)
-            clear = min(clear, grid_clearance(points, x, y) - radius)
-            if clear <= margin:
-                break
+                x, y, yaw = integrate(x, y, yaw, v[0], v[1], v[2], sim_dt)
+                clear = min(clear, grid_clearance(points, x, y) - radius)
+                if clear <= margin:
+                    break
         if clear <= margin:
             costs[s] = np.inf
             continue

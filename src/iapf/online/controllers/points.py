@@ -156,23 +156,27 @@ class DistanceGrid(NamedTuple):
 
 @numba.njit(cache=True)
 def _stamp(points: Vec, label: Ids, x0: float, y0: float, cell: float, cap: float) -> None:
+    """Each point offers itself to the nodes within ``cap`` of it; a node keeps the
+    nearest."""
     ny, nx = label.shape
     best = np.full((ny, nx), cap * cap)
     k = int(math.ceil(cap / cell))
-    for i in range(len(points)):
-        px, py = points[i, 0], points[i, 1]
-        ci = int(round((px - x0) / cell))
+    for p in range(len(points)):
+        px, py = points[p, 0], points[p, 1]
         cj = int(round((py - y0) / cell))
-        if ci < -k or cj < -k or ci >= nx + k or cj >= ny + k:
-            continue
         for j in range(max(cj - k, 0), min(cj + k + 1, ny)):
             dy = y0 + j * cell - py
-            for c in range(max(ci - k, 0), min(ci + k + 1, nx)):
-                dx = x0 + c * cell - px
+            if dy * dy >= cap * cap:
+                continue
+            reach = math.sqrt(cap * cap - dy * dy)  # the nodes of this row within cap
+            lo = max(int(math.ceil((px - reach - x0) / cell)), 0)
+            hi = min(int(math.floor((px + reach - x0) / cell)), nx - 1)
+            for i in range(lo, hi + 1):
+                dx = x0 + i * cell - px
                 d = dx * dx + dy * dy
-                if d < best[j, c]:
-                    best[j, c] = d
-                    label[j, c] = i
+                if d < best[j, i]:
+                    best[j, i] = d
+                    label[j, i] = p
 
 
 def distance_grid(
