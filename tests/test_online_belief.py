@@ -62,3 +62,37 @@ def test_occupancy_treats_unknown_as_free_unless_told():
     b = BeliefMap((2, 2), 1.0, (0.0, 0.0))
     assert not b.occupancy().occupied.any()
     assert b.occupancy(unknown_is_free=False).occupied.all()
+
+
+def test_reset_forgets_the_scans_and_keeps_the_prior():
+    prior = OccupancyGrid(_grid("........\n...#....\n........"), 1.0)
+    b = BeliefMap((3, 8), 1.0, (0.0, 0.0), prior)
+    start = b.cells.copy()
+    b.update(np.array([0.5, 0.5, 0.0]), _scan([5.2]))
+    assert not np.array_equal(b.cells, start)
+    b.reset()
+    assert np.array_equal(b.cells, start)
+
+
+def test_a_map_without_a_path_is_cleared_and_planned_again():
+    from iapf.online.controllers import GoalChecker, ProgressChecker, make_controller
+    from iapf.online.messages import Twist
+    from iapf.online.navigator import Navigator
+    from iapf.online.planning import PlanningConfig
+    from iapf.online.robot import RobotModel
+
+    b = BeliefMap((10, 20), 0.2, (0.0, 0.0))
+    b.cells[:, 10] = OCCUPIED  # the marks of people who stood across the corridor
+    nav = Navigator(
+        b,
+        make_controller("iapf", RobotModel(), 0.05),
+        (3.5, 1.0),
+        0.3,
+        PlanningConfig(),
+        GoalChecker(),
+        ProgressChecker(),
+    )
+    nothing = Scan(-1.0, 1.0, 1.0, 0.05, 8.0, np.full(3, np.inf))
+    cmd, end = nav.tick(np.array([0.5, 1.0, 0.0]), Twist(), nothing, 0.0)
+    assert [e.kind for e in nav.events] == ["clear_map", "plan"]  # no path: cleared, planned
+    assert nav.plan is not None and end == "" and not (b.cells == OCCUPIED).any()

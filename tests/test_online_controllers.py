@@ -79,3 +79,37 @@ def test_goal_and_progress_checkers():
     assert not p.check(np.array([0.1, 0.0, 0.0]), 10.5)
     with pytest.raises(ParameterError):
         ProgressChecker(0.0, 10.0)
+
+
+def test_iapf_turns_in_place_rather_than_drive_into_a_post_it_faces():
+    post = ShapeWorld((6.0, 6.0), rectangles=[(2.3, 2.8, 2.5, 3.2)])
+    c = make_controller("iapf", RobotModel(radius=0.25), 0.05)
+    pose = np.array([2.0, 3.0, 0.0])  # 0.05 m from the post, facing it
+    c.set_plan(np.array([[2.0, 3.0], [2.6, 4.0], [5.0, 5.0]]))  # the target is round it
+    cmd = c.compute_velocity_commands(pose, Twist(), _scan(post, pose))
+    assert cmd.twist.linear_x < 1e-3 and cmd.twist.angular_z > 0.0  # turns left, in place
+    away = np.array([2.0, 3.0, np.pi / 2])
+    cmd = c.compute_velocity_commands(away, Twist(), _scan(post, away))
+    assert cmd.twist.linear_x > 0.0  # heading clear of it: it drives
+    # the regulation itself: full speed at the post is cut to nothing, the turn is kept;
+    # farther it may go at the speed it can still stop from (braking at 1.2 m/s^2)
+    close = np.array([2.03, 3.0, 0.0])  # 0.02 m from it: within the stop margin (0.03)
+    ahead = c._regulate(close, Twist(), Twist(1.0, 0.0, 0.4), _scan(post, close))
+    assert ahead == Twist(0.0, 0.0, 0.4)
+    back = np.array([1.7, 3.0, 0.0])  # 0.32 m to go before the margin, at 0.8 m/s
+    slower = c._regulate(back, Twist(0.8, 0.0, 0.0), Twist(1.0, 0.0, 0.0), _scan(post, back))
+    assert 0.0 < slower.linear_x < 1.0
+
+
+@pytest.mark.parametrize("world", ["world_4", "world_158"])
+def test_iapf_crosses_barn_worlds_without_a_prior_map(world):
+    from pathlib import Path
+
+    from iapf.experiments.driving import online_problem
+    from iapf.experiments.suites import parse_suite
+
+    barn = Path(__file__).parent / "data" / "barn"
+    (problem,) = [p for p in parse_suite(str(barn)) if p.name == world]
+    sc, protocol = online_problem(problem, {}, {})
+    res = drive(sc, "iapf", goal_tolerance=protocol.goal_tolerance)
+    assert res.status.value == "reached" and res.measures.min_clearance_static_m > 0.0

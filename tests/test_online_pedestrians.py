@@ -103,3 +103,17 @@ def test_bad_pedestrians_are_refused():
         Pedestrian("social", (1.0, 1.0))
     with pytest.raises(ParameterError, match="speed must be a number > 0"):
         Pedestrian("loop", (1.0, 1.0), waypoints=((2.0, 2.0),), speed=0.0)
+
+
+def test_random_people_start_apart_and_walk_clear_of_the_walls():
+    from iapf.online.core_world import packed_segment_clearance
+    from iapf.online.pedestrians import WALK_GAP
+    from iapf.scenarios.generate import random_floor
+
+    world = random_floor(3)[0].world
+    people = random_pedestrians(world.arrays, world.bounds, 12, 5)
+    for i, p in enumerate(people):
+        (ax, ay), (bx, by) = p.start, p.waypoints[0]
+        gap = packed_segment_clearance(world.arrays, ax, ay, bx, by, 2.0) - p.radius
+        assert gap >= WALK_GAP - 1e-9 and math.hypot(bx - ax, by - ay) >= 2.0
+        assert all(math.dist(p.start, q.start) >= 1.0 for q in people[:i])

@@ -145,7 +145,7 @@ class Navigator:
             return stop(), "reached"
         if not self.plans and self.plan is None and self.no_path_since is None:
             self.progress_anchor = pose[:2].copy()
-            self._plan(pose, now, "start")
+            self._plan(pose, now, "start", scan)
         else:
             reason = self._trigger(pose, now)
             if self.progress_failures >= MAX_PROGRESS_FAILURES:

@@ -15,18 +15,19 @@ time constant ``direction_filter`` (one scan's flicker of a tangent does not jer
 robot), becomes the command: a
 holonomic robot moves along it; a unicycle turns towards it (``heading_gain``, never
 faster than it can stop turning at the heading within ``decel * alpha_max``) and drives
-at ``v_max cos^2`` of its heading error, slowed near the goal (stopping within
-``decel * a_max``) and near obstacles ahead (down to ``min_speed_scale`` at contact,
-from ``slow_distance``).
+at ``v_max cos^k`` of its heading error (``k = turn_slowdown``), slowed near the goal
+(stopping within ``decel * a_max``) and near obstacles ahead (down to
+``min_speed_scale`` at contact, from ``slow_distance``).
 
 Speed regulation by clearance: the speed is the largest (of the command, then of
-fewer and fewer fractions of it) at which the robot could still stop — braking at
-``decel * a_max`` after this control period — before its footprint comes within
-``stop_margin`` of a laser hit along the arc it would drive
-(:func:`~iapf.online.controllers.points.free_arc`); none: it turns in place, which a
-disc can always do. The field decides where to go; this decides how fast it is safe to
-go there, so that a robot pushed towards a post in a narrow gap turns away from it
-instead of creeping into it.
+fewer and fewer fractions of it) at which the robot could still stop — driving it for
+this control period, then braking at ``decel * a_max`` — before its footprint comes
+within ``stop_margin`` of a laser hit, along the path its own dynamics would take
+(:func:`~iapf.online.controllers.points.stops_clear`: the turn rate too changes only
+within its limits); none: it brakes and turns in place, which a disc can always do.
+The field decides where to go; this decides how fast it is safe to go there, so that a
+robot pushed towards a post in a narrow gap turns away from it instead of creeping into
+it.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ from ..messages import Command, Scan, Twist, scan_points, wrap_angle
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
-from .points import PointGrid, free_arc, point_grid
+from .points import free_arc, point_grid, stops_clear
 from .tracks import Tracker, anticipate
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
@@ -78,6 +79,7 @@ class FieldParams:
     direction_filter: float = 0.15
     stop_margin: float = 0.03
     anticipation: float = 1.0
+    turn_slowdown: float = 2.0
 
     def __post_init__(self) -> None:
         check_params(self)
@@ -256,27 +258,45 @@ class FieldController:
         reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + m.radius + 0.2
         hits = scan_points(scan, pose)
         grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, m.radius + 0.2)
-        now = math.hypot(velocity.linear_x, velocity.linear_y)
-        heading = float(pose[2]) + math.atan2(twist.linear_y, twist.linear_x)
+        clearance = m.radius + p.stop_margin
+        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        if m.holonomic:  # it moves straight along its velocity: the free length ahead
+            now = math.hypot(velocity.linear_x, velocity.linear_y)
+            heading = yaw + math.atan2(twist.linear_y, twist.linear_x)
+            for scale in SPEED_STEPS:
+                nxt = max(v * scale, now - m.a_max * self.dt)
+                need = nxt * self.dt + nxt * nxt / (2 * brake) + 0.01
+                if free_arc(grid, x, y, heading, 0.0, need, clearance, 0.02) >= need - 1e-9:
+                    return Twist(twist.linear_x * scale, twist.linear_y * scale, 0.0)
+            return Twist(0.0, 0.0, 0.0)
+        lim = m.limits()
         for scale in SPEED_STEPS:
             u = v * scale
-            nxt = max(u, now - m.a_max * self.dt)
-            need = nxt * self.dt + nxt * nxt / (2 * brake) + 0.01
-            kappa = 0.0 if m.holonomic else twist.angular_z / max(u, 1e-6)
-            if self._free(grid, pose, heading, kappa, need) >= need - 1e-9:
-                return Twist(twist.linear_x * scale, twist.linear_y * scale, twist.angular_z)
+            ok = stops_clear(
+                grid,
+                x,
+                y,
+                yaw,
+                velocity.linear_x,
+                velocity.angular_z,
+                u,
+                twist.angular_z,
+                self.dt,
+                brake,
+                lim,
+                clearance,
+                0.025,
+            )
+            if ok:
+                return Twist(u, 0.0, twist.angular_z)
         return Twist(0.0, 0.0, twist.angular_z)
-
-    def _free(self, grid: PointGrid, pose: Vec, heading: float, kappa: float, need: float) -> float:
-        clearance = self.robot.radius + self.params.stop_margin
-        return free_arc(grid, float(pose[0]), float(pose[1]), heading, kappa, need, clearance, 0.02)
 
     def _twist(self, pose: Vec, direction: Vec, gaps: Vec) -> Twist:
         p, m = self.params, self.robot
         self.follower.advance(pose[:2])
         to_goal = max(self.follower.remaining(pose[:2]), math.hypot(*(self.targets[-1] - pose[:2])))
         speed = min(m.v_max, math.sqrt(2.0 * p.decel * m.a_max * to_goal))
-        if len(gaps):
+        if len(gaps) and p.slow_distance > 0:
             closest = max(float(gaps.min()), 0.0)
             speed *= min(
                 1.0, p.min_speed_scale + (1 - p.min_speed_scale) * closest / p.slow_distance
@@ -289,7 +309,7 @@ class FieldController:
         # no faster than the robot can stop turning at the heading: no overshoot
         rate = min(p.heading_gain * abs(err), math.sqrt(2.0 * p.decel * m.alpha_max * abs(err)))
         omega = math.copysign(min(rate, m.omega_max), err)
-        return Twist(speed * max(math.cos(err), 0.0) ** 2, 0.0, omega)
+        return Twist(speed * max(math.cos(err), 0.0) ** p.turn_slowdown, 0.0, omega)
 
 
 def make_iapf(robot: RobotModel, dt: float, overrides: Mapping[str, Any]) -> FieldController:

@@ -6,7 +6,9 @@ nearest laser hit? :class:`PointGrid` buckets the hits into square cells of side
 around the robot, so that the nearest hit within ``cap`` is among the 3 x 3 cells around
 the query: :func:`nearest` is exact below ``cap`` and returns ``cap`` beyond it (which is
 all a critic that ignores far obstacles needs). :func:`free_arc` walks a constant-velocity
-arc and returns how far the footprint gets before it comes within a margin of a hit.
+arc and returns how far the footprint gets before it comes within a margin of a hit;
+:func:`stops_clear` drives the robot's own dynamics — a command held for one control
+period, then braking — and says whether it comes to rest clear of every hit.
 :class:`DistanceGrid` is the same question answered ahead of time, as a costmap is: the
 distance to the nearest hit at the corners of a fine grid (exact there, capped), read by
 its nearest hit at the nodes of a fine grid, and a query the exact distance to the
@@ -30,6 +32,7 @@ __all__ = [
     "point_grid",
     "nearest",
     "free_arc",
+    "stops_clear",
     "DistanceGrid",
     "distance_grid",
     "grid_clearance",
@@ -140,6 +143,50 @@ def free_arc(
             return (k - 1) * h
         now = d if d <= clearance else now
     return length
+
+
+@numba.njit(cache=True)
+def stops_clear(
+    g: PointGrid,
+    x: float,
+    y: float,
+    yaw: float,
+    v: float,
+    w: float,
+    command_v: float,
+    command_w: float,
+    hold: float,
+    brake: float,
+    lim: Vec,
+    clearance: float,
+    h: float,
+) -> bool:
+    """Whether a unicycle at ``(x, y, yaw)`` moving at ``(v, w)`` that drives
+    ``(command_v, command_w)`` for ``hold`` seconds and then brakes at ``brake`` m/s^2
+    (still turning towards ``command_w``) comes to rest with every point farther than
+    ``clearance`` from its centre — or, where it starts nearer, never nearer than it was.
+    The velocity follows the limits ``lim`` (:meth:`~iapf.online.RobotModel.limits`) in
+    steps of ``h`` seconds along exact arcs: the path the robot would really drive, not
+    the arc of the command (a robot turning right keeps turning right for a while after
+    it is told to turn left)."""
+    now = nearest(g, x, y)
+    t = 0.0
+    while True:
+        target = command_v if t < hold else 0.0
+        dv = lim[3] * h if t < hold else brake * h
+        v = min(max(v + min(max(target - v, -dv), dv), 0.0), lim[0])
+        dw = lim[4] * h
+        w = min(max(w + min(max(command_w - w, -dw), dw), -lim[2]), lim[2])
+        nx = x + v * h * math.cos(yaw + 0.5 * w * h)
+        ny = y + v * h * math.sin(yaw + 0.5 * w * h)
+        x, y, yaw = nx, ny, yaw + w * h
+        d = nearest(g, x, y)
+        if d <= clearance and d < now:
+            return False
+        now = min(now, d) if d <= clearance else now
+        t += h
+        if t >= hold and v <= 0.0:
+            return True
 
 
 class DistanceGrid(NamedTuple):
