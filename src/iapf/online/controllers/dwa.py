@@ -11,8 +11,12 @@ the present clearance when that is smaller; otherwise ``max(0, safe - clearance)
 safe``), path distance (metres from the end pose to the plan), goal distance (metres from
 the end pose to the carrot: the plan's point ``carrot`` metres ahead), heading (radians
 between the end heading and the direction to the carrot) and speed (``1 - v / v_max``).
-Weights (ours, tuned on the built-in scenarios): obstacle 2, path 1, goal 1.5, heading
-0.6, speed 0.8. No surviving trajectory: stop and report ``blocked``.
+Weights (ours): obstacle 0.5, path 1, goal 1.5, heading 0.6, speed 0.8, the carrot 1.5 m
+ahead — obstacle weight and carrot chosen on 50 BARN worlds (0, 6, ..., 294) among 0.5 or
+2 and 1.5 or 2.5 m, as the largest mean score without a collision (the weights first
+chosen on the built-in scenarios, obstacle 2 and 2.5 m, stopped in front of BARN's gaps
+on 60 % of those worlds: stopping cost less than passing 0.1 m from a post). No
+surviving trajectory: stop and report ``blocked``.
 """
 
 from __future__ import annotations
@@ -49,8 +53,8 @@ class DWAParams:
     sim_dt: float = 0.1
     safe: float = 0.5
     margin: float = 0.05
-    carrot: float = 2.5
-    w_obstacle: float = 2.0
+    carrot: float = 1.5
+    w_obstacle: float = 0.5
     w_path: float = 1.0
     w_goal: float = 1.5
     w_heading: float = 0.6

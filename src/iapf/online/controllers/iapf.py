@@ -15,16 +15,21 @@ time constant ``direction_filter`` (one scan's flicker of a tangent does not jer
 robot), becomes the command: a
 holonomic robot moves along it; a unicycle turns towards it (``heading_gain``, never
 faster than it can stop turning at the heading within ``decel * alpha_max``) and drives
-at ``v_max cos^k`` of its heading error (``k = turn_slowdown``), slowed near the goal
-(stopping within ``decel * a_max``) and near obstacles ahead (down to
-``min_speed_scale`` at contact, from ``slow_distance``).
+at ``v_max cos^k`` of its heading error (``k = turn_slowdown``, 1), slowed near the goal
+(stopping within ``decel * a_max``) and, if ``slow_distance`` > 0 (0: off), near
+obstacles ahead (down to ``min_speed_scale`` at contact, from ``slow_distance``).
+``turn_slowdown`` 1 and ``slow_distance`` 0 were chosen on 50 BARN worlds (0, 6, ...,
+294) against 2 and 0.25 or 0.5 m (the speed law before the regulation below): with the
+regulation the fixed slow-down only costs time (mean score 0.363 against 0.336).
 
 Speed regulation by clearance: the speed is the largest (of the command, then of
 fewer and fewer fractions of it) at which the robot could still stop — driving it for
 this control period, then braking at ``decel * a_max`` — before its footprint comes
 within ``stop_margin`` of a laser hit, along the path its own dynamics would take
 (:func:`~iapf.online.controllers.points.stops_clear`: the turn rate too changes only
-within its limits); none: it brakes and turns in place, which a disc can always do.
+within its limits); none: it brakes, turning as commanded if braking so is safe, else
+the first safe way of its present turn, none or either limit, else the one that keeps
+clearest; stopped, it turns in place, which a disc can always do.
 The field decides where to go; this decides how fast it is safe to go there, so that a
 robot pushed towards a post in a narrow gap turns away from it instead of creeping into
 it.
@@ -69,7 +74,7 @@ class FieldParams:
     simplify_tolerance: float = 0.1
     switch_radius: float = 0.6
     heading_gain: float = 3.0
-    slow_distance: float = 0.5
+    slow_distance: float = 0.0
     min_speed_scale: float = 0.3
     decel: float = 0.8
     trap_interval: float = 3.0
@@ -79,7 +84,7 @@ class FieldParams:
     direction_filter: float = 0.15
     stop_margin: float = 0.03
     anticipation: float = 1.0
-    turn_slowdown: float = 2.0
+    turn_slowdown: float = 1.0
 
     def __post_init__(self) -> None:
         check_params(self)
@@ -270,26 +275,25 @@ class FieldController:
                     return Twist(twist.linear_x * scale, twist.linear_y * scale, 0.0)
             return Twist(0.0, 0.0, 0.0)
         lim = m.limits()
+
+        def check(u: float, w: float) -> tuple[bool, float]:
+            return stops_clear(
+                grid, x, y, yaw, velocity.linear_x, velocity.angular_z, u, w, self.dt,
+                brake, lim, clearance, 0.025,
+            )  # fmt: skip
+
         for scale in SPEED_STEPS:
-            u = v * scale
-            ok = stops_clear(
-                grid,
-                x,
-                y,
-                yaw,
-                velocity.linear_x,
-                velocity.angular_z,
-                u,
-                twist.angular_z,
-                self.dt,
-                brake,
-                lim,
-                clearance,
-                0.025,
-            )
-            if ok:
-                return Twist(u, 0.0, twist.angular_z)
-        return Twist(0.0, 0.0, twist.angular_z)
+            if check(v * scale, twist.angular_z)[0]:
+                return Twist(v * scale, 0.0, twist.angular_z)
+        # nothing is safe at this turn rate: brake, turning as commanded if that is safe,
+        # else the first other way that is, else the way that keeps clearest
+        turns = (twist.angular_z, velocity.angular_z, 0.0, m.omega_max, -m.omega_max)
+        outcomes = [check(0.0, w) for w in turns]
+        safe = [w for w, (ok, _) in zip(turns, outcomes, strict=True) if ok]
+        if safe:
+            return Twist(0.0, 0.0, safe[0])
+        best = max(range(len(turns)), key=lambda k: outcomes[k][1])
+        return Twist(0.0, 0.0, turns[best])
 
     def _twist(self, pose: Vec, direction: Vec, gaps: Vec) -> Twist:
         p, m = self.params, self.robot

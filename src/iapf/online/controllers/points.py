@@ -160,16 +160,18 @@ def stops_clear(
     lim: Vec,
     clearance: float,
     h: float,
-) -> bool:
+) -> tuple[bool, float]:
     """Whether a unicycle at ``(x, y, yaw)`` moving at ``(v, w)`` that drives
     ``(command_v, command_w)`` for ``hold`` seconds and then brakes at ``brake`` m/s^2
     (still turning towards ``command_w``) comes to rest with every point farther than
-    ``clearance`` from its centre — or, where it starts nearer, never nearer than it was.
-    The velocity follows the limits ``lim`` (:meth:`~iapf.online.RobotModel.limits`) in
-    steps of ``h`` seconds along exact arcs: the path the robot would really drive, not
-    the arc of the command (a robot turning right keeps turning right for a while after
-    it is told to turn left)."""
+    ``clearance`` from its centre — or, where it starts nearer, never nearer than it was —
+    and the least distance to a point on the way. The velocity follows the limits ``lim``
+    (:meth:`~iapf.online.RobotModel.limits`) in steps of ``h`` seconds: the path the
+    robot would really drive, not the arc of the command (a robot turning right keeps
+    turning right for a while after it is told to turn left)."""
     now = nearest(g, x, y)
+    least = now
+    safe = True
     t = 0.0
     while True:
         target = command_v if t < hold else 0.0
@@ -181,12 +183,13 @@ def stops_clear(
         ny = y + v * h * math.sin(yaw + 0.5 * w * h)
         x, y, yaw = nx, ny, yaw + w * h
         d = nearest(g, x, y)
+        least = min(least, d)
         if d <= clearance and d < now:
-            return False
+            safe = False
         now = min(now, d) if d <= clearance else now
         t += h
         if t >= hold and v <= 0.0:
-            return True
+            return safe, least
 
 
 class DistanceGrid(NamedTuple):

@@ -39,7 +39,9 @@ Vec = NDArray[np.float64]
 @dataclass(frozen=True)
 class RPPParams:
     """Parameters of ``rpp`` (Nav2's defaults but ``max_lookahead``, raised from 0.9 m for
-    a 1 m/s robot)."""
+    a 1 m/s robot, and ``cost_scaling_dist``, 0.4 m instead of 0.6: chosen on 50 BARN
+    worlds (0, 6, ..., 294) among 0.2, 0.4 and 0.6 m as the largest mean score without a
+    collision)."""
 
     lookahead_time: float = 1.5
     min_lookahead: float = 0.3
@@ -48,7 +50,7 @@ class RPPParams:
     rotate_speed: float = 1.8
     min_radius: float = 0.9
     min_regulated_speed: float = 0.25
-    cost_scaling_dist: float = 0.6
+    cost_scaling_dist: float = 0.4
     cost_scaling_gain: float = 1.0
     approach_dist: float = 0.6
     min_approach_speed: float = 0.05
