@@ -25,8 +25,9 @@ lint: $(STAMP)
 test: $(STAMP) lint
 	$(BIN)/pytest
 
-# benchmarks: grid search against the peers, the potential field and cold start, and
-# experiment throughput (episodes/s, local workers and Dask);
+# benchmarks: grid search against the peers, the potential field and cold start,
+# experiment throughput (episodes/s, local workers and Dask), online driving, and BARN and
+# crowded floors with four controllers (navigation.py; BARN from ../shared/data/barn);
 # tables on stdout, JSON and plots in bench/results (figures in BENCHMARKS.md)
 bench: $(STAMP)
 	$(BIN)/pip install --quiet -e '.[bench]'
@@ -34,6 +35,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/fields.py
 	$(BIN)/python bench/experiments.py
 	$(BIN)/python bench/online.py
+	$(BIN)/python bench/navigation.py
 
 # fuzzing the file readers: 2000 cases per test (make test runs 50)
 fuzz: $(STAMP)

@@ -190,3 +190,40 @@ def test_experiment_benchmark_runs_end_to_end(tmp_path):
     assert configs == ["in-process", "1 local worker", "2 local workers", "Dask, 2 workers"]
     assert all(r["same_records"] and r["episodes"] == 12 for r in data["results"])
     assert "Dask vs local processes" in res.stdout
+
+
+def test_navigation_benchmark_runs_end_to_end(tmp_path):
+    import subprocess
+
+    barn = Path(__file__).parent / "data" / "barn"
+    res = subprocess.run(
+        [
+            sys.executable,
+            str(BENCH / "navigation.py"),
+            "--barn",
+            str(barn),
+            "--limit",
+            "1",
+            "--crowd-seeds",
+            "0",
+            "--densities",
+            "0,3",
+            "--methods",
+            "iapf",
+            "--workers",
+            "0",
+            "--out",
+            str(tmp_path / "records"),
+            "--results",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=BENCH,
+    )
+    assert res.returncode == 0, res.stderr
+    data = json.loads((tmp_path / "navigation.json").read_text())
+    assert data["barn"]["run"]["recorded"] == 1 and data["crowds"]["run"]["recorded"] == 2
+    assert data["barn"]["cpu_s"] > 0 and "iapf bench run" in data["barn"]["command"]
+    assert (tmp_path / "barn_rates.png").exists() and (tmp_path / "crowds_density.png").exists()
+    assert "[floors:seeds=0,people=3]" in data["crowds"]["table"]

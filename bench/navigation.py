@@ -1,0 +1,131 @@
+"""Online navigation measured (issue 14): BARN and crowded floors, four controllers.
+
+Run → store → summarise, as a user does it: each experiment is the ``iapf bench run``
+command itself, timed from the outside (wall clock, and the CPU time of the command and
+its worker processes), then ``iapf bench summarize`` of its records; the figures are
+copied to ``bench/results/`` and everything measured goes with the machine, the load
+average and the git revision to ``bench/results/navigation.json``.
+
+- **BARN**: the 150 worlds of ``--barn`` (default ``../shared/data/barn``, or
+  ``$IAPF_BARN``) x ``iapf,apf,dwa,rpp`` under BARN's protocol, on 2 local workers.
+- **Crowded floors**: ``floors:seeds=0-29`` with 0, 5, 10 and 20 people (walls known,
+  furniture not) x the four controllers, on 2 local workers.
+
+Usage::
+
+    python bench/navigation.py                  # both (BARN a few minutes, crowds longer)
+    python bench/navigation.py --only barn      # one of them
+    python bench/navigation.py --crowd-seeds 0-9
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from grid_search import machine
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = Path(__file__).parent / "results"
+OUT = ROOT / "out" / "navigation"
+IAPF = [sys.executable, "-m", "iapf.cli"]
+DENSITIES = (0, 5, 10, 20)
+
+
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run(
+    name: str, suites: list[str], extra: list[str], out: Path, results: Path, by_suite: bool = False
+) -> dict[str, Any]:
+    """One ``iapf bench run`` into a fresh folder of ``out``, timed; then its summary, whose
+    figures go to ``results``."""
+    folder = out / name
+    shutil.rmtree(folder, ignore_errors=True)
+    cmd = [*IAPF, "bench", "run", *suites, "--drive", "--out", str(folder), *extra]
+    shown = " ".join(["iapf", *cmd[3:]])
+    print(f"$ {shown}", flush=True)
+    load0, cpu0, t0 = os.getloadavg(), _children_cpu(), time.perf_counter()
+    done = subprocess.run([*cmd, "--progress", "off", "--json"], capture_output=True, text=True)
+    wall, cpu, load1 = time.perf_counter() - t0, _children_cpu() - cpu0, os.getloadavg()
+    if done.returncode != 0:
+        raise SystemExit(f"{shown} failed ({done.returncode}): {done.stderr[-2000:]}")
+    report = json.loads(done.stdout)
+    print(
+        f"  {report['recorded']} episodes in {wall:.1f} s wall, {cpu:.1f} s CPU "
+        f"(load {load0[0]:.2f} before, {load1[0]:.2f} after)",
+        flush=True,
+    )
+    summary_dir = folder / "summary"
+    summary = subprocess.run(
+        [*IAPF, "bench", "summarize", str(folder), "--out", str(summary_dir), "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    split = ["--by-suite"] if by_suite else []
+    table = subprocess.run(
+        [*IAPF, "bench", "summarize", str(folder), "--no-report", *split],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    print(table, flush=True)
+    for png in summary_dir.glob("*.png"):
+        shutil.copy(png, results / f"{name}_{png.name}")
+    return {
+        "command": shown,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "load_before": load0,
+        "load_after": load1,
+        "run": report,
+        "summary": json.loads(summary.stdout),
+        "table": table,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    default_barn = os.environ.get("IAPF_BARN", str(ROOT.parent / "shared" / "data" / "barn"))
+    ap.add_argument("--barn", default=default_barn, help="the BARN folder")
+    ap.add_argument("--only", choices=("barn", "crowds"))
+    ap.add_argument("--crowd-seeds", default="0-29")
+    ap.add_argument("--densities", default=",".join(map(str, DENSITIES)), help="people: 0,5,10,20")
+    ap.add_argument("--methods", default="iapf,apf,dwa,rpp")
+    ap.add_argument("--workers", default="2")
+    ap.add_argument("--limit", help="at most N problems of each suite (a quick look)")
+    ap.add_argument("--out", default=str(OUT), help="where the records go")
+    ap.add_argument("--results", default=str(RESULTS), help="where the JSON and figures go")
+    args = ap.parse_args()
+    out_dir, results = Path(args.out), Path(args.results)
+    results.mkdir(parents=True, exist_ok=True)
+    extra = ["--workers", args.workers, "--methods", args.methods]
+    extra += ["--limit", args.limit] if args.limit else []
+    out: dict[str, Any] = {"machine": machine(), "started": time.strftime("%FT%T%z")}
+    if args.only in (None, "barn"):
+        out["barn"] = run("barn", [args.barn], extra, out_dir, results)
+    if args.only in (None, "crowds"):
+        people = [int(n) for n in args.densities.split(",")]
+        suites = [f"floors:seeds={args.crowd_seeds},people={n}" for n in people]
+        out["crowds"] = run("crowds", suites, extra, out_dir, results, by_suite=True)
+    path = results / "navigation.json"
+    if path.exists():  # keep the other experiment's last measurement
+        old = json.loads(path.read_text())
+        out = {**{k: v for k, v in old.items() if k in ("barn", "crowds")}, **out}
+    path.write_text(json.dumps(out, indent=1, default=str))
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
