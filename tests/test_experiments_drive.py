@@ -84,7 +84,7 @@ def test_floors_take_people_and_online_names_the_builtin_online_scenarios():
         parse_suite("online:lab-crwd")
     with pytest.raises(ParameterError, match="people walk only in online episodes"):
         Design(("floors:seeds=3,people=4",)).episodes()
-    with pytest.raises(ParameterError, match="people must be >= 0"):
+    with pytest.raises(ParameterError, match="bad value for people"):
         parse_suite("floors:seeds=3,people=-1")
 
 

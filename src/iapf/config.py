@@ -12,9 +12,11 @@ import tomllib
 from dataclasses import dataclass, fields, replace
 from typing import Any, Self
 
+import numpy as np
+
 from .errors import ParameterError, did_you_mean
 
-__all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES"]
+__all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES", "RANGES"]
 
 TARGET_MODES = ("global", "on-trap", "none")
 RHO_G_REFERENCES = ("target", "goal")
@@ -37,25 +39,113 @@ def parse_value(text: str) -> Any:
         return text
 
 
+RANGES: dict[str, tuple[float, float]] = {
+    # the robot
+    "radius": (0.0, 10.0),
+    "step": (1e-4, 100.0),
+    # both methods
+    "xi": (1e-6, 1e12),
+    "eta": (0.0, 1e15),
+    "rho0": (1e-3, 20.0),
+    "max_iterations": (1, 100_000),
+    "trap_interval": (1, 100_000),
+    "trap_radius": (1e-6, 1e3),
+    "goal_tolerance": (1e-6, 1e3),
+    # the improved method
+    "n": (0.0, 10.0),
+    "lookahead": (1e-3, 1e3),
+    "substep": (1e-4, 100.0),
+    "redirect_ramp": (0.0, 1.0),
+    "grid_resolution": (1e-3, 100.0),
+    "clearance_margin": (0.0, 10.0),
+    "max_replans": (0, 100),
+}
+"""The closed range ``(low, high)`` of every numeric parameter (metres for lengths).
+
+The bounds keep the arithmetic finite and the work bounded: forces stay below about 1e200
+(``eta / rho**3 * rho_g**n`` with ``rho`` down to a picometre and ``rho_g`` up to the 1e15 m a
+map may span), a run holds at most 100,000 steps (5 MB of path, forces and targets) and 100
+new searches, a step of 0.1 mm still moves a robot (near the origin: see
+:func:`iapf.planners.plan`), and the neighbour queries and the target centring look no further
+than 30 m (``rho0 + radius``)."""
+
+
 def _number(name: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ParameterError(f"{name} must be a number, got {value!r}")
-    v = float(value)
+        raise ParameterError(f"{name} must be a number, got {_shown(value)}")
+    try:
+        v = float(value)
+    except OverflowError:  # an int past float range (its digits may be too many to print)
+        raise ParameterError(
+            f"{name} must be finite, got an integer of {int(value).bit_length()} bits"
+        ) from None
     if not math.isfinite(v):
         raise ParameterError(f"{name} must be finite, got {value!r}")
     return v
 
 
+def _shown(value: Any) -> str:
+    """``repr(value)``, cut short: an error message is one readable line.
+
+    Examples
+    --------
+    >>> _shown("off"), _shown(2**63), _shown(10**400)
+    ("'off'", '9223372036854775808', 'an integer of 1329 bits')
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 192:
+        return f"an integer of {value.bit_length()} bits"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _bound(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) <= 1e7 else f"{x:g}"
+
+
+def _in_range(name: str, v: float, value: Any) -> None:
+    low, high = RANGES[name]
+    if not low <= v <= high:
+        raise ParameterError(
+            f"{name} must lie in [{_bound(low)}, {_bound(high)}], got {_shown(value)}"
+        )
+
+
 def _positive(name: str, value: Any) -> None:
-    if _number(name, value) <= 0:
-        raise ParameterError(f"{name} must be > 0, got {value}")
+    v = _number(name, value)
+    if v <= 0:
+        raise ParameterError(f"{name} must be > 0, got {_shown(value)}")
+    _in_range(name, v, value)
+
+
+def _non_negative(name: str, value: Any) -> None:
+    v = _number(name, value)
+    if v < 0:
+        raise ParameterError(f"{name} must be >= 0, got {_shown(value)}")
+    _in_range(name, v, value)
 
 
 def _integer(name: str, value: Any, minimum: int) -> None:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise ParameterError(f"{name} must be an integer, got {value!r}")
+        raise ParameterError(f"{name} must be an integer, got {_shown(value)}")
     if value < minimum:
-        raise ParameterError(f"{name} must be >= {minimum}, got {value}")
+        raise ParameterError(f"{name} must be >= {minimum}, got {_shown(value)}")
+    low, high = RANGES[name]
+    if value > high:
+        raise ParameterError(
+            f"{name} must lie in [{_bound(low)}, {_bound(high)}], got {_shown(value)}"
+        )
+
+
+def _boolean(name: str, value: Any) -> None:
+    # TOML's true and false (and Python's); "off", "no", "false" or 0 would be silent traps
+    if not isinstance(value, bool | np.bool_):
+        raise ParameterError(f"{name} must be true or false, got {_shown(value)}")
+
+
+def _choice(name: str, value: Any, choices: tuple[str, ...]) -> None:
+    if not isinstance(value, str) or value not in choices:
+        hint = did_you_mean(value, choices) if isinstance(value, str) else ""
+        raise ParameterError(f"{name} must be one of {choices}, got {_shown(value)}{hint}")
 
 
 class _Overridable:
@@ -107,8 +197,7 @@ class Robot(_Overridable):
     step: float = 0.3
 
     def __post_init__(self) -> None:
-        if _number("radius", self.radius) < 0:
-            raise ParameterError(f"radius must be >= 0, got {self.radius}")
+        _non_negative("radius", self.radius)
         _positive("step", self.step)
 
 
@@ -146,8 +235,7 @@ class APFConfig(_Overridable):
 
     def __post_init__(self) -> None:
         _positive("xi", self.xi)
-        if _number("eta", self.eta) < 0:
-            raise ParameterError(f"eta must be >= 0, got {self.eta}")
+        _non_negative("eta", self.eta)
         _positive("rho0", self.rho0)
         _integer("max_iterations", self.max_iterations, 1)
         if self.trap_interval is not None:
@@ -173,7 +261,7 @@ class APFConfig(_Overridable):
         interval = (
             self.trap_interval
             if self.trap_interval is not None
-            else 3 * math.ceil(radius / step - 1e-9)
+            else 3 * max(1, math.ceil(radius / step - 1e-9))  # at least one step to leave R
         )
         return interval, radius
 
@@ -193,11 +281,11 @@ class IAPFConfig(APFConfig):
         What ``rho_g`` in ``rho_g**n`` is measured to once targets are used. ``target``
         (default) keeps the factor bounded by the target spacing; ``goal`` lets it grow to
         ``|X - Xg|**n``, which keeps the robot out of doors and passages far from the goal.
-    switch_radius : float or None
-        Distance at which the robot moves on to the next target. None: ``1.5 * step``.
-    target_spacing : float
-        Longest straight stretch between targets, metres; longer ones get extra targets
-        (the paper added two in its corridor).
+    lookahead : float
+        Metres ahead of the robot's progress along the chain of targets at which it is
+        attracted: the attraction point slides along the chain (the paper's targets, with
+        the switching made continuous), so ``rho_g`` stays at about this distance until the
+        last stretch, where it falls to 0 at the goal.
     grid_resolution : float
         Cell size of the A* grid of a shape world, metres.
     clearance_margin : float
@@ -213,46 +301,45 @@ class IAPFConfig(APFConfig):
     settle_lateral : bool
         Cut the sideways part of a step where it would overshoot the line on which the
         sideways force vanishes (keeps the robot straight in narrow corridors).
+    safe_steps : bool
+        Shorten a step whose segment, swept by the robot, would touch an obstacle, to the
+        longest part of it that keeps clear: the improved method never collides.
+    substep : float
+        Longest sub-step, metres: a step of the robot follows the field in equal sub-steps
+        no longer than this, so that the path does not depend on the step's length.
+    redirect_ramp : float
+        How an opposing ``F_rep1`` turns to the tangent (see
+        :func:`iapf.fields.redirect_tangential`): 0 all at once past 90 degrees [paper];
+        in (0, 1] by an angle that grows with how directly the obstacle lies ahead, so the
+        force does not jump as an obstacle comes abreast.
     """
 
     n: float = 2.0
     targets: str = "global"
     rho_g_reference: str = "target"
-    switch_radius: float | None = None
-    target_spacing: float = 3.0
+    lookahead: float = 0.3
     grid_resolution: float = 0.1
     clearance_margin: float = 0.2
     heuristic: str = "euclidean"
     global_planner: str = "astar"
     max_replans: int = 10
     settle_lateral: bool = True
+    safe_steps: bool = True
+    substep: float = 0.05
+    redirect_ramp: float = 1.0
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if _number("n", self.n) < 0:
-            raise ParameterError(f"n must be >= 0, got {self.n}")
-        if self.targets not in TARGET_MODES:
-            raise ParameterError(f"targets must be one of {TARGET_MODES}, got {self.targets!r}")
-        if self.rho_g_reference not in RHO_G_REFERENCES:
-            raise ParameterError(
-                f"rho_g_reference must be one of {RHO_G_REFERENCES}, got {self.rho_g_reference!r}"
-            )
-        if self.switch_radius is not None:
-            _positive("switch_radius", self.switch_radius)
-        _positive("target_spacing", self.target_spacing)
+        _non_negative("n", self.n)
+        _choice("targets", self.targets, TARGET_MODES)
+        _choice("rho_g_reference", self.rho_g_reference, RHO_G_REFERENCES)
+        _positive("lookahead", self.lookahead)
+        _positive("substep", self.substep)
+        _non_negative("redirect_ramp", self.redirect_ramp)
         _positive("grid_resolution", self.grid_resolution)
-        if _number("clearance_margin", self.clearance_margin) < 0:
-            raise ParameterError(f"clearance_margin must be >= 0, got {self.clearance_margin}")
-        if self.heuristic not in ("euclidean", "octile"):
-            raise ParameterError(
-                f"heuristic must be one of ('euclidean', 'octile'), got {self.heuristic!r}"
-            )
-        if self.global_planner not in GLOBAL_PLANNERS:
-            raise ParameterError(
-                f"global_planner must be one of {GLOBAL_PLANNERS}, got {self.global_planner!r}"
-            )
+        _non_negative("clearance_margin", self.clearance_margin)
+        _choice("heuristic", self.heuristic, ("euclidean", "octile"))
+        _choice("global_planner", self.global_planner, GLOBAL_PLANNERS)
         _integer("max_replans", self.max_replans, 0)
-
-    def switching(self, step: float) -> float:
-        """Switching radius for a robot moving ``step`` metres per iteration."""
-        return self.switch_radius if self.switch_radius is not None else 1.5 * step
+        _boolean("settle_lateral", self.settle_lateral)
+        _boolean("safe_steps", self.safe_steps)

@@ -19,6 +19,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .nrtfree import inlined, refcount_free
+
 if TYPE_CHECKING:
     from .world import Nearest
 
@@ -26,9 +28,14 @@ __all__ = [
     "Packed",
     "pack",
     "packed_near",
+    "packed_near_sides",
+    "part_buffer",
+    "clearance_in",
+    "segment_clearance_in",
     "packed_clearance",
     "packed_segment_clearance",
     "packed_raster",
+    "packed_path_clearance",
     "packed_nearest",
 ]
 
@@ -56,6 +63,8 @@ class Packed(NamedTuple):
     nby: int
     bstart: Ids  # (nbx * nby + 1,) bucket j lists bitems[bstart[j] : bstart[j + 1]]
     bitems: Ids
+    part_c0: Ids  # (B + Q,) the first bucket column and row that each part is listed in
+    part_r0: Ids
 
 
 def pack(
@@ -105,6 +114,8 @@ def pack(
         int(nby),
         bstart,
         bitems,
+        c0,
+        r0,
     )
 
 
@@ -122,13 +133,13 @@ def _bucket_lists(c0: Ids, c1: Ids, r0: Ids, r1: Ids, nbx: int, nby: int) -> tup
 
 
 # -- one part -----------------------------------------------------------------------------
-@numba.njit(cache=True)
+@inlined
 def _owner(w: Packed, p: int) -> int:
     nb = len(w.box_owner)
     return w.box_owner[p] if p < nb else w.poly_owner[p - nb]
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, float, float]:
     """Distance from (px, py) to part ``p`` and its nearest point ((0, px, py) inside)."""
     nb = len(w.box_owner)
@@ -158,7 +169,7 @@ def _part_distance(w: Packed, p: int, px: float, py: float) -> tuple[float, floa
     return best, qx, qy
 
 
-@numba.njit(cache=True)
+@inlined
 def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     dx, dy = bx - ax, by - ay
     len2 = dx * dx + dy * dy
@@ -167,7 +178,7 @@ def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: fl
     return math.hypot(px - (ax + t * dx), py - (ay + t * dy))
 
 
-@numba.njit(cache=True)
+@inlined
 def _segments_gap(
     px: float, py: float, rx: float, ry: float, ax: float, ay: float, bx: float, by: float
 ) -> float:
@@ -184,7 +195,7 @@ def _segments_gap(
     )
 
 
-@numba.njit(cache=True)
+@refcount_free
 def _segment_part(w: Packed, p: int, px: float, py: float, rx: float, ry: float) -> float:
     """Distance from segment p-r to part ``p`` (0 when they meet)."""
     nb = len(w.box_owner)
@@ -222,23 +233,34 @@ def _segment_part(w: Packed, p: int, px: float, py: float, rx: float, ry: float)
 
 
 # -- queries ----------------------------------------------------------------------------
-@numba.njit(cache=True)
+FEW_PARTS = 48
+"""Up to this many parts, a query tests every part's bounding box instead of the buckets."""
+
+
+@inlined
 def _clamp_index(v: float, count: int) -> int:
     """floor(v) clamped to 0 .. count - 1 (in floats first: v may be huge)."""
     return int(math.floor(min(max(v, 0.0), count - 1.0)))
 
 
-@numba.njit(cache=True)
-def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Ids:
-    """Parts listed in the buckets that the box covers, each once (in bucket order)."""
+@refcount_free
+def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float, out: Ids) -> int:
+    """Parts listed in the buckets that the box covers, each once (in bucket order), into
+    ``out`` (room for every part); returns how many. In a world of few parts: those whose
+    bounding box meets the box (looking at each is cheaper than walking the buckets)."""
+    parts = len(w.part_box)
+    if parts <= FEW_PARTS:
+        m = 0
+        for p in range(parts):
+            b = w.part_box[p]
+            if b[0] <= xhi and b[2] >= xlo and b[1] <= yhi and b[3] >= ylo:
+                out[m] = p
+                m += 1
+        return m
     c0 = _clamp_index((xlo - w.x0) / w.bucket, w.nbx)
     c1 = _clamp_index((xhi - w.x0) / w.bucket, w.nbx)
     r0 = _clamp_index((ylo - w.y0) / w.bucket, w.nby)
     r1 = _clamp_index((yhi - w.y0) / w.bucket, w.nby)
-    total = 0
-    for r in range(r0, r1 + 1):
-        total += w.bstart[r * w.nbx + c1 + 1] - w.bstart[r * w.nbx + c0]
-    out = np.empty(total, dtype=np.int64)
     m = 0
     for r in range(r0, r1 + 1):
         for c in range(c0, c1 + 1):
@@ -246,24 +268,38 @@ def _candidates(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float) -> Id
             for q in range(w.bstart[j], w.bstart[j + 1]):
                 p = w.bitems[q]
                 # a part listed in several buckets counts in the first of them in the window
-                if c == max(_clamp_index((w.part_box[p, 0] - w.x0) / w.bucket, w.nbx), c0) and (
-                    r == max(_clamp_index((w.part_box[p, 1] - w.y0) / w.bucket, w.nby), r0)
-                ):
+                if c == max(w.part_c0[p], c0) and r == max(w.part_r0[p], r0):
                     out[m] = p
                     m += 1
-    return out[:m]
+    return m
 
 
 @numba.njit(cache=True)
+def part_buffer(w: Packed) -> Ids:
+    """Scratch room for the candidate parts of one query (one slot a part)."""
+    return np.empty(max(len(w.part_box), 1), dtype=np.int64)
+
+
+@refcount_free
 def packed_near(
-    w: Packed, px: float, py: float, reach: float, ids: Ids, dist: Vec, qx: Vec, qy: Vec
+    w: Packed,
+    px: float,
+    py: float,
+    reach: float,
+    ids: Ids,
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+    buf: Ids,
 ) -> int:
     """Obstacles within ``reach`` (finite) of (px, py): ascending ids, exact distances and
-    nearest points, written to the arrays (room for every candidate part); returns how many.
+    nearest points, written to the arrays (room for every obstacle); returns how many.
+    ``buf`` is scratch room for the candidate parts (:func:`part_buffer`).
     """
-    cand = _candidates(w, px - reach, py - reach, px + reach, py + reach)
+    count = _candidates(w, px - reach, py - reach, px + reach, py + reach, buf)
     k = 0
-    for p in cand:
+    for i in range(count):
+        p = buf[i]
         d, x, y = _part_distance(w, p, px, py)
         if d > reach:
             continue
@@ -294,7 +330,74 @@ def packed_near(
     return k
 
 
-@numba.njit(cache=True)
+SIDE_COS = -0.5
+"""A part faces the robot from the *other side* of its obstacle when the direction from
+it to the robot makes more than 120 degrees (cosine below this) with the direction from
+the obstacle's nearest point; its weight ramps from 0 there to 1 at 180 degrees."""
+
+
+@refcount_free
+def packed_near_sides(
+    w: Packed,
+    px: float,
+    py: float,
+    reach: float,
+    ids: Ids,
+    dist: Vec,
+    qx: Vec,
+    qy: Vec,
+    weight: Vec,
+    buf: Ids,
+) -> tuple[int, int]:
+    """:func:`packed_near`, plus the nearest point of each obstacle on the robot's other
+    side: ``(k, total)`` with the ``k`` nearest points first and the other sides after them.
+
+    An obstacle that reaches round the robot (the two walls of a corridor on a grid map,
+    which are one blocked region) has a nearest point that jumps from one wall to the other
+    as the robot crosses the middle; its other side, where the direction to the robot turns
+    more than 120 degrees from the nearest one, is counted as well, weighted up from 0 at
+    120 degrees (``weight``), so the repulsion changes continuously. The arrays need room
+    for twice the obstacles.
+    """
+    k = packed_near(w, px, py, reach, ids, dist, qx, qy, buf)
+    for j in range(k):
+        weight[j] = 1.0
+    if len(w.part_box) == w.obstacles:
+        return k, k  # every obstacle is one part (a shape world): no other sides
+    for j in range(k):
+        weight[k + j] = 0.0
+        dist[k + j] = np.inf
+    count = _candidates(w, px - reach, py - reach, px + reach, py + reach, buf)
+    for i in range(count):
+        p = buf[i]
+        d, x, y = _part_distance(w, p, px, py)
+        if d > reach or d <= 0.0:
+            continue
+        o = _owner(w, p)
+        j = 0
+        while ids[j] != o:
+            j += 1
+        if dist[j] <= 0.0 or d >= dist[k + j]:
+            continue
+        c = ((px - x) * (px - qx[j]) + (py - y) * (py - qy[j])) / (d * dist[j])
+        if c < SIDE_COS:
+            dist[k + j] = d
+            qx[k + j] = x
+            qy[k + j] = y
+            weight[k + j] = min((SIDE_COS - c) / (1.0 + SIDE_COS), 1.0)
+    total = k
+    for j in range(k):
+        if weight[k + j] > 0.0:
+            ids[total] = ids[j]
+            dist[total] = dist[k + j]
+            qx[total] = qx[k + j]
+            qy[total] = qy[k + j]
+            weight[total] = weight[k + j]
+            total += 1
+    return k, total
+
+
+@inlined
 def _grow(w: Packed) -> float:
     """A first search radius: one bucket."""
     return w.bucket
@@ -304,11 +407,17 @@ def _grow(w: Packed) -> float:
 def packed_clearance(w: Packed, px: float, py: float, reach: float) -> float:
     """Distance to the nearest obstacle: exact when below ``reach`` (``inf`` searches
     windows of growing size until one holds a part within it)."""
+    return clearance_in(w, px, py, reach, part_buffer(w))
+
+
+@refcount_free
+def clearance_in(w: Packed, px: float, py: float, reach: float, buf: Ids) -> float:
+    """:func:`packed_clearance` with scratch room ``buf`` (:func:`part_buffer`)."""
     r = min(reach, _grow(w))
     while True:
         best = np.inf
-        for p in _candidates(w, px - r, py - r, px + r, py + r):
-            d = _part_distance(w, p, px, py)[0]
+        for i in range(_candidates(w, px - r, py - r, px + r, py + r, buf)):
+            d = _part_distance(w, buf[i], px, py)[0]
             if d < best:
                 best = d
         if best <= r or r >= reach or r > 1e12:
@@ -321,11 +430,20 @@ def packed_segment_clearance(
     w: Packed, px: float, py: float, rx: float, ry: float, reach: float
 ) -> float:
     """Distance from segment p-r to the nearest obstacle: exact when below ``reach``."""
+    return segment_clearance_in(w, px, py, rx, ry, reach, part_buffer(w))
+
+
+@refcount_free
+def segment_clearance_in(
+    w: Packed, px: float, py: float, rx: float, ry: float, reach: float, buf: Ids
+) -> float:
+    """:func:`packed_segment_clearance` with scratch room ``buf`` (:func:`part_buffer`)."""
     r = min(reach, _grow(w))
     while True:
         best = np.inf
-        for p in _candidates(w, min(px, rx) - r, min(py, ry) - r, max(px, rx) + r, max(py, ry) + r):
-            d = _segment_part(w, p, px, py, rx, ry)
+        lo_x, lo_y, hi_x, hi_y = min(px, rx) - r, min(py, ry) - r, max(px, rx) + r, max(py, ry) + r
+        for i in range(_candidates(w, lo_x, lo_y, hi_x, hi_y, buf)):
+            d = _segment_part(w, buf[i], px, py, rx, ry)
             if d < best:
                 best = d
                 if d == 0.0:
@@ -333,6 +451,21 @@ def packed_segment_clearance(
         if best <= r or r >= reach or r > 1e12:
             return best
         r *= 4.0
+
+
+@numba.njit(cache=True)
+def packed_path_clearance(w: Packed, path: Vec) -> float:
+    """Distance from the polyline ``path`` (``(N, 2)``, N >= 1) to the nearest obstacle."""
+    buf = part_buffer(w)
+    best = clearance_in(w, path[0, 0], path[0, 1], np.inf, buf)
+    for i in range(len(path) - 1):
+        d = segment_clearance_in(
+            w, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], best, buf
+        )
+        best = min(best, d)
+        if best == 0.0:
+            break
+    return best
 
 
 @numba.njit(cache=True)
@@ -370,5 +503,5 @@ def packed_nearest(w: Packed, xy: NDArray[np.float64], reach: float) -> Nearest:
     m = max(w.obstacles, 1)
     ids = np.empty(m, dtype=np.int64)
     dist, qx, qy = np.empty(m), np.empty(m), np.empty(m)
-    k = packed_near(w, x, y, float(reach), ids, dist, qx, qy)
+    k = packed_near(w, x, y, float(reach), ids, dist, qx, qy, part_buffer(w))
     return Nearest(ids[:k], dist[:k], np.stack([qx[:k], qy[:k]], axis=1))

@@ -1,11 +1,12 @@
-"""Intermediate target points from A* (paper §3): turning points, thinned and spaced.
+"""Intermediate target points from A* (paper §3): turning points, thinned and placed.
 
 The A* grid is the world rasterised with obstacles inflated by the robot radius plus a
-clearance margin. Its path's turning points are thinned by line of sight (a turning point
-is dropped when the straight segment around it keeps the robot at least
-``radius + margin / 2`` from every obstacle, checked exactly on the world), then long
-straight stretches get evenly spaced extra targets so that no two targets are more than
-``target_spacing`` apart (the paper's corridor sub-targets).
+clearance margin (half and a quarter of it, then none, where the margin closes the way).
+The path's turning points are thinned by line of sight (a turning point is dropped when
+the straight segment past it keeps the robot the margin its route kept from every
+obstacle, checked exactly on the world), then each inner target slides sideways to where
+its two segments keep clear by up to ``rho0``. The robot is attracted to a point that
+slides along this chain of targets (:mod:`iapf.chain`).
 """
 
 from __future__ import annotations
@@ -17,14 +18,17 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from . import limits
 from .astar import astar, turning_points
 from .config import IAPFConfig
 from .grid import OccupancyGrid
 from .gridsearch import GridPath
 from .gridworld import GridWorld
 from .jps import jps
-from .packed import Packed, packed_clearance, packed_segment_clearance
+from .nrtfree import inlined
+from .packed import Packed, part_buffer, segment_clearance_in
 from .shapes import ShapeWorld
+from .sightlines import thin_bounded
 from .world import World
 
 __all__ = [
@@ -32,33 +36,41 @@ __all__ = [
     "planning_grids",
     "grid_route",
     "thin_by_sight",
-    "space_targets",
     "astar_targets",
     "centre_targets",
 ]
 
 
+MARGIN_FALLBACKS = (0.5, 0.25)
+"""Where the whole margin closes a passage, the route is searched again with these
+fractions of it, before the grid inflated by the radius alone."""
+
+
 @dataclass(frozen=True, eq=False)
 class PlanningGrids:
-    """The A* grid (radius + margin) and the tighter fallback grid (radius only)."""
+    """The A* grid (obstacles inflated by ``radius + clearance``) and the tight fallback
+    grid (``radius`` only)."""
 
     margin: OccupancyGrid
     tight: OccupancyGrid
+    radius: float = 0.0
+    clearance: float = 0.0
 
 
 def planning_grids(world: World, radius: float, cfg: IAPFConfig) -> PlanningGrids:
     """Rasterise ``world`` for A*: obstacles inflated by ``radius + clearance_margin``."""
     if isinstance(world, GridWorld):
         res = world.grid.resolution
-        return PlanningGrids(
-            world.occupancy(res, radius + cfg.clearance_margin), world.occupancy(res, radius)
-        )
-    if isinstance(world, ShapeWorld):
+    elif isinstance(world, ShapeWorld):
         res = cfg.grid_resolution
-        return PlanningGrids(
-            world.occupancy(res, radius + cfg.clearance_margin), world.occupancy(res, radius)
-        )
-    raise TypeError(f"cannot rasterise a {type(world).__name__}")
+    else:
+        raise TypeError(f"cannot rasterise a {type(world).__name__}")
+    return PlanningGrids(
+        world.occupancy(res, radius + cfg.clearance_margin),
+        world.occupancy(res, radius),
+        float(radius),
+        float(cfg.clearance_margin),
+    )
 
 
 def _free_cell(
@@ -85,23 +97,34 @@ def grid_route(
     start: NDArray[np.float64],
     goal: NDArray[np.float64],
     cfg: IAPFConfig,
-) -> tuple[GridPath, OccupancyGrid]:
-    """A* from the cell of ``start`` to the cell of ``goal``; returns the path and its grid."""
+) -> tuple[GridPath, OccupancyGrid, float]:
+    """A* from the cell of ``start`` to the cell of ``goal``: the path, its grid and the
+    margin that grid keeps beyond the radius.
+
+    The grid inflated by the whole margin first; where that closes a passage, by the
+    fractions :data:`MARGIN_FALLBACKS` of it, then by the radius alone, so that a route keeps
+    as much of the margin as the way allows.
+    """
     grid_s, s = _free_cell(grids, start)
     grid_g, g = _free_cell(grids, goal)
-    # the margin grid first; where the margin closes a passage, the radius-only grid
-    candidates = [grids.tight] if grids.tight in (grid_s, grid_g) else [grids.margin, grids.tight]
-    for grid in candidates:
+    candidates: list[tuple[OccupancyGrid | None, float]] = [(grids.tight, 0.0)]
+    if grids.tight not in (grid_s, grid_g) and grids.clearance > 0.0:
+        fallbacks = [(None, f * grids.clearance) for f in MARGIN_FALLBACKS]
+        candidates = [(grids.margin, grids.clearance), *fallbacks, (grids.tight, 0.0)]
+    search = jps if cfg.global_planner == "jps" else astar
+    res = grids.margin.resolution
+    grid, margin = grids.tight, 0.0
+    for candidate, margin in candidates:
+        grid = candidate if candidate is not None else world.occupancy(res, grids.radius + margin)
         occ = grid.occupied
         if occ[s] or occ[g]:
             occ = occ.copy()
             occ[s] = False
             occ[g] = False
-        search = jps if cfg.global_planner == "jps" else astar
         route = search(occ, s, g, heuristic=cfg.heuristic)
         if route:
             break
-    return route, grid
+    return route, grid, margin
 
 
 def thin_by_sight(
@@ -119,40 +142,23 @@ def thin_by_sight(
     """
     if len(points) <= 2:
         return points.copy()
-    return points[_thin(world.arrays, np.ascontiguousarray(points, np.float64), clearance)]
-
-
-@numba.njit(cache=True)
-def _thin(w: Packed, points: NDArray[np.float64], clearance: float) -> NDArray[np.int64]:
-    kept = [0]
-    i = 0
-    last = len(points) - 1
-    while i < last:
-        j = last
-        while (
-            j > i + 1
-            and packed_segment_clearance(
-                w, points[i, 0], points[i, 1], points[j, 0], points[j, 1], clearance
-            )
-            < clearance
-        ):
-            j -= 1
-        kept.append(j)
-        i = j
-    return np.array(kept, dtype=np.int64)
+    pts = np.ascontiguousarray(points, np.float64)
+    # exact while within a work budget (every ordinary path), then in O(n log n) sight lines
+    return points[thin_bounded(world.arrays, pts, clearance, limits.MAX_SIGHT_WORK)]
 
 
 def centre_targets(
     world: World, points: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
-    """Slide each inner point sideways to where it is clear of obstacles by ``reach``.
+    """Slide each inner point sideways to where its two segments keep clear by ``reach``.
 
-    A shortest path hugs obstacles, so its turning points sit near corners and walls,
-    where the repulsion pushes the robot off the line it is attracted along. Each inner
-    point moves along the normal of its neighbours' chord, by the smallest offset (at most
-    ``reach``) that brings its clearance to ``reach`` or, where no offset does, that
-    maximises it (the middle of a corridor or a door). A move that would bring a segment
-    to its neighbours closer than ``clearance`` to an obstacle is not made.
+    A shortest path hugs obstacles, so its turning points sit near corners and walls, and
+    the segments between them graze what they turn round. Each inner point moves along
+    the normal of its neighbours' chord (by at most ``reach``) to where the nearer of its
+    two segments keeps the most clearance, up to ``reach`` (the smallest such move): the
+    middle of a door or a corridor where the way is narrow, a berth of ``reach`` round a
+    corner where there is room. A point moves only where that clearance grows and stays
+    at least ``clearance``.
 
     Examples
     --------
@@ -160,65 +166,104 @@ def centre_targets(
     >>> centre_targets(w, np.array([[1.0, 2.0], [5.0, 1.7], [9.0, 2.0]]), 0.1, 1.5).tolist()
     [[1.0, 2.0], [5.0, 2.0], [9.0, 2.0]]
     """
-    offsets = np.linspace(-reach, reach, 2 * int(np.ceil(reach / 0.05)) + 1)
-    offsets = offsets[np.argsort(np.abs(offsets), kind="stable")]
-    return _centre(world.arrays, np.array(points, dtype=np.float64), clearance, reach, offsets)
+    return _centre(world.arrays, np.array(points, dtype=np.float64), clearance, reach)
+
+
+CENTRE_COARSE, CENTRE_FINE = 12, 10
+"""The sideways search of :func:`centre_targets`: ``2 * CENTRE_COARSE + 1`` offsets across
+``[-reach, reach]``, then ``2 * CENTRE_FINE + 1`` across the coarse step around the best."""
+
+
+@inlined
+def _bottleneck(
+    w: Packed,
+    ax: float,
+    ay: float,
+    px: float,
+    py: float,
+    bx: float,
+    by: float,
+    cap: float,
+    buf: NDArray[np.int64],
+) -> float:
+    """The clearance of segments a-p and p-b together, up to ``cap``."""
+    c = min(segment_clearance_in(w, ax, ay, px, py, cap, buf), cap)
+    return min(c, segment_clearance_in(w, px, py, bx, by, c, buf))
+
+
+@inlined
+def _best_offset(
+    w: Packed,
+    out: NDArray[np.float64],
+    i: int,
+    nx: float,
+    ny: float,
+    lo: float,
+    hi: float,
+    count: int,
+    cap: float,
+    buf: NDArray[np.int64],
+) -> tuple[float, float]:
+    """The offset in ``[lo, hi]`` (``count`` steps each way from their middle, outwards) of
+    the greatest bottleneck, the first to reach ``cap``; with that bottleneck."""
+    mid = 0.5 * (lo + hi)
+    half = 0.5 * (hi - lo)
+    best_o, best_c = mid, -1.0
+    for k in range(count + 1):
+        for sign in (1.0, -1.0):
+            if k == 0 and sign < 0.0:
+                continue
+            o = mid + sign * half * k / count
+            c = _bottleneck(
+                w,
+                out[i - 1, 0],
+                out[i - 1, 1],
+                out[i, 0] + o * nx,
+                out[i, 1] + o * ny,
+                out[i + 1, 0],
+                out[i + 1, 1],
+                cap,
+                buf,
+            )
+            if c > best_c + 1e-12:
+                best_o, best_c = o, c
+            if best_c >= cap:
+                return best_o, best_c
+    return best_o, best_c
 
 
 @numba.njit(cache=True)
 def _centre(
-    w: Packed,
-    out: NDArray[np.float64],
-    clearance: float,
-    reach: float,
-    offsets: NDArray[np.float64],
+    w: Packed, out: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
-    clear = np.empty(len(offsets))
+    step = reach / CENTRE_COARSE
+    buf = part_buffer(w)
     for i in range(1, len(out) - 1):
         cx, cy = out[i + 1, 0] - out[i - 1, 0], out[i + 1, 1] - out[i - 1, 1]
         length = math.hypot(cx, cy)
         if length == 0.0:
             continue
         nx, ny = -cy / length, cx / length
-        # offsets go outwards from 0: the first that clears by reach is the answer
-        j = 0
-        while j < len(offsets):
-            px, py = out[i, 0] + offsets[j] * nx, out[i, 1] + offsets[j] * ny
-            clear[j] = min(packed_clearance(w, px, py, reach), reach)
-            if clear[j] >= reach:
-                break
-            j += 1
-        if j == len(offsets):  # none does: the most clearance, the smallest offset first
-            top = clear.max() - 1e-9
-            j = 0
-            while clear[j] < top:
-                j += 1
-        bx, by = out[i, 0] + offsets[j] * nx, out[i, 1] + offsets[j] * ny
-        if packed_segment_clearance(w, out[i - 1, 0], out[i - 1, 1], bx, by, clearance) >= (
-            clearance
-        ) and packed_segment_clearance(w, bx, by, out[i + 1, 0], out[i + 1, 1], clearance) >= (
-            clearance
-        ):
-            out[i, 0] = bx
-            out[i, 1] = by
+        now = _bottleneck(
+            w,
+            out[i - 1, 0],
+            out[i - 1, 1],
+            out[i, 0],
+            out[i, 1],
+            out[i + 1, 0],
+            out[i + 1, 1],
+            reach,
+            buf,
+        )
+        if now >= reach:
+            continue
+        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach, buf)
+        if c < reach:
+            o, c = _best_offset(w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach, buf)
+        if c > now + 1e-9 and c >= clearance:
+            out[i, 0] += o * nx
+            out[i, 1] += o * ny
     return out
-
-
-def space_targets(points: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
-    """Insert evenly spaced points so that no two consecutive points are over ``spacing`` apart.
-
-    Examples
-    --------
-    >>> space_targets(np.array([[0.0, 0.0], [7.0, 0.0]]), 3.0).round(4).tolist()
-    [[0.0, 0.0], [2.3333, 0.0], [4.6667, 0.0], [7.0, 0.0]]
-    """
-    out = [points[0]]
-    for a, b in zip(points[:-1], points[1:], strict=True):
-        pieces = int(np.ceil(float(np.hypot(*(b - a))) / spacing - 1e-9))
-        for k in range(1, pieces):
-            out.append(a + (b - a) * (k / pieces))
-        out.append(b)
-    return np.array(out, dtype=np.float64)
 
 
 def astar_targets(
@@ -233,7 +278,7 @@ def astar_targets(
 
     None when A* finds no path.
     """
-    route, grid = grid_route(world, grids, start, goal, cfg)
+    route, grid, margin = grid_route(world, grids, start, goal, cfg)
     if not route:
         return None
     path_xy = grid.rc_to_xy(route.cells)
@@ -242,8 +287,8 @@ def astar_targets(
     turns[-1] = goal
     if len(turns) == 1:
         turns = np.array([start, goal])
-    sight = radius + 0.5 * cfg.clearance_margin
+    # the chain keeps the margin that its route kept
+    sight = radius + margin
     thinned = thin_by_sight(world, turns, sight)
-    spaced = space_targets(thinned, cfg.target_spacing)
-    centred = centre_targets(world, spaced, sight, radius + cfg.rho0)
+    centred = centre_targets(world, thinned, sight, radius + cfg.rho0)
     return centred[1:], path_xy

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..io.files import json_safe
+from ..errors import ParameterError
+from ..io.files import json_text
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -40,7 +40,9 @@ def bench_run(args: argparse.Namespace) -> int:
     executor = make_executor(args.workers, args.scheduler, args.chunk)
 
     def notify(msg: str) -> None:
-        print(f"iapf: {msg}", file=sys.stderr)
+        from .problem import one_line
+
+        print(f"iapf: {one_line(msg)}", file=sys.stderr)
 
     try:
         report = run_experiment(
@@ -61,8 +63,10 @@ def bench_run(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
     finally:
         executor.close()
+    from .commands import emit
+
     if args.json:
-        print(json.dumps(json_safe(report.as_dict())))
+        emit(json_text(report.as_dict()))
     else:
         statuses = ", ".join(f"{n} {s}" for s, n in sorted(report.statuses.items()))
         resumed = f" ({report.already} were recorded before)" if report.already else ""
@@ -77,12 +81,12 @@ def bench_run(args: argparse.Namespace) -> int:
             if report.recorded
             else ""
         )
-        print(
+        emit(
             f"recorded {report.recorded} of {report.total} episodes{resumed}{rate}"
             + (f": {statuses}" if statuses else "")
         )
-        print(f"records: {Path(args.out) / 'records.csv'} and {Path(args.out) / 'records.parquet'}")
-        print(f"summary: iapf bench summarize {args.out}")
+        emit(f"records: {Path(args.out) / 'records.csv'} and {Path(args.out) / 'records.parquet'}")
+        emit(f"summary: iapf bench summarize {args.out}")
     return EXIT_OK
 
 
@@ -101,30 +105,30 @@ def bench_summarize(args: argparse.Namespace) -> int:
     src = Path(args.results)
     out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
     paths = {} if args.no_report else write_report(table, groups, out, str(src), pairs)
+    from .commands import emit
+
     if args.json:
-        print(
-            json.dumps(
-                json_safe(
-                    {
-                        "records": table.num_rows,
-                        "groups": [g.as_dict() for g in groups],
-                        "paired": [p.as_dict() for p in pairs],
-                        "files": {k: str(v) for k, v in paths.items()},
-                    }
-                )
+        emit(
+            json_text(
+                {
+                    "records": table.num_rows,
+                    "groups": [g.as_dict() for g in groups],
+                    "paired": [p.as_dict() for p in pairs],
+                    "files": {k: str(v) for k, v in paths.items()},
+                }
             )
         )
     else:
-        print(f"{table.num_rows} records of {args.results}; 95% intervals in brackets")
-        print(format_table(groups))
+        emit(f"{table.num_rows} records of {args.results}; 95% intervals in brackets")
+        emit(format_table(groups))
         if pairs:
-            print(
+            emit(
                 "\nthe same problems and seeds, each method against the baseline "
                 "(McNemar's exact test of the success difference):"
             )
-            print(format_paired(pairs))
+            emit(format_paired(pairs))
         if paths:
-            print(f"report: {paths['html']} (figures and tables: {out})")
+            emit(f"report: {paths['html']} (figures and tables: {out})")
     return EXIT_OK
 
 
@@ -134,6 +138,7 @@ def _summarize_drives(args: argparse.Namespace, table: pa.Table) -> int:
     from ..experiments.gallery import replay_worst
     from ..experiments.report import write_drive_report
     from ..experiments.summary import format_paired, paired
+    from .problem import one_line
 
     groups = summarize_drives(table, by_suite=args.by_suite)
     pairs = paired(table, groups, args.baseline)
@@ -143,47 +148,51 @@ def _summarize_drives(args: argparse.Namespace, table: pa.Table) -> int:
     notes: list[str] = []
     if not args.no_report:
         if args.gallery < 0:
-            from ..errors import ParameterError
-
             raise ParameterError(f"--gallery must be >= 0, got {args.gallery}")
         gallery, notes = replay_worst(src, table, groups, args.gallery)
         paths = write_drive_report(table, groups, out, str(src), pairs, gallery, notes)
+    from .commands import emit
+
     if args.json:
-        print(
-            json.dumps(
-                json_safe(
-                    {
-                        "records": table.num_rows,
-                        "groups": [g.as_dict() for g in groups],
-                        "paired": [p.as_dict() for p in pairs],
-                        "files": {k: str(v) for k, v in paths.items()},
-                        "notes": notes,
-                    }
-                )
+        emit(
+            json_text(
+                {
+                    "records": table.num_rows,
+                    "groups": [g.as_dict() for g in groups],
+                    "paired": [p.as_dict() for p in pairs],
+                    "files": {k: str(v) for k, v in paths.items()},
+                    "notes": notes,
+                }
             )
         )
         return EXIT_OK
-    print(f"{table.num_rows} online records of {args.results}; 95% intervals in brackets")
-    print(format_drive_table(groups))
+    emit(f"{table.num_rows} online records of {args.results}; 95% intervals in brackets")
+    emit(format_drive_table(groups))
     if pairs:
-        print(
+        emit(
             "\nthe same problems and seeds, each controller against the baseline "
             "(McNemar's exact test of the success difference):"
         )
-        print(format_paired(pairs))
+        emit(format_paired(pairs))
     for note in notes:
-        print(f"note: {note}", file=sys.stderr)
+        print(f"iapf: note: {one_line(note)}", file=sys.stderr)
     if paths:
-        print(f"report: {paths['html']} (figures and tables: {out})")
+        emit(f"report: {paths['html']} (figures and tables: {out})")
     return EXIT_OK
 
 
 def generate(args: argparse.Namespace) -> int:
     from ..experiments.floors import write_floors
     from ..experiments.suites import parse_int_list, parse_size
+    from .commands import emit
     from .problem import _progress
 
+    if args.resolution is not None and args.format != "ros":
+        raise ParameterError("--resolution applies to --format ros (a TOML floor is exact)")
+    from ..experiments.design import check_count
+
     seeds = parse_int_list(args.seeds, "--seeds")
+    check_count(len(seeds) * args.pairs, "--seeds times --pairs", "scenarios")
     files = write_floors(
         args.out,
         _progress(seeds, len(seeds), "floors"),
@@ -192,14 +201,16 @@ def generate(args: argparse.Namespace) -> int:
         size=parse_size(args.size, "--size"),
         furniture=args.furniture,
         layout=args.format,
-        resolution=args.resolution,
+        resolution=0.05 if args.resolution is None else args.resolution,
+        force=args.force,
+        names=seeds,
     )
     if args.json:
-        print(
-            json.dumps({"folder": args.out, "floors": len(seeds), "files": [str(f) for f in files]})
+        emit(
+            json_text({"folder": args.out, "floors": len(seeds), "files": [str(f) for f in files]})
         )
     else:
-        print(
+        emit(
             f"wrote {len(seeds)} floors x {args.pairs} pairs to {args.out} ({len(files)} files); "
             f"run them with: iapf bench run {args.out}"
         )

@@ -33,6 +33,16 @@ __all__ = ["Design", "Episode", "parse_grid", "perturbed"]
 
 ROBOT_PREFIX = "robot."
 PERTURB_TRIES = 100
+MAX_EPISODES = 1_000_000  # an episode list of about 300 MB; a design is checked against it
+
+
+def check_count(count: int, what: str, noun: str = "episodes") -> None:
+    """Refuse a design of more than :data:`MAX_EPISODES`, before any list is built."""
+    if count > MAX_EPISODES:
+        raise ParameterError(
+            f"{what} makes {count:.3g} {noun}, over the limit of {MAX_EPISODES} "
+            "(iapf.experiments.design.MAX_EPISODES): split the experiment"
+        )
 
 
 @dataclass(frozen=True)
@@ -114,7 +124,9 @@ def parse_grid(items: Sequence[str], *, drive: bool = False) -> dict[str, list[A
         if key in grid:
             raise ParameterError(f"--grid: {key} is given twice")
         values = [parse_value(v) for v in text.split(",")]
-        if any(a == b for i, a in enumerate(values) for b in values[i + 1 :]):
+        # true and 1 are equal in Python, but not the same value of a parameter
+        keyed = [(isinstance(v, bool), v) for v in values]
+        if any(a == b for i, a in enumerate(keyed) for b in keyed[i + 1 :]):
             raise ParameterError(f"--grid: {key} lists a value twice: {text}")
         grid[key] = values
     return grid
@@ -184,6 +196,11 @@ class Design:
                 raise ParameterError(
                     f"--grid: no {what} of {','.join(self.methods)} has parameter {key!r}"
                 )
+        sets = sum(
+            math.prod(len(self.grid[k]) for k in self.grid if _applies(m, k, self.drive))
+            for m in self.methods
+        )
+        check_count(sets * len(self.seeds), "the parameter sets (--grid, --methods) times --seeds")
         for m in self.methods:  # every value is checked before the first episode runs
             for params in self.param_sets(m):
                 if self.drive:
@@ -252,8 +269,13 @@ class Design:
     def episodes(self) -> list[Episode]:
         """Every episode, problem by problem (so that a worker reuses a map or floor)."""
         sets = {m: self.param_sets(m) for m in self.methods}
+        problems = self.problems()
+        check_count(
+            len(problems) * sum(map(len, sets.values())) * len(self.seeds),
+            f"{len(problems)} problems times the parameter sets and seeds",
+        )
         out: list[Episode] = []
-        for problem in self.problems():
+        for problem in problems:
             for m in self.methods:
                 for params in sets[m]:
                     for seed in self.seeds:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import csv
 import functools
+import io
 import math
 import os
 import re
@@ -35,13 +36,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import ParameterError, ScenarioError, did_you_mean
+from ..errors import IapfError, ParameterError, ScenarioError, did_you_mean
 from ..scenarios import Scenario, builtin, builtin_names
 
 __all__ = [
     "Problem",
+    "check_scen_entry",
     "parse_suite",
     "parse_int_list",
+    "parse_real",
     "parse_size",
     "PAIRS_FILE",
     "PAIRS_HEADER",
@@ -63,9 +66,6 @@ FLOOR_KEYS = {
 }
 MAX_PEOPLE = 500  # people per floor
 MAX_SEEDS = 10_000_000
-MAX_PAIRS = 1000  # start/goal pairs per floor
-MAX_FURNITURE = 50  # most pieces per room
-MAX_FLOOR_SIDE = 500.0  # metres: a 0.1 m reachability grid of 5,000 x 5,000 cells
 
 
 @dataclass(frozen=True)
@@ -164,6 +164,34 @@ def _toml(path: str) -> Scenario:
 # --- parsing suite strings --------------------------------------------------------------
 
 
+_REAL = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+_NATURAL = re.compile(r"[0-9]{1,18}")
+
+
+def parse_real(text: str, what: str) -> float:
+    """A decimal number as written on a command line: ``-1.5``, ``2``, ``5e-2``, ``.5``.
+
+    Stricter than ``float()``, which also takes ``1_0``, non-ASCII digits, ``nan`` and
+    ``infinity``: a number of a size, resolution or point must be finite and plain.
+
+    Examples
+    --------
+    >>> parse_real("-2.5e-1", "--origin"), parse_real(" 3 ", "--size")
+    (-0.25, 3.0)
+    >>> parse_real("1_0", "--size")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --size: expected a number, got '1_0'
+    """
+    t = text.strip()
+    if not _REAL.fullmatch(t):
+        raise ParameterError(f"{what}: expected a number, got {text[:40]!r}")
+    value = float(t)
+    if not math.isfinite(value):
+        raise ParameterError(f"{what}: must be finite, got {text[:40]!r}")
+    return value
+
+
 def parse_int_list(text: str, what: str) -> list[int]:
     """``"0-4"``, ``"1,5,9"`` or ``"0-2,7"`` as a list of integers >= 0, in order, no repeats.
 
@@ -179,14 +207,11 @@ def parse_int_list(text: str, what: str) -> list[int]:
     out: list[int] = []
     for part in text.split(","):
         part = part.strip()
-        lo, dash, hi = part.partition("-")
-        try:
-            a = int(lo)
-            b = int(hi) if dash else a
-        except ValueError:
-            raise ParameterError(
-                f"{what}: expected integers like 0-9 or 1,4,7, got {part!r}"
-            ) from None
+        lo, dash, hi = (p.strip() for p in part.partition("-"))
+        if not _NATURAL.fullmatch(lo) or (dash and not _NATURAL.fullmatch(hi)):
+            raise ParameterError(f"{what}: expected integers like 0-9 or 1,4,7, got {part[:40]!r}")
+        a = int(lo)
+        b = int(hi) if dash else a
         if a < 0:
             raise ParameterError(f"{what}: {a} is negative")
         if b < a:
@@ -233,7 +258,9 @@ def parse_suite(spec: str) -> list[Problem]:
         return _folder_suite(spec, path)
     if path.suffix == ".toml":
         _exists(path)
-        return [Problem(spec, path.stem, ("toml", str(path)))]
+        problem = Problem(spec, path.stem, ("toml", str(path)))
+        problem.scenario()  # a broken file is bad input, found before the first episode
+        return [problem]
     if path.suffix in (".scen", ".map"):
         return _movingai_suite(spec, path)
     raise ParameterError(
@@ -244,7 +271,7 @@ def parse_suite(spec: str) -> list[Problem]:
 
 
 def _exists(path: Path) -> None:
-    if not path.exists():
+    if not (path.exists() or path.is_symlink()):  # a broken link is there, and an error
         raise ParameterError(f"suite {str(path)!r}: no such file or folder")
 
 
@@ -301,20 +328,15 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
 
     seeds, people = values["seeds"], values["people"]
     pairs, radius, size, furniture = (values[k] for k in ("pairs", "radius", "size", "furniture"))
-    try:
+    try:  # the limits of pairs, furniture and size too
         check_floor_arguments(seeds[0], size, radius, pairs, furniture, 5.0)
+        from .design import check_count
+
+        check_count(len(seeds) * pairs, "seeds times pairs", "problems")
     except ParameterError as exc:
         raise ParameterError(f"suite {spec!r}: {exc}") from None
-    for key, value, most in (
-        ("pairs", pairs, MAX_PAIRS),
-        ("furniture", furniture, MAX_FURNITURE),
-        ("size", max(size), MAX_FLOOR_SIDE),
-        ("people", people, MAX_PEOPLE),
-    ):
-        if value > most:
-            raise ParameterError(f"suite {spec!r}: {key} is at most {most:g}, got {value:g}")
-    if people < 0:
-        raise ParameterError(f"suite {spec!r}: people must be >= 0, got {people}")
+    if people > MAX_PEOPLE:
+        raise ParameterError(f"suite {spec!r}: people is at most {MAX_PEOPLE}, got {people}")
     return [
         Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture, people))
         for s in seeds
@@ -339,11 +361,13 @@ def _floor_value(spec: str, key: str, text: str) -> Any:
         if key == "seeds":
             return parse_int_list(text, f"suite {spec!r}: seeds")
         if key in ("pairs", "furniture", "people"):
+            if not _NATURAL.fullmatch(text):
+                raise ValueError(text)
             return int(text)
         if key == "radius":
-            return float(text)
-    except ValueError:
-        raise ParameterError(f"suite {spec!r}: bad value for {key}: {text!r}") from None
+            return parse_real(text, key)
+    except (ValueError, ParameterError):
+        raise ParameterError(f"suite {spec!r}: bad value for {key}: {text[:40]!r}") from None
     return parse_size(text, f"suite {spec!r}: size")
 
 
@@ -357,9 +381,9 @@ def parse_size(text: str, what: str) -> tuple[float, float]:
     """
     w, _, h = text.lower().partition("x")
     try:
-        return (float(w), float(h or w))
-    except ValueError:
-        raise ParameterError(f"{what} must be WIDTHxHEIGHT in metres, got {text!r}") from None
+        return (parse_real(w, what), parse_real(h or w, what))
+    except ParameterError:
+        raise ParameterError(f"{what} must be WIDTHxHEIGHT in metres, got {text[:40]!r}") from None
 
 
 def _movingai_suite(spec: str, path: Path) -> list[Problem]:
@@ -382,20 +406,29 @@ def _movingai_suite(spec: str, path: Path) -> list[Problem]:
     grid = read_map(map_path)
     out = []
     for e in read_scen(scen_path):
-        if (e.width, e.height) != (grid.shape[1], grid.shape[0]):
-            raise ScenarioError(
-                f"{scen_path}:{e.line}: map size {e.width}x{e.height} does not match "
-                f"{map_path} ({grid.shape[1]}x{grid.shape[0]})"
-            )
-        for label, rc in (("start", e.start), ("goal", e.goal)):
-            if not grid.contains_rc(rc):
-                raise ScenarioError(
-                    f"{scen_path}:{e.line}: {label} {rc[::-1]} lies outside the map"
-                )
+        check_scen_entry(e, grid, scen_path, map_path)
         out.append(
             Problem(spec, f"{map_path.stem}:{e.line}", ("movingai", str(map_path), e.start, e.goal))
         )
     return out
+
+
+def check_scen_entry(e: Any, grid: Any, scen_path: Path | str, map_path: Path | str) -> None:
+    """A ``.scen`` line whose size differs from the map's, or whose start or goal lies off the
+    map or on a blocked cell, is bad input (the file says where)."""
+    if (e.width, e.height) != (grid.shape[1], grid.shape[0]):
+        raise ScenarioError(
+            f"{scen_path}:{e.line}: map size {e.width}x{e.height} does not match "
+            f"{map_path} ({grid.shape[1]}x{grid.shape[0]})"
+        )
+    for label, rc in (("start", e.start), ("goal", e.goal)):
+        x, y = rc[1], rc[0]
+        if not grid.contains_rc(rc):
+            raise ScenarioError(f"{scen_path}:{e.line}: {label} ({x}, {y}) lies outside the map")
+        if grid.occupied[rc]:
+            raise ScenarioError(
+                f"{scen_path}:{e.line}: {label} ({x}, {y}) lies on a blocked cell of {map_path}"
+            )
 
 
 def _folder_suite(spec: str, folder: Path) -> list[Problem]:
@@ -406,9 +439,9 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
     for p in out:  # a broken file is bad input, found before the first episode
         p.scenario()
     pairs = folder / PAIRS_FILE
-    if pairs.exists():
+    if pairs.exists() or pairs.is_symlink():  # a broken link is no reason to skip it
         barn = folder / BARN_FILE
-        times = _barn_times(barn) if barn.is_file() else None
+        times = _barn_times(barn) if (barn.exists() or barn.is_symlink()) else None
         out.extend(_pairs_file(spec, folder, pairs, times))
     if not out:
         raise ParameterError(
@@ -423,11 +456,14 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
 
 def _barn_times(path: Path) -> dict[str, float]:
     """BARN's optimal time of each world in ``barn.csv`` (``name,...,optimal_time_s``)."""
+    from ..io import limits
+    from ..io.reading import read_text
+
+    text = read_text(path, limits.MAX_TEXT_BYTES, "BARN CSV", ScenarioError)
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.DictReader(fh))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc}") from None
+        rows = list(csv.DictReader(io.StringIO(text, newline="")))
+    except csv.Error as exc:
+        raise ScenarioError(f"{path}: not valid CSV: {exc}") from None
     out: dict[str, float] = {}
     for i, row in enumerate(rows, start=2):
         try:
@@ -435,7 +471,7 @@ def _barn_times(path: Path) -> dict[str, float]:
         except (KeyError, AttributeError, TypeError, ValueError):
             raise ScenarioError(
                 f"{path}:{i}: expected name,cylinders,ref_length_m,optimal_time_s with a "
-                f"number of seconds, got {list(row.values())}"
+                f"number of seconds, got {str(list(row.values()))[:80]}"
             ) from None
         if not (math.isfinite(t) and t > 0):
             raise ScenarioError(f"{path}:{i}: optimal_time_s must be > 0, got {t}")
@@ -448,11 +484,14 @@ def _pairs_file(
 ) -> list[Problem]:
     """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it.
     With BARN's optimal ``times`` (by name), every row is a BARN world and needs one."""
+    from ..io import limits
+    from ..io.reading import read_text
+
+    text = read_text(path, limits.MAX_TEXT_BYTES, "pairs CSV", ScenarioError)
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc}") from None
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as exc:  # a NUL byte, a field over the csv module's limit
+        raise ScenarioError(f"{path}: not valid CSV: {exc}") from None
     if not rows or tuple(c.strip() for c in rows[0][:6]) != PAIRS_HEADER[:6]:
         raise ScenarioError(f"{path}:1: the header must be {','.join(PAIRS_HEADER)}")
     out = []
@@ -471,20 +510,20 @@ def _pairs_file(
         if radius < 0:
             raise ScenarioError(f"{path}:{i}: robot_radius must be >= 0, got {radius}")
         map_path = folder / row[1].strip()
-        if not map_path.exists():
-            raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()!r}")
+        if not (map_path.exists() or map_path.is_symlink()):
+            raise ScenarioError(f"{path}:{i}: no such map {row[1].strip()[:60]!r}")
         name = row[0].strip()
         source: tuple[Any, ...] = ("map", str(map_path), (nums[0], nums[1]), (nums[2], nums[3]))
         if times is not None:
             if name not in times:
-                raise ScenarioError(f"{path}:{i}: {name} has no optimal time in {BARN_FILE}")
+                raise ScenarioError(f"{path}:{i}: {name[:60]} has no optimal time in {BARN_FILE}")
             source = ("barn", *source[1:], radius, times[name])
         else:
             source = (*source, radius)
         problem = Problem(spec, name, source)
-        try:  # the map reads and the points lie on it: checked before the first episode
+        try:  # the map reads, the points lie on it, the radius is one: checked now
             problem.scenario()
-        except ScenarioError as exc:
-            raise ScenarioError(f"{path}:{i}: {exc}") from None
+        except IapfError as exc:
+            raise type(exc)(f"{path}:{i}: {exc}") from None
         out.append(problem)
     return out

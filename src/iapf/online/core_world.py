@@ -11,7 +11,14 @@ from ..errors import ParameterError, ScenarioError
 from ..gridworld import GridWorld
 from ..io.maps import read_any_map
 from ..io.scenario_toml import scenario_from_dict
-from ..packed import Packed, packed_clearance, packed_near, packed_segment_clearance
+from ..packed import (
+    Packed,
+    packed_clearance,
+    packed_near,
+    packed_segment_clearance,
+    part_buffer,
+    segment_clearance_in,
+)
 from ..scenarios import Scenario, builtin, builtin_names
 from ..shapes import ShapeWorld
 from ..world import World
@@ -29,6 +36,8 @@ __all__ = [
     "packed_clearance",
     "packed_near",
     "packed_segment_clearance",
+    "part_buffer",
     "read_any_map",
     "scenario_from_dict",
+    "segment_clearance_in",
 ]

@@ -30,7 +30,13 @@ from .robot import RobotModel
 from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
 from .sim import Truth, initial_state, sense, step
 
-__all__ = ["drive", "resolve_scenario", "belief_geometry", "BELIEF_RESOLUTION"]
+__all__ = [
+    "drive",
+    "resolve_scenario",
+    "belief_geometry",
+    "compile_controllers",
+    "BELIEF_RESOLUTION",
+]
 
 Vec = NDArray[np.float64]
 BELIEF_RESOLUTION = 0.1
@@ -174,6 +180,19 @@ def _warm_up(controller: str, model: RobotModel) -> None:
         "warm-up", room, room, (0.5, 0.5, 0.0), (3.5, 0.5), people=people, robot=model
     )
     drive(tiny, controller, time_limit=0.2, record=True)
+
+
+def compile_controllers() -> None:
+    """Compile (or load from the cache) the kernels of every controller, both robot kinds,
+    the laser, the people and the simulator: a short drive each (``iapf compile``).
+
+    >>> compile_controllers()
+    """
+    from .robot import KINDS
+
+    for kind in KINDS:
+        for name in CONTROLLERS:
+            _warm_up(name, RobotModel(kind=kind))
 
 
 def drive(

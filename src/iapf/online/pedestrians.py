@@ -38,6 +38,7 @@ from .core_world import (
     ParameterError,
     packed_near,
     packed_segment_clearance,
+    part_buffer,
 )
 
 __all__ = [
@@ -204,6 +205,7 @@ def _social(
     dist: Vec,
     qx: Vec,
     qy: Vec,
+    buf: NDArray[np.int64],
 ) -> tuple[float, float]:
     """The social force on person ``i`` walking to (gx, gy)."""
     px, py = pos[i, 0], pos[i, 1]
@@ -225,7 +227,7 @@ def _social(
         wt = _weight(ex, ey, fx, fy, prm)
         ax += wt * fx
         ay += wt * fy
-    k = packed_near(w, px, py, prm[9], ids, dist, qx, qy)
+    k = packed_near(w, px, py, prm[9], ids, dist, qx, qy, buf)
     for j in range(k):
         if dist[j] > 0.0:
             gap = max(dist[j] - radius[i], 1e-3)
@@ -250,9 +252,10 @@ def _bounce(
     dist: Vec,
     qx: Vec,
     qy: Vec,
+    buf: NDArray[np.int64],
 ) -> tuple[float, float, float, float]:
     nx, ny = px + vx * dt, py + vy * dt
-    k = packed_near(w, nx, ny, r, ids, dist, qx, qy)
+    k = packed_near(w, nx, ny, r, ids, dist, qx, qy, buf)
     for j in range(k):
         gx, gy = nx - qx[j], ny - qy[j]
         g = math.hypot(gx, gy)
@@ -285,7 +288,7 @@ def step_people(
     ``robot`` is ``[x, y, vx, vy, radius]`` (world frame): social people avoid it too.
     """
     m = max(w.obstacles, 1)
-    scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m))
+    scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m), part_buffer(w))
     return people_step(
         w, kind, radius, speed, wps, first, pos, vel, target, robot, dt, prm, scratch
     )
@@ -305,16 +308,17 @@ def people_step(
     robot: Vec,
     dt: float,
     prm: Vec,
-    scratch: tuple[NDArray[np.int64], Vec, Vec, Vec],
+    scratch: tuple[NDArray[np.int64], Vec, Vec, Vec, NDArray[np.int64]],
 ) -> tuple[Vec, Vec, NDArray[np.int64]]:
-    """:func:`step_people` with the caller's scratch arrays (room for every obstacle)."""
-    ids, dist, qx, qy = scratch
+    """:func:`step_people` with the caller's scratch arrays (room for every obstacle, and
+    the candidate parts of a query: :func:`iapf.packed.part_buffer`)."""
+    ids, dist, qx, qy, buf = scratch
     n = len(pos)
     npos, nvel, ntarget = pos.copy(), vel.copy(), target.copy()
     for i in range(n):
         if kind[i] == 0:
             npos[i, 0], npos[i, 1], nvel[i, 0], nvel[i, 1] = _bounce(
-                w, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], radius[i], dt, ids, dist, qx, qy
+                w, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], radius[i], dt, ids, dist, qx, qy, buf
             )
             continue
         count = first[i + 1] - first[i]
@@ -332,7 +336,9 @@ def people_step(
                 )
                 npos[i, 0], npos[i, 1] = pos[i, 0] + nvel[i, 0] * dt, pos[i, 1] + nvel[i, 1] * dt
             continue
-        ax, ay = _social(w, i, radius, pos, vel, gx, gy, speed[i], robot, prm, ids, dist, qx, qy)
+        ax, ay = _social(
+            w, i, radius, pos, vel, gx, gy, speed[i], robot, prm, ids, dist, qx, qy, buf
+        )
         vx, vy = vel[i, 0] + ax * dt, vel[i, 1] + ay * dt
         cap = prm[8] * speed[i]
         s = math.hypot(vx, vy)

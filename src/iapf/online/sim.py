@@ -21,7 +21,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .core_world import Packed, ParameterError, World, packed_segment_clearance
+from .core_world import Packed, ParameterError, World, part_buffer, segment_clearance_in
 from .laser import Laser
 from .laser import sense as _sense
 from .messages import Scan, Twist
@@ -157,7 +157,7 @@ def _advance(
     clear_s, clear_m = np.inf, np.inf
     reach = radius + 2.0
     m = max(w.obstacles, 1)
-    scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m))
+    scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m), part_buffer(w))
     for _ in range(substeps):
         v = limit_velocity(lim, v, cmd, h)
         c, s = math.cos(yaw), math.sin(yaw)
@@ -169,7 +169,7 @@ def _advance(
         px, py, pyaw = x, y, yaw
         for k in range(n):
             qx, qy, qyaw = integrate(px, py, pyaw, v[0], v[1], v[2], h / n)
-            d = packed_segment_clearance(w, px, py, qx, qy, reach) - radius
+            d = segment_clearance_in(w, px, py, qx, qy, reach, scratch[4]) - radius
             clear_s = min(clear_s, d)
             if d < 0.0:
                 contact = 1

@@ -45,7 +45,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core_robot import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, ParameterError, resultant
+from ..core_robot import (
+    AT_X,
+    AT_Y,
+    NEAR_X,
+    NEAR_Y,
+    SIDE,
+    SIDE_COLUMNS,
+    ParameterError,
+    field_force,
+)
 from ..messages import Command, Scan, Twist, scan_points, wrap_angle
 from ..robot import RobotModel
 from .base import check_params, configure, stop
@@ -208,11 +217,9 @@ class FieldController:
         tx, ty = (float(v) for v in self.targets[self.target_index])
         dist, qx, qy = self._obstacles(scan, pose)
         ids = self._match(qx, qy, x, y)
-        fx, fy = resultant(
+        fx, fy = field_force(
             x,
             y,
-            tx,
-            ty,
             tx,
             ty,
             self.improved,
@@ -225,10 +232,8 @@ class FieldController:
             dist,
             qx,
             qy,
-            len(dist),
             self.sides,
             self.memory,
-            True,
         )
         bearing = np.arctan2(qy - y, qx - x) - pose[2]
         ahead = np.abs((bearing + math.pi) % (2 * math.pi) - math.pi) < 0.6 * math.pi
