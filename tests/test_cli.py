@@ -17,8 +17,9 @@ DATA = Path(__file__).parent / "data" / "movingai"
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "iapf.cli", *args], capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "iapf.cli", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_plan_json_has_status_path_and_measures(capsys):
@@ -26,8 +27,18 @@ def test_plan_json_has_status_path_and_measures(capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["status"] == "reached"
     assert data["path"][0] == [3.0, 10.0] and data["path"][-1] == [17.0, 10.0]
-    for key in ("steps", "path_length", "length_ratio", "smoothness_sum", "smoothness_max",
-                "jitter", "min_clearance", "trap_count", "targets_used", "planning_time"):
+    for key in (
+        "steps",
+        "path_length",
+        "length_ratio",
+        "smoothness_sum",
+        "smoothness_max",
+        "jitter",
+        "min_clearance",
+        "trap_count",
+        "targets_used",
+        "planning_time",
+    ):
         assert key in data
 
 
@@ -59,8 +70,23 @@ def test_plan_with_config_file(tmp_path, capsys):
 def test_plan_on_a_movingai_map(tmp_path, capsys):
     m = tmp_path / "m.map"
     m.write_text("type octile\nheight 4\nwidth 8\nmap\n........\n...@@...\n...@@...\n........\n")
-    assert main(["plan", "--map", str(m), "--start", "0.5,1.5", "--goal", "7.5,1.5",
-                 "--method", "astar", "--json"]) == 0
+    assert (
+        main(
+            [
+                "plan",
+                "--map",
+                str(m),
+                "--start",
+                "0.5,1.5",
+                "--goal",
+                "7.5,1.5",
+                "--method",
+                "astar",
+                "--json",
+            ]
+        )
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["status"] == "reached"
 
 
@@ -74,8 +100,10 @@ def test_plan_on_a_movingai_map(tmp_path, capsys):
             "--out must end in .csv, .json or .yaml",
         ),
         (["plan", "--scenario", "gnron", "--robot-radius", "-1"], "radius must be >= 0"),
-        (["plan", "--scenario", "gnron", "--robot-radius", "0.8"],
-         r"goal \(10.0, 4.0\) lies inside an obstacle"),
+        (
+            ["plan", "--scenario", "gnron", "--robot-radius", "0.8"],
+            r"goal \(10.0, 4.0\) lies inside an obstacle",
+        ),
     ],
 )
 def test_bad_input_exits_2_with_one_line(args, message, capsys):
@@ -113,8 +141,19 @@ def test_scen_limit(capsys):
 def test_version_and_help():
     r = run("--version")
     assert r.returncode == 0 and r.stdout.startswith("iapf 0.1.0")
-    for cmd in ("demo", "plan", "scen", "show", "field", "animate", "export", "generate",
-                "bench", "bench run", "bench summarize"):
+    for cmd in (
+        "demo",
+        "plan",
+        "scen",
+        "show",
+        "field",
+        "animate",
+        "export",
+        "generate",
+        "bench",
+        "bench run",
+        "bench summarize",
+    ):
         h = run(*cmd.split(), "--help")
         assert h.returncode == 0 and "examples:" in h.stdout
 

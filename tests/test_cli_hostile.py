@@ -60,8 +60,11 @@ def _strict(text: str) -> Any:
     [
         ("max_iterations=1000000000000", r"max_iterations must lie in \[1, 100000\]"),
         ("grid_resolution=0.0001", r"grid_resolution must lie in \[0.001, 100\]"),
-        ("grid_resolution=0.001", r"grid_resolution 0.001: 20 x 20 m .* over the limit of "
-                                  r"16000000 cells"),
+        (
+            "grid_resolution=0.001",
+            r"grid_resolution 0.001: 20 x 20 m .* over the limit of "
+            r"16000000 cells",
+        ),
         ("robot.step=1e-20", r"step must lie in \[0.0001, 100\]"),
         ("robot.step=1e308", r"step must lie in"),
         ("trap_radius=1e-12", r"trap_radius must lie in"),
@@ -93,10 +96,16 @@ def test_parameter_values_past_their_range(setting, pattern, capsys):
 
 def test_field_target_far_away_and_a_large_exponent(tmp_path, capsys):
     out = str(tmp_path / "f.png")
-    _bad_input(["field", "--scenario", "u-trap", "--target=1e308,1e308", "--out", out], capsys,
-               r"--target \(1e\+308, 1e\+308\) lies outside the map")
-    _bad_input(["field", "--scenario", "u-trap", "--set", "n=400", "--out", out], capsys,
-               r"n must lie in \[0, 10\]")
+    _bad_input(
+        ["field", "--scenario", "u-trap", "--target=1e308,1e308", "--out", out],
+        capsys,
+        r"--target \(1e\+308, 1e\+308\) lies outside the map",
+    )
+    _bad_input(
+        ["field", "--scenario", "u-trap", "--set", "n=400", "--out", out],
+        capsys,
+        r"n must lie in \[0, 10\]",
+    )
     assert not Path(out).exists()
 
 
@@ -113,8 +122,8 @@ def test_field_target_far_away_and_a_large_exponent(tmp_path, capsys):
         ("[planner]\nmax_iterations = 99999999999999999999\n", r"beyond the 64-bit range"),
         ("[planner]\netta = 1\n", r"\[planner\] unknown parameter 'etta' \(did you mean 'eta'"),
         ("[robot]\nspeed = 1\n", r"\[robot\] unknown parameter 'speed'"),
-        ("[planner]\nsettle_lateral = \"false\"\n", r"settle_lateral must be true or false"),
-        ("[planner]\nglobal_planner = \"bogus\"\n", r"global_planner must be one of"),
+        ('[planner]\nsettle_lateral = "false"\n', r"settle_lateral must be true or false"),
+        ('[planner]\nglobal_planner = "bogus"\n', r"global_planner must be one of"),
         ("[planner]\neta = 1e400\n", r"eta must be finite"),
         ("[world]\nsize = 1\n", r"unknown table\(s\) \['world'\]"),
         ("[planner\n", r"not valid TOML"),
@@ -123,8 +132,9 @@ def test_field_target_far_away_and_a_large_exponent(tmp_path, capsys):
 def test_config_files_of_the_wrong_shape_are_named(tmp_path, text, pattern, capsys):
     cfg = tmp_path / "c.toml"
     cfg.write_bytes(text if isinstance(text, bytes) else text.encode())
-    line = _bad_input(["plan", "--scenario", "u-trap", "--config", str(cfg), "--method", "apf"],
-                      capsys, pattern)
+    line = _bad_input(
+        ["plan", "--scenario", "u-trap", "--config", str(cfg), "--method", "apf"], capsys, pattern
+    )
     assert str(cfg) in line  # errors about a config file name it
 
 
@@ -135,7 +145,7 @@ def test_config_files_of_the_wrong_shape_are_named(tmp_path, text, pattern, caps
         (SCENARIO.replace("[10.0, 6.0]", "[1e308, 1e308]"), r"at most 1e\+06 m a side"),
         (SCENARIO.replace("[1.0, 1.0]", "[true, 1.0]"), r"start must be \[x, y\], two numbers"),
         (SCENARIO.replace("[1.0, 1.0]", '["1", "1"]'), r"start must be \[x, y\]"),
-        (SCENARIO + "[planner]\nsettle_lateral = \"off\"\n", r"settle_lateral must be true or"),
+        (SCENARIO + '[planner]\nsettle_lateral = "off"\n', r"settle_lateral must be true or"),
         ("planner = [1, 2]\n" + SCENARIO, r"planner must be a table"),
         ("[[world]]\nsize = [1, 1]\n", r"world must be a table"),
         (SCENARIO.replace("[task]", "task = 3\n[other]"), r"unknown key|task"),
@@ -156,18 +166,47 @@ def test_an_empty_scenario_name(name, capsys):
 # -- values silently misread or ignored ------------------------------------------------------
 @pytest.mark.parametrize("value", ["off", "no", '"false"', "0", "1", "yes", "False", "[true]"])
 def test_booleans_take_true_or_false_only(value, capsys):
-    _bad_input(["plan", "--scenario", "corridor", "--set", f"settle_lateral={value}"], capsys,
-               r"settle_lateral must be true or false")
-    _bad_input(["bench", "run", "builtin:gnron", "--grid", f"settle_lateral=true,{value}",
-                "--workers", "0", "--out", "never"], capsys, r"settle_lateral must be true or")
+    _bad_input(
+        ["plan", "--scenario", "corridor", "--set", f"settle_lateral={value}"],
+        capsys,
+        r"settle_lateral must be true or false",
+    )
+    _bad_input(
+        [
+            "bench",
+            "run",
+            "builtin:gnron",
+            "--grid",
+            f"settle_lateral=true,{value}",
+            "--workers",
+            "0",
+            "--out",
+            "never",
+        ],
+        capsys,
+        r"settle_lateral must be true or",
+    )
 
 
 def test_booleans_true_and_false_reach_the_run(capsys):
     # whole steps towards a point 2 m ahead: settling keeps the corridor walk straight
     turning = {}
     for value in ("true", "false"):
-        code, out, _ = _run(["plan", "--scenario", "corridor", "--set", f"settle_lateral={value}",
-                             "--set", "substep=0.3", "--set", "lookahead=2", "--json"], capsys)
+        code, out, _ = _run(
+            [
+                "plan",
+                "--scenario",
+                "corridor",
+                "--set",
+                f"settle_lateral={value}",
+                "--set",
+                "substep=0.3",
+                "--set",
+                "lookahead=2",
+                "--json",
+            ],
+            capsys,
+        )
         assert code in (0, 1)
         turning[value] = _strict(out)["smoothness_sum"]
     assert turning["false"] > 5 * turning["true"]
@@ -176,32 +215,66 @@ def test_booleans_true_and_false_reach_the_run(capsys):
 @pytest.mark.parametrize("method", ["apf", "astar"])
 def test_a_bad_value_for_a_parameter_the_method_ignores_is_an_error(method, capsys):
     for setting in ("global_planner=bogus", "targets=always", "n=-1", "heuristic=manhattan"):
-        _bad_input(["plan", "--scenario", "gnron", "--method", method, "--set", setting], capsys,
-                   r"must be|must lie")
+        _bad_input(
+            ["plan", "--scenario", "gnron", "--method", method, "--set", setting],
+            capsys,
+            r"must be|must lie",
+        )
 
 
 def test_a_parameter_the_method_does_not_use_is_named_in_a_warning(tmp_path, capsys):
     cfg = tmp_path / "c.toml"
     cfg.write_text("[planner]\nn = 3\n[robot]\nstep = 0.2\n")
-    code, _, err = _run(["plan", "--scenario", "gnron", "--method", "astar", "--config", str(cfg),
-                         "--set", "eta=4", "--set", "clearance_margin=0.1"], capsys)
+    code, _, err = _run(
+        [
+            "plan",
+            "--scenario",
+            "gnron",
+            "--method",
+            "astar",
+            "--config",
+            str(cfg),
+            "--set",
+            "eta=4",
+            "--set",
+            "clearance_margin=0.1",
+        ],
+        capsys,
+    )
     assert code == 0
-    assert err == [f"iapf: warning: --method astar does not use n ({cfg}), robot.step ({cfg}), "
-                   "eta (--set); it has no effect on this run"]
-    code, _, err = _run(["plan", "--scenario", "gnron", "--method", "apf", "--set",
-                         "global_planner=jps"], capsys)
+    assert err == [
+        f"iapf: warning: --method astar does not use n ({cfg}), robot.step ({cfg}), "
+        "eta (--set); it has no effect on this run"
+    ]
+    code, _, err = _run(
+        ["plan", "--scenario", "gnron", "--method", "apf", "--set", "global_planner=jps"], capsys
+    )
     assert code == 1 and "does not use global_planner (--set)" in err[0]
     code, _, err = _run(["plan", "--scenario", "gnron", "--set", "eta=4"], capsys)
     assert code == 0 and err == []  # every parameter given is used: nothing said
 
 
 def test_points_given_with_a_scenario_replace_its_own(capsys):
-    code, out, _ = _run(["plan", "--scenario", "u-trap", "--start", "1,1", "--goal", "2,2",
-                         "--method", "astar", "--json"], capsys)
+    code, out, _ = _run(
+        [
+            "plan",
+            "--scenario",
+            "u-trap",
+            "--start",
+            "1,1",
+            "--goal",
+            "2,2",
+            "--method",
+            "astar",
+            "--json",
+        ],
+        capsys,
+    )
     data = _strict(out)
     assert code == 0 and data["path"][0] == [1.0, 1.0] and data["path"][-1] == [2.0, 2.0]
-    code, out, _ = _run(["plan", "--scenario", "u-trap", "--goal", "5,10", "--json",
-                         "--method", "astar"], capsys)
+    code, out, _ = _run(
+        ["plan", "--scenario", "u-trap", "--goal", "5,10", "--json", "--method", "astar"], capsys
+    )
     assert _strict(out)["path"][0] == [3.0, 10.0] and _strict(out)["path"][-1] == [5.0, 10.0]
 
 
@@ -242,25 +315,47 @@ def _image(tmp_path: Path) -> Path:
     ],
 )
 def test_negative_numbers_are_values(tmp_path, args, capsys):
-    code, out, err = _run(["plan", "--map", str(_image(tmp_path)), "--resolution", "0.1", *args,
-                           "--json", "--method", "astar"], capsys)
+    code, out, err = _run(
+        [
+            "plan",
+            "--map",
+            str(_image(tmp_path)),
+            "--resolution",
+            "0.1",
+            *args,
+            "--json",
+            "--method",
+            "astar",
+        ],
+        capsys,
+    )
     assert code == 0, err
 
 
 def test_negative_numbers_on_every_numeric_option(tmp_path, capsys):
     m = str(_image(tmp_path))
     for args, pattern in (
-        (["plan", "--map", m, "--resolution", "-0.1", "--start", "1,1", "--goal", "2,1"],
-         r"--resolution must be > 0, got -0.1"),
+        (
+            ["plan", "--map", m, "--resolution", "-0.1", "--start", "1,1", "--goal", "2,1"],
+            r"--resolution must be > 0, got -0.1",
+        ),
         (["plan", "--scenario", "gnron", "--robot-radius", "-0.5"], r"radius must be >= 0"),
-        (["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen"), "--limit", "-1"],
-         r"--limit must be >= 1, got -1"),
-        (["bench", "run", "builtin", "--perturb", "-1", "--out", "x"],
-         r"--perturb must be a distance >= 0"),
-        (["bench", "run", "builtin", "--workers", "-2", "--out", "x"],
-         r"--workers must be >= 0, got -2"),
-        (["generate", "--out", str(tmp_path / "g"), "--seeds", "0", "--pairs", "-1"],
-         r"pairs must be >= 1, got -1"),
+        (
+            ["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen"), "--limit", "-1"],
+            r"--limit must be >= 1, got -1",
+        ),
+        (
+            ["bench", "run", "builtin", "--perturb", "-1", "--out", "x"],
+            r"--perturb must be a distance >= 0",
+        ),
+        (
+            ["bench", "run", "builtin", "--workers", "-2", "--out", "x"],
+            r"--workers must be >= 0, got -2",
+        ),
+        (
+            ["generate", "--out", str(tmp_path / "g"), "--seeds", "0", "--pairs", "-1"],
+            r"pairs must be >= 1, got -1",
+        ),
         (["generate", "--out", str(tmp_path / "g"), "--seeds", "-3"], r"--seeds: expected"),
         (["animate", "--scenario", "gnron", "--fps", "-5"], r"--fps must lie in \[1, 100\]"),
         (["field", "--scenario", "gnron", "--target", "-1,-1"], r"--target \(-1, -1\) lies"),
@@ -271,8 +366,11 @@ def test_negative_numbers_on_every_numeric_option(tmp_path, capsys):
 
 @pytest.mark.parametrize("value", ["1_0", "+3", "0x10", "\u0663", " ", "", "1e", "--", "inf"])
 def test_numbers_are_plain_decimals(value, capsys):
-    _bad_input(["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen"), "--limit",
-                value], capsys, r"argument --limit|expected one argument")
+    _bad_input(
+        ["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen"), "--limit", value],
+        capsys,
+        r"argument --limit|expected one argument",
+    )
 
 
 def test_scen_versions_and_blocked_cells(tmp_path, capsys):
@@ -285,15 +383,24 @@ def test_scen_versions_and_blocked_cells(tmp_path, capsys):
         _bad_input(["scen", str(m), str(s)], capsys, r"v.scen:1: expected 'version 1', got")
     s.write_text(f"version 1.0\n0{line}")
     assert _run(["scen", str(m), str(s)], capsys)[0] in (0, 1)  # read: version 1.0 is 1
-    for fields, label, cell in (("1\t0\t3\t2", "start", "(1, 0)"), ("0\t0\t1\t0", "goal", "(1, 0)"),
-                                ("9\t0\t3\t2", "start", "(9, 0)")):
+    for fields, label, cell in (
+        ("1\t0\t3\t2", "start", "(1, 0)"),
+        ("0\t0\t1\t0", "goal", "(1, 0)"),
+        ("9\t0\t3\t2", "start", "(9, 0)"),
+    ):
         s.write_text(f"version 1\n0\tt.map\t4\t3\t{fields}\t3\n")
-        _bad_input(["scen", str(m), str(s)], capsys,
-                   rf"v.scen:2: {label} \{cell[:-1]}\) lies (on a blocked cell of|outside)")
+        _bad_input(
+            ["scen", str(m), str(s)],
+            capsys,
+            rf"v.scen:2: {label} \{cell[:-1]}\) lies (on a blocked cell of|outside)",
+        )
         suite = tmp_path / "t.map.scen"  # a suite finds the map by the name
         suite.write_text(s.read_text())
-        _bad_input(["bench", "run", str(suite), "--workers", "0", "--out", str(tmp_path / "r")],
-                   capsys, rf"{label} .* lies")
+        _bad_input(
+            ["bench", "run", str(suite), "--workers", "0", "--out", str(tmp_path / "r")],
+            capsys,
+            rf"{label} .* lies",
+        )
     assert not (tmp_path / "r").exists()
 
 
@@ -312,12 +419,32 @@ def test_every_json_output_is_strict_json(tmp_path, capsys):
         ["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen"), "--limit", "3"],
         ["show", "--scenario", "gnron", "--out", str(tmp_path / "s.png")],
         ["field", "--scenario", "gnron", "--out", str(tmp_path / "f.png")],
-        ["animate", "--scenario", "gnron", "--out", str(tmp_path / "a.gif"), "--set",
-         "max_iterations=5", "--method", "apf"],
+        [
+            "animate",
+            "--scenario",
+            "gnron",
+            "--out",
+            str(tmp_path / "a.gif"),
+            "--set",
+            "max_iterations=5",
+            "--method",
+            "apf",
+        ],
         ["export", "--scenario", str(tmp_path / "s.toml"), "--out", str(tmp_path / "e.yaml")],
         ["generate", "--out", str(tmp_path / "g"), "--seeds", "0", "--size", "8x8"],
-        ["bench", "run", "builtin:wall", "--methods", "apf", "--workers", "0", "--progress", "off",
-         "--out", str(tmp_path / "r")],
+        [
+            "bench",
+            "run",
+            "builtin:wall",
+            "--methods",
+            "apf",
+            "--workers",
+            "0",
+            "--progress",
+            "off",
+            "--out",
+            str(tmp_path / "r"),
+        ],
         ["bench", "summarize", str(tmp_path / "r"), "--no-report"],
         ["bench", "summarize", str(tmp_path / "r"), "--out", str(tmp_path / "sum")],
     ]
@@ -334,8 +461,14 @@ def test_every_json_output_is_strict_json(tmp_path, capsys):
 
 
 # -- figures in the format their suffix names -------------------------------------------------
-MAGIC = {".png": b"\x89PNG", ".pdf": b"%PDF", ".svg": b"<?xml", ".jpg": b"\xff\xd8",
-         ".eps": b"%!PS", ".tif": b"II*\x00"}
+MAGIC = {
+    ".png": b"\x89PNG",
+    ".pdf": b"%PDF",
+    ".svg": b"<?xml",
+    ".jpg": b"\xff\xd8",
+    ".eps": b"%!PS",
+    ".tif": b"II*\x00",
+}
 
 
 @pytest.mark.parametrize("suffix", sorted(MAGIC))
@@ -350,8 +483,11 @@ def test_figures_are_written_in_the_format_of_their_suffix(tmp_path, suffix, cap
 @pytest.mark.parametrize("name", ["fig.txt", "fig", "fig.gif", "fig.yaml", "fig.png.bak"])
 def test_a_figure_suffix_that_names_no_format_is_refused_before_planning(tmp_path, name, capsys):
     fig = tmp_path / name
-    _bad_input(["plan", "--scenario", "gnron", "--plot", str(fig)], capsys,
-               r"--plot .*: the suffix must name a format: \.png, \.pdf")
+    _bad_input(
+        ["plan", "--scenario", "gnron", "--plot", str(fig)],
+        capsys,
+        r"--plot .*: the suffix must name a format: \.png, \.pdf",
+    )
     _bad_input(["field", "--scenario", "gnron", "--out", str(fig)], capsys, r"--out .*suffix")
     assert not fig.exists()
 
@@ -361,8 +497,10 @@ def _ros(tmp_path: Path, stem: str = "ok") -> Path:
     pixels = np.full((20, 30), 254, np.uint8)
     Image.fromarray(pixels).save(tmp_path / f"{stem}.pgm")
     y = tmp_path / f"{stem}.yaml"
-    y.write_text(f"image: {stem}.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    y.write_text(
+        f"image: {stem}.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
     return y
 
 
@@ -380,20 +518,50 @@ def test_no_command_writes_over_its_own_input(tmp_path, capsys):
         (["plan", "--map", str(y), *mp, "--out", str(y)], r"--out .*ok.yaml is an input"),
         (["plan", "--map", str(tmp_path / "link.yaml"), *mp, "--out", str(y)], r"is an input"),
         (["plan", "--map", str(y), *mp, "--out", str(tmp_path / "." / "ok.yaml")], r"an input"),
-        (["plan", "--map", str(m), "--resolution", "0.1", *mp, "--plot", str(m)],
-         r"--plot .*m.png is an input"),
+        (
+            ["plan", "--map", str(m), "--resolution", "0.1", *mp, "--plot", str(m)],
+            r"--plot .*m.png is an input",
+        ),
         (["show", "--map", str(m), "--resolution", "0.1", *mp, "--out", str(m)], r"is an input"),
-        (["plan", "--scenario", str(s), "--out", str(tmp_path / "p.csv"), "--plot",
-          str(tmp_path / "p.csv")], r"--plot .*suffix"),
-        (["plan", "--scenario", str(s), "--out", str(tmp_path / "p.json"), "--plot",
-          str(tmp_path / "p.png"), "--config", str(s)], r"unknown table"),
+        (
+            [
+                "plan",
+                "--scenario",
+                str(s),
+                "--out",
+                str(tmp_path / "p.csv"),
+                "--plot",
+                str(tmp_path / "p.csv"),
+            ],
+            r"--plot .*suffix",
+        ),
+        (
+            [
+                "plan",
+                "--scenario",
+                str(s),
+                "--out",
+                str(tmp_path / "p.json"),
+                "--plot",
+                str(tmp_path / "p.png"),
+                "--config",
+                str(s),
+            ],
+            r"unknown table",
+        ),
         (["export", "--scenario", str(s), "--out", str(s)], r"--out must end in .yaml or .yml"),
         (["export", "--scenario", str(y.with_suffix(".toml")), "--out", str(y)], r"No such file"),
     ):
         _bad_input(args, capsys, pattern)
     assert {p: p.read_bytes() for p in snapshot} == snapshot
     assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "c.json", "link.yaml", "m.png", "ok.pgm", "ok.yaml", "room.toml"]
+        "c.json",
+        "link.yaml",
+        "m.png",
+        "ok.pgm",
+        "ok.yaml",
+        "room.toml",
+    ]
 
 
 def test_export_replaces_its_own_image_but_not_another_maps(tmp_path, capsys):
@@ -402,13 +570,33 @@ def test_export_replaces_its_own_image_but_not_another_maps(tmp_path, capsys):
     assert _run(["export", "--scenario", s, "--out", str(tmp_path / "u.yaml")], capsys)[0] == 0
     assert _run(["export", "--scenario", s, "--out", str(tmp_path / "u.yaml")], capsys)[0] == 0
     image = (tmp_path / "u.pgm").read_bytes()
-    _bad_input(["export", "--scenario", s, "--resolution", "0.1", "--out",
-                str(tmp_path / "u.yml")], capsys, r"would replace .*u.pgm, which .*u.yml does not")
+    _bad_input(
+        ["export", "--scenario", s, "--resolution", "0.1", "--out", str(tmp_path / "u.yml")],
+        capsys,
+        r"would replace .*u.pgm, which .*u.yml does not",
+    )
     assert (tmp_path / "u.pgm").read_bytes() == image and not (tmp_path / "u.yml").exists()
-    assert _run(["export", "--scenario", s, "--resolution", "0.1", "--out",
-                 str(tmp_path / "u.yml"), "--force"], capsys)[0] == 0
-    _bad_input(["export", "--scenario", s, "--out", str(tmp_path / "u.txt")], capsys,
-               r"--out must end in .yaml or .yml, got")
+    assert (
+        _run(
+            [
+                "export",
+                "--scenario",
+                s,
+                "--resolution",
+                "0.1",
+                "--out",
+                str(tmp_path / "u.yml"),
+                "--force",
+            ],
+            capsys,
+        )[0]
+        == 0
+    )
+    _bad_input(
+        ["export", "--scenario", s, "--out", str(tmp_path / "u.txt")],
+        capsys,
+        r"--out must end in .yaml or .yml, got",
+    )
 
 
 def test_generate_replaces_files_only_with_force(tmp_path, capsys):
@@ -419,11 +607,17 @@ def test_generate_replaces_files_only_with_force(tmp_path, capsys):
     _bad_input(args, capsys, r"would replace .*floor-0-0.toml and 1 more; use --force")
     assert _run([*args, "--force"], capsys)[0] == 0
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
-    _bad_input(["generate", "--out", str(out), "--seeds", "1-2", "--size", "8x8"], capsys,
-               r"floor-1-0.toml")
+    _bad_input(
+        ["generate", "--out", str(out), "--seeds", "1-2", "--size", "8x8"],
+        capsys,
+        r"floor-1-0.toml",
+    )
     assert sorted(p.name for p in out.iterdir()) == ["floor-0-0.toml", "floor-1-0.toml"]
-    _bad_input(["generate", "--out", str(tmp_path / "t"), "--seeds", "0", "--resolution", "0.1"],
-               capsys, r"--resolution applies to --format ros")
+    _bad_input(
+        ["generate", "--out", str(tmp_path / "t"), "--seeds", "0", "--resolution", "0.1"],
+        capsys,
+        r"--resolution applies to --format ros",
+    )
 
 
 def test_a_failing_floor_leaves_nothing_behind(tmp_path, capsys):
@@ -431,8 +625,11 @@ def test_a_failing_floor_leaves_nothing_behind(tmp_path, capsys):
     # seed 0 fits a 4 x 4 m floor with min_distance 5? No: it fails after nothing; the ROS
     # layout writes seed 0's map, then fails on the tiny floor of seed 1 only if it fails:
     # a robot too large for every door fails at the first floor
-    _bad_input(["generate", "--out", str(out), "--seeds", "0-3", "--size", "4x4",
-                "--format", "ros"], capsys, r"no start/goal pair")
+    _bad_input(
+        ["generate", "--out", str(out), "--seeds", "0-3", "--size", "4x4", "--format", "ros"],
+        capsys,
+        r"no start/goal pair",
+    )
     assert not out.exists()
 
 
@@ -448,15 +645,38 @@ def test_every_writer_gives_the_usual_permissions(tmp_path, capsys):
         for args in (
             ["export", "--scenario", s, "--out", str(tmp_path / "e.yaml")],
             ["export", "--scenario", s, "--out", str(tmp_path / "p.yaml"), "--image", "png"],
-            ["generate", "--out", str(tmp_path / "g"), "--seeds", "0", "--format", "ros",
-             "--size", "8x8"],
+            [
+                "generate",
+                "--out",
+                str(tmp_path / "g"),
+                "--seeds",
+                "0",
+                "--format",
+                "ros",
+                "--size",
+                "8x8",
+            ],
             ["generate", "--out", str(tmp_path / "t"), "--seeds", "0", "--size", "8x8"],
-            ["plan", "--scenario", "gnron", "--out", str(tmp_path / "p.csv"), "--plot",
-             str(tmp_path / "p.pdf")],
+            [
+                "plan",
+                "--scenario",
+                "gnron",
+                "--out",
+                str(tmp_path / "p.csv"),
+                "--plot",
+                str(tmp_path / "p.pdf"),
+            ],
             ["plan", "--scenario", "gnron", "--out", str(tmp_path / "p.json")],
             ["plan", "--scenario", "gnron", "--out", str(tmp_path / "path.yaml")],
-            ["animate", "--scenario", "gnron", "--out", str(tmp_path / "a.gif"), "--set",
-             "max_iterations=5"],
+            [
+                "animate",
+                "--scenario",
+                "gnron",
+                "--out",
+                str(tmp_path / "a.gif"),
+                "--set",
+                "max_iterations=5",
+            ],
         ):
             assert _run(args, capsys)[0] in (0, 1), args
     finally:
@@ -466,11 +686,13 @@ def test_every_writer_gives_the_usual_permissions(tmp_path, capsys):
     assert {p.name: _mode(p) for p in files} == {p.name: 0o644 for p in files}
 
 
-@pytest.mark.parametrize("where", ["folder.csv", "folder/x.csv/y.csv", "/proc/x.csv",
-                                   "/proc/self/x.csv", "/dev/null/x.csv"])
+@pytest.mark.parametrize(
+    "where",
+    ["folder.csv", "folder/x.csv/y.csv", "/proc/x.csv", "/proc/self/x.csv", "/dev/null/x.csv"],
+)
 def test_write_errors_name_the_users_path_not_a_temporary_one(tmp_path, where, capsys):
     (tmp_path / "folder.csv").mkdir()
-    (tmp_path / "folder" ).mkdir()
+    (tmp_path / "folder").mkdir()
     (tmp_path / "folder" / "x.csv").write_text("a file, not a folder")
     target = where if where.startswith("/") else str(tmp_path / where)
     line = _bad_input(["plan", "--scenario", "gnron", "--out", target], capsys, re.escape(target))
@@ -480,9 +702,14 @@ def test_write_errors_name_the_users_path_not_a_temporary_one(tmp_path, where, c
 
 @pytest.mark.parametrize(
     "args",
-    [["plan", "--scenario", "gnron", "--out", "a\x00.csv"], ["generate", "--out", "\x00",
-      "--seeds", "0"], ["bench", "run", "builtin", "--out", "r\x00"], ["export", "--scenario",
-      "gnron", "--out", "e\x00.yaml"], ["show", "--scenario", "g\x00"], ["plan\x00"]],
+    [
+        ["plan", "--scenario", "gnron", "--out", "a\x00.csv"],
+        ["generate", "--out", "\x00", "--seeds", "0"],
+        ["bench", "run", "builtin", "--out", "r\x00"],
+        ["export", "--scenario", "gnron", "--out", "e\x00.yaml"],
+        ["show", "--scenario", "g\x00"],
+        ["plan\x00"],
+    ],
 )
 def test_a_nul_byte_in_any_argument_is_one_line(tmp_path, args, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -498,8 +725,11 @@ def test_a_single_file_suite_is_checked_before_the_first_episode(tmp_path, capsy
     ):
         f = tmp_path / "one.toml"
         f.write_text(text)
-        _bad_input(["bench", "run", str(f), "--workers", "0", "--out", str(tmp_path / "r")],
-                   capsys, pattern)
+        _bad_input(
+            ["bench", "run", str(f), "--workers", "0", "--out", str(tmp_path / "r")],
+            capsys,
+            pattern,
+        )
         assert not (tmp_path / "r").exists()
 
 
@@ -508,8 +738,10 @@ def test_invalid_map_yaml_and_images_are_one_accurate_line(tmp_path, capsys):
     os.mkfifo(tmp_path / "fifo")
     os.symlink("loop2", tmp_path / "loop1")
     os.symlink("loop1", tmp_path / "loop2")
-    base = ("resolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
-            "free_thresh: 0.196\n")
+    base = (
+        "resolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
+        "free_thresh: 0.196\n"
+    )
     for image, pattern in (
         ("[m.pgm", r"not valid YAML: .*\(line \d+, column \d+\)"),
         ("folder", r"image file .*folder' is a directory, not a regular file"),
@@ -524,10 +756,16 @@ def test_invalid_map_yaml_and_images_are_one_accurate_line(tmp_path, capsys):
 
 
 def test_a_closed_stdout_is_a_quiet_normal_end():
-    for args in (["plan", "--scenario", "indoor", "--json"], ["plan", "--help"],
-                 ["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen")]):
+    for args in (
+        ["plan", "--scenario", "indoor", "--json"],
+        ["plan", "--help"],
+        ["scen", str(DATA / "arena2.map"), str(DATA / "arena2.map.scen")],
+    ):
         r = subprocess.run(
             f"{sys.executable} -m iapf.cli {' '.join(args)} | head -c 10",
-            shell=True, capture_output=True, text=True, timeout=300,
+            shell=True,
+            capture_output=True,
+            text=True,
+            timeout=300,
         )
         assert len(r.stdout) == 10 and r.stderr == "", (args, r.stderr)

@@ -25,8 +25,9 @@ def ros_map(tmp_path):
 
 
 def test_set_parses_toml_values_and_tables():
-    planner, robot = _parse_set(["eta=4", "robot.step=0.2", "targets=on-trap",
-                                 'global_planner="jps"', "planner.n=3"])
+    planner, robot = _parse_set(
+        ["eta=4", "robot.step=0.2", "targets=on-trap", 'global_planner="jps"', "planner.n=3"]
+    )
     assert planner == {"eta": 4, "targets": "on-trap", "global_planner": "jps", "n": 3}
     assert robot == {"step": 0.2}
     with pytest.raises(ParameterError, match="--set needs KEY=VALUE"):
@@ -49,8 +50,21 @@ def test_set_unknown_key_is_bad_input(capsys):
 def test_plan_on_a_ros_map_in_world_coordinates(ros_map, tmp_path, capsys):
     # start left of the wall, goal right of it: the way is through the gap at the top
     out = tmp_path / "path.yaml"
-    code = main(["plan", "--map", str(ros_map), "--start=-1.5,3.0", "--goal", "4.0,3.0",
-                 "--robot-radius", "0.2", "--out", str(out), "--json"])
+    code = main(
+        [
+            "plan",
+            "--map",
+            str(ros_map),
+            "--start=-1.5,3.0",
+            "--goal",
+            "4.0,3.0",
+            "--robot-radius",
+            "0.2",
+            "--out",
+            str(out),
+            "--json",
+        ]
+    )
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["status"] == "reached"
     path = np.array(data["path"])
@@ -82,20 +96,34 @@ def test_animate_writes_a_gif(tmp_path, capsys):
 
 def test_show_on_a_ros_map(ros_map, tmp_path, capsys):
     out = tmp_path / "map.png"
-    assert main(["show", "--map", str(ros_map), "--start=-1.5,3.0", "--goal", "4.0,3.0",
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "show",
+                "--map",
+                str(ros_map),
+                "--start=-1.5,3.0",
+                "--goal",
+                "4.0,3.0",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert out.exists()
 
 
 def test_export_a_scenario_to_ros_and_plan_on_it(tmp_path, capsys):
     out = tmp_path / "indoor.yaml"
-    assert main(["export", "--scenario", "indoor", "--resolution", "0.1", "--out", str(out),
-                 "--json"]) == 0
+    assert (
+        main(["export", "--scenario", "indoor", "--resolution", "0.1", "--out", str(out), "--json"])
+        == 0
+    )
     meta = json.loads(capsys.readouterr().out)
     assert meta["shape"] == [300, 300] and meta["origin"] == [0.0, 0.0]
     assert (tmp_path / "indoor.pgm").exists()
-    code = main(["plan", "--map", str(out), "--start", "1.5,28.3", "--goal", "19.5,6.5",
-                 "--json"])
+    code = main(["plan", "--map", str(out), "--start", "1.5,28.3", "--goal", "19.5,6.5", "--json"])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["status"] == "reached"
 

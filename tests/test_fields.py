@@ -315,9 +315,7 @@ def test_redirect_hand_computed() -> None:
     # F_att = (5, 1) points right and a little up: F_rep1 . F_att = -50 < 0, angle > 90 deg.
     # left of grad (grad turned +90 deg) = (-gy, gx) = (0, -1); (0, -1) . F_att = -1 < 0,
     # so the right side (-1) is taken: tangent = 10 * -(0, -1) = (0, 10).
-    f, s = _paper(
-        np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 1.0), np.zeros(1)
-    )
+    f, s = _paper(np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 1.0), np.zeros(1))
     assert f.tolist() == [[0.0, 10.0]]
     assert s.tolist() == [-1.0]
 
@@ -326,9 +324,7 @@ def test_redirect_hand_computed_left_side() -> None:
     # grad = (0, 1) (robot above the obstacle), F_rep1 = (0, 6), F_att = (-1, -3):
     # F_rep1 . F_att = -18 < 0. left of (0, 1) = (-1, 0); (-1, 0) . F_att = 1 > 0 -> side +1,
     # tangent = 6 * (-1, 0) = (-6, 0).
-    f, s = _paper(
-        np.array([[0.0, 6.0]]), np.array([[0.0, 1.0]]), vec(-1.0, -3.0), np.zeros(1)
-    )
+    f, s = _paper(np.array([[0.0, 6.0]]), np.array([[0.0, 1.0]]), vec(-1.0, -3.0), np.zeros(1))
     assert f.tolist() == [[-6.0, 0.0]]
     assert s.tolist() == [1.0]
 
@@ -361,15 +357,11 @@ def test_redirect_tie_takes_the_left_side() -> None:
     # F_att = (5, 0) exactly antiparallel to F_rep1 = (-10, 0) (the collinear case of Fig. 1a):
     # both tangents (0, +-10) are perpendicular to F_att; the documented tie-break is the
     # left of grad = (-1, 0), i.e. (0, -1): side +1, force (0, -10).
-    f, s = _paper(
-        np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 0.0), np.zeros(1)
-    )
+    f, s = _paper(np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 0.0), np.zeros(1))
     assert f.tolist() == [[0.0, -10.0]]
     assert s.tolist() == [1.0]
     # the same along another axis: grad = (0, 1), left = (-1, 0)
-    f, s = _paper(
-        np.array([[0.0, 3.0]]), np.array([[0.0, 1.0]]), vec(0.0, -7.0), np.zeros(1)
-    )
+    f, s = _paper(np.array([[0.0, 3.0]]), np.array([[0.0, 1.0]]), vec(0.0, -7.0), np.zeros(1))
     assert f.tolist() == [[-3.0, 0.0]]
     assert s.tolist() == [1.0]
 
@@ -377,15 +369,11 @@ def test_redirect_tie_takes_the_left_side() -> None:
 def test_redirect_memory_overrides_the_fresh_choice() -> None:
     # as in test_redirect_hand_computed the fresh side would be -1 (force (0, 10)); a
     # remembered +1 wins, giving 10 * (0, -1) = (0, -10), and is kept
-    f, s = _paper(
-        np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 1.0), np.ones(1)
-    )
+    f, s = _paper(np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 1.0), np.ones(1))
     assert f.tolist() == [[0.0, -10.0]]
     assert s.tolist() == [1.0]
     # a remembered -1 in a tie wins over the left-side tie-break
-    f, s = _paper(
-        np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 0.0), -np.ones(1)
-    )
+    f, s = _paper(np.array([[-10.0, 0.0]]), np.array([[-1.0, 0.0]]), vec(5.0, 0.0), -np.ones(1))
     assert f.tolist() == [[0.0, 10.0]]
     assert s.tolist() == [-1.0]
 
@@ -402,9 +390,7 @@ def test_redirect_none_below_90_degrees() -> None:
 
 def test_redirect_none_at_exactly_90_degrees() -> None:
     # (0, 4) . (5, 0) = 0: the angle is 90 deg, not above it
-    f, s = _paper(
-        np.array([[0.0, 4.0]]), np.array([[0.0, 1.0]]), vec(5.0, 0.0), np.zeros(1)
-    )
+    f, s = _paper(np.array([[0.0, 4.0]]), np.array([[0.0, 1.0]]), vec(5.0, 0.0), np.zeros(1))
     assert f.tolist() == [[0.0, 4.0]]
     assert s.tolist() == [0.0]
 
@@ -463,8 +449,10 @@ def test_redirect_ramp_is_continuous_where_an_obstacle_comes_abreast() -> None:
         before = vec(1.0, -eps)  # the obstacle just ahead of abreast: c = eps
         after = vec(1.0, eps)
         paper = [_paper(10 * grad, grad, a, np.zeros(1))[0][0] for a in (before, after)]
-        ramped = [redirect_tangential(10 * grad, grad, a, np.zeros(1), ramp=1.0)[0][0]
-                  for a in (before, after)]
+        ramped = [
+            redirect_tangential(10 * grad, grad, a, np.zeros(1), ramp=1.0)[0][0]
+            for a in (before, after)
+        ]
         assert np.hypot(*(paper[0] - paper[1])) > 14.0  # (10, 0) against (0, 10)
         assert np.hypot(*(ramped[0] - ramped[1])) < 20 * eps
 

@@ -172,8 +172,21 @@ def sandbox(tmp_path_factory: pytest.TempPathFactory) -> Path:
     os.chdir(root)
     try:  # a results folder for summarize, made once
         with contextlib.redirect_stdout(io.StringIO()):
-            main(["bench", "run", "builtin:gnron", "--methods", "apf", "--workers", "0",
-                  "--progress", "off", "--out", "results"])
+            main(
+                [
+                    "bench",
+                    "run",
+                    "builtin:gnron",
+                    "--methods",
+                    "apf",
+                    "--workers",
+                    "0",
+                    "--progress",
+                    "off",
+                    "--out",
+                    "results",
+                ]
+            )
     finally:
         os.chdir(cwd)
     return root
@@ -182,59 +195,194 @@ def sandbox(tmp_path_factory: pytest.TempPathFactory) -> Path:
 # -- values: mostly valid, so that a case gets far, with one hostile choice here and there ---
 NUMBERS = ["0.5", "1", "2", "0.25", "0.1", "0.2", "3"]
 BAD_NUMBERS = [
-    "0", "-1", "-0.5", "1e-7", "1e-300", "1e308", "-1e308", "1e400", "nan", "-nan", "inf",
-    "-inf", "1_0", "+3", "0x10", "", " ", "abc", "1,2", "\u0663", "9" * 40, "-0", ".5", "-.5",
-    "5e-2", "1e6", "100000", "4000",
+    "0",
+    "-1",
+    "-0.5",
+    "1e-7",
+    "1e-300",
+    "1e308",
+    "-1e308",
+    "1e400",
+    "nan",
+    "-nan",
+    "inf",
+    "-inf",
+    "1_0",
+    "+3",
+    "0x10",
+    "",
+    " ",
+    "abc",
+    "1,2",
+    "\u0663",
+    "9" * 40,
+    "-0",
+    ".5",
+    "-.5",
+    "5e-2",
+    "1e6",
+    "100000",
+    "4000",
 ]
 POINTS = ["1,1", "2,3", "9,5", "1.5,1.5", "7.5,4.5", "3,3", "2,1", "8,2", "0.5,0.5"]
 BAD_POINTS = [
-    "-1.5,3", "-2,-1", "1e308,1e308", "nan,1", "inf,0", "abc", "1", "1,2,3", "", ",",
-    "-1e-3,2", "1_0,2", "5,5", "4.5,2", "100,100",
+    "-1.5,3",
+    "-2,-1",
+    "1e308,1e308",
+    "nan,1",
+    "inf,0",
+    "abc",
+    "1",
+    "1,2,3",
+    "",
+    ",",
+    "-1e-3,2",
+    "1_0,2",
+    "5,5",
+    "4.5,2",
+    "100,100",
 ]
 FILES = ["room.toml", "map.map", "m.yaml", "e.yaml", "img.png", "cfg.toml", "suite/a.toml"]
 BAD_FILES = [
-    "map.map.scen", "m.pgm", "suite", "same.toml", "bad.toml", "utf.toml", "deep.toml",
-    "bigint.toml", "shape.toml", "aot.toml", "str.toml", "key.toml", "boolsize.toml",
-    "hugesize.toml", "badyaml.yaml", "dirimg.yaml", "fifoimg.yaml", "zeroimg.yaml",
-    "loopimg.yaml", "v2.scen", "blocked.scen", "folder", "fifo", "fifo.toml", "zero.toml",
-    "zero.yaml", "zero.png", "loop1", "loop.toml", "huge.toml", "huge.map", "missing.toml", "",
-    "/dev/null", "/proc", "a\x00b.toml", "x" * 300 + ".toml", "/dev/zero", "results",
-    "fiforesults", "zeroresults", "bomb.png", "deep16.png", "poly.toml",
+    "map.map.scen",
+    "m.pgm",
+    "suite",
+    "same.toml",
+    "bad.toml",
+    "utf.toml",
+    "deep.toml",
+    "bigint.toml",
+    "shape.toml",
+    "aot.toml",
+    "str.toml",
+    "key.toml",
+    "boolsize.toml",
+    "hugesize.toml",
+    "badyaml.yaml",
+    "dirimg.yaml",
+    "fifoimg.yaml",
+    "zeroimg.yaml",
+    "loopimg.yaml",
+    "v2.scen",
+    "blocked.scen",
+    "folder",
+    "fifo",
+    "fifo.toml",
+    "zero.toml",
+    "zero.yaml",
+    "zero.png",
+    "loop1",
+    "loop.toml",
+    "huge.toml",
+    "huge.map",
+    "missing.toml",
+    "",
+    "/dev/null",
+    "/proc",
+    "a\x00b.toml",
+    "x" * 300 + ".toml",
+    "/dev/zero",
+    "results",
+    "fiforesults",
+    "zeroresults",
+    "bomb.png",
+    "deep16.png",
+    "poly.toml",
 ]
 OUTPUTS = ["out.csv", "out.json", "out.yaml", "new/sub/p.csv", "out.yml"]
 BAD_OUTPUTS = [
-    "out.png", "out.pdf", "out.svg", "out.txt", "out", "folder", "folder/x.csv", "room.toml",
-    "m.yaml", "img.png", "m.pgm", "/proc/x.csv", "out.gif", "fifo", "zero.png", "cfg.toml",
-    "results", "", "a\x00.csv", "\x00",
+    "out.png",
+    "out.pdf",
+    "out.svg",
+    "out.txt",
+    "out",
+    "folder",
+    "folder/x.csv",
+    "room.toml",
+    "m.yaml",
+    "img.png",
+    "m.pgm",
+    "/proc/x.csv",
+    "out.gif",
+    "fifo",
+    "zero.png",
+    "cfg.toml",
+    "results",
+    "",
+    "a\x00.csv",
+    "\x00",
 ]
 FIGURES = ["fig.png", "fig.pdf", "fig.svg", "sub/fig.png"]
 PARAMS = [
-    "xi", "eta", "rho0", "n", "max_iterations", "trap_interval", "trap_radius",
-    "goal_tolerance", "targets", "rho_g_reference", "lookahead", "substep", "redirect_ramp",
+    "xi",
+    "eta",
+    "rho0",
+    "n",
+    "max_iterations",
+    "trap_interval",
+    "trap_radius",
+    "goal_tolerance",
+    "targets",
+    "rho_g_reference",
+    "lookahead",
+    "substep",
+    "redirect_ramp",
     "safe_steps",
-    "grid_resolution", "clearance_margin", "heuristic", "global_planner", "max_replans",
-    "settle_lateral", "robot.radius", "robot.step",
+    "grid_resolution",
+    "clearance_margin",
+    "heuristic",
+    "global_planner",
+    "max_replans",
+    "settle_lateral",
+    "robot.radius",
+    "robot.step",
 ]
 BAD_PARAMS = ["etta", "robot.speed", "world.size", "", "planner.eta", "x.y"]
 # per parameter: values inside its range and choices, then values at and past its bounds
 VALUES = {
-    "xi": ["25", "1e-6", "1e12", "5"], "eta": ["8", "0", "1e15", "4.0"],
-    "rho0": ["1.5", "0.001", "20", "0.5"], "n": ["2", "0", "10", "1.5"],
-    "max_iterations": ["300", "1", "2000", "50"], "trap_interval": ["6", "1", "100000"],
-    "trap_radius": ["0.6", "1e-6", "1000"], "goal_tolerance": ["0.15", "1e-6", "1000"],
-    "targets": ['"global"', "on-trap", "none"], "rho_g_reference": ["target", '"goal"'],
-    "lookahead": ["0.3", "0.001", "1000"], "substep": ["0.05", "0.0001", "100"],
-    "redirect_ramp": ["1", "0", "0.5"], "safe_steps": ["true", "false"],
+    "xi": ["25", "1e-6", "1e12", "5"],
+    "eta": ["8", "0", "1e15", "4.0"],
+    "rho0": ["1.5", "0.001", "20", "0.5"],
+    "n": ["2", "0", "10", "1.5"],
+    "max_iterations": ["300", "1", "2000", "50"],
+    "trap_interval": ["6", "1", "100000"],
+    "trap_radius": ["0.6", "1e-6", "1000"],
+    "goal_tolerance": ["0.15", "1e-6", "1000"],
+    "targets": ['"global"', "on-trap", "none"],
+    "rho_g_reference": ["target", '"goal"'],
+    "lookahead": ["0.3", "0.001", "1000"],
+    "substep": ["0.05", "0.0001", "100"],
+    "redirect_ramp": ["1", "0", "0.5"],
+    "safe_steps": ["true", "false"],
     "grid_resolution": ["0.1", "0.05", "0.2", "100"],
-    "clearance_margin": ["0.2", "0", "10", "1"], "heuristic": ["euclidean", '"octile"'],
-    "global_planner": ["astar", "jps"], "max_replans": ["10", "0", "100"],
-    "settle_lateral": ["true", "false"], "robot.radius": ["0", "0.1", "0.3", "10"],
+    "clearance_margin": ["0.2", "0", "10", "1"],
+    "heuristic": ["euclidean", '"octile"'],
+    "global_planner": ["astar", "jps"],
+    "max_replans": ["10", "0", "100"],
+    "settle_lateral": ["true", "false"],
+    "robot.radius": ["0", "0.1", "0.3", "10"],
     "robot.step": ["0.3", "0.0001", "100", "0.2"],
 }
 BAD_VALUES = BAD_NUMBERS + [
-    "off", "no", '"false"', '"jps"', "bogus", "[1, 2]", "{a = 1}", "1979-05-27", "0.0001",
-    "21", "10.5", "100001", "1000000000000", "99999999999999999999", "-9223372036854775808",
-    "1001", "1e-4", "101", "0.009",
+    "off",
+    "no",
+    '"false"',
+    '"jps"',
+    "bogus",
+    "[1, 2]",
+    "{a = 1}",
+    "1979-05-27",
+    "0.0001",
+    "21",
+    "10.5",
+    "100001",
+    "1000000000000",
+    "99999999999999999999",
+    "-9223372036854775808",
+    "1001",
+    "1e-4",
+    "101",
+    "0.009",
 ]
 SCENARIOS = ["gnron", "u-trap", "wall", "single-obstacle", "corridor", "room.toml", "suite/a.toml"]
 
@@ -292,8 +440,12 @@ def _problem(draw: Any) -> list[str]:
 def argv(draw: Any) -> list[str]:
     command = draw(
         st.sampled_from(
-            ["plan"] * 10 + ["scen"] * 2 + ["export"] * 2 + ["generate"] * 2
-            + ["bench run"] * 3 + ["bench summarize", "show", "field", "animate", "junk"]
+            ["plan"] * 10
+            + ["scen"] * 2
+            + ["export"] * 2
+            + ["generate"] * 2
+            + ["bench run"] * 3
+            + ["bench summarize", "show", "field", "animate", "junk"]
         )
     )
     json_flag = ["--json"] if draw(st.booleans()) else []
@@ -314,15 +466,23 @@ def argv(draw: Any) -> list[str]:
             args += ["--fps", _pick(draw, ["5", "20"], BAD_NUMBERS), "--method", "apf"]
             args += ["--set", "max_iterations=20"]  # a short movie
     elif command == "scen":
-        args = ["scen", _pick(draw, ["map.map"], BAD_FILES),
-                _pick(draw, ["map.map.scen"], ["v2.scen", "blocked.scen", *BAD_FILES])]
+        args = [
+            "scen",
+            _pick(draw, ["map.map"], BAD_FILES),
+            _pick(draw, ["map.map.scen"], ["v2.scen", "blocked.scen", *BAD_FILES]),
+        ]
         if draw(st.booleans()):
             args += ["--limit", _pick(draw, ["1", "2", "5"], BAD_NUMBERS)]
         if draw(st.booleans()):
             args += ["--search", _pick(draw, ["jps", "astar"], ["dijkstra"])]
     elif command == "export":
-        args = ["export", "--scenario", _pick(draw, SCENARIOS, BAD_FILES),
-                "--out", _pick(draw, ["x.yaml", "x.yml", "u.yaml"], BAD_OUTPUTS)]
+        args = [
+            "export",
+            "--scenario",
+            _pick(draw, SCENARIOS, BAD_FILES),
+            "--out",
+            _pick(draw, ["x.yaml", "x.yml", "u.yaml"], BAD_OUTPUTS),
+        ]
         if draw(st.booleans()):
             args += ["--resolution", _pick(draw, ["0.05", "0.2", "0.1"], BAD_NUMBERS)]
         if draw(st.booleans()):
@@ -331,8 +491,13 @@ def argv(draw: Any) -> list[str]:
             args += ["--force"]
     elif command == "generate":
         seeds = _pick(draw, ["0", "1", "0-1", "3,5"], ["-1", "x", "2-1", "0-9999999999", "1_0"])
-        args = ["generate", "--out", _pick(draw, ["gen", "gen2"], ["folder", "fifo", "room.toml"]),
-                "--seeds", seeds]
+        args = [
+            "generate",
+            "--out",
+            _pick(draw, ["gen", "gen2"], ["folder", "fifo", "room.toml"]),
+            "--seeds",
+            seeds,
+        ]
         for option, good, bad in (
             ("--size", ["8x8", "10", "6x12"], ["0x5", "1e9x1", "big", "-5x5", "201x10", "nanx3"]),
             ("--pairs", ["1", "2"], BAD_NUMBERS + ["1001"]),
@@ -348,14 +513,51 @@ def argv(draw: Any) -> list[str]:
         if "--size" not in args:  # the default 20 x 20 m floor, but small ones are faster
             args += ["--size", "8x8"]
     elif command == "bench run":
-        suites = draw(st.lists(st.builds(_pick, st.just(draw), st.just(
-            ["builtin:gnron", "room.toml", "suite", "map.map.scen", "floors:seeds=0,size=8x8"]),
-            st.just(["builtin:nope", "same.toml", "blocked.scen", "floors:seeds=0,furniture=100",
-                     "floors:seeds=0,size=1e9", "bad.toml", "fifo.toml", "zero.toml",
-                     *BAD_FILES])), min_size=0, max_size=2))
-        args = ["bench", "run", *suites, "--workers", "0", "--progress", "off",
-                "--out", _pick(draw, ["res", "res2"], ["results", "folder", "room.toml", "fifo"]),
-                "--methods", _pick(draw, ["apf", "apf,iapf", "astar"], ["rrt", "", "apf,apf"])]
+        suites = draw(
+            st.lists(
+                st.builds(
+                    _pick,
+                    st.just(draw),
+                    st.just(
+                        [
+                            "builtin:gnron",
+                            "room.toml",
+                            "suite",
+                            "map.map.scen",
+                            "floors:seeds=0,size=8x8",
+                        ]
+                    ),
+                    st.just(
+                        [
+                            "builtin:nope",
+                            "same.toml",
+                            "blocked.scen",
+                            "floors:seeds=0,furniture=100",
+                            "floors:seeds=0,size=1e9",
+                            "bad.toml",
+                            "fifo.toml",
+                            "zero.toml",
+                            *BAD_FILES,
+                        ]
+                    ),
+                ),
+                min_size=0,
+                max_size=2,
+            )
+        )
+        args = [
+            "bench",
+            "run",
+            *suites,
+            "--workers",
+            "0",
+            "--progress",
+            "off",
+            "--out",
+            _pick(draw, ["res", "res2"], ["results", "folder", "room.toml", "fifo"]),
+            "--methods",
+            _pick(draw, ["apf", "apf,iapf", "astar"], ["rrt", "", "apf,apf"]),
+        ]
         if _maybe(draw, 3):
             key = _pick(draw, PARAMS, BAD_PARAMS)
             values = [_pick(draw, VALUES.get(key, ["1"]), BAD_VALUES) for _ in range(2)]
@@ -363,11 +565,14 @@ def argv(draw: Any) -> list[str]:
         if _maybe(draw, 3):
             args += ["--limit", _pick(draw, ["1", "2"], BAD_NUMBERS)]
         if _maybe(draw, 4):
-            args += ["--seeds", _pick(draw, ["0-1", "0,2"], ["x", "-1"]),
-                     "--perturb", _pick(draw, ["0.2", "0.5"], BAD_NUMBERS)]
+            args += [
+                "--seeds",
+                _pick(draw, ["0-1", "0,2"], ["x", "-1"]),
+                "--perturb",
+                _pick(draw, ["0.2", "0.5"], BAD_NUMBERS),
+            ]
     elif command == "bench summarize":
-        args = ["bench", "summarize", _pick(draw, ["results"], ["res", *BAD_FILES]),
-                "--no-report"]
+        args = ["bench", "summarize", _pick(draw, ["results"], ["res", *BAD_FILES]), "--no-report"]
         if _maybe(draw, 5):
             args += ["--by-suite"]
     else:
@@ -470,8 +675,19 @@ def test_sandbox_inputs_survive_their_commands(sandbox: Path) -> None:
     """The reproducers of outputs over inputs, through the same check."""
     for args in (
         ["plan", "--map", "m.yaml", "--start", "1,1", "--goal", "5,4", "--out", "m.yaml"],
-        ["plan", "--map", "img.png", "--resolution", "0.5", "--start", "1,1", "--goal", "7,5",
-         "--plot", "img.png"],
+        [
+            "plan",
+            "--map",
+            "img.png",
+            "--resolution",
+            "0.5",
+            "--start",
+            "1,1",
+            "--goal",
+            "7,5",
+            "--plot",
+            "img.png",
+        ],
         ["export", "--scenario", "room.toml", "--out", "room.toml"],
         ["plan", "--scenario", "room.toml", "--config", "cfg.toml", "--out", "cfg.toml"],
     ):

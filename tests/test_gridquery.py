@@ -362,6 +362,7 @@ def test_lengths_match_the_benchmark(map_name: str, scen_name: str) -> None:
     gs = GridSearch(grid.occupied)
     entries = read_scen(DATA / scen_name)
     assert gs.landmarks > 0
+
     def off(p: iapf.GridPath, e) -> bool:
         return abs(p.cost - e.optimal) > e.tolerance()
 

@@ -15,9 +15,22 @@ OCC = np.zeros((6, 8), dtype=bool)
 @pytest.mark.parametrize("search", [iapf.astar, iapf.jps])
 @pytest.mark.parametrize(
     "cell",
-    [(math.inf, 0), (0, -math.inf), (math.nan, 1), (-0.5, -0.9), (0.5, 1), (2, 3.000001),
-     (10**30, 0), ("a", 1), ("1", "2"), (1, 2, 3), (1,), None, [[1, 2], [3, 4]],
-     (1 + 2j, 0)],
+    [
+        (math.inf, 0),
+        (0, -math.inf),
+        (math.nan, 1),
+        (-0.5, -0.9),
+        (0.5, 1),
+        (2, 3.000001),
+        (10**30, 0),
+        ("a", 1),
+        ("1", "2"),
+        (1, 2, 3),
+        (1,),
+        None,
+        [[1, 2], [3, 4]],
+        (1 + 2j, 0),
+    ],
 )
 def test_cells_that_are_not_integer_pairs_are_refused_by_name(search, cell):
     with pytest.raises(iapf.ParameterError, match=r"^start must be a \(row, col\) pair"):

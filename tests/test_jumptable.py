@@ -38,9 +38,7 @@ def padded(occ: np.ndarray) -> tuple[np.ndarray, int, int]:
 
 
 @settings(max_examples=60, deadline=None)
-@given(
-    st.integers(1, 14), st.integers(1, 14), st.floats(0.0, 0.5), st.integers(0, 2**32 - 1)
-)
+@given(st.integers(1, 14), st.integers(1, 14), st.floats(0.0, 0.5), st.integers(0, 2**32 - 1))
 def test_table_equals_scan_for_every_cell_move_and_goal(rows, cols, density, seed) -> None:
     occ = np.random.default_rng(seed).random((rows, cols)) < density
     free, r, c = padded(occ)

@@ -14,7 +14,10 @@ from iapf.searchcore import pad_free
 
 @settings(max_examples=60, deadline=None)
 @given(
-    st.integers(1, 20), st.integers(1, 20), st.floats(0.0, 0.5), st.integers(0, 2**32 - 1),
+    st.integers(1, 20),
+    st.integers(1, 20),
+    st.floats(0.0, 0.5),
+    st.integers(0, 2**32 - 1),
     st.integers(1, 6),
 )
 def test_distances_are_dijkstra_and_bounds_are_lower_bounds(rows, cols, density, seed, count):

@@ -50,11 +50,26 @@ def test_export_and_ros_floors_write_nothing_plan_would_refuse(tmp_path, resolut
     from iapf.cli import main
 
     out = tmp_path / "ex" / "m.yaml"
-    assert main(["export", "--scenario", "indoor", "--resolution", resolution,
-                 "--out", str(out)]) == 2
+    assert (
+        main(["export", "--scenario", "indoor", "--resolution", resolution, "--out", str(out)]) == 2
+    )
     assert "MAX_CELLS" in capsys.readouterr().err and not (tmp_path / "ex").exists()
-    assert main(["generate", "--format", "ros", "--resolution", resolution, "--seeds", "0",
-                 "--out", str(tmp_path / "gen")]) == 2
+    assert (
+        main(
+            [
+                "generate",
+                "--format",
+                "ros",
+                "--resolution",
+                resolution,
+                "--seeds",
+                "0",
+                "--out",
+                str(tmp_path / "gen"),
+            ]
+        )
+        == 2
+    )
     assert not (tmp_path / "gen").exists()  # not even an empty folder
 
 
@@ -72,8 +87,11 @@ def test_an_inflation_wider_than_half_the_map_blocks_every_cell_at_once():
 def test_inflation_work_is_checked_before_it_starts(monkeypatch):
     grid = OccupancyGrid(np.zeros((200, 200), bool), resolution=0.05)
     monkeypatch.setattr(limits, "MAX_INFLATION_WORK", 1e5)
-    with pytest.raises(ParameterError, match=r"inflating a map of 200 x 200 cells .*"
-                       r"MAX_INFLATION_WORK"):
+    with pytest.raises(
+        ParameterError,
+        match=r"inflating a map of 200 x 200 cells .*"
+        r"MAX_INFLATION_WORK",
+    ):
         dilate(grid, 0.5)
 
 
@@ -90,12 +108,15 @@ def test_plan_on_a_map_at_an_absurd_resolution_answers(tmp_path):
 # -- shape worlds ---------------------------------------------------------------------------
 @pytest.mark.parametrize(
     ("size", "message"),
-    [((1e308, 1e308), r"size must be at most 1e\+06 m a side, got \[1e\+308, 1e\+308\]"),
-     ((2e6, 1.0), r"at most 1e\+06 m"),
-     ((True, 10.0), r"size must be \[width, height\], two numbers"),
-     ((10.0, np.bool_(True)), r"two numbers"),
-     (("10", 5), r"two numbers"), ((10**400, 5), r"two numbers"),
-     ((4000.0, 4000.0), r"index of \d+ buckets")],
+    [
+        ((1e308, 1e308), r"size must be at most 1e\+06 m a side, got \[1e\+308, 1e\+308\]"),
+        ((2e6, 1.0), r"at most 1e\+06 m"),
+        ((True, 10.0), r"size must be \[width, height\], two numbers"),
+        ((10.0, np.bool_(True)), r"two numbers"),
+        (("10", 5), r"two numbers"),
+        ((10**400, 5), r"two numbers"),
+        ((4000.0, 4000.0), r"index of \d+ buckets"),
+    ],
 )
 def test_shape_world_sizes(size, message, monkeypatch):
     monkeypatch.setattr(limits, "MAX_SHAPE_INDEX", 1_000_000)
@@ -105,13 +126,17 @@ def test_shape_world_sizes(size, message, monkeypatch):
 
 @pytest.mark.parametrize(
     ("kwargs", "message"),
-    [({"rectangles": [(True, 0, 1, 1)]}, r"rectangle 0 must be 4 numbers"),
-     ({"rectangles": [("1", 0, 2, 1)]}, r"rectangle 0 must be 4 numbers"),
-     ({"polygons": [[(True, 0), (1, 0), (1, 1)]]}, r"polygon 0 must be a list of \[x, y\]"),
-     ({"polygons": [[("1", 0), (1, 0), (1, 1)]]}, r"polygon 0 must be a list of \[x, y\]"),
-     ({"polygons": [np.array([[True, False], [True, True], [False, True]])]},
-      r"polygon 0 must hold numbers"),
-     ({"rectangles": [(0, 0, 1, 1)] * 3000}, r"index of \d+ buckets")],
+    [
+        ({"rectangles": [(True, 0, 1, 1)]}, r"rectangle 0 must be 4 numbers"),
+        ({"rectangles": [("1", 0, 2, 1)]}, r"rectangle 0 must be 4 numbers"),
+        ({"polygons": [[(True, 0), (1, 0), (1, 1)]]}, r"polygon 0 must be a list of \[x, y\]"),
+        ({"polygons": [[("1", 0), (1, 0), (1, 1)]]}, r"polygon 0 must be a list of \[x, y\]"),
+        (
+            {"polygons": [np.array([[True, False], [True, True], [False, True]])]},
+            r"polygon 0 must hold numbers",
+        ),
+        ({"rectangles": [(0, 0, 1, 1)] * 3000}, r"index of \d+ buckets"),
+    ],
 )
 def test_shapes_take_numbers_only(kwargs, message, monkeypatch):
     monkeypatch.setattr(limits, "MAX_SHAPE_INDEX", 5000)
@@ -146,9 +171,13 @@ def test_the_sweep_agrees_with_the_quadratic_test():
     for trial in range(1500):
         k = int(rng.integers(3, 10))
         kind = trial % 3
-        v = (rng.random((k, 2)) if kind == 0 else
-             rng.integers(0, 3, (k, 2)).astype(float) if kind == 1 else
-             np.round(rng.random((k, 2)) * 4) / 2)
+        v = (
+            rng.random((k, 2))
+            if kind == 0
+            else rng.integers(0, 3, (k, 2)).astype(float)
+            if kind == 1
+            else np.round(rng.random((k, 2)) * 4) / 2
+        )
         assert polygon_is_simple(v) == _reference_is_simple(v), v.tolist()
     assert polygon_is_simple(_circle(20_000))
 
@@ -163,11 +192,13 @@ def test_rasterising_work_is_checked(monkeypatch):
 # -- floors, targets, thinning ------------------------------------------------------------
 @pytest.mark.parametrize(
     ("kwargs", "message"),
-    [({"size": (100000.0, 100000.0)}, "size is at most 200, got 100000"),
-     ({"furniture": 1_000_000}, "furniture is at most 20, got 1000000"),
-     ({"pairs": 1001}, "pairs is at most 1000, got 1001"),
-     ({"size": (201.0, 5.0)}, "size is at most 200, got 201"),
-     ({"robot_radius": 11.0}, r"robot_radius must lie in \[0, 10\], got 11.0")],
+    [
+        ({"size": (100000.0, 100000.0)}, "size is at most 200, got 100000"),
+        ({"furniture": 1_000_000}, "furniture is at most 20, got 1000000"),
+        ({"pairs": 1001}, "pairs is at most 1000, got 1001"),
+        ({"size": (201.0, 5.0)}, "size is at most 200, got 201"),
+        ({"robot_radius": 11.0}, r"robot_radius must lie in \[0, 10\], got 11.0"),
+    ],
 )
 def test_floor_sizes_are_bounded(kwargs, message):
     with pytest.raises(ParameterError, match=message):
@@ -208,19 +239,29 @@ def test_thinning_is_exact_within_budget_and_bounded_beyond(monkeypatch):
 @pytest.mark.parametrize(
     ("args", "pattern"),
     [
-        (["bench", "run", "builtin", "--seeds", "0-9999999", "--perturb", "0.5"],
-         r"makes 2e\+07 episodes, over the limit of 1000000"),
+        (
+            ["bench", "run", "builtin", "--seeds", "0-9999999", "--perturb", "0.5"],
+            r"makes 2e\+07 episodes, over the limit of 1000000",
+        ),
         (["bench", "run", "floors:seeds=0-9999999,pairs=1000"], r"makes 1e\+10 problems"),
-        (["bench", "run", "builtin", "--grid", *(f"{k}=1,2,3,4,5,6,7,8,9,10" for k in
-                                                ("eta", "rho0", "xi", "max_iterations",
-                                                 "trap_interval", "max_replans"))],
-         r"episodes, over the limit"),
+        (
+            [
+                "bench",
+                "run",
+                "builtin",
+                "--grid",
+                *(
+                    f"{k}=1,2,3,4,5,6,7,8,9,10"
+                    for k in ("eta", "rho0", "xi", "max_iterations", "trap_interval", "max_replans")
+                ),
+            ],
+            r"episodes, over the limit",
+        ),
         (["bench", "run", "builtin", "--workers", "100000"], r"--workers is at most \d+"),
         (["generate", "--seeds", "0-9999", "--pairs", "1000"], r"makes 1e\+07 scenarios"),
     ],
 )
-def test_experiment_sizes_are_bounded_before_any_list_is_built(tmp_path, args, pattern,
-                                                               capsys):
+def test_experiment_sizes_are_bounded_before_any_list_is_built(tmp_path, args, pattern, capsys):
     from iapf.cli import main
 
     assert main([*args, "--out", str(tmp_path / "r")]) == 2

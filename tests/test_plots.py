@@ -47,8 +47,13 @@ def _grid_scenario() -> iapf.Scenario:
     ]
     occ = np.array([[c == "#" for c in row] for row in art])
     world = iapf.GridWorld(iapf.OccupancyGrid(occ, 0.5, (1.0, 2.0)))
-    return iapf.Scenario(name="grid", world=world, start=(2.0, 5.0), goal=(8.5, 5.0),
-                         description="A small occupancy grid with one block.")
+    return iapf.Scenario(
+        name="grid",
+        world=world,
+        start=(2.0, 5.0),
+        goal=(8.5, 5.0),
+        description="A small occupancy grid with one block.",
+    )
 
 
 def _png_shape(path: Path) -> tuple[int, ...]:

@@ -147,8 +147,11 @@ def test_a_file_that_grows_while_read_is_refused(tmp_path):
 
 @pytest.mark.parametrize(
     ("data", "where"),
-    [(b"[planner]\neta = 1 # \xff\n", "line 2"), (b"\xfe\xff[world]", "line 1"),
-     (b'name = "\xc3\x28"\n', "line 1")],
+    [
+        (b"[planner]\neta = 1 # \xff\n", "line 2"),
+        (b"\xfe\xff[world]", "line 1"),
+        (b'name = "\xc3\x28"\n', "line 1"),
+    ],
 )
 def test_non_utf8_toml_names_the_byte_and_line(tmp_path, data, where):
     f = tmp_path / "s.toml"
@@ -159,8 +162,17 @@ def test_non_utf8_toml_names_the_byte_and_line(tmp_path, data, where):
 
 @pytest.mark.parametrize(
     ("text", "value"),
-    [("5e-2", 0.05), ("1e5", 1e5), ("1.0e5", 1e5), ("-2E-3", -0.002), (".5e1", 5.0),
-     ("0.05", 0.05), ("1.0e+5", 1e5), ("5", 5), ("1e400", float("inf"))],
+    [
+        ("5e-2", 0.05),
+        ("1e5", 1e5),
+        ("1.0e5", 1e5),
+        ("-2E-3", -0.002),
+        (".5e1", 5.0),
+        ("0.05", 0.05),
+        ("1.0e+5", 1e5),
+        ("5", 5),
+        ("1e400", float("inf")),
+    ],
 )
 def test_yaml_numbers_as_map_server_reads_them(tmp_path, text, value):
     f = tmp_path / "m.yaml"
@@ -176,8 +188,16 @@ def test_a_ros_map_with_resolution_5e_minus_2(tmp_path):
 
 @pytest.mark.parametrize(
     "text",
-    ["image: [m.pgm\nresolution: 0.5\n", "a: {b: [1, 2}\n", "a: b: c\n", "- a\nb: c\n",
-     "\t- tab\n", "a: 'unclosed\n", "&x [*y]\n", "{[1]: 2}\n"],
+    [
+        "image: [m.pgm\nresolution: 0.5\n",
+        "a: {b: [1, 2}\n",
+        "a: b: c\n",
+        "- a\nb: c\n",
+        "\t- tab\n",
+        "a: 'unclosed\n",
+        "&x [*y]\n",
+        "{[1]: 2}\n",
+    ],
 )
 def test_invalid_yaml_is_one_line_naming_the_place(tmp_path, text):
     f = tmp_path / "m.yaml"
@@ -216,13 +236,42 @@ def test_a_results_folder_holds_only_regular_files(tmp_path, kind, name, capsys)
     out = tmp_path / "r"
     out.mkdir()
     if name != "manifest.json":  # a manifest, so that records.csv is read, not refused
-        assert main(["bench", "run", "builtin:gnron", "--methods", "apf", "--workers", "0",
-                     "--progress", "off", "--out", str(out)]) == 0
+        assert (
+            main(
+                [
+                    "bench",
+                    "run",
+                    "builtin:gnron",
+                    "--methods",
+                    "apf",
+                    "--workers",
+                    "0",
+                    "--progress",
+                    "off",
+                    "--out",
+                    str(out),
+                ]
+            )
+            == 0
+        )
         (out / name).unlink()
     _make(kind, out / name)
-    for args in (["bench", "run", "builtin:gnron", "--methods", "apf", "--workers", "0",
-                  "--progress", "off", "--out", str(out)],
-                 ["bench", "summarize", str(out), "--no-report"]):
+    for args in (
+        [
+            "bench",
+            "run",
+            "builtin:gnron",
+            "--methods",
+            "apf",
+            "--workers",
+            "0",
+            "--progress",
+            "off",
+            "--out",
+            str(out),
+        ],
+        ["bench", "summarize", str(out), "--no-report"],
+    ):
         if args[1] == "summarize" and name != "records.csv":
             continue
         assert main(args) == 2

@@ -39,24 +39,35 @@ def test_robot_touching_an_obstacle_gets_finite_forces():
 
 
 def _worlds() -> st.SearchStrategy[iapf.ShapeWorld]:
-    rect = st.tuples(st.floats(0.5, 17.0), st.floats(0.5, 17.0), st.floats(0.2, 4.0),
-                     st.floats(0.2, 4.0)).map(lambda r: (r[0], r[1], r[0] + r[2], r[1] + r[3]))
+    rect = st.tuples(
+        st.floats(0.5, 17.0), st.floats(0.5, 17.0), st.floats(0.2, 4.0), st.floats(0.2, 4.0)
+    ).map(lambda r: (r[0], r[1], r[0] + r[2], r[1] + r[3]))
     return st.lists(rect, max_size=12).map(lambda rs: iapf.ShapeWorld((20.0, 20.0), rectangles=rs))
 
 
-@settings(max_examples=EXAMPLES, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(
     world=_worlds(),
-    points=st.tuples(st.floats(0.3, 19.7), st.floats(0.3, 19.7), st.floats(0.3, 19.7),
-                     st.floats(0.3, 19.7)),
+    points=st.tuples(
+        st.floats(0.3, 19.7), st.floats(0.3, 19.7), st.floats(0.3, 19.7), st.floats(0.3, 19.7)
+    ),
     method=st.sampled_from(["apf", "iapf", "astar"]),
-    xi=st.floats(1e-6, 1e12), eta=st.floats(0.0, 1e15), rho0=st.floats(1e-3, 10.0),
-    n=st.floats(0.0, 6.0), step=st.floats(1e-4, 2.0), iters=st.integers(1, 300),
+    xi=st.floats(1e-6, 1e12),
+    eta=st.floats(0.0, 1e15),
+    rho0=st.floats(1e-3, 10.0),
+    n=st.floats(0.0, 6.0),
+    step=st.floats(1e-4, 2.0),
+    iters=st.integers(1, 300),
     radius=st.floats(0.0, 0.6),
 )
-def test_planners_never_crash_nor_leak_nan(world, points, method, xi, eta, rho0, n, step,
-                                            iters, radius):
+def test_planners_never_crash_nor_leak_nan(
+    world, points, method, xi, eta, rho0, n, step, iters, radius
+):
     start, goal = points[:2], points[2:]
     if start == goal:
         return

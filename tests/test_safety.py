@@ -59,8 +59,13 @@ def test_guarded_step_stops_short_of_a_wall_instead_of_entering_it():
     cfg = IAPFConfig(eta=0.0, targets="none")
     start, goal = np.array([1.0, 5.0]), np.array([9.0, 5.0])
     guarded = run_field(world, start, goal, Robot(radius=0.2, step=0.3), cfg)
-    fixed = run_field(world, start, goal, Robot(radius=0.2, step=0.3),
-                      IAPFConfig(eta=0.0, targets="none", safe_steps=False))
+    fixed = run_field(
+        world,
+        start,
+        goal,
+        Robot(radius=0.2, step=0.3),
+        IAPFConfig(eta=0.0, targets="none", safe_steps=False),
+    )
     assert fixed.status is Status.COLLIDED
     assert guarded.status is Status.TRAPPED
     _assert_clear(world, guarded.path, 0.2)
@@ -69,19 +74,28 @@ def test_guarded_step_stops_short_of_a_wall_instead_of_entering_it():
 
 
 def _worlds() -> st.SearchStrategy[iapf.ShapeWorld]:
-    rect = st.tuples(st.floats(0.5, 17.0), st.floats(0.5, 17.0), st.floats(0.1, 4.0),
-                     st.floats(0.1, 4.0)).map(lambda r: (r[0], r[1], r[0] + r[2], r[1] + r[3]))
+    rect = st.tuples(
+        st.floats(0.5, 17.0), st.floats(0.5, 17.0), st.floats(0.1, 4.0), st.floats(0.1, 4.0)
+    ).map(lambda r: (r[0], r[1], r[0] + r[2], r[1] + r[3]))
     return st.lists(rect, max_size=20).map(lambda rs: iapf.ShapeWorld((20.0, 20.0), rectangles=rs))
 
 
-@settings(max_examples=EXAMPLES, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 @given(
     world=_worlds(),
-    points=st.tuples(st.floats(0.3, 19.7), st.floats(0.3, 19.7), st.floats(0.3, 19.7),
-                     st.floats(0.3, 19.7)),
-    eta=st.floats(0.0, 1e6), rho0=st.floats(0.05, 5.0), step=st.floats(0.01, 1.5),
-    radius=st.floats(0.0, 0.6), targets=st.sampled_from(["global", "on-trap", "none"]),
+    points=st.tuples(
+        st.floats(0.3, 19.7), st.floats(0.3, 19.7), st.floats(0.3, 19.7), st.floats(0.3, 19.7)
+    ),
+    eta=st.floats(0.0, 1e6),
+    rho0=st.floats(0.05, 5.0),
+    step=st.floats(0.01, 1.5),
+    radius=st.floats(0.0, 0.6),
+    targets=st.sampled_from(["global", "on-trap", "none"]),
 )
 def test_improved_method_never_collides(world, points, eta, rho0, step, radius, targets):
     start, goal = points[:2], points[2:]

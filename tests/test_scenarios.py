@@ -97,8 +97,11 @@ def test_narrow_corridor_off_axis_classic_zigzags_iapf_does_not():
 
 
 # The corridors of the README's table: 8 m long, rho0 = 1.5 m, on and off the axis.
-CORRIDORS = [(w, ends) for w in (1.2, 2.0, 2.6, 3.2, 4.0)
-             for ends in (((2.0, 4.0), (18.0, 4.0)), ((2.0, 3.0), (18.0, 5.0)))]
+CORRIDORS = [
+    (w, ends)
+    for w in (1.2, 2.0, 2.6, 3.2, 4.0)
+    for ends in (((2.0, 4.0), (18.0, 4.0)), ((2.0, 3.0), (18.0, 5.0)))
+]
 
 
 @pytest.mark.parametrize("width,ends", CORRIDORS)
@@ -138,8 +141,11 @@ def test_smoothness_does_not_grow_as_the_step_shrinks(name):
     turns = []
     for step in (0.3, 0.1, 0.05):
         robot = iapf.Robot(radius=sc.robot.radius, step=step)
-        res = iapf.plan(iapf.Scenario(name, sc.world, sc.start, sc.goal, robot=robot), "iapf",
-                        max_iterations=int(round(60 / step)))
+        res = iapf.plan(
+            iapf.Scenario(name, sc.world, sc.start, sc.goal, robot=robot),
+            "iapf",
+            max_iterations=int(round(60 / step)),
+        )
         assert res.status is Status.REACHED
         turns.append(res.metrics.smoothness_sum)
     assert max(turns[1:]) <= turns[0] * 1.05 + 0.05

@@ -27,16 +27,22 @@ def test_free_floor_goes_straight_in_fixed_steps():
 def test_step_into_an_obstacle_is_a_collision_not_a_slide():
     # eta = 0: nothing repels, the robot walks into the box and the run says so
     w = _open(rects=[(5.0, 4.0, 6.0, 6.0)])
-    tr = run_field(w, np.array([1.0, 5.0]), np.array([9.0, 5.0]), Robot(step=0.3),
-                   APFConfig(eta=0.0))
+    tr = run_field(
+        w, np.array([1.0, 5.0]), np.array([9.0, 5.0]), Robot(step=0.3), APFConfig(eta=0.0)
+    )
     assert tr.status is Status.COLLIDED
     assert tr.path[-1][0] > 5.0 and tr.path[-2][0] < 5.0
 
 
 def test_robot_radius_counts_in_collisions():
     w = _open(rects=[(5.0, 4.0, 6.0, 6.0)])
-    tr = run_field(w, np.array([1.0, 5.0]), np.array([9.0, 5.0]), Robot(radius=0.5, step=0.3),
-                   APFConfig(eta=0.0))
+    tr = run_field(
+        w,
+        np.array([1.0, 5.0]),
+        np.array([9.0, 5.0]),
+        Robot(radius=0.5, step=0.3),
+        APFConfig(eta=0.0),
+    )
     assert tr.status is Status.COLLIDED
     assert tr.path[-2][0] < 4.5 <= tr.path[-1][0] + 1e-9
 
@@ -77,8 +83,13 @@ def test_targets_are_passed_in_order_along_a_clear_chain_ending_at_the_goal():
     assert np.all(np.diff(res.target_index) >= 0)  # targets in order, none revisited
     # every step was attracted to a point on the chain, lookahead (0.3 m) ahead of the robot
     cum = iapf.chain.chain_lengths(chain)
-    on_chain = [min(np.hypot(*(p - iapf.chain.chain_point(chain, cum, s)[:2]))
-                    for s in np.linspace(0, cum[-1], 4000)) for p in res.attraction]
+    on_chain = [
+        min(
+            np.hypot(*(p - iapf.chain.chain_point(chain, cum, s)[:2]))
+            for s in np.linspace(0, cum[-1], 4000)
+        )
+        for p in res.attraction
+    ]
     assert max(on_chain) < 0.01
     ahead = np.hypot(*(res.attraction - res.path[:-1]).T)
     assert np.all(ahead[:-3] == pytest.approx(0.3, abs=1e-9))
@@ -93,10 +104,14 @@ def test_no_path_when_the_goal_is_walled_off():
 
 def test_invalid_start_and_goal_are_statuses():
     w = _open(rects=[(4.0, 4.0, 6.0, 6.0)])
-    assert iapf.plan(iapf.Scenario("s", w, (5.0, 5.0), (8.0, 8.0)), "iapf").status \
+    assert (
+        iapf.plan(iapf.Scenario("s", w, (5.0, 5.0), (8.0, 8.0)), "iapf").status
         is Status.INVALID_START
-    assert iapf.plan(iapf.Scenario("g", w, (1.0, 1.0), (5.0, 5.0)), "apf").status \
+    )
+    assert (
+        iapf.plan(iapf.Scenario("g", w, (1.0, 1.0), (5.0, 5.0)), "apf").status
         is Status.INVALID_GOAL
+    )
     near = iapf.Scenario("r", w, (3.9, 5.0), (8.0, 8.0), robot=Robot(radius=0.2))
     assert iapf.plan(near, "iapf").status is Status.INVALID_START
 
@@ -143,8 +158,11 @@ def test_substeps_make_the_path_independent_of_the_step():
     # a 0.3 m step is six sub-steps of 0.05 m: its points lie on the 0.05 m step's path
     sc = iapf.builtin("u-trap")
     coarse = iapf.plan(sc, "iapf")
-    fine = iapf.plan(iapf.Scenario("u", sc.world, sc.start, sc.goal, robot=Robot(step=0.05)),
-                     "iapf", max_iterations=3000)
+    fine = iapf.plan(
+        iapf.Scenario("u", sc.world, sc.start, sc.goal, robot=Robot(step=0.05)),
+        "iapf",
+        max_iterations=3000,
+    )
     assert coarse.status is fine.status is Status.REACHED
     gaps = [np.hypot(*(fine.path - p).T).min() for p in coarse.path]
     assert max(gaps) < 0.02

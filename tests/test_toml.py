@@ -60,14 +60,19 @@ def test_builtin_round_trip(tmp_path):
 
 def test_movingai_map_world(tmp_path):
     (tmp_path / "m.map").write_text("type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n")
-    sc = iapf.load_scenario(_write(tmp_path, """
+    sc = iapf.load_scenario(
+        _write(
+            tmp_path,
+            """
         [world]
         map = "m.map"
         resolution = 0.5
         [task]
         start = [0.25, 0.25]
         goal = [1.75, 1.25]
-    """))
+    """,
+        )
+    )
     assert isinstance(sc.world, iapf.GridWorld)
     assert sc.world.bounds == (0.0, 0.0, 2.0, 1.5)
 
@@ -77,23 +82,42 @@ def test_movingai_map_world(tmp_path):
     [
         ("[world]\nsize = [10, 10]\n[task]\nstart = [1, 1]\n", r"\[task\] lacks goal"),
         ("[task]\nstart = [1, 1]\ngoal = [2, 2]\n", r"missing the \[world\] table"),
-        ("[world]\nsize = [10, 10]\nrectangle = []\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n",
-         r"unknown key \[world\] 'rectangle' \(did you mean 'rectangles'\?\)"),
-        ("[world]\nsize = [10, 10]\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n[planner]\netaa = 1\n",
-         r"unknown key \[planner\] 'etaa' \(did you mean 'eta'\?\)"),
-        ("[world]\nsize = [10, 10]\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n[planner]\nrho0 = -1\n",
-         "rho0 must be > 0, got -1"),
-        ("[world]\nsize = [10, 10]\n[task]\nstart = [11, 1]\ngoal = [2, 2]\n",
-         r"start \(11.0, 1.0\) lies outside the map"),
-        ("[world]\nsize = [10, -1]\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n",
-         "size must be two numbers > 0"),
-        ("[world]\nsize = [10, 10]\nrectangles = [[3, 3, 2, 4]]\n[task]\nstart = [1, 1]\n"
-         "goal = [2, 2]\n", "rectangle 0 must have xmax > xmin"),
-        ("[world]\nsize = [10, 10]\n[task]\nstart = [1, nan]\ngoal = [2, 2]\n",
-         "start must be two finite numbers"),
+        (
+            "[world]\nsize = [10, 10]\nrectangle = []\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n",
+            r"unknown key \[world\] 'rectangle' \(did you mean 'rectangles'\?\)",
+        ),
+        (
+            "[world]\nsize = [10, 10]\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n"
+            "[planner]\netaa = 1\n",
+            r"unknown key \[planner\] 'etaa' \(did you mean 'eta'\?\)",
+        ),
+        (
+            "[world]\nsize = [10, 10]\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n"
+            "[planner]\nrho0 = -1\n",
+            "rho0 must be > 0, got -1",
+        ),
+        (
+            "[world]\nsize = [10, 10]\n[task]\nstart = [11, 1]\ngoal = [2, 2]\n",
+            r"start \(11.0, 1.0\) lies outside the map",
+        ),
+        (
+            "[world]\nsize = [10, -1]\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n",
+            "size must be two numbers > 0",
+        ),
+        (
+            "[world]\nsize = [10, 10]\nrectangles = [[3, 3, 2, 4]]\n[task]\nstart = [1, 1]\n"
+            "goal = [2, 2]\n",
+            "rectangle 0 must have xmax > xmin",
+        ),
+        (
+            "[world]\nsize = [10, 10]\n[task]\nstart = [1, nan]\ngoal = [2, 2]\n",
+            "start must be two finite numbers",
+        ),
         ("[world\nsize = [10, 10]\n", "not valid TOML"),
-        ("[world]\nmap = \"floor.png\"\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n",
-         "unsupported map format '.png'"),
+        (
+            '[world]\nmap = "floor.png"\n[task]\nstart = [1, 1]\ngoal = [2, 2]\n',
+            "unsupported map format '.png'",
+        ),
     ],
 )
 def test_bad_files_name_the_file_and_the_key(tmp_path, text, message):

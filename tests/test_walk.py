@@ -13,8 +13,10 @@ from iapf.walk import force_at
 
 
 def _motion(cfg, improved=True, radius=0.0, step=0.3):
-    return motion(cfg if improved else APFConfig(**{k: getattr(cfg, k) for k in
-                  APFConfig.field_names()}), Robot(radius=radius, step=step))
+    return motion(
+        cfg if improved else APFConfig(**{k: getattr(cfg, k) for k in APFConfig.field_names()}),
+        Robot(radius=radius, step=step),
+    )
 
 
 @pytest.mark.parametrize("improved", [False, True])
@@ -31,10 +33,12 @@ def test_force_at_equals_the_array_laws(improved):
         grad = (p - near.points) / near.distance[:, None]
         att = attraction(p, target, cfg.xi)
         if improved:
-            rep1, rep2 = improved_repulsion(near.distance, grad, p, target, cfg.eta, cfg.rho0,
-                                            cfg.n)
-            rep1, _ = redirect_tangential(rep1, grad, att, np.zeros(len(near.ids)),
-                                          ramp=cfg.redirect_ramp)
+            rep1, rep2 = improved_repulsion(
+                near.distance, grad, p, target, cfg.eta, cfg.rho0, cfg.n
+            )
+            rep1, _ = redirect_tangential(
+                rep1, grad, att, np.zeros(len(near.ids)), ramp=cfg.redirect_ramp
+            )
             expect = att + rep1.sum(axis=0) + rep2.sum(axis=0)
         else:
             expect = att + classic_repulsion(near.distance, grad, cfg.eta, cfg.rho0).sum(axis=0)
@@ -55,9 +59,15 @@ def test_runs_are_bit_identical_across_processes():
     import subprocess
     import sys
 
-    code = ("import iapf, json; r = iapf.plan(iapf.builtin('indoor'), 'iapf'); "
-            "print(json.dumps(r.path.tolist()))")
-    outs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                           check=True).stdout for _ in range(2)]
+    code = (
+        "import iapf, json; r = iapf.plan(iapf.builtin('indoor'), 'iapf'); "
+        "print(json.dumps(r.path.tolist()))"
+    )
+    outs = [
+        subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout
+        for _ in range(2)
+    ]
     here = iapf.plan(iapf.builtin("indoor"), "iapf").path.tolist()
     assert json.loads(outs[0]) == json.loads(outs[1]) == here

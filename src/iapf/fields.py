@@ -194,9 +194,7 @@ def improved_repulsion(
 
 
 @numba.njit(cache=True)
-def _redirect_rows(
-    rep1: Vec, grad: Vec, f_att: Vec, sides: Vec, ramp: float
-) -> tuple[Vec, Vec]:
+def _redirect_rows(rep1: Vec, grad: Vec, f_att: Vec, sides: Vec, ramp: float) -> tuple[Vec, Vec]:
     out = np.empty_like(rep1)
     new_sides = np.empty_like(sides)
     for i in range(len(rep1)):
