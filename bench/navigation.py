@@ -23,10 +23,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -40,9 +40,49 @@ IAPF = [sys.executable, "-m", "iapf.cli"]
 DENSITIES = (0, 5, 10, 20)
 
 
-def _children_cpu() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
+def _tree_cpu(root: int, seen: dict[int, float]) -> None:
+    """The CPU seconds (user + system) so far of ``root`` and every process below it, into
+    ``seen`` by pid: polled while the command runs, because its pool's workers are not
+    reaped by the command itself, so ``RUSAGE_CHILDREN`` never counts them."""
+    tick = os.sysconf("SC_CLK_TCK")
+    parent: dict[int, int] = {}
+    cpu: dict[int, float] = {}
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry.name}/stat") as fh:
+                fields = fh.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        pid = int(entry.name)
+        parent[pid] = int(fields[1])
+        cpu[pid] = (int(fields[11]) + int(fields[12])) / tick
+    for pid, seconds in cpu.items():
+        p = pid
+        while p > 1 and p != root:
+            p = parent.get(p, 0)
+        if p == root:
+            seen[pid] = max(seen.get(pid, 0.0), seconds)
+
+
+def _timed(cmd: list[str]) -> tuple[int, str, str, float, float, list[float]]:
+    """Run ``cmd``: exit code, stdout, stderr, wall seconds, CPU seconds of its whole
+    process tree (sampled every 0.2 s: at most that much of each process's end is lost),
+    and the 1-minute load average sampled while it ran."""
+    seen: dict[int, float] = {}
+    loads: list[float] = []
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=out, stderr=err, text=True)
+        while proc.poll() is None:
+            _tree_cpu(proc.pid, seen)
+            loads.append(os.getloadavg()[0])
+            time.sleep(0.2)
+        wall = time.perf_counter() - t0
+        out.seek(0)
+        err.seek(0)
+        return proc.returncode, out.read(), err.read(), wall, sum(seen.values()), loads
 
 
 def run(
@@ -55,15 +95,16 @@ def run(
     cmd = [*IAPF, "bench", "run", *suites, "--drive", "--out", str(folder), *extra]
     shown = " ".join(["iapf", *cmd[3:]])
     print(f"$ {shown}", flush=True)
-    load0, cpu0, t0 = os.getloadavg(), _children_cpu(), time.perf_counter()
-    done = subprocess.run([*cmd, "--progress", "off", "--json"], capture_output=True, text=True)
-    wall, cpu, load1 = time.perf_counter() - t0, _children_cpu() - cpu0, os.getloadavg()
-    if done.returncode != 0:
-        raise SystemExit(f"{shown} failed ({done.returncode}): {done.stderr[-2000:]}")
-    report = json.loads(done.stdout)
+    load0 = os.getloadavg()
+    code, stdout, stderr, wall, cpu, loads = _timed([*cmd, "--progress", "off", "--json"])
+    load1 = os.getloadavg()
+    if code != 0:
+        raise SystemExit(f"{shown} failed ({code}): {stderr[-2000:]}")
+    report = json.loads(stdout)
     print(
-        f"  {report['recorded']} episodes in {wall:.1f} s wall, {cpu:.1f} s CPU "
-        f"(load {load0[0]:.2f} before, {load1[0]:.2f} after)",
+        f"  {report['recorded']} episodes in {wall:.1f} s wall, {cpu:.1f} s CPU of the "
+        f"command and its workers (load {load0[0]:.2f} before, {load1[0]:.2f} after, "
+        f"{sum(loads) / max(len(loads), 1):.2f} mean while running)",
         flush=True,
     )
     summary_dir = folder / "summary"
@@ -89,6 +130,7 @@ def run(
         "cpu_s": cpu,
         "load_before": load0,
         "load_after": load1,
+        "load_while": {"mean": sum(loads) / max(len(loads), 1), "max": max(loads, default=0.0)},
         "run": report,
         "summary": json.loads(summary.stdout),
         "table": table,
