@@ -22,8 +22,10 @@ NOTICE_AFTER = 1.0
 """Seconds of compiling before :func:`compile_notice` says so."""
 
 
-def compile_kernels() -> float:
+def compile_kernels(online: bool = True) -> float:
     """Compile (or load from the cache) every kernel iapf runs; returns the seconds taken.
+    ``online=False`` leaves out the online controllers, laser, people and simulator (a
+    worker of offline episodes needs none of them).
 
     Examples
     --------
@@ -59,9 +61,10 @@ def compile_kernels() -> float:
     cfg = PLANNERS["iapf"].config_type()
     pts = np.array([[2.0, 2.0], [3.0, 3.0]])
     force_at(scenarios[0].world.arrays, motion(cfg, scenarios[0].robot), pts, 5.0, 5.0, 5.0, 5.0)
-    from .online.drive import compile_controllers  # driving online: the controllers too
+    if online:
+        from .online.drive import compile_controllers
 
-    compile_controllers()
+        compile_controllers()
     return time.perf_counter() - t0
 
 

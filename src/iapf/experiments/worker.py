@@ -139,10 +139,10 @@ def run_episode(ep: Episode) -> dict[str, Any]:
 @functools.cache
 def warm_up() -> None:
     """Load every compiled kernel once per process, so that no episode's planning time
-    includes compilation or cache loading."""
+    includes compilation or cache loading (online episodes warm their controller apart)."""
     from ..warmup import compile_kernels
 
-    compile_kernels()
+    compile_kernels(online=False)
 
 
 def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
