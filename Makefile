@@ -17,22 +17,27 @@ venv: $(STAMP)
 
 demo: $(STAMP)
 	$(BIN)/iapf demo --out out/demo
+	$(BIN)/iapf drive --scenario lab-crowd --animate out/demo/drive_lab-crowd.gif --plot out/demo/drive_lab-crowd.png
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests
+	$(BIN)/ruff format --check src tests
 	$(BIN)/mypy
 
 test: $(STAMP) lint
 	$(BIN)/pytest
 
-# benchmarks: grid search against the peers, the potential field and cold start, and
-# experiment throughput (episodes/s, local workers and Dask);
+# benchmarks: grid search against the peers, the potential field and cold start,
+# experiment throughput (episodes/s, local workers and Dask), online driving, and BARN and
+# crowded floors with four controllers (navigation.py; BARN from ../shared/data/barn);
 # tables on stdout, JSON and plots in bench/results (figures in BENCHMARKS.md)
 bench: $(STAMP)
 	$(BIN)/pip install --quiet -e '.[bench]'
 	$(BIN)/python bench/grid_search.py
 	$(BIN)/python bench/fields.py
 	$(BIN)/python bench/experiments.py
+	$(BIN)/python bench/online.py
+	$(BIN)/python bench/navigation.py
 
 # fuzzing the file readers (2000 cases per test) and the whole command line (10,000 cases);
 # make test runs 25-50 of each

@@ -27,10 +27,11 @@ LAYERS: list[tuple[str, int, tuple[str, ...]]] = [
     ("planning", 3, ("iapf.scenario", "iapf.metrics", "iapf.result", "iapf.planners")),
     ("problems", 4, ("iapf.scenarios", "iapf.warmup")),
     ("io", 5, ("iapf.io",)),
-    ("front", 6, ("iapf",)),  # iapf/__init__.py, the public surface
-    ("experiments", 7, ("iapf.experiments",)),
-    ("plots", 8, ("iapf.plots",)),
-    ("cli", 9, ("iapf.cli",)),
+    ("online", 6, ("iapf.online",)),
+    ("front", 7, ("iapf",)),  # iapf/__init__.py, the public surface
+    ("experiments", 8, ("iapf.experiments",)),
+    ("plots", 9, ("iapf.plots",)),
+    ("cli", 10, ("iapf.cli",)),
 ]
 
 
@@ -164,5 +165,5 @@ def test_no_import_cycle() -> None:
 def test_a_wrong_import_is_caught() -> None:
     assert _cycles({"a": {"b"}, "b": {"a"}}) == [["a", "b"]]
     assert layer_of("iapf.world.shapes") == ("world", 1)
-    assert layer_of("iapf") == ("front", 6)
+    assert layer_of("iapf") == ("front", 7)
     assert layer_of("iapf.search.jps")[1] == layer_of("iapf.world.grid")[1]  # no side-imports

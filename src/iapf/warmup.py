@@ -23,8 +23,10 @@ NOTICE_AFTER = 1.0
 
 
 def compile_kernels() -> float:
-    """Compile (or load from the cache) every kernel iapf runs: every registered planner on
-    a shape and a grid world, every registered search; returns the seconds taken.
+    """Compile (or load from the cache) every kernel offline planning runs: every registered
+    planner on a shape and a grid world, every registered search; returns the seconds taken.
+    (``iapf compile`` adds the online controllers:
+    :func:`iapf.online.drive.compile_controllers`.)
 
     Examples
     --------

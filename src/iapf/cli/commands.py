@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -19,6 +20,7 @@ from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario, builtin
 from ..warmup import compile_kernels, compile_notice
+from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
 from .output import _drop_stdout, emit
 from .parser import EXIT_BAD_INPUT, _parser
@@ -56,6 +58,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "bench run": bench_run,
         "bench summarize": bench_summarize,
         "generate": generate,
+        "drive": drive_command,
         "compile": _compile,
     }
     try:
@@ -78,7 +81,12 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _compile(args: argparse.Namespace) -> int:
-    seconds = compile_kernels()
+    from ..online.drive import compile_controllers
+
+    t0 = time.perf_counter()
+    compile_kernels()
+    compile_controllers()
+    seconds = time.perf_counter() - t0
     if args.json:
         emit(json_text({"seconds": seconds}))
     else:

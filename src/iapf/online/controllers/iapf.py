@@ -1,0 +1,333 @@
+"""``iapf``: the paper's improved potential field as a real-time controller.
+
+Targets are the turning points of the global path (simplified within
+``simplify_tolerance``, then spaced at most ``target_spacing`` apart: the paper's
+corridor sub-targets), switched within ``switch_radius`` or once the robot is nearer the
+next one than the current one is. The obstacles are the sensed ones: runs of neighbouring
+laser hits (:func:`~iapf.online.controllers.common.scan_obstacles`), each with its exact
+nearest point. The force is the core's compiled law (:func:`iapf.field.forces.resultant`): eq.
+2 and 3 with ``rho_g`` measured to the current target, tangential redirection with the
+side kept per obstacle while the obstacle is matched from scan to scan (its nearest point
+moved no further than the robot did, plus ``match_slack``). Trap detection as the paper's
+§2.3: every ``trap_interval`` seconds, a robot less than ``trap_radius`` from where it was
+reports ``trapped`` (the loop replans). The force's direction, low-pass filtered with the
+time constant ``direction_filter`` (one scan's flicker of a tangent does not jerk the
+robot), becomes the command: a
+holonomic robot moves along it; a unicycle turns towards it (``heading_gain``, never
+faster than it can stop turning at the heading within ``decel * alpha_max``) and drives
+at ``v_max cos^k`` of its heading error (``k = turn_slowdown``, 1), slowed near the goal
+(stopping within ``decel * a_max``) and, if ``slow_distance`` > 0 (0: off), near
+obstacles ahead (down to ``min_speed_scale`` at contact, from ``slow_distance``).
+``turn_slowdown`` 1 and ``slow_distance`` 0 were chosen on 50 BARN worlds (0, 6, ...,
+294) against 2 and 0.25 or 0.5 m (the speed law before the regulation below): with the
+regulation the fixed slow-down only costs time (mean score 0.363 against 0.336).
+
+Speed regulation by clearance: the speed is the largest (of the command, then of
+fewer and fewer fractions of it) at which the robot could still stop — driving it for
+this control period, then braking at ``decel * a_max`` — before its footprint comes
+within ``stop_margin`` of a laser hit, along the path its own dynamics would take
+(:func:`~iapf.online.controllers.points.stops_clear`: the turn rate too changes only
+within its limits); none: it brakes, turning as commanded if braking so is safe, else
+the first safe way of its present turn, none or either limit, else the one that keeps
+clearest; stopped, it turns in place, which a disc can always do.
+The field decides where to go; this decides how fast it is safe to go there, so that a
+robot pushed towards a post in a narrow gap turns away from it instead of creeping into
+it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core_robot import (
+    AT_X,
+    AT_Y,
+    NEAR_X,
+    NEAR_Y,
+    SIDE,
+    SIDE_COLUMNS,
+    ParameterError,
+    field_force,
+)
+from ..messages import Command, Scan, Twist, scan_points, wrap_angle
+from ..robot import RobotModel
+from .base import check_params, configure, stop
+from .common import PathFollower, scan_clusters, simplify, space
+from .points import free_arc, point_grid, stops_clear
+from .tracks import Tracker, anticipate
+
+__all__ = ["FieldParams", "FieldController", "make_iapf"]
+
+Vec = NDArray[np.float64]
+SLOTS = 64  # obstacles the side memory can follow at once
+SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
+TRACK_REACH = 4.0  # metres: clusters followed for their motion
+
+
+@dataclass(frozen=True)
+class FieldParams:
+    """Parameters of the field controllers (``iapf`` and ``apf``); paper values for
+    ``xi``, ``eta`` and ``n``, the rest ours (README, "Online navigation")."""
+
+    xi: float = 25.0
+    eta: float = 8.0
+    rho0: float = 1.0
+    n: float = 2.0
+    target_spacing: float = 2.0
+    simplify_tolerance: float = 0.1
+    switch_radius: float = 0.6
+    heading_gain: float = 3.0
+    slow_distance: float = 0.0
+    min_speed_scale: float = 0.3
+    decel: float = 0.8
+    trap_interval: float = 3.0
+    trap_radius: float = 0.3
+    cluster_gap: float = 0.3
+    match_slack: float = 0.15
+    direction_filter: float = 0.15
+    stop_margin: float = 0.03
+    anticipation: float = 1.0
+    turn_slowdown: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_params(self)
+        for name in ("xi", "rho0", "target_spacing", "switch_radius", "decel", "trap_interval"):
+            if getattr(self, name) <= 0:
+                raise ParameterError(f"{name} must be > 0, got {getattr(self, name)}")
+
+
+class FieldController:
+    """A potential-field controller; ``improved`` selects eq. 1-3 (IAPF) or Khatib (APF)."""
+
+    def __init__(self, robot: RobotModel, dt: float, params: FieldParams, improved: bool) -> None:
+        self.name = "iapf" if improved else "apf"
+        self.robot, self.dt, self.params, self.improved = robot, float(dt), params, improved
+        self.follower = PathFollower()
+        self.reset()
+
+    def reset(self) -> None:
+        self.follower.set_path(np.empty((0, 2)))
+        self.targets = np.empty((0, 2))
+        self.target_index = 0
+        self.sides = np.zeros((SLOTS, SIDE_COLUMNS))
+        self.memory = np.zeros(SLOTS + 1, dtype=np.int64)
+        self.history: list[tuple[float, float]] = []
+        self.last_force = np.zeros(2)
+        self.direction = np.zeros(2)
+        self.tracker = Tracker(self.dt)
+
+    def set_plan(self, path: Vec) -> None:
+        path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+        self.follower.set_path(path)
+        if len(path) < 2:
+            self.targets = path.copy()
+        else:
+            pts = space(simplify(path, self.params.simplify_tolerance), self.params.target_spacing)
+            self.targets = pts[1:]
+        self.target_index = 0
+        self._forget_sides()
+        self.history.clear()
+
+    @property
+    def target(self) -> Vec | None:
+        """The current target point, if there is a plan."""
+        return self.targets[self.target_index] if len(self.targets) else None
+
+    def _forget_sides(self) -> None:
+        self.sides[:, SIDE] = 0.0
+        self.memory[0] = 0
+
+    def _switch(self, xy: Vec) -> None:
+        p = self.params
+        while self.target_index < len(self.targets) - 1:
+            t, nxt = self.targets[self.target_index], self.targets[self.target_index + 1]
+            near = math.hypot(*(xy - t)) <= p.switch_radius
+            passed = (
+                math.hypot(*(xy - nxt)) < math.hypot(*(t - nxt)) and math.hypot(*(xy - t)) < 2.0
+            )
+            if not (near or passed):
+                return
+            self.target_index += 1
+            self._forget_sides()
+
+    def _match(self, qx: Vec, qy: Vec, x: float, y: float) -> NDArray[np.int64]:
+        """Side-memory slots of the sensed obstacles: the remembered one whose nearest
+        point moved no further than the robot did (plus slack), else a free slot."""
+        kept = [int(i) for i in self.memory[1 : 1 + self.memory[0]]]
+        used: set[int] = set()
+        ids = np.empty(len(qx), dtype=np.int64)
+        for j in range(len(qx)):
+            best, best_d = -1, math.inf
+            for i in kept:
+                if i in used:
+                    continue
+                jump = math.hypot(qx[j] - self.sides[i, NEAR_X], qy[j] - self.sides[i, NEAR_Y])
+                moved = math.hypot(x - self.sides[i, AT_X], y - self.sides[i, AT_Y])
+                if jump <= moved + self.params.match_slack and jump < best_d:
+                    best, best_d = i, jump
+            if best >= 0:  # the same obstacle: let the kernel keep its side
+                self.sides[best, NEAR_X], self.sides[best, NEAR_Y] = qx[j], qy[j]
+                self.sides[best, AT_X], self.sides[best, AT_Y] = x, y
+            else:
+                best = next(i for i in range(SLOTS) if i not in used and i not in kept)
+                self.sides[best, SIDE] = 0.0
+            used.add(best)
+            ids[j] = best
+        return ids
+
+    def _trapped(self, xy: Vec, goal: Vec) -> bool:
+        self.history.append((float(xy[0]), float(xy[1])))
+        steps = max(1, round(self.params.trap_interval / self.dt))
+        if len(self.history) <= steps:
+            return False
+        old = self.history[-1 - steps]
+        self.history = self.history[-1 - steps :]
+        near_goal = math.hypot(*(xy - goal)) <= self.params.switch_radius
+        if math.hypot(xy[0] - old[0], xy[1] - old[1]) < self.params.trap_radius and not near_goal:
+            self.history.clear()
+            return True
+        return False
+
+    def _obstacles(self, scan: Scan, pose: Vec) -> tuple[Vec, Vec, Vec]:
+        """The sensed obstacles within ``rho0`` of the robot's boundary (the nearest
+        ``SLOTS``), moving ones at their anticipated nearest points (module docstring)."""
+        p, r = self.params, self.robot.radius
+        reach = p.rho0 + r
+        found = scan_clusters(scan, pose, p.cluster_gap, max(reach, TRACK_REACH), 4 * SLOTS)
+        q = found[:, 1:3]
+        vel = self.tracker.update(found[:, 3:5], found[:, 5])
+        if p.anticipation > 0 and vel.any():
+            q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
+        dist = np.hypot(q[:, 0] - pose[0], q[:, 1] - pose[1])
+        near = np.flatnonzero(dist <= reach)
+        near = near[np.argsort(dist[near], kind="stable")[:SLOTS]]
+        near.sort()
+        return dist[near], np.ascontiguousarray(q[near, 0]), np.ascontiguousarray(q[near, 1])
+
+    def force(self, pose: Vec, scan: Scan) -> tuple[Vec, Vec]:
+        """The resultant force at ``pose`` and the sensed distances (from the centre)."""
+        p, r = self.params, self.robot.radius
+        x, y = float(pose[0]), float(pose[1])
+        tx, ty = (float(v) for v in self.targets[self.target_index])
+        dist, qx, qy = self._obstacles(scan, pose)
+        ids = self._match(qx, qy, x, y)
+        fx, fy = field_force(
+            x,
+            y,
+            tx,
+            ty,
+            self.improved,
+            p.xi,
+            p.eta,
+            p.rho0,
+            p.n,
+            r,
+            ids,
+            dist,
+            qx,
+            qy,
+            self.sides,
+            self.memory,
+        )
+        bearing = np.arctan2(qy - y, qx - x) - pose[2]
+        ahead = np.abs((bearing + math.pi) % (2 * math.pi) - math.pi) < 0.6 * math.pi
+        return np.array([fx, fy]), dist[ahead] - r
+
+    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+        if len(self.targets) == 0:
+            return stop()
+        pose = np.asarray(pose, dtype=np.float64)
+        xy = pose[:2]
+        self._switch(xy)
+        f, gaps = self.force(pose, scan)
+        self.last_force = f
+        problem = "trapped" if self._trapped(xy, self.targets[-1]) else ""
+        norm = math.hypot(*f)
+        if norm == 0.0 or not math.isfinite(norm):
+            return stop(problem or "trapped")
+        # a first-order filter of the direction: one scan's flicker does not jerk the robot
+        a = self.dt / (self.params.direction_filter + self.dt)
+        d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm
+        self.direction = d / max(math.hypot(*d), 1e-12)
+        twist = self._twist(pose, self.direction, gaps)
+        return Command(self._regulate(pose, velocity, twist, scan), problem)
+
+    def _regulate(self, pose: Vec, velocity: Twist, twist: Twist, scan: Scan) -> Twist:
+        """``twist`` at the largest safe fraction of its speed (see the module docstring)."""
+        m, p = self.robot, self.params
+        v = math.hypot(twist.linear_x, twist.linear_y)
+        if v == 0.0:
+            return twist
+        brake = p.decel * m.a_max
+        reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + m.radius + 0.2
+        hits = scan_points(scan, pose)
+        grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, m.radius + 0.2)
+        clearance = m.radius + p.stop_margin
+        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        if m.holonomic:  # it moves straight along its velocity: the free length ahead
+            now = math.hypot(velocity.linear_x, velocity.linear_y)
+            heading = yaw + math.atan2(twist.linear_y, twist.linear_x)
+            for scale in SPEED_STEPS:
+                nxt = max(v * scale, now - m.a_max * self.dt)
+                need = nxt * self.dt + nxt * nxt / (2 * brake) + 0.01
+                if free_arc(grid, x, y, heading, 0.0, need, clearance, 0.02) >= need - 1e-9:
+                    return Twist(twist.linear_x * scale, twist.linear_y * scale, 0.0)
+            return Twist(0.0, 0.0, 0.0)
+        lim = m.limits()
+
+        def check(u: float, w: float) -> tuple[bool, float]:
+            return stops_clear(
+                grid, x, y, yaw, velocity.linear_x, velocity.angular_z, u, w, self.dt,
+                brake, lim, clearance, 0.025,
+            )  # fmt: skip
+
+        for scale in SPEED_STEPS:
+            if check(v * scale, twist.angular_z)[0]:
+                return Twist(v * scale, 0.0, twist.angular_z)
+        # nothing is safe at this turn rate: brake, turning as commanded if that is safe,
+        # else the first other way that is, else the way that keeps clearest
+        turns = (twist.angular_z, velocity.angular_z, 0.0, m.omega_max, -m.omega_max)
+        outcomes = [check(0.0, w) for w in turns]
+        safe = [w for w, (ok, _) in zip(turns, outcomes, strict=True) if ok]
+        if safe:
+            return Twist(0.0, 0.0, safe[0])
+        best = max(range(len(turns)), key=lambda k: outcomes[k][1])
+        return Twist(0.0, 0.0, turns[best])
+
+    def _twist(self, pose: Vec, direction: Vec, gaps: Vec) -> Twist:
+        p, m = self.params, self.robot
+        self.follower.advance(pose[:2])
+        to_goal = max(self.follower.remaining(pose[:2]), math.hypot(*(self.targets[-1] - pose[:2])))
+        speed = min(m.v_max, math.sqrt(2.0 * p.decel * m.a_max * to_goal))
+        if len(gaps) and p.slow_distance > 0:
+            closest = max(float(gaps.min()), 0.0)
+            speed *= min(
+                1.0, p.min_speed_scale + (1 - p.min_speed_scale) * closest / p.slow_distance
+            )
+        if m.holonomic:
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            vx, vy = speed * direction
+            return Twist(c * vx + s * vy, -s * vx + c * vy, 0.0)
+        err = wrap_angle(math.atan2(direction[1], direction[0]) - pose[2])
+        # no faster than the robot can stop turning at the heading: no overshoot
+        rate = min(p.heading_gain * abs(err), math.sqrt(2.0 * p.decel * m.alpha_max * abs(err)))
+        omega = math.copysign(min(rate, m.omega_max), err)
+        return Twist(speed * max(math.cos(err), 0.0) ** p.turn_slowdown, 0.0, omega)
+
+
+def make_iapf(robot: RobotModel, dt: float, overrides: Mapping[str, Any]) -> FieldController:
+    """The ``iapf`` controller (improved field, eq. 1-3, tangential redirection).
+
+    Examples
+    --------
+    >>> c = make_iapf(RobotModel(), 0.05, {"eta": 4.0})
+    >>> c.name, c.params.eta
+    ('iapf', 4.0)
+    """
+    return FieldController(robot, dt, configure(FieldParams(), overrides, "iapf"), True)

@@ -1,0 +1,281 @@
+"""A 2-D laser scanner, ray-cast exactly against the true world and the moving discs.
+
+One compiled kernel serves shape worlds and grid worlds alike: both are packed into boxes
+and polygons (:mod:`iapf.world.packed`), and a beam walks the packed world's bucket grid cell by
+cell (Amanatides and Woo, 1987), testing only the parts listed in the buckets it crosses,
+and stops in the first bucket whose exit lies beyond the nearest hit. Boxes are hit by the
+slab method, polygons edge by edge, discs by the quadratic: the ranges are the exact
+distances along each beam (to rounding). Range noise is Gaussian, a counter-based hash of
+``(seed, step, beam)`` (SplitMix64 and Box-Muller), so a scan is a pure function of the
+world, the pose and the step number.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .core_world import Packed, ParameterError
+from .messages import Scan, beam_units
+
+__all__ = ["Laser", "cast_rays", "sense"]
+
+Vec = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Laser:
+    """A scanner at the robot's centre (defaults: a Hokuyo UST-10LX-like 270 deg, 1081
+    beams, 10 m).
+
+    Attributes
+    ----------
+    beams : int
+        Number of beams, >= 2, spread evenly over ``fov`` (both ends included).
+    fov : float
+        Field of view, radians, centred on the robot's heading; at most 2 pi.
+    range_min, range_max : float
+        Metres; a beam with nothing within ``range_max`` reads ``inf``.
+    noise : float
+        Standard deviation of the Gaussian range noise, metres (0: exact).
+
+    Examples
+    --------
+    >>> Laser(beams=3, fov=math.pi).angles().tolist() == [-math.pi / 2, 0.0, math.pi / 2]
+    True
+    """
+
+    beams: int = 1081
+    fov: float = 1.5 * math.pi
+    range_min: float = 0.05
+    range_max: float = 10.0
+    noise: float = 0.01
+
+    def __post_init__(self) -> None:
+        if isinstance(self.beams, bool) or not isinstance(self.beams, int) or self.beams < 2:
+            raise ParameterError(f"beams must be an integer >= 2, got {self.beams!r}")
+        for name in ("fov", "range_min", "range_max", "noise"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(f"laser {name} must be a finite number, got {v!r}")
+            object.__setattr__(self, name, float(v))
+        if not 0 < self.fov <= 2 * math.pi:
+            raise ParameterError(f"fov must lie in (0, 2 pi], got {self.fov}")
+        if not 0 <= self.range_min < self.range_max:
+            raise ParameterError(
+                f"range_min and range_max must satisfy 0 <= range_min < range_max, "
+                f"got {self.range_min} and {self.range_max}"
+            )
+        if self.noise < 0:
+            raise ParameterError(f"noise must be >= 0, got {self.noise}")
+
+    @property
+    def increment(self) -> float:
+        """Angle between neighbouring beams, radians (a full circle does not repeat its
+        first beam)."""
+        full = self.fov >= 2 * math.pi - 1e-12
+        return self.fov / (self.beams if full else self.beams - 1)
+
+    def angles(self) -> Vec:
+        """Beam angles in the robot's frame, ``(beams,)``."""
+        return _angles(self.fov, self.increment, self.beams)
+
+
+@functools.lru_cache(maxsize=16)
+def _angles(fov: float, increment: float, beams: int) -> Vec:
+    a = np.asarray(-0.5 * fov + increment * np.arange(beams), dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+@numba.njit(cache=True)
+def _ray_box(w: Packed, p: int, ox: float, oy: float, dx: float, dy: float) -> float:
+    t0, t1 = 0.0, np.inf
+    for dim in range(2):
+        o = ox if dim == 0 else oy
+        d = dx if dim == 0 else dy
+        lo, hi = w.box[p, dim], w.box[p, dim + 2]
+        if d == 0.0:
+            if o < lo or o > hi:
+                return np.inf
+        else:
+            ta, tb = (lo - o) / d, (hi - o) / d
+            t0 = max(t0, min(ta, tb))
+            t1 = min(t1, max(ta, tb))
+    return t0 if t0 <= t1 else np.inf
+
+
+@numba.njit(cache=True)
+def _ray_polygon(w: Packed, q: int, ox: float, oy: float, dx: float, dy: float) -> float:
+    best = np.inf
+    for e in range(w.poly_start[q], w.poly_start[q + 1]):
+        ex, ey = w.bx[e] - w.ax[e], w.by[e] - w.ay[e]
+        den = dx * ey - dy * ex
+        if den == 0.0:
+            continue  # parallel: a grazing beam meets the neighbouring edges instead
+        rx, ry = w.ax[e] - ox, w.ay[e] - oy
+        t = (rx * ey - ry * ex) / den
+        s = (rx * dy - ry * dx) / den
+        if t >= 0.0 and 0.0 <= s <= 1.0 and t < best:
+            best = t
+    return best
+
+
+@numba.njit(cache=True)
+def _ray_world(w: Packed, ox: float, oy: float, dx: float, dy: float, reach: float) -> float:
+    """Distance along the unit direction (dx, dy) to the first part, ``inf`` beyond reach."""
+    gx, gy = (ox - w.x0) / w.bucket, (oy - w.y0) / w.bucket
+    cx = int(math.floor(min(max(gx, 0.0), w.nbx - 1.0)))
+    cy = int(math.floor(min(max(gy, 0.0), w.nby - 1.0)))
+    sx = 1 if dx > 0.0 else -1
+    sy = 1 if dy > 0.0 else -1
+    tx = ((cx + (sx > 0)) - gx) * w.bucket / dx if dx != 0.0 else np.inf
+    ty = ((cy + (sy > 0)) - gy) * w.bucket / dy if dy != 0.0 else np.inf
+    ddx = w.bucket / abs(dx) if dx != 0.0 else np.inf
+    ddy = w.bucket / abs(dy) if dy != 0.0 else np.inf
+    nb = len(w.box_owner)
+    best = np.inf
+    while True:
+        j = cy * w.nbx + cx
+        for i in range(w.bstart[j], w.bstart[j + 1]):
+            p = w.bitems[i]
+            t = (
+                _ray_box(w, p, ox, oy, dx, dy)
+                if p < nb
+                else _ray_polygon(w, p - nb, ox, oy, dx, dy)
+            )
+            best = min(best, t)
+        leave = min(tx, ty)
+        if best <= leave or leave > reach:
+            break
+        if tx < ty:
+            cx += sx
+            tx += ddx
+        else:
+            cy += sy
+            ty += ddy
+        if cx < 0 or cy < 0 or cx >= w.nbx or cy >= w.nby:
+            break
+    return best if best <= reach else np.inf
+
+
+@numba.njit(cache=True)
+def _unit(key: np.uint64) -> float:
+    """A uniform number in (0, 1) from ``key`` (SplitMix64, Steele et al. 2014)."""
+    z = key + np.uint64(0x9E3779B97F4A7C15)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    z = z ^ (z >> np.uint64(31))
+    return (float(z >> np.uint64(11)) + 0.5) / 9007199254740992.0
+
+
+@numba.njit(cache=True)
+def _gauss(seed: int, step: int, beam: int) -> float:
+    """A standard normal number that depends only on (seed, step, beam) (Box-Muller)."""
+    key = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(step) * np.uint64(65537)
+    key = key * np.uint64(4099) + np.uint64(beam)
+    u1 = _unit(key * np.uint64(2))
+    u2 = _unit(key * np.uint64(2) + np.uint64(1))
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+
+
+@numba.njit(cache=True)
+def cast_rays(
+    w: Packed,
+    discs: Vec,
+    ox: float,
+    oy: float,
+    yaw: float,
+    angles: Vec,
+    reach: float,
+    noise: float = 0.0,
+    seed: int = 0,
+    step: int = 0,
+) -> Vec:
+    """Exact distance along each beam to the world or a disc (``discs``: ``(P, 3)`` rows
+    ``x, y, r``); ``inf`` where nothing lies within ``reach``. With ``noise`` > 0 each hit
+    gets Gaussian noise of that deviation, a pure function of ``(seed, step, beam)``,
+    clipped to ``[0, reach]``."""
+    return _cast(w, discs, ox, oy, yaw, np.cos(angles), np.sin(angles), reach, noise, seed, step)
+
+
+@numba.njit(cache=True)
+def _cast(
+    w: Packed,
+    discs: Vec,
+    ox: float,
+    oy: float,
+    yaw: float,
+    ca: Vec,
+    sa: Vec,
+    reach: float,
+    noise: float,
+    seed: int,
+    step: int,
+) -> Vec:
+    """:func:`cast_rays` with the beams' directions in the robot's frame as ``cos`` and
+    ``sin`` (a laser's, computed once)."""
+    out = np.empty(len(ca))
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    for b in range(len(ca)):
+        dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
+        best = _ray_world(w, ox, oy, dx, dy, reach)
+        for k in range(len(discs)):
+            fx, fy = ox - discs[k, 0], oy - discs[k, 1]
+            half = dx * fx + dy * fy
+            c = fx * fx + fy * fy - discs[k, 2] * discs[k, 2]
+            disc = half * half - c
+            if disc < 0.0:
+                continue
+            t = 0.0 if c <= 0.0 else -half - math.sqrt(disc)
+            if 0.0 <= t < best and t <= reach:
+                best = t
+        if noise > 0.0 and best < np.inf:
+            best = min(max(best + noise * _gauss(seed, step, b), 0.0), reach)
+        out[b] = best
+    return out
+
+
+def sense(
+    world: Packed, discs: Vec, pose: Vec, laser: Laser, *, seed: int, step: int, time: float
+) -> Scan:
+    """The scan of ``laser`` at ``pose``: exact ranges plus the seeded noise of ``step``.
+
+    Examples
+    --------
+    >>> from iapf.shapes import ShapeWorld
+    >>> w = ShapeWorld((10.0, 4.0)).arrays
+    >>> s = sense(w, np.empty((0, 3)), np.array([2.0, 2.0, 0.0]),
+    ...           Laser(beams=3, fov=math.pi, noise=0.0), seed=0, step=0, time=0.0)
+    >>> s.ranges.tolist()  # to the right wall, ahead, to the left wall
+    [2.0, 8.0, 2.0]
+    """
+    angles = laser.angles()
+    ca, sa = beam_units(float(angles[0]), laser.increment, laser.beams)
+    ranges = _cast(
+        world,
+        np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        ca,
+        sa,
+        laser.range_max,
+        laser.noise,
+        int(seed),
+        int(step),
+    )
+    return Scan(
+        float(angles[0]),
+        float(angles[-1]),
+        laser.increment,
+        laser.range_min,
+        laser.range_max,
+        ranges,
+        float(time),
+    )
