@@ -83,3 +83,79 @@ def test_help_lists_the_examples(capsys):
     with pytest.raises(SystemExit):
         main(["drive", "--help"])
     assert "iapf drive --scenario indoor-box" in capsys.readouterr().out
+
+
+SCENARIO = """[world]
+size = [10, 5]
+[task]
+start = [1, 1, 0.5]
+goal = [9, 4]
+"""
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        ("[laser]\nfoo = 1\n", "unknown key [laser] 'foo' (known: "),
+        ("[online]\ntime_limit = true\n", "[online] time_limit must be a number, got True"),
+        ("[[pedestrians]]\nstart = [5, 2]\n", "[[pedestrians]] 0: needs a kind"),
+        (
+            '[[pedestrians]]\nkind = "loop"\nstart = [5, 2]\nwaypoints = [1.0, 2.0]\n',
+            "waypoints must be a list of [x, y] points",
+        ),
+    ],
+)
+def test_online_scenario_files_of_the_wrong_shape_name_the_key(capsys, tmp_path, extra, message):
+    path = tmp_path / "s.toml"
+    path.write_text(SCENARIO + extra)
+    code, _, err = _run(capsys, "--scenario", str(path))
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert "Traceback" not in err
+
+
+def test_an_online_scenario_is_read_only_if_a_small_regular_file(capsys, tmp_path):
+    import os
+
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    code, _, err = _run(capsys, "--scenario", str(fifo))  # would block on open
+    assert code == 2 and "FIFO" in err and "not a regular file" in err
+    big = tmp_path / "big.toml"
+    big.write_text("# " + "x" * (17 * 2**20) + "\n" + SCENARIO)
+    code, _, err = _run(capsys, "--scenario", str(big))
+    assert code == 2 and "big.toml" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("option, name", [("--out", "s.csv"), ("--plot", "s.png")])
+def test_no_output_overwrites_the_scenario_and_none_is_written_on_error(
+    capsys, tmp_path, option, name
+):
+    path = tmp_path / name
+    path.write_text(SCENARIO)
+    code, _, err = _run(capsys, "--scenario", str(path), option, str(path))
+    assert code == 2 and "is an input of this command" in err
+    assert path.read_text() == SCENARIO
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--out", ""], "--out needs a file name"),
+        (["--bag", "run.db3"], "--bag must be a .mcap file or a folder"),
+        (["--out", "folder.csv"], "--out folder.csv is a folder"),
+        (["--out", "a.csv", "--plot", "b.png", "--animate", "x.gif", "--bag", "b.MCAP"], None),
+    ],
+)
+def test_outputs_are_checked_before_the_drive(capsys, tmp_path, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "folder.csv").mkdir()
+    if message is None:  # a bag name in capitals is one MCAP file, like run.mcap
+        code, _, err = _run(
+            capsys, "--scenario", "corridor-people", "--set", "drive.time_limit=2", *args
+        )
+        assert code == 1, err
+        assert (tmp_path / "b.MCAP").is_file()
+        return
+    code, _, err = _run(capsys, "--scenario", "corridor-people", *args)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["folder.csv"]

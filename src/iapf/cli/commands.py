@@ -6,7 +6,7 @@ Exit status: 0 done, 1 planning failed, 2 bad input.
 from __future__ import annotations
 
 import argparse
-import os
+import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -15,14 +15,14 @@ from typing import Any
 
 from ..errors import IapfError, ParameterError
 from ..io.files import json_text
-from ..io.reading import check_not_input, recording_inputs
+from ..io.reading import recording_inputs
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario, builtin
 from ..warmup import compile_kernels, compile_notice
 from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
-from .output import _drop_stdout, emit
+from .output import _drop_stdout, check_outputs, emit
 from .parser import EXIT_BAD_INPUT, _parser
 from .problem import _checked_plan, _progress, _scenario, _xy, one_line, warn_unused
 
@@ -61,6 +61,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "drive": drive_command,
         "compile": _compile,
     }
+    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+        # a kill (timeout, a scheduler) unwinds like an exit, so no temporary file is left
+        signal.signal(signal.SIGTERM, _terminated)
     try:
         # no command writes over a file it read; a first run says that it compiles
         with recording_inputs(), compile_notice():
@@ -80,6 +83,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
+def _terminated(signum: int, frame: Any) -> None:
+    raise SystemExit(128 + signum)
+
+
 def _compile(args: argparse.Namespace) -> int:
     from ..online.drive import compile_controllers
 
@@ -94,22 +101,6 @@ def _compile(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _outputs(*named: tuple[str, str | None]) -> None:
-    """Check the files a command will write, before it works: none is one of its inputs or a
-    folder, and no two are the same file."""
-    seen: dict[str, str] = {}
-    for option, path in named:
-        if path is None:
-            continue
-        check_not_input(path, option)
-        if Path(path).is_dir():
-            raise ParameterError(f"{option} {path} is a folder, not a file to write")
-        key = os.path.realpath(path)
-        if key in seen:
-            raise ParameterError(f"{option} and {seen[key]} name the same file {path}")
-        seen[key] = option
-
-
 def _plan(args: argparse.Namespace) -> int:
     from ..io.files import write_json, write_path_csv
 
@@ -122,7 +113,7 @@ def _plan(args: argparse.Namespace) -> int:
         figure_format(args.plot, "--plot")
     sc = _scenario(args)
     warn_unused(args, args.method)
-    _outputs(("--out", args.out), ("--plot", args.plot))
+    check_outputs(("--out", args.out), ("--plot", args.plot))
     res = _checked_plan(sc, args.method)
     if suffix == ".csv":
         write_path_csv(args.out, res.path)
@@ -203,7 +194,7 @@ def _figure(args: argparse.Namespace) -> Scenario:
 
     figure_format(args.out, "--out")
     sc = _scenario(args)
-    _outputs(("--out", args.out))
+    check_outputs(("--out", args.out))
     return sc
 
 
@@ -238,7 +229,7 @@ def _animate(args: argparse.Namespace) -> int:
         raise ParameterError(f"--out must end in .gif or .mp4, got {args.out}")
     sc = _scenario(args)
     warn_unused(args, args.method)
-    _outputs(("--out", args.out))
+    check_outputs(("--out", args.out))
     res = _checked_plan(sc, args.method)
     path = animate(sc, res, args.out, fps=args.fps)
     _figure_done(args, path, sc, status=res.status.value, steps=res.metrics.steps)
@@ -259,7 +250,7 @@ def _export(args: argparse.Namespace) -> int:
     sc = load_scenario(args.scenario)
     world = sc.world
     image = out.with_name(f"{out.stem}.{args.image}")
-    _outputs(("--out", args.out), ("the image of --out", str(image)))
+    check_outputs(("--out", args.out), ("the image of --out", str(image)))
     if not args.force:
         _check_own_image(out, image)
     try:  # checked against the cell limit before a cell is allocated

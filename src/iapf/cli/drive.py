@@ -16,6 +16,7 @@ from typing import Any
 from ..errors import ParameterError
 from ..field.config import parse_value
 from ..io.files import atomic_write
+from ..io.reading import check_not_input
 from ..online import CONTROLLERS, KNOWN, drive, online_names
 from ..online.drive import resolve_scenario
 from ..online.result import DriveResult
@@ -118,11 +119,35 @@ def _scenario(args: argparse.Namespace) -> Any:
     )
 
 
-def _check_outputs(args: argparse.Namespace) -> None:
+def _check_suffixes(args: argparse.Namespace) -> None:
     for name, allowed in SUFFIXES.items():
         value = getattr(args, name)
+        if value is not None and not value.strip():
+            raise ParameterError(f"--{name} needs a file name, got an empty one")
         if value and allowed and Path(value).suffix.lower() not in allowed:
             raise ParameterError(f"--{name} must end in {' or '.join(allowed)}, got {value}")
+    if args.bag and Path(args.bag).suffix and Path(args.bag).suffix.lower() != ".mcap":
+        raise ParameterError(
+            f"--bag must be a .mcap file or a folder (a name without a suffix), got {args.bag}"
+        )
+    if args.animate and Path(args.animate).suffix.lower() == ".mp4":
+        from matplotlib import animation
+
+        if not animation.writers.is_available("ffmpeg"):
+            raise ParameterError(f"--animate {args.animate}: an .mp4 needs ffmpeg; use a .gif")
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Before the drive: no output is an input (the scenario or map just read), a folder or
+    another output; a folder given to --bag is checked only against the inputs."""
+    from .output import check_outputs
+
+    files = [("--out", args.out), ("--plot", args.plot), ("--animate", args.animate)]
+    if args.bag and Path(args.bag).suffix.lower() == ".mcap":
+        files.append(("--bag", args.bag))
+    elif args.bag:
+        check_not_input(args.bag, "--bag")
+    check_outputs(*files)
 
 
 def _write_csv(path: str, res: DriveResult) -> None:
@@ -145,9 +170,10 @@ def drive_command(args: argparse.Namespace) -> int:
     from ..online.planning import PlanningConfig
     from ..online.robot import RobotModel
 
-    _check_outputs(args)
+    _check_suffixes(args)
     sets = _sets(args.set)
     sc = _scenario(args)
+    _check_outputs(args)  # the inputs are known (and recorded) once the scenario is read
     robot = sc.robot
     if args.robot_radius is not None:
         sets["robot"]["radius"] = args.robot_radius

@@ -4,8 +4,30 @@ from __future__ import annotations
 
 import os
 import sys
+from pathlib import Path
 
-__all__ = ["emit"]
+from ..errors import ParameterError
+from ..io.reading import check_not_input
+
+__all__ = ["check_outputs", "emit"]
+
+
+def check_outputs(*named: tuple[str, str | None]) -> None:
+    """Check the files a command will write, before it works: none is empty, one of its
+    inputs or a folder, and no two are the same file."""
+    seen: dict[str, str] = {}
+    for option, path in named:
+        if path is None:
+            continue
+        if not path.strip():
+            raise ParameterError(f"{option} needs a file name, got an empty one")
+        check_not_input(path, option)
+        if Path(path).is_dir():
+            raise ParameterError(f"{option} {path} is a folder, not a file to write")
+        key = os.path.realpath(path)
+        if key in seen:
+            raise ParameterError(f"{option} and {seen[key]} name the same file {path}")
+        seen[key] = option
 
 
 def emit(text: str) -> None:

@@ -189,7 +189,7 @@ def write_bag(
                 writer.write(
                     conns[topic], int(round(t * 1e9)), store.serialize_cdr(msg, TOPICS[topic])
                 )
-        if target.suffix == ".mcap":
+        if target.suffix.lower() == ".mcap":
             (mcap,) = folder.glob("*.mcap")
             mcap.replace(target)
         else:

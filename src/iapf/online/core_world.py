@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from ..errors import ParameterError, ScenarioError
 from ..io.maps import read_any_map
+from ..io.reading import load_toml
 from ..io.scenario_toml import scenario_from_dict
 from ..scenario import Scenario
 from ..scenarios import builtin, builtin_names
@@ -34,6 +35,7 @@ __all__ = [
     "World",
     "builtin",
     "builtin_names",
+    "load_toml",
     "packed_clearance",
     "packed_near",
     "packed_segment_clearance",

@@ -13,12 +13,11 @@ tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields) or as
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from .core_world import ScenarioError, scenario_from_dict
+from .core_world import ScenarioError, load_toml, scenario_from_dict
 from .laser import Laser
 from .pedestrians import Pedestrian
 from .robot import RobotModel
@@ -75,6 +74,18 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
                 raise ScenarioError(
                     f"{where}: [[pedestrians]] {i}: unknown key {key!r} (known: {known})"
                 )
+        if "kind" not in p:
+            raise ScenarioError(
+                f"{where}: [[pedestrians]] {i}: needs a kind (one of bounce, loop, social)"
+            )
+        w = p.get("waypoints")
+        if w is not None and not (
+            isinstance(w, list) and all(isinstance(q, list) and len(q) == 2 for q in w)
+        ):
+            raise ScenarioError(
+                f"{where}: [[pedestrians]] {i}: waypoints must be a list of [x, y] points, "
+                f"got {w!r}"[:200]
+            )
         try:
             args: dict[str, Any] = {
                 k: tuple(map(tuple, v)) if k == "waypoints" and isinstance(v, list) else v
@@ -103,6 +114,15 @@ def online_from_dict(
         task["start"] = task["start"][:2]
         if isinstance(yaw, bool) or not isinstance(yaw, int | float) or not math.isfinite(yaw):
             raise ScenarioError(f"{where}: [task] start yaw must be a finite number, got {yaw!r}")
+    laser_keys = [f.name for f in fields(Laser)]
+    for key in laser_t:
+        if key not in laser_keys:
+            raise ScenarioError(
+                f"{where}: unknown key [laser] {key!r} (known: {', '.join(laser_keys)})"
+            )
+    limit = online.get("time_limit", 120.0)
+    if isinstance(limit, bool) or not isinstance(limit, int | float):
+        raise ScenarioError(f"{where}: [online] time_limit must be a number, got {limit!r}")
     for key in online:
         if key not in _ONLINE_KEYS:
             raise ScenarioError(
@@ -122,7 +142,7 @@ def online_from_dict(
             random_people=random_people,
             robot=model,
             laser=laser,
-            time_limit=online.get("time_limit", 120.0),
+            time_limit=float(limit),
         )
     except TypeError as exc:
         raise ScenarioError(f"{where}: {exc}") from None
@@ -147,11 +167,6 @@ def read_online_scenario(path: str | Path) -> OnlineScenario:
     path = Path(path)
     if not path.exists():
         raise ScenarioError(f"{path}: no such scenario file")
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError, ValueError, RecursionError) as exc:
-        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    # the one capped reader: a regular file of at most 16 MiB, recorded as an input
+    data = load_toml(path, "online scenario TOML", ScenarioError)
     return online_from_dict(data, where=str(path), base=path.parent)
