@@ -124,8 +124,14 @@ def density_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figure:
             ax.grid(alpha=0.3)
         ax_s.set_ylim(0, 105)
         ax_c.set_ylim(bottom=0)
-        ax_s.legend(fontsize=8, loc="lower left")
+        _legend(ax_s, "lower left")
     return fig
+
+
+def _legend(ax: Any, loc: str) -> None:
+    """A legend of the labelled lines, if any (no episode reached: nothing to name)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8, loc=loc)
 
 
 def time_to_goal_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figure:
@@ -159,7 +165,7 @@ def time_to_goal_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figu
             ax.set_ylabel("reached within (% of episodes)")
             ax.set_ylim(0, 103)
             ax.grid(alpha=0.3)
-        axes[0].legend(fontsize=8, loc="lower right")
+        _legend(axes[0], "lower right")
     return fig
 
 
