@@ -114,9 +114,9 @@ def test_ranges_equal_an_independent_intersection(data, a):
 
 
 def test_bad_lasers_are_refused():
-    with pytest.raises(ParameterError, match="beams must be an integer >= 2"):
+    with pytest.raises(ParameterError, match=r"laser\.beams must lie in \[2, 10000\]"):
         Laser(beams=1)
     with pytest.raises(ParameterError, match=r"fov must lie in \(0, 2 pi\]"):
         Laser(fov=7.0)
-    with pytest.raises(ParameterError, match="range_min and range_max"):
+    with pytest.raises(ParameterError, match="laser.range_min must be < laser.range_max"):
         Laser(range_min=5.0, range_max=1.0)

@@ -74,10 +74,11 @@ def test_a_quarter_turn_is_a_quarter_circle():
     "kwargs, match",
     [
         ({"kind": "car"}, "kind must be one of"),
-        ({"v_max": 0.0}, "v_max must be > 0, got 0.0"),
-        ({"radius": -0.1}, "radius must be >= 0"),
-        ({"v_min": 0.5}, r"v_min must lie in \[-v_max, 0\]"),
-        ({"a_max": float("nan")}, "a_max must be a finite number"),
+        ({"v_max": 0.0}, r"robot\.v_max must lie in \(0, 10\] m/s, got 0.0"),
+        ({"radius": -0.1}, r"robot\.radius must lie in \[0, 5\] m, got -0.1"),
+        ({"v_min": 0.5}, r"robot\.v_min must lie in \[-10, 0\] m/s, got 0.5"),
+        ({"v_min": -2.0}, r"robot\.v_min must lie in \[-v_max, 0\] = \[-1.0, 0\], got -2.0"),
+        ({"a_max": float("nan")}, r"robot\.a_max must lie in \[0.001, 100\] m/s\^2, got nan"),
     ],
 )
 def test_bad_models_are_refused(kwargs, match):

@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numba
 import numpy as np
@@ -22,6 +23,7 @@ from numpy.typing import NDArray
 
 from .core_world import Packed, ParameterError
 from .messages import Scan, beam_units
+from .ranges import Range, check_fields
 
 __all__ = ["Laser", "cast_rays", "sense"]
 
@@ -56,23 +58,21 @@ class Laser:
     range_max: float = 10.0
     noise: float = 0.01
 
+    RANGES: ClassVar[dict[str, Range]] = {
+        "beams": Range(2, 10_000, integer=True),
+        "fov": Range(0.0, 2 * math.pi, low_open=True, unit="rad"),
+        "range_min": Range(0.0, 100.0, high_open=True, unit="m"),
+        "range_max": Range(0.0, 100.0, low_open=True, unit="m"),
+        "noise": Range(0.0, 1.0, unit="m"),
+    }
+
     def __post_init__(self) -> None:
-        if isinstance(self.beams, bool) or not isinstance(self.beams, int) or self.beams < 2:
-            raise ParameterError(f"beams must be an integer >= 2, got {self.beams!r}")
-        for name in ("fov", "range_min", "range_max", "noise"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                raise ParameterError(f"laser {name} must be a finite number, got {v!r}")
-            object.__setattr__(self, name, float(v))
-        if not 0 < self.fov <= 2 * math.pi:
-            raise ParameterError(f"fov must lie in (0, 2 pi], got {self.fov}")
-        if not 0 <= self.range_min < self.range_max:
+        check_fields(self, self.RANGES, "laser.")
+        if not self.range_min < self.range_max:
             raise ParameterError(
-                f"range_min and range_max must satisfy 0 <= range_min < range_max, "
+                f"laser.range_min must be < laser.range_max, "
                 f"got {self.range_min} and {self.range_max}"
             )
-        if self.noise < 0:
-            raise ParameterError(f"noise must be >= 0, got {self.noise}")
 
     @property
     def increment(self) -> float:

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from .core_robot import OccupancyGrid, ParameterError, astar, dilate, jps
+from .ranges import Range, check_fields
 
 __all__ = [
     "PlanningConfig",
@@ -61,22 +63,20 @@ class PlanningConfig:
     cooldown: float = 1.0
     no_path_patience: float = 15.0
 
+    RANGES: ClassVar[dict[str, Range]] = {
+        "margin": Range(0.0, 2.0, unit="m"),
+        "horizon": Range(0.0, 100.0, unit="m"),
+        "confirm_steps": Range(1, 1000, integer=True),
+        "cooldown": Range(0.0, 3600.0, unit="s"),
+        "no_path_patience": Range(0.0, 3600.0, unit="s"),
+    }
+
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
-            raise ParameterError(f"planner must be one of {PLANNERS}, got {self.planner!r}")
-        for name in ("margin", "horizon", "cooldown", "no_path_patience"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not v >= 0:
-                raise ParameterError(f"{name} must be a number >= 0, got {v!r}")
-            object.__setattr__(self, name, float(v))
-        if (
-            isinstance(self.confirm_steps, bool)
-            or not isinstance(self.confirm_steps, int)
-            or (self.confirm_steps < 1)
-        ):
             raise ParameterError(
-                f"confirm_steps must be an integer >= 1, got {self.confirm_steps!r}"
+                f"planning.planner must be one of {PLANNERS}, got {self.planner!r}"
             )
+        check_fields(self, self.RANGES, "planning.")
 
 
 def _open_around(

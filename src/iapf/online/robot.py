@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numba
 import numpy as np
@@ -23,6 +24,7 @@ from numpy.typing import NDArray
 
 from .core_robot import ParameterError
 from .messages import Twist
+from .ranges import Range, check_fields
 
 __all__ = ["RobotModel", "KINDS", "limit_velocity", "integrate", "HOLONOMIC"]
 
@@ -30,15 +32,6 @@ Vec = NDArray[np.float64]
 KINDS = ("unicycle", "holonomic")
 V_MAX, V_MIN, OMEGA_MAX, A_MAX, ALPHA_MAX, HOLONOMIC = range(6)
 """Columns of :meth:`RobotModel.limits`, the array the kernels take."""
-
-
-def _check(name: str, value: object, low: float, *, strict: bool = True) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ParameterError(f"{name} must be a finite number, got {value!r}")
-    v = float(value)
-    if v < low or (strict and v == low):
-        raise ParameterError(f"{name} must be {'>' if strict else '>='} {low:g}, got {value}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -68,7 +61,7 @@ class RobotModel:
     >>> RobotModel(v_max=-1.0)
     Traceback (most recent call last):
     ...
-    iapf.errors.ParameterError: v_max must be > 0, got -1.0
+    iapf.errors.ParameterError: robot.v_max must lie in (0, 10] m/s, got -1.0
     """
 
     kind: str = "unicycle"
@@ -79,16 +72,23 @@ class RobotModel:
     a_max: float = 1.5
     alpha_max: float = 3.0
 
+    RANGES: ClassVar[dict[str, Range]] = {
+        "radius": Range(0.0, 5.0, unit="m"),
+        "v_max": Range(0.0, 10.0, low_open=True, unit="m/s"),
+        "v_min": Range(-10.0, 0.0, unit="m/s"),
+        "omega_max": Range(0.0, 20.0, low_open=True, unit="rad/s"),
+        "a_max": Range(1e-3, 100.0, unit="m/s^2"),
+        "alpha_max": Range(1e-3, 100.0, unit="rad/s^2"),
+    }
+
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
-            raise ParameterError(f"kind must be one of {KINDS}, got {self.kind!r}")
-        object.__setattr__(self, "radius", _check("radius", self.radius, 0.0, strict=False))
-        for name in ("v_max", "omega_max", "a_max", "alpha_max"):
-            object.__setattr__(self, name, _check(name, getattr(self, name), 0.0))
-        v_min = _check("v_min", self.v_min, -math.inf, strict=False)
-        if v_min > 0 or v_min < -self.v_max:
-            raise ParameterError(f"v_min must lie in [-v_max, 0] = [{-self.v_max}, 0], got {v_min}")
-        object.__setattr__(self, "v_min", v_min)
+            raise ParameterError(f"robot.kind must be one of {KINDS}, got {self.kind!r}")
+        check_fields(self, self.RANGES, "robot.")
+        if self.v_min < -self.v_max:
+            raise ParameterError(
+                f"robot.v_min must lie in [-v_max, 0] = [{-self.v_max}, 0], got {self.v_min}"
+            )
 
     @property
     def holonomic(self) -> bool:

@@ -11,13 +11,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields, replace
-from typing import Any, Protocol, TypeVar
+from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import ParameterError, did_you_mean
 from ..messages import Command, Scan, Twist
+from ..ranges import Range, check_fields
 from ..robot import RobotModel
 
 __all__ = [
@@ -54,14 +55,11 @@ Factory = Callable[[RobotModel, float, Mapping[str, Any]], Controller]
 """``factory(robot, dt, overrides)``: a configured controller for a control period ``dt``."""
 
 
-def check_params(obj: object) -> None:
-    """Every float field of a frozen parameter dataclass must be finite and >= 0."""
-    for f in fields(obj):  # type: ignore[arg-type]
-        v = getattr(obj, f.name)
-        if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ParameterError(f"{f.name} must be a number, got {v!r}")
-        if not math.isfinite(v) or v < 0:
-            raise ParameterError(f"{f.name} must be a finite number >= 0, got {v!r}")
+def check_params(obj: object, prefix: str = "") -> None:
+    """Every number field of a frozen parameter dataclass must lie in its range, the
+    class's ``RANGES`` table (:mod:`iapf.online.ranges`; README, "Online parameter
+    ranges")."""
+    check_fields(obj, type(obj).RANGES, prefix)  # type: ignore[attr-defined]
 
 
 def configure(defaults: P, overrides: Mapping[str, Any], where: str) -> P:
@@ -105,10 +103,10 @@ class GoalChecker:
 
     xy_tolerance: float = 0.25
 
+    RANGES: ClassVar[dict[str, Range]] = {"xy_tolerance": Range(0.0, 10.0, low_open=True, unit="m")}
+
     def __post_init__(self) -> None:
         check_params(self)
-        if self.xy_tolerance == 0:
-            raise ParameterError("xy_tolerance must be > 0, got 0")
 
     def is_reached(self, pose: Vec, goal: tuple[float, float]) -> bool:
         """True when ``pose`` is within the tolerance of ``goal``."""

@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numba
 import numpy as np
@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from ..core_robot import ParameterError
 from ..messages import Command, Scan, Twist, scan_points
+from ..ranges import Range
 from ..robot import RobotModel, integrate, limit_velocity
 from .base import check_params, configure, stop
 from .common import PathFollower
@@ -40,6 +41,8 @@ from .points import DistanceGrid, distance_grid, grid_clearance
 __all__ = ["DWAParams", "DWAController", "make_dwa", "local_points"]
 
 Vec = NDArray[np.float64]
+MAX_ROLLOUT = 1_000_000  # simulated states per control step (the defaults: 20 * 20 * 17)
+MAX_REACH = 20.0  # metres: v_max * sim_time, the half-width of a step's distance grid
 
 
 @dataclass(frozen=True)
@@ -61,15 +64,34 @@ class DWAParams:
     w_speed: float = 0.8
     point_spacing: float = 0.1
 
+    RANGES: ClassVar[dict[str, Range]] = {
+        "v_samples": Range(2, 200, integer=True),
+        "w_samples": Range(2, 200, integer=True),
+        "window_time": Range(0.0, 10.0, unit="s"),
+        "sim_time": Range(1e-3, 10.0, unit="s"),
+        "sim_dt": Range(1e-3, 1.0, unit="s"),
+        "safe": Range(0.0, 10.0, unit="m"),
+        "margin": Range(0.0, 10.0, unit="m"),
+        "carrot": Range(0.01, 100.0, unit="m"),
+        "w_obstacle": Range(0.0, 1e6),
+        "w_path": Range(0.0, 1e6),
+        "w_goal": Range(0.0, 1e6),
+        "w_heading": Range(0.0, 1e6),
+        "w_speed": Range(0.0, 1e6),
+        "point_spacing": Range(0.0, 10.0, unit="m"),
+    }
+
     def __post_init__(self) -> None:
         check_params(self)
-        for name in ("v_samples", "w_samples"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or v < 2:
-                raise ParameterError(f"{name} must be an integer >= 2, got {v!r}")
-        if self.sim_dt <= 0 or self.sim_time < self.sim_dt:
+        if self.sim_time < self.sim_dt:
             raise ParameterError(
-                f"sim_dt must be > 0 and <= sim_time, got {self.sim_dt} and {self.sim_time}"
+                f"sim_dt must be <= sim_time, got {self.sim_dt} and {self.sim_time}"
+            )
+        work = self.v_samples * self.w_samples * max(1, round(self.sim_time / self.sim_dt))
+        if work > MAX_ROLLOUT:
+            raise ParameterError(
+                f"v_samples * w_samples * sim_time / sim_dt must be <= {MAX_ROLLOUT} "
+                f"(the states one control step simulates), got {work}"
             )
 
 
@@ -286,4 +308,10 @@ def make_dwa(robot: RobotModel, dt: float, overrides: Mapping[str, Any]) -> DWAC
     >>> make_dwa(RobotModel(), 0.05, {"sim_time": 2.0}).params.sim_time
     2.0
     """
-    return DWAController(robot, dt, configure(DWAParams(), overrides, "dwa"))
+    params = configure(DWAParams(), overrides, "dwa")
+    if robot.v_max * params.sim_time > MAX_REACH:
+        raise ParameterError(
+            f"sim_time * robot.v_max must be <= {MAX_REACH:g} m (the reach of the simulated "
+            f"trajectories), got {params.sim_time} * {robot.v_max}"
+        )
+    return DWAController(robot, dt, params)

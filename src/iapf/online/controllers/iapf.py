@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,10 +52,10 @@ from ..core_robot import (
     NEAR_Y,
     SIDE,
     SIDE_COLUMNS,
-    ParameterError,
     field_force,
 )
 from ..messages import Command, Scan, Twist, scan_points, wrap_angle
+from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
@@ -95,11 +95,30 @@ class FieldParams:
     anticipation: float = 1.0
     turn_slowdown: float = 1.0
 
+    RANGES: ClassVar[dict[str, Range]] = {
+        "xi": Range(1e-6, 1e6),
+        "eta": Range(0.0, 1e6),
+        "rho0": Range(1e-3, 20.0, unit="m"),
+        "n": Range(0.0, 10.0),
+        "target_spacing": Range(0.01, 100.0, unit="m"),
+        "simplify_tolerance": Range(0.0, 10.0, unit="m"),
+        "switch_radius": Range(0.01, 10.0, unit="m"),
+        "heading_gain": Range(0.0, 100.0),
+        "slow_distance": Range(0.0, 10.0, unit="m"),
+        "min_speed_scale": Range(0.0, 1.0),
+        "decel": Range(1e-3, 1.0),
+        "trap_interval": Range(0.01, 3600.0, unit="s"),
+        "trap_radius": Range(0.0, 10.0, unit="m"),
+        "cluster_gap": Range(0.01, 10.0, unit="m"),
+        "match_slack": Range(0.0, 10.0, unit="m"),
+        "direction_filter": Range(0.0, 10.0, unit="s"),
+        "stop_margin": Range(0.0, 1.0, unit="m"),
+        "anticipation": Range(0.0, 10.0, unit="s"),
+        "turn_slowdown": Range(0.0, 10.0),
+    }
+
     def __post_init__(self) -> None:
         check_params(self)
-        for name in ("xi", "rho0", "target_spacing", "switch_radius", "decel", "trap_interval"):
-            if getattr(self, name) <= 0:
-                raise ParameterError(f"{name} must be > 0, got {getattr(self, name)}")
 
 
 class FieldController:

@@ -19,13 +19,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from ..messages import Command, Scan, Twist
+from ..ranges import Range
 from ..robot import RobotModel, integrate
 from .base import check_params, configure, stop
 from .common import PathFollower
@@ -55,6 +56,21 @@ class RPPParams:
     approach_dist: float = 0.6
     min_approach_speed: float = 0.05
     max_collision_time: float = 1.0
+
+    RANGES: ClassVar[dict[str, Range]] = {
+        "lookahead_time": Range(0.0, 10.0, unit="s"),
+        "min_lookahead": Range(0.01, 20.0, unit="m"),
+        "max_lookahead": Range(0.01, 20.0, unit="m"),
+        "rotate_min_angle": Range(0.0, math.pi, unit="rad"),
+        "rotate_speed": Range(0.0, 20.0, low_open=True, unit="rad/s"),
+        "min_radius": Range(0.0, 100.0, unit="m"),
+        "min_regulated_speed": Range(0.0, 10.0, unit="m/s"),
+        "cost_scaling_dist": Range(0.01, 10.0, unit="m"),
+        "cost_scaling_gain": Range(0.0, 100.0),
+        "approach_dist": Range(0.01, 100.0, unit="m"),
+        "min_approach_speed": Range(0.0, 10.0, unit="m/s"),
+        "max_collision_time": Range(0.0, 10.0, unit="s"),
+    }
 
     def __post_init__(self) -> None:
         check_params(self)

@@ -1,0 +1,104 @@
+"""The ranges of the online parameters: one table per parameter dataclass.
+
+Every number a user can set for a drive (robot, laser, planning, the controllers, the
+drive's own ``rate``, ``time_limit``, ``goal_tolerance``, ``seed`` and ``pedestrians``)
+has a closed or half-open range that keeps the arithmetic finite and each control step's
+work bounded (README, "Online parameter ranges"). A value outside gives one
+:class:`ParameterError` naming the key, its range and the value.
+
+Examples
+--------
+>>> check_value("v_max", 1e308, Range(0.0, 10.0, low_open=True, unit="m/s"), "robot.")
+Traceback (most recent call last):
+...
+iapf.errors.ParameterError: robot.v_max must lie in (0, 10] m/s, got 1e+308
+>>> check_value("beams", 1081, Range(2, 10_000, integer=True))
+1081
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import fields
+from typing import NamedTuple
+
+from .core_robot import ParameterError
+
+__all__ = [
+    "Range",
+    "check_value",
+    "check_fields",
+    "DRIVE_RANGES",
+    "MAX_SEED",
+    "MAX_STEPS",
+    "MAX_RECORD",
+    "MAX_PEDESTRIANS",
+]
+
+MAX_SEED = 2**63  # seeds lie in [0, 2^63): numpy's generators take them as they are
+MAX_STEPS = 100_000  # control steps of one drive: time_limit * rate
+MAX_RECORD = 50_000_000  # ranges a recorded drive keeps: steps * beams (400 MB)
+MAX_PEDESTRIANS = 200  # random people of one drive (each is checked against the others)
+
+
+class Range(NamedTuple):
+    """``[low, high]`` (an end excluded when ``low_open`` / ``high_open``)."""
+
+    low: float
+    high: float
+    low_open: bool = False
+    high_open: bool = False
+    integer: bool = False
+    unit: str = ""
+
+    def text(self) -> str:
+        """The range as written in messages and in the README: ``(0, 10] m/s``."""
+        lo, hi = f"{self.low:g}", f"{self.high:g}"
+        if self.high == 2 * math.pi:
+            hi = "2 pi"
+        elif self.high == MAX_SEED:
+            hi = "2^63"
+        body = f"{'(' if self.low_open else '['}{lo}, {hi}{')' if self.high_open else ']'}"
+        return body + (f" {self.unit}" if self.unit else "")
+
+
+def check_value(name: str, value: object, r: Range, prefix: str = "") -> float | int:
+    """``value`` as a float (an int for an integer range) when it lies in ``r``."""
+    key = f"{prefix}{name}"
+    if r.integer:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParameterError(f"{key} must be an integer in {r.text()}, got {value!r}")
+    elif isinstance(value, bool) or not isinstance(value, int | float):
+        raise ParameterError(f"{key} must be a number in {r.text()}, got {value!r}")
+    ok = (
+        (value > r.low if r.low_open else value >= r.low)
+        and (value < r.high if r.high_open else value <= r.high)
+        if isinstance(value, int) or math.isfinite(value)
+        else False
+    )
+    if not ok:
+        raise ParameterError(f"{key} must lie in {r.text()}, got {value!r}")
+    return int(value) if r.integer else float(value)
+
+
+def check_fields(obj: object, ranges: Mapping[str, Range], prefix: str = "") -> None:
+    """Check every field of the frozen dataclass ``obj`` that ``ranges`` names (floats
+    stored as floats); a number field without a range is a programming error."""
+    for f in fields(obj):  # type: ignore[arg-type]
+        v = getattr(obj, f.name)
+        if f.name not in ranges:
+            assert not isinstance(v, int | float) or isinstance(v, bool), f.name
+            continue
+        object.__setattr__(obj, f.name, check_value(f.name, v, ranges[f.name], prefix))
+
+
+DRIVE_RANGES: dict[str, Range] = {
+    "rate": Range(1.0, 1000.0, unit="Hz"),
+    "time_limit": Range(0.0, 3600.0, low_open=True, unit="s"),
+    "goal_tolerance": Range(0.0, 10.0, low_open=True, unit="m"),
+    "seed": Range(0, MAX_SEED, high_open=True, integer=True),
+    "pedestrians": Range(0, MAX_PEDESTRIANS, integer=True),
+}
+"""The arguments of :func:`iapf.online.drive.drive` (``--set drive.*``, ``--seed``,
+``--pedestrians``; a scenario's ``time_limit`` and ``pedestrians`` too)."""
