@@ -1,5 +1,6 @@
 """Outputs of a drive: the ROS 2 bag, the figures, online scenario files."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -97,8 +98,11 @@ def test_an_online_scenario_file(tmp_path: Path):
         (("PEOPLE", '[{kind = "run", start = [1, 1]}]'), "pedestrian kind must be one of"),
         (('known = "none"', 'known = "all"'), "known must be one of"),
         (("time_limit = 30", "time_limt = 30"), "unknown key [online] 'time_limt'"),
-        (("beams = 360", "beams = 1"), "beams must be an integer >= 2"),
-        (("v_max = 0.8", "v_max = -1"), "v_max must be > 0"),
+        (("beams = 360", "beams = 1"), "laser.beams must lie in [2, 10000], got 1"),
+        (("beams = 360", "beams = 1000000000"), "laser.beams must lie in [2, 10000]"),
+        (("v_max = 0.8", "v_max = -1"), "robot.v_max must lie in (0, 10] m/s"),
+        (("PEOPLE", "1000000000"), "pedestrians must lie in [0, 200]"),
+        (("time_limit = 30", "time_limit = 1e308"), "time_limit must lie in (0, 3600] s"),
     ],
 )
 def test_bad_online_files_name_the_problem(tmp_path: Path, edit, message):
@@ -106,7 +110,5 @@ def test_bad_online_files_name_the_problem(tmp_path: Path, edit, message):
         TOML.replace("PEOPLE", "0").replace(*edit) if edit[0] != "PEOPLE" else TOML.replace(*edit)
     )
     (tmp_path / "bad.toml").write_text(text)
-    with pytest.raises(
-        ScenarioError, match="bad.toml: .*" + message.replace("[", r"\[").replace("]", r"\]")
-    ):
+    with pytest.raises(ScenarioError, match="bad.toml: .*" + re.escape(message)):
         read_online_scenario(tmp_path / "bad.toml")

@@ -94,7 +94,7 @@ def test_random_pedestrians_are_seeded_and_valid():
     for p in a:
         assert w.clearance(np.array(p.start)) >= p.radius
         assert math.hypot(p.start[0] - 1.0, p.start[1] - 1.0) >= 1.5
-    with pytest.raises(ParameterError, match="pedestrians must be an integer >= 0"):
+    with pytest.raises(ParameterError, match=r"pedestrians must lie in \[0, 200\], got -1"):
         random_pedestrians(w.arrays, (0, 0, 12, 8), -1, 0)
 
 

@@ -25,6 +25,7 @@ from .messages import Twist
 from .navigator import Navigator
 from .pedestrians import Crowd, Pedestrian, random_pedestrians
 from .planning import PlanningConfig
+from .ranges import DRIVE_RANGES, MAX_RECORD, MAX_STEPS, check_value
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, measure
 from .robot import RobotModel
 from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
@@ -251,19 +252,36 @@ def drive(
     (True, 'reached', True)
     """
     sc = resolve_scenario(scenario)
-    _warm_up(controller, robot or sc.robot)
     known = sc.known if known is None else known
     if known not in KNOWN:
         raise ParameterError(f"known must be one of {KNOWN}, got {known!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int):
-        raise ParameterError(f"seed must be an integer, got {seed!r}")
+    seed = int(check_value("seed", seed, DRIVE_RANGES["seed"]))
+    if pedestrians is not None:
+        pedestrians = int(check_value("pedestrians", pedestrians, DRIVE_RANGES["pedestrians"]))
+    rate = check_value("rate", rate, DRIVE_RANGES["rate"], "drive.")
+    goal_tolerance = check_value(
+        "goal_tolerance", goal_tolerance, DRIVE_RANGES["goal_tolerance"], "drive."
+    )
+    limit = sc.time_limit if time_limit is None else time_limit
+    limit = check_value("time_limit", limit, DRIVE_RANGES["time_limit"], "drive.")
+    steps = int(math.ceil(limit * rate))
+    if steps > MAX_STEPS:
+        raise ParameterError(
+            f"drive.time_limit * drive.rate must be <= {MAX_STEPS} control steps, "
+            f"got {limit:g} s * {rate:g} Hz = {steps}"
+        )
+    beams = (laser or sc.laser).beams
+    if record and steps * beams > MAX_RECORD:
+        raise ParameterError(
+            f"a recorded drive (animation, bag) keeps every scan: drive.time_limit * "
+            f"drive.rate * laser.beams must be <= {MAX_RECORD:.3g}, got {steps} steps * "
+            f"{beams} beams"
+        )
     model = robot or sc.robot
+    ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
+    _warm_up(controller, model)
     crowd = _people(sc, pedestrians, seed)
     truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
-    limit = sc.time_limit if time_limit is None else float(time_limit)
-    if not (limit > 0 and math.isfinite(limit)):
-        raise ParameterError(f"time_limit must be > 0 seconds, got {time_limit}")
-    ctrl = make_controller(controller, model, truth.dt, params)
     nav = Navigator(
         _belief(sc, known),
         ctrl,
@@ -276,7 +294,7 @@ def drive(
     state = initial_state(truth, sc.start)
     rec = _Recorder(record, max(1, int(map_every)))
     status, hit = DriveStatus.TIMEOUT, ""
-    for _ in range(int(math.ceil(limit * rate))):
+    for _ in range(steps):
         scan = sense(truth, state)
         t0, c0 = _time.perf_counter(), _time.thread_time()
         cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time)

@@ -40,6 +40,7 @@ from .core_world import (
     packed_segment_clearance,
     part_buffer,
 )
+from .ranges import DRIVE_RANGES, check_value
 
 __all__ = [
     "Pedestrian",
@@ -381,8 +382,7 @@ def random_pedestrians(
     ...     ShapeWorld((10.0, 10.0)).arrays, (0, 0, 10, 10), 2, 7)
     (2, 'social', True)
     """
-    if isinstance(count, bool) or not isinstance(count, int) or count < 0:
-        raise ParameterError(f"pedestrians must be an integer >= 0, got {count!r}")
+    count = int(check_value("pedestrians", count, DRIVE_RANGES["pedestrians"]))
     rng = np.random.default_rng(seed)
     x0, y0, x1, y1 = bounds
     people: list[Pedestrian] = []
@@ -411,5 +411,9 @@ def random_pedestrians(
                 )
             )
     if len(people) < count:
-        raise ParameterError(f"found room for only {len(people)} of {count} pedestrians")
+        raise ParameterError(
+            f"found room for only {len(people)} of {count} pedestrians (each walk at least "
+            f"{WALK_GAP} m from the walls, starts 1 m apart and 1.5 m from the robot's start "
+            "and goal): ask for fewer"
+        )
     return tuple(people)

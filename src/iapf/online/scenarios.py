@@ -16,9 +16,18 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .core_world import GridWorld, Scenario, ScenarioError, ShapeWorld, World, builtin
+from .core_world import (
+    GridWorld,
+    ParameterError,
+    Scenario,
+    ScenarioError,
+    ShapeWorld,
+    World,
+    builtin,
+)
 from .laser import Laser
 from .pedestrians import Pedestrian
+from .ranges import DRIVE_RANGES, check_value
 from .robot import RobotModel
 
 __all__ = ["OnlineScenario", "ONLINE", "online_names", "online_builtin", "with_obstacles", "KNOWN"]
@@ -113,10 +122,13 @@ class OnlineScenario:
                     f"{label} ({p[0]}, {p[1]}) lies inside an obstacle or within the robot "
                     f"radius {r} of one"
                 )
-        if not (isinstance(self.time_limit, int | float) and 0 < self.time_limit < math.inf):
-            raise ScenarioError(
-                f"time_limit must be a number of seconds > 0, got {self.time_limit!r}"
-            )
+        for name in ("time_limit", "random_people"):
+            key = "pedestrians" if name == "random_people" else name
+            try:
+                v = check_value(key, getattr(self, name), DRIVE_RANGES[key])
+            except ParameterError as exc:
+                raise ScenarioError(str(exc)) from None
+            object.__setattr__(self, name, v)
         object.__setattr__(self, "people", tuple(self.people))
 
     @classmethod
