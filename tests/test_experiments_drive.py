@@ -119,13 +119,15 @@ def test_online_designs_check_every_value_before_the_first_episode():
         Design(("builtin",), methods=("teb",), drive=True)
     with pytest.raises(ParameterError, match=r"unknown method 'dwa'.*\(online: --drive\)"):
         Design(("builtin",), methods=("dwa",))
-    with pytest.raises(ParameterError, match=r"robot\.v_max must be > 0, got -1"):
+    with pytest.raises(
+        ParameterError, match=r"--grid: robot\.v_max must lie in \(0, 10\] m/s, got -1"
+    ):
         Design(("builtin",), methods=("rpp",), grid={"robot.v_max": [-1.0]}, drive=True)
     with pytest.raises(ParameterError, match=r"no controller of rpp has parameter 'eta'"):
         Design(("builtin",), methods=("rpp",), grid={"eta": [4]}, drive=True)
     with pytest.raises(ParameterError, match="--perturb moves the start and goal"):
         Design(("builtin",), methods=("rpp",), perturb=0.5, seeds=(0, 1), drive=True)
-    with pytest.raises(ParameterError, match=r"laser\..*beams must be an integer >= 2"):
+    with pytest.raises(ParameterError, match=r"^laser\.beams must lie in \[2, 10000\], got 1$"):
         check_drive_params("iapf", (("laser.beams", 1),))
     from iapf.experiments import parse_grid
 

@@ -27,9 +27,17 @@ from ..errors import ParameterError, did_you_mean
 from ..field.config import APFConfig, IAPFConfig, Robot, parse_value
 from ..planners import PLANNERS, default_config
 from ..scenarios import Scenario
-from .suites import MAX_EPISODES, Problem, check_count, parse_suite
+from .suites import MAX_DRIVE_SETS, MAX_EPISODES, Problem, check_count, parse_suite
 
-__all__ = ["Design", "Episode", "MAX_EPISODES", "check_count", "parse_grid", "perturbed"]
+__all__ = [
+    "Design",
+    "Episode",
+    "MAX_DRIVE_SETS",
+    "MAX_EPISODES",
+    "check_count",
+    "parse_grid",
+    "perturbed",
+]
 
 ROBOT_PREFIX = "robot."
 PERTURB_TRIES = 100
@@ -191,6 +199,10 @@ class Design:
             for m in self.methods
         )
         check_count(sets * len(self.seeds), "the parameter sets (--grid, --methods) times --seeds")
+        if self.drive:  # each set is checked below: a controller is built for it
+            check_count(
+                sets, "--grid with --methods", "parameter sets", MAX_DRIVE_SETS, "MAX_DRIVE_SETS"
+            )
         for m in self.methods:  # every value is checked before the first episode runs
             for params in self.param_sets(m):
                 if self.drive:

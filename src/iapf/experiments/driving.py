@@ -168,8 +168,11 @@ def check_drive_params(method: str, params: Sequence[tuple[str, Any]]) -> None:
         try:
             cls(**_coerce(cls(), parts[table]))
         except (TypeError, ValueError) as exc:
-            raise ParameterError(f"{table}.{exc}") from None
-    make_controller(method, RobotModel(), 0.05, parts["controller"])
+            text = str(exc)  # the tables' own messages name their keys in full
+            raise ParameterError(
+                text if text.startswith(f"{table}.") else f"{table}.{text}"
+            ) from None
+    make_controller(method, _robot(RobotModel(), parts["robot"]), 0.05, parts["controller"])
 
 
 # --- the online problem of a suite's problem ---------------------------------------------

@@ -55,12 +55,19 @@ __all__ = [
 MAX_EPISODES = 1_000_000  # an episode list of about 300 MB; a design is checked against it
 
 
-def check_count(count: int, what: str, noun: str = "episodes") -> None:
-    """Refuse a design of more than :data:`MAX_EPISODES`, before any list is built."""
-    if count > MAX_EPISODES:
+def check_count(
+    count: int,
+    what: str,
+    noun: str = "episodes",
+    limit: int = MAX_EPISODES,
+    name: str = "MAX_EPISODES",
+) -> None:
+    """Refuse a design of more than :data:`MAX_EPISODES` (or ``limit``), before any list
+    is built."""
+    if count > limit:
         raise ParameterError(
-            f"{what} makes {count:.3g} {noun}, over the limit of {MAX_EPISODES} "
-            "(iapf.experiments.design.MAX_EPISODES): split the experiment"
+            f"{what} makes {count:.3g} {noun}, over the limit of {limit} "
+            f"(iapf.experiments.design.{name}): split the experiment"
         )
 
 
@@ -76,7 +83,9 @@ FLOOR_KEYS = {
     "furniture": 3,
     "people": 0,
 }
-MAX_PEOPLE = 500  # people per floor
+MAX_PEOPLE = 200  # people per floor (iapf.online.ranges.MAX_PEDESTRIANS)
+FLOOR_AREA_PER_PERSON = 8.0  # m^2: a 20 x 20 m floor holds 50 (of 100, seeds 0-3 found 82-100)
+MAX_DRIVE_SETS = 10_000  # parameter sets of a --drive design, each checked before the first
 MAX_SEEDS = 10_000_000
 
 
@@ -350,8 +359,12 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
         check_count(len(seeds) * pairs, "seeds times pairs", "problems")
     except ParameterError as exc:
         raise ParameterError(f"suite {spec!r}: {exc}") from None
-    if people > MAX_PEOPLE:
-        raise ParameterError(f"suite {spec!r}: people is at most {MAX_PEOPLE}, got {people}")
+    most = min(MAX_PEOPLE, int(size[0] * size[1] / FLOOR_AREA_PER_PERSON))
+    if people > most:
+        raise ParameterError(
+            f"suite {spec!r}: people is at most {most} on a {size[0]:g} x {size[1]:g} m floor "
+            f"(one per {FLOOR_AREA_PER_PERSON:g} m^2, at most {MAX_PEOPLE}), got {people}"
+        )
     return [
         Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture, people))
         for s in seeds
