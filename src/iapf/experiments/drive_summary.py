@@ -21,7 +21,7 @@ import numpy as np
 import pyarrow as pa
 
 from ..errors import IapfError
-from .summary import Estimate, _format, mean_interval, wilson
+from .summary import Estimate, _float, _format, group_masks, mean_interval, wilson
 
 __all__ = [
     "DriveSummary",
@@ -84,10 +84,6 @@ def is_drive_records(table: pa.Table) -> bool:
     return {"time_s", "score", "collided_with"} <= set(table.column_names)
 
 
-def _floats(table: pa.Table, name: str) -> np.ndarray[Any, np.dtype[np.float64]]:
-    return np.asarray(table.column(name).cast(pa.float64()).to_numpy(zero_copy_only=False))
-
-
 def _strings(table: pa.Table, name: str) -> np.ndarray[Any, Any]:
     return np.array(["" if v is None else str(v) for v in table.column(name).to_pylist()])
 
@@ -105,14 +101,10 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
     method, params = _strings(table, "method"), _strings(table, "params")
     suite, status = _strings(table, "suite"), _strings(table, "status")
     hit = _strings(table, "collided_with")
-    t, score = _floats(table, "time_s"), _floats(table, "score")
-    step, p99 = _floats(table, "step_ms_mean"), _floats(table, "step_ms_p99")
-    keys: dict[tuple[str, str, str | None], None] = {}
-    for m, p, s in zip(method, params, suite, strict=True):
-        keys.setdefault((m, p, s if by_suite else None), None)
+    t, score = _float(table, "time_s"), _float(table, "score")
+    step, p99 = _float(table, "step_ms_mean"), _float(table, "step_ms_p99")
     out = []
-    for m, p, s in keys:
-        sel = (method == m) & (params == p) & ((suite == s) if s is not None else True)
+    for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
         valid = ~np.isin(st, EXCLUDED)
         n = int(valid.sum())

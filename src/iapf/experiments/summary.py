@@ -135,6 +135,21 @@ def _float(table: pa.Table, name: str) -> NDArray[np.float64]:
     return np.asarray(table.column(name).cast(pa.float64()).to_numpy(zero_copy_only=False))
 
 
+def group_masks(
+    method: NDArray[Any], params: NDArray[Any], suite: NDArray[Any], by_suite: bool
+) -> list[tuple[str, str, str | None, NDArray[np.bool_]]]:
+    """The groups of the records: ``(method, params, suite, rows)`` per method and parameter
+    set (and suite when ``by_suite``; else None), in the order they first appear, with the
+    mask of their rows."""
+    keys: dict[tuple[str, str, str | None], None] = {}
+    for m, p, s in zip(method, params, suite, strict=True):
+        keys.setdefault((m, p, s if by_suite else None), None)
+    return [
+        (m, p, s, (method == m) & (params == p) & ((suite == s) if s is not None else True))
+        for m, p, s in keys
+    ]
+
+
 def summarize(table: pa.Table, *, by_suite: bool = False) -> list[GroupSummary]:
     """One :class:`GroupSummary` per method and parameter set, in the order of the methods
     in the records (and per suite when ``by_suite``)."""
@@ -169,12 +184,8 @@ def summarize(table: pa.Table, *, by_suite: bool = False) -> list[GroupSummary]:
     status = _column(table, "status").astype(str)
     ratio, smooth = _float(table, "length_ratio"), _float(table, "smoothness_sum")
     jit, ptime = _float(table, "jitter"), _float(table, "planning_time")
-    keys: dict[tuple[str, str, str | None], None] = {}
-    for m, p, s in zip(method, params, suite, strict=True):
-        keys.setdefault((m, p, s if by_suite else None), None)
     out = []
-    for m, p, s in keys:
-        sel = (method == m) & (params == p) & ((suite == s) if s is not None else True)
+    for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
         valid = ~np.isin(st, EXCLUDED)
         reached = st == "reached"
