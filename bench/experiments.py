@@ -27,7 +27,6 @@ from pathlib import Path
 from typing import Any
 
 from grid_search import machine
-from jsonout import write_json
 
 from iapf.experiments import (
     DaskCluster,
@@ -38,6 +37,7 @@ from iapf.experiments import (
     run_experiment,
 )
 from iapf.experiments.records import VOLATILE
+from iapf.io.files import write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"

@@ -34,10 +34,10 @@ from typing import Any
 
 import numpy as np
 from grid_search import machine
-from jsonout import write_json
 
 import iapf
 from iapf.config import IAPFConfig
+from iapf.io.files import write_json
 from iapf.scenarios.gridfloor import indoor_grid
 from iapf.simulate import motion, run_field
 from iapf.targets import planning_grids

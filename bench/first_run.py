@@ -31,7 +31,8 @@ from pathlib import Path
 from typing import Any
 
 from grid_search import machine
-from jsonout import write_json
+
+from iapf.io.files import write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"

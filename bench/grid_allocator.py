@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 from grid_legacy import BYTES_PER_CELL, KeptBuffers, legacy_astar, legacy_astar_kept
 from grid_scoring import corner_free_edges
-from jsonout import write_json
 
 import iapf
+from iapf.io.files import write_json
 from iapf.scenarios.gridfloor import indoor_grid, query_pairs
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -219,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     text = table(results)
     print(("mallopt(M_MMAP_THRESHOLD, 128 KiB) first\n\n" if args.mallopt else "") + text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    write_json(args.out, {"mallopt": args.mallopt, "phases": results}, indent=1)
+    write_json(args.out, {"mallopt": args.mallopt, "phases": results})
     return 0
 
 

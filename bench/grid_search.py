@@ -58,10 +58,10 @@ import numpy as np
 from grid_methods import FACTORIES, Method, load_methods
 from grid_report import growth_plot, report
 from grid_scoring import cost_matches, move_graph, optimal_cost, score_path
-from jsonout import write_json
 from numpy.typing import NDArray
 
 import iapf
+from iapf.io.files import write_json
 from iapf.io.movingai import read_map, read_scen
 from iapf.scenarios.gridfloor import indoor_grid, query_pairs
 
@@ -564,7 +564,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     run = _clean(run)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    write_json(args.out, run, indent=1)
+    write_json(args.out, run)
     print(report(run))
     print(f"\nwall time {run['wall_s']:.0f} s; records: {args.out}")
     if growth_plot(run, args.plot):

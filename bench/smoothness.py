@@ -39,10 +39,10 @@ from typing import Any
 
 import numpy as np
 from grid_search import machine
-from jsonout import write_json
 
 import iapf
 from iapf.experiments.suites import parse_suite
+from iapf.io.files import write_json
 from iapf.metrics import jitter, smoothness
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -251,7 +251,7 @@ def main() -> None:
               "barn": str(barn), "seconds": time.perf_counter() - t0, "summary": summary,
               "steps": steps, "problems": rows, "step_problems": step_rows}
     RESULTS.mkdir(parents=True, exist_ok=True)
-    write_json(RESULTS / "smoothness.json", record, indent=1)
+    write_json(RESULTS / "smoothness.json", record)
     print_tables(summary, steps)
     print(f"\n{time.perf_counter() - t0:.0f} s; records in {RESULTS / 'smoothness.json'}")
 
