@@ -384,13 +384,15 @@ def _chord_clear(
     by: float,
     low: float,
     travelled: float,
+    last: float,
 ) -> bool:
     """Whether the recorded segment from the step's start (ax, ay) to (bx, by) keeps the
-    robot clear, ``low`` being the least gap at the sub-steps' starts so far and
-    ``travelled`` the length of the sub-steps to (bx, by). A point of the chord lies within
-    ``travelled / 2`` of one of its ends, and each end within a sub-step of a start whose
-    gap is known, so most chords need no query."""
-    if low - m.step / m.substeps > 0.5 * travelled * (1.0 + 1e-9):
+    robot clear, ``low`` being the least gap at the sub-steps' starts so far, ``travelled``
+    the length of the moves to (bx, by) and ``last`` that of the last of them. A point of
+    the chord lies within ``travelled / 2`` of one of its ends; the start's gap is at least
+    ``low`` and the end's at least ``low - last`` (it is ``last`` from a start whose gap is
+    known), so most chords need no query."""
+    if low - last > 0.5 * travelled * (1.0 + 1e-9):
         return True
     return segment_clearance_in(w, ax, ay, bx, by, m.radius + 1e-9, s.parts) > m.radius
 
@@ -487,13 +489,13 @@ def walk(
             ):
                 # the robot stops at the goal on its way through the tolerance disc (the
                 # straight move to the goal must be clear too: the step's end is not it)
-                to_goal = travelled + math.hypot(gx - x, gy - y)
-                if j > 0 and not _chord_clear(w, m, s, ax, ay, gx, gy, low, to_goal):
+                leg = math.hypot(gx - x, gy - y)
+                if j > 0 and not _chord_clear(w, m, s, ax, ay, gx, gy, low, travelled + leg, leg):
                     break  # the step ends here; the next one starts with the move to the goal
                 x, y = gx, gy
                 code = REACHED
                 break
-            if j > 0 and not _chord_clear(w, m, s, ax, ay, nx_, ny_, low, travelled + hl):
+            if j > 0 and not _chord_clear(w, m, s, ax, ay, nx_, ny_, low, travelled + hl, hl):
                 break  # the step ends at (x, y), whose chord was clear
             travelled += hl
             x, y = nx_, ny_
