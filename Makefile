@@ -1,15 +1,24 @@
 # Two entry points do all set-up on a fresh machine: `make demo` and `make test`.
+#
+# Every tool that tests, lints and builds the docs is pinned in requirements/constraints.txt
+# (the runtime dependencies keep their ranges in pyproject.toml; the constraints pin the
+# versions they are tested with). `make lock` refreshes the pins from the newest releases;
+# `make test-lowest` runs the suite on the lowest runtime versions pyproject.toml admits.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+CONSTRAINTS := requirements/constraints.txt
+# PIP_CONSTRAINT (not -c) so that the isolated build of the package is pinned too
+PIP := PIP_CONSTRAINT=$(abspath $(CONSTRAINTS)) $(BIN)/pip --disable-pip-version-check
+PYTEST_WORKERS ?= auto
 
-.PHONY: demo test lint venv clean bench fuzz
+.PHONY: demo test check lint docs venv clean bench fuzz lock test-lowest
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(CONSTRAINTS)
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
+	$(PIP) install --quiet pip setuptools wheel
+	$(PIP) install --quiet -e '.[test,docs]'
 	$(BIN)/iapf compile
 	touch $(STAMP)
 
@@ -20,19 +29,51 @@ demo: $(STAMP)
 	$(BIN)/iapf drive --scenario lab-crowd --animate out/demo/drive_lab-crowd.gif --plot out/demo/drive_lab-crowd.png
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests
-	$(BIN)/ruff format --check src tests
+	$(BIN)/ruff check src tests bench
+	$(BIN)/ruff format --check src tests bench
 	$(BIN)/mypy
 
-test: $(STAMP) lint
-	$(BIN)/pytest
+docs: $(STAMP)
+	$(BIN)/mkdocs build --strict --quiet --site-dir out/site
+
+# the whole of make test, timed: set-up, lint, the docs, then the suite on every core
+test:
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory check && \
+	echo "make test: everything passed in $$(( $$(date +%s) - start )) s"
+
+check: $(STAMP) lint docs
+	$(BIN)/pytest -n $(PYTEST_WORKERS)
+
+# the pins: a fresh venv with the newest releases that pyproject.toml admits, frozen
+lock:
+	rm -rf .venv-lock
+	$(PYTHON) -m venv .venv-lock
+	.venv-lock/bin/pip install --quiet --upgrade pip setuptools wheel
+	.venv-lock/bin/pip install --quiet -e '.[test,docs,plot,ros,dask]'
+	{ echo "# Pins of every package the tests, lint and docs run with (make lock writes this)."; \
+	  echo "# Runtime ranges live in pyproject.toml; refresh: make lock, then make test."; \
+	  .venv-lock/bin/pip freeze --all --exclude-editable; } > $(CONSTRAINTS)
+	rm -rf .venv-lock
+
+# the runtime dependencies at the lowest versions pyproject.toml admits (a venv of its own;
+# the pins of what they depend on are left to pip)
+LOWEST_NAMES := numpy|scipy|numba|llvmlite|pyyaml|pillow|tqdm|pyarrow|matplotlib|contourpy|distributed|dask|rosbags|cloudpickle|fsspec|partd|toolz|zict|tornado|msgpack|click|locket|importlib.metadata|zipp|packaging|jinja2|psutil|tblib|sortedcontainers|pyyaml|urllib3|lz4|ruamel.yaml|ruamel.yaml.clib
+test-lowest:
+	rm -rf .venv-lowest
+	$(PYTHON) -m venv .venv-lowest
+	grep -viE '^($(LOWEST_NAMES))==' $(CONSTRAINTS) > .venv-lowest/constraints.txt
+	cat requirements/lowest.txt >> .venv-lowest/constraints.txt
+	PIP_CONSTRAINT=$(abspath .venv-lowest/constraints.txt) .venv-lowest/bin/pip install --quiet -e '.[test]'
+	.venv-lowest/bin/iapf compile
+	.venv-lowest/bin/pytest -n $(PYTEST_WORKERS) -p no:cacheprovider
 
 # benchmarks: grid search against the peers, the potential field and cold start,
 # experiment throughput (episodes/s, local workers and Dask), online driving, and BARN and
 # crowded floors with four controllers (navigation.py; BARN from ../shared/data/barn);
 # tables on stdout, JSON and plots in bench/results (figures in BENCHMARKS.md)
 bench: $(STAMP)
-	$(BIN)/pip install --quiet -e '.[bench]'
+	$(PIP) install --quiet -e '.[bench]'
 	$(BIN)/python bench/grid_search.py
 	$(BIN)/python bench/fields.py
 	$(BIN)/python bench/experiments.py
