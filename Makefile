@@ -42,8 +42,8 @@ bench: $(STAMP)
 # fuzzing the file readers (2000 cases per test) and the whole command line (10,000 cases);
 # make test runs 25-50 of each
 fuzz: $(STAMP)
-	IAPF_FUZZ_EXAMPLES=2000 $(BIN)/pytest tests/test_fuzz.py -q
-	IAPF_FUZZ_EXAMPLES=10000 IAPF_FUZZ_REPORT=out/fuzz-cli.json $(BIN)/pytest tests/test_fuzz_cli.py -q
+	IAPF_FUZZ_EXAMPLES=2000 $(BIN)/pytest tests/io/test_fuzz.py -q
+	IAPF_FUZZ_EXAMPLES=10000 IAPF_FUZZ_REPORT=out/fuzz-cli.json $(BIN)/pytest tests/cli/test_fuzz_cli.py -q
 	cat out/fuzz-cli.json
 
 clean:

@@ -13,7 +13,7 @@ import pytest
 
 from iapf.cli import main
 
-DATA = Path(__file__).parent / "data" / "movingai"
+DATA = Path(__file__).parents[1] / "data" / "movingai"
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:

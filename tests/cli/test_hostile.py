@@ -25,7 +25,7 @@ from PIL import Image
 
 from iapf.cli import main
 
-DATA = Path(__file__).parent / "data" / "movingai"
+DATA = Path(__file__).parents[1] / "data" / "movingai"
 SCENARIO = "[world]\nsize = [10.0, 6.0]\n[task]\nstart = [1.0, 1.0]\ngoal = [9.0, 5.0]\n"
 
 

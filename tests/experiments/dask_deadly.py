@@ -1,5 +1,5 @@
 """A Dask worker plugin for the tests: episode (wall, iapf) kills the worker process that
-runs it, every time (shipped to the workers by value, see test_experiments_runs.py)."""
+runs it, every time (shipped to the workers by value, see test_runner.py)."""
 
 from __future__ import annotations
 

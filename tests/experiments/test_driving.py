@@ -31,7 +31,7 @@ from iapf.experiments.records import DRIVE_VOLATILE, schema_for
 from iapf.experiments.suites import BARN_ENV, parse_suite
 from iapf.scenarios.generate import random_floor
 
-BARN = Path(__file__).parent / "data" / "barn"
+BARN = Path(__file__).parents[1] / "data" / "barn"
 WORLDS = ["world_4", "world_158", "world_230", "world_262", "world_264", "world_286"]
 
 

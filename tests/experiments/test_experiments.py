@@ -32,7 +32,7 @@ from iapf.io.movingai import read_map, read_scen
 from iapf.scenarios import builtin_names
 from iapf.scenarios.generate import random_floor
 
-DATA = Path(__file__).parent / "data" / "movingai"
+DATA = Path(__file__).parents[1] / "data" / "movingai"
 
 
 def stable(table: pa.Table) -> pa.Table:

@@ -302,11 +302,12 @@ def test_suites_may_follow_the_grid(tmp_path, capsys):
 
 def test_an_episode_that_kills_every_dask_worker_is_recorded_and_the_run_goes_on(tmp_path):
     import cloudpickle
-    import dask_deadly
     from distributed import Client, LocalCluster
 
     from iapf.experiments import DaskCluster
     from iapf.experiments.executors import DIED
+
+    from . import dask_deadly
 
     cloudpickle.register_pickle_by_value(dask_deadly)
     with LocalCluster(

@@ -16,7 +16,7 @@ from iapf import IAPFConfig, Robot, Status
 from iapf.experiments.suites import parse_suite
 from iapf.simulate import run_field
 
-BARN = Path(__file__).parent / "data" / "barn"
+BARN = Path(__file__).parents[1] / "data" / "barn"
 EXAMPLES = int(os.environ.get("IAPF_FUZZ_EXAMPLES", "40"))
 
 

@@ -19,7 +19,7 @@ from iapf.errors import MapError
 from iapf.io.movingai import ScenEntry, read_map, read_scen
 from iapf.status import Status
 
-DATA = Path(__file__).parent / "data" / "movingai"
+DATA = Path(__file__).parents[1] / "data" / "movingai"
 
 # (map, scenario file, scenarios in it)
 SETS = [

@@ -108,7 +108,7 @@ def test_iapf_crosses_barn_worlds_without_a_prior_map(world):
     from iapf.experiments.driving import online_problem
     from iapf.experiments.suites import parse_suite
 
-    barn = Path(__file__).parent / "data" / "barn"
+    barn = Path(__file__).parents[1] / "data" / "barn"
     (problem,) = [p for p in parse_suite(str(barn)) if p.name == world]
     sc, protocol = online_problem(problem, {}, {})
     res = drive(sc, "iapf", goal_tolerance=protocol.goal_tolerance)

@@ -6,11 +6,12 @@ import numba
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_astar import parse
 
 from iapf.jps import _scan
 from iapf.jumptable import build_table, table_jump
 from iapf.searchcore import pad_free
+
+from .test_astar import parse
 
 
 @numba.njit

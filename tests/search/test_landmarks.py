@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_astar import reference_distances
 
 from iapf.landmarks import UNREACHED, alt_bound, landmark_distances
 from iapf.searchcore import pad_free
+
+from .test_astar import reference_distances
 
 
 @settings(max_examples=60, deadline=None)

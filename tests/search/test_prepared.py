@@ -17,7 +17,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_astar import MAPS, assert_valid_path, parse, problems, reference_distances
 
 import iapf
 from iapf import GridSearch
@@ -27,7 +26,9 @@ from iapf.io.movingai import read_map, read_scen
 from iapf.searchcore import MAX_GENERATION
 from iapf.status import Status
 
-DATA = Path(__file__).parent / "data" / "movingai"
+from .test_astar import MAPS, assert_valid_path, parse, problems, reference_distances
+
+DATA = Path(__file__).parents[1] / "data" / "movingai"
 SQRT2 = math.sqrt(2.0)
 
 

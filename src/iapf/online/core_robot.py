@@ -3,7 +3,7 @@
 What the robot may use of the offline package: occupancy grids, A* and JPS, the exact
 inflation of a grid, and the compiled force law (eq. 1-3 with tangential redirection and
 its side memory). None of these knows the truth; the layer test
-(``tests/test_online_layers.py``) checks that no robot-side module imports anything else
+(``tests/online/test_online_layers.py``) checks that no robot-side module imports anything else
 of the core, nor the simulator.
 """
 

@@ -3,7 +3,7 @@
 A controller turns (pose, velocity, scan, plan) into a command and nothing else: checking
 the goal and progress, replanning and the clock belong to the loop around it
 (:mod:`iapf.online.drive`). Every controller of :data:`CONTROLLERS` passes one contract
-test (``tests/test_online_controllers.py``).
+test (``tests/online/test_controllers.py``).
 """
 
 from __future__ import annotations
