@@ -1,6 +1,7 @@
 """Truth and belief apart: no robot-side module imports the truth (by import inspection)."""
 
 import ast
+import sys
 from pathlib import Path
 
 import iapf.online
@@ -90,6 +91,6 @@ def test_the_check_would_catch_a_controller_that_imports_the_simulator(tmp_path,
     fake = tmp_path / "controllers"
     fake.mkdir()
     (fake / "cheat.py").write_text("from ..sim import Truth\n")
-    monkeypatch.setattr(__import__(__name__), "ONLINE", tmp_path)
+    monkeypatch.setattr(sys.modules[__name__], "ONLINE", tmp_path)
     (tmp_path / "sim.py").write_text("")
     assert "sim" in _closure("controllers.cheat")
