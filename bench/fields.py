@@ -36,12 +36,12 @@ import numpy as np
 from grid_search import machine
 
 import iapf
-from iapf.config import IAPFConfig
+from iapf.field.config import IAPFConfig
 from iapf.io.files import write_json
 from iapf.scenarios.gridfloor import indoor_grid
-from iapf.simulate import motion, run_field
-from iapf.targets import planning_grids
-from iapf.walk import Motion, force_at
+from iapf.field.simulate import motion, run_field
+from iapf.field.targets import planning_grids
+from iapf.field.walk import Motion, force_at
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"

@@ -34,9 +34,9 @@ from typing import Any
 import numpy as np
 from grid_search import machine
 
-from iapf.online import CONTROLLERS, Twist, drive, online_names
+from iapf.online import CONTROLLERS, Twist, online_names
 from iapf.online.controllers import GoalChecker, ProgressChecker, make_controller
-from iapf.online.drive import _belief, resolve_scenario
+from iapf.online.drive import _belief, drive, resolve_scenario
 from iapf.online.navigator import Navigator
 from iapf.online.pedestrians import Crowd
 from iapf.online.planning import PlanningConfig

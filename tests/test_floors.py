@@ -49,7 +49,7 @@ def test_iapf_on_the_same_floors_as_grid_maps():
     collided, on seeds 0-49)."""
     from dataclasses import replace
 
-    from iapf.gridworld import GridWorld
+    from iapf.world.gridworld import GridWorld
 
     results = []
     for seed in range(1000, 1020):

@@ -3,20 +3,20 @@
 Every ``import`` of every module of ``src/iapf`` is read from its source (also the imports
 inside functions and under ``TYPE_CHECKING``), so the test needs nothing imported. A module
 may import its own layer and the layers of a lower rank; two layers of the same rank may not
-import each other. The compatibility aliases (old module names) are not part of any layer:
-no module of the package may import them but the front (``iapf/__init__.py``), which keeps
-them attributes of the package as they were.
+import each other. And every module is what its name says: ``import iapf.search.astar``
+gives that module, not a function of the same name that its package binds.
 """
 
 from __future__ import annotations
 
 import ast
+import importlib
+import types
 from pathlib import Path
 
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src"
-ALIAS_MARK = '"""Kept for compatibility:'
 
 # (layer, rank, module prefixes); a module belongs to the layer of its longest prefix
 LAYERS: list[tuple[str, int, tuple[str, ...]]] = [
@@ -42,12 +42,7 @@ def module_name(path: Path) -> str:
     return ".".join(parts)
 
 
-def is_alias(path: Path) -> bool:
-    return path.read_text(encoding="utf-8").startswith(ALIAS_MARK)
-
-
 MODULES = {module_name(p): p for p in sorted((SRC / "iapf").rglob("*.py"))}
-ALIASES = {m for m, p in MODULES.items() if is_alias(p)}
 
 
 def layer_of(module: str) -> tuple[str, int]:
@@ -91,11 +86,7 @@ def imports_of(module: str) -> set[str]:
     return found
 
 
-GRAPH = {m: imports_of(m) for m in MODULES if m not in ALIASES}
-
-
-def test_the_aliases_are_the_old_names() -> None:
-    assert {"iapf.walk", "iapf.packed", "iapf.astar", "iapf.fields"} <= ALIASES
+GRAPH = {m: imports_of(m) for m in MODULES}
 
 
 @pytest.mark.parametrize("module", sorted(GRAPH))
@@ -103,11 +94,6 @@ def test_imports_follow_the_layers(module: str) -> None:
     layer, rank = layer_of(module)
     wrong = []
     for target in sorted(GRAPH[module]):
-        if target in ALIASES:
-            if module == "iapf":
-                continue  # the front imports them so that they stay attributes of the package
-            wrong.append(f"{target} (an alias kept for old code: import the module it names)")
-            continue
         if target not in MODULES:
             continue
         t_layer, t_rank = layer_of(target)
@@ -167,3 +153,21 @@ def test_a_wrong_import_is_caught() -> None:
     assert layer_of("iapf.world.shapes") == ("world", 1)
     assert layer_of("iapf") == ("front", 7)
     assert layer_of("iapf.search.jps")[1] == layer_of("iapf.world.grid")[1]  # no side-imports
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if not m.endswith("__main__")))
+def test_a_module_name_gives_the_module(module: str) -> None:
+    # ``import a.b as m`` reads attribute b of package a: a package that binds a function of
+    # the same name as a submodule (from .astar import astar) would hand out the function
+    scope: dict[str, object] = {}
+    exec(f"import {module} as found", scope)
+    found = scope["found"]
+    assert isinstance(found, types.ModuleType) and found.__name__ == module, found
+    assert importlib.import_module(module) is found
+
+
+def test_the_flat_names_of_0_1_are_gone() -> None:
+    for old in ("iapf.walk", "iapf.packed", "iapf.gridworld", "iapf.io.limits"):
+        assert old not in MODULES
+        with pytest.raises(ModuleNotFoundError):
+            importlib.import_module(old)

@@ -17,13 +17,13 @@ import pytest
 import iapf
 from iapf import limits
 from iapf.errors import MapError, ParameterError, ScenarioError
-from iapf.geometry import polygon_is_simple, segments_distance
-from iapf.grid import OccupancyGrid
-from iapf.gridworld import dilate
+from iapf.field.simulate import motion
+from iapf.field.targets import thin_by_sight
 from iapf.scenarios.generate import random_floor
-from iapf.shapes import ShapeWorld
-from iapf.simulate import motion
-from iapf.targets import thin_by_sight
+from iapf.world.geometry import polygon_is_simple, segments_distance
+from iapf.world.grid import OccupancyGrid
+from iapf.world.gridworld import dilate
+from iapf.world.shapes import ShapeWorld
 
 
 # -- grids derived from a size and a resolution ---------------------------------------------

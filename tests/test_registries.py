@@ -19,7 +19,7 @@ from iapf import APFConfig, IAPFConfig, PlanResult, Status, astar, plan
 from iapf.errors import ParameterError
 from iapf.field.simulate import Trajectory
 from iapf.planners import PLANNERS, Planner, default_config, register_planner, unregister_planner
-from iapf.scenarios import builtin, builtin_names
+from iapf.scenarios.builtin import builtin, builtin_names
 from iapf.search.common import GridPath, path_cost
 from iapf.search.registry import SEARCHES, get_search, register_search, unregister_search
 

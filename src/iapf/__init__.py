@@ -10,39 +10,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
-# The old module names (iapf.shapes, iapf.config, ...; docs/architecture.md) are the moved
-# modules themselves. They are imported here so that they stay attributes of the package as
-# they were; iapf.astar and iapf.jps are then bound to the functions, as they always were.
-from . import (  # noqa: E402, F401, I001  (order matters: see above)
-    chain,
-    config,
-    fields,
-    geometry,
-    grid,
-    gridquery,
-    gridsearch,
-    gridworld,
-    heap,
-    jumptable,
-    landmarks,
-    packed,
-    searchcore,
-    shapes,
-    sightlines,
-    simulate,
-    targets,
-    walk,
-)
-from .astar import astar  # noqa: E402
 from .errors import IapfError, MapError, ParameterError, ScenarioError
 from .field.config import APFConfig, IAPFConfig, Robot
-from .jps import jps  # noqa: E402
 from .metrics import Metrics
 from .planners import PLANNERS, plan
 from .result import PlanResult
 from .scenario import Scenario
-from .scenarios import builtin, builtin_names
+from .scenarios.builtin import builtin, builtin_names
+from .search.astar import astar
 from .search.common import GridPath, path_cost, turning_points
+from .search.jps import jps
 from .search.prepared import GridSearch
 from .status import Status
 from .world.grid import OccupancyGrid, rc_to_xy, xy_to_rc
@@ -106,7 +83,7 @@ def load_scenario(source: str | Path) -> Scenario:
 
 
 def drive(scenario: object, controller: str = "iapf", **options: object) -> object:
-    """Drive a simulated robot online through ``scenario``: :func:`iapf.online.drive`.
+    """Drive a simulated robot online through ``scenario``: :func:`iapf.online.drive.drive`.
 
     Returns a :class:`~iapf.online.DriveResult` (truthy only when the goal was reached).
 
@@ -115,6 +92,6 @@ def drive(scenario: object, controller: str = "iapf", **options: object) -> obje
     >>> drive("corridor-people", "iapf", time_limit=1.0).status.value
     'timeout'
     """
-    from .online import drive as _drive
+    from .online.drive import drive as _drive
 
     return _drive(scenario, controller, **options)  # type: ignore[arg-type]

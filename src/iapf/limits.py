@@ -6,7 +6,6 @@ data missing. Readers call :func:`check_cells` with the declared size first; wha
 grid from a size (rasterising a shape world, exporting a map) calls :func:`check_grid_size`;
 every file is opened through :func:`iapf.io.reading.open_regular` with one of the byte limits.
 
-The module is also ``iapf.io.limits`` (the same module object), where the readers find it.
 Every limit is read at call time, so tests and callers may change it.
 """
 
@@ -66,8 +65,8 @@ is a force evaluation, and a run takes at most ``max_iterations`` steps."""
 
 MAX_SIGHT_WORK = 2e8
 """Obstacle parts the exact thinning of a path by line of sight may look at (about 2 s) before
-it gallops (:mod:`iapf.sightlines`); a 45,000-cell path through a maze took 12 s the exact way,
-one through a 4,000 x 4,000-cell maze hours."""
+it gallops (:mod:`iapf.field.sightlines`); a 45,000-cell path through a maze took 12 s the
+exact way, one through a 4,000 x 4,000-cell maze hours."""
 
 MAX_INFLATION_WORK = 4e9
 """The most cell tests inflating a grid map may take (cells times the rows of the robot's

@@ -104,7 +104,7 @@ def min_clearance(world: World, path: Path, radius: float) -> float:
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> w = ShapeWorld((10.0, 10.0), rectangles=[(4.0, 4.0, 6.0, 6.0)])
     >>> min_clearance(w, np.array([[1.0, 3.0], [9.0, 3.0]]), 0.5)
     0.5

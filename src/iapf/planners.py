@@ -208,7 +208,7 @@ def plan(
 
     Examples
     --------
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> res = plan(builtin("u-trap"), "iapf")
     >>> res.status, res.metrics.min_clearance > 0
     (<Status.REACHED: 'reached'>, True)

@@ -39,7 +39,8 @@ def compile_kernels() -> float:
     from .field.simulate import motion
     from .field.walk import force_at
     from .planners import PLANNERS, plan
-    from .scenarios import Scenario, builtin
+    from .scenario import Scenario
+    from .scenarios.builtin import builtin
     from .search.registry import SEARCHES
     from .world.grid import OccupancyGrid
     from .world.gridworld import GridWorld

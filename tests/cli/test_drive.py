@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from iapf.cli import main
-from iapf.grid import OccupancyGrid
 from iapf.io.ros import write_ros_map
+from iapf.world.grid import OccupancyGrid
 
 
 def _run(capsys, *args):

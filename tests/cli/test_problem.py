@@ -9,8 +9,8 @@ import pytest
 
 from iapf.cli import _parse_set, main
 from iapf.errors import ParameterError
-from iapf.grid import OccupancyGrid
 from iapf.io.ros import write_ros_map
+from iapf.world.grid import OccupancyGrid
 
 
 @pytest.fixture

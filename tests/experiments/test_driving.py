@@ -256,7 +256,7 @@ def test_summarize_writes_the_online_report_and_replays_the_worst(barn_run, tmp_
 
 
 def test_success_against_crowd_density_is_drawn_when_the_crowds_differ(tmp_path):
-    from iapf.experiments.report import write_drive_report
+    from iapf.plots.report import write_drive_report
 
     rows = [
         {"method": m, "status": s, "time_s": 30.0, "people": n, "t_opt": math.nan}

@@ -55,7 +55,7 @@ def test_overrides_suggest_names_and_coerce_ints():
 
 
 # -- hostile values: every numeric parameter has a range, checked by name -----------------
-from iapf.config import RANGES  # noqa: E402
+from iapf.field.config import RANGES  # noqa: E402
 
 
 def _make(name: str, value):

@@ -1,4 +1,4 @@
-"""Tests of iapf.fields: forces against hand-computed numbers and against the potentials.
+"""Tests of iapf.field.forces: forces against hand-computed numbers and against the potentials.
 
 Every expected number is worked out in a comment next to it. The finite-difference tests
 build the potential of a robot near point and segment obstacles (``rho = |X - p| - radius``,
@@ -15,7 +15,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from iapf.fields import (
+from iapf.field.forces import (
     RHO_FLOOR,
     attraction,
     attractive_potential,
@@ -461,7 +461,7 @@ def test_redirect_ramp_is_continuous_where_an_obstacle_comes_abreast() -> None:
 
 
 def _resultant_at(x, y, q, sides, memory, remember=True):
-    from iapf.fields import resultant
+    from iapf.field.forces import resultant
 
     ids = np.array([0], dtype=np.int64)
     dist = np.array([math.hypot(x - q[0], y - q[1])])
@@ -495,13 +495,13 @@ def _resultant_at(x, y, q, sides, memory, remember=True):
 
 
 def _memory():
-    from iapf.fields import SIDE_COLUMNS
+    from iapf.field.forces import SIDE_COLUMNS
 
     return np.zeros((1, SIDE_COLUMNS)), np.zeros(2, dtype=np.int64)
 
 
 def test_side_is_chosen_afresh_when_the_nearest_point_jumps_to_another_part() -> None:
-    from iapf.fields import SIDE
+    from iapf.field.forces import SIDE
 
     sides, memory = _memory()
     # the lower post (5.0, 16.9) is nearest: its tangent turns the robot to one side
@@ -517,7 +517,7 @@ def test_side_is_chosen_afresh_when_the_nearest_point_jumps_to_another_part() ->
 
 
 def test_side_is_kept_while_the_nearest_point_moves_no_more_than_the_robot() -> None:
-    from iapf.fields import SIDE
+    from iapf.field.forces import SIDE
 
     sides, memory = _memory()
     _resultant_at(3.9, 17.4, (5.0, 16.9), sides, memory)

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 import iapf
 from iapf import IAPFConfig, Robot, Status
 from iapf.experiments.suites import parse_suite
-from iapf.simulate import run_field
+from iapf.field.simulate import run_field
 
 BARN = Path(__file__).parents[1] / "data" / "barn"
 EXAMPLES = int(os.environ.get("IAPF_FUZZ_EXAMPLES", "40"))

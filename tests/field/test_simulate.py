@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import iapf
-import iapf.chain
+import iapf.field.chain
 from iapf import APFConfig, IAPFConfig, Robot, Status
-from iapf.simulate import run_field
+from iapf.field.simulate import run_field
 
 
 def _open(size=(10.0, 10.0), rects=()):
@@ -82,10 +82,10 @@ def test_targets_are_passed_in_order_along_a_clear_chain_ending_at_the_goal():
         assert sc.world.segment_clearance(a, b) >= 0.2
     assert np.all(np.diff(res.target_index) >= 0)  # targets in order, none revisited
     # every step was attracted to a point on the chain, lookahead (0.3 m) ahead of the robot
-    cum = iapf.chain.chain_lengths(chain)
+    cum = iapf.field.chain.chain_lengths(chain)
     on_chain = [
         min(
-            np.hypot(*(p - iapf.chain.chain_point(chain, cum, s)[:2]))
+            np.hypot(*(p - iapf.field.chain.chain_point(chain, cum, s)[:2]))
             for s in np.linspace(0, cum[-1], 4000)
         )
         for p in res.attraction

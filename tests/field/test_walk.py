@@ -7,9 +7,9 @@ import pytest
 
 import iapf
 from iapf import APFConfig, IAPFConfig, Robot, Status
-from iapf.fields import attraction, classic_repulsion, improved_repulsion, redirect_tangential
-from iapf.simulate import motion
-from iapf.walk import force_at
+from iapf.field.forces import attraction, classic_repulsion, improved_repulsion, redirect_tangential
+from iapf.field.simulate import motion
+from iapf.field.walk import force_at
 
 
 def _motion(cfg, improved=True, radius=0.0, step=0.3):

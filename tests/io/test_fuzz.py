@@ -26,8 +26,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
+from iapf import limits
 from iapf.errors import IapfError, MapError, ScenarioError
-from iapf.io import limits
 from iapf.io.image import read_image_map
 from iapf.io.maps import read_any_map
 from iapf.io.movingai import read_map, read_scen

@@ -10,9 +10,9 @@ import pytest
 from PIL import Image
 
 from iapf.errors import MapError
-from iapf.grid import OccupancyGrid
 from iapf.io.maps import MAP_SUFFIXES, read_any_map
 from iapf.io.ros import write_ros_map
+from iapf.world.grid import OccupancyGrid
 
 OCC = np.array([[True, False, False], [False, False, True]])
 

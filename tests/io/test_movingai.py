@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from iapf.astar import astar
 from iapf.errors import MapError
 from iapf.io.movingai import ScenEntry, read_map, read_scen
+from iapf.search.astar import astar
 from iapf.status import Status
 
 DATA = Path(__file__).parents[1] / "data" / "movingai"

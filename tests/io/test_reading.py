@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 import pytest
 
+from iapf import limits
 from iapf.errors import IapfError, MapError
 from iapf.experiments.suites import parse_suite
-from iapf.io import limits
 from iapf.io.image import read_image_map
 from iapf.io.maps import read_any_map
 from iapf.io.movingai import read_map, read_scen

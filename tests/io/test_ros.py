@@ -18,9 +18,9 @@ import pytest
 from PIL import Image
 
 from iapf.errors import MapError
-from iapf.grid import OccupancyGrid
 from iapf.io.ros import read_ros_map, ros_cell_values, write_ros_map
-from iapf.shapes import ShapeWorld
+from iapf.world.grid import OccupancyGrid
+from iapf.world.shapes import ShapeWorld
 
 ORIGIN = [-3.2, 1.5, 0.0]
 RESOLUTION = 0.05

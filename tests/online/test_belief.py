@@ -4,9 +4,9 @@ import math
 
 import numpy as np
 
-from iapf.grid import OccupancyGrid
 from iapf.online.belief import FREE, OCCUPIED, UNKNOWN, BeliefMap
 from iapf.online.messages import Scan
+from iapf.world.grid import OccupancyGrid
 
 
 def _grid(art: str) -> np.ndarray:

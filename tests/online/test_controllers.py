@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 from iapf.errors import ParameterError
-from iapf.online import drive
 from iapf.online.controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
+from iapf.online.drive import drive
 from iapf.online.laser import Laser, sense
 from iapf.online.messages import Command, Twist
 from iapf.online.robot import RobotModel
 from iapf.online.scenarios import OnlineScenario
-from iapf.shapes import ShapeWorld
+from iapf.world.shapes import ShapeWorld
 
 ROOM = ShapeWorld((8.0, 5.0))
 WALL = ShapeWorld((10.0, 6.0), rectangles=[(4.5, 0.0, 5.5, 3.8)])

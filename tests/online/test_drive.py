@@ -7,9 +7,10 @@ import pytest
 
 import iapf
 from iapf.errors import ParameterError, ScenarioError
-from iapf.online import DriveStatus, Laser, OnlineScenario, Pedestrian, drive, online_names
+from iapf.online import DriveStatus, Laser, OnlineScenario, Pedestrian, online_names
+from iapf.online.drive import drive
 from iapf.online.scenarios import online_builtin, with_obstacles
-from iapf.shapes import ShapeWorld
+from iapf.world.shapes import ShapeWorld
 
 
 @pytest.mark.parametrize("name", online_names())

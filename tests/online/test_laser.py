@@ -8,10 +8,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from iapf.errors import ParameterError
-from iapf.grid import OccupancyGrid
-from iapf.gridworld import GridWorld
 from iapf.online.laser import Laser, cast_rays, sense
-from iapf.shapes import ShapeWorld
+from iapf.world.grid import OccupancyGrid
+from iapf.world.gridworld import GridWorld
+from iapf.world.shapes import ShapeWorld
 
 NONE = np.empty((0, 3))
 

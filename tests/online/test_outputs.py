@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from iapf.errors import ScenarioError
-from iapf.online import drive, online_builtin
+from iapf.online import online_builtin
 from iapf.online.bag import write_bag
+from iapf.online.drive import drive
 from iapf.online.scenario_toml import read_online_scenario
 
 

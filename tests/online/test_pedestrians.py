@@ -7,7 +7,7 @@ import pytest
 
 from iapf.errors import ParameterError
 from iapf.online.pedestrians import SOCIAL, Crowd, Pedestrian, random_pedestrians, step_people
-from iapf.shapes import ShapeWorld
+from iapf.world.shapes import ShapeWorld
 
 FAR = np.array([1e6, 1e6, 0.0, 0.0, 0.3])  # a robot out of the way
 

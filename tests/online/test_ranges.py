@@ -11,16 +11,16 @@ from iapf.cli import main
 from iapf.errors import ParameterError, ScenarioError
 from iapf.experiments import Design
 from iapf.experiments.suites import parse_suite
-from iapf.online import drive
 from iapf.online.controllers import CONTROLLERS, make_controller
 from iapf.online.controllers.base import GoalChecker
+from iapf.online.drive import drive
 from iapf.online.laser import Laser
 from iapf.online.pedestrians import random_pedestrians
 from iapf.online.planning import PlanningConfig
 from iapf.online.ranges import DRIVE_RANGES, Range
 from iapf.online.robot import RobotModel
 from iapf.online.scenarios import OnlineScenario
-from iapf.shapes import ShapeWorld
+from iapf.world.shapes import ShapeWorld
 
 HOSTILE = [
     (["--set", "robot.v_max=1e308"], "robot.v_max must lie in (0, 10] m/s"),

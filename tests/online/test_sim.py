@@ -12,7 +12,7 @@ from iapf.online.messages import Twist
 from iapf.online.pedestrians import Crowd, Pedestrian
 from iapf.online.robot import RobotModel, integrate, limit_velocity
 from iapf.online.sim import Truth, initial_state, sense, step
-from iapf.shapes import ShapeWorld
+from iapf.world.shapes import ShapeWorld
 
 WORLD = ShapeWorld(
     (8.0, 6.0), rectangles=[(4.0, 2.0, 5.0, 4.0)], polygons=[[(1.0, 4.5), (2.5, 4.5), (1.5, 5.5)]]

@@ -8,9 +8,8 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from iapf.astar import astar
-from iapf.config import Robot
 from iapf.errors import ParameterError, ScenarioError
+from iapf.field.config import Robot
 from iapf.scenarios.generate import (
     DOOR_ZONE,
     WALL,
@@ -19,6 +18,7 @@ from iapf.scenarios.generate import (
     floor_plan,
     random_floor,
 )
+from iapf.search.astar import astar
 
 SEEDS = (0, 1, 2, 3, 4)
 RADIUS = 0.25

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from iapf.astar import astar
 from iapf.errors import ParameterError
 from iapf.scenarios.gridfloor import indoor_grid, query_pairs, room_sides
+from iapf.search.astar import astar
 from iapf.status import Status
 
 FOUR = ndimage.generate_binary_structure(2, 1)

@@ -16,8 +16,9 @@ from hypothesis import strategies as st
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from iapf.astar import HEURISTICS, GridPath, astar, path_cost, turning_points
 from iapf.errors import ParameterError
+from iapf.search.astar import astar
+from iapf.search.common import HEURISTICS, GridPath, path_cost, turning_points
 from iapf.status import Status
 
 SQRT2 = math.sqrt(2.0)

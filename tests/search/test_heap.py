@@ -7,7 +7,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from iapf.heap import radix_key, radix_new, radix_pop, radix_push, radix_start
+from iapf.search.heap import radix_key, radix_new, radix_pop, radix_push, radix_start
 
 
 @numba.njit

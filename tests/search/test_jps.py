@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import iapf
-from iapf.gridsearch import HEURISTICS, path_cost
 from iapf.io.movingai import read_map, read_scen
+from iapf.search.common import HEURISTICS, path_cost
 from iapf.status import Status
 
 from .test_astar import MAPS, assert_valid_path, parse, problems, reference_distances

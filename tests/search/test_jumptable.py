@@ -7,9 +7,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from iapf.jps import _scan
-from iapf.jumptable import build_table, table_jump
-from iapf.searchcore import pad_free
+from iapf.search.core import pad_free
+from iapf.search.jps import _scan
+from iapf.search.jumptable import build_table, table_jump
 
 from .test_astar import parse
 

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from iapf.landmarks import UNREACHED, alt_bound, landmark_distances
-from iapf.searchcore import pad_free
+from iapf.search.core import pad_free
+from iapf.search.landmarks import UNREACHED, alt_bound, landmark_distances
 
 from .test_astar import reference_distances
 

@@ -21,9 +21,9 @@ from hypothesis import strategies as st
 import iapf
 from iapf import GridSearch
 from iapf.errors import ParameterError
-from iapf.gridsearch import HEURISTICS
 from iapf.io.movingai import read_map, read_scen
-from iapf.searchcore import MAX_GENERATION
+from iapf.search.common import HEURISTICS
+from iapf.search.core import MAX_GENERATION
 from iapf.status import Status
 
 from .test_astar import MAPS, assert_valid_path, parse, problems, reference_distances

@@ -1,4 +1,4 @@
-"""Tests of the world geometry: iapf.geometry kernels, ShapeWorld, GridWorld, dilate, xy/rc.
+"""Tests of the world geometry: iapf.world.geometry kernels, ShapeWorld, GridWorld, dilate, xy/rc.
 
 Small maps are ASCII art (``#`` blocked, ``.`` free; row 0 on top, y up). Grid distances
 are checked against a brute-force computation over every blocked square.
@@ -16,10 +16,10 @@ from hypothesis import strategies as st
 
 import iapf
 from iapf.errors import ScenarioError
-from iapf.geometry import closest_on_segments, crossings, polygon_is_simple, segments_distance
-from iapf.grid import OccupancyGrid, rc_to_xy, xy_to_rc
-from iapf.gridworld import GridWorld, dilate
-from iapf.shapes import ShapeWorld
+from iapf.world.geometry import closest_on_segments, crossings, polygon_is_simple, segments_distance
+from iapf.world.grid import OccupancyGrid, rc_to_xy, xy_to_rc
+from iapf.world.gridworld import GridWorld, dilate
+from iapf.world.shapes import ShapeWorld
 
 
 def grid(art: str) -> np.ndarray:

@@ -18,7 +18,8 @@ from ..io.files import json_text
 from ..io.reading import recording_inputs
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
-from ..scenarios import Scenario, builtin
+from ..scenario import Scenario
+from ..scenarios.builtin import builtin
 from ..warmup import compile_kernels, compile_notice
 from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate

@@ -17,8 +17,8 @@ from ..errors import ParameterError
 from ..field.config import parse_value
 from ..io.files import atomic_write
 from ..io.reading import check_not_input
-from ..online import CONTROLLERS, KNOWN, drive, online_names
-from ..online.drive import resolve_scenario
+from ..online import CONTROLLERS, KNOWN, online_names
+from ..online.drive import drive, resolve_scenario
 from ..online.result import DriveResult
 
 __all__ = ["add_drive_parser", "drive_command", "EXAMPLES"]

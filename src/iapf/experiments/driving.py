@@ -1,6 +1,6 @@
 """Online episodes: a problem of a suite driven closed loop by a controller (issue 14).
 
-An online episode is one :func:`iapf.online.drive`: a problem of any suite, a controller
+An online episode is one :func:`iapf.online.drive.drive`: a problem of any suite, a controller
 (``iapf``, ``apf``, ``dwa``, ``rpp``), the parameter values it takes from the grid, and a
 seed (the laser's noise and the random people). What the robot is given depends on where
 the problem comes from — its *protocol*:
@@ -38,7 +38,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import IapfError, ParameterError
-from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, drive, make_controller
+from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, make_controller
+from ..online.drive import drive
 from ..online.planning import PlanningConfig
 from ..online.result import DriveResult
 from .suites import Problem

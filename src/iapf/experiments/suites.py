@@ -37,7 +37,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import IapfError, ParameterError, ScenarioError, did_you_mean
-from ..scenarios import Scenario, builtin, builtin_names
+from ..scenario import Scenario
+from ..scenarios.builtin import builtin, builtin_names
 
 __all__ = [
     "Problem",
@@ -484,7 +485,7 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
 
 def _barn_times(path: Path) -> dict[str, float]:
     """BARN's optimal time of each world in ``barn.csv`` (``name,...,optimal_time_s``)."""
-    from ..io import limits
+    from .. import limits
     from ..io.reading import read_text
 
     text = read_text(path, limits.MAX_TEXT_BYTES, "BARN CSV", ScenarioError)
@@ -512,7 +513,7 @@ def _pairs_file(
 ) -> list[Problem]:
     """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it.
     With BARN's optimal ``times`` (by name), every row is a BARN world and needs one."""
-    from ..io import limits
+    from .. import limits
     from ..io.reading import read_text
 
     text = read_text(path, limits.MAX_TEXT_BYTES, "pairs CSV", ScenarioError)

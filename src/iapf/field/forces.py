@@ -295,7 +295,7 @@ def resultant(
     ``ids, dist, qx, qy`` are the near obstacles' ids, distances (from the robot's centre)
     and nearest points: the first ``main`` are each obstacle's nearest point, the rest the
     other sides of obstacles that reach round the robot (see
-    :func:`iapf.packed.packed_near_sides`), each repelling with its ``weight``. The
+    :func:`iapf.world.queries.packed_near_sides`), each repelling with its ``weight``. The
     improved field measures ``rho_g`` to (rx, ry) (the target or the goal, by
     ``rho_g_reference``) and turns opposing ``F_rep1`` towards tangents (``ramp``: see
     :func:`redirect_tangential`). ``sides[id]`` is the side memory of the nearest points:

@@ -1,6 +1,6 @@
 """Thinning a path by line of sight in bounded work.
 
-The exact rule (:func:`iapf.targets.thin_by_sight`): from each kept point, keep the farthest
+The exact rule (:func:`iapf.field.targets.thin_by_sight`): from each kept point, keep the farthest
 later point in sight, found by scanning back from the path's end. Its cost is quadratic in
 the points, and each sight line looks at every obstacle part in its bounding box, so a path
 through a maze of 4,000 x 4,000 cells took hours. :func:`thin_bounded` follows the exact rule

@@ -57,7 +57,7 @@ class FieldState:
 
     ``sides[id, 0]`` is +1, -1 or 0, with the nearest point and the robot position when it
     was set; ``memory[0]`` counts the obstacles with a side and ``memory[1:]`` lists them
-    (see :func:`iapf.fields.resultant`).
+    (see :func:`iapf.field.forces.resultant`).
     """
 
     def __init__(self, obstacles: int) -> None:
@@ -128,7 +128,7 @@ def resultant_force(
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> w = ShapeWorld((10.0, 10.0))
     >>> resultant_force(w, np.array([5.0, 5.0]), np.array([6.0, 6.0]), np.array([6.0, 6.0]),
     ...                 Robot(), APFConfig()).tolist()  # nothing within rho0: -xi (x - g)
@@ -154,7 +154,7 @@ def resultant_force(
 
 
 class _Run:
-    """The state of one run between calls of the compiled :func:`~iapf.walk.walk`."""
+    """The state of one run between calls of the compiled :func:`~iapf.field.walk.walk`."""
 
     def __init__(
         self,

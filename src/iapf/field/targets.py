@@ -6,7 +6,7 @@ The path's turning points are thinned by line of sight (a turning point is dropp
 the straight segment past it keeps the robot the margin its route kept from every
 obstacle, checked exactly on the world), then each inner target slides sideways to where
 its two segments keep clear by up to ``rho0``. The robot is attracted to a point that
-slides along this chain of targets (:mod:`iapf.chain`).
+slides along this chain of targets (:mod:`iapf.field.chain`).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 :func:`walk` runs iterations ``k0 + 1 .. k_max`` of one run and stops at the first event:
 the goal reached, a collision, a trap (the position barely moved over the last ``t``
-steps, or the force vanished) or the iteration limit. The caller (:mod:`iapf.simulate`)
+steps, or the force vanished) or the iteration limit. The caller (:mod:`iapf.field.simulate`)
 owns everything that is not a step: planning targets, answering traps, building results.
 
 The improved method is attracted to a point that slides along the *chain* of its targets
@@ -105,7 +105,7 @@ def _scratch(w: Packed) -> _Scratch:
 
 @inlined
 def _near(w: Packed, m: Motion, s: _Scratch, x: float, y: float) -> tuple[int, int, float]:
-    """The near points into ``s`` (see :func:`~iapf.packed.packed_near_sides`) and the gap
+    """The near points into ``s`` (see :func:`~iapf.world.queries.packed_near_sides`) and the gap
     between the robot's boundary and the nearest of them (``rho0`` when none is in reach)."""
     main, k = packed_near_sides(
         w, x, y, m.rho0 + m.radius, s.ids, s.dist, s.qx, s.qy, s.weight, s.parts, s.found

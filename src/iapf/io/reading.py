@@ -224,7 +224,7 @@ def _check_integers(path: str | Path, doc: Any, error: type[IapfError]) -> None:
 
 
 def load_toml(path: str | Path, what: str, error: type[IapfError]) -> dict[str, Any]:
-    """Parse a TOML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors name it.
+    """Parse a TOML file (at most :data:`~iapf.limits.MAX_TEXT_BYTES`); errors name it.
 
     Examples
     --------
@@ -266,7 +266,7 @@ _Loader.add_implicit_resolver(
 def load_yaml(
     path: str | Path, what: str, error: type[IapfError], *, invalid: str = "not valid YAML"
 ) -> Any:
-    """Parse a YAML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors on one line.
+    """Parse a YAML file (at most :data:`~iapf.limits.MAX_TEXT_BYTES`); errors on one line.
 
     Examples
     --------

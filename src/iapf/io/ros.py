@@ -13,10 +13,10 @@ ROS 1 ``map_server`` (http://wiki.ros.org/map_server) for 8-bit images:
 * ``raw``: the value is ``round(shade * 255)`` itself (``negate`` ignored), kept when it lies in
   0..100, unknown otherwise.
 
-An :class:`~iapf.grid.OccupancyGrid` is boolean, so each cell value is collapsed: 0 is free,
+An :class:`~iapf.world.grid.OccupancyGrid` is boolean, so each cell value is collapsed: 0 is free,
 100 is occupied, and every other value (-1, and the graded 1..99 of ``scale`` and ``raw``) is
 *unknown*, which becomes an obstacle unless ``unknown="free"``. The image's first row is the top
-of the map and ``origin`` is the lower-left corner, as in :mod:`iapf.grid`.
+of the map and ``origin`` is the lower-left corner, as in :mod:`iapf.world.grid`.
 """
 
 from __future__ import annotations

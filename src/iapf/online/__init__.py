@@ -1,12 +1,12 @@
-"""Online navigation (SPEC §7): drive a simulated robot closed loop.
+"""Online navigation: drive a simulated robot closed loop.
 
 A robot (:class:`RobotModel`) with a laser (:class:`Laser`) senses a true world with
 moving people (:class:`Pedestrian`), keeps its own map, plans on it and is driven by one
 of four controllers (``iapf``, ``apf``, ``dwa``, ``rpp``) behind one Nav2-shaped
-interface, twenty times a second. :func:`drive` runs it and returns a
-:class:`DriveResult`.
+interface, twenty times a second. :func:`~iapf.online.drive.drive` (also :func:`iapf.drive`)
+runs it and returns a :class:`DriveResult`.
 
->>> from iapf.online import drive
+>>> from iapf.online.drive import drive
 >>> res = drive("corridor-people", "iapf", time_limit=2.0)
 >>> res.status.value, len(res.trajectory) > 0
 ('timeout', True)
@@ -15,7 +15,6 @@ interface, twenty times a second. :func:`drive` runs it and returns a
 from __future__ import annotations
 
 from .controllers import CONTROLLERS, make_controller
-from .drive import drive
 from .laser import Laser
 from .messages import Command, Scan, Twist
 from .pedestrians import Pedestrian
@@ -36,7 +35,6 @@ __all__ = [
     "RobotModel",
     "Scan",
     "Twist",
-    "drive",
     "make_controller",
     "online_builtin",
     "online_names",

@@ -37,7 +37,7 @@ class BeliefMap:
     resolution : float
         Cell side, metres.
     origin : (x, y)
-        World position of the lower-left corner, as :class:`~iapf.grid.OccupancyGrid`.
+        World position of the lower-left corner, as :class:`~iapf.world.grid.OccupancyGrid`.
     prior : OccupancyGrid, optional
         The map the robot starts with, of the same shape: its blocked cells occupied, the
         rest free. None: everything unknown.

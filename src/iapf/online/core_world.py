@@ -12,7 +12,7 @@ from ..io.maps import read_any_map
 from ..io.reading import load_toml
 from ..io.scenario_toml import scenario_from_dict
 from ..scenario import Scenario
-from ..scenarios import builtin, builtin_names
+from ..scenarios.builtin import builtin, builtin_names
 from ..world import World
 from ..world.gridworld import GridWorld
 from ..world.packed import Packed

@@ -244,7 +244,7 @@ def drive(
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> sc = OnlineScenario("room", ShapeWorld((6.0, 4.0)), ShapeWorld((6.0, 4.0)),
     ...                     (1.0, 2.0, 0.0), (5.0, 2.0))
     >>> res = drive(sc, "iapf")

@@ -248,7 +248,7 @@ def sense(
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> w = ShapeWorld((10.0, 4.0)).arrays
     >>> s = sense(w, np.empty((0, 3)), np.array([2.0, 2.0, 0.0]),
     ...           Laser(beams=3, fov=math.pi, noise=0.0), seed=0, step=0, time=0.0)

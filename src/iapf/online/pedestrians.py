@@ -376,7 +376,7 @@ def random_pedestrians(
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> people = random_pedestrians(ShapeWorld((10.0, 10.0)).arrays, (0, 0, 10, 10), 2, 7)
     >>> len(people), people[0].kind, people == random_pedestrians(
     ...     ShapeWorld((10.0, 10.0)).arrays, (0, 0, 10, 10), 2, 7)

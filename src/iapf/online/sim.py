@@ -204,7 +204,7 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> t = Truth(ShapeWorld((10.0, 10.0)))
     >>> s = step(t, initial_state(t, (5.0, 5.0, 0.0)), Twist(1.0, 0.0, 0.0))
     >>> round(s.time, 9), s.velocity.tolist(), s.contact  # 5 sub-steps of 0.015 m/s each

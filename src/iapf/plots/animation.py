@@ -65,7 +65,7 @@ def animate(
     --------
     >>> import tempfile
     >>> from iapf import plan
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> sc = builtin("gnron")
     >>> out = Path(tempfile.mkdtemp()) / "run.gif"
     >>> animate(sc, plan(sc, "iapf"), out, max_frames=5).stat().st_size > 0

@@ -71,7 +71,7 @@ def potential_grid(
     Examples
     --------
     >>> from iapf import APFConfig, IAPFConfig
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> sc = builtin("gnron")  # goal (10, 4), 0.3 m in front of an obstacle
     >>> xs, ys = np.linspace(9.0, 10.2, 13), np.array([4.0])
     >>> [float(xs[np.nanargmin(potential_grid(sc, c, sc.goal, xs, ys))])
@@ -112,7 +112,7 @@ def field_figure(
     scale topped at the largest attraction on the floor, so that the repulsive zones
     saturate and both panels share one scale) with contour lines, its local minima
     (magenta rings), and the direction of the resultant force
-    (:func:`iapf.simulate.resultant_force`) as arrows whose length grows with the log of
+    (:func:`iapf.field.simulate.resultant_force`) as arrows whose length grows with the log of
     its magnitude. The classic field attracts to the
     goal; the improved one to ``target`` (default the goal), with the tangential
     redirection of eq. 2 that carries the robot round obstacles. The scenario's planner
@@ -136,7 +136,7 @@ def field_figure(
     Examples
     --------
     >>> import tempfile
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> field_figure(builtin("gnron"), Path(tempfile.mkdtemp()) / "field.png").suffix
     '.png'
     """

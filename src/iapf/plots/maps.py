@@ -40,7 +40,7 @@ def show_figure(
     The band around every obstacle (and along the floor's edge) that the robot's centre
     cannot enter is shaded: the obstacles grown by the robot radius plus ``inflation``.
     A shape world shows the exact buffered outlines, a grid world the dilated cells
-    (:func:`iapf.gridworld.dilate`).
+    (:func:`iapf.world.gridworld.dilate`).
 
     Parameters
     ----------
@@ -58,7 +58,7 @@ def show_figure(
     Examples
     --------
     >>> import tempfile
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> show_figure(builtin("u-trap"), Path(tempfile.mkdtemp()) / "map.png", inflation=0.2).name
     'map.png'
     """

@@ -59,7 +59,8 @@ def drive_figure(sc: OnlineScenario, res: DriveResult, path: str | os.PathLike[s
     Examples
     --------
     >>> import tempfile
-    >>> from iapf.online import drive, online_builtin
+    >>> from iapf.online import online_builtin
+    >>> from iapf.online.drive import drive
     >>> sc = online_builtin("corridor-people")
     >>> out = Path(tempfile.mkdtemp()) / "run.png"
     >>> drive_figure(sc, drive(sc, time_limit=1.0), out).stat().st_size > 0
@@ -141,7 +142,8 @@ def drive_animation(
     Examples
     --------
     >>> import tempfile
-    >>> from iapf.online import drive, online_builtin
+    >>> from iapf.online import online_builtin
+    >>> from iapf.online.drive import drive
     >>> sc = online_builtin("corridor-people")
     >>> out = Path(tempfile.mkdtemp()) / "run.gif"
     >>> res = drive(sc, time_limit=0.5, record=True)

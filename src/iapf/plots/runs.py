@@ -64,7 +64,7 @@ def draw_result(
     --------
     >>> from matplotlib.figure import Figure
     >>> from iapf import plan
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> ax = Figure().add_subplot()
     >>> draw_result(ax, plan(builtin("gnron"), "apf"), color="red", label="Classic APF")
     >>> ax.get_legend_handles_labels()[1][:2]
@@ -192,7 +192,7 @@ def comparison_figure(
     --------
     >>> import tempfile
     >>> from iapf import plan
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> sc = builtin("gnron")
     >>> runs = {m: plan(sc, m) for m in ("apf", "iapf")}
     >>> comparison_figure(sc, runs, Path(tempfile.mkdtemp()) / "gnron.png").name
@@ -245,7 +245,7 @@ def case_figure(
     --------
     >>> import tempfile
     >>> from iapf import plan
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> sc = builtin("u-trap")
     >>> runs = {m: plan(sc, m) for m in ("apf", "iapf")}
     >>> case_figure(sc, runs, Path(tempfile.mkdtemp()) / "u.png").suffix

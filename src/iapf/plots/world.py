@@ -26,8 +26,8 @@ def draw_world(ax: Axes, world: World, *, influence: float | None = None) -> Non
     ----------
     ax : matplotlib.axes.Axes
     world : World
-        A :class:`~iapf.shapes.ShapeWorld` (exact outlines; its border walls appear as the
-        floor outline) or a :class:`~iapf.gridworld.GridWorld` (the occupancy image, origin
+        A :class:`~iapf.world.shapes.ShapeWorld` (exact outlines; its border walls appear as the
+        floor outline) or a :class:`~iapf.world.gridworld.GridWorld` (the occupancy image, origin
         and resolution honoured). Any other world is rasterised at 0.1 m.
     influence : float, optional
         ``rho0``, metres: shade every point within this distance of an obstacle (the
@@ -36,7 +36,7 @@ def draw_world(ax: Axes, world: World, *, influence: float | None = None) -> Non
     Examples
     --------
     >>> from matplotlib.figure import Figure
-    >>> from iapf.scenarios import builtin
+    >>> from iapf.scenarios.builtin import builtin
     >>> ax = Figure().add_subplot()
     >>> draw_world(ax, builtin("u-trap").world, influence=1.5)
     >>> [float(v) for v in ax.get_xlim()], len(ax.patches)  # 3 obstacles, 3 zones

@@ -113,7 +113,7 @@ class FloorPlan:
     furniture: tuple[Rect, ...]
 
     def world(self, *, furniture: bool = True) -> ShapeWorld:
-        """The floor as a :class:`~iapf.shapes.ShapeWorld`, walls first, then furniture."""
+        """The floor as a :class:`~iapf.world.shapes.ShapeWorld`, walls first, then furniture."""
         rects = self.walls + (self.furniture if furniture else ())
         return ShapeWorld(self.size, rectangles=rects)
 

@@ -1,15 +1,15 @@
 """A* on 8-connected occupancy grids, and the turning points of its paths.
 
-Moves: see :mod:`iapf.gridsearch` (no corner cutting, the MovingAI rule). Heuristics:
+Moves: see :mod:`iapf.search.common` (no corner cutting, the MovingAI rule). Heuristics:
 ``"octile"`` (the default) and ``"euclidean"`` (the paper's, which the planner's
-:class:`~iapf.config.IAPFConfig` uses); both are admissible and consistent, so both return
+:class:`~iapf.field.config.IAPFConfig` uses); both are admissible and consistent, so both return
 optimal paths. The search itself is one compiled kernel over plain arrays.
 
 With the octile heuristic (the default), g and h are exact counts of straight and diagonal
 moves, so equal f values are equal floats, and among them the node pushed last is expanded
 first: the search runs straight along a plateau of equal f instead of widening it
-(:mod:`iapf.searchcore`). It also relaxes only a node's canonical successors (the moves JPS
-would scan, :func:`~iapf.searchcore.canonical_moves`): the same nodes are expanded, with
+(:mod:`iapf.search.core`). It also relaxes only a node's canonical successors (the moves JPS
+would scan, :func:`~iapf.search.core.canonical_moves`): the same nodes are expanded, with
 far fewer neighbours looked at. With the Euclidean heuristic, g is a float sum over all
 8 moves, as it always was, so its paths are those of earlier versions (the planner's
 targets come from them).
@@ -80,7 +80,7 @@ def kernel(octile: bool) -> Callable[..., int]:
 
     ``(free, cols, start, goal, rec, gen, ent, nodes, heads) -> expanded`` over the padded
     flat free mask; -1 when the heap was full. Node records, costs and keys:
-    :mod:`iapf.searchcore`. The moves are tried in the order of ``DR``/``DC``, the order of
+    :mod:`iapf.search.core`. The moves are tried in the order of ``DR``/``DC``, the order of
     every earlier version.
     """
 
@@ -146,7 +146,7 @@ _euclidean = kernel(False)
 def search_octile(free, cols, start, goal, rec, gen, ent, nodes, heads):
     """A* (octile) from ``start`` to ``goal``, flat indices of the padded ``free`` mask.
 
-    Returns ``(code, expanded, cells, cost)``, the codes of :mod:`iapf.searchcore`.
+    Returns ``(code, expanded, cells, cost)``, the codes of :mod:`iapf.search.core`.
     """
     code = endpoints(free, start, goal)
     expanded = 0
@@ -192,7 +192,7 @@ def astar(
     heuristic : {"octile", "euclidean"}
         ``"octile"`` (the default) expands fewer nodes and is 2-4 times faster;
         ``"euclidean"`` is the paper's choice, this function's default before, and still
-        the default of :class:`~iapf.config.IAPFConfig` (the planner passes it
+        the default of :class:`~iapf.field.config.IAPFConfig` (the planner passes it
         explicitly). Both give optimal paths; among equally short paths they may pick
         different ones.
 

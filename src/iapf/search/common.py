@@ -82,7 +82,7 @@ class GridPath:
 class Scratch:
     """Per-cell buffers of one search at a time, reused without clearing.
 
-    ``rec`` holds the node records of :mod:`iapf.searchcore` (g, mark and parent of each
+    ``rec`` holds the node records of :mod:`iapf.search.core` (g, mark and parent of each
     cell), valid only where the mark is of the current generation ``gen``, so nothing
     needs a reset. ``ent``, ``nodes`` and ``heads`` hold the radix heap; ``free``
     the padded free mask, for the searches that build it per query.
@@ -249,7 +249,7 @@ def run(
     """Run a compiled search on ``scratch`` and build its result.
 
     ``kernel(free, cols, start, goal, *more, rec, gen, ent, nodes, heads)`` (one of the
-    ``search_*`` functions of :mod:`iapf.astar` and :mod:`iapf.jps`) returns
+    ``search_*`` functions of :mod:`iapf.search.astar` and :mod:`iapf.search.jps`) returns
     ``(code, expanded, cells, cost)``; when its heap ran out of room (``OVERFLOW``, rare:
     the heap holds as many live entries as the grid has cells), it runs again with twice
     the room.

@@ -7,7 +7,7 @@ parent in the low 32. The mark is the search's generation ``gen`` while the node
 reached", so nothing is cleared between searches. Keeping g, mark and parent side by side
 costs one cache line per node visited, not three.
 
-The searches are compiled twice, once per heuristic (:func:`iapf.astar.kernel`), so that the
+The searches are compiled twice, once per heuristic (:func:`iapf.search.astar.kernel`), so that the
 choice costs no branch in their inner loops; the helpers here take ``octile`` as a
 constant then.
 

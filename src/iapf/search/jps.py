@@ -3,7 +3,7 @@
 JPS (Harabor and Grastien, 2011) is A* that expands only *jump points*: from each node it
 scans straight lines and diagonals, skipping every cell whose optimal paths are symmetric
 to one through the scanning direction, and stops where a path may have to turn. With no
-corner cutting (the MovingAI rule of :mod:`iapf.gridsearch`) a diagonal step needs both
+corner cutting (the MovingAI rule of :mod:`iapf.search.common`) a diagonal step needs both
 orthogonal neighbours free, so diagonal scans have no forced neighbours of their own: a
 diagonal scan stops where one of its two straight sub-scans finds something, and a
 straight scan stops just past the end of a wall beside it (where the way round opens up).
@@ -19,7 +19,7 @@ ICAPS 2014). About half of the nodes a room map's search expanded were such poin
 Euclidean search keeps every jump point in the queue, as earlier versions did, so that its
 paths (which feed the planner's targets with ``global_planner="jps"``) stay the same.
 
-The same search runs on precomputed jump distances (:mod:`iapf.jumptable`, which
+The same search runs on precomputed jump distances (:mod:`iapf.search.jumptable`, which
 :class:`iapf.GridSearch` builds once per grid) instead of scans, with the same result.
 """
 
@@ -116,10 +116,10 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
 
     ``(free, cols, start, goal, table, dist, count, rec, gen, ent, nodes, heads) ->
     expanded`` over the padded flat free mask; parents link jump points. The scans are
-    looked up in ``table`` when ``tabled`` (:mod:`iapf.jumptable`), else walked. With
+    looked up in ``table`` when ``tabled`` (:mod:`iapf.search.jumptable`), else walked. With
     ``landmarks``, h is the larger of the heuristic and the ``count`` landmark bounds of
-    ``dist`` (:mod:`iapf.landmarks`). Returns -1 when the heap ran out of room. Node
-    records, costs and keys: :mod:`iapf.searchcore`. The three choices are constants in
+    ``dist`` (:mod:`iapf.search.landmarks`). Returns -1 when the heap ran out of room. Node
+    records, costs and keys: :mod:`iapf.search.core`. The three choices are constants in
     the compiled code, so they cost no branch.
     """
 
@@ -261,7 +261,7 @@ _table_euclidean_alt = kernel(False, True, True)
 
 @numba.njit(cache=True, nogil=True)
 def search_octile(free, cols, start, goal, rec, gen, ent, nodes, heads):
-    """JPS (octile), scanning: ``(code, expanded, cells, cost)`` as in :mod:`iapf.astar`."""
+    """JPS (octile), scanning: ``(code, expanded, cells, cost)`` as in :mod:`iapf.search.astar`."""
     code = endpoints(free, start, goal)
     expanded = 0
     if code == REACHED:

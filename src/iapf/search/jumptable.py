@@ -9,7 +9,7 @@ goal, and a diagonal scan stops where a straight scan from it reaches the goal; 
 checked at query time from the goal's row and column (:func:`table_jump`).
 
 The distances follow this package's no-corner-cutting rule exactly as the scans of
-:mod:`iapf.jps` do (a straight scan stops just past the end of a wall beside it, a
+:mod:`iapf.search.jps` do (a straight scan stops just past the end of a wall beside it, a
 diagonal scan where one of its two straight sub-scans finds a jump point), so a search on
 the table expands the same nodes in the same order, and returns the same path, as the
 scanning search.

@@ -41,7 +41,7 @@ def _dijkstra(free, cols, source, rec, gen, ent, nodes, heads) -> int:
     """Exact distances from ``source`` to every reachable cell, as node records.
 
     Dijkstra is A* without a heuristic, so it too needs only canonical successors
-    (:func:`~iapf.searchcore.canonical_moves`). Returns the nodes settled, -1 when the heap
+    (:func:`~iapf.search.core.canonical_moves`). Returns the nodes settled, -1 when the heap
     ran out of room.
     """
     opened = gen << 32

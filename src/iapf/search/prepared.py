@@ -2,12 +2,12 @@
 
 The grid is checked, copied, padded and preprocessed once; each query then costs what it
 explores, and nothing that grows with the map. Two preprocessings serve
-:meth:`GridSearch.jps`: JPS+'s table of jump distances (:mod:`iapf.jumptable`), so that
+:meth:`GridSearch.jps`: JPS+'s table of jump distances (:mod:`iapf.search.jumptable`), so that
 scans are looked up instead of walked, and exact distances from a few landmarks
-(:mod:`iapf.landmarks`), whose bounds sharpen the heuristic where walls make the octile
+(:mod:`iapf.search.landmarks`), whose bounds sharpen the heuristic where walls make the octile
 distance optimistic. :meth:`GridSearch.astar` runs the kernel of :func:`iapf.astar` on the
 padded grid. Scratch buffers are reused from one query to the next without being cleared
-(:class:`~iapf.gridsearch.Scratch`).
+(:class:`~iapf.search.common.Scratch`).
 """
 
 from __future__ import annotations
@@ -92,8 +92,8 @@ class GridSearch:
     _free: NDArray[np.bool_]  # padded flat free mask (private: the kernels take it writable)
     _cols: int  # padded width
     _cells: int  # padded cells
-    _table: NDArray[np.int32]  # jump distances, iapf.jumptable
-    _dist: NDArray[np.float64]  # landmark distances, iapf.landmarks
+    _table: NDArray[np.int32]  # jump distances, iapf.search.jumptable
+    _dist: NDArray[np.float64]  # landmark distances, iapf.search.landmarks
     _landmarks: int
     _pool: ScratchPool
 

@@ -30,12 +30,12 @@ INFLATIONS_KEPT = 8  # inflated grids a world keeps (the oldest goes first)
 
 @dataclass(frozen=True, eq=False)
 class GridWorld(PackedQueries):
-    """World view of an :class:`~iapf.grid.OccupancyGrid`.
+    """World view of an :class:`~iapf.world.grid.OccupancyGrid`.
 
     Its obstacles are the 8-connected regions of blocked cells, numbered in the order
     :func:`scipy.ndimage.label` finds them on the grid padded with a blocked ring (the
     ring, outside the map, is part of the region that touches the map's edge). The
-    regions are packed as runs of blocked cells along rows (:mod:`iapf.packed`).
+    regions are packed as runs of blocked cells along rows (:mod:`iapf.world.queries`).
 
     Examples
     --------

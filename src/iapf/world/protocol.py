@@ -1,7 +1,7 @@
 """What every world offers the planners: distances, directions, collision checks.
 
-Two implementations: :class:`~iapf.shapes.ShapeWorld` (a floor with rectangles and
-polygons, exact geometry) and :class:`~iapf.gridworld.GridWorld` (an occupancy grid whose
+Two implementations: :class:`~iapf.world.shapes.ShapeWorld` (a floor with rectangles and
+polygons, exact geometry) and :class:`~iapf.world.gridworld.GridWorld` (an occupancy grid whose
 obstacles are the connected components of blocked cells).
 """
 
@@ -56,7 +56,7 @@ class World(Protocol):
 
     @property
     def arrays(self) -> Packed:
-        """The world packed for the compiled kernels (:mod:`iapf.packed`)."""
+        """The world packed for the compiled kernels (:mod:`iapf.world.queries`)."""
         ...
 
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
@@ -87,7 +87,7 @@ def away_from_obstacles(
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> w = ShapeWorld((10.0, 10.0), rectangles=[(4.0, 4.0, 6.0, 6.0)])
     >>> ids, rho, grad = away_from_obstacles(w, np.array([3.0, 5.0]), 0.5, 1.6)
     >>> ids.tolist(), rho.tolist(), grad.tolist()

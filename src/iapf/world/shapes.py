@@ -55,7 +55,7 @@ def _reals(values: object, count: int | None) -> tuple[float, ...] | None:
 def index_entries(width: float, height: float, part_boxes: NDArray[np.float64]) -> float:
     """Entries of the obstacle index of a ``width x height`` floor holding parts with these
     bounding boxes ``(N, 4)``: a bucket per ``BUCKET`` metres of the floor and its margin, and
-    one per bucket each part covers (as :func:`iapf.packed.pack` builds it). A float, so that
+    one per bucket each part covers (as :func:`iapf.world.packed.pack` builds it). A float, so that
     an absurd floor gives a large number, not an overflow.
 
     Examples
@@ -79,7 +79,7 @@ def raster_work(
     resolution: float,
     inflation: float,
 ) -> float:
-    """Cell tests :func:`iapf.packed.packed_raster` makes on a grid of ``shape`` (rows, cols)
+    """Cell tests :func:`iapf.world.queries.packed_raster` makes on a grid of ``shape`` (rows, cols)
     from the origin: each part tests the cells of its inflated bounding box, at ``part_cost``
     each (1 for a box, ``POLYGON_EDGE_COST`` per edge for a polygon)."""
     rows, cols = shape
