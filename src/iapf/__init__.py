@@ -26,7 +26,7 @@ from .world.grid import OccupancyGrid, rc_to_xy, xy_to_rc
 from .world.gridworld import GridWorld
 from .world.shapes import ShapeWorld
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "APFConfig",

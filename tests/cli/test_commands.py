@@ -139,8 +139,15 @@ def test_scen_limit(capsys):
 
 
 def test_version_and_help():
+    import tomllib
+
+    import iapf
+
     r = run("--version")
-    assert r.returncode == 0 and r.stdout.startswith("iapf 0.1.0")
+    assert r.returncode == 0 and r.stdout == "iapf 0.2.0\n"
+    # one version: the package's is the project's
+    pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
+    assert tomllib.loads(pyproject.read_text())["project"]["version"] == iapf.__version__
     for cmd in (
         "demo",
         "plan",
