@@ -19,6 +19,7 @@ from iapf import limits
 from iapf.errors import MapError, ParameterError, ScenarioError
 from iapf.field.simulate import motion
 from iapf.field.targets import thin_by_sight
+from iapf.io.maps import read_any_map
 from iapf.scenarios.generate import random_floor
 from iapf.world.geometry import polygon_is_simple, segments_distance
 from iapf.world.grid import OccupancyGrid
@@ -99,10 +100,11 @@ def test_plan_on_a_map_at_an_absurd_resolution_answers(tmp_path):
     from PIL import Image
 
     Image.fromarray(np.full((40, 40), 254, np.uint8)).save(tmp_path / "m.png")
-    grid = iapf.io.maps.read_any_map(tmp_path / "m.png", resolution=1e-5)
+    grid = read_any_map(tmp_path / "m.png", resolution=1e-5)
     sc = iapf.Scenario("tiny", iapf.GridWorld(grid), (1e-4, 1e-4), (3e-4, 3e-4))
     res = iapf.plan(sc, "iapf")  # the 0.2 m margin blocks every cell: the tight grid plans
-    assert isinstance(res.status, iapf.Status)
+    assert res.status is iapf.Status.REACHED
+    np.testing.assert_allclose(res.path, [sc.start, sc.goal])  # one step, 0.28 mm
 
 
 # -- shape worlds ---------------------------------------------------------------------------

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
-from iapf import APFConfig, IAPFConfig, ParameterError, Robot
+from iapf import APFConfig, IAPFConfig, ParameterError, Robot, Status
 
 
 @pytest.mark.parametrize(
@@ -126,4 +127,6 @@ def test_the_trap_test_looks_back_at_least_one_step_for_any_influence_distance()
     sc = replace(builtin("u-trap"), robot=Robot(step=2.0))
     with pytest.raises(ParameterError, match=r"rho0 must lie in \[0.001, 20\], got 1e-12"):
         plan(sc, "iapf", rho0=1e-12)
-    assert plan(sc, "iapf", rho0=1e-3).status is not None
+    res = plan(sc, "iapf", rho0=1e-3)  # the lowest rho0 plans, and the robot gets there
+    assert res.status is Status.REACHED
+    np.testing.assert_allclose(res.path[-1], sc.goal)

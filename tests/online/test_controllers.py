@@ -10,7 +10,7 @@ from iapf.online.controllers import CONTROLLERS, GoalChecker, ProgressChecker, m
 from iapf.online.drive import drive
 from iapf.online.laser import Laser, sense
 from iapf.online.messages import Command, Twist
-from iapf.online.robot import RobotModel
+from iapf.online.robot import RobotModel, integrate
 from iapf.online.scenarios import OnlineScenario
 from iapf.world.shapes import ShapeWorld
 
@@ -39,11 +39,18 @@ def test_contract(name):
     assert isinstance(idle, Command) and idle.twist == Twist()  # no plan: stand still
     c.set_plan(np.array([[1.0, 2.5], [4.0, 2.5], [7.0, 2.5]]))
     cmd = c.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose))
-    assert cmd.twist.linear_x >= 0.0 and abs(cmd.twist.linear_y) < 1e-12
+    assert cmd.twist.linear_x > 0.0 and abs(cmd.twist.linear_y) < 1e-12  # the plan is ahead
     assert abs(cmd.twist.linear_x) <= robot.v_max and abs(cmd.twist.angular_z) <= robot.omega_max
     again = make_controller(name, robot, 0.05)
     again.set_plan(np.array([[1.0, 2.5], [4.0, 2.5], [7.0, 2.5]]))
     assert again.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose)) == cmd  # deterministic
+    # one second closed loop, within the robot's limits as the drive applies them: it gets on
+    # along the plan (from rest, at most 0.7 m at a_max 1.5 m/s^2 and v_max 1 m/s)
+    p, v = pose, Twist()
+    for _ in range(20):
+        v = robot.limit(v, c.compute_velocity_commands(p, v, _scan(ROOM, p)).twist, 0.05)
+        p = np.array(integrate(*p, v.linear_x, v.linear_y, v.angular_z, 0.05))
+    assert p[0] - pose[0] > 0.4 and abs(p[1] - pose[1]) < 0.05, p
     c.reset()
     assert c.compute_velocity_commands(pose, Twist(), _scan(ROOM, pose)).twist == Twist()
 
