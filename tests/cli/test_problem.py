@@ -7,7 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from iapf.cli import _parse_set, main
+from iapf.cli import main
+from iapf.cli.problem import parse_set
 from iapf.errors import ParameterError
 from iapf.io.ros import write_ros_map
 from iapf.world.grid import OccupancyGrid
@@ -25,15 +26,15 @@ def ros_map(tmp_path):
 
 
 def test_set_parses_toml_values_and_tables():
-    planner, robot = _parse_set(
+    planner, robot = parse_set(
         ["eta=4", "robot.step=0.2", "targets=on-trap", 'global_planner="jps"', "planner.n=3"]
     )
     assert planner == {"eta": 4, "targets": "on-trap", "global_planner": "jps", "n": 3}
     assert robot == {"step": 0.2}
     with pytest.raises(ParameterError, match="--set needs KEY=VALUE"):
-        _parse_set(["eta"])
+        parse_set(["eta"])
     with pytest.raises(ParameterError, match="the table must be planner or robot"):
-        _parse_set(["world.size=3"])
+        parse_set(["world.size=3"])
 
 
 def test_set_overrides_reach_the_planner(capsys):
@@ -129,10 +130,10 @@ def test_export_a_scenario_to_ros_and_plan_on_it(tmp_path, capsys):
 
 
 def test_progress_is_off_when_stderr_is_not_a_terminal():
-    from iapf.cli import _progress
+    from iapf.cli.problem import progress_bar
 
     items = [1, 2, 3]
-    assert _progress(items, 3, "x") is items  # pytest captures stderr: not a terminal
+    assert progress_bar(items, 3, "x") is items  # pytest captures stderr: not a terminal
 
 
 def test_unwritable_output_is_one_line_and_exit_2(tmp_path, capsys):

@@ -9,6 +9,5 @@ parameters from ``--config FILE.toml`` and ``--set key=value``, in that order.
 from __future__ import annotations
 
 from .commands import main
-from .problem import _parse_set, _progress
 
-__all__ = ["main", "_parse_set", "_progress"]
+__all__ = ["main"]

@@ -23,9 +23,9 @@ from ..scenarios.builtin import builtin
 from ..warmup import compile_kernels, compile_notice
 from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
-from .output import _drop_stdout, check_outputs, emit
-from .parser import EXIT_BAD_INPUT, _parser
-from .problem import _checked_plan, _progress, _scenario, _xy, one_line, warn_unused
+from .output import check_outputs, drop_stdout, emit
+from .parser import EXIT_BAD_INPUT, build_parser
+from .problem import checked_plan, command_scenario, one_line, parse_xy, progress_bar, warn_unused
 
 EXIT_OK, EXIT_FAILED = 0, 1
 MAX_FPS = 100  # a GIF counts frame times in hundredths of a second
@@ -42,9 +42,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"iapf: error: argument {one_line(repr(arg))} holds a NUL byte", file=sys.stderr)
             return EXIT_BAD_INPUT
     try:
-        args = _parser().parse_args(argv)
+        args = build_parser().parse_args(argv)
     except BrokenPipeError:  # --help into a closed pipe
-        _drop_stdout()
+        drop_stdout()
         return EXIT_OK
     if args.command == "bench":
         args.command = f"bench {args.bench_command}"
@@ -73,7 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"iapf: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:
-        _drop_stdout()
+        drop_stdout()
         return EXIT_OK
     except OSError as exc:  # a file that cannot be written or read: the path is the input
         where = f"{exc.filename}: " if exc.filename else ""
@@ -112,10 +112,10 @@ def _plan(args: argparse.Namespace) -> int:
         from ..plots.style import figure_format
 
         figure_format(args.plot, "--plot")
-    sc = _scenario(args)
+    sc = command_scenario(args)
     warn_unused(args, args.method)
     check_outputs(("--out", args.out), ("--plot", args.plot))
-    res = _checked_plan(sc, args.method)
+    res = checked_plan(sc, args.method)
     if suffix == ".csv":
         write_path_csv(args.out, res.path)
     elif suffix == ".json":
@@ -158,7 +158,7 @@ def _demo(args: argparse.Namespace) -> int:
     rows: list[tuple[str, PlanResult]] = []
     figures: list[str] = []
     names = ("indoor", *CASES)
-    for name in _progress(names, len(names), "demo"):
+    for name in progress_bar(names, len(names), "demo"):
         sc = builtin(name)
         results = {m: plan(sc, m) for m in ("apf", "iapf")}
         rows += [(name, r) for r in results.values()]
@@ -194,7 +194,7 @@ def _figure(args: argparse.Namespace) -> Scenario:
     from ..plots.style import figure_format
 
     figure_format(args.out, "--out")
-    sc = _scenario(args)
+    sc = command_scenario(args)
     check_outputs(("--out", args.out))
     return sc
 
@@ -210,7 +210,7 @@ def _field(args: argparse.Namespace) -> int:
     from ..plots import field_figure
 
     sc = _figure(args)
-    target = _xy("target", args.target) if args.target else None
+    target = parse_xy("target", args.target) if args.target else None
     if target is not None:
         x0, y0, x1, y1 = sc.world.bounds
         if not (x0 <= target[0] <= x1 and y0 <= target[1] <= y1):
@@ -228,10 +228,10 @@ def _animate(args: argparse.Namespace) -> int:
         raise ParameterError(f"--fps must lie in [1, {MAX_FPS}], got {args.fps}")
     if Path(args.out).suffix.lower() not in (".gif", ".mp4"):
         raise ParameterError(f"--out must end in .gif or .mp4, got {args.out}")
-    sc = _scenario(args)
+    sc = command_scenario(args)
     warn_unused(args, args.method)
     check_outputs(("--out", args.out))
-    res = _checked_plan(sc, args.method)
+    res = checked_plan(sc, args.method)
     path = animate(sc, res, args.out, fps=args.fps)
     _figure_done(args, path, sc, status=res.status.value, steps=res.metrics.steps)
     return EXIT_OK
@@ -310,7 +310,7 @@ def _scen(args: argparse.Namespace) -> int:
     search = get_search(args.search)
     rows = []
     t0 = time.perf_counter()
-    for e in _progress(entries, len(entries), "scenarios"):
+    for e in progress_bar(entries, len(entries), "scenarios"):
         res = search(grid.occupied, e.start, e.goal, heuristic=args.heuristic)
         ok = bool(res) and abs(res.cost - e.optimal) <= e.tolerance()
         rows.append(

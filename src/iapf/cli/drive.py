@@ -1,7 +1,8 @@
 """``iapf drive``: drive a simulated robot online (SPEC §7). Exit 0 reached, 1 not, 2 bad input.
 
-``--start -2.25,3`` works (ROS map origins are usually negative): the drive parser takes
-any argument that starts with a minus and a digit as a value, not an option.
+``--start -2.25,3`` works (ROS map origins are usually negative): like every parser of the
+command line, the drive parser takes an argument that looks like a negative number as a
+value, not an option (:mod:`iapf.cli.parser`).
 """
 
 from __future__ import annotations
@@ -9,7 +10,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import re
 from pathlib import Path
 from typing import Any
 
@@ -32,13 +32,11 @@ EXAMPLES = [
 ]
 SUFFIXES = {"out": (".csv",), "animate": (".gif", ".mp4"), "plot": (".png",), "bag": None}
 TABLES = ("robot", "laser", "planning", "drive")
-NEGATIVE = re.compile(r"^-(\d|\.\d)")
 
 
 def add_drive_parser(sub: Any, command: Any) -> None:
     """Register ``drive`` on the subparsers ``sub`` (``command`` makes a subcommand)."""
     d = command(sub, "drive", "drive a simulated robot online: laser, limits, people, replanning")
-    d._negative_number_matcher = NEGATIVE  # "-2.25,3" is a value, not an option
     src = d.add_mutually_exclusive_group(required=True)
     src.add_argument(
         "--scenario", help=f"online ({', '.join(online_names())}), offline or a TOML file"

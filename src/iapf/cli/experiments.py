@@ -185,7 +185,7 @@ def generate(args: argparse.Namespace) -> int:
     from ..experiments.floors import write_floors
     from ..experiments.suites import parse_int_list, parse_size
     from .output import emit
-    from .problem import _progress
+    from .problem import progress_bar
 
     if args.resolution is not None and args.format != "ros":
         raise ParameterError("--resolution applies to --format ros (a TOML floor is exact)")
@@ -195,7 +195,7 @@ def generate(args: argparse.Namespace) -> int:
     check_count(len(seeds) * args.pairs, "--seeds times --pairs", "scenarios")
     files = write_floors(
         args.out,
-        _progress(seeds, len(seeds), "floors"),
+        progress_bar(seeds, len(seeds), "floors"),
         pairs=args.pairs,
         robot_radius=args.robot_radius,
         size=parse_size(args.size, "--size"),

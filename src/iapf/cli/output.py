@@ -9,7 +9,7 @@ from pathlib import Path
 from ..errors import ParameterError
 from ..io.reading import check_not_input
 
-__all__ = ["check_outputs", "emit"]
+__all__ = ["check_outputs", "drop_stdout", "emit"]
 
 
 def check_outputs(*named: tuple[str, str | None]) -> None:
@@ -36,11 +36,13 @@ def emit(text: str) -> None:
     try:
         print(text, flush=True)
     except BrokenPipeError:
-        _drop_stdout()
+        drop_stdout()
 
 
-def _drop_stdout() -> None:
-    # what is still buffered, and whatever follows, goes nowhere (not a second error at exit)
+def drop_stdout() -> None:
+    """Point stdout at the null device: what is still buffered, and whatever follows, goes
+    nowhere (not a second error at exit, after the reader of a pipe went away). No example:
+    it would silence the rest of the session."""
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())

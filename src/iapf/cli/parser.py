@@ -167,16 +167,28 @@ def _bench_parser(sub: Any) -> None:
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 
-# what looks like a negative number (-1.5,3 or -2,-1 or -.5 or -1e-3) is a value, not an option:
-# argparse's own test takes only -1 and -1.5, so --start -1.5,3 failed; -inf and -nan are
-# values too, for the checks to name them
-_NEGATIVE = re.compile(r"^-(?:[0-9]|\.[0-9]|inf|nan)", re.IGNORECASE)
+NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]|\.[0-9]|inf|nan)", re.IGNORECASE)
+"""What looks like a negative number (-1.5,3 or -2,-1 or -.5 or -1e-3, and -inf or -nan so
+that the checks can name them): a value, never an option."""
 
 
 class _Parser(argparse.ArgumentParser):
+    """The parser of ``iapf`` and of each of its commands (``parser_class`` of the
+    subcommands): bad input exits 2 with one line, and negative numbers are values.
+
+    Why the one private attribute of argparse here: argparse takes an argument for a value
+    only when it matches its ``_negative_number_matcher``, by default just -1 and -1.5, so
+    ``--start -1.5,3`` (a ROS origin, a point) would fail as an unknown option, and argparse
+    has no public way to widen that test. The documented alternative, ``--start=-1.5,3``,
+    works too, but rewriting the arguments that way cannot reach the further values of a
+    ``nargs="+"`` option (``--grid eta=4 -1.5,3``). The attribute is set here and nowhere
+    else; the tests of negative values (``tests/cli/test_hostile.py``) fail if argparse drops
+    it.
+    """
+
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = _NEGATIVE
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
@@ -242,7 +254,15 @@ def _problem_arguments(cmd: argparse.ArgumentParser) -> None:
     )
 
 
-def _parser() -> argparse.ArgumentParser:
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of the ``iapf`` command line, every command and option on it.
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["plan", "--map", "m.yaml", "--start", "-1.5,3"])
+    >>> args.command, args.start, args.method
+    ('plan', '-1.5,3', 'iapf')
+    """
     p = _Parser(prog="iapf", description="Improved Artificial Potential Field path planning.")
     p.add_argument("--version", action="version", version=f"iapf {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)

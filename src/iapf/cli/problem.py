@@ -28,8 +28,15 @@ MAP_OPTIONS = ("resolution", "origin", "unknown")
 ROBOT_USED = {"apf": ("radius", "step"), "iapf": ("radius", "step"), "astar": ("radius",)}
 
 
-def _progress(items: Iterable[T], total: int, what: str) -> Iterable[T]:
-    """A progress bar on stderr when it is a terminal; the items unchanged otherwise."""
+def progress_bar(items: Iterable[T], total: int, what: str) -> Iterable[T]:
+    """A progress bar on stderr when it is a terminal; the items unchanged otherwise.
+
+    Examples
+    --------
+    >>> items = [1, 2, 3]
+    >>> progress_bar(items, 3, "demo") is items  # stderr is not a terminal here
+    True
+    """
     if not sys.stderr.isatty():
         return items
     from tqdm import tqdm
@@ -55,7 +62,18 @@ def warn(message: str) -> None:
     print(f"iapf: warning: {one_line(message)}", file=sys.stderr)
 
 
-def _xy(name: str, text: str | None, need: str = "with --map") -> tuple[float, float]:
+def parse_xy(name: str, text: str | None, need: str = "with --map") -> tuple[float, float]:
+    """The point ``X,Y`` that option ``--name`` gave; an error names the option.
+
+    Examples
+    --------
+    >>> parse_xy("start", "-1.5,3")
+    (-1.5, 3.0)
+    >>> parse_xy("start", "1,2,3")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --start must be X,Y in metres, got '1,2,3'
+    """
     from ..experiments.suites import parse_real
 
     if text is None:
@@ -107,8 +125,14 @@ def _validate(planner: dict[str, Any], robot: dict[str, Any], where: str) -> Non
             raise ParameterError(f"{where}: [{table}] {exc}") from None
 
 
-def _parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
-    """``--set`` items as planner and robot overrides; values are TOML (4, 0.2, "jps")."""
+def parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``--set`` items as planner and robot overrides; values are TOML (4, 0.2, "jps").
+
+    Examples
+    --------
+    >>> parse_set(["eta=4", "robot.step=0.2", 'global_planner="jps"'])
+    ({'eta': 4, 'global_planner': 'jps'}, {'step': 0.2})
+    """
     planner: dict[str, Any] = {}
     robot: dict[str, Any] = {}
     for item in items:
@@ -128,14 +152,17 @@ def _map_scenario(args: argparse.Namespace) -> Scenario:
     from ..io.maps import read_any_map
     from ..world.gridworld import GridWorld
 
-    origin = _xy("origin", args.origin) if args.origin else None
+    origin = parse_xy("origin", args.origin) if args.origin else None
     if args.resolution is not None and not args.resolution > 0:
         raise ParameterError(f"--resolution must be > 0, got {args.resolution}")
     grid = read_any_map(
         args.map, resolution=args.resolution, origin=origin, unknown=args.unknown or "occupied"
     )
     return Scenario(
-        Path(args.map).stem, GridWorld(grid), _xy("start", args.start), _xy("goal", args.goal)
+        Path(args.map).stem,
+        GridWorld(grid),
+        parse_xy("start", args.start),
+        parse_xy("goal", args.goal),
     )
 
 
@@ -152,16 +179,25 @@ def _named_scenario(args: argparse.Namespace) -> Scenario:
     sc = load_scenario(args.scenario)
     if args.start is None and args.goal is None:
         return sc
-    start = _xy("start", args.start) if args.start is not None else sc.start
-    goal = _xy("goal", args.goal) if args.goal is not None else sc.goal
+    start = parse_xy("start", args.start) if args.start is not None else sc.start
+    goal = parse_xy("goal", args.goal) if args.goal is not None else sc.goal
     try:  # checked as the scenario's own points are: on the map, apart
         return replace(sc, start=start, goal=goal)
     except ScenarioError as exc:
         raise ScenarioError(f"--start/--goal on {args.scenario}: {exc}") from None
 
 
-def _scenario(args: argparse.Namespace) -> Scenario:
-    """The problem of a command, with ``args.user_keys`` set: the parameters the user gave."""
+def command_scenario(args: argparse.Namespace) -> Scenario:
+    """The problem of a command, with ``args.user_keys`` set: the parameters the user gave.
+
+    Examples
+    --------
+    >>> from iapf.cli.parser import build_parser
+    >>> args = build_parser().parse_args(["plan", "--scenario", "gnron", "--set", "eta=4"])
+    >>> sc = command_scenario(args)
+    >>> sc.name, sc.planner["eta"], args.user_keys
+    ('gnron', 4, [('eta', '--set')])
+    """
     sc = _named_scenario(args) if args.scenario is not None else _map_scenario(args)
     planner: dict[str, Any] = dict(sc.planner)
     robot = sc.robot
@@ -172,7 +208,7 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         robot = robot.with_overrides(extra_robot, where=args.config)
         given += [(k, args.config) for k in extra_planner]
         given += [(f"robot.{k}", args.config) for k in extra_robot]
-    set_planner, set_robot = _parse_set(args.set)
+    set_planner, set_robot = parse_set(args.set)
     _validate(set_planner, set_robot, "--set")
     planner.update(set_planner)
     robot = robot.with_overrides(set_robot, where="--set")
@@ -212,8 +248,15 @@ def warn_unused(args: argparse.Namespace, method: str) -> None:
         )
 
 
-def _checked_plan(sc: Scenario, method: str) -> PlanResult:
-    """``plan``, with an invalid start or goal reported as bad input (exit 2)."""
+def checked_plan(sc: Scenario, method: str) -> PlanResult:
+    """``plan``, with an invalid start or goal reported as bad input (exit 2).
+
+    Examples
+    --------
+    >>> from iapf import builtin
+    >>> checked_plan(builtin("gnron"), "astar").status.value
+    'reached'
+    """
     res = plan(sc, method)
     if res.status.value.startswith("invalid"):
         what = "start" if res.status.value == "invalid start" else "goal"

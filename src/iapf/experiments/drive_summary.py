@@ -21,7 +21,7 @@ import numpy as np
 import pyarrow as pa
 
 from ..errors import IapfError
-from .summary import Estimate, _float, _format, group_masks, mean_interval, wilson
+from .summary import Estimate, float_column, group_masks, mean_interval, text_table, wilson
 
 __all__ = [
     "DriveSummary",
@@ -101,8 +101,8 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
     method, params = _strings(table, "method"), _strings(table, "params")
     suite, status = _strings(table, "suite"), _strings(table, "status")
     hit = _strings(table, "collided_with")
-    t, score = _float(table, "time_s"), _float(table, "score")
-    step, p99 = _float(table, "step_ms_mean"), _float(table, "step_ms_p99")
+    t, score = float_column(table, "time_s"), float_column(table, "score")
+    step, p99 = float_column(table, "step_ms_mean"), float_column(table, "step_ms_p99")
     out = []
     for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
@@ -182,4 +182,4 @@ def drive_table_rows(groups: list[DriveSummary]) -> list[tuple[str, ...]]:
 
 def format_drive_table(groups: list[DriveSummary]) -> str:
     """The summary as a text table."""
-    return _format(DRIVE_HEADERS, drive_table_rows(groups))
+    return text_table(DRIVE_HEADERS, drive_table_rows(groups))

@@ -36,6 +36,9 @@ __all__ = [
     "wilson",
     "mean_interval",
     "EXCLUDED",
+    "float_column",
+    "group_masks",
+    "text_table",
 ]
 
 EXCLUDED = ("no path", "invalid start", "invalid goal", "error")
@@ -131,7 +134,14 @@ def _column(table: pa.Table, name: str) -> NDArray[Any]:
     return np.asarray(table.column(name).to_numpy(zero_copy_only=False))
 
 
-def _float(table: pa.Table, name: str) -> NDArray[np.float64]:
+def float_column(table: pa.Table, name: str) -> NDArray[np.float64]:
+    """Column ``name`` of ``table`` as float64 (a null becomes NaN), for the summaries.
+
+    Examples
+    --------
+    >>> float_column(pa.table({"t": [1, None, 3]}), "t")
+    array([ 1., nan,  3.])
+    """
     return np.asarray(table.column(name).cast(pa.float64()).to_numpy(zero_copy_only=False))
 
 
@@ -182,8 +192,8 @@ def summarize(table: pa.Table, *, by_suite: bool = False) -> list[GroupSummary]:
     params = np.array(["" if p is None else p for p in table.column("params").to_pylist()])
     suite = _column(table, "suite").astype(str)
     status = _column(table, "status").astype(str)
-    ratio, smooth = _float(table, "length_ratio"), _float(table, "smoothness_sum")
-    jit, ptime = _float(table, "jitter"), _float(table, "planning_time")
+    ratio, smooth = float_column(table, "length_ratio"), float_column(table, "smoothness_sum")
+    jit, ptime = float_column(table, "jitter"), float_column(table, "planning_time")
     out = []
     for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
@@ -244,10 +254,21 @@ def table_rows(groups: list[GroupSummary]) -> list[tuple[str, ...]]:
 
 
 def format_table(groups: list[GroupSummary]) -> str:
-    return _format(HEADERS, table_rows(groups))
+    return text_table(HEADERS, table_rows(groups))
 
 
-def _format(headers: tuple[str, ...], body: list[tuple[str, ...]], left: int = 1) -> str:
+def text_table(headers: tuple[str, ...], body: list[tuple[str, ...]], left: int = 1) -> str:
+    """A plain-text table: columns as wide as their widest cell, the first ``left`` of them
+    aligned left and the rest right, a rule under the headers.
+
+    Examples
+    --------
+    >>> print(text_table(("method", "n"), [("iapf", "12"), ("apf", "3")]))
+    method   n
+    ------  --
+    iapf    12
+    apf      3
+    """
     rows = [headers, *body]
     widths = [max(len(r[i]) for r in rows) for i in range(len(headers))]
     lines = [
@@ -366,4 +387,4 @@ def paired_rows(pairs: list[Paired]) -> list[tuple[str, ...]]:
 
 
 def format_paired(pairs: list[Paired]) -> str:
-    return _format(PAIRED_HEADERS, paired_rows(pairs), left=2)
+    return text_table(PAIRED_HEADERS, paired_rows(pairs), left=2)
