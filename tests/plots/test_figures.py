@@ -15,6 +15,7 @@ from matplotlib.image import imread  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from iapf import plots  # noqa: E402
+from iapf.plots.animation import frame_indices, step_targets  # noqa: E402
 
 
 def _grid_scenario() -> iapf.Scenario:
@@ -164,14 +165,14 @@ def test_animate_rejects_bad_options(tmp_path: Path, kwargs: dict, message: str)
 
 
 def test_frame_indices_keep_both_ends() -> None:
-    assert plots._frame_indices(10, 4).tolist() == [0, 3, 6, 9]
-    assert plots._frame_indices(3, 300).tolist() == [0, 1, 2]
+    assert frame_indices(10, 4).tolist() == [0, 3, 6, 9]
+    assert frame_indices(3, 300).tolist() == [0, 1, 2]
 
 
 def test_step_targets_follow_the_target_index() -> None:
     sc = iapf.builtin("u-trap")
     result = iapf.plan(sc, "iapf")
-    aims = plots._step_targets(sc, result)
+    aims = step_targets(sc, result)
     assert aims.shape == result.path.shape
     index = result.target_index
     assert np.array_equal(aims[:-1][index >= 0], result.targets[index[index >= 0]])

@@ -20,8 +20,6 @@ from .animation import ANIMATION_DPI as ANIMATION_DPI
 from .animation import ARROW_FRACTION as ARROW_FRACTION
 from .animation import FORCE_COLOR as FORCE_COLOR
 from .animation import ROBOT_COLOR as ROBOT_COLOR
-from .animation import _frame_indices as _frame_indices
-from .animation import _step_targets as _step_targets
 from .animation import animate
 from .field import ARROWS as ARROWS
 from .field import FIELD_SAMPLES as FIELD_SAMPLES

@@ -13,9 +13,9 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 from ..result import PlanResult
 from ..scenario import Scenario
-from .runs import _draw_reference
-from .style import TARGET_COLOR, Vec, _axis_labels, _label, _new_figure, _style
-from .world import _draw_endpoints, draw_world
+from .runs import draw_reference
+from .style import TARGET_COLOR, Vec, axis_labels, method_label, print_style, world_figure
+from .world import draw_endpoints, draw_world
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -72,28 +72,34 @@ def animate(
     True
     """
     out = Path(path)
-    writer = _movie_writer(out.suffix.lower(), fps)
+    writer = movie_writer(out.suffix.lower(), fps)
     if isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 1:
         raise ParameterError(f"max_frames must be an integer >= 1, got {max_frames!r}")
     from matplotlib.animation import FuncAnimation
 
-    with _style():
-        fig = _new_figure(scenario.world, 1, 6.0)
+    with print_style():
+        fig = world_figure(scenario.world, 1, 6.0)
         w, h = fig.get_size_inches()
         fig.set_size_inches(w, 2 * round(h * ANIMATION_DPI / 2) / ANIMATION_DPI)  # even pixels
         ax = fig.add_subplot()
         update, moving = _movie_frame(ax, scenario, result)
-        _axis_labels(ax)
-        ax.set_title(f"“{scenario.name}” — {_label(result.method)}", fontweight="bold")
+        axis_labels(ax)
+        ax.set_title(f"“{scenario.name}” — {method_label(result.method)}", fontweight="bold")
         _movie_legend(fig, ax)
         _freeze_background(fig, moving)
-        frames = _frame_indices(len(result.path), max_frames)
+        frames = frame_indices(len(result.path), max_frames)
         movie = FuncAnimation(fig, update, frames=frames.tolist(), blit=False, repeat=False)
         return _save_movie(movie, writer, out)
 
 
-def _movie_writer(suffix: str, fps: int) -> Any:
-    """The matplotlib writer for ``suffix``; ParameterError when it cannot be written."""
+def movie_writer(suffix: str, fps: int) -> Any:
+    """The matplotlib writer for ``suffix``; ParameterError when it cannot be written.
+
+    Examples
+    --------
+    >>> type(movie_writer(".gif", 15)).__name__
+    'PillowWriter'
+    """
     from matplotlib.animation import FFMpegWriter, PillowWriter
 
     if isinstance(fps, bool) or not isinstance(fps, int) or fps < 1:
@@ -110,14 +116,31 @@ def _movie_writer(suffix: str, fps: int) -> Any:
     raise ParameterError(f"animation path must end in '.gif' or '.mp4', got {suffix!r}")
 
 
-def _frame_indices(count: int, max_frames: int) -> NDArray[np.int64]:
-    """At most ``max_frames`` evenly spread indices of ``0 .. count - 1``, both ends kept."""
+def frame_indices(count: int, max_frames: int) -> NDArray[np.int64]:
+    """At most ``max_frames`` evenly spread indices of ``0 .. count - 1``, both ends kept.
+
+    Examples
+    --------
+    >>> frame_indices(10, 4).tolist()
+    [0, 3, 6, 9]
+    """
     picked = np.linspace(0, count - 1, min(count, max_frames)).round().astype(np.int64)
     return np.unique(picked)
 
 
-def _step_targets(scenario: Scenario, result: PlanResult) -> Vec:
-    """``(N, 2)``: the point the robot was attracted to at each position (the goal if unknown)."""
+def step_targets(scenario: Scenario, result: PlanResult) -> Vec:
+    """``(N, 2)``: the point the robot was attracted to at each position (the goal if unknown).
+
+    Examples
+    --------
+    >>> from iapf import plan
+    >>> from iapf.scenarios.builtin import builtin
+    >>> sc = builtin("gnron")
+    >>> res = plan(sc, "apf")
+    >>> aims = step_targets(sc, res)
+    >>> aims.shape == res.path.shape, aims[-1].tolist() == list(sc.goal)
+    (True, True)
+    """
     n = len(result.path)
     aims = np.tile(np.asarray(scenario.goal, np.float64), (n, 1))
     index = getattr(result, "target_index", None)
@@ -144,7 +167,7 @@ def _movie_frame(ax: Axes, scenario: Scenario, result: PlanResult) -> tuple[Any,
     and the moving artists."""
     _movie_static(ax, scenario, result)
     path = result.path
-    aims, forces = _step_targets(scenario, result), _step_forces(result, len(path))
+    aims, forces = step_targets(scenario, result), _step_forces(result, len(path))
     x0, y0, x1, y1 = scenario.world.bounds
     length = ARROW_FRACTION * max(x1 - x0, y1 - y0)
     moving = _movie_artists(ax, path[0], float(scenario.robot.radius))
@@ -170,7 +193,7 @@ def _movie_static(ax: Axes, scenario: Scenario, result: PlanResult) -> None:
     """What does not move: the world, the A* path, every target, start and goal."""
     rho0 = getattr(result.config, "rho0", None) if result.method != "astar" else None
     draw_world(ax, scenario.world, influence=rho0)
-    _draw_reference(ax, result)
+    draw_reference(ax, result)
     if len(result.targets):
         t = result.targets
         ax.plot(
@@ -184,7 +207,7 @@ def _movie_static(ax: Axes, scenario: Scenario, result: PlanResult) -> None:
             zorder=6,
             label="Intermediate targets",
         )
-    _draw_endpoints(ax, scenario)
+    draw_endpoints(ax, scenario)
 
 
 def _movie_artists(ax: Axes, start: Vec, radius: float) -> tuple[Any, ...]:

@@ -24,8 +24,8 @@ import pyarrow as pa
 
 from ..experiments.drive_summary import DriveSummary
 from ..experiments.summary import group_rows, wilson
-from .experiments import _figure
-from .style import TARGET_COLOR, _axis_labels, _style
+from .experiments import bare_figure
+from .style import TARGET_COLOR, axis_labels, print_style
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -38,7 +38,7 @@ __all__ = ["drive_rates_figure", "density_figure", "time_to_goal_figure", "galle
 CONTROLLER_COLORS = {"iapf": "#1f5fb4", "apf": "#d62728", "dwa": "#ff7f00", "rpp": "#33a02c"}
 
 
-def _color(method: str) -> str:
+def method_color(method: str) -> str:
     return CONTROLLER_COLORS.get(method, "black")
 
 
@@ -50,8 +50,8 @@ def drive_rates_figure(groups: Sequence[DriveSummary]) -> Figure:
         ("timeout", "timeout, stuck, no path (%)", 100.0, 115.0),
         ("score", "BARN score (mean)", 1.0, 0.58),
     )
-    with _style():
-        fig = _figure(13.0, 1.4 + 0.32 * len(groups))
+    with print_style():
+        fig = bare_figure(13.0, 1.4 + 0.32 * len(groups))
         axes = fig.subplots(1, len(panels), sharey=True)
         y = np.arange(len(groups))[::-1]
         for ax, (attr, title, scale, top) in zip(axes, panels, strict=True):
@@ -64,7 +64,7 @@ def drive_rates_figure(groups: Sequence[DriveSummary]) -> Figure:
                 y,
                 np.nan_to_num(v),
                 xerr=err,
-                color=[_color(g.method) for g in groups],
+                color=[method_color(g.method) for g in groups],
                 alpha=0.85,
                 capsize=3,
                 error_kw={"elinewidth": 1},
@@ -96,8 +96,8 @@ def _series(table: pa.Table, groups: Sequence[DriveSummary]) -> list[tuple[str, 
 
 def density_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figure:
     """Success rate (and collisions with people) against the number of people, per group."""
-    with _style():
-        fig = _figure(11.0, 4.0)
+    with print_style():
+        fig = bare_figure(11.0, 4.0)
         ax_s, ax_c = fig.subplots(1, 2, sharex=True)
         for method, label, rows in _series(table, groups):
             people = np.asarray(rows.column("people").to_pylist(), dtype=float)
@@ -115,7 +115,14 @@ def density_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figure:
                     np.vstack([v - [100 * e.low for e in est], [100 * e.high for e in est] - v])
                 )
                 ax.errorbar(
-                    xs, v, yerr=err, marker="o", ms=4, capsize=3, color=_color(method), label=label
+                    xs,
+                    v,
+                    yerr=err,
+                    marker="o",
+                    ms=4,
+                    capsize=3,
+                    color=method_color(method),
+                    label=label,
                 )
         ax_s.set_ylabel("success (%), 95% Wilson interval")
         ax_c.set_ylabel("collisions with people (%)")
@@ -139,8 +146,8 @@ def time_to_goal_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figu
     records also against t / t_opt."""
     t_opt = np.asarray(table.column("t_opt").cast(pa.float64()).to_numpy(zero_copy_only=False))
     barn = bool(np.isfinite(t_opt).any())
-    with _style():
-        fig = _figure(11.0 if barn else 6.5, 4.2)
+    with print_style():
+        fig = bare_figure(11.0 if barn else 6.5, 4.2)
         axes = fig.subplots(1, 2 if barn else 1, squeeze=False)[0]
         for method, label, rows in _series(table, groups):
             status = np.asarray(rows.column("status").to_pylist(), dtype=object)
@@ -153,7 +160,7 @@ def time_to_goal_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figu
                 if len(done):
                     xs = np.concatenate([[done[0]], done])
                     ys = 100 * np.concatenate([[0], np.arange(1, len(done) + 1)]) / n
-                    ax.step(xs, ys, where="post", color=_color(method), label=label)
+                    ax.step(xs, ys, where="post", color=method_color(method), label=label)
         axes[0].set_xlabel("time to goal (s)")
         if barn:
             ax = axes[1]
@@ -170,17 +177,17 @@ def time_to_goal_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figu
 
 
 def _frame(ax: Any, sc: OnlineScenario, res: DriveResult, i: int) -> None:
-    from .online import _animator
+    from .online import drive_animator
     from .world import draw_world
 
     draw_world(ax, sc.truth)
     ax.plot(*sc.goal, "*", color=TARGET_COLOR, ms=11, zorder=6)
-    _animator(ax, sc, res)(i)
+    drive_animator(ax, sc, res)(i)
     x0, y0, x1, y1 = sc.truth.bounds
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
-    _axis_labels(ax)
+    axis_labels(ax)
 
 
 def gallery_figure(
@@ -199,7 +206,7 @@ def gallery_figure(
     rows = -(-len(items) // per_row)
     width = 2.2 if aspect > 1.8 else 4.2
     height = min(width * aspect, 9.0) + 0.9
-    with _style():
+    with print_style():
         fig = _Figure(figsize=(2 * per_row * width, rows * height), layout="constrained")
         FigureCanvasAgg(fig)
         grid = fig.add_gridspec(rows, per_row)

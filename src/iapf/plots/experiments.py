@@ -9,7 +9,7 @@ import numpy as np
 import pyarrow as pa
 
 from ..experiments.summary import EXCLUDED, GroupSummary, group_rows
-from .style import _color, _style
+from .style import method_color, print_style
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -24,7 +24,15 @@ DISTRIBUTIONS = (
 )
 
 
-def _figure(width: float, height: float) -> Figure:
+def bare_figure(width: float, height: float) -> Figure:
+    """A bare figure on the Agg canvas, ``width`` x ``height`` inches, constrained layout (no
+    pyplot, no display).
+
+    Examples
+    --------
+    >>> bare_figure(4.0, 3.0).get_size_inches().tolist()
+    [4.0, 3.0]
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -39,8 +47,8 @@ def _height(groups: list[GroupSummary]) -> float:
 
 def rates_figure(groups: list[GroupSummary]) -> Figure:
     """Horizontal bars of the success and the collision rate per group, with 95% intervals."""
-    with _style():
-        fig = _figure(9.5, _height(groups))
+    with print_style():
+        fig = bare_figure(9.5, _height(groups))
         axes = fig.subplots(1, 2, sharey=True)
         y = np.arange(len(groups))[::-1]
         for ax, attr, title in zip(
@@ -55,7 +63,7 @@ def rates_figure(groups: list[GroupSummary]) -> Figure:
                 y,
                 np.nan_to_num(v),
                 xerr=err,
-                color=[_color(g.method) for g in groups],
+                color=[method_color(g.method) for g in groups],
                 alpha=0.85,
                 capsize=3,
                 error_kw={"elinewidth": 1},
@@ -89,8 +97,8 @@ def _horizontal() -> dict[str, Any]:
 
 def distributions_figure(table: pa.Table, groups: list[GroupSummary]) -> Figure:
     """Box plots of length ratio, smoothness, jitter and planning time per group."""
-    with _style():
-        fig = _figure(11.0, 2 * _height(groups) + 0.6)
+    with print_style():
+        fig = bare_figure(11.0, 2 * _height(groups) + 0.6)
         axes = fig.subplots(2, 2).ravel()
         labels = [g.label for g in groups][::-1]
         for ax, (column, title, which) in zip(axes, DISTRIBUTIONS, strict=True):
@@ -105,7 +113,7 @@ def distributions_figure(table: pa.Table, groups: list[GroupSummary]) -> Figure:
                 flierprops={"markersize": 2.5, "alpha": 0.5},
             )
             for patch, g in zip(box["boxes"], groups[::-1], strict=True):
-                patch.set_facecolor(_color(g.method))
+                patch.set_facecolor(method_color(g.method))
                 patch.set_alpha(0.55)
             ax.set_yticks(np.arange(1, len(groups) + 1), labels)
             ax.set_xlabel(f"{title}, {which} episodes")

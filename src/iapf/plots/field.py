@@ -21,12 +21,12 @@ from .style import (
     PANEL_WIDTH,
     TARGET_COLOR,
     Vec,
-    _axis_labels,
-    _new_figure,
-    _save,
-    _style,
+    axis_labels,
+    print_style,
+    save_figure,
+    world_figure,
 )
-from .world import _draw_endpoints, draw_world
+from .world import draw_endpoints, draw_world
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -143,8 +143,8 @@ def field_figure(
     goal = np.asarray(scenario.goal, np.float64)
     aim = goal if target is None else _xy("target", target)
     xs, ys = _sample_axes(scenario.world, resolution)
-    with _style():
-        fig = _new_figure(scenario.world, 2, PANEL_WIDTH + 0.9)  # room for the colour bars
+    with print_style():
+        fig = world_figure(scenario.world, 2, PANEL_WIDTH + 0.9)  # room for the colour bars
         axes = fig.subplots(1, 2, squeeze=False)[0]
         configs = {m: default_config(m, dict(scenario.planner)) for m in ("apf", "iapf")}
         top = max(
@@ -169,7 +169,7 @@ def field_figure(
             )
         fig.suptitle(f"Potential and force fields — scenario “{scenario.name}”", fontweight="bold")
         _field_legend(fig, axes)
-        return _save(fig, path)
+        return save_figure(fig, path)
 
 
 def _xy(name: str, value: Any) -> Vec:
@@ -233,9 +233,9 @@ def _field_panel(
         zorder=9,
         label="Local minimum of U",
     )
-    _draw_endpoints(ax, scenario)
+    draw_endpoints(ax, scenario)
     fig.colorbar(img, ax=ax, shrink=0.85, pad=0.02, label=r"$\log_{10}(1 + U)$")
-    _axis_labels(ax)
+    axis_labels(ax)
 
 
 def _attraction_ceiling(world: World, cfg: APFConfig, aim: Vec) -> float:

@@ -13,14 +13,14 @@ from ..scenario import Scenario
 from ..world.gridworld import GridWorld, dilate
 from ..world.protocol import World
 from ..world.shapes import ShapeWorld
-from .style import OBSTACLE_COLOR, PANEL_WIDTH, _axis_labels, _new_figure, _save, _style
+from .style import OBSTACLE_COLOR, PANEL_WIDTH, axis_labels, print_style, save_figure, world_figure
 from .world import (
-    _contour_buffer,
-    _convex_buffer,
-    _draw_endpoints,
-    _is_convex,
+    contour_buffer,
+    convex_buffer,
     display_grid,
+    draw_endpoints,
     draw_world,
+    is_convex,
 )
 
 if TYPE_CHECKING:
@@ -66,14 +66,14 @@ def show_figure(
     if not (np.isfinite(margin) and margin >= 0):
         raise ParameterError(f"inflation must be a distance >= 0 or None, got {inflation}")
     radius = float(scenario.robot.radius)
-    with _style():
-        fig = _new_figure(scenario.world, 1, _single_width(scenario.world))
+    with print_style():
+        fig = world_figure(scenario.world, 1, _single_width(scenario.world))
         ax = fig.add_subplot()
         draw_world(ax, scenario.world)
         if radius + margin > 0:
             _draw_inflated(ax, scenario.world, radius + margin)
-        _draw_endpoints(ax, scenario)
-        _axis_labels(ax)
+        draw_endpoints(ax, scenario)
+        axis_labels(ax)
         x0, y0, x1, y1 = scenario.world.bounds
         ax.set_title(
             f"Scenario “{scenario.name}” — {x1 - x0:g} m × {y1 - y0:g} m, "
@@ -81,7 +81,7 @@ def show_figure(
             fontweight="bold",
         )
         _map_legend(fig, ax, radius, margin)
-        return _save(fig, path)
+        return save_figure(fig, path)
 
 
 def _single_width(world: World) -> float:
@@ -97,10 +97,10 @@ def _draw_inflated(ax: Axes, world: World, grow: float) -> None:
 
     if isinstance(world, ShapeWorld):
         for verts in world.outlines()[: world.user_obstacle_count]:
-            if _is_convex(verts):
+            if is_convex(verts):
                 ax.add_patch(
                     Polygon(
-                        _convex_buffer(verts, grow),
+                        convex_buffer(verts, grow),
                         closed=True,
                         facecolor=INFLATED_COLOR,
                         edgecolor="none",
@@ -108,7 +108,7 @@ def _draw_inflated(ax: Axes, world: World, grow: float) -> None:
                     )
                 )
             else:
-                _contour_buffer(ax, verts, grow, color=INFLATED_COLOR)
+                contour_buffer(ax, verts, grow, color=INFLATED_COLOR)
         x0, y0, x1, y1 = world.bounds
         w, h = x1 - x0, y1 - y0
         for x, y, bw, bh in (

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from ..online.drive import belief_geometry
 from ..online.result import DriveResult
 from ..online.scenarios import OnlineScenario
-from .style import DPI, TARGET_COLOR, _axis_labels, _save, _style
+from .style import DPI, TARGET_COLOR, axis_labels, print_style, save_figure
 from .world import draw_world
 
 if TYPE_CHECKING:
@@ -70,7 +70,7 @@ def drive_figure(sc: OnlineScenario, res: DriveResult, path: str | os.PathLike[s
     from matplotlib.figure import Figure
 
     tr = res.trajectory
-    with _style():
+    with print_style():
         fig = Figure(figsize=(12.0, 5.0), layout="constrained")
         FigureCanvasAgg(fig)
         grid = fig.add_gridspec(2, 2, width_ratios=(1.4, 1.0))
@@ -100,7 +100,7 @@ def drive_figure(sc: OnlineScenario, res: DriveResult, path: str | os.PathLike[s
             fontweight="bold",
         )
         ax.set_aspect("equal")
-        _axis_labels(ax)
+        axis_labels(ax)
         ax.legend(loc="best", fontsize=8)
         speed = np.hypot(tr.velocity[:, 0], tr.velocity[:, 1])
         av.plot(tr.time, speed, color=ROBOT, label="v (achieved)")
@@ -118,7 +118,7 @@ def drive_figure(sc: OnlineScenario, res: DriveResult, path: str | os.PathLike[s
         aw.set_ylabel("omega (rad/s)")
         aw.set_xlabel("time (s)")
         aw.legend(fontsize=8)
-        return _save(fig, path)
+        return save_figure(fig, path)
 
 
 def _frames(count: int, most: int) -> NDArray[np.int64]:
@@ -152,14 +152,14 @@ def drive_animation(
     """
     from matplotlib.animation import FuncAnimation
 
-    from .animation import _movie_writer
+    from .animation import movie_writer
 
     tr = res.trajectory
     if tr.scans is None or tr.maps is None or tr.scan_angles is None:
         raise ValueError("an animation needs a drive recorded with record=True")
     out = Path(path)
-    writer = _movie_writer(out.suffix.lower(), fps)
-    with _style():
+    writer = movie_writer(out.suffix.lower(), fps)
+    with print_style():
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
@@ -172,11 +172,11 @@ def drive_animation(
         ax = fig.add_subplot()
         draw_world(ax, sc.truth)
         ax.plot(*sc.goal, "*", color=TARGET_COLOR, ms=13, zorder=6)
-        _axis_labels(ax)
+        axis_labels(ax)
         ax.set_aspect("equal")
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
-        update = _animator(ax, sc, res)
+        update = drive_animator(ax, sc, res)
         movie = FuncAnimation(
             fig, update, frames=_frames(len(tr) - 1, max_frames).tolist(), blit=False
         )
@@ -191,7 +191,22 @@ def drive_animation(
     return out
 
 
-def _animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
+def drive_animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
+    """Draw the first frame of a recorded drive on ``ax`` and return ``update(i)``, which
+    moves every artist to frame ``i`` (the robot, its scan, its map, plan, target, people);
+    :func:`drive_animation` makes the movie of it.
+
+    Examples
+    --------
+    >>> from iapf.online import online_builtin
+    >>> from iapf.online.drive import drive
+    >>> from iapf.plots.experiments import bare_figure
+    >>> sc = online_builtin("corridor-people")
+    >>> res = drive(sc, "iapf", time_limit=0.5, record=True)
+    >>> update = drive_animator(bare_figure(3.0, 2.0).add_subplot(), sc, res)
+    >>> len(update(len(res.trajectory) - 1)) > 0
+    True
+    """
     from matplotlib.patches import Circle
 
     tr = res.trajectory

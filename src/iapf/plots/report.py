@@ -135,13 +135,13 @@ def write_report(
     """Write ``summary.csv``, ``summary.json``, ``rates.png``, ``distributions.png`` and
     ``report.html`` into ``out``; returns their paths by name."""
     from .experiments import distributions_figure, rates_figure
-    from .style import _save
+    from .style import save_figure
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     paths: dict[str, Path] = {}
-    paths["rates"] = _save(rates_figure(groups), folder / "rates.png")
-    paths["distributions"] = _save(
+    paths["rates"] = save_figure(rates_figure(groups), folder / "rates.png")
+    paths["distributions"] = save_figure(
         distributions_figure(table, groups), folder / "distributions.png"
     )
 
@@ -274,19 +274,23 @@ def write_drive_report(
         gallery_figure,
         time_to_goal_figure,
     )
-    from .style import _save
+    from .style import save_figure
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     paths: dict[str, Path] = {}
-    paths["rates"] = _save(drive_rates_figure(list(groups)), folder / "rates.png")
-    paths["time_to_goal"] = _save(time_to_goal_figure(table, groups), folder / "time_to_goal.png")
+    paths["rates"] = save_figure(drive_rates_figure(list(groups)), folder / "rates.png")
+    paths["time_to_goal"] = save_figure(
+        time_to_goal_figure(table, groups), folder / "time_to_goal.png"
+    )
     people = {v for v in table.column("people").to_pylist() if v is not None}
     if len(people) > 1:
-        paths["density"] = _save(density_figure(table, groups), folder / "density.png")
+        paths["density"] = save_figure(density_figure(table, groups), folder / "density.png")
     for name, items in gallery:
         if items:
-            paths[f"gallery_{name}"] = _save(gallery_figure(items), folder / f"gallery_{name}.png")
+            paths[f"gallery_{name}"] = save_figure(
+                gallery_figure(items), folder / f"gallery_{name}.png"
+            )
     estimates = (
         "success",
         "collision",

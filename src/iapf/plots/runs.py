@@ -20,12 +20,12 @@ from .style import (
     TARGET_COLOR,
     TRAP_COLOR,
     ZONE_COLOR,
-    _axis_labels,
-    _color,
-    _label,
-    _new_figure,
-    _save,
-    _style,
+    axis_labels,
+    method_color,
+    method_label,
+    print_style,
+    save_figure,
+    world_figure,
 )
 from .world import draw_world
 
@@ -119,8 +119,19 @@ def _draw_run(
         ax.plot(*path[-1], "X", ms=11, mfc=TRAP_COLOR, mec="black", zorder=8, label="Collision")
 
 
-def _draw_reference(ax: Axes, result: PlanResult) -> None:
-    """The A* path the targets came from: thin, dashed, grey."""
+def draw_reference(ax: Axes, result: PlanResult) -> None:
+    """The A* path the targets came from: thin, dashed, grey.
+
+    Examples
+    --------
+    >>> from iapf import plan
+    >>> from iapf.plots.experiments import bare_figure
+    >>> from iapf.scenarios.builtin import builtin
+    >>> ax = bare_figure(2.0, 2.0).add_subplot()
+    >>> draw_reference(ax, plan(builtin("u-trap"), "iapf"))
+    >>> len(ax.lines)
+    1
+    """
     ref = result.reference_path
     if ref is not None and len(ref) > 1 and not _grid_path(result.method):
         ax.plot(
@@ -199,25 +210,25 @@ def comparison_figure(
     'gnron.png'
     """
     runs = _ordered(results)
-    with _style():
-        fig = _new_figure(scenario.world, len(runs), PANEL_WIDTH)
+    with print_style():
+        fig = world_figure(scenario.world, len(runs), PANEL_WIDTH)
         axes = fig.subplots(1, len(runs), squeeze=False)[0]
         for ax, (method, result) in zip(axes, runs, strict=True):
-            _run_panel(ax, scenario, result, _label(method))
+            _run_panel(ax, scenario, result, method_label(method))
         for ax in axes[1:]:
             ax.set_ylabel("")
         fig.suptitle(f"Scenario “{scenario.name}”", fontweight="bold")
         _legend(fig, axes, _influence(runs))
-        return _save(fig, path)
+        return save_figure(fig, path)
 
 
 def _run_panel(ax: Axes, scenario: Scenario, result: PlanResult, label: str) -> None:
     draw_world(ax, scenario.world, influence=float(result.config.rho0))
-    _draw_reference(ax, result)
+    draw_reference(ax, result)
     _draw_targets(ax, result, scenario.goal)
-    draw_result(ax, result, color=_color(result.method), label=label, goal=scenario.goal)
+    draw_result(ax, result, color=method_color(result.method), label=label, goal=scenario.goal)
     ax.set_title(_title(result, label))
-    _axis_labels(ax)
+    axis_labels(ax)
 
 
 def case_figure(
@@ -254,28 +265,28 @@ def case_figure(
     runs = _ordered(results)
     x0, y0, x1, y1 = scenario.world.bounds
     width = 7.0 if (y1 - y0) / (x1 - x0) > 0.6 else 1.35 * PANEL_WIDTH
-    with _style():
-        fig = _new_figure(scenario.world, 1, width)
+    with print_style():
+        fig = world_figure(scenario.world, 1, width)
         ax = fig.add_subplot()
         draw_world(ax, scenario.world, influence=_influence(runs))
         for i, (method, result) in enumerate(runs):
-            _draw_reference(ax, result)
+            draw_reference(ax, result)
             _draw_targets(ax, result, scenario.goal)
             _draw_run(
                 ax,
                 result,
-                _color(method),
-                _title(result, _label(method)),
+                method_color(method),
+                _title(result, method_label(method)),
                 scenario.goal,
                 width=1.5 + 1.6 * (len(runs) - 1 - i),
             )
-        _axis_labels(ax)
+        axis_labels(ax)
         fig.suptitle(f"Scenario “{scenario.name}”", fontweight="bold")
         if scenario.description:
             text = textwrap.fill(scenario.description, int(13 * width))
             ax.set_title(text, fontsize=9, style="italic")
         _legend(fig, [ax], _influence(runs))
-        return _save(fig, path)
+        return save_figure(fig, path)
 
 
 def _ordered(results: Mapping[str, PlanResult]) -> list[tuple[str, PlanResult]]:

@@ -28,17 +28,37 @@ PANEL_WIDTH = 5.6  # inches, one panel of a side-by-side figure
 Vec = NDArray[np.float64]
 
 
-def _label(method: str) -> str:
-    """How each method is named in titles and legends."""
+def method_label(method: str) -> str:
+    """How each method is named in titles and legends.
+
+    Examples
+    --------
+    >>> method_label("iapf"), method_label("no-such-method")
+    ('IAPF', 'no-such-method')
+    """
     return PLANNERS[method].label if method in PLANNERS else method
 
 
-def _color(method: str) -> str:
+def method_color(method: str) -> str:
+    """The colour of ``method`` in every figure; black for one without its own.
+
+    Examples
+    --------
+    >>> method_color("no-such-method")
+    'black'
+    """
     return METHOD_COLORS.get(method, "black")
 
 
-def _new_figure(world: World, ncols: int, width: float) -> Figure:
-    """A bare Agg figure: ``ncols`` panels ``width`` inches wide that keep the world's aspect."""
+def world_figure(world: World, ncols: int, width: float) -> Figure:
+    """A bare Agg figure: ``ncols`` panels ``width`` inches wide that keep the world's aspect.
+
+    Examples
+    --------
+    >>> from iapf.scenarios.builtin import builtin
+    >>> float(world_figure(builtin("gnron").world, 2, 4.0).get_figwidth())
+    8.0
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -49,8 +69,16 @@ def _new_figure(world: World, ncols: int, width: float) -> Figure:
     return fig
 
 
-def _style() -> Any:
-    """Font sizes for print; matplotlib's global settings are restored on exit."""
+def print_style() -> Any:
+    """Font sizes for print; matplotlib's global settings are restored on exit.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> with print_style():
+    ...     matplotlib.rcParams["font.size"]
+    9.5
+    """
     import matplotlib
 
     return matplotlib.rc_context(
@@ -65,7 +93,17 @@ def _style() -> Any:
     )
 
 
-def _axis_labels(ax: Axes) -> None:
+def axis_labels(ax: Axes) -> None:
+    """Label the axes of a world panel in metres.
+
+    Examples
+    --------
+    >>> from iapf.plots.experiments import bare_figure
+    >>> ax = bare_figure(2.0, 2.0).add_subplot()
+    >>> axis_labels(ax)
+    >>> ax.get_xlabel(), ax.get_ylabel()
+    ('x (m)', 'y (m)')
+    """
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
 
@@ -104,8 +142,17 @@ def figure_format(path: str | os.PathLike[str], what: str = "figure") -> str:
     return FIGURE_FORMATS[suffix]
 
 
-def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` atomically, in the format its suffix names."""
+def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` atomically, in the format its suffix names.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from iapf.plots.experiments import bare_figure
+    >>> out = save_figure(bare_figure(2.0, 1.0), os.path.join(tempfile.mkdtemp(), "f.svg"))
+    >>> out.suffix, out.stat().st_size > 0
+    ('.svg', True)
+    """
     from ..io.files import atomic_path
 
     out = Path(path)

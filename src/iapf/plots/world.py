@@ -64,10 +64,10 @@ def _draw_shapes(ax: Axes, world: ShapeWorld, influence: float | None) -> None:
     outlines = world.outlines()[: world.user_obstacle_count]
     if influence is not None:
         for verts in outlines:
-            if _is_convex(verts):
+            if is_convex(verts):
                 ax.add_patch(
                     Polygon(
-                        _convex_buffer(verts, influence),
+                        convex_buffer(verts, influence),
                         closed=True,
                         facecolor=ZONE_COLOR,
                         edgecolor="none",
@@ -75,7 +75,7 @@ def _draw_shapes(ax: Axes, world: ShapeWorld, influence: float | None) -> None:
                     )
                 )
             else:
-                _contour_buffer(ax, verts, influence)
+                contour_buffer(ax, verts, influence)
     for verts in outlines:
         ax.add_patch(
             Polygon(
@@ -84,15 +84,31 @@ def _draw_shapes(ax: Axes, world: ShapeWorld, influence: float | None) -> None:
         )
 
 
-def _is_convex(verts: Vec) -> bool:
-    """Whether the simple polygon ``verts`` (either orientation) is convex."""
+def is_convex(verts: Vec) -> bool:
+    """Whether the simple polygon ``verts`` (either orientation) is convex.
+
+    Examples
+    --------
+    >>> is_convex(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]))
+    True
+    >>> is_convex(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 1.0], [0.0, 2.0]]))
+    False
+    """
     e = np.roll(verts, -1, axis=0) - verts
     cross = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
     return bool(np.all(cross >= -1e-12) or np.all(cross <= 1e-12))
 
 
-def _convex_buffer(verts: Vec, radius: float, arc_points: int = 64) -> Vec:
-    """Outline of a convex polygon grown by ``radius`` (its Minkowski sum with a disc)."""
+def convex_buffer(verts: Vec, radius: float, arc_points: int = 64) -> Vec:
+    """Outline of a convex polygon grown by ``radius`` (its Minkowski sum with a disc).
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> out = convex_buffer(square, 0.5)
+    >>> out.min(axis=0).round(6).tolist(), out.max(axis=0).round(6).tolist()
+    ([-0.5, -0.5], [1.5, 1.5])
+    """
     from scipy.spatial import ConvexHull
 
     angles = np.linspace(0.0, 2 * np.pi, arc_points, endpoint=False)
@@ -101,10 +117,20 @@ def _convex_buffer(verts: Vec, radius: float, arc_points: int = 64) -> Vec:
     return np.asarray(pts[ConvexHull(pts).vertices], dtype=np.float64)
 
 
-def _contour_buffer(
+def contour_buffer(
     ax: Axes, verts: Vec, radius: float, samples: int = 300, color: str = ZONE_COLOR
 ) -> None:
-    """Fill the points within ``radius`` of a non-convex polygon, by a distance contour."""
+    """Fill the points within ``radius`` of a non-convex polygon, by a distance contour.
+
+    Examples
+    --------
+    >>> from iapf.plots.experiments import bare_figure
+    >>> ax = bare_figure(2.0, 2.0).add_subplot()
+    >>> l_shape = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]])
+    >>> contour_buffer(ax, l_shape, 0.3, samples=40)
+    >>> len(ax.collections) > 0
+    True
+    """
     from matplotlib.path import Path as MplPath
 
     lo = verts.min(axis=0) - 1.2 * radius
@@ -192,7 +218,17 @@ def _grid_zone(occ: NDArray[np.bool_], resolution: float, influence: float) -> N
     return np.asarray(grown, dtype=bool)
 
 
-def _draw_endpoints(ax: Axes, scenario: Scenario) -> None:
-    """Start (white circle) and goal (yellow star), as in the run figures."""
+def draw_endpoints(ax: Axes, scenario: Scenario) -> None:
+    """Start (white circle) and goal (yellow star), as in the run figures.
+
+    Examples
+    --------
+    >>> from iapf.plots.experiments import bare_figure
+    >>> from iapf.scenarios.builtin import builtin
+    >>> ax = bare_figure(2.0, 2.0).add_subplot()
+    >>> draw_endpoints(ax, builtin("gnron"))
+    >>> [line.get_label() for line in ax.lines]
+    ['Start', 'Goal']
+    """
     ax.plot(*scenario.start, "o", ms=8, mfc="white", mec="black", mew=1.3, zorder=7, label="Start")
     ax.plot(*scenario.goal, "*", ms=15, mfc="#ffd21f", mec="black", mew=0.9, zorder=7, label="Goal")
