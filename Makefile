@@ -20,8 +20,8 @@ demo: $(STAMP)
 	$(BIN)/iapf drive --scenario lab-crowd --animate out/demo/drive_lab-crowd.gif --plot out/demo/drive_lab-crowd.png
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests
-	$(BIN)/ruff format --check src tests
+	$(BIN)/ruff check src tests bench
+	$(BIN)/ruff format --check src tests bench
 	$(BIN)/mypy
 
 test: $(STAMP) lint
