@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint venv clean bench fuzz
+.PHONY: demo test lint venv clean bench fuzz docs
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,14 @@ lint: $(STAMP)
 
 test: $(STAMP) lint
 	$(BIN)/pytest
+
+# the documentation site (out/site): the generated pages checked against the code, then
+# mkdocs build --strict (every link, anchor and API reference must resolve)
+docs: $(STAMP)
+	$(BIN)/pip install --quiet -e '.[docs]'
+	$(BIN)/python tools/gen_reference.py --check
+	$(BIN)/python bench/report.py --check
+	$(BIN)/mkdocs build --strict
 
 # benchmarks: grid search against the peers, the potential field and cold start,
 # experiment throughput (episodes/s, local workers and Dask), online driving, and BARN and

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import shutil
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -127,6 +128,7 @@ def main() -> None:
     )
     out = {
         "machine": machine(),
+        "command": " ".join(["python", *sys.argv]),
         "suite": suite,
         "methods": ["apf", "iapf"],
         "repeats": repeats,

@@ -219,7 +219,8 @@ def main(argv: list[str] | None = None) -> int:
     text = table(results)
     print(("mallopt(M_MMAP_THRESHOLD, 128 KiB) first\n\n" if args.mallopt else "") + text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    write_json(args.out, {"mallopt": args.mallopt, "phases": results})
+    command = " ".join(["python", *sys.argv])
+    write_json(args.out, {"command": command, "mallopt": args.mallopt, "phases": results})
     return 0
 
 

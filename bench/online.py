@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -186,6 +187,7 @@ def main() -> None:
         json.dumps(
             {
                 "machine": machine(),
+                "command": " ".join(["python", *sys.argv]),
                 "load_average": os.getloadavg(),
                 "control_step": steps,
                 "real_time": rt,

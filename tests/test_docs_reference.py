@@ -5,6 +5,7 @@ navigation, and (where mkdocs is installed, as ``make docs`` does) the site buil
 from __future__ import annotations
 
 import importlib.util
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -84,3 +85,25 @@ def test_the_site_builds_strictly(tmp_path):
     )
     assert done.returncode == 0, done.stderr[-3000:]
     assert (tmp_path / "reference" / "cli" / "index.html").exists()
+
+
+def test_benchmarks_md_is_generated_from_the_stored_results():
+    sys.path.insert(0, str(ROOT / "bench"))
+    import report
+
+    assert (ROOT / "BENCHMARKS.md").read_text(encoding="utf-8") == report.report(), (
+        "BENCHMARKS.md differs from bench/results: run python bench/report.py"
+    )
+
+
+def test_benchmarks_md_names_each_command_and_machine_and_every_figure_exists():
+    text = (ROOT / "BENCHMARKS.md").read_text(encoding="utf-8")
+    sections = text.split("\n## ")[1:]
+    assert len(sections) == 9
+    for section in sections:
+        assert "- command: `python bench/" in section, section[:80]
+        assert "- machine: " in section, section[:80]
+    assert "- machine: Intel(R) Xeon(R) Processor, 2 cores, 23.5 GB" in text
+    for page in [ROOT / "BENCHMARKS.md", ROOT / "README.md"]:
+        for target in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", page.read_text(encoding="utf-8")):
+            assert (ROOT / target).is_file(), f"{page.name} shows a missing figure {target}"

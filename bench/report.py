@@ -1,0 +1,448 @@
+"""Write BENCHMARKS.md from the results the benchmark scripts stored in bench/results/*.json.
+
+Each section is one script's last run: the command, the machine it ran on (CPU, cores,
+memory, Python and package versions, the git revision), and its tables and figures, all read
+from the JSON that the script wrote; nothing is measured here. What the figures mean and how
+they were investigated is in docs/notes/ (linked from each section).
+
+``python bench/report.py`` rewrites BENCHMARKS.md; ``--check`` only compares and exits 1 when
+the file differs from what the stored results give (``make docs`` runs the check).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from grid_report import (  # noqa: E402
+    adjacent_table,
+    grid_search_table,
+    growth_rows,
+    growth_table,
+    map_table,
+    markdown_table,
+    target_table,
+)
+
+ROOT = HERE.parent
+RESULTS = HERE / "results"
+OUT = ROOT / "BENCHMARKS.md"
+Run = dict[str, Any]
+
+# Scripts whose stored JSON predates their recording the command: the command as make bench runs it.
+DEFAULT_COMMANDS = {
+    "experiments.json": "python bench/experiments.py",
+    "online.json": "python bench/online.py",
+    "grid_allocator.json": "python bench/grid_allocator.py",
+    "grid_allocator_mallopt.json": "python bench/grid_allocator.py --mallopt",
+    "navigation.json": "python bench/navigation.py",
+}
+
+
+def fmt(value: object, digits: int = 3) -> str:
+    """A number as a table shows it: ``digits`` significant figures, none for integers.
+
+    Examples
+    --------
+    >>> fmt(3.14159), fmt(1234.5), fmt(7), fmt(None), fmt(float("inf"))
+    ('3.14', '1,234', '7', '–', '–')
+    """
+    if value is None or isinstance(value, str):
+        return "–" if value is None else value
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return f"{value:,}"
+    v = float(value)  # type: ignore[arg-type]
+    if not math.isfinite(v):
+        return "–"
+    if abs(v) >= 10 ** (digits - 1):
+        return f"{v:,.0f}"
+    return f"{v:.{digits}g}"
+
+
+def load_text(load: object) -> str:
+    """A load average triple as two decimals each.
+
+    Examples
+    --------
+    >>> load_text([3.49072265625, 2.5864, 2.312]), load_text(None)
+    ('3.49, 2.59, 2.31', 'not recorded')
+    """
+    if not isinstance(load, list | tuple):
+        return "not recorded"
+    return ", ".join(f"{x:.2f}" for x in load)
+
+
+def machine_lines(run: Run, name: str) -> list[str]:
+    """The command and the machine of one stored run, as a list of bullets."""
+    command = run.get("command") or DEFAULT_COMMANDS.get(name, f"(not recorded in {name})")
+    if command.startswith("python ") and not command.startswith("python bench/"):
+        command = "python bench/" + command.removeprefix("python ")
+    lines = [f"- command: `{command}`; results: `bench/results/{name}`"]
+    m = run.get("machine")
+    if m:
+        packages = ", ".join(f"{k} {v}" for k, v in m.get("packages", {}).items() if v)
+        lines.append(
+            f"- machine: {m['cpu']}, {m['cores']} cores, {m['memory_gb']} GB, {m['platform']}; "
+            f"Python {m['python']}; {packages}; iapf at {m['git']}"
+        )
+    else:
+        lines.append("- machine: not recorded in this file (the script predates recording it)")
+    return lines
+
+
+def _figure(title: str, png: str) -> list[str]:
+    if (RESULTS / png).exists():
+        return [f"![{title}](bench/results/{png})", ""]
+    return []
+
+
+def experiments_section(run: Run) -> list[str]:
+    rows = [
+        [
+            r["config"],
+            fmt(r["episodes_per_second"], 4),
+            f"{r['median_seconds']:.2f} ({', '.join(f'{s:.2f}' for s in r['seconds'])})",
+            f"{r['one_episode_seconds']:.2f} s",
+            fmt(r["same_records"]),
+        ]
+        for r in run["results"]
+    ]
+    return [
+        f"Suite `{run['suite']}`, methods {', '.join(run['methods'])}, median of "
+        f"{run['repeats']} runs; 2 workers against 1: {run['speedup_2_vs_1_workers']:.2f}×; "
+        f"Dask against local processes: {run['dask_overhead_vs_local']:+.1%} time.",
+        "",
+        markdown_table(
+            ["configuration", "episodes/s", "seconds (runs)", "a one-episode run", "same records"],
+            rows,
+        ),
+    ]
+
+
+def fields_section(run: Run) -> list[str]:
+    whole = [
+        [k, v["status"], v["steps"], fmt(v["rasterise_ms"]), fmt(v["run_field_ms"]),
+         fmt(v["run_with_raster_ms"]), fmt(v["plan_ms"])]
+        for k, v in run["whole_runs"].items()
+    ]  # fmt: skip
+    peer = run["against_pyastar2d"]
+    vs = [
+        [r["scenario"], r["cells"], fmt(r["ms"]["pyastar2d"]), fmt(r["ms"]["default"]),
+         fmt(r["ms"]["octile"]), fmt(r["ms"]["jps"]), fmt(r["ratio"]["default"]),
+         fmt(r["ratio"]["octile"]), fmt(r["ratio"]["jps"])]
+        for r in peer["rows"]
+    ]  # fmt: skip
+    med = peer["median_ratio"]
+    obstacles = [[r["rectangles"], fmt(r["us_per_eval"])] for r in run["per_step_vs_obstacles"]]
+    cells = [[f"{r['side']}²", fmt(r["us_per_eval"])] for r in run["per_step_vs_cells"]]
+    cold = run["cold_start"]
+    return [
+        f"Force evaluations on the indoor map: **{run['indoor_evals_per_second']:,.0f} per second**"
+        " (one core).",
+        "",
+        "Whole IAPF run on the indoor map (medians, ms):",
+        "",
+        markdown_table(
+            ["targets", "status", "steps", "raster", "run", "run + raster", "plan()"], whole
+        ),
+        "",
+        "A whole `iapf.plan` beside one pyastar2d query on its planning grid (medians, ms; "
+        "ratios default / octile / JPS):",
+        "",
+        markdown_table(
+            [
+                "scenario",
+                "cells",
+                "pyastar2d",
+                "default",
+                "octile",
+                "jps",
+                "× default",
+                "× octile",
+                "× jps",
+            ],
+            vs,
+        ),  # fmt: skip
+        "",
+        f"Median ratio: default (Euclidean A*) {med['default']:.2f}×, octile A* "
+        f"{med['octile']:.2f}×, JPS {med['jps']:.2f}×.",
+        "",
+        "Per-step cost against the obstacles (100 × 100 m floor) and against the map's size "
+        "(grid floors, 0.05 m cells):",
+        "",
+        markdown_table(["rectangles", "µs per force"], obstacles),
+        "",
+        markdown_table(["cells", "µs per force"], cells),
+        "",
+        *_figure("per-step cost", "per_step.png"),
+        f"Cold start: `iapf demo` {cold['first_s']:.1f} s with an empty numba cache, "
+        f"{cold['second_s']:.1f} s the second time.",
+    ]
+
+
+def first_run_section(run: Run) -> list[str]:
+    rows = []
+    for name, r in run["results"].items():
+        if "cold" in r:
+            rows.append(
+                [name,
+                 f"{r['cold']['seconds']:.1f} s", fmt(r["cold"]["notice"]),
+                 f"{r['after_compile']['seconds']:.1f} s", f"{r['warm']['seconds']:.1f} s"]
+            )  # fmt: skip
+    compile_s = run["results"].get("iapf compile", {}).get("seconds")
+    load = run.get("load")
+    return [
+        markdown_table(
+            ["command", "cold (empty cache)", "notice", "after `iapf compile`", "warm"], rows
+        ),  # fmt: skip
+        "",
+        f"`iapf compile` itself took {fmt(compile_s)} s; load average {load_text(load)}.",
+    ]
+
+
+def grid_search_section(run: Run) -> list[str]:
+    load = run.get("load_average") or {}
+    out = [
+        f"- load average (1, 5, 15 min) at the start {load_text(load.get('start'))}, at the end "
+        f"{load_text(load.get('end'))}; wall time {run['wall_s']:.0f} s",
+        f"- timing: {run['timing']}",
+        "",
+        "Methods:",
+        "",
+        *[f"- {x['name']}: {x['note']}" for x in run["methods"]],
+        *[f"- {n}" for n in run["notes"]],
+        "",
+        "### Targets (medians over each map's queries, ratios to pyastar2d in this run)",
+        "",
+        target_table(run),
+        "",
+        "### GridSearch: build once, query many times",
+        "",
+        grid_search_table(run),
+        "",
+        "### Fixed cost: a query to a neighbour cell (median µs)",
+        "",
+        adjacent_table(run),
+        "",
+        "### Per map (every method)",
+        "",
+    ]
+    for mi in run["maps"]:
+        out += [map_table(run, mi), ""]
+    if len(growth_rows(run)[0]) >= 2:
+        out += ["### Growth (indoor floors)", "", growth_table(run), ""]
+        out += _figure("growth with the map's size", "growth.png")
+    else:
+        out += [
+            "Growth with the map's size is not part of this run: `python bench/grid_search.py "
+            "--sizes 128 512 1024 2048` adds the indoor floors of those sizes, a growth table "
+            "and its figure."
+        ]
+    return out
+
+
+def allocator_section(run: Run) -> list[str]:
+    rows = []
+    for phase in run["phases"]:
+        for search in ("old", "old, arrays kept", "now", "pyastar2d"):
+            r = phase[search]
+            rows.append(
+                [phase["state"], search, fmt(r["query_ms"]), f"{r['adjacent_ms']:.3f}",
+                 fmt(r["faults_per_query"]), f"{r['sys_ms_per_query']:.2f}",
+                 f"{r['huge_pages_per_query']:.1f}"]
+            )  # fmt: skip
+    notes = [
+        f"- {p['state']}: old / old with arrays kept = {p['old_over_kept']:.2f}; an 8 MiB "
+        f"np.zeros is {'a fresh mmap' if p['calloc_8MiB_is_mmap'] else 'taken from the heap'}"
+        for p in run["phases"]
+    ]
+    head = ["state", "search", "query ms", "adjacent ms", "faults/query", "sys ms/query",
+            "huge pages/query"]  # fmt: skip
+    return [markdown_table(head, rows), "", *notes]
+
+
+def navigation_section(run: Run) -> list[str]:
+    out = []
+    for key, title in (("barn", "BARN"), ("crowds", "Crowded floors")):
+        r = run.get(key)
+        if not r:
+            continue
+        lw = r.get("load_while") or {}
+        out += [
+            f"### {title}",
+            "",
+            f"```\n{r['command']}\n```",
+            "",
+            f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s of "
+            f"CPU (the command and its workers), {r['run']['workers']} workers; load average "
+            f"while it ran {lw.get('mean', float('nan')):.1f} (at most "
+            f"{lw.get('max', float('nan')):.1f}). {r.get('note', '')}".rstrip(),
+            "",
+            f"```\n{r['table'].rstrip()}\n```",
+            "",
+        ]
+        for fkey in r["summary"]["files"]:
+            out += _figure(f"{title}: {fkey}", f"{key}_{fkey}.png")
+    return out
+
+
+def online_section(run: Run) -> list[str]:
+    c, rt = run["control_step"], run["real_time"]
+    rows = [
+        [r["scenario"], r["controller"], r["status"], f"{r['time_s']:.1f}",
+         f"{r['clearance_static_m']:.2f} / {fmt(r['clearance_moving_m'], 2)}", r["replans"],
+         f"{r['step_ms_p99']:.2f}", f"{r['step_cpu_ms_p99']:.2f}"]
+        for r in run["table"]
+    ]  # fmt: skip
+    w, u = c["wall_ms"], c["cpu_ms"]
+    return [
+        f"Load average {load_text(run.get('load_average'))}. One `iapf` control step, "
+        f"{c['beams']} beams, {c['steps']} steps of `{c['scenario']}` "
+        f"({c['steps_with_replan']} with a replan, apart):",
+        "",
+        markdown_table(
+            ["clock", "median ms", "mean ms", "p99 ms", "max ms"],
+            [
+                ["wall", fmt(w["median"]), fmt(w["mean"]), fmt(w["p99"]), fmt(w["max"])],
+                ["CPU", fmt(u["median"]), fmt(u["mean"]), fmt(u["p99"]), fmt(u["max"])],
+            ],
+        ),  # fmt: skip
+        "",
+        f"`{rt['scenario']}` with {rt['people']} people: {rt['simulated_s']} s simulated in "
+        f"{rt['wall_s']:.2f} s wall = {rt['times_real_time']:.0f}× real time "
+        f"({rt['times_real_time_cpu']:.0f}× by CPU time; {rt['status']}).",
+        "",
+        "The four controllers on the four online scenarios (unicycle, seed 0):",
+        "",
+        markdown_table(
+            [
+                "scenario",
+                "controller",
+                "status",
+                "time s",
+                "clearance static / moving m",
+                "replans",
+                "step p99 ms",
+                "step CPU p99 ms",
+            ],
+            rows,
+        ),  # fmt: skip
+    ]
+
+
+def smoothness_section(run: Run) -> list[str]:
+    rows = [
+        [s["suite"], s["problems"], s["iapf_reached"],
+         f"{s['iapf_turn']:.2f} / {s['iapf_jitter']:.1f}",
+         f"{s['astar_turn']:.2f} / {s['astar_jitter']:.1f}", s["both_reached"],
+         "–" if s["iapf_turn_both"] is None
+         else f"{s['iapf_turn_both']:.2f} / {s['apf_turn_both']:.2f}",
+         "–" if s["iapf_jitter_both"] is None
+         else f"{s['iapf_jitter_both']:.1f} / {s['apf_jitter_both']:.1f}"]
+        for s in run["summary"]
+    ]  # fmt: skip
+    steps = [
+        [s["suite"], s["reached_at_all"], f"{s['turn_0.3']:.2f}", f"{s['turn_0.1']:.2f}",
+         f"{s['turn_0.05']:.2f}", f"{s['turn_0.05_at_0.3']:.2f}"]
+        for s in run["steps"]
+    ]  # fmt: skip
+    return [
+        f"{len(run['problems'])} problems in {run['seconds']:.1f} s; turning is the sum of "
+        "absolute heading changes (rad), jitter the sign changes of the heading change; "
+        '"A*" is the A* path IAPF follows; IAPF / APF over the problems both reach.',
+        "",
+        markdown_table(
+            [
+                "suite",
+                "problems",
+                "IAPF reached",
+                "IAPF turning / jitter",
+                "A* turning / jitter",
+                "both reached",
+                "IAPF / APF turning",
+                "IAPF / APF jitter",
+            ],
+            rows,
+        ),  # fmt: skip
+        "",
+        "Against the step (problems reached at every step; turning in rad):",
+        "",
+        markdown_table(
+            ["suite", "reached at all", "0.3 m", "0.1 m", "0.05 m", "0.05 m measured at 0.3 m"],
+            steps,
+        ),
+    ]
+
+
+SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
+    ("experiments.json", "Experiments: episodes per second", experiments_section,
+     "docs/notes/speed-targets.md"),
+    ("fields.json", "Potential field", fields_section, "docs/notes/speed-targets.md"),
+    ("first_run.json", "The first command", first_run_section, "docs/notes/speed-targets.md"),
+    ("grid_search.json", "Grid search, as users call it", grid_search_section,
+     "docs/notes/grid-search.md"),
+    ("grid_allocator.json", "Grid search and the allocator (glibc's defaults)",
+     allocator_section, "docs/notes/grid-search.md"),
+    ("grid_allocator_mallopt.json", "Grid search and the allocator (fresh mmaps)",
+     allocator_section, "docs/notes/grid-search.md"),
+    ("smoothness.json", "Smoothness", smoothness_section, "docs/notes/results.md"),
+    ("online.json", "Online driving", online_section, "docs/notes/navigation.md"),
+    ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
+     "docs/notes/navigation.md"),
+)  # fmt: skip
+
+
+def report(results: Path = RESULTS) -> str:
+    """BENCHMARKS.md as the stored results in ``results`` give it."""
+    out = [
+        "# Benchmarks",
+        "",
+        "<!-- Generated by bench/report.py from bench/results/*.json: do not edit. -->",
+        "",
+        "Every table below is read from the JSON that a benchmark script wrote to "
+        "`bench/results/` on its last run (`make bench` runs them all; `python bench/report.py` "
+        "writes this file again). Each section names its command and the machine it ran on; "
+        "figures of one run compare with each other, not with another run's, since the "
+        "machine was shared and its speed drifted. What the figures mean, and the "
+        "investigations behind them, are in the notes linked from each section.",
+        "",
+    ]
+    for name, title, section, note in SECTIONS:
+        path = results / name
+        if not path.exists():
+            continue
+        run = json.loads(path.read_text(encoding="utf-8"))
+        out += [f"## {title}", "", *machine_lines(run, name)]
+        out += [f"- notes: [{Path(note).stem}]({note})", "", *section(run), ""]
+    return "\n".join(out).rstrip() + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="compare only; exit 1 on a drift")
+    args = ap.parse_args(argv)
+    text = report()
+    old = OUT.read_text(encoding="utf-8") if OUT.exists() else None
+    if args.check:
+        if old != text:
+            print("BENCHMARKS.md differs from bench/results: run python bench/report.py")
+            return 1
+        return 0
+    if old != text:
+        OUT.write_text(text, encoding="utf-8")
+        print("wrote BENCHMARKS.md")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
