@@ -107,3 +107,13 @@ def test_benchmarks_md_names_each_command_and_machine_and_every_figure_exists():
     for page in [ROOT / "BENCHMARKS.md", ROOT / "README.md"]:
         for target in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", page.read_text(encoding="utf-8")):
             assert (ROOT / target).is_file(), f"{page.name} shows a missing figure {target}"
+
+
+def test_the_readme_is_short_and_every_link_resolves():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert len(text.splitlines()) <= 200
+    assert "make demo" in text and "make test" in text
+    links = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
+    assert len(links) > 20
+    for target in links:
+        assert (ROOT / target).exists(), f"README.md links to a missing {target}"
