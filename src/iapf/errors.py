@@ -14,19 +14,53 @@ __all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError", "did_you_
 
 
 class IapfError(ValueError):
-    """Base class of every error raised by iapf for bad input."""
+    """Base class of every error raised by iapf for bad input.
+
+    Examples
+    --------
+    >>> issubclass(IapfError, ValueError), issubclass(MapError, IapfError)
+    (True, True)
+    """
 
 
 class ParameterError(IapfError):
-    """A planner or robot parameter is out of range or of the wrong type."""
+    """A planner or robot parameter is out of range or of the wrong type.
+
+    Examples
+    --------
+    >>> from iapf.field.config import Robot
+    >>> Robot(step=-1.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: step must be > 0, got -1.0
+    """
 
 
 class ScenarioError(IapfError):
-    """A scenario (file or object) is malformed: missing keys, bad shapes, bad points."""
+    """A scenario (file or object) is malformed: missing keys, bad shapes, bad points.
+
+    Examples
+    --------
+    >>> from iapf.io.scenario_toml import scenario_from_dict
+    >>> scenario_from_dict({"world": {"size": [10.0, 10.0]}})
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ScenarioError: <scenario>: missing the [task] table
+    """
 
 
 class MapError(IapfError):
-    """A map file or occupancy grid is malformed."""
+    """A map file or occupancy grid is malformed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from iapf.world.grid import OccupancyGrid
+    >>> OccupancyGrid(np.zeros((2, 2), bool), resolution=0.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.MapError: resolution must be > 0, got 0.0
+    """
 
 
 def did_you_mean(key: str, allowed: Iterable[str]) -> str:

@@ -81,7 +81,14 @@ def heading_changes(path: Path) -> NDArray[np.float64]:
 
 
 def smoothness(path: Path) -> tuple[float, float]:
-    """``(sum, max)`` of absolute heading changes, radians."""
+    """``(sum, max)`` of absolute heading changes, radians.
+
+    Examples
+    --------
+    >>> s, m = smoothness(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]]))
+    >>> round(s, 4), round(m, 4)  # a left turn and a right turn of 90 degrees
+    (3.1416, 1.5708)
+    """
     dh = np.abs(heading_changes(path))
     return (float(dh.sum()), float(dh.max())) if len(dh) else (0.0, 0.0)
 

@@ -114,14 +114,29 @@ def _table_fields() -> dict[str, tuple[str, ...]]:
 
 
 def drive_parameter_names() -> set[str]:
-    """Every key ``--grid`` takes for online episodes."""
+    """Every key ``--grid`` takes for online episodes.
+
+    Examples
+    --------
+    >>> names = drive_parameter_names()
+    >>> "robot.v_max" in names, "eta" in names, "w_obstacle" in names, "etta" in names
+    (True, True, True, False)
+    """
     names = {p for c in CONTROLLERS for p in controller_parameters(c)}
     names |= {f"{t}.{k}" for t, ks in _table_fields().items() for k in ks}
     return names
 
 
 def drive_applies(method: str, key: str) -> bool:
-    """Whether grid key ``key`` changes controller ``method``'s episodes."""
+    """Whether grid key ``key`` changes controller ``method``'s episodes.
+
+    Examples
+    --------
+    >>> drive_applies("dwa", "w_obstacle"), drive_applies("rpp", "w_obstacle")
+    (True, False)
+    >>> drive_applies("rpp", "robot.v_max")
+    True
+    """
     table, dot, _ = key.partition(".")
     return bool(dot) and table in TABLES or key in controller_parameters(method)
 

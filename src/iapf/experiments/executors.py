@@ -56,7 +56,13 @@ class Executor(Protocol):
 
 
 class InProcess:
-    """Episodes run one after the other in this process (``--workers 0``)."""
+    """Episodes run one after the other in this process (``--workers 0``).
+
+    Examples
+    --------
+    >>> InProcess().name
+    'in-process'
+    """
 
     name = "in-process"
     workers = 1

@@ -78,7 +78,16 @@ def base_record(ep: Any) -> dict[str, Any]:
 
 
 def error_record(ep: Any, message: str, seconds: float = float("nan")) -> dict[str, Any]:
-    """The record of an episode that did not run to an outcome (status ``error``)."""
+    """The record of an episode that did not run to an outcome (status ``error``).
+
+    Examples
+    --------
+    >>> from iapf.experiments import Design
+    >>> ep = Design(("builtin:wall",), methods=("iapf",)).episodes()[0]
+    >>> row = error_record(ep, "boom", 0.5)
+    >>> row["status"], row["error"], row["scenario"], row["method"]
+    ('error', 'boom', 'wall', 'iapf')
+    """
     row = base_record(ep)
     row.update(status="error", error=message, episode_time=seconds)
     return row

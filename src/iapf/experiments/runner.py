@@ -35,7 +35,14 @@ LOCK = ".lock"
 
 
 class Interrupted(Exception):
-    """The run was stopped (Ctrl-C or SIGTERM) after recording ``report.recorded``."""
+    """The run was stopped (Ctrl-C or SIGTERM) after recording ``report.recorded``.
+
+    Examples
+    --------
+    >>> stop = Interrupted(RunReport("results", total=10, already=2, recorded=3))
+    >>> stop.report.recorded, str(stop)
+    (3, 'interrupted')
+    """
 
     def __init__(self, report: RunReport) -> None:
         super().__init__("interrupted")
@@ -44,7 +51,13 @@ class Interrupted(Exception):
 
 @dataclass
 class RunReport:
-    """What one invocation did."""
+    """What one invocation did.
+
+    Examples
+    --------
+    >>> RunReport("results", total=10, already=4, recorded=6, seconds=2.0).episodes_per_second
+    3.0
+    """
 
     folder: str
     total: int

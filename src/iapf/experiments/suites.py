@@ -91,7 +91,14 @@ MAX_SEEDS = 10_000_000
 
 @dataclass(frozen=True)
 class Problem:
-    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it."""
+    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it.
+
+    Examples
+    --------
+    >>> p = parse_suite("builtin:u-trap")[0]
+    >>> p.suite, p.name
+    ('builtin:u-trap', 'u-trap')
+    """
 
     suite: str
     name: str

@@ -44,7 +44,14 @@ LEVEL = 0.95
 
 @dataclass(frozen=True)
 class Estimate:
-    """A value with its 95% interval (``nan`` where it is undefined) and its sample size."""
+    """A value with its 95% interval (``nan`` where it is undefined) and its sample size.
+
+    Examples
+    --------
+    >>> e = wilson(9, 10)
+    >>> round(e.value, 2), round(e.low, 3), round(e.high, 3), e.n
+    (0.9, 0.596, 0.982, 10)
+    """
 
     value: float
     low: float

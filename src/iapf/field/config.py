@@ -191,6 +191,11 @@ class Robot(_Overridable):
         the robot's boundary).
     step : float
         Metres moved per iteration, along the resultant force [paper].
+
+    Examples
+    --------
+    >>> Robot(radius=0.25).with_overrides({"step": 0.2})
+    Robot(radius=0.25, step=0.2)
     """
 
     radius: float = 0.0
@@ -223,6 +228,16 @@ class APFConfig(_Overridable):
     goal_tolerance : float or None
         The goal is reached when a step passes within this distance of it, metres.
         None: ``step / 2``.
+
+    Examples
+    --------
+    >>> cfg = APFConfig(eta=4.0)
+    >>> cfg.eta, cfg.tolerance(0.3)
+    (4.0, 0.15)
+    >>> APFConfig().with_overrides({"etta": 4})
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: unknown parameter 'etta' (did you mean 'eta'?)
     """
 
     xi: float = 25.0
@@ -312,6 +327,12 @@ class IAPFConfig(APFConfig):
         :func:`iapf.fields.redirect_tangential`): 0 all at once past 90 degrees [paper];
         in (0, 1] by an angle that grows with how directly the obstacle lies ahead, so the
         force does not jump as an obstacle comes abreast.
+
+    Examples
+    --------
+    >>> cfg = IAPFConfig().with_overrides({"global_planner": "jps", "n": 3})
+    >>> cfg.global_planner, cfg.n, cfg.xi
+    ('jps', 3.0, 25.0)
     """
 
     n: float = 2.0

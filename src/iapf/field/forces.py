@@ -242,13 +242,25 @@ def redirect_tangential(
 
 
 def attractive_potential(x: Vec, g: Vec, xi: float) -> float:
-    """``U_att = xi rho_g**2 / 2``."""
+    """``U_att = xi rho_g**2 / 2``.
+
+    Examples
+    --------
+    >>> attractive_potential(np.array([3.0, 4.0]), np.zeros(2), xi=2.0)
+    25.0
+    """
     d = x - g
     return 0.5 * xi * float(d @ d)
 
 
 def classic_repulsive_potential(rho: Vec, eta: float, rho0: float) -> float:
-    """Sum of ``eta (1/rho - 1/rho0)**2 / 2`` over obstacles within ``rho0``."""
+    """Sum of ``eta (1/rho - 1/rho0)**2 / 2`` over obstacles within ``rho0``.
+
+    Examples
+    --------
+    >>> classic_repulsive_potential(np.array([0.5, 3.0]), eta=8.0, rho0=1.0)  # 3 m: outside
+    4.0
+    """
     r = np.maximum(rho, RHO_FLOOR)
     k = np.where(rho <= rho0, 1.0 / r - 1.0 / rho0, 0.0)
     return float(0.5 * eta * np.sum(k * k))
@@ -257,7 +269,19 @@ def classic_repulsive_potential(rho: Vec, eta: float, rho0: float) -> float:
 def improved_repulsive_potential(
     rho: Vec, x: Vec, g: Vec, eta: float, rho0: float, n: float
 ) -> float:
-    """Eq. 1 summed: ``eta (1/rho - 1/rho0)**2 rho_g**n / 2``."""
+    """Eq. 1 summed: ``eta (1/rho - 1/rho0)**2 rho_g**n / 2``.
+
+    It vanishes at the goal (``rho_g = 0``), which is what makes a goal near an obstacle
+    reachable (GNRON).
+
+    Examples
+    --------
+    >>> rho, g = np.array([0.5]), np.zeros(2)
+    >>> improved_repulsive_potential(rho, np.array([2.0, 0.0]), g, eta=8.0, rho0=1.0, n=2.0)
+    16.0
+    >>> improved_repulsive_potential(rho, g, g, eta=8.0, rho0=1.0, n=2.0)
+    0.0
+    """
     d = x - g
     return classic_repulsive_potential(rho, eta, rho0) * float(np.hypot(d[0], d[1])) ** n
 

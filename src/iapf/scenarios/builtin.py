@@ -106,7 +106,13 @@ BUILTIN: dict[str, Callable[[], Scenario]] = {
 
 
 def builtin_names() -> tuple[str, ...]:
-    """Names of the built-in scenarios, problem cases first."""
+    """Names of the built-in scenarios, problem cases first.
+
+    Examples
+    --------
+    >>> builtin_names()
+    ('gnron', 'single-obstacle', 'wall', 'u-trap', 'corridor', 'indoor')
+    """
     return tuple(BUILTIN)
 
 

@@ -79,6 +79,13 @@ def crossings(p: Array, a: Array, b: Array) -> NDArray[np.int64]:
     """1 where a ray from ``p`` towards +x crosses edge ``a[i]-b[i]`` (even-odd rule).
 
     Summing over the edges of one polygon gives an odd count when ``p`` is inside.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
+    >>> a, b = square, np.roll(square, -1, axis=0)
+    >>> [int(crossings(np.array(p), a, b).sum()) for p in ([1.0, 1.0], [3.0, 1.0])]
+    [1, 0]
     """
     ay, by = a[:, 1], b[:, 1]
     straddles = (ay > p[1]) != (by > p[1])
