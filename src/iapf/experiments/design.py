@@ -45,7 +45,14 @@ PERTURB_TRIES = 100
 
 @dataclass(frozen=True)
 class Episode:
-    """One run of the design; ``index`` is its place in :meth:`Design.episodes`."""
+    """One run of the design; ``index`` is its place in :meth:`Design.episodes`.
+
+    Examples
+    --------
+    >>> ep = Design(("builtin:wall",), methods=("iapf",), grid={"eta": [4]}).episodes()[0]
+    >>> ep.index, ep.problem.name, ep.method, ep.params, ep.seed
+    (0, 'wall', 'iapf', (('eta', 4),), 0)
+    """
 
     index: int
     problem: Problem
@@ -149,7 +156,14 @@ def _methods(drive: bool) -> tuple[str, ...]:
 @dataclass(frozen=True)
 class Design:
     """What to run: suites x methods x grid x seeds. ``limit`` caps the problems per suite;
-    ``drive`` makes the episodes online (the methods are controllers)."""
+    ``drive`` makes the episodes online (the methods are controllers).
+
+    Examples
+    --------
+    >>> d = Design(("builtin:wall,u-trap",), methods=("apf", "iapf"), grid={"eta": [4, 8]})
+    >>> len(d.episodes())  # 2 problems x 2 methods x 2 values of eta
+    8
+    """
 
     suites: tuple[str, ...]
     methods: tuple[str, ...] = ("apf", "iapf")

@@ -96,10 +96,19 @@ def atomic_path(path: str | Path, *, suffix: str = ".tmp") -> Iterator[Path]:
 def atomic_write(
     path: str | Path, write: Callable[[IO[Any]], None], *, binary: bool = False
 ) -> Path:
-    """Write through ``write(fh)`` to a temporary file beside ``path``, then rename it.
+    r"""Write through ``write(fh)`` to a temporary file beside ``path``, then rename it.
 
     ``fh`` is a text file (UTF-8, no newline translation), or a binary one when ``binary``.
     A failure or a kill leaves either the old file or none, never a half-written one.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> atomic_write(folder / "a.txt", lambda fh: fh.write("one\ntwo\n")).read_text()
+    'one\ntwo\n'
+    >>> sorted(p.name for p in folder.iterdir())  # no temporary file left beside it
+    ['a.txt']
     """
     path = Path(path)
     with atomic_path(path) as tmp:
@@ -117,7 +126,15 @@ def atomic_write(
 
 
 def write_text(path: str | Path, text: str) -> Path:
-    """Write ``text`` atomically."""
+    """Write ``text`` atomically.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> write_text(folder / "note.txt", "héllo").read_text(encoding="utf-8")
+    'héllo'
+    """
 
     def body(fh: IO[str]) -> None:
         fh.write(text)
@@ -126,7 +143,15 @@ def write_text(path: str | Path, text: str) -> Path:
 
 
 def write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` atomically."""
+    r"""Write ``data`` atomically.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> write_bytes(folder / "b.bin", b"\x00\xff").read_bytes()
+    b'\x00\xff'
+    """
 
     def body(fh: IO[bytes]) -> None:
         fh.write(data)
@@ -169,7 +194,18 @@ def json_text(data: Any, *, indent: int | None = None) -> str:
 
 
 def write_path_csv(path: str | Path, xy: NDArray[np.float64]) -> Path:
-    """Write a path as CSV with the header ``x,y`` (full float precision)."""
+    """Write a path as CSV with the header ``x,y`` (full float precision).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> print(write_path_csv(folder / "p.csv", np.array([[0.0, 0.5], [1.0, 1 / 3]])).read_text())
+    x,y
+    0.0,0.5
+    1.0,0.3333333333333333
+    <BLANKLINE>
+    """
 
     def body(fh: IO[str]) -> None:
         fh.write("x,y\n")
@@ -180,5 +216,16 @@ def write_path_csv(path: str | Path, xy: NDArray[np.float64]) -> Path:
 
 
 def write_json(path: str | Path, data: Any) -> Path:
-    """Write ``data`` as indented strict JSON (see :func:`json_text`)."""
+    """Write ``data`` as indented strict JSON (see :func:`json_text`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> print(write_json(folder / "m.json", {"ratio": float("nan"), "n": 2}).read_text())
+    {
+      "ratio": null,
+      "n": 2
+    }
+    """
     return write_text(path, json_text(data, indent=2))

@@ -37,7 +37,17 @@ def _int(text: str) -> int:
 
 @dataclass(frozen=True)
 class ScenEntry:
-    """One line of a ``.scen`` file; cells as ``(row, col)``."""
+    r"""One line of a ``.scen`` file; cells as ``(row, col)``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "tiny.map.scen"
+    >>> _ = path.write_text("version 1\n0\ttiny.map\t4\t3\t0\t0\t3\t2\t3.82842712\n")
+    >>> e = read_scen(path)[0]
+    >>> e.start, e.goal, e.optimal, (e.width, e.height)
+    ((0, 0), (2, 3), 3.82842712, (4, 3))
+    """
 
     line: int
     bucket: int
@@ -112,7 +122,18 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
 
 
 def read_scen(path: str | Path) -> list[ScenEntry]:
-    """Read a MovingAI ``.scen`` file (``version 1``, nine tab-separated fields a line)."""
+    r"""Read a MovingAI ``.scen`` file (``version 1``, nine tab-separated fields a line).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "bad.scen"
+    >>> _ = path.write_text("version 2\n")
+    >>> read_scen(path)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.MapError: ...bad.scen:1: expected 'version 1', got 'version 2'
+    """
     path = Path(path)
     text = read_text(path, limits.MAX_TEXT_BYTES, "MovingAI scenario", MapError)
     lines = [ln.rstrip("\r") for ln in text.split("\n")]

@@ -185,7 +185,20 @@ def open_regular(
 def read_bytes(
     path: str | Path, limit: int, what: str, error: type[IapfError] = IapfError
 ) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes (see :func:`open_regular`)."""
+    """The bytes of a regular file of at most ``limit`` bytes (see :func:`open_regular`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "m.bin"
+    >>> _ = path.write_bytes(b"12345")
+    >>> read_bytes(path, 10, "map image")
+    b'12345'
+    >>> read_bytes(path, 4, "map image")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: ...m.bin: map image of 5 bytes exceeds the limit of 4 bytes
+    """
     with open_regular(path, limit, what, error) as fh:
         try:
             data = fh.read(limit + 1)
@@ -203,7 +216,17 @@ def read_text(
     error: type[IapfError] = IapfError,
     encoding: str = "utf-8",
 ) -> str:
-    """The text of a regular file of at most ``limit`` bytes, decoded strictly."""
+    """The text of a regular file of at most ``limit`` bytes, decoded strictly.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> read_text(folder, 100, "scenario")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: ...: cannot read scenario: a directory, not a regular file
+    """
     data = read_bytes(path, limit, what, error)
     try:
         return data.decode(encoding)

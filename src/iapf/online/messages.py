@@ -65,7 +65,13 @@ class Twist:
 class Command:
     """What a controller answers: the twist to drive, and a problem it met (``""``,
     ``"trapped"``: a local minimum; ``"blocked"``: no safe motion towards the plan), which
-    the loop may answer by replanning (Nav2's controller exceptions, as a value)."""
+    the loop may answer by replanning (Nav2's controller exceptions, as a value).
+
+    Examples
+    --------
+    >>> Command(Twist(0.5, 0.1)).problem, Command(Twist(0.0, 0.0), "blocked").problem
+    ('', 'blocked')
+    """
 
     twist: Twist
     problem: str = ""

@@ -54,6 +54,16 @@ class PlanningConfig:
         ends with ``no_path`` (15: a person standing in the only door is a wait, not a
         failure; Nav2's default behaviour tree retries six times with a 5 s wait among its
         recoveries).
+
+    Examples
+    --------
+    >>> c = PlanningConfig()
+    >>> c.planner, c.margin, c.confirm_steps
+    ('jps', 0.1, 3)
+    >>> PlanningConfig(cooldown=-1.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: planning.cooldown must lie in [0, 3600] s, got -1.0
     """
 
     planner: str = "jps"

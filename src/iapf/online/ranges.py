@@ -43,7 +43,15 @@ MAX_PEDESTRIANS = 200  # random people of one drive (each is checked against the
 
 
 class Range(NamedTuple):
-    """``[low, high]`` (an end excluded when ``low_open`` / ``high_open``)."""
+    """``[low, high]`` (an end excluded when ``low_open`` / ``high_open``).
+
+    Examples
+    --------
+    >>> Range(0.0, 10.0, low_open=True, unit="m/s").text()
+    '(0, 10] m/s'
+    >>> Range(0, 200, integer=True).text()
+    '[0, 200]'
+    """
 
     low: float
     high: float
@@ -84,7 +92,17 @@ def check_value(name: str, value: object, r: Range, prefix: str = "") -> float |
 
 def check_fields(obj: object, ranges: Mapping[str, Range], prefix: str = "") -> None:
     """Check every field of the frozen dataclass ``obj`` that ``ranges`` names (floats
-    stored as floats); a number field without a range is a programming error."""
+    stored as floats); a number field without a range is a programming error.
+
+    Examples
+    --------
+    >>> from iapf.online.laser import Laser
+    >>> check_fields(Laser(), Laser.RANGES, "laser.")  # the defaults lie in range
+    >>> Laser(beams=1)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: laser.beams must lie in [2, 10000], got 1
+    """
     for f in fields(obj):  # type: ignore[arg-type]
         v = getattr(obj, f.name)
         if f.name not in ranges:

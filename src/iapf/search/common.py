@@ -57,6 +57,13 @@ class GridPath:
         accumulated rounding.
     expanded : int
         Nodes taken off the open list.
+
+    Examples
+    --------
+    >>> from iapf.search.astar import astar
+    >>> p = astar(np.zeros((3, 3), bool), (0, 0), (2, 2))
+    >>> bool(p), p.status.value, p.cells.tolist(), round(p.cost, 4)
+    (True, 'reached', [[0, 0], [1, 1], [2, 2]], 2.8284)
     """
 
     status: Status

@@ -47,7 +47,14 @@ MAX_REACH = 20.0  # metres: v_max * sim_time, the half-width of a step's distanc
 
 @dataclass(frozen=True)
 class DWAParams:
-    """Parameters of ``dwa`` (DWB's sampling: 20 x 20; our weights)."""
+    """Parameters of ``dwa`` (DWB's sampling: 20 x 20; our weights).
+
+    Examples
+    --------
+    >>> p = DWAParams()
+    >>> p.v_samples * p.w_samples, p.sim_time, p.RANGES["w_obstacle"].text()
+    (400, 1.7, '[0, 1e+06]')
+    """
 
     v_samples: int = 20
     w_samples: int = 20

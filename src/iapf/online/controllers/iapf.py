@@ -73,7 +73,14 @@ TRACK_REACH = 4.0  # metres: clusters followed for their motion
 @dataclass(frozen=True)
 class FieldParams:
     """Parameters of the field controllers (``iapf`` and ``apf``); paper values for
-    ``xi``, ``eta`` and ``n``, the rest ours (README, "Online navigation")."""
+    ``xi``, ``eta`` and ``n``, the rest ours (docs: "Driving online").
+
+    Examples
+    --------
+    >>> p = FieldParams()
+    >>> p.xi, p.eta, p.n, p.rho0
+    (25.0, 8.0, 2.0, 1.0)
+    """
 
     xi: float = 25.0
     eta: float = 8.0

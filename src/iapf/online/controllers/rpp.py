@@ -42,7 +42,14 @@ class RPPParams:
     """Parameters of ``rpp`` (Nav2's defaults but ``max_lookahead``, raised from 0.9 m for
     a 1 m/s robot, and ``cost_scaling_dist``, 0.4 m instead of 0.6: chosen on 50 BARN
     worlds (0, 6, ..., 294) among 0.2, 0.4 and 0.6 m as the largest mean score without a
-    collision)."""
+    collision).
+
+    Examples
+    --------
+    >>> p = RPPParams()
+    >>> p.lookahead_time, p.max_lookahead, p.cost_scaling_dist
+    (1.5, 1.2, 0.4)
+    """
 
     lookahead_time: float = 1.5
     min_lookahead: float = 0.3
