@@ -54,6 +54,13 @@ class Scenario:
     planner : mapping
         Overrides of the method parameters (``xi``, ``eta``, ``rho0``, ...).
     description : str
+
+    Examples
+    --------
+    >>> from iapf.world.shapes import ShapeWorld
+    >>> sc = Scenario("box", ShapeWorld((10.0, 10.0), rectangles=[(4, 4, 6, 6)]), (1, 5), (9, 5))
+    >>> sc.start, sc.goal, sc.robot.step
+    ((1.0, 5.0), (9.0, 5.0), 0.3)
     """
 
     name: str

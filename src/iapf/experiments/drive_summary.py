@@ -40,6 +40,13 @@ EXCLUDED = ("error",)
 
 
 def drive_label(method: str) -> str:
+    """The label a controller goes by in tables and figures.
+
+    Examples
+    --------
+    >>> drive_label("iapf"), drive_label("dwa"), drive_label("mine")
+    ('IAPF', 'DWA', 'mine')
+    """
     from .driving import LABELS
 
     return LABELS.get(method, method)

@@ -38,6 +38,13 @@ DIED = "the worker process died while running this episode, every time it was tr
 
 
 def chunked(episodes: Sequence[Episode], size: int) -> list[list[Episode]]:
+    """``episodes`` cut into lists of ``size`` (the last may be shorter), in order.
+
+    Examples
+    --------
+    >>> chunked([0, 1, 2, 3, 4], 2)  # any sequence: episodes, here numbers
+    [[0, 1], [2, 3], [4]]
+    """
     return [list(episodes[i : i + size]) for i in range(0, len(episodes), size)]
 
 

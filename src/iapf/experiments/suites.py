@@ -63,7 +63,16 @@ def check_count(
     name: str = "MAX_EPISODES",
 ) -> None:
     """Refuse a design of more than :data:`MAX_EPISODES` (or ``limit``), before any list
-    is built."""
+    is built.
+
+    Examples
+    --------
+    >>> check_count(10, "the design")
+    >>> check_count(10**10, "the design")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: the design makes 1e+10 episodes, over the limit of 1000000 ...
+    """
     if count > limit:
         raise ParameterError(
             f"{what} makes {count:.3g} {noun}, over the limit of {limit} "

@@ -139,7 +139,20 @@ def _world(where: str, table: dict[str, Any], base: Path) -> World:
 def scenario_from_dict(
     data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None
 ) -> Scenario:
-    """Build a :class:`Scenario` from the parsed TOML tables; ``where`` prefixes errors."""
+    """Build a :class:`Scenario` from the parsed TOML tables; ``where`` prefixes errors.
+
+    Examples
+    --------
+    >>> data = {"world": {"size": [10.0, 5.0]}, "task": {"start": [1, 1], "goal": [9, 4]},
+    ...         "planner": {"eta": 4.0}}
+    >>> sc = scenario_from_dict(data, where="room.toml")
+    >>> sc.world.size, sc.goal, dict(sc.planner)
+    ((10.0, 5.0), (9.0, 4.0), {'eta': 4.0})
+    >>> scenario_from_dict({**data, "planner": {"etta": 4}}, where="room.toml")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ScenarioError: room.toml: unknown key [planner] 'etta' (did you mean 'eta'?)
+    """
     _check_keys(where, data, "")
     world_t = _table(where, data, "world", True)
     task_t = _table(where, data, "task", True)
@@ -196,7 +209,18 @@ def _fmt(v: float) -> str:
 
 
 def scenario_to_toml(sc: Scenario) -> str:
-    """TOML text of a shape-world scenario (round-trips through :func:`read_scenario`)."""
+    """TOML text of a shape-world scenario (round-trips through :func:`read_scenario`).
+
+    Examples
+    --------
+    >>> from iapf.scenarios.builtin import builtin
+    >>> text = scenario_to_toml(builtin("u-trap"))
+    >>> print(text.splitlines()[0])
+    name = "u-trap"
+    >>> import tomllib
+    >>> scenario_from_dict(tomllib.loads(text)).goal
+    (17.0, 10.0)
+    """
     if not isinstance(sc.world, ShapeWorld):
         raise ScenarioError("only shape-world scenarios can be written as TOML")
     w = sc.world

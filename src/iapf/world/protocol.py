@@ -33,6 +33,14 @@ class Nearest:
         Euclidean distance from the query point to each obstacle (0 when inside).
     points : (K, 2) float64
         The nearest point of each obstacle.
+
+    Examples
+    --------
+    >>> from iapf.world.shapes import ShapeWorld
+    >>> world = ShapeWorld((10.0, 10.0), rectangles=[(4, 4, 6, 6)])
+    >>> near = world.nearest(np.array([2.0, 5.0]), 3.0)
+    >>> near.distance.tolist(), near.points.tolist()  # the box, and the border's left wall
+    ([2.0, 2.0], [[4.0, 5.0], [0.0, 5.0]])
     """
 
     ids: NDArray[np.int64]
