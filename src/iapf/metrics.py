@@ -1,6 +1,6 @@
 """The measures of a run, each a small function of a path (and the world).
 
-The README's "Results, measured" says what each one means.
+docs/notes/results.md ("Results, measured") says what each one means.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""What each ``iapf`` command does (the README's "Command line").
+"""What each ``iapf`` command does (docs/guide/planning.md, "Command line").
 
 Exit status: 0 done, 1 planning failed, 2 bad input.
 """

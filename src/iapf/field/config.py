@@ -2,7 +2,7 @@
 
 Paper values (xi = 25, eta = 8, n = 2) are the defaults; the paper gives no value for the
 influence distance, the step, the trap test or the target handling, so those are our
-documented choices (see the README's "What the paper left open").
+documented choices (see docs/method.md, "What the paper left open").
 """
 
 from __future__ import annotations

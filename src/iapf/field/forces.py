@@ -1,6 +1,6 @@
 """Potential-field forces and potentials: compiled kernels over plain arrays.
 
-Notation (the README's "The method"): robot position ``x``, attraction point ``g`` (the goal
+Notation (docs/method.md, "The method"): robot position ``x``, attraction point ``g`` (the goal
 or the current target), ``rho_g = |x - g|``; per obstacle ``i`` near the robot, ``rho[i]``
 is the distance from the robot's boundary to the obstacle and ``grad[i]`` the unit vector from the
 obstacle's nearest point to the robot. Only obstacles with ``rho <= rho0`` contribute.

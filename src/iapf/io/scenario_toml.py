@@ -1,4 +1,4 @@
-"""Scenario files (the README's "Scenario files"): one TOML file, one planning problem."""
+"""Scenario files (docs/guide/maps.md, "Scenario files"): one TOML file, one planning problem."""
 
 from __future__ import annotations
 

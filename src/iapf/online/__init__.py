@@ -1,4 +1,4 @@
-"""Online navigation (SPEC §7): drive a simulated robot closed loop.
+"""Online navigation (docs/guide/online.md): drive a simulated robot closed loop.
 
 A robot (:class:`RobotModel`) with a laser (:class:`Laser`) senses a true world with
 moving people (:class:`Pedestrian`), keeps its own map, plans on it and is driven by one

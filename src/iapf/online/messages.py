@@ -1,4 +1,4 @@
-"""What passes between the world and the robot, shaped like the ROS messages (SPEC §7).
+"""What passes between the world and the robot, shaped like the ROS messages (docs/guide/online.md).
 
 :class:`Twist` is a velocity or a command (``geometry_msgs/Twist`` in the robot's frame),
 :class:`Scan` a laser scan (``sensor_msgs/LaserScan``). Poses are ``(x, y, yaw)``: metres,

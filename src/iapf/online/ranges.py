@@ -3,7 +3,7 @@
 Every number a user can set for a drive (robot, laser, planning, the controllers, the
 drive's own ``rate``, ``time_limit``, ``goal_tolerance``, ``seed`` and ``pedestrians``)
 has a closed or half-open range that keeps the arithmetic finite and each control step's
-work bounded (README, "Online parameter ranges"). A value outside gives one
+work bounded (docs/reference/parameters.md, "Online: driving"). A value outside gives one
 :class:`ParameterError` naming the key, its range and the value.
 
 Examples
@@ -61,7 +61,7 @@ class Range(NamedTuple):
     unit: str = ""
 
     def text(self) -> str:
-        """The range as written in messages and in the README: ``(0, 10] m/s``."""
+        """The range as written in messages and in the docs: ``(0, 10] m/s``."""
         lo, hi = f"{self.low:g}", f"{self.high:g}"
         if self.high == 2 * math.pi:
             hi = "2 pi"

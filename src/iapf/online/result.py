@@ -94,9 +94,10 @@ class DriveTrajectory:
 
 @dataclass(frozen=True)
 class DriveMeasures:
-    """The measures of SPEC §7. Smoothness is the mean absolute linear acceleration
-    (m/s^2) and angular acceleration (rad/s^2) over the control steps; clearances are from
-    the robot's boundary (negative: contact); compute times per control step."""
+    """The measures of a drive (docs/guide/online.md). Smoothness is the mean absolute
+    linear acceleration (m/s^2) and angular acceleration (rad/s^2) over the control
+    steps; clearances are from the robot's boundary (negative: contact); compute times
+    per control step."""
 
     time_s: float
     length_m: float

@@ -1,6 +1,6 @@
 """Robots: a disc footprint, velocity and acceleration limits, exact motion along arcs.
 
-Two kinds (SPEC §7): ``unicycle`` (differential drive; commands ``(v, omega)``) and
+Two kinds (docs/guide/online.md): ``unicycle`` (differential drive; commands ``(v, omega)``) and
 ``holonomic`` (the paper's point, moving in any direction; commands ``(vx, vy)`` in its
 frame, and ``omega`` if it wants to turn). A command is first clipped to the speed limits,
 then the velocity moves towards it by at most ``a_max * dt`` (``alpha_max * dt`` for

@@ -1,4 +1,4 @@
-"""Online scenario files: a scenario TOML (SPEC §5) with the online tables.
+"""Online scenario files: a scenario TOML (docs/guide/maps.md) with the online tables.
 
 On top of ``[world]``, ``[task]``, ``[robot]`` and ``[planner]``: ``task.start`` may be
 ``[x, y, yaw]``; ``[robot]`` also takes the online model's keys (``kind``, ``v_max``,

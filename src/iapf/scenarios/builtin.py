@@ -1,4 +1,4 @@
-"""The built-in scenarios: the five problem cases of the README and the paper's indoor map.
+"""The built-in scenarios: the five problem cases of the docs and the paper's indoor map.
 
 Each is small enough to read: rectangles are ``(xmin, ymin, xmax, ymax)`` in metres.
 """

@@ -9,7 +9,7 @@ Scratch buffers (:class:`Scratch`) are kept from one query to the next and never
 a node's record counts only when its mark holds the current search's generation, so a
 query costs what it explores, not what the map holds. The previous version allocated
 about 62 bytes a cell per query (padded copy, calloc'd ``g`` and ``closed``, a heap of
-twice the cells), whose cost depended on the allocator's state (BENCHMARKS.md, "Why the
+twice the cells), whose cost depended on the allocator's state (docs/notes/grid-search.md, "Why the
 A* seemed slower in a busy process").
 """
 

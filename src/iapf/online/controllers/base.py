@@ -57,8 +57,17 @@ Factory = Callable[[RobotModel, float, Mapping[str, Any]], Controller]
 
 def check_params(obj: object, prefix: str = "") -> None:
     """Every number field of a frozen parameter dataclass must lie in its range, the
-    class's ``RANGES`` table (:mod:`iapf.online.ranges`; README, "Online parameter
-    ranges")."""
+    class's ``RANGES`` table (:mod:`iapf.online.ranges`; docs/reference/parameters.md).
+
+    Examples
+    --------
+    >>> from iapf.online.controllers.rpp import RPPParams
+    >>> check_params(RPPParams(), "rpp.")  # the defaults lie in range
+    >>> RPPParams(min_lookahead=0.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: min_lookahead must lie in [0.01, 20] m, got 0.0
+    """
     check_fields(obj, type(obj).RANGES, prefix)  # type: ignore[attr-defined]
 
 
