@@ -355,7 +355,17 @@ def _connect(client_type: Any, address: str) -> Any:
 
 
 def make_executor(workers: int | None, scheduler: str | None, chunk: int | None) -> Executor:
-    """The executor the command line asks for: Dask with ``scheduler``, else local."""
+    """The executor the command line asks for: Dask with ``scheduler``, else local.
+
+    Examples
+    --------
+    >>> make_executor(0, None, None).name  # --workers 0: this process
+    'in-process'
+    >>> make_executor(2, "tcp://127.0.0.1:8786", None)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --workers and --scheduler exclude each other: ...
+    """
     if chunk is not None and chunk < 1:
         raise ParameterError(f"--chunk must be >= 1, got {chunk}")
     if scheduler:

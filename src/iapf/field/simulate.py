@@ -46,7 +46,13 @@ Vec = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class TrapEvent:
-    """A local minimum detected at ``iteration`` with the robot at ``xy``."""
+    """A local minimum detected at ``iteration`` with the robot at ``xy``.
+
+    Examples
+    --------
+    >>> TrapEvent(42, (3.0, 4.5))
+    TrapEvent(iteration=42, xy=(3.0, 4.5))
+    """
 
     iteration: int
     xy: tuple[float, float]

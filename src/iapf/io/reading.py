@@ -123,7 +123,21 @@ def unrecorded() -> Iterator[None]:
 
 
 def check_not_input(path: str | Path, what: str = "output") -> None:
-    """Raise :class:`IapfError` if ``path`` is a file read within :func:`recording_inputs`."""
+    """Raise :class:`IapfError` if ``path`` is a file read within :func:`recording_inputs`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "map.yaml"
+    >>> _ = path.write_text("image: map.pgm")
+    >>> with recording_inputs():
+    ...     _ = read_text(path, 100, "map")
+    ...     check_not_input(path, "--out")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: --out ...map.yaml is an input of this command (...); refusing ...
+    >>> check_not_input(path, "--out")  # outside the block: nothing recorded
+    """
     if not _RECORDS:
         return
     try:

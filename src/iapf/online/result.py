@@ -48,7 +48,14 @@ class DriveEvent:
     robot's map: cleared to its prior before the plan is tried again),
     ``progress_failure``, ``no_path`` and the end (``reached``, ``collided``, ``timeout``,
     ``stuck``); ``ms`` is the planning
-    time of a plan, ``detail`` free text (the length of a plan, what was hit)."""
+    time of a plan, ``detail`` free text (the length of a plan, what was hit).
+
+    Examples
+    --------
+    >>> e = DriveEvent(12.5, "replan", reason="blocked", ms=3.2)
+    >>> e.kind, e.reason, e.detail
+    ('replan', 'blocked', '')
+    """
 
     time: float
     kind: str

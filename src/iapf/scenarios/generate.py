@@ -65,6 +65,11 @@ class Door:
         Coordinate of the wall's centre line (x when vertical, else y), metres.
     lo, hi : float
         Extent of the gap along the wall, metres.
+
+    Examples
+    --------
+    >>> Door(vertical=True, at=10.0, lo=4.0, hi=5.2)
+    Door(vertical=True, at=10.0, lo=4.0, hi=5.2)
     """
 
     vertical: bool
