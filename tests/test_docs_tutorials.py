@@ -11,6 +11,7 @@ is replaced by a ``LocalCluster``'s (the page shows how to start one by hand).
 
 from __future__ import annotations
 
+import json
 import re
 import shlex
 from pathlib import Path
@@ -90,12 +91,25 @@ def folder(tmp_path, monkeypatch):
     return tmp_path
 
 
+# what each page says its commands write
+WRITTEN = {
+    "ros-map.md": ["indoor.yaml", "indoor.pgm", "indoor_map.png", "path.yaml", "plan.png",
+                   "apf.json", "barn_path.csv"],
+    "driving.md": ["hall.toml", "corridor.png", "run.csv"],
+}  # fmt: skip
+
+
 @pytest.mark.parametrize("name", ["ros-map.md", "driving.md"])
 def test_tutorial_runs(name, folder, capsys):
     for kind, text, expected in steps(TUTORIALS / name):
         code = _run(kind, text, None)
         out = capsys.readouterr()
         assert code == expected, f"{text}\nexit {code}\n{out.out[-2000:]}\n{out.err[-2000:]}"
+    for written in WRITTEN[name]:
+        assert (folder / written).stat().st_size > 0, written
+    if name == "ros-map.md":  # as the page says: the classic field is trapped on this map
+        assert json.loads((folder / "apf.json").read_text())["status"] == "trapped"
+        assert (folder / "barn_path.csv").read_text().startswith("x,y\n")
 
 
 def test_dask_tutorial_runs(folder, capsys):
