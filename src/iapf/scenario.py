@@ -47,7 +47,7 @@ class Scenario:
     ----------
     name : str
     world : World
-        A :class:`~iapf.shapes.ShapeWorld` or :class:`~iapf.gridworld.GridWorld`.
+        A :class:`~iapf.world.shapes.ShapeWorld` or :class:`~iapf.world.gridworld.GridWorld`.
     start, goal : (float, float)
         World points, metres; they must lie on the floor.
     robot : Robot

@@ -324,7 +324,7 @@ class IAPFConfig(APFConfig):
         no longer than this, so that the path does not depend on the step's length.
     redirect_ramp : float
         How an opposing ``F_rep1`` turns to the tangent (see
-        :func:`iapf.fields.redirect_tangential`): 0 all at once past 90 degrees [paper];
+        :func:`iapf.field.forces.redirect_tangential`): 0 all at once past 90 degrees [paper];
         in (0, 1] by an angle that grows with how directly the obstacle lies ahead, so the
         force does not jump as an obstacle comes abreast.
 
