@@ -6,7 +6,8 @@ as tables and written with the machine to ``bench/results/smoothness.json``.
 Suites (defaults, robot and parameters as each suite has them):
 
 - ``builtin``: the five problem cases and the paper's indoor map;
-- ``corridors``: the README's corridors, 8 m long, 1.2 to 4 m wide, on and off the axis;
+- ``corridors``: the corridors of docs/notes/results.md, 8 m long, 1.2 to 4 m wide, on and
+  off the axis;
 - ``barn``: BARN's worlds as ROS maps (``../shared/data/barn`` when present, else the
   eight in ``tests/data/barn``), robot radius 0.25 m;
 - ``floors``: seeded random floors (shapes), seeds 0-99, two pairs each;
@@ -56,7 +57,7 @@ _PROBLEMS: list[tuple[str, Any]] = []
 
 
 def corridors() -> list[iapf.Scenario]:
-    """The README's corridors: walls 8 m long, 1.2 to 4 m apart, rho0 = 1.5 m."""
+    """The corridors of docs/notes/results.md: walls 8 m long, 1.2 to 4 m apart, rho0 = 1.5 m."""
     out = []
     for width in (1.2, 2.0, 2.6, 3.2, 4.0):
         lo, hi = 4.0 - width / 2, 4.0 + width / 2

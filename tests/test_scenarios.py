@@ -96,7 +96,7 @@ def test_narrow_corridor_off_axis_classic_zigzags_iapf_does_not():
     assert imp.metrics.min_clearance > apf.metrics.min_clearance
 
 
-# The corridors of the README's table: 8 m long, rho0 = 1.5 m, on and off the axis.
+# The corridors of docs/notes/results.md: 8 m long, rho0 = 1.5 m, on and off the axis.
 CORRIDORS = [
     (w, ends)
     for w in (1.2, 2.0, 2.6, 3.2, 4.0)
