@@ -51,7 +51,17 @@ def one_line(message: BaseException | str) -> str:
 
 
 def warn(message: str) -> None:
-    """One line on stderr that does not stop the command."""
+    r"""One line on stderr that does not stop the command.
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     warn("parameter 'n' is not used by apf")
+    >>> err.getvalue()
+    "iapf: warning: parameter 'n' is not used by apf\n"
+    """
     print(f"iapf: warning: {one_line(message)}", file=sys.stderr)
 
 

@@ -156,7 +156,14 @@ def _value_type(key: str, values: Sequence[Any]) -> pa.DataType:
 def schema_for(grid: dict[str, list[Any]], *, drive: bool = False) -> pa.Schema:
     """The record schema of an experiment with this parameter grid: one ``param.KEY``
     column per grid parameter, between the key columns and the outcome (the online
-    measures with ``drive``)."""
+    measures with ``drive``).
+
+    Examples
+    --------
+    >>> schema = schema_for({"eta": [4.0, 8.0]})
+    >>> "param.eta" in schema.names, str(schema.field("param.eta").type), "status" in schema.names
+    (True, 'double', True)
+    """
     params = [(f"param.{k}", _value_type(k, v)) for k, v in grid.items()]
     return pa.schema([*_HEAD, *params, *(_DRIVE_TAIL if drive else _TAIL)])
 

@@ -94,7 +94,19 @@ def error_record(ep: Any, message: str, seconds: float = float("nan")) -> dict[s
 
 
 def interrupted(exc: BaseException) -> bool:
-    """Whether ``exc`` was caused by a KeyboardInterrupt (its cause or context chain)."""
+    """Whether ``exc`` was caused by a KeyboardInterrupt (its cause or context chain).
+
+    Examples
+    --------
+    >>> try:
+    ...     try:
+    ...         raise KeyboardInterrupt
+    ...     except KeyboardInterrupt:
+    ...         raise RuntimeError("worker lost")
+    ... except RuntimeError as exc:
+    ...     interrupted(exc), interrupted(ValueError("bad"))
+    (True, False)
+    """
     seen: set[int] = set()
     e: BaseException | None = exc
     while e is not None and id(e) not in seen:

@@ -113,7 +113,18 @@ def recording_inputs() -> Iterator[dict[tuple[int, int], str]]:
 
 @contextmanager
 def unrecorded() -> Iterator[None]:
-    """Within the block, files read are not inputs (a look at a file the command may replace)."""
+    r"""Within the block, files read are not inputs (a look at a file the command may replace).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "old.csv"
+    >>> _ = path.write_text("x,y\n")
+    >>> with recording_inputs():
+    ...     with unrecorded():
+    ...         _ = read_text(path, 100, "records")
+    ...     check_not_input(path, "--out")  # a look, not an input: may be replaced
+    """
     saved = _RECORDS[:]
     _RECORDS.clear()
     try:

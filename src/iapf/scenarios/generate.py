@@ -334,6 +334,17 @@ def check_floor_arguments(
     furniture: int,
     min_distance: float,
 ) -> tuple[float, float]:
+    """Check the arguments of a random floor before anything is built; ``(width, height)``.
+
+    Examples
+    --------
+    >>> check_floor_arguments(0, (20, 20), 0.25, 2, 3, 4.0)
+    (20.0, 20.0)
+    >>> check_floor_arguments(-1, (20, 20), 0.25, 2, 3, 4.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: seed must be an integer >= 0, got -1
+    """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ParameterError(f"seed must be an integer >= 0, got {seed!r}")
     try:
