@@ -29,12 +29,9 @@ demo: $(STAMP)
 	$(BIN)/iapf drive --scenario lab-crowd --animate out/demo/drive_lab-crowd.gif --plot out/demo/drive_lab-crowd.png
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests bench
-	$(BIN)/ruff format --check src tests bench
+	$(BIN)/ruff check src tests bench tools
+	$(BIN)/ruff format --check src tests bench tools
 	$(BIN)/mypy
-
-docs: $(STAMP)
-	$(BIN)/mkdocs build --strict --quiet --site-dir out/site
 
 # the whole of make test, timed: set-up, lint, the docs, then the suite on every core
 test:
@@ -67,6 +64,13 @@ test-lowest:
 	PIP_CONSTRAINT=$(abspath .venv-lowest/constraints.txt) .venv-lowest/bin/pip install --quiet -e '.[test]'
 	.venv-lowest/bin/iapf compile
 	.venv-lowest/bin/pytest -n $(PYTEST_WORKERS) -p no:cacheprovider
+
+# the documentation site (out/site): the generated pages checked against the code, then
+# mkdocs build --strict (every link, anchor and API reference must resolve)
+docs: $(STAMP)
+	$(BIN)/python tools/gen_reference.py --check
+	$(BIN)/python bench/report.py --check
+	$(BIN)/mkdocs build --strict --quiet
 
 # benchmarks: grid search against the peers, the potential field and cold start,
 # experiment throughput (episodes/s, local workers and Dask), online driving, and BARN and

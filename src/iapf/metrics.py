@@ -1,6 +1,6 @@
 """The measures of a run, each a small function of a path (and the world).
 
-The README's "Results, measured" says what each one means.
+docs/notes/results.md ("Results, measured") says what each one means.
 """
 
 from __future__ import annotations
@@ -81,7 +81,14 @@ def heading_changes(path: Path) -> NDArray[np.float64]:
 
 
 def smoothness(path: Path) -> tuple[float, float]:
-    """``(sum, max)`` of absolute heading changes, radians."""
+    """``(sum, max)`` of absolute heading changes, radians.
+
+    Examples
+    --------
+    >>> s, m = smoothness(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]]))
+    >>> round(s, 4), round(m, 4)  # a left turn and a right turn of 90 degrees
+    (3.1416, 1.5708)
+    """
     dh = np.abs(heading_changes(path))
     return (float(dh.sum()), float(dh.max())) if len(dh) else (0.0, 0.0)
 

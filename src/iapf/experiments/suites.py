@@ -64,7 +64,16 @@ def check_count(
     name: str = "MAX_EPISODES",
 ) -> None:
     """Refuse a design of more than :data:`MAX_EPISODES` (or ``limit``), before any list
-    is built."""
+    is built.
+
+    Examples
+    --------
+    >>> check_count(10, "the design")
+    >>> check_count(10**10, "the design")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: the design makes 1e+10 episodes, over the limit of 1000000 ...
+    """
     if count > limit:
         raise ParameterError(
             f"{what} makes {count:.3g} {noun}, over the limit of {limit} "
@@ -92,7 +101,14 @@ MAX_SEEDS = 10_000_000
 
 @dataclass(frozen=True)
 class Problem:
-    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it."""
+    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it.
+
+    Examples
+    --------
+    >>> p = parse_suite("builtin:u-trap")[0]
+    >>> p.suite, p.name
+    ('builtin:u-trap', 'u-trap')
+    """
 
     suite: str
     name: str

@@ -48,7 +48,14 @@ class DriveEvent:
     robot's map: cleared to its prior before the plan is tried again),
     ``progress_failure``, ``no_path`` and the end (``reached``, ``collided``, ``timeout``,
     ``stuck``); ``ms`` is the planning
-    time of a plan, ``detail`` free text (the length of a plan, what was hit)."""
+    time of a plan, ``detail`` free text (the length of a plan, what was hit).
+
+    Examples
+    --------
+    >>> e = DriveEvent(12.5, "replan", reason="blocked", ms=3.2)
+    >>> e.kind, e.reason, e.detail
+    ('replan', 'blocked', '')
+    """
 
     time: float
     kind: str
@@ -94,9 +101,10 @@ class DriveTrajectory:
 
 @dataclass(frozen=True)
 class DriveMeasures:
-    """The measures of SPEC §7. Smoothness is the mean absolute linear acceleration
-    (m/s^2) and angular acceleration (rad/s^2) over the control steps; clearances are from
-    the robot's boundary (negative: contact); compute times per control step."""
+    """The measures of a drive (docs/guide/online.md). Smoothness is the mean absolute
+    linear acceleration (m/s^2) and angular acceleration (rad/s^2) over the control
+    steps; clearances are from the robot's boundary (negative: contact); compute times
+    per control step."""
 
     time_s: float
     length_m: float

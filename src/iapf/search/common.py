@@ -9,7 +9,7 @@ Scratch buffers (:class:`Scratch`) are kept from one query to the next and never
 a node's record counts only when its mark holds the current search's generation, so a
 query costs what it explores, not what the map holds. The previous version allocated
 about 62 bytes a cell per query (padded copy, calloc'd ``g`` and ``closed``, a heap of
-twice the cells), whose cost depended on the allocator's state (BENCHMARKS.md, "Why the
+twice the cells), whose cost depended on the allocator's state (docs/notes/grid-search.md, "Why the
 A* seemed slower in a busy process").
 """
 
@@ -57,6 +57,13 @@ class GridPath:
         accumulated rounding.
     expanded : int
         Nodes taken off the open list.
+
+    Examples
+    --------
+    >>> from iapf.search.astar import astar
+    >>> p = astar(np.zeros((3, 3), bool), (0, 0), (2, 2))
+    >>> bool(p), p.status.value, p.cells.tolist(), round(p.cost, 4)
+    (True, 'reached', [[0, 0], [1, 1], [2, 2]], 2.8284)
     """
 
     status: Status
