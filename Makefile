@@ -70,7 +70,7 @@ test-lowest:
 docs: $(STAMP)
 	$(BIN)/python tools/gen_reference.py --check
 	$(BIN)/python bench/report.py --check
-	$(BIN)/mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet
 
 # benchmarks: grid search against the peers, the potential field and cold start,
 # experiment throughput (episodes/s, local workers and Dask), online driving, and BARN and

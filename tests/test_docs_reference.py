@@ -37,10 +37,10 @@ def test_generated_pages_match_the_code():
 
 
 def test_the_cli_page_has_every_command_and_subcommand():
-    from iapf.cli.parser import _parser
+    from iapf.cli.parser import build_parser
 
     page = gen_reference.CLI_PAGE.read_text(encoding="utf-8")
-    words = [" ".join(w) for w, _ in gen_reference._walk(_parser(), ("iapf",))]
+    words = [" ".join(w) for w, _ in gen_reference._walk(build_parser(), ("iapf",))]
     assert "iapf bench run" in words and "iapf drive" in words and len(words) == 14
     for w in words:
         assert f"`{w}`" in page

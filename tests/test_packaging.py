@@ -45,9 +45,7 @@ def test_wheel_holds_the_package_its_marker_and_licence(wheel: Path) -> None:
     assert "iapf/py.typed" in names
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
     # every module of the source tree is in the wheel, and nothing from tests or bench
-    source = {
-        p.relative_to(ROOT / "src").as_posix() for p in (ROOT / "src" / "iapf").rglob("*.py")
-    }
+    source = {p.relative_to(ROOT / "src").as_posix() for p in (ROOT / "src" / "iapf").rglob("*.py")}
     assert source <= names, sorted(source - names)[:5]
     assert not any(n.startswith(("tests/", "bench/")) for n in names)
 

@@ -87,7 +87,7 @@ def _walk(
 def cli_page() -> str:
     """The command-line reference: every command's ``--help``, as ``iapf`` prints it."""
     os.environ["COLUMNS"] = COLUMNS  # argparse wraps the help to the terminal's width
-    from iapf.cli.parser import _parser
+    from iapf.cli.parser import build_parser
 
     out = [
         "# Command line",
@@ -100,7 +100,7 @@ def cli_page() -> str:
         "the options combine, what the exit statuses mean and how errors read.",
         "",
     ]
-    for words, parser in _walk(_parser(), ("iapf",)):
+    for words, parser in _walk(build_parser(), ("iapf",)):
         level = "#" * min(len(words) + 1, 4)
         out += [f"{level} `{' '.join(words)}`", "", "```text", parser.format_help().rstrip()]
         out += ["```", ""]
