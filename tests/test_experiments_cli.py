@@ -112,6 +112,25 @@ def test_summarize_prints_every_group_with_intervals(results, capsys):
     assert iapf8.split()[2:6] == ["Classic", "APF", "eta=4", "9"]  # against the first, 9 pairs
 
 
+def test_summarize_drops_a_cut_last_line_as_resume_does_and_says_so(results, tmp_path, capsys):
+    killed = tmp_path / "killed"
+    killed.mkdir()
+    text = (results / "records.csv").read_text()
+    last = text.splitlines()[-1]
+    (killed / "records.csv").write_text(text + last[: len(last) // 2])  # a kill mid-line
+    assert main(["bench", "summarize", str(killed), "--json", "--no-report"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["records"] == 36  # the whole lines, the cut one dropped
+    assert (
+        err == f"iapf: note: {killed / 'records.csv'}: dropped its last line, cut short "
+        "(a killed run's)\n"
+    )
+    assert load_records(killed / "records.csv").num_rows == 36
+    (killed / "records.csv").write_text(text)  # whole: nothing dropped, nothing said
+    assert main(["bench", "summarize", str(killed), "--json", "--no-report"]) == 0
+    assert capsys.readouterr().err == ""
+
+
 def test_summarize_json_is_strict_and_matches_the_records(results, capsys):
     assert main(["bench", "summarize", str(results), "--json", "--no-report"]) == 0
     text = capsys.readouterr().out

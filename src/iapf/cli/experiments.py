@@ -94,8 +94,12 @@ def bench_summarize(args: argparse.Namespace) -> int:
     from ..experiments import load_records
     from ..experiments.summary import format_paired, format_table, paired, summarize
     from ..plots.report import write_report
+    from .problem import one_line
 
-    table = load_records(args.results)
+    notes: list[str] = []
+    table = load_records(args.results, notes=notes)
+    for note in notes:
+        print(f"iapf: note: {one_line(note)}", file=sys.stderr)
     from ..experiments.drive_summary import is_drive_records
 
     if is_drive_records(table):

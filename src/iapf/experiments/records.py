@@ -389,10 +389,38 @@ def _regular(path: Path) -> None:
         )
 
 
-def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -> pa.Table:
+def _whole_lines(path: Path) -> int:
+    """Bytes of ``path`` up to the end of its last whole line: a last line without its newline
+    was cut short by a kill (a journal's rows are written whole, newline included). The
+    whole file when it holds no newline at all (a header alone)."""
+    size = path.stat().st_size
+    with open(path, "rb") as fh:
+        if size == 0 or (fh.seek(size - 1), fh.read(1))[1] == b"\n":
+            return size
+        end, chunk = size, 1 << 16
+        while end > 0:
+            start = max(0, end - chunk)
+            fh.seek(start)
+            at = fh.read(end - start).rfind(b"\n")
+            if at >= 0:
+                return start + at + 1
+            end = start
+    return size
+
+
+def _read_records_csv(
+    path: Path, types: dict[str, pa.DataType] | None = None, notes: list[str] | None = None
+) -> pa.Table:
     """A records CSV with the columns typed by ``types``; by default the standard columns
-    as the schema says and the ``param.*`` columns as pyarrow infers them."""
+    as the schema says and the ``param.*`` columns as pyarrow infers them. A last line cut
+    short (a killed run's) is dropped, as a resumed run drops it, and said in ``notes``."""
     _regular(path)
+    whole = _whole_lines(path)
+    source: Any = path
+    if whole < path.stat().st_size:
+        source = pa.BufferReader(pa.memory_map(str(path)).read_buffer().slice(0, whole))
+        if notes is not None:
+            notes.append(f"{path}: dropped its last line, cut short (a killed run's)")
     if types is None:
         known = dict(_HEAD + _TAIL + _DRIVE_TAIL)
         try:
@@ -402,7 +430,7 @@ def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -
             raise IapfError(f"{path}: not a records CSV: {exc}") from None
         types = {n: known[n] for n in header if n in known}
     opts = pa_csv.ConvertOptions(column_types=types, null_values=[""], strings_can_be_null=True)
-    table = pa_csv.read_csv(path, convert_options=opts)
+    table = pa_csv.read_csv(source, convert_options=opts)
     if "params" in table.column_names:
         # "" is null in the CSV text: the parameter text of the defaults is "", not null
         i = table.schema.get_field_index("params")
@@ -410,13 +438,14 @@ def _read_records_csv(path: Path, types: dict[str, pa.DataType] | None = None) -
     return table
 
 
-def load_records(path: str | Path) -> pa.Table:
+def load_records(path: str | Path, *, notes: list[str] | None = None) -> pa.Table:
     """All records of a results folder or of one ``.csv`` / ``.parquet`` file (or Parquet
     dataset folder), as a pyarrow Table.
 
     A results folder is read from its CSV journal, which holds every record the moment it
     is written (the Parquet parts follow in batches): a running or killed run's folder
-    gives everything recorded so far."""
+    gives everything recorded so far; a last line that a kill cut short is dropped (as a
+    resumed run drops it), and a line saying so is appended to ``notes`` when given."""
     p = Path(path)
     if p.is_dir() and ((p / CSV_NAME).exists() or (p / CSV_NAME).is_symlink()):
         p = p / CSV_NAME
@@ -426,7 +455,7 @@ def load_records(path: str | Path) -> pa.Table:
         raise IapfError(f"{path}: no such results folder or file")
     try:
         if p.suffix == ".csv":  # a records CSV (a folder of that name is refused as such)
-            return _read_records_csv(p)
+            return _read_records_csv(p, notes=notes)
         if p.is_dir():
             files = sorted(p.glob("part-*.parquet"))
             if not files:
