@@ -159,3 +159,46 @@ def test_outputs_are_checked_before_the_drive(capsys, tmp_path, monkeypatch, arg
     code, _, err = _run(capsys, "--scenario", "corridor-people", *args)
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["folder.csv"]
+
+
+def _tree(folder):
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+def test_a_bag_never_replaces_the_folder_of_the_inputs(capsys, tmp_path):
+    d = tmp_path / "d"
+    d.mkdir()
+    (d / "s.toml").write_text(SCENARIO)
+    (d / "notes.txt").write_text("mine")
+    code, _, err = _run(capsys, "--scenario", str(d / "s.toml"), "--bag", str(d))
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"iapf: error: --bag {d}: an existing folder that is not a bag")
+    assert _tree(d) == ["notes.txt", "s.toml"] and (d / "s.toml").read_text() == SCENARIO
+
+
+def test_a_bag_never_empties_the_working_folder(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "keep.txt").write_text("mine")
+    code, _, err = _run(capsys, "--scenario", "corridor-people", "--bag", ".")
+    assert code == 2 and err.count("\n") == 1, err
+    assert "iapf: error: --bag .: an existing folder that is not a bag" in err
+    assert _tree(tmp_path) == ["keep.txt"]
+
+
+def test_a_bag_folder_holding_the_other_outputs_is_refused_before_the_drive(
+    capsys, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    args = ["--out", "run/t.csv", "--plot", "run/p.png", "--bag", "run"]
+    code, _, err = _run(capsys, "--scenario", "corridor-people", *args)
+    assert code == 2 and err == "iapf: error: --out run/t.csv lies inside the --bag folder run\n"
+    assert _tree(tmp_path) == []
+
+
+def test_a_bag_replaces_a_bag_and_keeps_the_outputs_beside_it(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    args = ["--set", "drive.time_limit=0.5", "--out", "t.csv", "--bag", "run"]
+    for _ in range(2):  # the second run replaces the first run's bag, and nothing else
+        code, _, err = _run(capsys, "--scenario", "corridor-people", *args)
+        assert code == 1, err
+        assert _tree(tmp_path) == ["run", "run/bag.mcap", "run/metadata.yaml", "t.csv"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import re
 from pathlib import Path
 from typing import Any
@@ -147,7 +148,20 @@ def _check_outputs(args: argparse.Namespace) -> None:
         files.append(("--bag", args.bag))
     elif args.bag:
         check_not_input(args.bag, "--bag")
+        _check_bag_folder(args.bag, files)
     check_outputs(*files)
+
+
+def _check_bag_folder(bag: str, files: list[tuple[str, str | None]]) -> None:
+    """A bag folder replaces only a bag (never a folder of inputs or outputs), and holds
+    no other output of the run."""
+    from ..online.bag import check_bag_target
+
+    check_bag_target(bag, "--bag")
+    folder = Path(os.path.realpath(bag))
+    for option, path in files:
+        if path and folder in Path(os.path.realpath(path)).parents:
+            raise ParameterError(f"{option} {path} lies inside the --bag folder {bag}")
 
 
 def _write_csv(path: str, res: DriveResult) -> None:

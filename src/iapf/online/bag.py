@@ -21,7 +21,7 @@ import numpy as np
 from .core_world import ParameterError
 from .result import DriveResult
 
-__all__ = ["write_bag"]
+__all__ = ["write_bag", "is_bag_folder", "check_bag_target"]
 
 
 def _stamp(types: Any, t: float) -> Any:
@@ -162,13 +162,84 @@ TOPICS = {
 }
 
 
+BAG_FILES = (".mcap", ".db3")
+"""Suffixes of the storage files of a rosbag2 folder (beside its ``metadata.yaml``)."""
+
+
+def is_bag_folder(path: str | Path) -> bool:
+    """True when ``path`` is a rosbag2 folder: a ``metadata.yaml`` and storage files only
+    (what :func:`write_bag` writes; nothing else a replacement would lose).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> is_bag_folder(d)  # empty: not a bag
+    False
+    >>> _ = (d / "metadata.yaml").write_text("rosbag2_bagfile_information: {}")
+    >>> _ = (d / "bag_0.mcap").write_bytes(b"")
+    >>> is_bag_folder(d)
+    True
+    >>> _ = (d / "notes.txt").write_text("mine")
+    >>> is_bag_folder(d)
+    False
+    """
+    p = Path(path)
+    if not p.is_dir() or p.is_symlink():
+        return False
+    entries = list(p.iterdir())
+    names = {e.name for e in entries}
+    return "metadata.yaml" in names and all(
+        e.is_file()
+        and not e.is_symlink()
+        and (e.name == "metadata.yaml" or e.suffix.lower() in BAG_FILES)
+        for e in entries
+    )
+
+
+def check_bag_target(path: str | Path, option: str = "--bag") -> None:
+    """Refuse a bag target whose writing would lose what is there: an existing folder that
+    is not a bag (a folder of inputs, the working folder, an output's folder), a folder
+    named as an ``.mcap`` file, or a path under a file.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> check_bag_target(d / "run")  # new: fine
+    >>> _ = (d / "run.toml").write_text("")
+    >>> check_bag_target(d)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --bag ...: an existing folder that is not a bag ...
+    """
+    p = Path(path)
+    if p.suffix.lower() == ".mcap":
+        if p.is_dir():
+            raise ParameterError(f"{option} {path} is a folder, not a file to write")
+        return
+    if p.exists() or p.is_symlink():
+        if not is_bag_folder(p):
+            raise ParameterError(
+                f"{option} {path}: an existing folder that is not a bag (a bag folder holds "
+                "only metadata.yaml and .mcap or .db3 files); name a new folder or a .mcap file"
+                if p.is_dir()
+                else f"{option} {path}: exists and is not a bag folder"
+            )
+
+
 def write_bag(
     res: DriveResult, path: str | Path, *, resolution: float, origin: tuple[float, float]
 ) -> Path:
     """Write ``res`` (recorded with ``record=True`` for scans and maps) as a bag.
 
-    ``resolution`` and ``origin`` are those of the robot's map.
+    ``resolution`` and ``origin`` are those of the robot's map. The bag is written into a
+    temporary sibling of ``path`` and renamed into place at the end; what is at ``path``
+    is replaced only when it is a bag (an ``.mcap`` file or a bag folder,
+    :func:`is_bag_folder`); anything else is refused (:func:`check_bag_target`) before a
+    byte is written.
     """
+    check_bag_target(path)
     try:
         from rosbags.rosbag2 import StoragePlugin, Writer
         from rosbags.typesys import Stores, get_typestore
@@ -193,8 +264,9 @@ def write_bag(
             (mcap,) = folder.glob("*.mcap")
             mcap.replace(target)
         else:
-            if target.exists():
-                shutil.rmtree(target)
+            if target.exists():  # a bag (checked above): set aside, then removed
+                check_bag_target(target)
+                target.replace(work / "old")
             folder.replace(target)
     finally:
         shutil.rmtree(work, ignore_errors=True)
