@@ -96,3 +96,47 @@ def test_a_map_without_a_path_is_cleared_and_planned_again():
     cmd, end = nav.tick(np.array([0.5, 1.0, 0.0]), Twist(), nothing, 0.0)
     assert [e.kind for e in nav.events] == ["clear_map", "plan"]  # no path: cleared, planned
     assert nav.plan is not None and end == "" and not (b.cells == OCCUPIED).any()
+
+
+def _walled(n: int) -> OccupancyGrid:
+    occ = np.zeros((n, n), bool)
+    occ[[0, -1], :] = occ[:, [0, -1]] = True
+    return OccupancyGrid(occ, 1.0)
+
+
+def test_a_hit_on_a_grid_wall_marks_the_wall_cell_not_the_free_cell_before_it():
+    # the beams end exactly on the boundary of the wall's cell: the wall is marked, in
+    # every direction (a beam going -x or -y leaves the free cell as it enters the wall)
+    b = BeliefMap((5, 5), 1.0, (0.0, 0.0))
+    b.update(np.array([2.5, 2.5, 0.0]), _scan([1.5, 1.5, 1.5, 1.5], inc=math.pi / 2))
+    assert b.cells.tolist() == [
+        [UNKNOWN, UNKNOWN, OCCUPIED, UNKNOWN, UNKNOWN],
+        [UNKNOWN, UNKNOWN, UNKNOWN, UNKNOWN, UNKNOWN],
+        [OCCUPIED, UNKNOWN, FREE, UNKNOWN, OCCUPIED],
+        [UNKNOWN, UNKNOWN, UNKNOWN, UNKNOWN, UNKNOWN],
+        [UNKNOWN, UNKNOWN, OCCUPIED, UNKNOWN, UNKNOWN],
+    ]
+
+
+def test_noise_free_scans_of_a_walled_map_mark_only_the_walls():
+    from iapf.online.laser import Laser, sense
+    from iapf.world.gridworld import GridWorld
+
+    truth = _walled(12)
+    world = GridWorld(truth).arrays
+    laser = Laser(noise=0.0)
+    b = BeliefMap(truth.shape, 1.0, (0.0, 0.0), clear_range=20.0)
+    for step, pose in enumerate([(1.5, 1.5, 0.3), (1.5, 10.5, -1.0), (6.2, 5.9, 2.0)]):
+        scan = sense(world, np.empty((0, 3)), np.array(pose), laser, seed=0, step=step, time=0)
+        b.update(np.array(pose), scan)
+        assert not (b.cells[~truth.occupied] == OCCUPIED).any()  # the robot's cell included
+    assert (b.cells[1:-1, 1:-1] == FREE).all()  # every free cell, those beside walls too
+    corners = np.zeros_like(truth.occupied)
+    corners[[0, 0, -1, -1], [0, -1, 0, -1]] = True
+    assert (b.cells[truth.occupied & ~corners] == OCCUPIED).all()  # every wall but its corners
+
+
+def test_the_robots_own_cell_is_never_marked():
+    b = BeliefMap((3, 3), 1.0, (0.0, 0.0))
+    b.update(np.array([1.5, 1.5, 0.0]), _scan([0.2, 1.2], inc=math.pi))  # a hit in its cell
+    assert b.cells[1].tolist() == [OCCUPIED, FREE, UNKNOWN]

@@ -2,8 +2,10 @@
 
 As Nav2's obstacle layer: beams clear the cells they cross up to one cell short of their
 hit (or up to ``clear_range`` when they hit nothing), then every hit within ``mark_range``
-marks its cell occupied, so that a scan's own hits are never cleared by its neighbouring
-beams. Neighbouring beams cross the same cells, so only every k-th beam clears, k chosen
+marks the cell the beam enters there occupied (a hit on a grid wall lies on the wall
+cell's boundary: the wall is marked, not the free cell before it), so that a scan's own
+hits are never cleared by its neighbouring beams. The cell the robot stands in is never
+marked. Neighbouring beams cross the same cells, so only every k-th beam clears, k chosen
 so that the clearing beams are at most 0.7 cells apart at ``clear_range``. The map starts
 from the prior (``known = "map"``: the robot's map; ``"none"``: all unknown), and scans
 overwrite it: an obstacle only in the map is cleared once the robot sees through it, and
@@ -46,6 +48,10 @@ class BeliefMap:
         Nav2's default raytrace range is 3 m; the laser reads 10 m). Marks beyond the
         clearing range may stay when what made them has gone (a person far away): the
         navigator clears the map when they leave it without a path.
+    range_error : float
+        How far off a range may be, metres (five standard deviations of the laser's
+        noise): a hit that may lie this much short of a cell the map holds occupied marks
+        that cell, not the free one before it.
 
     Examples
     --------
@@ -65,6 +71,7 @@ class BeliefMap:
         *,
         mark_range: float = math.inf,
         clear_range: float = 4.0,
+        range_error: float = 0.0,
     ) -> None:
         if not (math.isfinite(resolution) and resolution > 0):
             raise ParameterError(f"resolution must be > 0, got {resolution}")
@@ -72,9 +79,12 @@ class BeliefMap:
             raise ParameterError(
                 f"mark_range and clear_range must be > 0, got {mark_range}, {clear_range}"
             )
+        if not (math.isfinite(range_error) and range_error >= 0):
+            raise ParameterError(f"range_error must be >= 0, got {range_error}")
         self.resolution = float(resolution)
         self.origin = (float(origin[0]), float(origin[1]))
         self.mark_range, self.clear_range = float(mark_range), float(clear_range)
+        self.range_error = float(range_error)
         self.cells = np.full(shape, UNKNOWN, dtype=np.int8)
         if prior is not None:
             if prior.shape != tuple(shape):
@@ -104,6 +114,7 @@ class BeliefMap:
             scan.range_max,
             self.mark_range,
             self.clear_range,
+            self.range_error,
         )
 
     def occupancy(self, *, unknown_is_free: bool = True) -> OccupancyGrid:
@@ -121,6 +132,112 @@ class BeliefMap:
 @numba.njit(cache=True)
 def _cell(x: float, y: float, res: float, ox: float, oy: float, rows: int) -> tuple[int, int]:
     return rows - 1 - int(math.floor((y - oy) / res)), int(math.floor((x - ox) / res))
+
+
+HIT_TOLERANCE = 0.25
+"""How near the hit, in cells, a grid line is taken for the face that the beam hit (see
+:func:`_hit_cell`), unless the range noise allows more."""
+
+
+@numba.njit(cache=True)
+def _face(g: float, d: float, other: float, d_other: float) -> tuple[float, int, int]:
+    """For the hit's grid coordinate ``g`` along a beam moving by ``d`` on this axis: how far
+    (cells) the nearest grid line is, and the cell entered across it (this axis, then the
+    other axis's cell at the crossing)."""
+    if d == 0.0:
+        return np.inf, 0, 0
+    line = math.floor(g + 0.5)
+    at = other - (g - line) * d_other / d  # the other coordinate where the beam crosses
+    nudge = 1e-9 if d_other > 0.0 else -1e-9  # at a corner: the cell the beam goes on into
+    return abs(g - line), int(line) if d > 0.0 else int(line) - 1, int(math.floor(at + nudge))
+
+
+@numba.njit(cache=True)
+def _known_hit(
+    cells: NDArray[np.int8],
+    px: float,
+    py: float,
+    dx: float,
+    dy: float,
+    r: float,
+    res: float,
+    ox: float,
+    oy: float,
+    window: float,
+) -> tuple[int, int]:
+    """The cell not free on the map that the beam passes nearest range ``r``, within
+    ``window`` metres of it along the beam (col, row-up); (-1, -1) if none."""
+    t0 = max(r - window, 0.0)
+    gx, gy = (px + t0 * dx - ox) / res, (py + t0 * dy - oy) / res
+    cx, cy = int(math.floor(gx)), int(math.floor(gy))
+    sx = 1 if dx > 0.0 else -1
+    sy = 1 if dy > 0.0 else -1
+    tx = t0 + ((cx + (sx > 0)) - gx) * res / dx if dx != 0.0 else np.inf
+    ty = t0 + ((cy + (sy > 0)) - gy) * res / dy if dy != 0.0 else np.inf
+    ddx = res / abs(dx) if dx != 0.0 else np.inf
+    ddy = res / abs(dy) if dy != 0.0 else np.inf
+    enter, best, bx, by = t0, np.inf, -1, -1
+    while enter <= r + window:
+        leave = min(tx, ty)
+        gap = 0.0 if enter <= r <= leave else min(abs(enter - r), abs(leave - r))
+        if gap < best and not _free(cells, cx, cy):
+            best, bx, by = gap, cx, cy
+        if tx < ty:
+            tx += ddx
+            cx += sx
+        else:
+            ty += ddy
+            cy += sy
+        enter = leave
+    return bx, by
+
+
+@numba.njit(cache=True)
+def _hit_cell(
+    cells: NDArray[np.int8],
+    px: float,
+    py: float,
+    dx: float,
+    dy: float,
+    r: float,
+    res: float,
+    ox: float,
+    oy: float,
+    noise: float,
+) -> tuple[int, int]:
+    """The cell that the beam from (px, py) along the unit (dx, dy) enters at range ``r``,
+    read with a range error of up to ``noise`` metres.
+
+    A hit on a grid wall lies on a boundary of the wall's cell, and rounding or range noise
+    puts the point on either side of it: the cell containing the point may be the free one
+    the beam leaves. So the grid line nearest the hit, if within ``HIT_TOLERANCE`` cells (or
+    ``noise``, up to half a cell), is the face the beam hit, and the cell it enters across
+    that line is the one hit; with no line so near, the cell holding the hit. Noise larger
+    than that, or a beam meeting a wall's corner (both lines within the noise), leaves the
+    face in doubt: when the cell chosen is free on the map and the beam passes a cell that
+    is not within ``noise`` (or the tolerance) of ``r``, the nearest such is taken: a hit
+    explained by a wall the map holds marks that wall, not the free cell before it.
+    """
+    rows = cells.shape[0]
+    tol = min(max(HIT_TOLERANCE * res, noise), 0.5 * res)
+    gx, gy = (px + r * dx - ox) / res, (py + r * dy - oy) / res
+    ex, xc, xr = _face(gx, dx, gy, dy)  # across an x line: (col, row-up)
+    ey, yr, yc = _face(gy, dy, gx, dx)  # across a y line: (row-up, col)
+    if min(ex, ey) * res <= tol:
+        col, up = (xc, xr) if ex <= ey else (yc, yr)
+    else:
+        col, up = int(math.floor(gx)), int(math.floor(gy))
+    if _free(cells, col, up):
+        kc, ku = _known_hit(cells, px, py, dx, dy, r, res, ox, oy, max(noise, tol))
+        if kc >= 0:
+            col, up = kc, ku
+    return rows - 1 - up, col
+
+
+@numba.njit(cache=True)
+def _free(cells: NDArray[np.int8], cx: int, cy: int) -> bool:
+    rows, cols = cells.shape
+    return 0 <= cx < cols and 0 <= cy < rows and cells[rows - 1 - cy, cx] == 0
 
 
 @numba.njit(cache=True)
@@ -174,6 +291,7 @@ def _update(
     range_max: float,
     mark_range: float,
     clear_range: float,
+    noise: float,
 ) -> None:
     rows, cols = cells.shape
     cy, sy = math.cos(yaw), math.sin(yaw)
@@ -188,10 +306,11 @@ def _update(
         if length > 0.0:
             dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
             _clear_ray(cells, res, ox, oy, px, py, dx, dy, length)
+    own_i, own_j = _cell(px, py, res, ox, oy, rows)
     for b in range(len(ca)):
         r = ranges[b]
         if math.isfinite(r) and r <= mark_range:
             dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
-            i, j = _cell(px + r * dx, py + r * dy, res, ox, oy, rows)
-            if 0 <= i < rows and 0 <= j < cols:
+            i, j = _hit_cell(cells, px, py, dx, dy, r, res, ox, oy, noise)
+            if 0 <= i < rows and 0 <= j < cols and not (i == own_i and j == own_j):
                 cells[i, j] = 100

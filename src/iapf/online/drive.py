@@ -71,10 +71,12 @@ def belief_geometry(sc: OnlineScenario) -> tuple[float, tuple[float, float]]:
     return grid.resolution, grid.origin
 
 
-def _belief(sc: OnlineScenario, known: str) -> BeliefMap:
+def _belief(sc: OnlineScenario, known: str, laser: Laser) -> BeliefMap:
     res = sc.truth.grid.resolution if isinstance(sc.truth, GridWorld) else BELIEF_RESOLUTION
     grid = _prior(sc.known_map, res)
-    return BeliefMap(grid.shape, grid.resolution, grid.origin, grid if known == "map" else None)
+    prior = grid if known == "map" else None
+    # five standard deviations: a range is that far off once in 1.7 million readings
+    return BeliefMap(grid.shape, grid.resolution, grid.origin, prior, range_error=5 * laser.noise)
 
 
 def _people(sc: OnlineScenario, pedestrians: int | None, seed: int) -> Crowd:
@@ -283,7 +285,7 @@ def drive(
     crowd = _people(sc, pedestrians, seed)
     truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
     nav = Navigator(
-        _belief(sc, known),
+        _belief(sc, known, laser or sc.laser),
         ctrl,
         sc.goal,
         model.radius,

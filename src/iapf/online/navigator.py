@@ -121,6 +121,7 @@ class Navigator:
             self.follower.index,
             self.radius,
             self.cfg.horizon,
+            np.asarray(pose[:2], dtype=np.float64),
         )
         self.blocked_steps = self.blocked_steps + 1 if blocked else 0
         reason = "blocked" if self.blocked_steps >= self.cfg.confirm_steps else ""

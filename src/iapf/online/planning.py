@@ -3,8 +3,8 @@
 The map is inflated by ``radius + margin`` (exactly, :func:`iapf.world.gridworld.dilate`); where
 that closes every way, by the radius alone. The cells around the robot (within the
 inflation, unless occupied) and the goal's cell are opened, since the robot stands there
-validly. :func:`path_blocked` tells whether an occupied cell has come within the radius of
-the path ahead: the loop's trigger to replan.
+validly. :func:`path_blocked` tells whether the path ahead now passes a cell that planning at the
+radius would block (the same test as the inflation's): the loop's trigger to replan.
 """
 
 from __future__ import annotations
@@ -137,7 +137,13 @@ def _blocked(
     first: int,
     radius: float,
     horizon: float,
+    rx: float,
+    ry: float,
 ) -> int:
+    """The first segment from ``first`` on that passes a cell the planner would now block
+    at ``radius`` (:func:`iapf.world.gridworld.dilate`: an occupied square within ``radius``
+    of the cell's centre), or -1. Around the robot at (rx, ry), within ``radius``, only
+    occupied cells block: the planner opens the others (the robot stands there)."""
     rows, cols = cells.shape
     k = int(math.ceil(radius / res)) + 1
     travelled = 0.0
@@ -149,12 +155,18 @@ def _blocked(
             px, py = ax + (bx - ax) * m / n, ay + (by - ay) * m / n
             c0 = int(math.floor((px - ox) / res))
             b0 = int(math.floor((py - oy) / res))
+            if 0 <= b0 < rows and 0 <= c0 < cols and cells[rows - 1 - b0, c0] >= level:
+                return i
+            if math.hypot(px - rx, py - ry) <= radius:
+                continue
+            # the cell's centre, as the planner's inflation measures from it
+            cx, cy = ox + (c0 + 0.5) * res, oy + (b0 + 0.5) * res
             for b in range(max(b0 - k, 0), min(b0 + k + 1, rows)):
                 for c in range(max(c0 - k, 0), min(c0 + k + 1, cols)):
                     if cells[rows - 1 - b, c] >= level:
-                        qx = min(max(px, ox + c * res), ox + (c + 1) * res)
-                        qy = min(max(py, oy + b * res), oy + (b + 1) * res)
-                        if math.hypot(px - qx, py - qy) < radius:
+                        qx = min(max(cx, ox + c * res), ox + (c + 1) * res)
+                        qy = min(max(cy, oy + b * res), oy + (b + 1) * res)
+                        if math.hypot(cx - qx, cy - qy) <= radius:
                             return i
         travelled += seg
         if travelled > horizon:
@@ -162,9 +174,19 @@ def _blocked(
     return -1
 
 
-def path_blocked(grid: OccupancyGrid, path: Vec, first: int, radius: float, horizon: float) -> bool:
-    """True when an occupied cell lies within ``radius`` of the path from vertex ``first``
-    on, over the next ``horizon`` metres.
+def path_blocked(
+    grid: OccupancyGrid,
+    path: Vec,
+    first: int,
+    radius: float,
+    horizon: float,
+    robot: Vec | None = None,
+) -> bool:
+    """True when the path from vertex ``first`` on, over the next ``horizon`` metres, passes
+    a cell that planning at ``radius`` would now block: an occupied square within
+    ``radius`` of the cell's centre (as :func:`plan_path` inflates). Within ``radius`` of
+    the ``robot``'s position (default: ``path[first]``) only occupied cells count, as the
+    planner opens the rest.
 
     Examples
     --------
@@ -175,19 +197,16 @@ def path_blocked(grid: OccupancyGrid, path: Vec, first: int, radius: float, hori
     >>> path_blocked(g, np.array([[0.5, 0.5], [4.5, 0.5]]), 0, 0.3, 10.0)
     False
     """
-    return (
-        _blocked(
-            grid.occupied.view(np.int8),
-            1,
-            grid.resolution,
-            grid.origin[0],
-            grid.origin[1],
-            np.ascontiguousarray(path, dtype=np.float64),
-            int(first),
-            float(radius),
-            float(horizon),
-        )
-        >= 0
+    return cells_block_path(
+        grid.occupied.view(np.int8),
+        1,
+        grid.resolution,
+        grid.origin,
+        np.ascontiguousarray(path, dtype=np.float64),
+        first,
+        radius,
+        horizon,
+        robot,
     )
 
 
@@ -200,8 +219,10 @@ def cells_block_path(
     first: int,
     radius: float,
     horizon: float,
+    robot: Vec | None = None,
 ) -> bool:
     """:func:`path_blocked` on raw map cells: a cell ``>= level`` is occupied."""
+    at = path[min(int(first), len(path) - 1)] if robot is None else robot
     return (
         _blocked(
             cells,
@@ -209,10 +230,12 @@ def cells_block_path(
             float(resolution),
             float(origin[0]),
             float(origin[1]),
-            path,
+            np.ascontiguousarray(path, dtype=np.float64),
             int(first),
             float(radius),
             float(horizon),
+            float(at[0]),
+            float(at[1]),
         )
         >= 0
     )
