@@ -189,3 +189,58 @@ def test_worst_inputs_within_2_gb(files: Path) -> None:
     codes = {" ".join(a[:3]): c for a, c, _ in report["results"]}
     assert codes[f"plan --map {d}/huge10000.png"] == 2  # over the cell limit: refused
     assert report["peak_kb"] * 1024 < LIMIT
+
+
+DRIVE_CHILD = textwrap.dedent(
+    """
+    import contextlib, io, json, resource, sys
+    resource.setrlimit(resource.RLIMIT_AS, ({limit}, {limit}))
+    from iapf.cli import main
+    from iapf.online import OnlineScenario, drive
+    from iapf.online.core_world import GridWorld, read_any_map
+    world = GridWorld(read_any_map(sys.argv[1], resolution=0.05))
+    sc = OnlineScenario("big", world, world, (1.0, 1.0, 0.0), (150.0, 1.0))
+    res = drive(sc, "iapf", record=True, time_limit=90)
+    codes, errs = [], []
+    for limit, bag in (("1", sys.argv[2]), ("1000", sys.argv[2].replace("run", "long"))):
+        err = io.StringIO()
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+            codes.append(main(["drive", "--map", sys.argv[1], "--resolution", "0.05", "--start",
+                               "1,1", "--goal", "150,1", "--set", "drive.time_limit=" + limit,
+                               "--bag", bag]))
+        errs.append(err.getvalue())
+    peak = [ln for ln in open("/proc/self/status") if ln.startswith("VmPeak")][0].split()[1]
+    print(json.dumps({{"status": res.status.value, "maps": len(res.trajectory.maps),
+                      "map_bytes": res.trajectory.maps.nbytes, "codes": codes, "errs": errs,
+                      "peak_kb": int(peak)}}))
+    """
+)
+
+
+def test_a_recorded_drive_on_the_largest_map_within_2_gb(files: Path) -> None:
+    # 181 maps of 16 million cells were 2.9 GB in full; as changes they are a few MB each
+    bag = files / "run.mcap"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            DRIVE_CHILD.format(limit=LIMIT),
+            str(files / "free4000.png"),
+            str(bag),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    report = json.loads(r.stdout.strip().splitlines()[-1])
+    assert report["status"] == "timeout" and report["maps"] == 181
+    assert report["map_bytes"] < 100 * 2**20
+    assert report["codes"] == [1, 2] and report["errs"][0] == ""
+    assert report["errs"][1] == (
+        "iapf: error: a recorded drive (animation, bag) keeps every scan and the robot's map: "
+        "20000 steps * 1081 beams and a map of 4000 x 4000 cells every 10 steps take up to "
+        "1040 MiB, over the limit of 256 MiB: lower drive.time_limit, drive.rate or laser.beams\n"
+    )
+    assert bag.stat().st_size > 0 and not (files / "long.mcap").exists()
+    assert report["peak_kb"] * 1024 < LIMIT

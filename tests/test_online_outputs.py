@@ -18,22 +18,85 @@ def recorded():
     return sc, drive(sc, "iapf", time_limit=1.5, record=True, map_every=10)
 
 
-def test_the_bag_holds_every_topic(recorded, tmp_path):
+def _read_bag(path):
     from rosbags.highlevel import AnyReader
 
-    sc, res = recorded
-    path = write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0))
+    out = {}
     with AnyReader([path]) as reader:
-        counts = {c.topic: c.msgcount for c in reader.connections}
-        n = len(res.trajectory)
-        assert counts == {"/odom": n, "/tf": n, "/cmd_vel": n, "/scan": n, "/plan": 1, "/map": 4}
-        scan = next(c for c in reader.connections if c.topic == "/scan")
-        _, _, raw = next(reader.messages(connections=[scan]))
-        msg = reader.deserialize(raw, scan.msgtype)
-        assert len(msg.ranges) == 1081 and msg.header.frame_id == "base_link"
+        for conn, stamp, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            out.setdefault(conn.topic, []).append((stamp, conn.msgtype, msg))
+    return out
+
+
+def _sec(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def test_the_bag_reads_back_field_by_field(recorded, tmp_path):
+    sc, res = recorded
+    tr = res.trajectory
+    path = write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0))
+    bag = _read_bag(path)
+    n, laser = len(tr), sc.laser
+    maps = [k for k in range(len(tr.maps)) if k == 0 or tr.maps.changes(k)]
+    counts = {topic: len(msgs) for topic, msgs in bag.items()}
+    assert counts == {
+        "/odom": n,
+        "/tf": n,
+        "/cmd_vel": n,
+        "/scan": n,
+        "/plan": 1,
+        "/map": len(maps),
+        "/people/markers": n,
+    }
+    f32 = np.float32
+    for i, (stamp, kind, msg) in enumerate(bag["/scan"]):
+        assert kind == "sensor_msgs/msg/LaserScan" and stamp == round(tr.time[i] * 1e9)
+        assert msg.header.frame_id == "base_link"
+        assert _sec(msg.header.stamp) == pytest.approx(tr.time[i], abs=1e-9)
+        assert (msg.range_min, msg.range_max) == (f32(laser.range_min), f32(laser.range_max))
+        assert (msg.range_min, msg.range_max) == (f32(0.05), f32(10.0))  # not 0 and the largest
+        assert msg.angle_min == f32(laser.angles()[0]) and msg.angle_max == f32(laser.angles()[-1])
+        assert msg.angle_increment == f32(laser.increment)
+        np.testing.assert_array_equal(msg.ranges, tr.scans[i].astype(np.float32))
+    for i, (_, _, msg) in enumerate(bag["/odom"]):
+        x, y, yaw = tr.pose[i]
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        assert (msg.header.frame_id, msg.child_frame_id) == ("map", "base_link")
+        assert (p.x, p.y, p.z) == (x, y, 0.0)
+        assert 2 * np.arctan2(q.z, q.w) == pytest.approx(yaw, abs=1e-12)
+        assert msg.twist.twist.angular.z == tr.velocity[i, 2]
+        tf = bag["/tf"][i][2].transforms[0]
+        assert (tf.transform.translation.x, tf.transform.translation.y) == (x, y)
+        assert bag["/cmd_vel"][i][2].linear.x == tr.command[i, 0]
+    for i, (_, kind, msg) in enumerate(bag["/people/markers"]):
+        assert kind == "visualization_msgs/msg/MarkerArray"
+        assert [m.id for m in msg.markers] == list(range(tr.people.shape[1]))  # stable ids
+        for k, m in enumerate(msg.markers):
+            assert (m.ns, m.type, m.header.frame_id) == ("people", m.CYLINDER, "map")
+            assert (m.pose.position.x, m.pose.position.y) == tuple(tr.people[i, k])
+            assert m.scale.x == m.scale.y == 2 * tr.people_radius[k]
+            assert _sec(m.header.stamp) == pytest.approx(tr.time[i], abs=1e-9)
+    for (stamp, _, msg), k in zip(bag["/map"], maps, strict=True):
+        assert stamp == round(tr.time[k * tr.map_every] * 1e9)
+        assert (msg.info.width, msg.info.height) == tr.maps[k].shape[::-1]
+        assert msg.info.resolution == f32(0.1) and msg.header.frame_id == "map"
+        np.testing.assert_array_equal(msg.data, np.flipud(tr.maps[k]).reshape(-1))
+    (t, plan), (_, _, msg) = res.plans[0], bag["/plan"][0]
+    assert _sec(msg.header.stamp) == pytest.approx(t, abs=1e-9)
+    np.testing.assert_array_equal([[p.pose.position.x, p.pose.position.y] for p in msg.poses], plan)
     folder = write_bag(res, tmp_path / "runbag", resolution=0.1, origin=(0.0, 0.0))
     assert (folder / "metadata.yaml").exists()
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+
+
+def test_a_bag_of_a_run_without_people_has_no_people_topic(tmp_path):
+    sc = online_builtin("indoor-box")
+    res = drive(sc, "iapf", time_limit=0.3, record=True)
+    assert res.trajectory.people.shape[1] == 0
+    bag = _read_bag(write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0)))
+    assert "/people/markers" not in bag and len(bag["/scan"]) == len(res.trajectory)
 
 
 def test_figure_and_animation(recorded, tmp_path):

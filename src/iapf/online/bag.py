@@ -3,16 +3,21 @@
 Topics: ``/scan`` (``sensor_msgs/LaserScan``, frame ``base_link``), ``/odom``
 (``nav_msgs/Odometry``, ``map`` to ``base_link``), ``/tf`` (the same transform),
 ``/cmd_vel`` (``geometry_msgs/Twist``), ``/plan`` (``nav_msgs/Path``, at each plan) and
-``/map`` (``nav_msgs/OccupancyGrid``: the robot's own map, as recorded). A path ending in
+``/map`` (``nav_msgs/OccupancyGrid``: the robot's own map, as recorded, when it changed),
+``/people/markers`` (``visualization_msgs/MarkerArray``: a cylinder per person, stable ids,
+when there are people). ``/scan`` carries the laser's own ``range_min`` and ``range_max``.
+Messages are made as they are written (a large map is megabytes a message). A path ending in
 ``.mcap`` gets a single MCAP file; any other path a rosbag2 folder (``ros2 bag play``).
 Both are written beside the target and renamed into place: nothing is half-written.
 """
 
 from __future__ import annotations
 
+import heapq
 import math
 import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -41,13 +46,14 @@ def _pose(types: Any, x: float, y: float, yaw: float) -> Any:
     )
 
 
-def _messages(
-    res: DriveResult, types: Any, resolution: float, origin: tuple[float, float]
-) -> list[tuple[str, float, Any]]:
+def _steps(res: DriveResult, types: Any) -> Iterator[tuple[str, float, Any]]:
+    """The messages of each control step, in time order."""
     g, tr = types, res.trajectory
     hdr = g["std_msgs/msg/Header"]
     vec = g["geometry_msgs/msg/Vector3"]
-    out: list[tuple[str, float, Any]] = []
+    cov = np.zeros(36)
+    scan_time = float(tr.time[1] - tr.time[0]) if len(tr) > 1 else 0.05
+    people = _people(g, tr)
     for i in range(len(tr)):
         t = float(tr.time[i])
         x, y, yaw = tr.pose[i]
@@ -55,20 +61,17 @@ def _messages(
         twist = g["geometry_msgs/msg/Twist"](
             linear=vec(x=vx, y=vy, z=0.0), angular=vec(x=0.0, y=0.0, z=w)
         )
-        cov = np.zeros(36)
-        out.append(
-            (
-                "/odom",
-                t,
-                g["nav_msgs/msg/Odometry"](
-                    header=hdr(stamp=_stamp(g, t), frame_id="map"),
-                    child_frame_id="base_link",
-                    pose=g["geometry_msgs/msg/PoseWithCovariance"](
-                        pose=_pose(g, x, y, yaw), covariance=cov
-                    ),
-                    twist=g["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=cov),
+        yield (
+            "/odom",
+            t,
+            g["nav_msgs/msg/Odometry"](
+                header=hdr(stamp=_stamp(g, t), frame_id="map"),
+                child_frame_id="base_link",
+                pose=g["geometry_msgs/msg/PoseWithCovariance"](
+                    pose=_pose(g, x, y, yaw), covariance=cov
                 ),
-            )
+                twist=g["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=cov),
+            ),
         )
         tf = g["geometry_msgs/msg/TransformStamped"](
             header=hdr(stamp=_stamp(g, t), frame_id="map"),
@@ -77,41 +80,94 @@ def _messages(
                 translation=vec(x=x, y=y, z=0.0), rotation=_pose(g, 0, 0, yaw).orientation
             ),
         )
-        out.append(("/tf", t, g["tf2_msgs/msg/TFMessage"](transforms=[tf])))
+        yield ("/tf", t, g["tf2_msgs/msg/TFMessage"](transforms=[tf]))
         cx, cy, cw = tr.command[i]
-        out.append(
-            (
-                "/cmd_vel",
-                t,
-                g["geometry_msgs/msg/Twist"](
-                    linear=vec(x=cx, y=cy, z=0.0), angular=vec(x=0.0, y=0.0, z=cw)
-                ),
-            )
+        yield (
+            "/cmd_vel",
+            t,
+            g["geometry_msgs/msg/Twist"](
+                linear=vec(x=cx, y=cy, z=0.0), angular=vec(x=0.0, y=0.0, z=cw)
+            ),
         )
         if tr.scans is not None and tr.scan_angles is not None and i < len(tr.scans):
             a = tr.scan_angles
+            yield (
+                "/scan",
+                t,
+                g["sensor_msgs/msg/LaserScan"](
+                    header=hdr(stamp=_stamp(g, t), frame_id="base_link"),
+                    angle_min=float(a[0]),
+                    angle_max=float(a[-1]),
+                    angle_increment=float(a[1] - a[0]) if len(a) > 1 else 0.0,
+                    time_increment=0.0,
+                    scan_time=scan_time,
+                    # the laser's own limits: readers drop readings outside them
+                    range_min=float(tr.scan_range[0]),
+                    range_max=float(tr.scan_range[1]),
+                    ranges=np.asarray(tr.scans[i], dtype=np.float32),
+                    intensities=np.zeros(0, np.float32),
+                ),
+            )
+        if people is not None:
+            yield (PEOPLE_TOPIC, t, people(i, t))
+
+
+PEOPLE_TOPIC = "/people/markers"
+"""The people of the run as ``visualization_msgs/MarkerArray``: a cylinder per person (its
+radius, :data:`PERSON_HEIGHT` tall), namespace ``people``, id the person's index (the same
+in every frame, so a viewer moves each marker rather than adding one)."""
+
+PERSON_HEIGHT = 1.7
+"""Height of a person's cylinder, metres (only for the viewer)."""
+
+
+def _people(g: Any, tr: Any) -> Any:
+    """A function of (step, time) giving the people's MarkerArray; None without people."""
+    if tr.people.shape[1] == 0:
+        return None
+    marker, hdr = g["visualization_msgs/msg/Marker"], g["std_msgs/msg/Header"]
+    vec, color = g["geometry_msgs/msg/Vector3"], g["std_msgs/msg/ColorRGBA"]
+    empty = np.zeros(0, np.uint8)
+
+    def at(i: int, t: float) -> Any:
+        out = []
+        for k, r in enumerate(tr.people_radius):
+            px, py = tr.people[i, k]
+            pose = _pose(g, px, py, 0.0)
+            pose.position.z = PERSON_HEIGHT / 2
             out.append(
-                (
-                    "/scan",
-                    t,
-                    g["sensor_msgs/msg/LaserScan"](
-                        header=hdr(stamp=_stamp(g, t), frame_id="base_link"),
-                        angle_min=float(a[0]),
-                        angle_max=float(a[-1]),
-                        angle_increment=float(a[1] - a[0]),
-                        time_increment=0.0,
-                        scan_time=float(tr.time[1] - tr.time[0]) if len(tr) > 1 else 0.05,
-                        range_min=0.0,
-                        range_max=float(
-                            np.max(
-                                np.where(np.isfinite(tr.scans[i]), tr.scans[i], 0.0), initial=1.0
-                            )
-                        ),
-                        ranges=np.asarray(tr.scans[i], dtype=np.float32),
-                        intensities=np.zeros(0, np.float32),
+                marker(
+                    header=hdr(stamp=_stamp(g, t), frame_id="map"),
+                    ns="people",
+                    id=k,
+                    type=marker.CYLINDER,
+                    action=marker.ADD,
+                    pose=pose,
+                    scale=vec(x=2 * float(r), y=2 * float(r), z=PERSON_HEIGHT),
+                    color=color(r=0.85, g=0.33, b=0.1, a=0.8),
+                    lifetime=g["builtin_interfaces/msg/Duration"](sec=0, nanosec=0),
+                    frame_locked=False,
+                    points=[],
+                    colors=[],
+                    texture_resource="",
+                    texture=g["sensor_msgs/msg/CompressedImage"](
+                        header=hdr(stamp=_stamp(g, 0.0), frame_id=""), format="", data=empty
                     ),
+                    uv_coordinates=[],
+                    text="",
+                    mesh_resource="",
+                    mesh_file=g["visualization_msgs/msg/MeshFile"](filename="", data=empty),
+                    mesh_use_embedded_materials=False,
                 )
             )
+        return g["visualization_msgs/msg/MarkerArray"](markers=out)
+
+    return at
+
+
+def _plans(res: DriveResult, types: Any) -> Iterator[tuple[str, float, Any]]:
+    g = types
+    hdr = g["std_msgs/msg/Header"]
     for t, path in res.plans:
         poses = [
             g["geometry_msgs/msg/PoseStamped"](
@@ -119,37 +175,56 @@ def _messages(
             )
             for px, py in path
         ]
-        out.append(
-            (
-                "/plan",
-                t,
-                g["nav_msgs/msg/Path"](header=hdr(stamp=_stamp(g, t), frame_id="map"), poses=poses),
-            )
+        yield (
+            "/plan",
+            t,
+            g["nav_msgs/msg/Path"](header=hdr(stamp=_stamp(g, t), frame_id="map"), poses=poses),
         )
-    if tr.maps is not None:
-        for k, cells in enumerate(tr.maps):
-            t = float(tr.time[min(k * tr.map_every, len(tr) - 1)])
-            rows, cols = cells.shape
-            info = g["nav_msgs/msg/MapMetaData"](
-                map_load_time=_stamp(g, t),
-                resolution=float(resolution),
-                width=cols,
-                height=rows,
-                origin=_pose(g, origin[0], origin[1], 0.0),
-            )
-            out.append(
-                (
-                    "/map",
-                    t,
-                    g["nav_msgs/msg/OccupancyGrid"](
-                        header=hdr(stamp=_stamp(g, t), frame_id="map"),
-                        info=info,
-                        data=np.ascontiguousarray(np.flipud(cells)).reshape(-1).astype(np.int8),
-                    ),
-                )
-            )
-    out.sort(key=lambda m: m[1])
-    return out
+
+
+def _maps(
+    res: DriveResult, types: Any, resolution: float, origin: tuple[float, float]
+) -> Iterator[tuple[str, float, Any]]:
+    """The robot's map as recorded, one at a time (a large map is 16 MB a message), and only
+    when it changed."""
+    g, tr = types, res.trajectory
+    if tr.maps is None:
+        return
+    hdr = g["std_msgs/msg/Header"]
+    for k, cells in enumerate(tr.maps):
+        if k and not tr.maps.changes(k):
+            continue
+        t = float(tr.time[min(k * tr.map_every, len(tr) - 1)])
+        rows, cols = cells.shape
+        info = g["nav_msgs/msg/MapMetaData"](
+            map_load_time=_stamp(g, t),
+            resolution=float(resolution),
+            width=cols,
+            height=rows,
+            origin=_pose(g, origin[0], origin[1], 0.0),
+        )
+        yield (
+            "/map",
+            t,
+            g["nav_msgs/msg/OccupancyGrid"](
+                header=hdr(stamp=_stamp(g, t), frame_id="map"),
+                info=info,
+                data=np.ascontiguousarray(np.flipud(cells)).reshape(-1),
+            ),
+        )
+
+
+def _messages(
+    res: DriveResult, types: Any, resolution: float, origin: tuple[float, float]
+) -> Iterator[tuple[str, float, Any]]:
+    """Every message in time order (those of a step, then plans, then maps at a tie),
+    made as they are written."""
+    return heapq.merge(
+        _steps(res, types),
+        _plans(res, types),
+        _maps(res, types, resolution, origin),
+        key=lambda m: m[1],
+    )
 
 
 TOPICS = {
@@ -159,6 +234,7 @@ TOPICS = {
     "/scan": "sensor_msgs/msg/LaserScan",
     "/plan": "nav_msgs/msg/Path",
     "/map": "nav_msgs/msg/OccupancyGrid",
+    PEOPLE_TOPIC: "visualization_msgs/msg/MarkerArray",
 }
 
 
@@ -249,12 +325,17 @@ def write_bag(
     target.parent.mkdir(parents=True, exist_ok=True)
     store = get_typestore(Stores.ROS2_HUMBLE)
     msgs = _messages(res, store.types, resolution, origin)
+    topics = {
+        tp: ty
+        for tp, ty in TOPICS.items()
+        if tp != PEOPLE_TOPIC or len(res.trajectory.people_radius)
+    }
     work = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}."))
     try:
         folder = work / "bag"
         with Writer(folder, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
             conns = {
-                tp: writer.add_connection(tp, ty, typestore=store) for tp, ty in TOPICS.items()
+                tp: writer.add_connection(tp, ty, typestore=store) for tp, ty in topics.items()
             }
             for topic, t, msg in msgs:
                 writer.write(

@@ -25,8 +25,8 @@ from .messages import Twist
 from .navigator import Navigator
 from .pedestrians import Crowd, Pedestrian, random_pedestrians
 from .planning import PlanningConfig
-from .ranges import DRIVE_RANGES, MAX_RECORD, MAX_STEPS, check_value
-from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, measure
+from .ranges import DRIVE_RANGES, MAX_RECORD_BYTES, MAX_STEPS, check_value
+from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, MapHistory, measure
 from .robot import RobotModel
 from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
 from .sim import Truth, initial_state, sense, step
@@ -37,6 +37,7 @@ __all__ = [
     "belief_geometry",
     "compile_controllers",
     "BELIEF_RESOLUTION",
+    "record_bytes",
 ]
 
 Vec = NDArray[np.float64]
@@ -89,9 +90,10 @@ def _people(sc: OnlineScenario, pedestrians: int | None, seed: int) -> Crowd:
 
 
 class _Recorder:
-    """Rows of the trajectory as the run goes."""
+    """Rows of the trajectory as the run goes (the scans in an array made for all the
+    steps, the robot's maps as changes: :class:`~iapf.online.result.MapHistory`)."""
 
-    def __init__(self, record: bool, map_every: int) -> None:
+    def __init__(self, record: bool, map_every: int, steps: int = 0, beams: int = 0) -> None:
         self.rows: dict[str, list[Any]] = {
             k: []
             for k in (
@@ -106,11 +108,11 @@ class _Recorder:
                 "people_velocity",
                 "clearance_static",
                 "clearance_moving",
-                "scans",
-                "maps",
             )
         }
         self.record, self.map_every = record, map_every
+        self.scans = np.empty((steps + 1, beams) if record else (0, 0))
+        self.maps: MapHistory | None = None
 
     def add(
         self,
@@ -135,11 +137,14 @@ class _Recorder:
         r["clearance_static"].append(after.clearance_static)
         r["clearance_moving"].append(after.clearance_moving)
         if self.record:
-            r["scans"].append(scan.ranges)
+            self.scans[len(r["time"]) - 1] = scan.ranges
             if (len(r["time"]) - 1) % self.map_every == 0:
-                r["maps"].append(belief.snapshot())
+                if self.maps is None:
+                    self.maps = MapHistory(belief.cells)
+                else:
+                    self.maps.append(belief.cells)
 
-    def trajectory(self, crowd: Crowd, angles: Vec) -> DriveTrajectory:
+    def trajectory(self, crowd: Crowd, laser: Laser) -> DriveTrajectory:
         r = self.rows
         n, p = len(r["time"]), len(crowd)
 
@@ -159,10 +164,48 @@ class _Recorder:
             crowd.radius.copy(),
             arr("clearance_static", (n,)),
             arr("clearance_moving", (n,)),
-            np.array(r["scans"]) if self.record else None,
-            angles if self.record else None,
-            np.array(r["maps"], dtype=np.int8) if self.record else None,
+            self.scans[:n] if self.record else None,
+            laser.angles() if self.record else None,
+            self.maps if self.record else None,
             self.map_every if self.record else 0,
+            (laser.range_min, laser.range_max),
+        )
+
+
+def record_bytes(
+    steps: int, beams: int, shape: tuple[int, int], resolution: float, reach: float, every: int
+) -> int:
+    """Bytes at most that a recorded drive keeps: every scan (``steps + 1`` of ``beams``
+    ranges, 8 bytes each) and the robot's map every ``every`` steps as changes
+    (:class:`~iapf.online.result.MapHistory`). Between two maps a scan marks at most its
+    beams and clears only cells within ``reach`` metres of where the robot was at the
+    first of them (the clearing range plus the way it can drive in ``every`` steps); the
+    clear-map recovery undoes at most what scans did, so twice those cells bound the
+    changes.
+
+    Examples
+    --------
+    >>> record_bytes(100, 10, (50, 50), 0.1, 1.0, 10)  # 101 scans, 11 maps of 2,500 cells
+    75980
+    """
+    side = 2 * reach / resolution + 3  # a square of cells holding the disc of ``reach``
+    changes = 2 * (min(side * side, shape[0] * shape[1]) + every * beams)
+    snapshots = -(-(steps + 1) // every)
+    cells = shape[0] * shape[1]
+    return 8 * (steps + 1) * beams + MapHistory.bound(cells, snapshots, int(changes))
+
+
+def _check_record(steps: int, beams: int, belief: BeliefMap, every: int, step: float) -> None:
+    reach = belief.clear_range + every * step
+    need = record_bytes(steps, beams, belief.cells.shape, belief.resolution, reach, every)
+    if need > MAX_RECORD_BYTES:
+        rows, cols = belief.cells.shape
+        raise ParameterError(
+            f"a recorded drive (animation, bag) keeps every scan and the robot's map: "
+            f"{steps} steps * {beams} beams and a map of {rows} x {cols} cells every {every} "
+            f"steps take up to {need / 2**20:.0f} MiB, over the limit of "
+            f"{MAX_RECORD_BYTES / 2**20:.0f} MiB: lower drive.time_limit, drive.rate or "
+            "laser.beams"
         )
 
 
@@ -273,19 +316,17 @@ def drive(
             f"got {limit:g} s * {rate:g} Hz = {steps}"
         )
     beams = (laser or sc.laser).beams
-    if record and steps * beams > MAX_RECORD:
-        raise ParameterError(
-            f"a recorded drive (animation, bag) keeps every scan: drive.time_limit * "
-            f"drive.rate * laser.beams must be <= {MAX_RECORD:.3g}, got {steps} steps * "
-            f"{beams} beams"
-        )
     model = robot or sc.robot
+    belief = _belief(sc, known, laser or sc.laser)
+    map_every = max(1, int(map_every))
+    if record:
+        _check_record(steps, beams, belief, map_every, model.v_max / rate)
     ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
     _warm_up(controller, model)
     crowd = _people(sc, pedestrians, seed)
     truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
     nav = Navigator(
-        _belief(sc, known, laser or sc.laser),
+        belief,
         ctrl,
         sc.goal,
         model.radius,
@@ -294,7 +335,7 @@ def drive(
         ProgressChecker(),
     )
     state = initial_state(truth, sc.start)
-    rec = _Recorder(record, max(1, int(map_every)))
+    rec = _Recorder(record, map_every, steps, beams)
     status, hit = DriveStatus.TIMEOUT, ""
     for _ in range(steps):
         scan = sense(truth, state)
@@ -312,7 +353,7 @@ def drive(
             break
     events = nav.events + [DriveEvent(state.time, status.value, "", 0.0, hit)]
     rec.add(state, Twist(), (0.0, 0.0), None, state, sense(truth, state), nav.belief)
-    tr = rec.trajectory(crowd, truth.laser.angles())
+    tr = rec.trajectory(crowd, truth.laser)
     return DriveResult(
         status,
         hit,

@@ -32,13 +32,15 @@ __all__ = [
     "DRIVE_RANGES",
     "MAX_SEED",
     "MAX_STEPS",
-    "MAX_RECORD",
+    "MAX_RECORD_BYTES",
     "MAX_PEDESTRIANS",
 ]
 
 MAX_SEED = 2**63  # seeds lie in [0, 2^63): numpy's generators take them as they are
 MAX_STEPS = 100_000  # control steps of one drive: time_limit * rate
-MAX_RECORD = 50_000_000  # ranges a recorded drive keeps: steps * beams (400 MB)
+# bytes a recorded drive keeps (scans and the robot's maps, iapf.online.drive.record_bytes), so
+# that with the planner's memory on the largest map (iapf.limits.MAX_CELLS) a run stays in 2 GB
+MAX_RECORD_BYTES = 256 * 2**20
 MAX_PEDESTRIANS = 200  # random people of one drive (each is checked against the others)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 from enum import StrEnum
 from typing import Any
@@ -14,6 +15,7 @@ __all__ = [
     "DriveStatus",
     "DriveEvent",
     "DriveTrajectory",
+    "MapHistory",
     "DriveMeasures",
     "DriveResult",
     "measure",
@@ -57,6 +59,89 @@ class DriveEvent:
     detail: str = ""
 
 
+CHANGE_BYTES = 5
+"""Bytes a changed cell takes in a :class:`MapHistory`: its index (int32) and value (int8)."""
+
+
+class MapHistory:
+    """The robot's map at successive moments, kept as the first map and, for each later
+    one, the cells that changed (a map of 16 million cells that a scan changes by a few
+    thousand keeps kilobytes a snapshot, not 16 MB).
+
+    Indexing gives a map ``(rows, cols) int8`` (rebuilt from the changes); iterating gives
+    them in order, each rebuilt from the last.
+
+    Examples
+    --------
+    >>> a = np.zeros((2, 3), np.int8)
+    >>> h = MapHistory(a)
+    >>> a[1, 2] = 100; h.append(a)
+    >>> a[0, 0] = -1; h.append(a)
+    >>> len(h), h[1].tolist(), h[-1].tolist(), h.changes(2)
+    (3, [[0, 0, 0], [0, 0, 100]], [[-1, 0, 0], [0, 0, 100]], 1)
+    """
+
+    def __init__(self, first: NDArray[np.int8]) -> None:
+        self.shape: tuple[int, int] = (int(first.shape[0]), int(first.shape[1]))
+        self._first = np.array(first, dtype=np.int8)
+        self._last = self._first.copy()
+        self._index: list[NDArray[np.int32]] = []
+        self._value: list[NDArray[np.int8]] = []
+
+    @staticmethod
+    def bound(cells: int, snapshots: int, changes: int) -> int:
+        """Bytes at most that ``snapshots`` maps of ``cells`` cells take when each changes
+        at most ``changes`` cells from the one before (the first map and the working copy
+        in full, each change at :data:`CHANGE_BYTES`).
+
+        >>> MapHistory.bound(100, 3, 500)  # no map changes more than all its cells
+        1200
+        """
+        return 2 * cells + max(snapshots - 1, 0) * min(changes, cells) * CHANGE_BYTES
+
+    def append(self, cells: NDArray[np.int8]) -> None:
+        """Add a map of the same shape (only what changed is kept; ``cells`` is not)."""
+        flat, last = cells.reshape(-1), self._last.reshape(-1)
+        index = np.flatnonzero(flat != last).astype(np.int32)
+        value = flat[index].astype(np.int8)
+        last[index] = value
+        self._index.append(index)
+        self._value.append(value)
+
+    def changes(self, k: int) -> int:
+        """The cells map ``k`` changed from map ``k - 1`` (all of them for the first)."""
+        k = range(len(self))[k]
+        return self._first.size if k == 0 else len(self._index[k - 1])
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held."""
+        return (
+            self._first.nbytes
+            + self._last.nbytes
+            + sum(i.nbytes + v.nbytes for i, v in zip(self._index, self._value, strict=True))
+        )
+
+    def __len__(self) -> int:
+        return 1 + len(self._index)
+
+    def __getitem__(self, k: int) -> NDArray[np.int8]:
+        k = range(len(self))[k]  # negative indices, and an IndexError past the end
+        out = self._first.copy()
+        flat = out.reshape(-1)
+        for index, value in zip(self._index[:k], self._value[:k], strict=True):
+            flat[index] = value
+        return out
+
+    def __iter__(self) -> Iterator[NDArray[np.int8]]:
+        cur = self._first.copy()
+        yield cur.copy()
+        flat = cur.reshape(-1)
+        for index, value in zip(self._index, self._value, strict=True):
+            flat[index] = value
+            yield cur.copy()
+
+
 @dataclass(frozen=True, eq=False)
 class DriveTrajectory:
     """The run, one row per control step ``(N, ...)``.
@@ -67,8 +152,10 @@ class DriveTrajectory:
     which a busy machine's preemption does not inflate); ``target (N, 2)`` the controller's
     current target (NaN when it has none); ``people (N, P, 2)`` and ``people_velocity
     (N, P, 2)``; ``clearance_static (N,)``, ``clearance_moving (N,)`` over each step.
-    ``scans`` ``(N, B)`` ranges and ``maps`` (the robot's map every ``map_every`` steps)
-    only when the drive was asked to record them.
+    ``scans`` ``(N, B)`` ranges (read by a laser of ``scan_range`` = (range_min,
+    range_max) metres, beams at ``scan_angles``) and ``maps`` (the robot's map every
+    ``map_every`` steps, a :class:`MapHistory`) only when the drive was asked to record
+    them.
     """
 
     time: Vec
@@ -85,8 +172,9 @@ class DriveTrajectory:
     clearance_moving: Vec
     scans: Vec | None = None
     scan_angles: Vec | None = None
-    maps: NDArray[np.int8] | None = None
+    maps: MapHistory | None = None
     map_every: int = 0
+    scan_range: tuple[float, float] = (0.0, math.inf)
 
     def __len__(self) -> int:
         return len(self.time)
