@@ -89,3 +89,68 @@ def test_bad_input_is_refused():
     room = ShapeWorld((4.0, 4.0), rectangles=[(0.0, 0.0, 1.2, 1.2)])
     with pytest.raises(ScenarioError, match=r"start \(1.0, 1.0\) lies inside an obstacle"):
         OnlineScenario("bad", room, room, (1.0, 1.0, 0.0), (3.0, 3.0))
+
+
+# -- grid maps: the robot's own map admits what the offline planner admits ----------------
+
+
+def _grid_world(occ: np.ndarray, resolution: float):
+    from iapf.world.grid import OccupancyGrid
+    from iapf.world.gridworld import GridWorld
+
+    return GridWorld(OccupancyGrid(occ, resolution))
+
+
+@pytest.mark.parametrize("known", ["none", "map"])
+def test_a_0_8_m_corridor_is_driven_by_a_0_3_m_robot(known):
+    from iapf.online.robot import RobotModel
+
+    # two rooms of 1.5 x 2 m joined by a corridor 2.5 m long and 0.8 m wide, 0.1 m cells:
+    # inflated by radius + margin (0.4 m) it closes, by the radius alone it is open
+    occ = np.ones((22, 57), bool)
+    occ[1:21, 1:16] = occ[1:21, 41:56] = False
+    occ[7:15, 16:41] = False
+    world = _grid_world(occ, 0.1)
+    offline = iapf.Scenario("c", world, (0.8, 1.1), (4.9, 1.1), robot=iapf.Robot(radius=0.3))
+    assert iapf.plan(offline, "astar").status is iapf.Status.REACHED
+    sc = OnlineScenario(
+        "corridor",
+        world,
+        world,
+        (0.8, 1.1, 0.0),
+        (4.9, 1.1),
+        known=known,
+        robot=RobotModel(radius=0.3),
+    )
+    res = drive(sc, "iapf", time_limit=40.0)
+    assert res.status is DriveStatus.REACHED, [(e.time, e.kind, e.reason) for e in res.events]
+    assert not any(e.kind == "clear_map" for e in res.events)  # the walls never closed it
+
+
+def test_a_walled_movingai_map_is_driven_where_it_plans(tmp_path, capsys):
+    from iapf.cli import main
+
+    rows = ["@" * 30] + ["@" + "." * 28 + "@" for _ in range(28)] + ["@" * 30]
+    path = tmp_path / "w.map"
+    path.write_text("type octile\nheight 30\nwidth 30\nmap\n" + "\n".join(rows) + "\n")
+    task = ["--map", str(path), "--start", "1.5,1.5", "--goal", "28.5,28.5", "--json"]
+    assert main(["plan", *task]) == 0
+    capsys.readouterr()
+    assert main(["drive", *task]) == 0  # was no_path after 15 replans
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] == "reached" and d["replans"] == 0
+
+
+@pytest.mark.parametrize("line", [2, 3, 5, 6])
+def test_movingai_problems_that_plan_offline_are_driven_online(line):
+    from pathlib import Path
+
+    from iapf.experiments.driving import online_problem
+    from iapf.experiments.suites import parse_suite
+
+    scen = Path(__file__).parent / "data" / "movingai" / "8room_000.sample.scen"
+    (problem,) = [p for p in parse_suite(str(scen)) if p.name == f"8room_000:{line}"]
+    assert iapf.plan(problem.scenario(), "iapf").status is iapf.Status.REACHED
+    sc, protocol = online_problem(problem, {}, {})
+    res = drive(sc, "iapf", goal_tolerance=protocol.goal_tolerance)
+    assert res.status is DriveStatus.REACHED  # lines 5 and 6 ended no_path (doors marked shut)
