@@ -134,9 +134,9 @@ def _cell(x: float, y: float, res: float, ox: float, oy: float, rows: int) -> tu
     return rows - 1 - int(math.floor((y - oy) / res)), int(math.floor((x - ox) / res))
 
 
-HIT_TOLERANCE = 0.25
-"""How near the hit, in cells, a grid line is taken for the face that the beam hit (see
-:func:`_hit_cell`), unless the range noise allows more."""
+HIT_TOLERANCE = 1e-6
+"""How near the hit, in cells, a grid line is taken for the face that the beam hit: the hit
+of a grid wall lies on a line to rounding (see :func:`_hit_cell`)."""
 
 
 @numba.njit(cache=True)
@@ -164,9 +164,9 @@ def _known_hit(
     ox: float,
     oy: float,
     window: float,
-) -> tuple[int, int]:
-    """The cell not free on the map that the beam passes nearest range ``r``, within
-    ``window`` metres of it along the beam (col, row-up); (-1, -1) if none."""
+) -> tuple[bool, int, int]:
+    """Whether the beam passes a cell not free on the map (or off it) within ``window``
+    metres of range ``r``, and the nearest such (col, row-up)."""
     t0 = max(r - window, 0.0)
     gx, gy = (px + t0 * dx - ox) / res, (py + t0 * dy - oy) / res
     cx, cy = int(math.floor(gx)), int(math.floor(gy))
@@ -176,7 +176,7 @@ def _known_hit(
     ty = t0 + ((cy + (sy > 0)) - gy) * res / dy if dy != 0.0 else np.inf
     ddx = res / abs(dx) if dx != 0.0 else np.inf
     ddy = res / abs(dy) if dy != 0.0 else np.inf
-    enter, best, bx, by = t0, np.inf, -1, -1
+    enter, best, bx, by = t0, np.inf, 0, 0
     while enter <= r + window:
         leave = min(tx, ty)
         gap = 0.0 if enter <= r <= leave else min(abs(enter - r), abs(leave - r))
@@ -189,7 +189,7 @@ def _known_hit(
             ty += ddy
             cy += sy
         enter = leave
-    return bx, by
+    return best < np.inf, bx, by
 
 
 @numba.njit(cache=True)
@@ -208,28 +208,26 @@ def _hit_cell(
     """The cell that the beam from (px, py) along the unit (dx, dy) enters at range ``r``,
     read with a range error of up to ``noise`` metres.
 
-    A hit on a grid wall lies on a boundary of the wall's cell, and rounding or range noise
-    puts the point on either side of it: the cell containing the point may be the free one
-    the beam leaves. So the grid line nearest the hit, if within ``HIT_TOLERANCE`` cells (or
-    ``noise``, up to half a cell), is the face the beam hit, and the cell it enters across
-    that line is the one hit; with no line so near, the cell holding the hit. Noise larger
-    than that, or a beam meeting a wall's corner (both lines within the noise), leaves the
-    face in doubt: when the cell chosen is free on the map and the beam passes a cell that
-    is not within ``noise`` (or the tolerance) of ``r``, the nearest such is taken: a hit
-    explained by a wall the map holds marks that wall, not the free cell before it.
+    A hit on a grid wall lies on a boundary of the wall's cell, and rounding puts the point
+    on either side of it: the cell containing the point may be the free one the beam
+    leaves. So a hit on a grid line (within ``HIT_TOLERANCE`` cells) marks the cell the beam
+    enters across that line; any other hit, the cell holding it. Range noise puts a hit
+    short of the wall, in the free cell before it, or leaves the face in doubt where a beam
+    meets a wall's corner: when the cell chosen is free on the map and the beam passes a
+    cell that is not within ``noise`` metres of ``r``, the nearest such is taken (a hit
+    explained by a wall the map holds marks that wall, not the free cell before it).
     """
     rows = cells.shape[0]
-    tol = min(max(HIT_TOLERANCE * res, noise), 0.5 * res)
     gx, gy = (px + r * dx - ox) / res, (py + r * dy - oy) / res
     ex, xc, xr = _face(gx, dx, gy, dy)  # across an x line: (col, row-up)
     ey, yr, yc = _face(gy, dy, gx, dx)  # across a y line: (row-up, col)
-    if min(ex, ey) * res <= tol:
+    if min(ex, ey) <= HIT_TOLERANCE:
         col, up = (xc, xr) if ex <= ey else (yc, yr)
     else:
         col, up = int(math.floor(gx)), int(math.floor(gy))
-    if _free(cells, col, up):
-        kc, ku = _known_hit(cells, px, py, dx, dy, r, res, ox, oy, max(noise, tol))
-        if kc >= 0:
+    if noise > 0.0 and _free(cells, col, up):
+        found, kc, ku = _known_hit(cells, px, py, dx, dy, r, res, ox, oy, noise)
+        if found:  # off the map: the map's edge, which is not marked
             col, up = kc, ku
     return rows - 1 - up, col
 
