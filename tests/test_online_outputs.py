@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from iapf.errors import ScenarioError
-from iapf.online import drive, online_builtin
+from iapf.online import OnlineScenario, Pedestrian, drive, online_builtin
 from iapf.online.bag import write_bag
 from iapf.online.scenario_toml import read_online_scenario
+from iapf.shapes import ShapeWorld
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +50,7 @@ def test_the_bag_reads_back_field_by_field(recorded, tmp_path):
         "/plan": 1,
         "/map": len(maps),
         "/people/markers": n,
+        "/people/tracks": n,
     }
     f32 = np.float32
     for i, (stamp, kind, msg) in enumerate(bag["/scan"]):
@@ -78,6 +80,7 @@ def test_the_bag_reads_back_field_by_field(recorded, tmp_path):
             assert (m.pose.position.x, m.pose.position.y) == tuple(tr.people[i, k])
             assert m.scale.x == m.scale.y == 2 * tr.people_radius[k]
             assert _sec(m.header.stamp) == pytest.approx(tr.time[i], abs=1e-9)
+    _check_tracks(bag, tr)
     for (stamp, _, msg), k in zip(bag["/map"], maps, strict=True):
         assert stamp == round(tr.time[k * tr.map_every] * 1e9)
         assert (msg.info.width, msg.info.height) == tr.maps[k].shape[::-1]
@@ -91,12 +94,44 @@ def test_the_bag_reads_back_field_by_field(recorded, tmp_path):
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
 
 
+def _check_tracks(bag, tr):
+    assert len(bag["/people/tracks"]) == len(tr.tracks) == len(tr)
+    for i, (_, kind, msg) in enumerate(bag["/people/tracks"]):
+        ids, xy, _ = tr.tracks[i]
+        first, *cylinders = msg.markers  # lost tracks vanish: all deleted, then the tracks
+        assert kind == "visualization_msgs/msg/MarkerArray"
+        assert (first.action, first.ns) == (first.DELETEALL, "tracks")
+        assert [m.id for m in cylinders] == ids.tolist()
+        assert [(m.pose.position.x, m.pose.position.y) for m in cylinders] == [tuple(p) for p in xy]
+
+
+def test_the_controllers_tracks_of_people_keep_their_ids_in_the_bag(tmp_path):
+    room = ShapeWorld((8.0, 4.0))
+    people = (
+        Pedestrian("social", (3.0, 0.6), waypoints=((3.0, 3.4),)),
+        Pedestrian("social", (4.5, 3.4), waypoints=((4.5, 0.6),)),
+    )
+    sc = OnlineScenario("cross", room, room, (1.0, 2.0, 0.0), (7.0, 2.0), people=people)
+    res = drive(sc, "iapf", time_limit=1.0, record=True)
+    tr = res.trajectory
+    assert [t[0].tolist() for t in tr.tracks[:5]] == [[0, 1]] * 5  # both, from the first scan
+    for (ids, xy, _), (ids2, xy2, _) in zip(tr.tracks[:-1], tr.tracks[1:], strict=True):
+        same = np.intersect1d(ids, ids2)
+        for k in same:  # a track keeps its id while it is followed: it moves a step's way
+            a, b = xy[ids.tolist().index(k)], xy2[ids2.tolist().index(k)]
+            assert np.hypot(*(a - b)) < 0.2
+    _check_tracks(_read_bag(write_bag(res, tmp_path / "x.mcap", resolution=0.1, origin=(0, 0))), tr)
+
+
 def test_a_bag_of_a_run_without_people_has_no_people_topic(tmp_path):
     sc = online_builtin("indoor-box")
     res = drive(sc, "iapf", time_limit=0.3, record=True)
     assert res.trajectory.people.shape[1] == 0
     bag = _read_bag(write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0)))
     assert "/people/markers" not in bag and len(bag["/scan"]) == len(res.trajectory)
+    res = drive(sc, "dwa", time_limit=0.3, record=True)  # keeps no tracks
+    bag = _read_bag(write_bag(res, tmp_path / "dwa.mcap", resolution=0.1, origin=(0.0, 0.0)))
+    assert res.trajectory.tracks is None and "/people/tracks" not in bag
 
 
 def test_figure_and_animation(recorded, tmp_path):

@@ -5,7 +5,8 @@ Topics: ``/scan`` (``sensor_msgs/LaserScan``, frame ``base_link``), ``/odom``
 ``/cmd_vel`` (``geometry_msgs/Twist``), ``/plan`` (``nav_msgs/Path``, at each plan) and
 ``/map`` (``nav_msgs/OccupancyGrid``: the robot's own map, as recorded, when it changed),
 ``/people/markers`` (``visualization_msgs/MarkerArray``: a cylinder per person, stable ids,
-when there are people). ``/scan`` carries the laser's own ``range_min`` and ``range_max``.
+when there are people), ``/people/tracks`` (the same, of the controller's tracks of them,
+when it keeps tracks). ``/scan`` carries the laser's own ``range_min`` and ``range_max``.
 Messages are made as they are written (a large map is megabytes a message). A path ending in
 ``.mcap`` gets a single MCAP file; any other path a rosbag2 folder (``ros2 bag play``).
 Both are written beside the target and renamed into place: nothing is half-written.
@@ -110,6 +111,8 @@ def _steps(res: DriveResult, types: Any) -> Iterator[tuple[str, float, Any]]:
             )
         if people is not None:
             yield (PEOPLE_TOPIC, t, people(i, t))
+        if tr.tracks is not None and i < len(tr.tracks):
+            yield (TRACKS_TOPIC, t, _tracks(g, tr.tracks[i], t))
 
 
 PEOPLE_TOPIC = "/people/markers"
@@ -121,45 +124,74 @@ PERSON_HEIGHT = 1.7
 """Height of a person's cylinder, metres (only for the viewer)."""
 
 
+TRACKS_TOPIC = "/people/tracks"
+"""The people as the controller follows them from its scans (its tracks), as
+``visualization_msgs/MarkerArray``: a ``DELETEALL`` (tracks that were lost vanish), then a
+cylinder of :data:`TRACK_DIAMETER` per track, namespace ``tracks``, id the track's id."""
+
+TRACK_DIAMETER = 0.4
+"""Diameter of a track's cylinder, metres (a track has a position, not a size)."""
+
+
+def _marker(g: Any, t: float, ns: str, ident: int, action: int, kind: int) -> Any:
+    """A marker of ``kind`` in the map frame with the empty fields filled."""
+    empty = np.zeros(0, np.uint8)
+    hdr = g["std_msgs/msg/Header"]
+    vec = g["geometry_msgs/msg/Vector3"]
+    return g["visualization_msgs/msg/Marker"](
+        header=hdr(stamp=_stamp(g, t), frame_id="map"),
+        ns=ns,
+        id=ident,
+        type=kind,
+        action=action,
+        pose=_pose(g, 0.0, 0.0, 0.0),
+        scale=vec(x=1.0, y=1.0, z=1.0),
+        color=g["std_msgs/msg/ColorRGBA"](r=0.0, g=0.0, b=0.0, a=0.0),
+        lifetime=g["builtin_interfaces/msg/Duration"](sec=0, nanosec=0),
+        frame_locked=False,
+        points=[],
+        colors=[],
+        texture_resource="",
+        texture=g["sensor_msgs/msg/CompressedImage"](
+            header=hdr(stamp=_stamp(g, 0.0), frame_id=""), format="", data=empty
+        ),
+        uv_coordinates=[],
+        text="",
+        mesh_resource="",
+        mesh_file=g["visualization_msgs/msg/MeshFile"](filename="", data=empty),
+        mesh_use_embedded_materials=False,
+    )
+
+
+def _tracks(g: Any, tracks: Any, t: float) -> Any:
+    ids, xy, _ = tracks
+    m = g["visualization_msgs/msg/Marker"]
+    out = [_marker(g, t, "tracks", 0, m.DELETEALL, m.CYLINDER)]
+    for ident, (x, y) in zip(ids, xy, strict=True):
+        c = _marker(g, t, "tracks", int(ident), m.ADD, m.CYLINDER)
+        c.pose.position.x, c.pose.position.y, c.pose.position.z = float(x), float(y), 0.5
+        c.scale.x = c.scale.y = TRACK_DIAMETER
+        c.color.g, c.color.b, c.color.a = 0.6, 0.9, 0.6
+        out.append(c)
+    return g["visualization_msgs/msg/MarkerArray"](markers=out)
+
+
 def _people(g: Any, tr: Any) -> Any:
     """A function of (step, time) giving the people's MarkerArray; None without people."""
     if tr.people.shape[1] == 0:
         return None
-    marker, hdr = g["visualization_msgs/msg/Marker"], g["std_msgs/msg/Header"]
-    vec, color = g["geometry_msgs/msg/Vector3"], g["std_msgs/msg/ColorRGBA"]
-    empty = np.zeros(0, np.uint8)
+    m = g["visualization_msgs/msg/Marker"]
 
     def at(i: int, t: float) -> Any:
         out = []
         for k, r in enumerate(tr.people_radius):
-            px, py = tr.people[i, k]
-            pose = _pose(g, px, py, 0.0)
-            pose.position.z = PERSON_HEIGHT / 2
-            out.append(
-                marker(
-                    header=hdr(stamp=_stamp(g, t), frame_id="map"),
-                    ns="people",
-                    id=k,
-                    type=marker.CYLINDER,
-                    action=marker.ADD,
-                    pose=pose,
-                    scale=vec(x=2 * float(r), y=2 * float(r), z=PERSON_HEIGHT),
-                    color=color(r=0.85, g=0.33, b=0.1, a=0.8),
-                    lifetime=g["builtin_interfaces/msg/Duration"](sec=0, nanosec=0),
-                    frame_locked=False,
-                    points=[],
-                    colors=[],
-                    texture_resource="",
-                    texture=g["sensor_msgs/msg/CompressedImage"](
-                        header=hdr(stamp=_stamp(g, 0.0), frame_id=""), format="", data=empty
-                    ),
-                    uv_coordinates=[],
-                    text="",
-                    mesh_resource="",
-                    mesh_file=g["visualization_msgs/msg/MeshFile"](filename="", data=empty),
-                    mesh_use_embedded_materials=False,
-                )
-            )
+            c = _marker(g, t, "people", k, m.ADD, m.CYLINDER)
+            c.pose.position.x, c.pose.position.y = (float(v) for v in tr.people[i, k])
+            c.pose.position.z = PERSON_HEIGHT / 2
+            c.scale.x = c.scale.y = 2 * float(r)
+            c.scale.z = PERSON_HEIGHT
+            c.color.r, c.color.g, c.color.b, c.color.a = 0.85, 0.33, 0.1, 0.8
+            out.append(c)
         return g["visualization_msgs/msg/MarkerArray"](markers=out)
 
     return at
@@ -235,6 +267,7 @@ TOPICS = {
     "/plan": "nav_msgs/msg/Path",
     "/map": "nav_msgs/msg/OccupancyGrid",
     PEOPLE_TOPIC: "visualization_msgs/msg/MarkerArray",
+    TRACKS_TOPIC: "visualization_msgs/msg/MarkerArray",
 }
 
 
@@ -325,10 +358,11 @@ def write_bag(
     target.parent.mkdir(parents=True, exist_ok=True)
     store = get_typestore(Stores.ROS2_HUMBLE)
     msgs = _messages(res, store.types, resolution, origin)
+    tr = res.trajectory
     topics = {
         tp: ty
         for tp, ty in TOPICS.items()
-        if tp != PEOPLE_TOPIC or len(res.trajectory.people_radius)
+        if (tp != PEOPLE_TOPIC or len(tr.people_radius)) and (tp != TRACKS_TOPIC or tr.tracks)
     }
     work = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}."))
     try:

@@ -113,6 +113,7 @@ class _Recorder:
         self.record, self.map_every = record, map_every
         self.scans = np.empty((steps + 1, beams) if record else (0, 0))
         self.maps: MapHistory | None = None
+        self.tracks: list[tuple[NDArray[np.int64], Vec, Vec]] = []
 
     def add(
         self,
@@ -123,6 +124,7 @@ class _Recorder:
         after: Any,
         scan: Any,
         belief: BeliefMap,
+        tracker: Any = None,
     ) -> None:
         r = self.rows
         r["time"].append(state.time)
@@ -138,6 +140,8 @@ class _Recorder:
         r["clearance_moving"].append(after.clearance_moving)
         if self.record:
             self.scans[len(r["time"]) - 1] = scan.ranges
+            if tracker is not None:
+                self.tracks.append((tracker.ids.copy(), tracker.positions(), tracker.velocity))
             if (len(r["time"]) - 1) % self.map_every == 0:
                 if self.maps is None:
                     self.maps = MapHistory(belief.cells)
@@ -169,6 +173,7 @@ class _Recorder:
             self.maps if self.record else None,
             self.map_every if self.record else 0,
             (laser.range_min, laser.range_max),
+            tuple(self.tracks) if self.record and self.tracks else None,
         )
 
 
@@ -346,13 +351,25 @@ def drive(
             status = DriveStatus(end)
             break
         after = step(truth, state, cmd.twist)
-        rec.add(state, cmd.twist, ms, getattr(ctrl, "target", None), after, scan, nav.belief)
+        tracker = getattr(ctrl, "tracker", None)  # the people the controller follows
+        rec.add(
+            state, cmd.twist, ms, getattr(ctrl, "target", None), after, scan, nav.belief, tracker
+        )
         state = after
         if state.contact:
             status, hit = DriveStatus.COLLIDED, state.contact
             break
     events = nav.events + [DriveEvent(state.time, status.value, "", 0.0, hit)]
-    rec.add(state, Twist(), (0.0, 0.0), None, state, sense(truth, state), nav.belief)
+    rec.add(
+        state,
+        Twist(),
+        (0.0, 0.0),
+        None,
+        state,
+        sense(truth, state),
+        nav.belief,
+        getattr(ctrl, "tracker", None),
+    )
     tr = rec.trajectory(crowd, truth.laser)
     return DriveResult(
         status,

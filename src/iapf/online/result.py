@@ -155,7 +155,9 @@ class DriveTrajectory:
     ``scans`` ``(N, B)`` ranges (read by a laser of ``scan_range`` = (range_min,
     range_max) metres, beams at ``scan_angles``) and ``maps`` (the robot's map every
     ``map_every`` steps, a :class:`MapHistory`) only when the drive was asked to record
-    them.
+    them; so too ``tracks``, when the controller follows people from its scans: per step the
+    tracks' ids ``(T,)`` (the same while a track is followed), positions and velocities
+    ``(T, 2)``.
     """
 
     time: Vec
@@ -175,6 +177,7 @@ class DriveTrajectory:
     maps: MapHistory | None = None
     map_every: int = 0
     scan_range: tuple[float, float] = (0.0, math.inf)
+    tracks: tuple[tuple[NDArray[np.int64], Vec, Vec], ...] | None = None
 
     def __len__(self) -> int:
         return len(self.time)

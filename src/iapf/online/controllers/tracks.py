@@ -49,11 +49,24 @@ class Tracker:
         self.centres = np.empty((0, self.window, 2))  # the last ``window`` centroids
         self.sizes = np.empty((0, self.window))
         self.age = np.empty(0, dtype=np.int64)
+        self.ids = np.empty(0, dtype=np.int64)  # a track keeps its id while it is followed
+        self.velocity = np.empty((0, 2))  # of each track: zero unless it is moving
+        self._next_id = 0
+
+    def positions(self) -> Vec:
+        """The last centroid of each track, ``(T, 2)`` (as :attr:`ids` and :attr:`velocity`).
+
+        >>> t = Tracker(0.05); _ = t.update(np.array([[1.0, 2.0]]), np.array([0.4]))
+        >>> t.ids.tolist(), t.positions().tolist()
+        ([0], [[1.0, 2.0]])
+        """
+        slot = (self.age - 1) % self.window
+        return self.centres[np.arange(len(self.age)), slot]
 
     def update(self, centroids: Vec, sizes: Vec) -> Vec:
         """The velocity ``(K, 2)`` of each cluster of this scan: its track's, when it is
         moving, else zero. Clusters wider than ``max_size`` are not tracked."""
-        self.centres, self.sizes, self.age, out = _update(
+        self.centres, self.sizes, self.age, out, parent, self.velocity = _update(
             self.centres,
             self.sizes,
             self.age,
@@ -65,6 +78,12 @@ class Tracker:
             self.min_speed,
             self.size_tolerance,
         )
+        fresh = parent < 0
+        ids = np.empty(len(parent), dtype=np.int64)
+        ids[~fresh] = self.ids[parent[~fresh]]
+        ids[fresh] = self._next_id + np.arange(int(fresh.sum()))
+        self._next_id += int(fresh.sum())
+        self.ids = ids
         return out
 
 
@@ -80,11 +99,15 @@ def _update(
     gate: float,
     min_speed: float,
     size_tolerance: float,
-) -> tuple[Vec, Vec, NDArray[np.int64], Vec]:
+) -> tuple[Vec, Vec, NDArray[np.int64], Vec, NDArray[np.int64], Vec]:
+    """The tracks after this scan, the velocity of each cluster, and of each new track the
+    old track it continues (-1 if it starts) and its velocity."""
     k, w = len(centroids), centres.shape[1]
     out = np.zeros((k, 2))
     nc, ns = np.empty((k, w, 2)), np.empty((k, w))
     nage = np.empty(k, dtype=np.int64)
+    parent = np.full(k, -1, dtype=np.int64)
+    nv = np.zeros((k, 2))
     used = np.zeros(len(centres), dtype=np.bool_)
     m = 0
     for j in range(k):
@@ -102,6 +125,7 @@ def _update(
             nc[m, :, 0], nc[m, :, 1], ns[m, :] = cx, cy, seen[j]
         else:
             used[best] = True
+            parent[m] = best
             nc[m], ns[m], nage[m] = centres[best], sizes[best], age[best] + 1
             slot = (nage[m] - 1) % w
             nc[m, slot, 0], nc[m, slot, 1], ns[m, slot] = cx, cy, seen[j]
@@ -112,8 +136,9 @@ def _update(
                 steady = ns[m].max() - ns[m].min() <= size_tolerance
                 if steady and math.hypot(vx, vy) >= min_speed:
                     out[j, 0], out[j, 1] = vx, vy
+                    nv[m, 0], nv[m, 1] = vx, vy
         m += 1
-    return nc[:m].copy(), ns[:m].copy(), nage[:m].copy(), out
+    return nc[:m].copy(), ns[:m].copy(), nage[:m].copy(), out, parent[:m].copy(), nv[:m].copy()
 
 
 def anticipate(points: Vec, velocities: Vec, x: float, y: float, horizon: float) -> Vec:
