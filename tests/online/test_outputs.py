@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 from iapf.errors import ScenarioError
-from iapf.online import online_builtin
+from iapf.online import OnlineScenario, Pedestrian, online_builtin
 from iapf.online.bag import write_bag
 from iapf.online.drive import drive
 from iapf.online.scenario_toml import read_online_scenario
+from iapf.world.shapes import ShapeWorld
 
 
 @pytest.fixture(scope="module")
@@ -19,22 +20,119 @@ def recorded():
     return sc, drive(sc, "iapf", time_limit=1.5, record=True, map_every=10)
 
 
-def test_the_bag_holds_every_topic(recorded, tmp_path):
+def _read_bag(path):
     from rosbags.highlevel import AnyReader
 
-    sc, res = recorded
-    path = write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0))
+    out = {}
     with AnyReader([path]) as reader:
-        counts = {c.topic: c.msgcount for c in reader.connections}
-        n = len(res.trajectory)
-        assert counts == {"/odom": n, "/tf": n, "/cmd_vel": n, "/scan": n, "/plan": 1, "/map": 4}
-        scan = next(c for c in reader.connections if c.topic == "/scan")
-        _, _, raw = next(reader.messages(connections=[scan]))
-        msg = reader.deserialize(raw, scan.msgtype)
-        assert len(msg.ranges) == 1081 and msg.header.frame_id == "base_link"
+        for conn, stamp, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            out.setdefault(conn.topic, []).append((stamp, conn.msgtype, msg))
+    return out
+
+
+def _sec(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def test_the_bag_reads_back_field_by_field(recorded, tmp_path):
+    sc, res = recorded
+    tr = res.trajectory
+    path = write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0))
+    bag = _read_bag(path)
+    n, laser = len(tr), sc.laser
+    maps = [k for k in range(len(tr.maps)) if k == 0 or tr.maps.changes(k)]
+    counts = {topic: len(msgs) for topic, msgs in bag.items()}
+    assert counts == {
+        "/odom": n,
+        "/tf": n,
+        "/cmd_vel": n,
+        "/scan": n,
+        "/plan": 1,
+        "/map": len(maps),
+        "/people/markers": n,
+        "/people/tracks": n,
+    }
+    f32 = np.float32
+    for i, (stamp, kind, msg) in enumerate(bag["/scan"]):
+        assert kind == "sensor_msgs/msg/LaserScan" and stamp == round(tr.time[i] * 1e9)
+        assert msg.header.frame_id == "base_link"
+        assert _sec(msg.header.stamp) == pytest.approx(tr.time[i], abs=1e-9)
+        assert (msg.range_min, msg.range_max) == (f32(laser.range_min), f32(laser.range_max))
+        assert (msg.range_min, msg.range_max) == (f32(0.05), f32(10.0))  # not 0 and the largest
+        assert msg.angle_min == f32(laser.angles()[0]) and msg.angle_max == f32(laser.angles()[-1])
+        assert msg.angle_increment == f32(laser.increment)
+        np.testing.assert_array_equal(msg.ranges, tr.scans[i].astype(np.float32))
+    for i, (_, _, msg) in enumerate(bag["/odom"]):
+        x, y, yaw = tr.pose[i]
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        assert (msg.header.frame_id, msg.child_frame_id) == ("map", "base_link")
+        assert (p.x, p.y, p.z) == (x, y, 0.0)
+        assert 2 * np.arctan2(q.z, q.w) == pytest.approx(yaw, abs=1e-12)
+        assert msg.twist.twist.angular.z == tr.velocity[i, 2]
+        tf = bag["/tf"][i][2].transforms[0]
+        assert (tf.transform.translation.x, tf.transform.translation.y) == (x, y)
+        assert bag["/cmd_vel"][i][2].linear.x == tr.command[i, 0]
+    for i, (_, kind, msg) in enumerate(bag["/people/markers"]):
+        assert kind == "visualization_msgs/msg/MarkerArray"
+        assert [m.id for m in msg.markers] == list(range(tr.people.shape[1]))  # stable ids
+        for k, m in enumerate(msg.markers):
+            assert (m.ns, m.type, m.header.frame_id) == ("people", m.CYLINDER, "map")
+            assert (m.pose.position.x, m.pose.position.y) == tuple(tr.people[i, k])
+            assert m.scale.x == m.scale.y == 2 * tr.people_radius[k]
+            assert _sec(m.header.stamp) == pytest.approx(tr.time[i], abs=1e-9)
+    _check_tracks(bag, tr)
+    for (stamp, _, msg), k in zip(bag["/map"], maps, strict=True):
+        assert stamp == round(tr.time[k * tr.map_every] * 1e9)
+        assert (msg.info.width, msg.info.height) == tr.maps[k].shape[::-1]
+        assert msg.info.resolution == f32(0.1) and msg.header.frame_id == "map"
+        np.testing.assert_array_equal(msg.data, np.flipud(tr.maps[k]).reshape(-1))
+    (t, plan), (_, _, msg) = res.plans[0], bag["/plan"][0]
+    assert _sec(msg.header.stamp) == pytest.approx(t, abs=1e-9)
+    np.testing.assert_array_equal([[p.pose.position.x, p.pose.position.y] for p in msg.poses], plan)
     folder = write_bag(res, tmp_path / "runbag", resolution=0.1, origin=(0.0, 0.0))
     assert (folder / "metadata.yaml").exists()
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+
+
+def _check_tracks(bag, tr):
+    assert len(bag["/people/tracks"]) == len(tr.tracks) == len(tr)
+    for i, (_, kind, msg) in enumerate(bag["/people/tracks"]):
+        ids, xy, _ = tr.tracks[i]
+        first, *cylinders = msg.markers  # lost tracks vanish: all deleted, then the tracks
+        assert kind == "visualization_msgs/msg/MarkerArray"
+        assert (first.action, first.ns) == (first.DELETEALL, "tracks")
+        assert [m.id for m in cylinders] == ids.tolist()
+        assert [(m.pose.position.x, m.pose.position.y) for m in cylinders] == [tuple(p) for p in xy]
+
+
+def test_the_controllers_tracks_of_people_keep_their_ids_in_the_bag(tmp_path):
+    room = ShapeWorld((8.0, 4.0))
+    people = (
+        Pedestrian("social", (3.0, 0.6), waypoints=((3.0, 3.4),)),
+        Pedestrian("social", (4.5, 3.4), waypoints=((4.5, 0.6),)),
+    )
+    sc = OnlineScenario("cross", room, room, (1.0, 2.0, 0.0), (7.0, 2.0), people=people)
+    res = drive(sc, "iapf", time_limit=1.0, record=True)
+    tr = res.trajectory
+    assert [t[0].tolist() for t in tr.tracks[:5]] == [[0, 1]] * 5  # both, from the first scan
+    for (ids, xy, _), (ids2, xy2, _) in zip(tr.tracks[:-1], tr.tracks[1:], strict=True):
+        same = np.intersect1d(ids, ids2)
+        for k in same:  # a track keeps its id while it is followed: it moves a step's way
+            a, b = xy[ids.tolist().index(k)], xy2[ids2.tolist().index(k)]
+            assert np.hypot(*(a - b)) < 0.2
+    _check_tracks(_read_bag(write_bag(res, tmp_path / "x.mcap", resolution=0.1, origin=(0, 0))), tr)
+
+
+def test_a_bag_of_a_run_without_people_has_no_people_topic(tmp_path):
+    sc = online_builtin("indoor-box")
+    res = drive(sc, "iapf", time_limit=0.3, record=True)
+    assert res.trajectory.people.shape[1] == 0
+    bag = _read_bag(write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0)))
+    assert "/people/markers" not in bag and len(bag["/scan"]) == len(res.trajectory)
+    res = drive(sc, "dwa", time_limit=0.3, record=True)  # keeps no tracks
+    bag = _read_bag(write_bag(res, tmp_path / "dwa.mcap", resolution=0.1, origin=(0.0, 0.0)))
+    assert res.trajectory.tracks is None and "/people/tracks" not in bag
 
 
 def test_figure_and_animation(recorded, tmp_path):
