@@ -64,7 +64,7 @@ def test_plan_with_config_file(tmp_path, capsys):
     cfg.write_text("[planner]\nmax_iterations = 5\n")
     assert main(["plan", "--scenario", "u-trap", "--config", str(cfg), "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
-    assert data["status"] == "iteration limit" and data["steps"] == 5
+    assert data["status"] == "iteration_limit" and data["steps"] == 5
 
 
 def test_plan_on_a_movingai_map(tmp_path, capsys):

@@ -39,7 +39,7 @@ def test_set_parses_toml_values_and_tables():
 def test_set_overrides_reach_the_planner(capsys):
     assert main(["plan", "--scenario", "u-trap", "--set", "max_iterations=7", "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
-    assert data["status"] == "iteration limit" and data["steps"] == 7
+    assert data["status"] == "iteration_limit" and data["steps"] == 7
 
 
 def test_set_unknown_key_is_bad_input(capsys):

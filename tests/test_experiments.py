@@ -411,7 +411,7 @@ def test_wilson_and_t_intervals_against_hand_computed_values():
 
 def test_summary_counts_rates_over_valid_episodes():
     rows = []
-    statuses = ["reached"] * 6 + ["collided"] * 2 + ["trapped"] + ["no path"] + ["error"]
+    statuses = ["reached"] * 6 + ["collided"] * 2 + ["trapped"] + ["no_path"] + ["error"]
     for i, st in enumerate(statuses):
         rows.append(
             {
@@ -444,7 +444,7 @@ def test_summary_counts_rates_over_valid_episodes():
     assert iapf.success.value == 6 / 9 and iapf.collision.value == 2 / 9
     assert iapf.length_ratio.value == pytest.approx(1.25) and iapf.length_ratio.n == 6
     assert iapf.time_ms.value == pytest.approx(2.0) and iapf.median_time_ms == pytest.approx(2.0)
-    assert iapf.statuses == {"collided": 2, "error": 1, "no path": 1, "reached": 6, "trapped": 1}
+    assert iapf.statuses == {"collided": 2, "error": 1, "no_path": 1, "reached": 6, "trapped": 1}
     assert apf.success.value == 0.0 and apf.length_ratio.n == 0
     with pytest.raises(IapfError, match="no column"):
         summarize(pa.table({"x": [1]}))
@@ -460,7 +460,7 @@ def test_paired_comparison_counts_discordant_problems_and_tests_them():
             ("reached", "reached"),
             ("reached", "reached"),
             ("collided", "reached"),
-            ("no path", "no path"),
+            ("no_path", "no_path"),
         ]
     ):
         for method, st in (("apf", a), ("iapf", b)):

@@ -1,7 +1,7 @@
 """Summaries of records: per method and parameter set, rates and means with 95% intervals.
 
 Rates (success, collision) are over the *valid* episodes: those that ran to an outcome on
-a solvable problem (statuses ``no path``, ``invalid start``, ``invalid goal`` and
+a solvable problem (statuses ``no_path``, ``invalid_start``, ``invalid_goal`` and
 ``error`` are counted apart). Their interval is Wilson's score interval. The path
 measures (length ratio to the shortest path, smoothness, jitter) are over the reached
 episodes, planning time over the valid ones; their interval is Student's t interval of
@@ -25,6 +25,7 @@ from scipy import stats
 
 from ..errors import IapfError
 from ..planners import PLANNERS
+from ..status import Status
 
 __all__ = [
     "Estimate",
@@ -38,7 +39,7 @@ __all__ = [
     "EXCLUDED",
 ]
 
-EXCLUDED = ("no path", "invalid start", "invalid goal", "error")
+EXCLUDED = (Status.NO_PATH.value, Status.INVALID_START.value, Status.INVALID_GOAL.value, "error")
 LEVEL = 0.95
 
 

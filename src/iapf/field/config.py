@@ -214,7 +214,7 @@ class APFConfig(_Overridable):
     rho0 : float
         Influence distance of an obstacle, metres (paper: not given; 1.5).
     max_iterations : int
-        Steps before the run stops with status ``iteration limit``.
+        Steps before the run stops with status ``iteration_limit``.
     trap_interval : int or None
         ``t`` of the trap test: every ``t`` steps the position is compared with the one
         ``t`` steps earlier. None: ``3 * ceil(R / step)``.

@@ -84,7 +84,7 @@ class GridSearch:
     >>> p.status.value, p.cells.tolist(), p.cost
     ('reached', [[1, 0], [0, 0], [0, 1], [0, 2], [0, 3], [1, 3]], 5.0)
     >>> search.astar((1, 0), (1, 3)).cost, search.astar((1, 1), (0, 0)).status.value
-    (5.0, 'invalid start')
+    (5.0, 'invalid_start')
     """
 
     __slots__ = ("_occupied", "_free", "_cols", "_cells", "_table", "_dist", "_landmarks", "_pool")
