@@ -95,4 +95,4 @@ def test_a_map_without_a_path_is_cleared_and_planned_again():
     nothing = Scan(-1.0, 1.0, 1.0, 0.05, 8.0, np.full(3, np.inf))
     cmd, end = nav.tick(np.array([0.5, 1.0, 0.0]), Twist(), nothing, 0.0)
     assert [e.kind for e in nav.events] == ["clear_map", "plan"]  # no path: cleared, planned
-    assert nav.plan is not None and end == "" and not (b.cells == OCCUPIED).any()
+    assert nav.plan is not None and end is None and not (b.cells == OCCUPIED).any()

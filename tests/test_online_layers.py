@@ -30,6 +30,8 @@ TRUTH_SIDE = {
 CORE_ALLOWED = (
     "iapf.search.astar",
     "iapf.search.jps",
+    "iapf.search.registry",
+    "iapf.plugins",
     "iapf.field.forces",
     "iapf.world.grid",
     "iapf.world.gridworld",

@@ -10,7 +10,14 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-__all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError", "did_you_mean"]
+__all__ = [
+    "IapfError",
+    "ParameterError",
+    "ScenarioError",
+    "MapError",
+    "PluginError",
+    "did_you_mean",
+]
 
 
 class IapfError(ValueError):
@@ -27,6 +34,10 @@ class ScenarioError(IapfError):
 
 class MapError(IapfError):
     """A map file or occupancy grid is malformed."""
+
+
+class PluginError(IapfError):
+    """A plugin (an entry point of another package) failed to load or to register."""
 
 
 def did_you_mean(key: str, allowed: Iterable[str]) -> str:

@@ -1,10 +1,11 @@
 """The planner registry and :func:`plan`, the one entry point of the Python API.
 
 A planner is a function ``(scenario, config, grids) -> Trajectory`` registered with its
-config class: adding one is that function and one call of :func:`register_planner`. Then
+config class: adding one is that function and one call of :func:`register_planner` (or an
+entry point of the group ``iapf.planners`` in another package: :mod:`iapf.plugins`). Then
 :func:`plan`, ``iapf plan --method``, ``iapf bench run --methods``, the experiment workers
-(which warm every registered planner), ``iapf compile`` and the figures take it, and the
-contract test (tests/test_planners.py) runs it on every built-in scenario.
+(which warm every registered planner), ``iapf compile`` and the figures (label, colour)
+take it, and the contract test (tests/test_registries.py) runs it on built-in scenarios.
 
 Examples
 --------
@@ -20,7 +21,6 @@ import functools
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -31,6 +31,7 @@ from .field.config import APFConfig, IAPFConfig
 from .field.simulate import Trajectory, run_field
 from .field.targets import PlanningGrids, grid_route, planning_grids, thin_by_sight
 from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
+from .plugins import Registry
 from .result import PlanResult
 from .scenario import Scenario
 from .status import Status
@@ -42,7 +43,9 @@ __all__ = [
     "PLANNERS",
     "Planner",
     "default_config",
+    "default_methods",
     "register_planner",
+    "unregister_planner",
     "shortest_length",
 ]
 
@@ -51,15 +54,39 @@ Vec = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Planner:
-    """A registered method: its config class and the function that runs it."""
+    """A registered method: its config class and the function that runs it.
+
+    Attributes
+    ----------
+    name, label, description : str
+        The name of ``--method``; the name in tables and figures; one line for ``--help``.
+    config_type : type
+        Its config class (:class:`~iapf.field.config.APFConfig` or a subclass).
+    run : callable
+        ``(scenario, config, grids) -> Trajectory``.
+    parameters : tuple of str, optional
+        The config fields it uses (None: all of them).
+    robot_parameters : tuple of str
+        The fields of the robot (:class:`~iapf.field.config.Robot`) it uses.
+    grid_path : bool
+        Its path steps from cell to cell, not in robot steps, and has no forces (figures,
+        animations).
+    color : str, optional
+        Its colour in figures (None: one derived from the name, the same in every figure).
+    by_default : bool
+        One of the methods ``iapf bench run`` takes without ``--methods``.
+    """
 
     name: str
-    label: str  # for tables and figures
+    label: str
     config_type: type[APFConfig]
-    run: Callable[..., Trajectory]  # (scenario, config, grids) -> Trajectory
+    run: Callable[..., Trajectory]
     description: str
-    parameters: tuple[str, ...] | None = None  # the config fields it uses (None: all)
-    grid_path: bool = False  # its path steps from cell to cell, not in robot steps (figures)
+    parameters: tuple[str, ...] | None = None
+    grid_path: bool = False
+    robot_parameters: tuple[str, ...] = ("radius", "step")
+    color: str | None = None
+    by_default: bool = True
 
     def uses(self, name: str) -> bool:
         """Whether the parameter ``name`` can change this method's result."""
@@ -92,9 +119,10 @@ def _run_astar(sc: Scenario, cfg: IAPFConfig, grids: PlanningGrids | None = None
     return Trajectory(Status.REACHED, path, np.empty((0, 2)), 0, (), pts, np.empty((0, 2)))
 
 
-_PLANNERS: dict[str, Planner] = {}
-PLANNERS: Mapping[str, Planner] = MappingProxyType(_PLANNERS)
-"""The registered planners by name (read-only: add one with :func:`register_planner`)."""
+_PLANNERS: Registry[Planner] = Registry("iapf.planners", "planner")
+PLANNERS: Mapping[str, Planner] = _PLANNERS
+"""The registered planners by name, in the order of registration (read-only: add one with
+:func:`register_planner`, or from another package with an ``iapf.planners`` entry point)."""
 
 
 def register_planner(planner: Planner) -> Planner:
@@ -107,27 +135,49 @@ def register_planner(planner: Planner) -> Planner:
     """
     if not isinstance(planner, Planner):
         raise ParameterError(f"register_planner takes a Planner, got {type(planner).__name__}")
-    if not planner.name.isidentifier():
-        raise ParameterError(f"planner name must be an identifier, got {planner.name!r}")
-    known = _PLANNERS.get(planner.name)
-    if known is not None and known != planner:
-        raise ParameterError(f"planner {planner.name!r} is already registered")
-    _PLANNERS[planner.name] = planner
+    _PLANNERS.add(planner.name, planner)
     return planner
 
 
 def unregister_planner(name: str) -> None:
     """Remove the planner ``name`` (for tests that register one of their own)."""
-    _PLANNERS.pop(name, None)
+    _PLANNERS.remove(name)
+
+
+def default_methods() -> tuple[str, ...]:
+    """The methods ``iapf bench run`` takes without ``--methods``.
+
+    Examples
+    --------
+    >>> default_methods()
+    ('apf', 'iapf')
+    """
+    return tuple(name for name, p in PLANNERS.items() if p.by_default)
+
+
+_PLANNERS.accepts = lambda obj: isinstance(obj, Planner)
+_PLANNERS.register = register_planner
 
 
 register_planner(
     Planner(
-        "apf", "Classic APF", APFConfig, _run_apf, "classic artificial potential field (Khatib)"
+        "apf",
+        "Classic APF",
+        APFConfig,
+        _run_apf,
+        "classic artificial potential field (Khatib)",
+        color="#d62728",
     )
 )
 register_planner(
-    Planner("iapf", "IAPF", IAPFConfig, _run_iapf, "improved APF with A* intermediate targets")
+    Planner(
+        "iapf",
+        "IAPF",
+        IAPFConfig,
+        _run_iapf,
+        "improved APF with A* intermediate targets",
+        color="#1f5fb4",
+    )
 )
 register_planner(
     Planner(
@@ -138,6 +188,9 @@ register_planner(
         "A* alone on the inflated grid",
         ("grid_resolution", "clearance_margin", "heuristic", "global_planner"),
         grid_path=True,
+        robot_parameters=("radius",),
+        color="#6a3d9a",
+        by_default=False,
     )
 )
 
@@ -201,7 +254,7 @@ def plan(
     config: APFConfig | None = None,
     **overrides: Any,
 ) -> PlanResult:
-    """Plan on ``scenario`` with ``method`` ("apf", "iapf" or "astar").
+    """Plan on ``scenario`` with ``method``, a name of :data:`PLANNERS`.
 
     The config is the method's default, then the scenario's ``planner`` overrides, then
     ``overrides`` (or ``config`` as given, with ``overrides`` on top).

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..errors import IapfError, ParameterError
+from ..errors import IapfError, ParameterError, PluginError
 from ..io.files import json_text
 from ..io.reading import recording_inputs
 from ..planners import PLANNERS, plan
@@ -45,6 +45,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # --help into a closed pipe
         _drop_stdout()
         return EXIT_OK
+    except PluginError as exc:  # the choices of the options come from the registries
+        print(f"iapf: error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     if args.command == "bench":
         args.command = f"bench {args.bench_command}"
     commands = {

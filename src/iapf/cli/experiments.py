@@ -27,10 +27,12 @@ def bench_run(args: argparse.Namespace) -> int:
     # --grid takes several values, so suites written after it land in it: take them back
     suites = list(args.suites) + [g for g in args.grid if "=" not in g]
     args.grid = [g for g in args.grid if "=" in g]
-    methods = args.methods or ("iapf,apf,dwa,rpp" if args.drive else "apf,iapf")
+    methods = None  # the registries' defaults
+    if args.methods:
+        methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
     design = Design(
         suites=tuple(suites),
-        methods=tuple(m.strip() for m in methods.split(",") if m.strip()),
+        methods=methods,  # type: ignore[arg-type]
         grid=parse_grid(args.grid, drive=args.drive),
         seeds=tuple(parse_int_list(args.seeds, "--seeds")),
         perturb=args.perturb,

@@ -7,7 +7,8 @@ import re
 from typing import Any
 
 from .. import __version__
-from ..planners import PLANNERS
+from ..online.controllers import CONTROLLERS, default_controllers
+from ..planners import PLANNERS, default_methods
 from ..scenarios import builtin_names
 from ..search.registry import SEARCHES
 from .drive import EXAMPLES as DRIVE_EXAMPLES
@@ -43,7 +44,7 @@ _EXAMPLES = {
         "iapf bench run floors:seeds=0-99,pairs=2 --grid eta=4,8,16 rho0=1,2 --out results",
         "iapf bench run 8room_000.map.scen --limit 200 --workers 2 --out rooms",
         "iapf bench run builtin --seeds 0-9 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
-        "iapf bench run barn:../data/barn --drive --methods iapf,apf,dwa,rpp --out barn",
+        "iapf bench run barn:../data/barn --drive --out barn",
         "iapf bench run floors:seeds=0-49,people=10 --drive --seeds 0-2 --grid robot.v_max=0.8,1",
         "iapf bench summarize results",
     ],
@@ -90,8 +91,8 @@ def _bench_parser(sub: Any) -> None:
     )
     r.add_argument(
         "--methods",
-        help=f"planning: of {','.join(PLANNERS)} (apf,iapf); with --drive: controllers, "
-        "of iapf,apf,dwa,rpp (all four)",
+        help=f"planning: of {','.join(PLANNERS)} ({','.join(default_methods())}); with "
+        f"--drive: controllers, of {','.join(CONTROLLERS)} ({','.join(default_controllers())})",
     )
     r.add_argument(
         "--grid",
@@ -276,7 +277,8 @@ def _parser() -> argparse.ArgumentParser:
 
     a = _command(sub, "animate", "an animation of a run: the robot, its target, its force")
     _problem_arguments(a)
-    a.add_argument("--method", default="iapf", choices=("iapf", "apf"))
+    forces = tuple(n for n, m in PLANNERS.items() if not m.grid_path)  # a force to draw
+    a.add_argument("--method", default="iapf", choices=forces)
     a.add_argument("--fps", type=_natural, default=15, help="frames per second, 1-100 (15)")
     a.add_argument("--out", default="run.gif", help="run.gif, or run.mp4 with ffmpeg")
 

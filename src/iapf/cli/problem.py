@@ -21,11 +21,11 @@ from ..field.config import IAPFConfig, Robot, parse_value
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenarios import Scenario
+from ..status import Status
 
 T = TypeVar("T")
 
 MAP_OPTIONS = ("resolution", "origin", "unknown")
-ROBOT_USED = {"apf": ("radius", "step"), "iapf": ("radius", "step"), "astar": ("radius",)}
 
 
 def _progress(items: Iterable[T], total: int, what: str) -> Iterable[T]:
@@ -200,9 +200,8 @@ def warn_unused(args: argparse.Namespace, method: str) -> None:
     unused = []
     for key, where in getattr(args, "user_keys", []):
         name = key.removeprefix("robot.")
-        used = (
-            name in ROBOT_USED[method] if key.startswith("robot.") else PLANNERS[method].uses(key)
-        )
+        planner = PLANNERS[method]
+        used = name in planner.robot_parameters if key.startswith("robot.") else planner.uses(key)
         if not used:
             unused.append(f"{key} ({where})")
     if unused:
@@ -215,8 +214,8 @@ def warn_unused(args: argparse.Namespace, method: str) -> None:
 def _checked_plan(sc: Scenario, method: str) -> PlanResult:
     """``plan``, with an invalid start or goal reported as bad input (exit 2)."""
     res = plan(sc, method)
-    if res.status.value.startswith("invalid"):
-        what = "start" if res.status.value == "invalid start" else "goal"
+    if res.status in (Status.INVALID_START, Status.INVALID_GOAL):
+        what = "start" if res.status is Status.INVALID_START else "goal"
         p = sc.start if what == "start" else sc.goal
         raise ScenarioError(
             f"{what} ({p[0]}, {p[1]}) lies inside an obstacle or within the robot radius "

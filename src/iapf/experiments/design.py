@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ParameterError, did_you_mean
 from ..field.config import APFConfig, IAPFConfig, Robot, parse_value
-from ..planners import PLANNERS, default_config
+from ..planners import PLANNERS, default_config, default_methods
 from ..scenarios import Scenario
 from .suites import MAX_DRIVE_SETS, MAX_EPISODES, Problem, check_count, parse_suite
 
@@ -146,13 +146,24 @@ def _methods(drive: bool) -> tuple[str, ...]:
     return tuple(PLANNERS)
 
 
+def _default_methods(drive: bool) -> tuple[str, ...]:
+    """The methods without ``--methods``: the registered planners (or, with ``drive``,
+    controllers) marked ``by_default``."""
+    if drive:
+        from ..online.controllers import default_controllers
+
+        return default_controllers()
+    return default_methods()
+
+
 @dataclass(frozen=True)
 class Design:
     """What to run: suites x methods x grid x seeds. ``limit`` caps the problems per suite;
-    ``drive`` makes the episodes online (the methods are controllers)."""
+    ``drive`` makes the episodes online (the methods are controllers); ``methods`` None
+    takes the registry's defaults (``apf``, ``iapf``; online every built-in controller)."""
 
     suites: tuple[str, ...]
-    methods: tuple[str, ...] = ("apf", "iapf")
+    methods: tuple[str, ...] = None  # type: ignore[assignment]  # None: the defaults
     grid: dict[str, list[Any]] = field(default_factory=dict)
     seeds: tuple[int, ...] = (0,)
     perturb: float = 0.0
@@ -162,6 +173,8 @@ class Design:
     def __post_init__(self) -> None:
         if not self.suites:
             raise ParameterError("name at least one suite")
+        if self.methods is None:
+            object.__setattr__(self, "methods", _default_methods(self.drive))
         kinds = _methods(self.drive)
         what = "controller" if self.drive else "method"
         if not self.methods:

@@ -40,9 +40,9 @@ EXCLUDED = ("error",)
 
 
 def drive_label(method: str) -> str:
-    from .driving import LABELS
+    from .driving import controller_label
 
-    return LABELS.get(method, method)
+    return controller_label(method)
 
 
 @dataclass(frozen=True)

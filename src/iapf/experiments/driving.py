@@ -1,7 +1,7 @@
 """Online episodes: a problem of a suite driven closed loop by a controller (issue 14).
 
-An online episode is one :func:`iapf.online.drive`: a problem of any suite, a controller
-(``iapf``, ``apf``, ``dwa``, ``rpp``), the parameter values it takes from the grid, and a
+An online episode is one :func:`iapf.online.drive`: a problem of any suite, a registered
+controller (:data:`iapf.online.CONTROLLERS`), the parameter values it takes from the grid, and a
 seed (the laser's noise and the random people). What the robot is given depends on where
 the problem comes from — its *protocol*:
 
@@ -55,7 +55,7 @@ __all__ = [
     "run_drive_episode",
     "replay",
     "warm_up",
-    "LABELS",
+    "controller_label",
     "TABLES",
     "BARN_START_YAW",
     "BARN_TIME_LIMIT",
@@ -64,7 +64,6 @@ __all__ = [
 
 TABLES = ("robot", "laser", "planning")
 """Prefixes of the grid keys that are not the controller's: ``robot.v_max`` and so on."""
-LABELS = {"iapf": "IAPF", "apf": "APF", "dwa": "DWA", "rpp": "RPP"}
 BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1.57)
 BARN_TIME_LIMIT = 100.0  # seconds of simulated time
 BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
@@ -98,11 +97,23 @@ def barn_score(reached: bool, time_s: float, t_opt: float) -> float:
     return t_opt / min(max(time_s, 2.0 * t_opt), 8.0 * t_opt)
 
 
+def controller_label(name: str) -> str:
+    """The name of controller ``name`` in tables and figures (its registered label; the
+    name itself for one that is not registered, in old records).
+
+    Examples
+    --------
+    >>> controller_label("dwa"), controller_label("teb")
+    ('DWA', 'teb')
+    """
+    plugin = CONTROLLERS.get(name)
+    return plugin.label if plugin is not None else name
+
+
 @functools.cache
 def controller_parameters(name: str) -> tuple[str, ...]:
     """The parameter names of controller ``name`` (the fields of its ``params``)."""
-    params = getattr(make_controller(name, RobotModel(), 0.05), "params", None)
-    return tuple(f.name for f in fields(params)) if params is not None else ()
+    return tuple(f.name for f in fields(make_controller(name, RobotModel(), 0.05).params))
 
 
 def _table_fields() -> dict[str, tuple[str, ...]]:
@@ -335,7 +346,8 @@ def replay(ep: Any) -> tuple[OnlineScenario, DriveResult]:
 
 @functools.cache
 def warm_up(method: str) -> None:
-    """Load controller ``method``'s compiled kernels once per process."""
-    from ..online.drive import _warm_up
+    """Load controller ``method``'s compiled kernels once per process (before an
+    episode is timed)."""
+    from ..online.drive import compile_controllers
 
-    _warm_up(method, RobotModel())
+    compile_controllers([method], [RobotModel().kind])

@@ -1,8 +1,9 @@
 """The robot side's only door to the core: grid search, inflation, the force kernel.
 
-What the robot may use of the offline package: occupancy grids, A* and JPS, the exact
-inflation of a grid, and the compiled force law (eq. 1-3 with tangential redirection and
-its side memory). None of these knows the truth; the layer test
+What the robot may use of the offline package: occupancy grids, the registered grid
+searches (A*, JPS, any other), the exact inflation of a grid, the registry type (the
+controllers are a registry like the planners), and the compiled force law (eq. 1-3 with
+tangential redirection and its side memory). None of these knows the truth; the layer test
 (``tests/test_online_layers.py``) checks that no robot-side module imports anything else
 of the core, nor the simulator.
 """
@@ -14,8 +15,10 @@ from numpy.typing import NDArray
 
 from ..errors import IapfError, ParameterError, did_you_mean
 from ..field.forces import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, resultant
+from ..plugins import Registry
 from ..search.astar import astar
 from ..search.jps import jps
+from ..search.registry import SEARCHES, get_search
 from ..world.grid import OccupancyGrid
 from ..world.gridworld import dilate
 
@@ -27,12 +30,15 @@ __all__ = [
     "NEAR_Y",
     "OccupancyGrid",
     "ParameterError",
+    "Registry",
+    "SEARCHES",
     "SIDE",
     "SIDE_COLUMNS",
     "astar",
     "did_you_mean",
     "dilate",
     "field_force",
+    "get_search",
     "jps",
     "resultant",
 ]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time as _time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from .belief import BeliefMap
 from .controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
-from .core_world import GridWorld, ParameterError, Scenario, World
+from .core_world import GridWorld, ParameterError, Scenario, ShapeWorld, World
 from .laser import Laser
 from .messages import Twist
 from .navigator import Navigator
@@ -164,36 +164,35 @@ class _Recorder:
         )
 
 
-_WARM: set[tuple[str, str]] = set()
+def compile_controllers(
+    controllers: Sequence[str] | None = None, kinds: Sequence[str] | None = None
+) -> None:
+    """Compile (or load from the cache) the kernels of ``controllers`` (default: every
+    registered one) for the robot ``kinds`` (default: both), with the laser's, the people's
+    and the simulator's: a short drive of each in a small room (``iapf compile``; the
+    experiment workers, before they time an episode).
 
+    :func:`drive` never does this itself: the first drive of a process loads the kernels
+    in its first control steps, which its ``step_ms`` then shows.
 
-def _warm_up(controller: str, model: RobotModel) -> None:
-    """Load the compiled kernels once per process, so no timed step pays for it."""
-    key = (controller, model.kind)
-    if key in _WARM or controller not in CONTROLLERS:
-        return
-    _WARM.add(key)
-    from .core_world import ShapeWorld
-
-    room = ShapeWorld((4.0, 3.0), rectangles=[(2.5, 0.0, 3.0, 1.2)])
-    people = (Pedestrian("social", (3.5, 2.5), waypoints=((0.5, 2.5),)),)
-    tiny = OnlineScenario(
-        "warm-up", room, room, (0.5, 0.5, 0.0), (3.5, 0.5), people=people, robot=model
-    )
-    drive(tiny, controller, time_limit=0.2, record=True)
-
-
-def compile_controllers() -> None:
-    """Compile (or load from the cache) the kernels of every controller, both robot kinds,
-    the laser, the people and the simulator: a short drive each (``iapf compile``).
-
-    >>> compile_controllers()
+    >>> compile_controllers(["iapf"], ["unicycle"])
     """
     from .robot import KINDS
 
-    for kind in KINDS:
-        for name in CONTROLLERS:
-            _warm_up(name, RobotModel(kind=kind))
+    room = ShapeWorld((4.0, 3.0), rectangles=[(2.5, 0.0, 3.0, 1.2)])
+    people = (Pedestrian("social", (3.5, 2.5), waypoints=((0.5, 2.5),)),)
+    for kind in KINDS if kinds is None else kinds:
+        for name in CONTROLLERS if controllers is None else controllers:
+            tiny = OnlineScenario(
+                "warm-up",
+                room,
+                room,
+                (0.5, 0.5, 0.0),
+                (3.5, 0.5),
+                people=people,
+                robot=RobotModel(kind=kind),
+            )
+            drive(tiny, name, time_limit=0.2, record=True)
 
 
 def drive(
@@ -221,7 +220,8 @@ def drive(
         An online scenario, a built-in one's name (``indoor-box``, ``indoor-door``,
         ``corridor-people``, ``lab-crowd``), an offline scenario (or its name), or a TOML
         file.
-    controller : {"iapf", "apf", "dwa", "rpp"}
+    controller : str
+        A registered controller (:data:`~iapf.online.controllers.CONTROLLERS`).
     known : {"map", "none"}, optional
         What the robot knows at the start (default: the scenario's).
     pedestrians : int, optional
@@ -279,7 +279,6 @@ def drive(
         )
     model = robot or sc.robot
     ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
-    _warm_up(controller, model)
     crowd = _people(sc, pedestrians, seed)
     truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
     nav = Navigator(
@@ -299,11 +298,11 @@ def drive(
         t0, c0 = _time.perf_counter(), _time.thread_time()
         cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time)
         ms = ((_time.perf_counter() - t0) * 1e3, (_time.thread_time() - c0) * 1e3)
-        if end:
-            status = DriveStatus(end)
+        if end is not None:
+            status = end
             break
         after = step(truth, state, cmd.twist)
-        rec.add(state, cmd.twist, ms, getattr(ctrl, "target", None), after, scan, nav.belief)
+        rec.add(state, cmd.twist, ms, ctrl.target, after, scan, nav.belief)
         state = after
         if state.contact:
             status, hit = DriveStatus.COLLIDED, state.contact

@@ -10,17 +10,38 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .core_robot import ParameterError
 
-__all__ = ["Twist", "Scan", "Command", "PROBLEMS", "scan_points", "wrap_angle", "beam_units"]
+__all__ = [
+    "Twist",
+    "Scan",
+    "Command",
+    "ControllerProblem",
+    "scan_points",
+    "wrap_angle",
+    "beam_units",
+]
 
 Vec = NDArray[np.float64]
-PROBLEMS = ("", "trapped", "blocked")
-"""What a controller may report with a command: nothing, a trap, no safe motion."""
+
+
+class ControllerProblem(StrEnum):
+    """What a controller may report with a command (Nav2's controller exceptions, as a
+    value); the loop may answer it by replanning, and its value is the replan's reason.
+
+    Examples
+    --------
+    >>> ControllerProblem("blocked")
+    <ControllerProblem.BLOCKED: 'blocked'>
+    """
+
+    TRAPPED = "trapped"  # a local minimum
+    BLOCKED = "blocked"  # no safe motion towards the plan
 
 
 def wrap_angle(a: float) -> float:
@@ -63,16 +84,27 @@ class Twist:
 
 @dataclass(frozen=True)
 class Command:
-    """What a controller answers: the twist to drive, and a problem it met (``""``,
-    ``"trapped"``: a local minimum; ``"blocked"``: no safe motion towards the plan), which
-    the loop may answer by replanning (Nav2's controller exceptions, as a value)."""
+    """What a controller answers: the twist to drive, and a problem it met (None, or a
+    :class:`ControllerProblem`), which the loop may answer by replanning.
+
+    Examples
+    --------
+    >>> Command(Twist(), ControllerProblem.TRAPPED).problem.value
+    'trapped'
+    >>> Command(Twist(), "trapped")
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: problem must be None or a ControllerProblem, got 'trapped'
+    """
 
     twist: Twist
-    problem: str = ""
+    problem: ControllerProblem | None = None
 
     def __post_init__(self) -> None:
-        if self.problem not in PROBLEMS:
-            raise ParameterError(f"problem must be one of {PROBLEMS}, got {self.problem!r}")
+        if self.problem is not None and not isinstance(self.problem, ControllerProblem):
+            raise ParameterError(
+                f"problem must be None or a ControllerProblem, got {self.problem!r}"
+            )
 
 
 @dataclass(frozen=True, eq=False)

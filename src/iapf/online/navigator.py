@@ -26,9 +26,9 @@ from .belief import OCCUPIED, BeliefMap
 from .controllers import Controller, GoalChecker, ProgressChecker
 from .controllers.base import stop
 from .controllers.common import PathFollower
-from .messages import Command, Scan, Twist
+from .messages import Command, ControllerProblem, Scan, Twist
 from .planning import PlanningConfig, cells_block_path, plan_path
-from .result import DriveEvent
+from .result import DriveEvent, DriveStatus
 
 __all__ = ["Navigator", "MAX_PROGRESS_FAILURES"]
 
@@ -67,7 +67,7 @@ class Navigator:
         self.no_path_since: float | None = None
         self.blocked_steps = 0
         self.progress_failures = 0
-        self.problem = ""
+        self.problem: ControllerProblem | None = None
         self.progress_anchor = np.zeros(2)
 
     def _search(self, pose: Vec) -> Vec | None:
@@ -104,7 +104,7 @@ class Navigator:
         self.follower.set_path(path)
         self.controller.set_plan(path)
         self.blocked_steps = 0
-        self.problem = ""
+        self.problem = None
 
     def _trigger(self, pose: Vec, now: float) -> str:
         """Why the plan should change now ("" if it should not)."""
@@ -124,8 +124,8 @@ class Navigator:
         )
         self.blocked_steps = self.blocked_steps + 1 if blocked else 0
         reason = "blocked" if self.blocked_steps >= self.cfg.confirm_steps else ""
-        if self.problem:
-            reason = self.problem
+        if self.problem is not None:
+            reason = self.problem.value
         if not self.progress.check(pose, now):
             self.progress_failures += 1
             self.events.append(
@@ -136,25 +136,29 @@ class Navigator:
             self.progress_failures, self.progress_anchor = 0, pose[:2].copy()
         return reason
 
-    def tick(self, pose: Vec, velocity: Twist, scan: Scan, now: float) -> tuple[Command, str]:
+    def tick(
+        self, pose: Vec, velocity: Twist, scan: Scan, now: float
+    ) -> tuple[Command, DriveStatus | None]:
         """The command for this control step and, when the run ends here, why:
-        ``reached``, ``stuck`` or ``no_path`` (else "")."""
+        :attr:`~DriveStatus.REACHED`, :attr:`~DriveStatus.STUCK` or
+        :attr:`~DriveStatus.NO_PATH` (None while it goes on)."""
         pose = np.asarray(pose, dtype=np.float64)
         self.belief.update(pose, scan)
         if self.goal_checker.is_reached(pose, self.goal):
-            return stop(), "reached"
+            return stop(), DriveStatus.REACHED
         if not self.plans and self.plan is None and self.no_path_since is None:
             self.progress_anchor = pose[:2].copy()
             self._plan(pose, now, "start", scan)
         else:
             reason = self._trigger(pose, now)
             if self.progress_failures >= MAX_PROGRESS_FAILURES:
-                return stop(), "stuck"
+                return stop(), DriveStatus.STUCK
             if reason and now - self.last_plan_time >= self.cfg.cooldown:
                 self._plan(pose, now, reason, scan)
         if self.plan is None:
             waited = now - (self.no_path_since if self.no_path_since is not None else now)
-            return stop(), "no_path" if waited >= self.cfg.no_path_patience else ""
+            end = DriveStatus.NO_PATH if waited >= self.cfg.no_path_patience else None
+            return stop(), end
         cmd = self.controller.compute_velocity_commands(pose, velocity, scan)
         self.problem = cmd.problem
-        return cmd, ""
+        return cmd, None

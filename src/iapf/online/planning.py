@@ -1,4 +1,5 @@
-"""Global planning on the robot's own map: A* or JPS on the map inflated by the radius.
+"""Global planning on the robot's own map: a registered grid search (JPS by default, A*, or
+any of :data:`iapf.search.registry.SEARCHES`) on the map inflated by the radius.
 
 The map is inflated by ``radius + margin`` (exactly, :func:`iapf.world.gridworld.dilate`); where
 that closes every way, by the radius alone. The cells around the robot (within the
@@ -17,7 +18,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .core_robot import OccupancyGrid, ParameterError, astar, dilate, jps
+from .core_robot import SEARCHES, OccupancyGrid, ParameterError, dilate, get_search
 from .ranges import Range, check_fields
 
 __all__ = [
@@ -26,11 +27,9 @@ __all__ = [
     "path_blocked",
     "cells_block_path",
     "nearest_index",
-    "PLANNERS",
 ]
 
 Vec = NDArray[np.float64]
-PLANNERS = ("jps", "astar")
 
 
 @dataclass(frozen=True)
@@ -39,7 +38,9 @@ class PlanningConfig:
 
     Attributes
     ----------
-    planner : {"jps", "astar"}
+    planner : str
+        A registered grid search (:data:`iapf.search.registry.SEARCHES`): ``jps``,
+        ``astar``, or one a plugin adds.
     margin : float
         Inflation beyond the robot radius, metres.
     horizon : float
@@ -72,9 +73,9 @@ class PlanningConfig:
     }
 
     def __post_init__(self) -> None:
-        if self.planner not in PLANNERS:
+        if not isinstance(self.planner, str) or self.planner not in SEARCHES:
             raise ParameterError(
-                f"planning.planner must be one of {PLANNERS}, got {self.planner!r}"
+                f"planning.planner must be one of {tuple(SEARCHES)}, got {self.planner!r}"
             )
         check_fields(self, self.RANGES, "planning.")
 
@@ -111,7 +112,7 @@ def plan_path(
     ([1.5, 1.5], [8.5, 1.5], True)
     """
     raw = grid.occupied
-    search = jps if cfg.planner == "jps" else astar
+    search = get_search(cfg.planner)
     for inflation in (radius + cfg.margin, radius):
         occ = dilate(grid, inflation).occupied.copy()
         s = _open_around(occ, raw, grid, start, inflation)

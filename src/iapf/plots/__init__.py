@@ -33,7 +33,7 @@ from .maps import INFLATED_EDGE as INFLATED_EDGE
 from .maps import show_figure
 from .runs import case_figure, comparison_figure, draw_result
 from .style import DPI as DPI
-from .style import METHOD_COLORS as METHOD_COLORS
+from .style import NAME_COLORS as NAME_COLORS
 from .style import OBSTACLE_COLOR as OBSTACLE_COLOR
 from .style import PANEL_WIDTH as PANEL_WIDTH
 from .style import TARGET_COLOR as TARGET_COLOR

@@ -25,7 +25,7 @@ import pyarrow as pa
 from ..experiments.drive_summary import DriveSummary
 from ..experiments.summary import group_rows, wilson
 from .experiments import _figure
-from .style import TARGET_COLOR, _axis_labels, _style
+from .style import TARGET_COLOR, _axis_labels, _style, name_color
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -35,11 +35,13 @@ if TYPE_CHECKING:
 
 __all__ = ["drive_rates_figure", "density_figure", "time_to_goal_figure", "gallery_figure"]
 
-CONTROLLER_COLORS = {"iapf": "#1f5fb4", "apf": "#d62728", "dwa": "#ff7f00", "rpp": "#33a02c"}
-
 
 def _color(method: str) -> str:
-    return CONTROLLER_COLORS.get(method, "black")
+    """The colour of controller ``method`` in figures (its registered one)."""
+    from ..online.controllers import CONTROLLERS
+
+    plugin = CONTROLLERS.get(method)
+    return name_color(method, plugin.color if plugin is not None else None)
 
 
 def drive_rates_figure(groups: Sequence[DriveSummary]) -> Figure:

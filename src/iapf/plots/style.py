@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import zlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -18,7 +19,19 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 
-METHOD_COLORS = {"apf": "#d62728", "iapf": "#1f5fb4", "astar": "#6a3d9a"}
+NAME_COLORS = (
+    "#17becf",
+    "#8c564b",
+    "#e377c2",
+    "#bcbd22",
+    "#7f7f7f",
+    "#9467bd",
+    "#2ca02c",
+    "#b15928",
+    "#a6cee3",
+    "#fb9a99",
+)
+"""Colours of a registered method or controller that names none (chosen by its name)."""
 OBSTACLE_COLOR = "#474747"
 ZONE_COLOR = "#fbe2b8"  # opaque on white, so overlapping zones do not darken each other
 TARGET_COLOR = "#1a9641"
@@ -33,8 +46,24 @@ def _label(method: str) -> str:
     return PLANNERS[method].label if method in PLANNERS else method
 
 
+def name_color(name: str, color: str | None = None) -> str:
+    """``color``, or else one of :data:`NAME_COLORS` chosen by ``name``: the same in every
+    figure, on every machine.
+
+    Examples
+    --------
+    >>> name_color("iapf", "#1f5fb4"), name_color("mppi") == name_color("mppi")
+    ('#1f5fb4', True)
+    """
+    if color is not None:
+        return color
+    return NAME_COLORS[zlib.crc32(name.encode("utf-8")) % len(NAME_COLORS)]
+
+
 def _color(method: str) -> str:
-    return METHOD_COLORS.get(method, "black")
+    """The colour of planner ``method`` in figures (its registered one)."""
+    planner = PLANNERS.get(method)
+    return name_color(method, planner.color if planner is not None else None)
 
 
 def _new_figure(world: World, ncols: int, width: float) -> Figure:

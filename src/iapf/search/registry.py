@@ -3,8 +3,10 @@
 A search is a function ``(occupied, start, goal, *, heuristic) -> GridPath`` over a boolean
 ``(rows, cols)`` grid and two ``(row, col)`` cells, with ``heuristic`` one of
 ``"euclidean"`` and ``"octile"``. Adding one is one function and one call of
-:func:`register_search`; ``global_planner = "<name>"`` (config files, ``--set``) and
-``iapf scen --search <name>`` then run it, and the contract test runs it against A*.
+:func:`register_search` (or an entry point of the group ``iapf.searches`` in another
+package: :mod:`iapf.plugins`); ``global_planner = "<name>"`` (config files, ``--set``),
+``iapf scen --search <name>`` and the online planner (``planning.planner``) then run it,
+and the contract test runs it against A*.
 
 Examples
 --------
@@ -17,22 +19,24 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from types import MappingProxyType
 from typing import Any
 
 from ..errors import ParameterError
+from ..plugins import Registry
 from .astar import astar
 from .common import GridPath
 from .jps import jps
 
-__all__ = ["SEARCHES", "Search", "get_search", "register_search"]
+__all__ = ["SEARCHES", "Search", "get_search", "register_search", "unregister_search"]
 
 Search = Callable[..., GridPath]
 """``(occupied, start, goal, *, heuristic="euclidean") -> GridPath``."""
 
-_SEARCHES: dict[str, Search] = {}
-SEARCHES: Mapping[str, Search] = MappingProxyType(_SEARCHES)
-"""The registered searches by name (read-only: add one with :func:`register_search`)."""
+_SEARCHES: Registry[Search] = Registry("iapf.searches", "search")
+SEARCHES: Mapping[str, Search] = _SEARCHES
+"""The registered searches by name (read-only: add one with :func:`register_search`, or
+from another package with an ``iapf.searches`` entry point naming a function that calls
+it)."""
 
 
 def register_search(name: str, search: Search) -> Search:
@@ -47,18 +51,15 @@ def register_search(name: str, search: Search) -> Search:
     ...
     iapf.errors.ParameterError: search 'astar' is already registered
     """
-    if not isinstance(name, str) or not name.isidentifier():
-        raise ParameterError(f"search name must be an identifier, got {name!r}")
-    known = _SEARCHES.get(name)
-    if known is not None and known is not search:
-        raise ParameterError(f"search {name!r} is already registered")
-    _SEARCHES[name] = search
+    if not callable(search):
+        raise ParameterError(f"register_search takes a function, got {type(search).__name__}")
+    _SEARCHES.add(name, search)
     return search
 
 
 def unregister_search(name: str) -> None:
     """Remove the search ``name`` (for tests that register one of their own)."""
-    _SEARCHES.pop(name, None)
+    _SEARCHES.remove(name)
 
 
 def get_search(name: Any) -> Search:

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import ParameterError, did_you_mean
-from ..messages import Command, Scan, Twist
+from ..messages import Command, ControllerProblem, Scan, Twist
 from ..ranges import Range, check_fields
 from ..robot import RobotModel
 
@@ -34,9 +34,25 @@ P = TypeVar("P")
 
 
 class Controller(Protocol):
-    """What every controller offers (the shape of Nav2's controller plugins)."""
+    """What every controller offers (the shape of Nav2's controller plugins), and all that
+    the loop (:func:`iapf.online.drive`) and the experiments read of one.
+
+    ``name`` is its registered name; ``params`` a frozen dataclass of its parameters (its
+    fields are the names ``params=``, ``--set`` and ``--grid`` take); ``target`` the point
+    it steers to now, ``(2,)`` metres, or None (recorded in the trajectory each step).
+    """
 
     name: str
+
+    @property
+    def params(self) -> Any:
+        """Its parameters: a frozen dataclass (an empty one when it has none)."""
+        ...
+
+    @property
+    def target(self) -> Vec | None:
+        """The point it steers to now, or None without a plan."""
+        ...
 
     def set_plan(self, path: Vec) -> None:
         """Take a new global path, ``(K, 2)`` metres, from the robot to the goal."""
@@ -152,6 +168,6 @@ class ProgressChecker:
         return True
 
 
-def stop(problem: str = "") -> Command:
-    """A command to stand still."""
+def stop(problem: ControllerProblem | None = None) -> Command:
+    """A command to stand still (reporting ``problem``, if any)."""
     return Command(Twist(0.0, 0.0, 0.0), problem)

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import ParameterError
-from ..messages import Command, Scan, Twist, scan_points
+from ..messages import Command, ControllerProblem, Scan, Twist, scan_points
 from ..ranges import Range
 from ..robot import RobotModel, integrate, limit_velocity
 from .base import check_params, configure, stop
@@ -295,7 +295,7 @@ class DWAController:
         )
         best = int(np.argmin(costs))
         if not np.isfinite(costs[best]):
-            return stop("blocked")
+            return stop(ControllerProblem.BLOCKED)
         c = samples[best]
         return Command(Twist(float(c[0]), float(c[1]), float(c[2])))
 

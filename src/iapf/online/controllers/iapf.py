@@ -54,7 +54,7 @@ from ..core_robot import (
     SIDE_COLUMNS,
     field_force,
 )
-from ..messages import Command, Scan, Twist, scan_points, wrap_angle
+from ..messages import Command, ControllerProblem, Scan, Twist, scan_points, wrap_angle
 from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
@@ -266,10 +266,11 @@ class FieldController:
         self._switch(xy)
         f, gaps = self.force(pose, scan)
         self.last_force = f
-        problem = "trapped" if self._trapped(xy, self.targets[-1]) else ""
+        trapped = self._trapped(xy, self.targets[-1])
+        problem = ControllerProblem.TRAPPED if trapped else None
         norm = math.hypot(*f)
         if norm == 0.0 or not math.isfinite(norm):
-            return stop(problem or "trapped")
+            return stop(ControllerProblem.TRAPPED)
         # a first-order filter of the direction: one scan's flicker does not jerk the robot
         a = self.dt / (self.params.direction_filter + self.dt)
         d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm

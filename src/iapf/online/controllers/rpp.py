@@ -25,7 +25,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..messages import Command, Scan, Twist
+from ..messages import Command, ControllerProblem, Scan, Twist
 from ..ranges import Range
 from ..robot import RobotModel, integrate
 from .base import check_params, configure, stop
@@ -165,7 +165,7 @@ class RPPController:
         if _collides(
             points, m.radius, pose, twist.linear_x, twist.linear_y, twist.angular_z, horizon, 0.05
         ):
-            return stop("blocked")
+            return stop(ControllerProblem.BLOCKED)
         return Command(twist)
 
 
