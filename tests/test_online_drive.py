@@ -89,3 +89,21 @@ def test_bad_input_is_refused():
     room = ShapeWorld((4.0, 4.0), rectangles=[(0.0, 0.0, 1.2, 1.2)])
     with pytest.raises(ScenarioError, match=r"start \(1.0, 1.0\) lies inside an obstacle"):
         OnlineScenario("bad", room, room, (1.0, 1.0, 0.0), (3.0, 3.0))
+
+
+def test_a_wide_robot_drives_in_a_fresh_process_and_drive_runs_no_other_drive(monkeypatch):
+    # drive() once warmed the kernels up with a second, hidden drive of the user's robot in
+    # a 4 x 3 m room: a robot wider than 0.5 m failed there, on the first drive of a process
+    import importlib
+
+    from iapf.online.robot import RobotModel
+
+    module = importlib.import_module("iapf.online.drive")
+
+    calls = []
+    real = module.initial_state
+    monkeypatch.setattr(module, "initial_state", lambda *a: calls.append(a) or real(*a))
+    room = ShapeWorld((8.0, 5.0))
+    sc = OnlineScenario("room", room, room, (1.5, 2.5, 0.0), (6.5, 2.5))
+    res = drive(sc, "dwa", robot=RobotModel(radius=0.6))
+    assert res.status is DriveStatus.REACHED and len(calls) == 1

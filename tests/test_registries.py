@@ -1,9 +1,11 @@
-"""Contract tests of the two registries: every registered planner and every registered search.
+"""Contract tests of the registries: every registered planner, search and controller.
 
 Adding a planner is one function and one :func:`~iapf.planners.register_planner` call;
-adding a search is one function and one :func:`~iapf.search.registry.register_search` call.
-The fixtures below do exactly that for a planner and a search that exist only here, and the
-contract tests then run over every registered one, theirs included.
+adding a search is one function and one :func:`~iapf.search.registry.register_search` call;
+adding a controller is one class and one :func:`~iapf.online.controllers.register_controller`
+call. The fixtures below do exactly that for a planner, a search and a controller that exist
+only here, and the tests then run them through the API, the command line, the experiments,
+the summaries and the figures, touching no other file.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import heapq
 import json
 import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -18,6 +21,18 @@ import pytest
 from iapf import APFConfig, IAPFConfig, PlanResult, Status, astar, plan
 from iapf.errors import ParameterError
 from iapf.field.simulate import Trajectory
+from iapf.online.controllers import (
+    CONTROLLERS,
+    Controller,
+    ControllerPlugin,
+    default_controllers,
+    make_controller,
+    register_controller,
+    unregister_controller,
+)
+from iapf.online.controllers.base import configure
+from iapf.online.messages import Command, Twist
+from iapf.online.robot import RobotModel
 from iapf.planners import PLANNERS, Planner, default_config, register_planner, unregister_planner
 from iapf.scenarios import builtin, builtin_names
 from iapf.search.common import GridPath, path_cost
@@ -208,3 +223,171 @@ def test_an_unknown_search_is_named_with_the_choices():
 def test_astar_is_the_default_search():
     assert get_search(IAPFConfig().global_planner) is astar
     assert set(builtin_names()) >= {"u-trap", "wall"}
+
+
+# --- a controller that exists only here: steer at a carrot on the plan -------------------
+
+
+@dataclass(frozen=True)
+class CarrotParams:
+    lookahead: float = 0.6  # metres along the plan
+    gain: float = 2.0  # rad/s per rad of heading error
+    speed: float = 0.6  # m/s
+
+
+class Carrot:
+    """Turn towards the first point of the plan ``lookahead`` away, drive when facing it."""
+
+    name = "carrot"
+
+    def __init__(self, robot: RobotModel, dt: float, params: CarrotParams) -> None:
+        self.robot, self.params = robot, params
+        self.reset()
+
+    def reset(self) -> None:
+        self.path = np.empty((0, 2))
+        self.target: np.ndarray | None = None
+
+    def set_plan(self, path: np.ndarray) -> None:
+        self.path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+
+    def compute_velocity_commands(self, pose, velocity: Twist, scan) -> Command:
+        if len(self.path) == 0:
+            return Command(Twist())
+        d = np.hypot(*(self.path - pose[:2]).T)
+        i = int(np.argmin(d))
+        ahead = np.nonzero(d[i:] >= self.params.lookahead)[0]
+        self.target = self.path[i + ahead[0] if len(ahead) else -1]
+        error = math.remainder(
+            math.atan2(self.target[1] - pose[1], self.target[0] - pose[0]) - pose[2], math.tau
+        )
+        omega = max(-self.robot.omega_max, min(self.robot.omega_max, self.params.gain * error))
+        v = min(self.params.speed, self.robot.v_max) * max(0.0, math.cos(error))
+        return Command(Twist(v, 0.0, omega))
+
+
+def make_carrot(robot: RobotModel, dt: float, overrides) -> Carrot:
+    return Carrot(robot, dt, configure(CarrotParams(), overrides, "carrot"))
+
+
+CARROT = ControllerPlugin("carrot", make_carrot, "Carrot", "steer at a carrot on the plan")
+ROOM_TOML = "[world]\nsize = [6.0, 4.0]\n[task]\nstart = [1.0, 2.0]\ngoal = [5.0, 2.0]\n"
+
+
+@pytest.fixture
+def carrot():
+    """The test's controller, registered for one test and removed after it."""
+    register_controller(CARROT)
+    yield CARROT
+    unregister_controller("carrot")
+
+
+def test_a_registered_controller_is_one_of_the_contract(carrot):
+    assert list(CONTROLLERS)[-1] == "carrot" and default_controllers()[-1] == "carrot"
+    c = make_controller("carrot", RobotModel(), 0.05, {"gain": 3})
+    assert isinstance(c, Controller) and c.params == CarrotParams(gain=3.0) and c.target is None
+    with pytest.raises(ParameterError, match="unknown carrot parameter 'gian'"):
+        make_controller("carrot", RobotModel(), 0.05, {"gian": 3})
+    with pytest.raises(ParameterError, match="controller 'carrot' is already registered"):
+        register_controller(ControllerPlugin("carrot", make_carrot))
+    with pytest.raises(TypeError):
+        CONTROLLERS["x"] = CARROT  # type: ignore[index]
+    with pytest.raises(ParameterError, match="takes a ControllerPlugin, got function"):
+        register_controller(make_carrot)  # type: ignore[arg-type]
+
+
+def test_a_registered_controller_drives(carrot, tmp_path, capsys):
+    from iapf import drive
+    from iapf.cli import main
+    from iapf.online.result import DriveStatus
+
+    room = tmp_path / "room.toml"
+    room.write_text(ROOM_TOML)
+    res = drive(room, "carrot")
+    assert res.status is DriveStatus.REACHED and res.controller == "carrot"
+    # the loop records the controller's target: on the plan, the carrot ahead of the robot
+    targets = res.trajectory.target[:-1]
+    assert np.isfinite(targets).all() and targets[0][0] == pytest.approx(1.6, abs=0.15)
+    assert main(["drive", "--scenario", str(room), "--controller", "carrot", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["controller"], out["status"]) == ("carrot", "reached")
+    assert out["time_s"] == pytest.approx(res.measures.time_s)
+    assert (
+        main(["drive", "--scenario", str(room), "--controller", "carrot", "--set", "gian=1"]) == 2
+    )
+    assert "unknown carrot parameter 'gian'" in capsys.readouterr().err
+
+
+def test_a_registered_controller_runs_in_the_experiments_and_their_figures(
+    carrot, tmp_path, capsys
+):
+    from iapf.cli import main
+    from iapf.plots.drives import _color
+    from iapf.plots.style import NAME_COLORS, name_color
+
+    room = tmp_path / "room.toml"
+    room.write_text(ROOM_TOML)
+    out = tmp_path / "out"
+    run = ["bench", "run", str(room), "--drive", "--workers", "0", "--out", str(out), "--json"]
+    assert main([*run, "--methods", "carrot,rpp", "--grid", "gain=2,4"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["episodes"] == 3 and report["statuses"] == {"reached": 3}
+    summary = tmp_path / "summary"
+    assert main(["bench", "summarize", str(out), "--out", str(summary), "--json"]) == 0
+    groups = json.loads(capsys.readouterr().out)["groups"]
+    assert [g["label"] for g in groups] == ["Carrot gain=2", "Carrot gain=4", "RPP"]
+    assert (summary / "rates.png").stat().st_size > 0
+    assert (summary / "time_to_goal.png").stat().st_size > 0
+    # a colour of its own, the same in every figure; the built-ins keep theirs
+    assert _color("carrot") == name_color("carrot") and _color("carrot") in NAME_COLORS
+    assert (_color("iapf"), _color("apf"), _color("dwa"), _color("rpp")) == (
+        "#1f5fb4",
+        "#d62728",
+        "#ff7f00",
+        "#33a02c",
+    )
+
+
+def test_a_registered_planner_takes_the_robots_parameters(registered, capsys):
+    from iapf.cli import main
+
+    cmd = ["plan", "--scenario", "wall", "--method", "straight", "--json"]
+    assert main([*cmd, "--set", "robot.radius=0.2", "--set", "robot.step=0.1"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    assert (out["method"], out["status"]) == ("straight", "collided")
+    # a robot parameter the planner does not use draws the warning, not a KeyError
+    register_planner(replace(STRAIGHT, name="straight_radius", robot_parameters=("radius",)))
+    try:
+        cmd[4] = "straight_radius"
+        assert main([*cmd, "--set", "robot.step=0.1"]) == 1
+        err = capsys.readouterr().err
+        assert "--method straight_radius does not use robot.step (--set)" in err
+    finally:
+        unregister_planner("straight_radius")
+
+
+def test_a_registered_planner_runs_in_the_experiments_and_their_figures(
+    registered, tmp_path, capsys
+):
+    from iapf.cli import main
+
+    out, summary = tmp_path / "out", tmp_path / "summary"
+    run = ["bench", "run", "builtin:wall,u-trap", "--workers", "0", "--out", str(out), "--json"]
+    assert main([*run, "--methods", "straight,apf", "--grid", "robot.radius=0.2,0.3"]) == 0
+    assert json.loads(capsys.readouterr().out)["episodes"] == 8
+    assert main(["bench", "summarize", str(out), "--out", str(summary), "--json"]) == 0
+    labels = [g["label"] for g in json.loads(capsys.readouterr().out)["groups"]]
+    assert labels == [
+        "Straight robot.radius=0.2",
+        "Straight robot.radius=0.3",
+        "Classic APF robot.radius=0.2",
+        "Classic APF robot.radius=0.3",
+    ]
+    assert (summary / "report.html").stat().st_size > 0
+
+
+def test_the_default_methods_come_from_the_registries(registered, carrot):
+    from iapf.experiments import Design
+
+    assert Design(("builtin:wall",)).methods == ("apf", "iapf", "straight")
+    assert Design(("builtin:wall",), drive=True).methods == ("iapf", "apf", "dwa", "rpp", "carrot")

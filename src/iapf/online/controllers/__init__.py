@@ -23,7 +23,7 @@ from typing import Any
 from ..core_robot import ParameterError, Registry
 from ..robot import RobotModel
 from .apf import make_apf
-from .base import Controller, Factory, GoalChecker, ProgressChecker
+from .base import CONTRACT, Controller, Factory, GoalChecker, ProgressChecker
 from .dwa import make_dwa
 from .iapf import make_iapf
 from .rpp import make_rpp
@@ -164,4 +164,11 @@ def make_controller(
     """
     if not isinstance(name, str) or name not in CONTROLLERS:
         raise ParameterError(f"controller must be one of {tuple(CONTROLLERS)}, got {name!r}")
-    return CONTROLLERS[name].factory(robot, dt, overrides or {})
+    controller = CONTROLLERS[name].factory(robot, dt, overrides or {})
+    if not isinstance(controller, Controller):
+        missing = ", ".join(a for a in CONTRACT if not hasattr(controller, a))
+        raise ParameterError(
+            f"controller {name!r}: its factory made a {type(controller).__name__}, which "
+            f"lacks {missing} of the Controller protocol"
+        )
+    return controller

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields, replace
-from typing import Any, ClassVar, Protocol, TypeVar
+from typing import Any, ClassVar, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +22,7 @@ from ..ranges import Range, check_fields
 from ..robot import RobotModel
 
 __all__ = [
+    "CONTRACT",
     "Controller",
     "GoalChecker",
     "ProgressChecker",
@@ -33,6 +34,7 @@ Vec = NDArray[np.float64]
 P = TypeVar("P")
 
 
+@runtime_checkable
 class Controller(Protocol):
     """What every controller offers (the shape of Nav2's controller plugins), and all that
     the loop (:func:`iapf.online.drive`) and the experiments read of one.
@@ -66,6 +68,9 @@ class Controller(Protocol):
         """Forget everything but the configuration (a new run)."""
         ...
 
+
+CONTRACT = ("name", "params", "target", "set_plan", "compute_velocity_commands", "reset")
+"""The attributes of a :class:`Controller`."""
 
 Factory = Callable[[RobotModel, float, Mapping[str, Any]], Controller]
 """``factory(robot, dt, overrides)``: a configured controller for a control period ``dt``."""
