@@ -1,4 +1,4 @@
-"""Online navigation measured (issue 14): BARN and crowded floors, four controllers.
+"""Online navigation measured: BARN and crowded floors, every registered controller.
 
 Run → store → summarise, as a user does it: each experiment is the ``iapf bench run``
 command itself, timed from the outside (wall clock, and the CPU time of the command and
@@ -7,9 +7,10 @@ copied to ``bench/results/`` and everything measured goes with the machine, the 
 average and the git revision to ``bench/results/navigation.json``.
 
 - **BARN**: the 150 worlds of ``--barn`` (default ``../shared/data/barn``, or
-  ``$IAPF_BARN``) x ``iapf,apf,dwa,rpp`` under BARN's protocol, on 2 local workers.
+  ``$IAPF_BARN``) x the controllers (``--methods``; default: those ``iapf bench run
+  --drive`` takes, the registered ones) under BARN's protocol, on 2 local workers.
 - **Crowded floors**: ``floors:seeds=0-29`` with 0, 5, 10 and 20 people (walls known,
-  furniture not) x the four controllers, on 2 local workers.
+  furniture not) x the same controllers, on 2 local workers.
 
 Usage::
 
@@ -144,7 +145,7 @@ def main() -> None:
     ap.add_argument("--only", choices=("barn", "crowds"))
     ap.add_argument("--crowd-seeds", default="0-29")
     ap.add_argument("--densities", default=",".join(map(str, DENSITIES)), help="people: 0,5,10,20")
-    ap.add_argument("--methods", default="iapf,apf,dwa,rpp")
+    ap.add_argument("--methods", help="controllers (default: iapf bench run's)")
     ap.add_argument("--workers", default="2")
     ap.add_argument("--limit", help="at most N problems of each suite (a quick look)")
     ap.add_argument("--out", default=str(OUT), help="where the records go")
@@ -152,7 +153,7 @@ def main() -> None:
     args = ap.parse_args()
     out_dir, results = Path(args.out), Path(args.results)
     results.mkdir(parents=True, exist_ok=True)
-    extra = ["--workers", args.workers, "--methods", args.methods]
+    extra = ["--workers", args.workers] + (["--methods", args.methods] if args.methods else [])
     extra += ["--limit", args.limit] if args.limit else []
     out: dict[str, Any] = {"machine": machine(), "started": time.strftime("%FT%T%z")}
     if args.only in (None, "barn"):

@@ -1,4 +1,4 @@
-"""Online driving speed and the four controllers on the four online scenarios.
+"""Online driving speed and every registered controller on the four online scenarios.
 
 Run → store → summarise: every figure is measured here, printed, and written with the
 machine to ``bench/results/online.json``.
@@ -12,8 +12,8 @@ machine to ``bench/results/online.json``.
 - **A run with ten people** against the clock: simulated seconds per wall-clock second of
   ``drive("lab-crowd", "iapf")`` (ten social-force pedestrians, 20 Hz, 5 physics
   sub-steps, swept-footprint collision checks), best of three.
-- **The table**: ``iapf``, ``apf``, ``dwa`` and ``rpp`` on each online scenario with the
-  unicycle: status, time to goal, minimum clearance (static and moving), replans, step
+- **The table**: every registered controller (``iapf``, ``apf``, ``dwa``, ``rpp`` and
+  any a plugin adds) on each online scenario with the unicycle: status, time to goal, minimum clearance (static and moving), replans, step
   time.
 
 Usage::

@@ -14,6 +14,7 @@ import heapq
 import json
 import math
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -329,15 +330,23 @@ def test_a_registered_controller_runs_in_the_experiments_and_their_figures(
     room.write_text(ROOM_TOML)
     out = tmp_path / "out"
     run = ["bench", "run", str(room), "--drive", "--workers", "0", "--out", str(out), "--json"]
-    assert main([*run, "--methods", "carrot,rpp", "--grid", "gain=2,4"]) == 0
+    assert main([*run, "--methods", "carrot", "--grid", "gain=2,4"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["episodes"] == 3 and report["statuses"] == {"reached": 3}
+    assert report["episodes"] == 2 and report["statuses"] == {"reached": 2}
     summary = tmp_path / "summary"
     assert main(["bench", "summarize", str(out), "--out", str(summary), "--json"]) == 0
-    groups = json.loads(capsys.readouterr().out)["groups"]
-    assert [g["label"] for g in groups] == ["Carrot gain=2", "Carrot gain=4", "RPP"]
-    assert (summary / "rates.png").stat().st_size > 0
-    assert (summary / "time_to_goal.png").stat().st_size > 0
+    done = json.loads(capsys.readouterr().out)
+    assert [g["label"] for g in done["groups"]] == ["Carrot gain=2", "Carrot gain=4"]
+    assert sorted(done["files"]) == [
+        "csv",
+        "gallery_carrot_gain_2",  # its episodes replayed: the controller driven again
+        "gallery_carrot_gain_4",
+        "html",
+        "json",
+        "rates",
+        "time_to_goal",
+    ]
+    assert all(Path(f).stat().st_size > 0 for f in done["files"].values())
     # a colour of its own, the same in every figure; the built-ins keep theirs
     assert _color("carrot") == name_color("carrot") and _color("carrot") in NAME_COLORS
     assert (_color("iapf"), _color("apf"), _color("dwa"), _color("rpp")) == (
@@ -391,3 +400,33 @@ def test_the_default_methods_come_from_the_registries(registered, carrot):
 
     assert Design(("builtin:wall",)).methods == ("apf", "iapf", "straight")
     assert Design(("builtin:wall",), drive=True).methods == ("iapf", "apf", "dwa", "rpp", "carrot")
+
+
+@pytest.mark.parametrize("name", every_search())
+def test_every_search_is_a_planner_of_the_online_loop(registered, name, tmp_path, capsys):
+    from iapf import drive
+    from iapf.cli import main
+    from iapf.online import OnlineScenario
+    from iapf.online.planning import PlanningConfig
+    from iapf.world.shapes import ShapeWorld
+
+    room = ShapeWorld((8.0, 5.0), rectangles=[(3.5, 0.0, 4.5, 3.5)])
+    sc = OnlineScenario("wall", room, room, (1.5, 1.0, 0.0), (6.5, 1.0))
+    res = drive(sc, "rpp", planning=PlanningConfig(planner=name), time_limit=60.0)
+    ref = drive(sc, "rpp", planning=PlanningConfig(planner="astar"), time_limit=60.0)
+    assert res.status.value == "reached" and len(res.plans) >= 1
+    first, first_ref = res.plans[0][1], ref.plans[0][1]
+    length = lambda p: float(np.sum(np.hypot(*np.diff(p, axis=0).T)))  # noqa: E731
+    # both optimal on the grid; the ends of a path are moved from cell centres onto the start
+    # and the goal, so two optimal routes differ by at most a cell diagonal at each end
+    assert length(first) == pytest.approx(length(first_ref), abs=2 * 0.1 * math.sqrt(2))
+    toml = tmp_path / "wall.toml"
+    toml.write_text(
+        "[world]\nsize = [8.0, 5.0]\nrectangles = [[3.5, 0.0, 4.5, 3.5]]\n"
+        "[task]\nstart = [1.5, 1.0]\ngoal = [6.5, 1.0]\n"
+    )
+    cmd = ["drive", "--scenario", str(toml), "--controller", "rpp", "--json"]
+    assert main([*cmd, "--set", f'planning.planner="{name}"']) == 0
+    assert json.loads(capsys.readouterr().out)["status"] == "reached"
+    with pytest.raises(ParameterError, match=r"planning.planner must be one of \('astar', 'jps'"):
+        PlanningConfig(planner="bfs")

@@ -72,7 +72,11 @@ def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
         from . import driving
 
         for method in dict.fromkeys(ep.method for ep in episodes if ep.drive):
-            driving.warm_up(method)
+            try:
+                driving.warm_up(method)
+            except Exception as exc:  # a controller that fails: its episodes record why
+                if interrupted(exc):
+                    raise KeyboardInterrupt from None
     return [run_episode(ep) for ep in episodes]
 
 

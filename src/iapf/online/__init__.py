@@ -2,9 +2,9 @@
 
 A robot (:class:`RobotModel`) with a laser (:class:`Laser`) senses a true world with
 moving people (:class:`Pedestrian`), keeps its own map, plans on it and is driven by one
-of four controllers (``iapf``, ``apf``, ``dwa``, ``rpp``) behind one Nav2-shaped
-interface, twenty times a second. :func:`drive` runs it and returns a
-:class:`DriveResult`.
+of the registered controllers (:data:`CONTROLLERS`: ``iapf``, ``apf``, ``dwa``, ``rpp``
+and any that :func:`register_controller` or a plugin adds) behind one Nav2-shaped
+interface, twenty times a second. :func:`drive` runs it and returns a :class:`DriveResult`.
 
 >>> from iapf.online import drive
 >>> res = drive("corridor-people", "iapf", time_limit=2.0)
@@ -14,7 +14,7 @@ interface, twenty times a second. :func:`drive` runs it and returns a
 
 from __future__ import annotations
 
-from .controllers import CONTROLLERS, make_controller
+from .controllers import CONTROLLERS, ControllerPlugin, make_controller, register_controller
 from .drive import drive
 from .laser import Laser
 from .messages import Command, Scan, Twist
@@ -26,6 +26,7 @@ from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
 __all__ = [
     "CONTROLLERS",
     "Command",
+    "ControllerPlugin",
     "DriveMeasures",
     "DriveResult",
     "DriveStatus",
@@ -40,4 +41,5 @@ __all__ = [
     "make_controller",
     "online_builtin",
     "online_names",
+    "register_controller",
 ]
