@@ -73,6 +73,33 @@ def make_carrot(robot, dt, overrides):
 
 
 CARROT = ControllerPlugin("carrot", make_carrot, "Carrot", "steer at a carrot on the plan")
+
+
+def register_straight():
+    from iapf.field.config import APFConfig
+    from iapf.field.simulate import Trajectory
+    from iapf.planners import Planner, register_planner
+    from iapf.status import Status
+
+    def run(sc, cfg, grids=None):
+        path = np.array([sc.start, sc.goal], dtype=np.float64)
+        status = Status.REACHED
+        if sc.world.segment_clearance(path[0], path[1]) <= sc.robot.radius:
+            status, path = Status.COLLIDED, path[:1]
+        empty = np.empty((0, 2))
+        return Trajectory(status, path, empty, 0, (), None, np.zeros((len(path) - 1, 2)))
+
+    register_planner(Planner("straight", "Straight", APFConfig, run, "straight at the goal"))
+
+
+def register_octile():
+    from iapf.search.astar import astar
+    from iapf.search.registry import register_search
+
+    def octile(occupied, start, goal, *, heuristic="octile"):
+        return astar(occupied, start, goal, heuristic="octile")
+
+    register_search("octile", octile)
 '''
 
 PYPROJECT = """
@@ -86,6 +113,12 @@ version = "0.1"
 
 [project.entry-points."iapf.controllers"]
 carrot = "iapf_carrot:CARROT"
+
+[project.entry-points."iapf.planners"]
+straight = "iapf_carrot:register_straight"
+
+[project.entry-points."iapf.searches"]
+octile = "iapf_carrot:register_octile"
 """
 
 ROOM = "[world]\nsize = [6.0, 4.0]\n[task]\nstart = [1.0, 2.0]\ngoal = [5.0, 2.0]\n"
@@ -215,17 +248,22 @@ def installed(tmp_path_factory) -> Path:
 
 def test_an_installed_plugin_drives_from_the_command_line(installed):
     drive = ["drive", "--scenario", "room.toml", "--controller", "carrot", "--json"]
+    drive += ["--set", 'planning.planner="octile"']  # the plugin's search plans the drive
     run = ["bench", "run", "room.toml", "--drive", "--methods", "carrot", "--workers", "0"]
     run += ["--grid", "gain=2,3", "--out", "runs", "--json"]
-    done = iapf([drive, run], installed, installed.parent)
+    plan = ["plan", "--scenario", "wall", "--method", "straight", "--json"]
+    plan += ["--set", "robot.radius=0.2", "--set", 'global_planner="octile"']
+    done = iapf([drive, run, plan], installed, installed.parent)
     # (a first run may also say that it compiles the kernels)
     assert [line for line in done.stderr.splitlines() if "error" in line or "exit" in line] == [
         "exit 0",
         "exit 0",
+        "exit 1",  # straight into the wall
     ], done.stderr
-    first, second = (json.loads(line) for line in done.stdout.splitlines())
+    first, second, third = (json.loads(line) for line in done.stdout.splitlines())
     assert (first["controller"], first["status"]) == ("carrot", "reached")
     assert second["episodes"] == 2 and second["statuses"] == {"reached": 2}
+    assert (third["method"], third["status"]) == ("straight", "collided")
 
 
 def test_a_broken_installed_plugin_is_one_error_line_of_the_command_line(tmp_path):
