@@ -17,6 +17,7 @@ A leaf like the other plotting modules: matplotlib is imported inside the functi
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -91,7 +92,7 @@ def _series(table: pa.Table, groups: Sequence[DriveSummary]) -> list[tuple[str, 
         seen.setdefault((g.method, g.params), g)
     out = []
     for (m, _), g in seen.items():
-        whole = DriveSummary(**{**g.__dict__, "suite": None})
+        whole = replace(g, suite=None)
         out.append((m, whole.label, group_rows(table, whole)))
     return out
 
