@@ -24,7 +24,7 @@ class PlanResult:
     status : Status
         Truthy only when the goal was reached.
     method : str
-        ``"apf"``, ``"iapf"`` or ``"astar"``.
+        The name of the registered planner that ran (:data:`iapf.planners.PLANNERS`).
     path : (N, 2) float64
         Robot positions in metres, start first.
     targets : (K, 2) float64

@@ -179,7 +179,8 @@ def comparison_figure(
     ----------
     scenario : Scenario
     results : mapping of method name to PlanResult
-        e.g. ``{"apf": ..., "iapf": ...}``; known methods are ordered apf, iapf, astar.
+        e.g. ``{"apf": ..., "iapf": ...}``; registered methods in the order of the
+        registry (apf, iapf, astar, then any registered later), then the others.
     path : path-like
         Where to write the PNG (parent directories are created).
 
