@@ -643,3 +643,24 @@ def test_retry_errors_runs_the_error_records_again(tmp_path, monkeypatch):
     assert messages == ["1 episodes recorded as errors run again"]
     for table in (load_records(tmp_path), load_records(tmp_path / "records.parquet")):
         assert sorted(table.column("status").to_pylist()) == ["reached", "reached"]
+
+
+def test_records_of_an_older_run_are_read_with_todays_spelling_of_the_statuses(tmp_path):
+    import pyarrow.parquet as pq
+
+    old = pa.table(
+        {
+            "episode": [0, 1, 2, 3, 4],
+            "status": ["reached", "no path", "iteration limit", "invalid start", None],
+        }
+    )
+    pq.write_table(old, tmp_path / "old.parquet")
+    table = load_records(tmp_path / "old.parquet")
+    assert table.column("status").to_pylist() == [
+        "reached",
+        "no_path",
+        "iteration_limit",
+        "invalid_start",
+        None,
+    ]
+    assert table.column("episode").to_pylist() == [0, 1, 2, 3, 4]

@@ -29,6 +29,7 @@ import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
 
 from ..errors import IapfError
+from ..status import Status
 
 __all__ = [
     "RecordStore",
@@ -426,17 +427,37 @@ def load_records(path: str | Path) -> pa.Table:
         raise IapfError(f"{path}: no such results folder or file")
     try:
         if p.suffix == ".csv":  # a records CSV (a folder of that name is refused as such)
-            return _read_records_csv(p)
+            return _spelled_now(_read_records_csv(p))
         if p.is_dir():
             files = sorted(p.glob("part-*.parquet"))
             if not files:
                 raise IapfError(f"{p}: holds no Parquet parts")
             for f in files:
                 _regular(f)
-            return pa.concat_tables([pq.read_table(f) for f in files])
+            return _spelled_now(pa.concat_tables([pq.read_table(f) for f in files]))
         if p.suffix == ".parquet":
             _regular(p)
-            return pq.read_table(p)
+            return _spelled_now(pq.read_table(p))
     except (pa.ArrowInvalid, OSError, UnicodeDecodeError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")
+
+
+OLD_SPELLINGS = {s.value.replace("_", " "): s.value for s in Status if "_" in s.value}
+"""The statuses as records before 0.2 spelled them ("no path"), and as they are now."""
+
+
+def _spelled_now(table: pa.Table) -> pa.Table:
+    """``table`` with the old spellings of its statuses replaced by today's, so that the
+    records of an older run are summarised (and resumed) as those of a new one."""
+    if "status" not in table.column_names:
+        return table
+    i = table.column_names.index("status")
+    column = table.column(i)
+    if not pa.types.is_string(column.type):
+        return table
+    old = pc.is_in(column, value_set=pa.array(list(OLD_SPELLINGS)))
+    if not pc.any(old).as_py():
+        return table
+    values = [OLD_SPELLINGS.get(v, v) if v is not None else None for v in column.to_pylist()]
+    return table.set_column(i, table.field(i), pa.array(values, type=column.type))
