@@ -411,7 +411,7 @@ def test_wilson_and_t_intervals_against_hand_computed_values():
 
 def test_summary_counts_rates_over_valid_episodes():
     rows = []
-    statuses = ["reached"] * 6 + ["collided"] * 2 + ["trapped"] + ["no path"] + ["error"]
+    statuses = ["reached"] * 6 + ["collided"] * 2 + ["trapped"] + ["no_path"] + ["error"]
     for i, st in enumerate(statuses):
         rows.append(
             {
@@ -444,7 +444,7 @@ def test_summary_counts_rates_over_valid_episodes():
     assert iapf.success.value == 6 / 9 and iapf.collision.value == 2 / 9
     assert iapf.length_ratio.value == pytest.approx(1.25) and iapf.length_ratio.n == 6
     assert iapf.time_ms.value == pytest.approx(2.0) and iapf.median_time_ms == pytest.approx(2.0)
-    assert iapf.statuses == {"collided": 2, "error": 1, "no path": 1, "reached": 6, "trapped": 1}
+    assert iapf.statuses == {"collided": 2, "error": 1, "no_path": 1, "reached": 6, "trapped": 1}
     assert apf.success.value == 0.0 and apf.length_ratio.n == 0
     with pytest.raises(IapfError, match="no column"):
         summarize(pa.table({"x": [1]}))
@@ -460,7 +460,7 @@ def test_paired_comparison_counts_discordant_problems_and_tests_them():
             ("reached", "reached"),
             ("reached", "reached"),
             ("collided", "reached"),
-            ("no path", "no path"),
+            ("no_path", "no_path"),
         ]
     ):
         for method, st in (("apf", a), ("iapf", b)):
@@ -643,3 +643,24 @@ def test_retry_errors_runs_the_error_records_again(tmp_path, monkeypatch):
     assert messages == ["1 episodes recorded as errors run again"]
     for table in (load_records(tmp_path), load_records(tmp_path / "records.parquet")):
         assert sorted(table.column("status").to_pylist()) == ["reached", "reached"]
+
+
+def test_records_of_an_older_run_are_read_with_todays_spelling_of_the_statuses(tmp_path):
+    import pyarrow.parquet as pq
+
+    old = pa.table(
+        {
+            "episode": [0, 1, 2, 3, 4],
+            "status": ["reached", "no path", "iteration limit", "invalid start", None],
+        }
+    )
+    pq.write_table(old, tmp_path / "old.parquet")
+    table = load_records(tmp_path / "old.parquet")
+    assert table.column("status").to_pylist() == [
+        "reached",
+        "no_path",
+        "iteration_limit",
+        "invalid_start",
+        None,
+    ]
+    assert table.column("episode").to_pylist() == [0, 1, 2, 3, 4]

@@ -47,9 +47,9 @@ def drive_label(method: str) -> str:
     >>> drive_label("iapf"), drive_label("dwa"), drive_label("mine")
     ('IAPF', 'DWA', 'mine')
     """
-    from .driving import LABELS
+    from .driving import controller_label
 
-    return LABELS.get(method, method)
+    return controller_label(method)
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 
 A robot (:class:`RobotModel`) with a laser (:class:`Laser`) senses a true world with
 moving people (:class:`Pedestrian`), keeps its own map, plans on it and is driven by one
-of four controllers (``iapf``, ``apf``, ``dwa``, ``rpp``) behind one Nav2-shaped
+of the registered controllers (:data:`CONTROLLERS`: ``iapf``, ``apf``, ``dwa``, ``rpp``
+and any that :func:`register_controller` or a plugin adds) behind one Nav2-shaped
 interface, twenty times a second. :func:`~iapf.online.drive.drive` (also :func:`iapf.drive`)
 runs it and returns a :class:`DriveResult`.
 
@@ -14,7 +15,7 @@ runs it and returns a :class:`DriveResult`.
 
 from __future__ import annotations
 
-from .controllers import CONTROLLERS, make_controller
+from .controllers import CONTROLLERS, ControllerPlugin, make_controller, register_controller
 from .laser import Laser
 from .messages import Command, Scan, Twist
 from .pedestrians import Pedestrian
@@ -25,6 +26,7 @@ from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
 __all__ = [
     "CONTROLLERS",
     "Command",
+    "ControllerPlugin",
     "DriveMeasures",
     "DriveResult",
     "DriveStatus",
@@ -38,4 +40,5 @@ __all__ = [
     "make_controller",
     "online_builtin",
     "online_names",
+    "register_controller",
 ]

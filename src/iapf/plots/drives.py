@@ -26,7 +26,7 @@ import pyarrow as pa
 from ..experiments.drive_summary import DriveSummary
 from ..experiments.summary import group_rows, wilson
 from .experiments import bare_figure
-from .style import TARGET_COLOR, axis_labels, print_style
+from .style import TARGET_COLOR, axis_labels, name_color, print_style
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -36,11 +36,19 @@ if TYPE_CHECKING:
 
 __all__ = ["drive_rates_figure", "density_figure", "time_to_goal_figure", "gallery_figure"]
 
-CONTROLLER_COLORS = {"iapf": "#1f5fb4", "apf": "#d62728", "dwa": "#ff7f00", "rpp": "#33a02c"}
 
+def controller_color(method: str) -> str:
+    """The colour of controller ``method`` in figures (its registered one).
 
-def method_color(method: str) -> str:
-    return CONTROLLER_COLORS.get(method, "black")
+    Examples
+    --------
+    >>> controller_color("iapf") == controller_color("iapf")
+    True
+    """
+    from ..online.controllers import CONTROLLERS
+
+    plugin = CONTROLLERS.get(method)
+    return name_color(method, plugin.color if plugin is not None else None)
 
 
 def drive_rates_figure(groups: Sequence[DriveSummary]) -> Figure:
@@ -65,7 +73,7 @@ def drive_rates_figure(groups: Sequence[DriveSummary]) -> Figure:
                 y,
                 np.nan_to_num(v),
                 xerr=err,
-                color=[method_color(g.method) for g in groups],
+                color=[controller_color(g.method) for g in groups],
                 alpha=0.85,
                 capsize=3,
                 error_kw={"elinewidth": 1},
@@ -122,7 +130,7 @@ def density_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figure:
                     marker="o",
                     ms=4,
                     capsize=3,
-                    color=method_color(method),
+                    color=controller_color(method),
                     label=label,
                 )
         ax_s.set_ylabel("success (%), 95% Wilson interval")
@@ -161,7 +169,7 @@ def time_to_goal_figure(table: pa.Table, groups: Sequence[DriveSummary]) -> Figu
                 if len(done):
                     xs = np.concatenate([[done[0]], done])
                     ys = 100 * np.concatenate([[0], np.arange(1, len(done) + 1)]) / n
-                    ax.step(xs, ys, where="post", color=method_color(method), label=label)
+                    ax.step(xs, ys, where="post", color=controller_color(method), label=label)
         axes[0].set_xlabel("time to goal (s)")
         if barn:
             ax = axes[1]
