@@ -207,6 +207,29 @@ def test_invalid_yaml_is_one_line_naming_the_place(tmp_path, text):
     assert "\n" not in str(err.value) and str(err.value).startswith(f"{f}: ")
 
 
+@pytest.mark.parametrize(
+    "text",
+    [
+        "image: a.pgm\nresolution: 0.5\nimage: b.pgm\n",
+        "poses: []\nother: {x: 1, x: 2}\n",
+    ],
+)
+def test_a_yaml_key_given_twice_is_refused_naming_both_lines(tmp_path, text):
+    # PyYAML keeps the last of the two, yaml-cpp (map_server) the first: neither is right
+    f = tmp_path / "m.yaml"
+    f.write_text(text)
+    key, lines = ("image", "1 and 3") if text.startswith("image") else ("x", "2 and 2")
+    message = re.escape(f"{f}: not valid YAML: key {key!r} given twice (lines {lines})")
+    with pytest.raises(IapfError, match=message):
+        load_yaml(f, "path YAML", IapfError)
+
+
+def test_a_utf8_byte_order_mark_is_no_part_of_the_text(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_bytes(b"\xef\xbb\xbf[planner]\neta = 4\n")
+    assert load_toml(f, "config TOML", IapfError) == {"planner": {"eta": 4}}
+
+
 def test_recording_refuses_writing_over_any_spelling_of_an_input(tmp_path):
     f = tmp_path / "in.toml"
     f.write_text("x = 1\n")

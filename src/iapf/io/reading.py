@@ -30,6 +30,7 @@ __all__ = [
     "read_text",
     "load_toml",
     "load_yaml",
+    "compose_yaml",
     "file_kind",
     "not_a_regular_file",
     "recording_inputs",
@@ -203,8 +204,22 @@ def read_text(
     error: type[IapfError] = IapfError,
     encoding: str = "utf-8",
 ) -> str:
-    """The text of a regular file of at most ``limit`` bytes, decoded strictly."""
+    """The text of a regular file of at most ``limit`` bytes, decoded strictly.
+
+    A UTF-8 byte-order mark at the start (spreadsheets write one into a CSV file) is no part
+    of the text: it is dropped, as YAML readers and Python's ``utf-8-sig`` codec drop it.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "pairs.csv")
+    >>> _ = open(f, "wb").write(b"\\xef\\xbb\\xbfname,map\\n")
+    >>> read_text(f, 100, "pairs CSV")
+    'name,map\\n'
+    """
     data = read_bytes(path, limit, what, error)
+    if encoding.lower().replace("-", "").replace("_", "") == "utf8":
+        data = data.removeprefix(b"\xef\xbb\xbf")
     try:
         return data.decode(encoding)
     except UnicodeDecodeError as exc:
@@ -253,7 +268,26 @@ class _Loader(yaml.SafeLoader):
     YAML 1.1 takes ``5e-2`` and ``1e5`` for strings (its floats need a point and a signed
     exponent); ROS map files are read by yaml-cpp, a YAML 1.2 parser, for which they are
     numbers.
+
+    A key given twice in one mapping is refused: PyYAML would keep the last, yaml-cpp the
+    first, so the file cannot mean one thing to every reader.
     """
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _value in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            try:
+                first = seen.get(key)
+            except TypeError:  # an unhashable key: the base class refuses it
+                continue
+            if first is not None:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} given twice (lines {first} and {line})", None
+                )
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
 
 
 _Loader.add_implicit_resolver(
@@ -277,8 +311,40 @@ def load_yaml(
     {'resolution': 0.05, 'origin': [-1, 2.5, 0]}
     """
     text = read_text(path, limits.MAX_TEXT_BYTES, what, error)
-    try:
+    with _yaml_errors(path, error, invalid):
         doc = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader)
+    _check_integers(path, doc, error)
+    return doc
+
+
+def compose_yaml(
+    path: str | Path, what: str, error: type[IapfError], *, invalid: str = "not valid YAML"
+) -> yaml.Node | None:
+    """The node tree of a YAML file's first document (None for an empty file), unconstructed.
+
+    Every scalar stays the text it was written as, with its style (plain or quoted), for a
+    reader that converts values as another YAML library does (yaml-cpp, for ROS maps).
+    Later documents are not read, as yaml-cpp's ``YAML::LoadFile`` does not read them.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "m.yaml")
+    >>> _ = open(f, "w").write('resolution: "0.05"\\n')
+    >>> node = compose_yaml(f, "map YAML", IapfError)
+    >>> [(k.value, v.value, v.style) for k, v in node.value]
+    [('resolution', '0.05', '"')]
+    """
+    text = read_text(path, limits.MAX_TEXT_BYTES, what, error)
+    with _yaml_errors(path, error, invalid):
+        return next(yaml.compose_all(text, Loader=_Loader), None)  # noqa: S506 (a SafeLoader)
+
+
+@contextmanager
+def _yaml_errors(path: str | Path, error: type[IapfError], invalid: str) -> Iterator[None]:
+    """PyYAML's errors as one line naming the file (and the line and column)."""
+    try:
+        yield
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
@@ -290,5 +356,3 @@ def load_yaml(
         raise error(f"{path}: {invalid}: collections nested too deeply") from None
     except ValueError as exc:  # an integer of more than 4300 digits
         raise error(f"{path}: {invalid}: {exc}") from None
-    _check_integers(path, doc, error)
-    return doc
