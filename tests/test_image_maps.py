@@ -64,12 +64,13 @@ def test_threshold_moves_the_cut(tmp_path: Path) -> None:
     np.testing.assert_array_equal(high.occupied, _grid("X..X .XXX"))
 
 
-def test_color_image_uses_channel_mean(tmp_path: Path) -> None:
-    # means 85, 170, 127.67: below, above, just above 127.5 = half
-    rgb = np.array([[[255, 0, 0], [255, 255, 0], [128, 127, 128]]], dtype=np.uint8)
+def test_color_image_uses_the_luma_map_server_sees(tmp_path: Path) -> None:
+    # 0.299 R + 0.587 G + 0.114 B: 76, 226, 150, 128 against half (127.5): the green pixel
+    # (mean 85) is free, the last (0.299*130 + 0.587*128 + 0.114*124 = 128.1 -> 128) just free
+    rgb = np.array([[[255, 0, 0], [255, 255, 0], [0, 255, 0], [130, 128, 124]]], dtype=np.uint8)
     Image.fromarray(rgb).save(tmp_path / "floor.png")
     grid = read_image_map(tmp_path / "floor.png", resolution=1.0)
-    np.testing.assert_array_equal(grid.occupied, _grid("X.."))
+    np.testing.assert_array_equal(grid.occupied, _grid("X..."))
 
 
 def test_alpha_is_ignored(tmp_path: Path) -> None:

@@ -111,12 +111,21 @@ def test_negate_true_is_accepted_as_one(tmp_path: Path) -> None:
     np.testing.assert_array_equal(a.occupied, b.occupied)
 
 
-def test_thresholds_are_strict_inequalities() -> None:
-    # gray 89: p = 166/255 = 0.65098 > 0.65 occupied; gray 90: p = 0.647 unknown
-    # gray 205: p = 0.196078 >= 0.196 unknown; gray 206: p = 0.19216 free
-    rgb = np.repeat(np.array([[89.0, 90.0, 205.0, 206.0]])[..., None], 3, axis=2)
-    values = ros_cell_values(rgb, None, negate=False, occupied_thresh=0.65, free_thresh=0.196)
+def test_thresholds_include_the_threshold_itself() -> None:
+    # gray 89: p = 166/255 = 0.65098 >= 0.65 occupied; gray 90: p = 0.647 unknown
+    # gray 205: p = 0.196078 > 0.196 unknown; gray 206: p = 0.19216 free
+    gray = np.array([[89, 90, 205, 206]], dtype=np.uint8)
+    values = ros_cell_values(gray, None, negate=False, occupied_thresh=0.65, free_thresh=0.196)
     assert values.tolist() == [[100, -1, -1, 0]]
+    # p equal to a threshold in single precision: gray 102 gives p = 1 - 0.4 = 0.6 exactly,
+    # occupied by map_server's p >= occupied_thresh (humble's p > would leave it unknown);
+    # with negate, gray 51 gives p = 0.2 exactly, free by p <= free_thresh
+    gray = np.array([[102, 103]], dtype=np.uint8)
+    values = ros_cell_values(gray, None, negate=False, occupied_thresh=0.6, free_thresh=0.196)
+    assert values.tolist() == [[100, -1]]
+    gray = np.array([[51, 52]], dtype=np.uint8)
+    values = ros_cell_values(gray, None, negate=True, occupied_thresh=0.65, free_thresh=0.2)
+    assert values.tolist() == [[0, -1]]
 
 
 def test_trinary_png_same_as_pgm(tmp_path: Path) -> None:
@@ -128,10 +137,11 @@ def test_trinary_png_same_as_pgm(tmp_path: Path) -> None:
     np.testing.assert_array_equal(a.occupied, b.occupied)
 
 
-def test_color_channels_are_averaged(tmp_path: Path) -> None:
-    # means: (255,0,0) -> 85, p 0.667 occupied; (255,255,0) -> 170, p 0.333 unknown;
-    # (200,250,255) -> 235, p 0.078 free
-    rgb = np.array([[[255, 0, 0], [255, 255, 0], [200, 250, 255]]], dtype=np.uint8)
+def test_color_is_reduced_to_its_rec601_luma(tmp_path: Path) -> None:
+    # GraphicsMagick's intensity 0.299 R + 0.587 G + 0.114 B: (255,0,0) -> 76, p 0.70
+    # occupied; (0,255,0) -> 150, p 0.41 unknown (the mean, 85, would make it occupied);
+    # (200,250,255) -> 236, p 0.075 free
+    rgb = np.array([[[255, 0, 0], [0, 255, 0], [200, 250, 255]]], dtype=np.uint8)
     Image.fromarray(rgb).save(tmp_path / "map.png")
     grid = read_ros_map(_yaml(tmp_path, "map.png"), unknown="free")
     np.testing.assert_array_equal(grid.occupied, _grid("X.."))
@@ -139,17 +149,15 @@ def test_color_channels_are_averaged(tmp_path: Path) -> None:
     np.testing.assert_array_equal(grid.occupied, _grid("XX."))
 
 
-def test_trinary_averages_alpha_in(tmp_path: Path) -> None:
-    # as Nav2: opaque black (0,0,0,255) has shade 0.25, p 0.75 -> occupied;
-    # transparent white (255,255,255,0) has shade 0.75, p 0.25 -> unknown;
-    # opaque 254 -> free; transparent black -> p 1.0 occupied
+def test_trinary_pixel_not_fully_opaque_is_unknown(tmp_path: Path) -> None:
+    # map_server: alpha < 255 is unknown, whatever the gray (humble averaged alpha in instead)
     rgba = np.array(
-        [[[0, 0, 0, 255], [255, 255, 255, 0], [254, 254, 254, 255], [0, 0, 0, 0]]],
+        [[[0, 0, 0, 255], [255, 255, 255, 0], [254, 254, 254, 255], [0, 0, 0, 254]]],
         dtype=np.uint8,
     )
     Image.fromarray(rgba).save(tmp_path / "map.png")
     grid = read_ros_map(_yaml(tmp_path, "map.png"), unknown="free")
-    np.testing.assert_array_equal(grid.occupied, _grid("X..X"))
+    np.testing.assert_array_equal(grid.occupied, _grid("X..."))
     grid = read_ros_map(_yaml(tmp_path, "map.png"))
     np.testing.assert_array_equal(grid.occupied, _grid("XX.X"))
 
@@ -160,10 +168,9 @@ def test_scale_mode_values_and_alpha(tmp_path: Path) -> None:
     gray = np.array([[0, 254, 128, 205, 0]], dtype=np.uint8)
     alpha = np.array([[255, 255, 255, 255, 0]], dtype=np.uint8)
     Image.fromarray(np.dstack([gray, alpha]), mode="LA").save(tmp_path / "map.png")
-    rgb = np.repeat(gray[..., None].astype(float), 3, axis=2)
     values = ros_cell_values(
-        rgb,
-        alpha.astype(float),
+        gray,
+        alpha,
         negate=False,
         occupied_thresh=0.65,
         free_thresh=0.196,
@@ -264,28 +271,32 @@ def test_write_rejects_unknown_image_format(tmp_path: Path) -> None:
 BAD_VALUES = [
     ("resolution", "-0.05", r"key 'resolution' must be > 0, got -0.05"),
     ("resolution", "0", r"key 'resolution' must be > 0, got 0.0"),
-    ("resolution", "'0.05'", r"key 'resolution' must be a number, got '0.05'"),
+    ("resolution", "1_0", r"key 'resolution' must be a number, got '1_0'"),
+    ("resolution", "0x10", r"key 'resolution' must be a number, got '0x10'"),
+    ("resolution", "1e400", r"key 'resolution' must be a number, got '1e400'"),
+    ("resolution", "[0.05]", r"key 'resolution' must be a number, got a list"),
     ("resolution", ".nan", r"key 'resolution' must be finite, got nan"),
     ("resolution", ".inf", r"key 'resolution' must be finite, got inf"),
-    ("resolution", "true", r"key 'resolution' must be a number, got True"),
+    ("resolution", "true", r"key 'resolution' must be a number, got 'true'"),
+    ("resolution", "~", r"key 'resolution' must be a number, got '~'"),
     ("origin", "[1.0, 2.0]", r"key 'origin' must be a list \[x, y, yaw\]"),
     ("origin", "'0 0 0'", r"key 'origin' must be a list \[x, y, yaw\]"),
     ("origin", "[.nan, 0.0, 0.0]", r"key 'origin' must be finite, got nan"),
-    ("origin", "[0.0, x, 0.0]", r"key 'origin' must be a number, got 'x'"),
+    ("origin", "[0.0, x, 0.0]", r"key 'origin' must hold numbers, got 'x'"),
+    ("origin", "[0.0, 0.0, 0.0, 0.0]", r"key 'origin' must be a list \[x, y, yaw\]"),
     ("origin", "[0.0, 0.0, 0.5]", r"key 'origin': rotated maps are not supported: .* = 0\.5"),
-    ("negate", "2", r"key 'negate' must be 0 or 1, got 2"),
-    ("negate", "0.5", r"key 'negate' must be 0 or 1, got 0.5"),
-    ("negate", "'0'", r"key 'negate' must be 0 or 1, got '0'"),
-    ("occupied_thresh", "1.5", r"key 'occupied_thresh' must lie in \[0, 1\], got 1.5"),
+    ("negate", "0.5", r"key 'negate' must be an integer or true/false, got '0.5'"),
+    ("negate", "TRue", r"key 'negate' must be an integer or true/false, got 'TRue'"),
+    ("negate", "08", r"key 'negate' must be an integer or true/false, got '08'"),
     ("occupied_thresh", "high", r"key 'occupied_thresh' must be a number, got 'high'"),
     ("occupied_thresh", ".nan", r"key 'occupied_thresh' must be finite"),
-    ("free_thresh", "-0.1", r"key 'free_thresh' must lie in \[0, 1\], got -0.1"),
-    ("free_thresh", "0.7", r"key 'free_thresh' must be < occupied_thresh \(0.65\), got 0.7"),
-    ("free_thresh", "0.65", r"key 'free_thresh' must be < occupied_thresh"),
+    ("free_thresh", "-.inf", r"key 'free_thresh' must be finite, got -inf"),
     ("mode", "trinery", r"key 'mode' must be one of .* got 'trinery' \(did you mean 'trinary'"),
-    ("mode", "3", r"key 'mode' must be one of \['trinary', 'scale', 'raw'\], got 3"),
+    ("mode", "3", r"key 'mode' must be one of \['trinary', 'scale', 'raw'\], got '3'"),
+    ("mode", "", r"key 'mode' must be one of \['trinary', 'scale', 'raw'\], got ''"),
     ("image", "''", r"key 'image' must be a non-empty file name"),
-    ("image", "[a.pgm]", r"key 'image' must be a non-empty file name"),
+    ("image", "[a.pgm]", r"key 'image' must be a non-empty file name, got a list"),
+    ("image", "null", r"key 'image' must be a non-empty file name, got 'null'"),
     ("image", "nothere.pgm", r"key 'image': image file .*nothere.pgm' does not exist"),
 ]
 
@@ -308,10 +319,12 @@ def test_missing_required_key(tmp_path: Path, key: str) -> None:
         read_ros_map(path)
 
 
-def test_unknown_key_suggests_the_right_one(tmp_path: Path) -> None:
+def test_a_misspelt_required_key_is_named_beside_the_missing_one(tmp_path: Path) -> None:
     _pgm(tmp_path / "map.pgm", _pixels(PIXELS))
-    path = _yaml(tmp_path, "map.pgm", ocupied_thresh=0.6)
-    message = re.escape(f"{path}: unknown key 'ocupied_thresh' (did you mean 'occupied_thresh'?)")
+    path = _yaml(tmp_path, "map.pgm", occupied_thresh=_DROP, ocupied_thresh=0.6)
+    message = re.escape(
+        f"{path}: missing required key 'occupied_thresh' (the file has 'ocupied_thresh': misspelt?)"
+    )
     with pytest.raises(MapError, match=message):
         read_ros_map(path)
 

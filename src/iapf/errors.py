@@ -10,7 +10,14 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-__all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError", "did_you_mean"]
+__all__ = [
+    "IapfError",
+    "ParameterError",
+    "ScenarioError",
+    "MapError",
+    "IapfWarning",
+    "did_you_mean",
+]
 
 
 class IapfError(ValueError):
@@ -39,3 +46,8 @@ def did_you_mean(key: str, allowed: Iterable[str]) -> str:
     """
     hint = difflib.get_close_matches(key, list(allowed), n=1)
     return f" (did you mean {hint[0]!r}?)" if hint else ""
+
+
+class IapfWarning(UserWarning):
+    """Something iapf read and went on with, but that its user should know: keys of a file it
+    ignores, say. The command line prints each one once as ``iapf: warning: ...``."""

@@ -24,7 +24,15 @@ from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
 from .output import _drop_stdout, check_outputs, emit
 from .parser import EXIT_BAD_INPUT, _parser
-from .problem import _checked_plan, _progress, _scenario, _xy, one_line, warn_unused
+from .problem import (
+    _checked_plan,
+    _progress,
+    _scenario,
+    _xy,
+    one_line,
+    warn_unused,
+    warnings_as_lines,
+)
 
 EXIT_OK, EXIT_FAILED = 0, 1
 MAX_FPS = 100  # a GIF counts frame times in hundredths of a second
@@ -66,7 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, _terminated)
     try:
         # no command writes over a file it read; a first run says that it compiles
-        with recording_inputs(), compile_notice():
+        with recording_inputs(), compile_notice(), warnings_as_lines():
             return commands[args.command](args)
     except IapfError as exc:
         print(f"iapf: error: {one_line(exc)}", file=sys.stderr)

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Iterable
+import warnings
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-from ..errors import IapfError, ParameterError, ScenarioError
+from ..errors import IapfError, IapfWarning, ParameterError, ScenarioError
 from ..field.config import IAPFConfig, Robot, parse_value
 from ..planners import PLANNERS, plan
 from ..result import PlanResult
@@ -53,6 +55,26 @@ def one_line(message: BaseException | str) -> str:
 def warn(message: str) -> None:
     """One line on stderr that does not stop the command."""
     print(f"iapf: warning: {one_line(message)}", file=sys.stderr)
+
+
+@contextmanager
+def warnings_as_lines() -> Iterator[None]:
+    """Within the block, each :class:`~iapf.errors.IapfWarning` (keys of a map file that are
+    ignored, say) is one ``iapf: warning:`` line, each distinct one once."""
+    shown: set[str] = set()
+    original = warnings.showwarning
+
+    def show(message: Warning | str, category: type[Warning], *args: Any, **kw: Any) -> None:
+        if not issubclass(category, IapfWarning):
+            original(message, category, *args, **kw)
+        elif str(message) not in shown:
+            shown.add(str(message))
+            warn(str(message))
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", IapfWarning)  # once a message: counted here
+        warnings.showwarning = show
+        yield
 
 
 def _xy(name: str, text: str | None, need: str = "with --map") -> tuple[float, float]:

@@ -2,8 +2,8 @@
 
 The image carries no metadata, so the caller gives the resolution and the origin (the world
 position of the lower-left corner). Row 0 of the image is the top of the map. The gray level of
-a color pixel is the mean of its red, green and blue channels, as in ROS map_server; alpha is
-ignored.
+a pixel is the one ROS map_server sees (:mod:`iapf.io.pixels`: the Rec. 601 luma of a colour
+pixel, 16-bit and floating-point samples scaled by their depth); alpha is ignored.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from pathlib import Path
 
 from ..errors import MapError
 from ..world.grid import OccupancyGrid, grid_from_file
+from .pixels import read_gray
 from .reading import not_a_regular_file
-from .ros import read_channels
 
 __all__ = ["read_image_map", "IMAGE_SUFFIXES"]
 
@@ -81,6 +81,6 @@ def read_image_map(
     problem = not_a_regular_file(path)
     if problem is not None:
         raise MapError(f"{path}: image file {problem}")
-    rgb, _alpha = read_channels(path)
-    occupied = rgb.mean(axis=2) / 255.0 < threshold
+    gray, _alpha = read_gray(path)
+    occupied = gray / 255.0 < threshold
     return grid_from_file(path, occupied, float(resolution), xy)
