@@ -230,6 +230,24 @@ def test_map_wrong_row_length(tmp_path: Path) -> None:
         read_map(f)
 
 
+@pytest.mark.parametrize("tail", ["...\n", "...\n\n...\n", "\n\n@@@"])
+def test_map_more_rows_than_height_is_refused(tmp_path: Path, tail: str) -> None:
+    # read silently before: the rows below height were dropped, the map cut short
+    f = tmp_path / "rows.map"
+    f.write_text("type octile\nheight 2\nwidth 3\nmap\n...\n.@.\n" + tail)
+    line = 7 if not tail.startswith("\n") else 9
+    more = tail.count(".") // 3 + tail.count("@") // 3
+    message = rf"rows\.map:{line}: the header says height 2, but the map goes on below its row 2 "
+    with pytest.raises(MapError, match=message + rf"\({more} more non-empty lines\)"):
+        read_map(f)
+
+
+def test_map_trailing_blank_lines_are_fine(tmp_path: Path) -> None:
+    f = tmp_path / "rows.map"
+    f.write_text("type octile\nheight 1\nwidth 2\nmap\n.@\n\n\r\n  \n")
+    assert read_map(f).occupied.tolist() == [[False, True]]
+
+
 def test_map_too_few_rows(tmp_path: Path) -> None:
     f = _write(tmp_path, "rows.map", "type octile\nheight 3\nwidth 2\nmap\n..\n..")
     with pytest.raises(MapError, match=r"rows\.map: expected 3 map rows, found 2"):

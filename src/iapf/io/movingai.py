@@ -100,6 +100,12 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
     rows = lines[i + 1 : i + 1 + h]
     if len(rows) < h:
         raise MapError(f"{path}: expected {h} map rows, found {len(rows)}")
+    extra = [n for n, ln in enumerate(lines[i + 1 + h :], start=i + 2 + h) if ln.strip()]
+    if extra:  # a header that undercounts its rows: the map below it would be cut short
+        raise MapError(
+            f"{path}:{extra[0]}: the header says height {h}, but the map goes on below its "
+            f"row {h} ({len(extra)} more non-empty lines)"
+        )
     occ = np.zeros((h, w), dtype=bool)
     for r, row in enumerate(rows):
         if len(row) != w:
