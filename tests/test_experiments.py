@@ -104,7 +104,9 @@ def test_folder_suite_reads_scenario_files_and_map_pairs(tmp_path):
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("name,map,x\n", r"pairs.csv:1: the header must be name,map,start_x"),
+        ("name,map,x\n", r"pairs.csv:1: the header must be name,map,start_x.*, got 'name,map,x'"),
+        ("name,map,start_x,start_y,goal_x,goal_y\n", r"pairs.csv: no problem below the header"),
+        ("name,map,start_x,start_y,goal_x,goal_y\r\n\r\n", r"pairs.csv: no problem below the"),
         (
             "name,map,start_x,start_y,goal_x,goal_y\na,floor.yaml,1,2,3\n",
             r"pairs.csv:2: expected 6",
@@ -119,6 +121,19 @@ def test_a_bad_pairs_file_is_named_with_its_line(tmp_path, text, message):
     (tmp_path / "pairs.csv").write_text(text)
     with pytest.raises(ScenarioError, match=message):
         parse_suite(str(tmp_path))
+
+
+def test_a_pairs_file_with_a_utf8_byte_order_mark_reads(tmp_path):
+    # spreadsheets write one: the header was refused as "the header must be ..."
+    (tmp_path / "floor.pgm").write_bytes(b"P5 4 4 255 " + bytes([254] * 16))
+    (tmp_path / "floor.yaml").write_text(
+        "image: floor.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
+    text = "name,map,start_x,start_y,goal_x,goal_y\r\na,floor.yaml,0.5,0.5,3.5,3.5\r\n"
+    (tmp_path / "pairs.csv").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    (problem,) = parse_suite(str(tmp_path))
+    assert problem.name == "a" and problem.scenario().goal == (3.5, 3.5)
 
 
 def test_an_unknown_suite_says_what_a_suite_can_be(tmp_path):

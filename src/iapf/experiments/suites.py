@@ -521,7 +521,13 @@ def _pairs_file(
     except csv.Error as exc:  # a NUL byte, a field over the csv module's limit
         raise ScenarioError(f"{path}: not valid CSV: {exc}") from None
     if not rows or tuple(c.strip() for c in rows[0][:6]) != PAIRS_HEADER[:6]:
-        raise ScenarioError(f"{path}:1: the header must be {','.join(PAIRS_HEADER)}")
+        got = ",".join(rows[0])[:80] if rows else "an empty file"
+        raise ScenarioError(
+            f"{path}:1: the header must be {','.join(PAIRS_HEADER)} "
+            f"(robot_radius optional), got {got!r}"
+        )
+    if not any(rows[1:]):
+        raise ScenarioError(f"{path}: no problem below the header: a pairs file needs one a line")
     out = []
     for i, row in enumerate(rows[1:], start=2):
         if not row:
