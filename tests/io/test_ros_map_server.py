@@ -276,3 +276,30 @@ def test_the_cli_refuses_in_one_line_naming_file_and_key(tmp_path, text, message
     lines = out.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"iapf: error: {path}: "), out.stderr
     assert message in lines[0]
+
+
+# -- planning on Nav2's maps -----------------------------------------------------------------
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+import nav2_maps  # noqa: E402
+
+
+def test_the_independent_collision_check_sees_a_wall():
+    grid = read_ros_map(SANDBOX)
+    (row, col) = np.argwhere(PIXELS == 0)[0]  # an occupied cell: a path through it collides
+    through = grid.rc_to_xy((row, col))
+    path = np.array([through - (0.5, 0.0), through, through + (0.5, 0.0)])
+    assert nav2_maps.collides(grid, path, 0.0)
+    free = np.argwhere(PIXELS == 254)
+    boxes = nav2_maps._cell_boxes(grid)
+    far = [grid.rc_to_xy(rc) for rc in free[::50]]
+    clear = [p for p in far if nav2_maps.clearances(grid, boxes, np.array([p]), 1.0)[0] > 0.2]
+    assert clear and not nav2_maps.collides(grid, np.array([clear[0], clear[0] + 0.01]), 0.1)
+
+
+def test_iapf_reaches_what_astar_reaches_on_nav2_maps_without_collision():
+    # three seeded pairs a map; bench/nav2_maps.py runs thirty (BENCHMARKS.md)
+    for name in nav2_maps.MAPS:
+        result = nav2_maps.run_map(name, 3)
+        assert result["astar_reached"] == 3, result
+        assert result["iapf_reached_where_astar_did"] == 3, result
+        assert result["iapf_collisions"] == 0, result
