@@ -20,7 +20,7 @@ ALIAS_MARK = '"""Kept for compatibility:'
 
 # (layer, rank, module prefixes); a module belongs to the layer of its longest prefix
 LAYERS: list[tuple[str, int, tuple[str, ...]]] = [
-    ("foundation", 0, ("iapf.errors", "iapf.limits", "iapf.nrtfree", "iapf.status")),
+    ("foundation", 0, ("iapf.errors", "iapf.checks", "iapf.limits", "iapf.nrtfree", "iapf.status")),
     ("world", 1, ("iapf.world",)),
     ("search", 1, ("iapf.search",)),
     ("field", 2, ("iapf.field",)),

@@ -13,6 +13,7 @@ from collections.abc import Iterable
 __all__ = [
     "IapfError",
     "ParameterError",
+    "ArgumentTypeError",
     "ScenarioError",
     "MapError",
     "IapfWarning",
@@ -26,6 +27,11 @@ class IapfError(ValueError):
 
 class ParameterError(IapfError):
     """A planner or robot parameter is out of range or of the wrong type."""
+
+
+class ArgumentTypeError(ParameterError, TypeError):
+    """An argument of a public function or class is of the wrong type (``None`` for a
+    scenario, an array for a grid, a string for a number); also a ``TypeError``."""
 
 
 class ScenarioError(IapfError):

@@ -12,9 +12,8 @@ import tomllib
 from dataclasses import dataclass, fields, replace
 from typing import Any, Self
 
-import numpy as np
-
-from ..errors import ParameterError, did_you_mean
+from ..checks import is_boolean, is_integer, is_real, plain_fields
+from ..errors import ArgumentTypeError, ParameterError, did_you_mean
 from ..search.registry import SEARCHES
 
 __all__ = ["Robot", "APFConfig", "IAPFConfig", "TARGET_MODES", "RHO_G_REFERENCES", "RANGES"]
@@ -71,8 +70,8 @@ than 30 m (``rho0 + radius``)."""
 
 
 def _number(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ParameterError(f"{name} must be a number, got {_shown(value)}")
+    if not is_real(value):  # a Python or NumPy number, not a bool
+        raise ArgumentTypeError(f"{name} must be a number, got {_shown(value)}")
     try:
         v = float(value)
     except OverflowError:  # an int past float range (its digits may be too many to print)
@@ -125,8 +124,8 @@ def _non_negative(name: str, value: Any) -> None:
 
 
 def _integer(name: str, value: Any, minimum: int) -> None:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise ParameterError(f"{name} must be an integer, got {_shown(value)}")
+    if not is_integer(value):  # a Python or NumPy integer, not a bool
+        raise ArgumentTypeError(f"{name} must be an integer, got {_shown(value)}")
     if value < minimum:
         raise ParameterError(f"{name} must be >= {minimum}, got {_shown(value)}")
     low, high = RANGES[name]
@@ -138,8 +137,8 @@ def _integer(name: str, value: Any, minimum: int) -> None:
 
 def _boolean(name: str, value: Any) -> None:
     # TOML's true and false (and Python's); "off", "no", "false" or 0 would be silent traps
-    if not isinstance(value, bool | np.bool_):
-        raise ParameterError(f"{name} must be true or false, got {_shown(value)}")
+    if not is_boolean(value):
+        raise ArgumentTypeError(f"{name} must be true or false, got {_shown(value)}")
 
 
 def _choice(name: str, value: Any, choices: tuple[str, ...]) -> None:
@@ -197,6 +196,7 @@ class Robot(_Overridable):
     step: float = 0.3
 
     def __post_init__(self) -> None:
+        plain_fields(self)  # np.float32(0.2) is kept as the Python float it holds
         _non_negative("radius", self.radius)
         _positive("step", self.step)
 
@@ -234,6 +234,7 @@ class APFConfig(_Overridable):
     goal_tolerance: float | None = None
 
     def __post_init__(self) -> None:
+        plain_fields(self)
         _positive("xi", self.xi)
         _non_negative("eta", self.eta)
         _positive("rho0", self.rho0)
