@@ -34,7 +34,8 @@ from . import (  # noqa: E402, F401, I001  (order matters: see above)
     walk,
 )
 from .astar import astar  # noqa: E402
-from .errors import IapfError, MapError, ParameterError, ScenarioError
+from .checks import as_path
+from .errors import ArgumentTypeError, IapfError, MapError, ParameterError, ScenarioError
 from .field.config import APFConfig, IAPFConfig, Robot
 from .jps import jps  # noqa: E402
 from .metrics import Metrics
@@ -57,6 +58,7 @@ __all__ = [
     "GridSearch",
     "GridWorld",
     "IAPFConfig",
+    "ArgumentTypeError",
     "IapfError",
     "MapError",
     "Metrics",
@@ -94,7 +96,7 @@ def load_scenario(source: str | Path) -> Scenario:
     """
     from .io.scenario_toml import read_scenario
 
-    path = Path(source)
+    path = as_path("source", source)  # a file or a built-in scenario's name
     if path.suffix == ".toml" or path.exists() or path.is_symlink():
         return read_scenario(path)
     if str(source) in builtin_names():

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .checks import require, shown
 from .errors import ParameterError
 from .field.config import APFConfig, IAPFConfig
 from .field.simulate import Trajectory, run_field
@@ -215,8 +216,9 @@ def plan(
     >>> plan(builtin("u-trap"), "apf").status
     <Status.TRAPPED: 'trapped'>
     """
-    if method not in PLANNERS:
-        raise ParameterError(f"method must be one of {tuple(PLANNERS)}, got {method!r}")
+    require("scenario", scenario, Scenario, "a Scenario (iapf.load_scenario or iapf.Scenario)")
+    if not isinstance(method, str) or method not in PLANNERS:
+        raise ParameterError(f"method must be one of {tuple(PLANNERS)}, got {shown(method)}")
     planner = PLANNERS[method]
     if config is None:
         config = default_config(method, dict(scenario.planner))

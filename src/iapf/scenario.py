@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from .checks import require
 from .errors import ScenarioError
 from .field.config import Robot
 from .world.protocol import World
@@ -65,6 +66,10 @@ class Scenario:
     description: str = ""
 
     def __post_init__(self) -> None:
+        require("name", self.name, str, "a string", ScenarioError)
+        require("world", self.world, World, "a World (iapf.ShapeWorld or iapf.GridWorld)")
+        require("robot", self.robot, Robot, "a Robot (iapf.Robot(radius=..., step=...))")
+        require("planner", self.planner, Mapping, "a mapping of parameter overrides")
         start = _point("start", self.start)
         goal = _point("goal", self.goal)
         x0, y0, x1, y1 = self.world.bounds

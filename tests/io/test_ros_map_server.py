@@ -63,6 +63,15 @@ def test_map_circular_key_map_type_is_ignored_with_one_warning_naming_it():
     np.testing.assert_array_equal(grid.occupied, PIXELS != 254)
 
 
+def test_a_misspelt_mode_is_ignored_with_a_hint(tmp_path):
+    _pgm(tmp_path / "m.pgm", PIXELS)
+    path = _write(tmp_path, CIRCULAR_YAML + "mdoe: raw\n")
+    message = f"{path}: ignoring keys map_server does not read: 'mdoe' (did you mean 'mode'?)"
+    with pytest.warns(IapfWarning, match=re.escape(message)):
+        grid = read_ros_map(path)
+    np.testing.assert_array_equal(grid.occupied, _read(CIRCULAR))  # trinary, as map_server
+
+
 def test_the_cli_reads_map_circular_with_one_warning_line(tmp_path):
     out = subprocess.run(
         [sys.executable, "-m", "iapf.cli", "plan", "--map", str(CIRCULAR), "--method", "astar"]

@@ -12,6 +12,7 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
+from ..checks import as_path, is_real
 from ..errors import MapError
 from ..world.grid import OccupancyGrid, grid_from_file
 from .pixels import read_gray
@@ -25,12 +26,7 @@ IMAGE_SUFFIXES = (".png", ".pgm", ".jpg", ".jpeg", ".bmp")
 def _check_options(
     path: Path, resolution: float, origin: Sequence[float], threshold: float
 ) -> tuple[float, float]:
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, int | float)
-        or not math.isfinite(resolution)
-        or resolution <= 0
-    ):
+    if not is_real(resolution) or not math.isfinite(resolution) or resolution <= 0:
         raise MapError(f"{path}: resolution must be a number > 0, got {resolution!r}")
     try:
         ox, oy = (float(v) for v in origin)
@@ -38,11 +34,7 @@ def _check_options(
         raise MapError(f"{path}: origin must be (x, y), got {origin!r}") from None
     if not (math.isfinite(ox) and math.isfinite(oy)):
         raise MapError(f"{path}: origin must be finite, got {tuple(origin)}")
-    if (
-        isinstance(threshold, bool)
-        or not isinstance(threshold, int | float)
-        or not 0.0 < threshold < 1.0
-    ):
+    if not is_real(threshold) or not 0.0 < threshold < 1.0:
         raise MapError(f"{path}: threshold must lie in (0, 1), got {threshold!r}")
     return (ox, oy)
 
@@ -76,7 +68,7 @@ def read_image_map(
     >>> g.occupied.astype(int).tolist(), g.bounds
     ([[1, 0, 0], [0, 1, 1]], (1.0, -1.0, 2.5, 0.0))
     """
-    path = Path(path)
+    path = as_path("path", path)
     xy = _check_options(path, resolution, origin, threshold)
     problem = not_a_regular_file(path)
     if problem is not None:

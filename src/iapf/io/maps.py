@@ -6,6 +6,7 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
+from ..checks import as_path
 from ..errors import MapError
 from ..world.grid import OccupancyGrid, grid_from_file
 from .image import IMAGE_SUFFIXES, read_image_map
@@ -48,7 +49,7 @@ def read_any_map(
     ...
     iapf.errors.MapError: floor.tif: unsupported map file suffix '.tif'; ...
     """
-    path = Path(path)
+    path = as_path("path", path)
     suffix = path.suffix.lower()
     if suffix in ROS_SUFFIXES:
         for name, value in (("resolution", resolution), ("origin", origin)):

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import limits
+from ..checks import as_path, is_real, shown
 from ..errors import MapError
 from ..world.grid import OccupancyGrid, grid_from_file
 from .reading import read_text
@@ -66,14 +67,9 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
     >>> read_map(f).occupied.astype(int).tolist()
     [[0, 1, 0], [0, 0, 0]]
     """
-    path = Path(path)
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, int | float)
-        or not math.isfinite(resolution)
-        or resolution <= 0
-    ):
-        raise MapError(f"{path}: resolution must be a finite number > 0, got {resolution!r}")
+    path = as_path("path", path)
+    if not is_real(resolution) or not math.isfinite(resolution) or resolution <= 0:
+        raise MapError(f"{path}: resolution must be a finite number > 0, got {shown(resolution)}")
     text = read_text(path, limits.map_text_bytes(), "MovingAI map", MapError, encoding="ascii")
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     header: dict[str, str] = {}
@@ -119,7 +115,7 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
 
 def read_scen(path: str | Path) -> list[ScenEntry]:
     """Read a MovingAI ``.scen`` file (``version 1``, nine tab-separated fields a line)."""
-    path = Path(path)
+    path = as_path("path", path)
     text = read_text(path, limits.MAX_TEXT_BYTES, "MovingAI scenario", MapError)
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     # the format has one version (1, also written 1.0); another would mean other fields

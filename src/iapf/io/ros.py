@@ -37,6 +37,7 @@ import yaml
 from numpy.typing import NDArray
 from PIL import Image
 
+from ..checks import as_path, require
 from ..errors import MapError
 from ..world.grid import OccupancyGrid, grid_from_file
 from .files import write_bytes
@@ -159,7 +160,7 @@ def read_ros_map(yaml_path: str | Path, *, unknown: str = "occupied") -> Occupan
     [[1, 0, 0]]
     """
     _check_unknown(unknown)
-    path = Path(yaml_path)
+    path = as_path("yaml_path", yaml_path)
     meta = read_ros_meta(path)
     gray, alpha = read_gray(meta.image, context=f"{path}: key 'image': ")
     values = ros_cell_values(
@@ -205,7 +206,8 @@ def write_ros_map(grid: OccupancyGrid, yaml_path: str | Path, *, image_format: s
     >>> h.occupied.tolist(), h.origin, h.resolution
     ([[True, False]], (-3.2, 1.5), 0.05)
     """
-    if image_format not in IMAGE_FORMATS:
+    require("grid", grid, OccupancyGrid, "an OccupancyGrid")
+    if not isinstance(image_format, str) or image_format not in IMAGE_FORMATS:
         raise MapError(f"image_format must be one of {list(IMAGE_FORMATS)}, got {image_format!r}")
     path = Path(yaml_path)
     image = path.with_name(f"{path.stem}.{image_format}")

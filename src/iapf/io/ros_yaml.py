@@ -188,9 +188,10 @@ def _missing(path: Path, doc: dict[str, yaml.Node], key: str) -> MapError:
 def _warn_ignored(path: Path, doc: dict[str, yaml.Node]) -> None:
     ignored = [k for k in doc if k not in KEYS]
     if ignored:
+        # a misspelt required key has stopped the read already; a misspelt 'mode' has not
+        named = ", ".join(f"{k!r}{did_you_mean(k, KEYS)}" for k in ignored)
         warnings.warn(
-            f"{path}: ignoring keys map_server does not read: "
-            f"{', '.join(repr(k) for k in ignored)}",
+            f"{path}: ignoring keys map_server does not read: {named}",
             IapfWarning,
             stacklevel=4,
         )

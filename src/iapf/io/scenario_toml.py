@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from .. import limits
+from ..checks import as_path
 from ..errors import IapfError, MapError, ScenarioError, did_you_mean
 from ..field.config import APFConfig, IAPFConfig, Robot
 from ..scenario import Scenario
@@ -186,7 +187,7 @@ def read_scenario(path: str | Path) -> Scenario:
     >>> read_scenario(f).goal
     (9.0, 4.0)
     """
-    path = Path(path)
+    path = as_path("path", path)
     data = load_toml(path, "scenario TOML", ScenarioError)
     return scenario_from_dict(data, where=str(path), base=path.parent)
 

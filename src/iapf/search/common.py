@@ -19,12 +19,13 @@ import math
 import operator
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import SupportsIndex
+from typing import Any, SupportsIndex
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import ParameterError
+from ..checks import shown
+from ..errors import ArgumentTypeError, ParameterError
 from ..status import Status
 from .core import MAX_GENERATION, OVERFLOW, REACHED, SQRT2, pad_free
 from .heap import BUCKETS
@@ -199,6 +200,20 @@ def as_heuristic(heuristic: str) -> bool:
     raise ParameterError(f"heuristic must be one of {HEURISTICS}, got {heuristic!r}")
 
 
+def _cells(cells: Any) -> NDArray[np.int64]:
+    """A path's cells as ``(N, 2) int64``, or an error naming ``cells``."""
+    try:
+        c = np.asarray(cells)
+        if c.dtype.kind not in "iu" and c.size:
+            raise TypeError
+        c = c.astype(np.int64).reshape(-1, 2)
+    except (TypeError, ValueError):
+        raise ArgumentTypeError(
+            f"cells must be (row, col) pairs of integers, got {shown(cells)}"
+        ) from None
+    return c
+
+
 def path_cost(cells: ArrayLike) -> float:
     """Length of a cell path: orthogonal moves count 1, diagonal moves sqrt(2).
 
@@ -207,7 +222,7 @@ def path_cost(cells: ArrayLike) -> float:
     >>> path_cost([[0, 0], [1, 1], [1, 2]])  # doctest: +ELLIPSIS
     2.414213562...
     """
-    c = np.asarray(cells, dtype=np.int64)
+    c = _cells(cells)
     if len(c) < 2:
         return 0.0
     d = np.abs(np.diff(c, axis=0)).sum(axis=1)
@@ -224,7 +239,7 @@ def turning_points(cells: ArrayLike) -> NDArray[np.int64]:
     >>> turning_points([[0, 0], [0, 1], [0, 2], [1, 3], [2, 4], [3, 4]]).tolist()
     [[0, 0], [0, 2], [2, 4], [3, 4]]
     """
-    c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+    c = _cells(cells)
     if len(c) <= 2:
         return c.copy()
     d = np.diff(c, axis=0)

@@ -8,12 +8,15 @@ world position of the lower-left corner of the lower-left cell, as in ROS map_se
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import MapError
+from ..checks import as_integer, as_real, shown
+from ..errors import ArgumentTypeError, MapError
 
 __all__ = ["OccupancyGrid", "xy_to_rc", "rc_to_xy", "grid_from_file"]
 
@@ -48,12 +51,10 @@ class OccupancyGrid:
             raise MapError(f"occupied must be a non-empty 2-D array, got shape {occ.shape}")
         if occ.dtype != np.bool_:
             raise MapError(f"occupied must be a bool array, got dtype {occ.dtype}")
-        res = float(self.resolution)
-        if not np.isfinite(res) or res <= 0:
+        res = as_real("resolution", self.resolution, MapError)
+        if res <= 0:
             raise MapError(f"resolution must be > 0, got {self.resolution}")
-        ox, oy = (float(v) for v in self.origin)
-        if not (np.isfinite(ox) and np.isfinite(oy)):
-            raise MapError(f"origin must be finite, got {self.origin}")
+        ox, oy = _origin(self.origin)
         # the map must span a finite region: 1e307 m cells would overflow its extent
         far = (abs(ox) + occ.shape[1] * res, abs(oy) + occ.shape[0] * res)
         if not (np.isfinite(far[0]) and np.isfinite(far[1]) and max(far) < 1e15):
@@ -102,6 +103,31 @@ class OccupancyGrid:
         return 0 <= r < self.shape[0] and 0 <= c < self.shape[1]
 
 
+def _origin(origin: Any) -> tuple[float, float]:
+    """``(x, y)``: two finite numbers, Python's or NumPy's."""
+    if isinstance(origin, str) or not isinstance(origin, Sequence | np.ndarray) or len(origin) != 2:
+        raise ArgumentTypeError(f"origin must be (x, y), two numbers, got {shown(origin)}")
+    return (as_real("origin", origin[0], MapError), as_real("origin", origin[1], MapError))
+
+
+def _frame(resolution: Any, origin: Any, rows: Any) -> tuple[float, tuple[float, float], int]:
+    res = as_real("resolution", resolution, MapError)
+    if res <= 0:
+        raise MapError(f"resolution must be > 0, got {resolution}")
+    return res, _origin(origin), as_integer("rows", rows)
+
+
+def _points(name: str, value: Any) -> NDArray[np.float64]:
+    """``(..., 2)`` numbers, or an error naming ``name``."""
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ArgumentTypeError(f"{name} must be pairs of numbers, got {shown(value)}") from None
+    if arr.ndim == 0 or arr.shape[-1] != 2:
+        raise ArgumentTypeError(f"{name} must be pairs of numbers (..., 2), got {shown(value)}")
+    return arr
+
+
 def xy_to_rc(
     xy: ArrayLike, resolution: float, origin: tuple[float, float], rows: int
 ) -> NDArray[np.int64]:
@@ -114,7 +140,8 @@ def xy_to_rc(
     >>> xy_to_rc([[1.9, 1.9]], 0.5, (0.0, 0.0), rows=4).tolist()
     [[0, 3]]
     """
-    p = np.asarray(xy, dtype=np.float64)
+    p = _points("xy", xy)
+    resolution, origin, rows = _frame(resolution, origin, rows)
     col = np.floor((p[..., 0] - origin[0]) / resolution).astype(np.int64)
     row_from_bottom = np.floor((p[..., 1] - origin[1]) / resolution).astype(np.int64)
     return np.stack([rows - 1 - row_from_bottom, col], axis=-1)
@@ -130,7 +157,8 @@ def rc_to_xy(
     >>> rc_to_xy([3, 0], 0.5, (0.0, 0.0), rows=4).tolist()
     [0.25, 0.25]
     """
-    c = np.asarray(rc, dtype=np.float64)
+    c = _points("rc", rc)
+    resolution, origin, rows = _frame(resolution, origin, rows)
     x = origin[0] + (c[..., 1] + 0.5) * resolution
     y = origin[1] + (rows - 1 - c[..., 0] + 0.5) * resolution
     return np.stack([x, y], axis=-1)

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from .. import limits
+from ..checks import require
 from ..errors import ParameterError
 from .grid import OccupancyGrid
 from .packed import Packed, pack
@@ -52,6 +53,12 @@ class GridWorld(PackedQueries):
     _inflated: dict[float, OccupancyGrid] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
+        require(
+            "grid",
+            self.grid,
+            OccupancyGrid,
+            "an OccupancyGrid (iapf.OccupancyGrid(occupied, resolution, origin))",
+        )
         padded = np.pad(self.grid.occupied, 1, constant_values=True)
         labels, count = ndimage.label(padded, structure=np.ones((3, 3), bool))
         object.__setattr__(self, "arrays", _pack_grid(self.grid, labels, int(count)))
