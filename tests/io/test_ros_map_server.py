@@ -312,3 +312,36 @@ def test_iapf_reaches_what_astar_reaches_on_nav2_maps_without_collision():
         assert result["astar_reached"] == 3, result
         assert result["iapf_reached_where_astar_did"] == 3, result
         assert result["iapf_collisions"] == 0, result
+
+
+def _float_tiff(folder: Path) -> Path:
+    Image.fromarray(np.array([[0.0, 255.0]], dtype=np.float32)).save(folder / "m.tif")
+    return _write(folder, CIRCULAR_YAML, image="m.tif")
+
+
+def _self_image(folder: Path) -> Path:
+    return _write(folder, CIRCULAR_YAML, image="m.yaml")
+
+
+def _long_movingai(folder: Path) -> Path:
+    path = folder / "m.map"
+    path.write_text("type octile\nheight 2\nwidth 3\nmap\n...\n...\n.@.\n")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (_float_tiff, "a floating-point image must hold values in [0, 1]"),
+        (_self_image, "not an image file of a format Pillow reads"),
+        (_long_movingai, "m.map:7: the header says height 2, but the map goes on below"),
+    ],
+)
+def test_the_cli_refuses_misread_files_in_one_line(tmp_path, capsys, make, message):
+    from iapf.cli import main
+
+    path = make(tmp_path)
+    assert main(["plan", "--map", str(path), "--start", "0.5,0.5", "--goal", "2.5,0.5"]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"iapf: error: {path}"), lines
+    assert message in lines[0]
