@@ -8,9 +8,11 @@ import select
 import signal
 import threading
 import time
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
+from ..errors import IapfWarning
 from .design import Episode
 from .rows import base_record, error_record, git_revision, interrupted
 
@@ -100,4 +102,7 @@ def init_worker(driver: int) -> None:
     A worker of a fork server is the fork server's child, and it holds the pipes that would
     tell the fork server or itself that the driver is gone; so it watches the driver."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # the driver read every problem before the run and showed its warnings (keys of a map
+    # file that are ignored, say): a worker would repeat them, once a worker
+    warnings.simplefilter("ignore", IapfWarning)
     threading.Thread(target=_end_with, args=(driver,), daemon=True, name="iapf-driver").start()
