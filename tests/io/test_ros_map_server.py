@@ -238,6 +238,22 @@ def test_a_float_image_outside_0_to_1_is_refused(tmp_path, values, seen):
         read_ros_map(path)
 
 
+def test_a_float_tiff_declaring_another_sample_range_is_refused(tmp_path):
+    from PIL import TiffImagePlugin
+
+    tags = TiffImagePlugin.ImageFileDirectory_v2()
+    tags[340], tags[341] = 0.0, 255.0  # SMinSampleValue, SMaxSampleValue
+    levels = np.array([[0.0, 0.5, 1.0]], dtype=np.float32)
+    Image.fromarray(levels).save(tmp_path / "m.tif", tiffinfo=tags)
+    path = _write(tmp_path, CIRCULAR_YAML, image="m.tif")
+    message = re.escape(
+        f"{path}: key 'image': {tmp_path / 'm.tif'}: a floating-point TIFF whose samples span "
+        "0 .. 255 (SMinSampleValue, SMaxSampleValue) is not read"
+    )
+    with pytest.raises(MapError, match=message):
+        read_ros_map(path)
+
+
 def test_image_key_given_twice_is_refused(tmp_path):
     _pgm(tmp_path / "m.pgm", PIXELS)
     path = _write(tmp_path, CIRCULAR_YAML + "image: other.pgm\n")

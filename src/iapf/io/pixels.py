@@ -9,8 +9,9 @@ GraphicsMagick keeps every sample scaled to its quantum range by the sample's de
 * 8-bit samples are themselves; 16-bit ones are ``round(v / 257)``; a PGM of another maximum
   value is scaled by it (Pillow does the same when it reads the file);
 * floating-point samples (a TIFF of 32-bit floats) span 0.0 .. 1.0, GraphicsMagick's default
-  sample range: ``round(v * 255)``. A float image with values outside [0, 1] (or NaN) is
-  refused rather than clipped: such a file is a height or cost map, not an occupancy image;
+  sample range: ``round(v * 255)``. A float image with values outside [0, 1] (or NaN), or
+  a TIFF that declares another sample range, is refused rather than clipped or guessed:
+  such a file is a height or cost map, not an occupancy image;
 * colour is reduced to its Rec. 601 luma, ``0.299 R + 0.587 G + 0.114 B``, GraphicsMagick's
   pixel intensity (Nav2 before jazzy averaged R, G and B instead; gray images are the same);
 * 32-bit integer samples are refused: Pillow cannot say whether they are signed.
@@ -68,8 +69,23 @@ def _from_16_bit(values: NDArray[np.generic], where: str) -> NDArray[np.uint8]:
     return ((gray + 128) // 257).astype(np.uint8)  # round(v / 257), v >= 0
 
 
+def _sample_range(im: Image.Image) -> tuple[float, float]:
+    """A TIFF's SMinSampleValue and SMaxSampleValue (tags 340, 341); 0 and 1 by default."""
+    tags = getattr(im, "tag_v2", {})
+    low, high = tags.get(340, (0.0,)), tags.get(341, (1.0,))
+    low, high = (v[0] if isinstance(v, tuple) else v for v in (low, high))
+    return float(low), float(high)
+
+
 def _decode(im: Image.Image, where: str) -> tuple[NDArray[np.uint8], NDArray[np.uint8] | None]:
     if im.mode == "F":
+        if _sample_range(im) != (0.0, 1.0):
+            low, high = _sample_range(im)
+            raise MapError(
+                f"{where}: a floating-point TIFF whose samples span {low:g} .. {high:g} "
+                "(SMinSampleValue, SMaxSampleValue) is not read; write the map's values in "
+                "[0, 1], or as 8-bit levels"
+            )
         return _from_floats(np.asarray(im), where), None
     if im.mode.startswith("I"):
         bits = im.tag_v2.get(258) if hasattr(im, "tag_v2") else None  # TIFF BitsPerSample
