@@ -86,6 +86,17 @@ WRONG: list[tuple[str, Callable[[], Any], str]] = [
         r"rc must be pairs of numbers",
     ),
     ("xy_to_rc(rows=2.0)", lambda: iapf.xy_to_rc((1, 1), 1.0, (0, 0), 2.0), r"rows must be an int"),
+    ("astar(None)", lambda: iapf.astar(None, (0, 0), (5, 5)), r"occupied must be a 2-D bool array"),
+    (
+        "GridSearch(grid)",
+        lambda: iapf.GridSearch(GRID),
+        r"occupied must be a 2-D bool array, got OccupancyGrid",
+    ),
+    (
+        "OccupancyGrid(None)",
+        lambda: OccupancyGrid(None, 1.0, (0, 0)),
+        r"occupied must be a 2-D bool array, got None",
+    ),
     ("path_cost(None)", lambda: iapf.path_cost(None), r"cells must be \(row, col\) pairs"),
     ("turning_points(floats)", lambda: iapf.turning_points([[0.5, 1]]), r"cells must be \(row"),
     ("astar(start=None)", lambda: iapf.astar(FREE, None, (5, 5)), r"start must be a \(row, col\)"),

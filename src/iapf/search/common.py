@@ -147,6 +147,8 @@ class ScratchPool:
 
 def as_occupied(occupied: ArrayLike) -> NDArray[np.bool_]:
     occ = np.asarray(occupied)
+    if occ.ndim == 0:  # None, a number, a grid object: no array at all
+        raise ArgumentTypeError(f"occupied must be a 2-D bool array, got {shown(occupied)}")
     if occ.ndim != 2 or occ.size == 0:
         raise ParameterError(f"occupied must be a non-empty 2-D array, got shape {occ.shape}")
     if occ.dtype != np.bool_:

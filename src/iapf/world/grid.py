@@ -47,6 +47,10 @@ class OccupancyGrid:
 
     def __post_init__(self) -> None:
         occ = np.asarray(self.occupied)
+        if occ.ndim == 0:  # None, a number, a grid object: no array at all
+            raise ArgumentTypeError(
+                f"occupied must be a 2-D bool array, got {shown(self.occupied)}"
+            )
         if occ.ndim != 2 or occ.shape[0] < 1 or occ.shape[1] < 1:
             raise MapError(f"occupied must be a non-empty 2-D array, got shape {occ.shape}")
         if occ.dtype != np.bool_:
