@@ -97,6 +97,11 @@ WRONG: list[tuple[str, Callable[[], Any], str]] = [
         lambda: OccupancyGrid(None, 1.0, (0, 0)),
         r"occupied must be a 2-D bool array, got None",
     ),
+    (
+        "ShapeWorld.occupancy(str)",
+        lambda: iapf.builtin("wall").world.occupancy("0.1", 0.0),
+        r"resolution must be a number, got '0.1'",
+    ),
     ("path_cost(None)", lambda: iapf.path_cost(None), r"cells must be \(row, col\) pairs"),
     ("turning_points(floats)", lambda: iapf.turning_points([[0.5, 1]]), r"cells must be \(row"),
     ("astar(start=None)", lambda: iapf.astar(FREE, None, (5, 5)), r"start must be a \(row, col\)"),
@@ -141,6 +146,8 @@ def test_numpy_scalars_are_taken_wherever_python_numbers_are():
     assert s.start == (1.5, 1.0)
     shapes = iapf.ShapeWorld((np.float32(5), np.int64(5)), [(np.float32(1), 1, 2, 2)])
     assert shapes.bounds == (0.0, 0.0, 5.0, 5.0)
+    raster = shapes.occupancy(np.float32(0.5), np.int64(0))
+    assert raster.resolution == 0.5 and int(raster.occupied.sum()) == 4
     path = iapf.astar(FREE, (np.int64(0), np.int8(0)), np.array([5, 5]))
     assert path.cost == pytest.approx(5 * np.sqrt(2))
     assert iapf.rc_to_xy(np.array([5, 0]), np.float32(1), (0, 0), np.int64(6)).tolist() == [
@@ -155,12 +162,14 @@ def test_the_shared_checks():
     assert as_path("p", "a/b.yaml").name == "b.yaml"
     for call, message in (
         (lambda: as_real("x", np.True_), "x must be a number, got True"),
-        (lambda: as_real("x", float("nan")), "x must be finite, got nan"),
         (lambda: as_integer("n", np.float64(2)), "n must be an integer, got 2.0"),
         (lambda: as_boolean("b", 0), "b must be true or false, got 0"),
         (lambda: as_path("p", "a\x00b"), "p must be a file path, got one holding a NUL byte"),
     ):
         with pytest.raises(ArgumentTypeError, match=re.escape(message)):
             call()
+    with pytest.raises(IapfError, match="x must be finite, got nan") as err:
+        as_real("x", float("nan"))  # a number, of no use: a ParameterError, no TypeError
+    assert not isinstance(err.value, TypeError)
     assert shown(b"x") == "b'x' (bytes)"
     assert shown(np.arange(3)).startswith("an array of shape (3,)")

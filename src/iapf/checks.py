@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ArgumentTypeError, IapfError
+from .errors import ArgumentTypeError, IapfError, ParameterError
 
 __all__ = [
     "shown",
@@ -84,8 +84,9 @@ def is_boolean(value: Any) -> bool:
     return isinstance(value, bool | np.bool_)
 
 
-def as_real(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -> float:
-    """``value`` as a finite Python float; else ``error`` naming ``name``.
+def as_real(name: str, value: Any, error: type[IapfError] = ParameterError) -> float:
+    """``value`` as a finite Python float; else an error naming ``name``: an
+    :class:`ArgumentTypeError` for a value that is no number, ``error`` for one not finite.
 
     Examples
     --------
@@ -97,7 +98,7 @@ def as_real(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -
     iapf.errors.ArgumentTypeError: eta must be a number, got '4'
     """
     if not is_real(value):
-        raise error(f"{name} must be a number, got {shown(value)}")
+        raise ArgumentTypeError(f"{name} must be a number, got {shown(value)}")
     try:
         number = float(value)
     except OverflowError:  # an int past the float range
@@ -107,8 +108,8 @@ def as_real(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -
     return number
 
 
-def as_integer(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -> int:
-    """``value`` as a Python int; else ``error`` naming ``name``.
+def as_integer(name: str, value: Any) -> int:
+    """``value`` as a Python int; else an :class:`ArgumentTypeError` naming ``name``.
 
     Examples
     --------
@@ -116,12 +117,13 @@ def as_integer(name: str, value: Any, error: type[IapfError] = ArgumentTypeError
     50
     """
     if not is_integer(value):
-        raise error(f"{name} must be an integer, got {shown(value)}")
+        raise ArgumentTypeError(f"{name} must be an integer, got {shown(value)}")
     return int(value)
 
 
-def as_boolean(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -> bool:
-    """``value`` as a Python bool; else ``error`` naming ``name`` (0, 1 and "off" are no bools).
+def as_boolean(name: str, value: Any) -> bool:
+    """``value`` as a Python bool; else an :class:`ArgumentTypeError` naming ``name`` (0, 1 and
+    "off" are no bools).
 
     Examples
     --------
@@ -129,11 +131,11 @@ def as_boolean(name: str, value: Any, error: type[IapfError] = ArgumentTypeError
     False
     """
     if not is_boolean(value):
-        raise error(f"{name} must be true or false, got {shown(value)}")
+        raise ArgumentTypeError(f"{name} must be true or false, got {shown(value)}")
     return bool(value)
 
 
-def as_path(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -> Path:
+def as_path(name: str, value: Any) -> Path:
     """``value`` (a ``str`` or an ``os.PathLike``) as a :class:`~pathlib.Path`.
 
     Examples
@@ -146,10 +148,14 @@ def as_path(name: str, value: Any, error: type[IapfError] = ArgumentTypeError) -
     iapf.errors.ArgumentTypeError: path must be a file path (str or os.PathLike), got 3
     """
     if not isinstance(value, str | os.PathLike):
-        raise error(f"{name} must be a file path (str or os.PathLike), got {shown(value)}")
+        raise ArgumentTypeError(
+            f"{name} must be a file path (str or os.PathLike), got {shown(value)}"
+        )
     path = Path(value)
     if "\x00" in str(path):
-        raise error(f"{name} must be a file path, got one holding a NUL byte: {shown(value)}")
+        raise ArgumentTypeError(
+            f"{name} must be a file path, got one holding a NUL byte: {shown(value)}"
+        )
     return path
 
 
@@ -160,7 +166,8 @@ def require(
     expected: str,
     error: type[IapfError] = ArgumentTypeError,
 ) -> None:
-    """Raise ``error`` naming ``name`` unless ``value`` is one of ``types``.
+    """Raise ``error`` (an :class:`ArgumentTypeError` unless told) naming ``name`` unless
+    ``value`` is one of ``types``.
 
     Examples
     --------

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import limits
+from ..checks import as_real
 from ..errors import MapError, ParameterError, ScenarioError
 from .geometry import polygon_is_simple
 from .grid import OccupancyGrid
@@ -286,9 +287,11 @@ class ShapeWorld(PackedQueries):
         >>> w.occupancy(1.0, 0.0).occupied.astype(int).tolist()
         [[0, 0, 0, 0], [0, 1, 0, 0]]
         """
-        if not (np.isfinite(resolution) and resolution > 0):
+        resolution = as_real("resolution", resolution, ParameterError)
+        inflation = as_real("inflation", inflation, ParameterError)
+        if resolution <= 0:
             raise ParameterError(f"resolution must be > 0, got {resolution}")
-        if not (np.isfinite(inflation) and inflation >= 0):
+        if inflation < 0:
             raise ParameterError(f"inflation must be >= 0, got {inflation}")
         w, h = self.size
         try:
