@@ -135,18 +135,10 @@ def against_pyastar2d(repeat: int, floors: int) -> dict[str, Any]:
                 f()
                 times[k].append(time.perf_counter() - t)
         med = {k: 1e3 * float(np.median(v)) for k, v in times.items()}
-        rows.append(
-            {
-                "scenario": sc.name,
-                "cells": int(grid.occupied.size),
-                "ms": med,
-                "ratio": {k: med[k] / med["pyastar2d"] for k in variants},
-            }
-        )
-    return {
-        "rows": rows,
-        "median_ratio": {k: float(np.median([r["ratio"][k] for r in rows])) for k in variants},
-    }
+        rows.append({"scenario": sc.name, "cells": int(grid.occupied.size), "ms": med,
+                     "ratio": {k: med[k] / med["pyastar2d"] for k in variants}})
+    return {"rows": rows, "median_ratio": {
+        k: float(np.median([r["ratio"][k] for r in rows])) for k in variants}}
 
 
 def per_step_vs_obstacles(counts: list[int], n: int) -> list[dict[str, Any]]:
@@ -180,9 +172,8 @@ def cold_start() -> dict[str, float]:
         times = []
         for _ in range(2):
             t = time.perf_counter()
-            subprocess.run(
-                [str(exe), "demo", "--out", out], env=env, check=True, capture_output=True
-            )
+            subprocess.run([str(exe), "demo", "--out", out], env=env, check=True,
+                           capture_output=True)
             times.append(time.perf_counter() - t)
     return {"first_s": times[0], "second_s": times[1]}
 
@@ -233,48 +224,32 @@ def main() -> None:
     obstacles = per_step_vs_obstacles([10, 30, 100, 300, 1000], 20_000)
     cells = per_step_vs_cells([128, 512, 1024, 2048], 20_000)
     cold = {} if args.quick else cold_start()
-    record = {
-        "machine": machine(),
-        "indoor_evals_per_second": eps,
-        "whole_runs": runs,
-        "per_step_vs_obstacles": obstacles,
-        "per_step_vs_cells": cells,
-        "cold_start": cold,
-        "against_pyastar2d": versus,
-        "command": " ".join(["python", *sys.argv]),
-    }
+    record = {"machine": machine(), "indoor_evals_per_second": eps, "whole_runs": runs,
+              "per_step_vs_obstacles": obstacles, "per_step_vs_cells": cells,
+              "cold_start": cold, "against_pyastar2d": versus,
+              "command": " ".join(["python", *sys.argv])}
     RESULTS.mkdir(parents=True, exist_ok=True)
     write_json(RESULTS / "fields.json", record)
     per_step_plot(obstacles, cells, RESULTS / "per_step.png")
     print(f"force evaluations on the indoor map: {eps:,.0f} per second (one core)")
     print("\nwhole IAPF run on the indoor map (medians, ms)")
-    print(
-        f"{'planner':8} {'status':8} {'steps':>5} {'raster':>7} {'run':>7} {'run+raster':>10} "
-        f"{'plan()':>7}"
-    )
+    print(f"{'planner':8} {'status':8} {'steps':>5} {'raster':>7} {'run':>7} {'run+raster':>10} "
+          f"{'plan()':>7}")
     for k, v in runs.items():
-        print(
-            f"{k:8} {v['status']:8} {v['steps']:5d} {v['rasterise_ms']:7.2f} "
-            f"{v['run_field_ms']:7.2f} {v['run_with_raster_ms']:10.2f} {v['plan_ms']:7.2f}"
-        )
+        print(f"{k:8} {v['status']:8} {v['steps']:5d} {v['rasterise_ms']:7.2f} "
+              f"{v['run_field_ms']:7.2f} {v['run_with_raster_ms']:10.2f} {v['plan_ms']:7.2f}")
     if versus:
         print("\na whole iapf.plan beside one pyastar2d query on its planning grid (medians, ms)")
-        print(
-            f"{'scenario':12} {'cells':>7} {'pyastar2d':>9} {'default':>8} {'octile':>8} "
-            f"{'jps':>8}   ratios"
-        )
+        print(f"{'scenario':12} {'cells':>7} {'pyastar2d':>9} {'default':>8} {'octile':>8} "
+              f"{'jps':>8}   ratios")
         for r in versus["rows"]:
             m, q = r["ms"], r["ratio"]
-            print(
-                f"{r['scenario']:12} {r['cells']:7d} {m['pyastar2d']:9.2f} {m['default']:8.2f} "
-                f"{m['octile']:8.2f} {m['jps']:8.2f}   {q['default']:.2f} {q['octile']:.2f} "
-                f"{q['jps']:.2f}"
-            )
+            print(f"{r['scenario']:12} {r['cells']:7d} {m['pyastar2d']:9.2f} {m['default']:8.2f} "
+                  f"{m['octile']:8.2f} {m['jps']:8.2f}   {q['default']:.2f} {q['octile']:.2f} "
+                  f"{q['jps']:.2f}")
         mr = versus["median_ratio"]
-        print(
-            f"median ratio: default (Euclidean A*) {mr['default']:.2f}x, octile A* "
-            f"{mr['octile']:.2f}x, JPS {mr['jps']:.2f}x"
-        )
+        print(f"median ratio: default (Euclidean A*) {mr['default']:.2f}x, octile A* "
+              f"{mr['octile']:.2f}x, JPS {mr['jps']:.2f}x")
     print("\nper-step cost against obstacles (100 x 100 m floor)")
     for r in obstacles:
         print(f"  {r['rectangles']:5d} rectangles: {r['us_per_eval']:6.2f} us per force")
@@ -286,10 +261,8 @@ def main() -> None:
     k = _slope([r["cells"] for r in cells], [r["us_per_eval"] for r in cells])
     print(f"  growth: time ~ cells^{k:.2f}")
     if cold:
-        print(
-            f"\ncold start: iapf demo {cold['first_s']:.1f} s with an empty numba cache, "
-            f"{cold['second_s']:.1f} s the second time"
-        )
+        print(f"\ncold start: iapf demo {cold['first_s']:.1f} s with an empty numba cache, "
+              f"{cold['second_s']:.1f} s the second time")
 
 
 if __name__ == "__main__":

@@ -42,15 +42,8 @@ BARN = ROOT / "tests" / "data" / "barn" / "world_4.yaml"
 def commands(out: Path) -> dict[str, list[str]]:
     return {
         "plan indoor": ["plan", "--scenario", "indoor"],
-        "plan ROS map": [
-            "plan",
-            "--map",
-            str(BARN),
-            "--start=-2.25,3",
-            "--goal=-2.25,13",
-            "--robot-radius",
-            "0.25",
-        ],
+        "plan ROS map": ["plan", "--map", str(BARN), "--start=-2.25,3", "--goal=-2.25,13",
+                         "--robot-radius", "0.25"],
         "demo": ["demo", "--out", str(out)],
     }
 
@@ -60,11 +53,8 @@ def timed(exe: Path, args: list[str], cache: Path) -> dict[str, Any]:
     t = time.perf_counter()
     proc = subprocess.run([str(exe), *args], env=env, capture_output=True, text=True)
     seconds = time.perf_counter() - t
-    return {
-        "seconds": seconds,
-        "exit": proc.returncode,
-        "notice": "compiling the planner's kernels" in proc.stderr,
-    }
+    return {"seconds": seconds, "exit": proc.returncode,
+            "notice": "compiling the planner's kernels" in proc.stderr}
 
 
 def measure(exe: Path, tmp: Path) -> dict[str, Any]:
@@ -103,13 +93,9 @@ def main() -> None:
         else:
             venv, install_s = install(tmp)
         results = measure(venv / "bin" / "iapf", tmp)
-    record = {
-        "machine": machine(),
-        "command": " ".join(["python", *sys.argv]),
-        "install_seconds": install_s,
-        "results": results,
-        "load": os.getloadavg(),
-    }
+    record = {"machine": machine(), "command": " ".join(["python", *sys.argv]),
+              "install_seconds": install_s, "results": results,
+              "load": os.getloadavg()}
     RESULTS.mkdir(parents=True, exist_ok=True)
     write_json(RESULTS / "first_run.json", record)
     installed = "reused" if install_s is None else f"{install_s:.1f} s"
@@ -119,10 +105,8 @@ def main() -> None:
     for name, r in results.items():
         if name == "iapf compile":
             continue
-        print(
-            f"{name:14} {r['cold']['seconds']:7.1f} {'yes' if r['cold']['notice'] else 'no':>6} "
-            f"{r['warm']['seconds']:7.1f} {r['after_compile']['seconds']:13.1f}"
-        )
+        print(f"{name:14} {r['cold']['seconds']:7.1f} {'yes' if r['cold']['notice'] else 'no':>6} "
+              f"{r['warm']['seconds']:7.1f} {r['after_compile']['seconds']:13.1f}")
 
 
 if __name__ == "__main__":

@@ -115,7 +115,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--adjacent-runs", type=int, default=21, help="runs per adjacent query")
     p.add_argument("--builds", type=int, default=3, help="GridSearch builds timed per map")
     p.add_argument("--seed", type=int, default=0, help="seed of floors and pairs (default 0)")
-    p.add_argument("--sizes", type=int, nargs="+", default=list(SIZES), help="indoor floor sides")
+    p.add_argument(
+        "--sizes", type=int, nargs="+", default=list(SIZES), help="indoor floor sides"
+    )
     p.add_argument(
         "--quick",
         action="store_true",

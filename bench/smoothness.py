@@ -89,14 +89,8 @@ def _scenario(item: Any) -> iapf.Scenario:
 
 def _measure(res: iapf.PlanResult) -> dict[str, Any]:
     m = res.metrics
-    return {
-        "status": res.status.value,
-        "turn": m.smoothness_sum,
-        "jitter": m.jitter,
-        "clearance": m.min_clearance,
-        "steps": m.steps,
-        "ratio": m.length_ratio,
-    }
+    return {"status": res.status.value, "turn": m.smoothness_sum, "jitter": m.jitter,
+            "clearance": m.min_clearance, "steps": m.steps, "ratio": m.length_ratio}
 
 
 def run_problem(index: int) -> dict[str, Any]:
@@ -159,38 +153,28 @@ def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         ok = [r for r in rs if r["iapf"]["status"] == "reached"]
         both = [r for r in ok if r["apf"]["status"] == "reached"]
         eps = iapf.metrics.HEADING_EPS
-        out.append(
-            {
-                "suite": suite,
-                "problems": len(rs),
-                "iapf_reached": len(ok),
-                "iapf_collided": sum(r["iapf"]["status"] == "collided" for r in rs),
-                "apf_reached": sum(r["apf"]["status"] == "reached" for r in rs),
-                "apf_collided": sum(r["apf"]["status"] == "collided" for r in rs),
-                "iapf_turn": _mean([r["iapf"]["turn"] for r in ok]),
-                "iapf_jitter": _mean([r["iapf"]["jitter"] for r in ok]),
-                "astar_turn": _mean([r["astar"]["turn"] for r in ok]),
-                "astar_jitter": _mean([r["astar"]["jitter"] for r in ok]),
-                "both_reached": len(both),
-                "iapf_turn_both": _mean([r["iapf"]["turn"] for r in both]),
-                "apf_turn_both": _mean([r["apf"]["turn"] for r in both]),
-                "iapf_jitter_both": _mean([r["iapf"]["jitter"] for r in both]),
-                "apf_jitter_both": _mean([r["apf"]["jitter"] for r in both]),
-                "turns_more_than_apf": sum(
-                    r["iapf"]["turn"] > r["apf"]["turn"] + eps for r in both
-                ),
-                "wiggles_more_than_apf": sum(
-                    r["iapf"]["jitter"] > r["apf"]["jitter"] for r in both
-                ),
-                "turns_more_than_astar": sum(
-                    r["iapf"]["turn"] > r["astar"]["turn"] + eps for r in ok
-                ),
-                "wiggles_more_than_astar": sum(
-                    r["iapf"]["jitter"] > r["astar"]["jitter"] for r in ok
-                ),
-                "iapf_clearance": _mean([r["iapf"]["clearance"] for r in ok]),
-            }
-        )
+        out.append({
+            "suite": suite,
+            "problems": len(rs),
+            "iapf_reached": len(ok),
+            "iapf_collided": sum(r["iapf"]["status"] == "collided" for r in rs),
+            "apf_reached": sum(r["apf"]["status"] == "reached" for r in rs),
+            "apf_collided": sum(r["apf"]["status"] == "collided" for r in rs),
+            "iapf_turn": _mean([r["iapf"]["turn"] for r in ok]),
+            "iapf_jitter": _mean([r["iapf"]["jitter"] for r in ok]),
+            "astar_turn": _mean([r["astar"]["turn"] for r in ok]),
+            "astar_jitter": _mean([r["astar"]["jitter"] for r in ok]),
+            "both_reached": len(both),
+            "iapf_turn_both": _mean([r["iapf"]["turn"] for r in both]),
+            "apf_turn_both": _mean([r["apf"]["turn"] for r in both]),
+            "iapf_jitter_both": _mean([r["iapf"]["jitter"] for r in both]),
+            "apf_jitter_both": _mean([r["apf"]["jitter"] for r in both]),
+            "turns_more_than_apf": sum(r["iapf"]["turn"] > r["apf"]["turn"] + eps for r in both),
+            "wiggles_more_than_apf": sum(r["iapf"]["jitter"] > r["apf"]["jitter"] for r in both),
+            "turns_more_than_astar": sum(r["iapf"]["turn"] > r["astar"]["turn"] + eps for r in ok),
+            "wiggles_more_than_astar": sum(r["iapf"]["jitter"] > r["astar"]["jitter"] for r in ok),
+            "iapf_clearance": _mean([r["iapf"]["clearance"] for r in ok]),
+        })
     return out
 
 
@@ -211,44 +195,33 @@ def summarize_steps(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def print_tables(summary: list[dict[str, Any]], steps: list[dict[str, Any]]) -> None:
     print("\nIAPF beside the classic APF and the A* path it follows (defaults; turning in rad)")
-    head = (
-        f"{'suite':10} {'n':>4} {'IAPF ok':>7} {'coll':>4} {'APF ok':>6} {'coll':>4} | "
-        f"{'turn IAPF':>9} {'A*':>6} {'jit IAPF':>8} {'A*':>5} | {'both':>4} "
-        f"{'turn IAPF':>9} {'APF':>6} {'jit IAPF':>8} {'APF':>5} | {'>APF t/j':>8} "
-        f"{'>A* t/j':>8} {'clear':>5}"
-    )
+    head = (f"{'suite':10} {'n':>4} {'IAPF ok':>7} {'coll':>4} {'APF ok':>6} {'coll':>4} | "
+            f"{'turn IAPF':>9} {'A*':>6} {'jit IAPF':>8} {'A*':>5} | {'both':>4} "
+            f"{'turn IAPF':>9} {'APF':>6} {'jit IAPF':>8} {'APF':>5} | {'>APF t/j':>8} "
+            f"{'>A* t/j':>8} {'clear':>5}")
     print(head)
     print("-" * len(head))
     for s in summary:
-        print(
-            f"{s['suite']:10} {s['problems']:4d} {s['iapf_reached']:7d} {s['iapf_collided']:4d} "
-            f"{s['apf_reached']:6d} {s['apf_collided']:4d} | {s['iapf_turn']:9.2f} "
-            f"{s['astar_turn']:6.2f} {s['iapf_jitter']:8.1f} {s['astar_jitter']:5.1f} | "
-            f"{s['both_reached']:4d} {s['iapf_turn_both']:9.2f} {s['apf_turn_both']:6.2f} "
-            f"{s['iapf_jitter_both']:8.1f} {s['apf_jitter_both']:5.1f} | "
-            f"{s['turns_more_than_apf']:3d}/{s['wiggles_more_than_apf']:<4d} "
-            f"{s['turns_more_than_astar']:3d}/{s['wiggles_more_than_astar']:<4d} "
-            f"{s['iapf_clearance']:5.2f}"
-        )
+        print(f"{s['suite']:10} {s['problems']:4d} {s['iapf_reached']:7d} {s['iapf_collided']:4d} "
+              f"{s['apf_reached']:6d} {s['apf_collided']:4d} | {s['iapf_turn']:9.2f} "
+              f"{s['astar_turn']:6.2f} {s['iapf_jitter']:8.1f} {s['astar_jitter']:5.1f} | "
+              f"{s['both_reached']:4d} {s['iapf_turn_both']:9.2f} {s['apf_turn_both']:6.2f} "
+              f"{s['iapf_jitter_both']:8.1f} {s['apf_jitter_both']:5.1f} | "
+              f"{s['turns_more_than_apf']:3d}/{s['wiggles_more_than_apf']:<4d} "
+              f"{s['turns_more_than_astar']:3d}/{s['wiggles_more_than_astar']:<4d} "
+              f"{s['iapf_clearance']:5.2f}")
     print("\nIAPF against the step (problems reached at every step; turning in rad)")
-    head = (
-        f"{'suite':10} {'n':>4} "
-        + " ".join(f"{'turn ' + str(s):>9}" for s in STEPS)
-        + f" {'0.05@0.3':>9} "
-        + " ".join(f"{'jit ' + str(s):>8}" for s in STEPS)
-        + " collided"
-    )
+    head = (f"{'suite':10} {'n':>4} " + " ".join(f"{'turn ' + str(s):>9}" for s in STEPS)
+            + f" {'0.05@0.3':>9} " + " ".join(f"{'jit ' + str(s):>8}" for s in STEPS)
+            + " collided")
     print(head)
     print("-" * len(head))
     for s in steps:
-        print(
-            f"{s['suite']:10} {s['reached_at_all']:4d} "
-            + " ".join(f"{s[f'turn_{t}']:9.2f}" for t in STEPS)
-            + f" {s['turn_0.05_at_0.3']:9.2f} "
-            + " ".join(f"{s[f'jitter_{t}']:8.1f}" for t in STEPS)
-            + " "
-            + "/".join(str(s[f"collided_{t}"]) for t in STEPS)
-        )
+        print(f"{s['suite']:10} {s['reached_at_all']:4d} "
+              + " ".join(f"{s[f'turn_{t}']:9.2f}" for t in STEPS)
+              + f" {s['turn_0.05_at_0.3']:9.2f} "
+              + " ".join(f"{s[f'jitter_{t}']:8.1f}" for t in STEPS)
+              + " " + "/".join(str(s[f"collided_{t}"]) for t in STEPS))
 
 
 def main() -> None:
@@ -266,37 +239,17 @@ def main() -> None:
         rosfloors = None
         if "rosfloors" in suites:
             rosfloors = Path(tmp) / "rosfloors"
-            subprocess.run(
-                [
-                    str(Path(sys.executable).parent / "iapf"),
-                    "generate",
-                    "--out",
-                    str(rosfloors),
-                    "--seeds",
-                    "0-99",
-                    "--pairs",
-                    "2",
-                    "--format",
-                    "ros",
-                ],
-                check=True,
-                capture_output=True,
-            )
+            subprocess.run([str(Path(sys.executable).parent / "iapf"), "generate", "--out",
+                            str(rosfloors), "--seeds", "0-99", "--pairs", "2", "--format", "ros"],
+                           check=True, capture_output=True)
         items = problems(suites, barn, rosfloors)
         rows = _pool_map(run_problem, items, args.workers)
         step_items = [it for it in items if it[0] in ("builtin", "barn")]
         step_rows = _pool_map(run_steps, step_items, args.workers)
     summary, steps = summarize(rows), summarize_steps(step_rows)
-    record = {
-        "machine": machine(),
-        "command": " ".join(["python", *sys.argv]),
-        "barn": str(barn),
-        "seconds": time.perf_counter() - t0,
-        "summary": summary,
-        "steps": steps,
-        "problems": rows,
-        "step_problems": step_rows,
-    }
+    record = {"machine": machine(), "command": " ".join(["python", *sys.argv]),
+              "barn": str(barn), "seconds": time.perf_counter() - t0, "summary": summary,
+              "steps": steps, "problems": rows, "step_problems": step_rows}
     RESULTS.mkdir(parents=True, exist_ok=True)
     write_json(RESULTS / "smoothness.json", record)
     print_tables(summary, steps)
