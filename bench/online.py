@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -34,9 +35,9 @@ from typing import Any
 import numpy as np
 from grid_search import machine
 
-from iapf.online import CONTROLLERS, Twist, drive, online_names
+from iapf.online import CONTROLLERS, Twist, online_names
 from iapf.online.controllers import GoalChecker, ProgressChecker, make_controller
-from iapf.online.drive import _belief, resolve_scenario
+from iapf.online.drive import _belief, drive, resolve_scenario
 from iapf.online.navigator import Navigator
 from iapf.online.pedestrians import Crowd
 from iapf.online.planning import PlanningConfig
@@ -186,6 +187,7 @@ def main() -> None:
         json.dumps(
             {
                 "machine": machine(),
+                "command": " ".join(["python", *sys.argv]),
                 "load_average": os.getloadavg(),
                 "control_step": steps,
                 "real_time": rt,

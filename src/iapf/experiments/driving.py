@@ -1,6 +1,6 @@
 """Online episodes: a problem of a suite driven closed loop by a controller (issue 14).
 
-An online episode is one :func:`iapf.online.drive`: a problem of any suite, a controller
+An online episode is one :func:`iapf.online.drive.drive`: a problem of any suite, a controller
 (``iapf``, ``apf``, ``dwa``, ``rpp``), the parameter values it takes from the grid, and a
 seed (the laser's noise and the random people). What the robot is given depends on where
 the problem comes from — its *protocol*:
@@ -38,7 +38,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import IapfError, ParameterError
-from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, drive, make_controller
+from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, make_controller
+from ..online.drive import drive
 from ..online.planning import PlanningConfig
 from ..online.result import DriveResult
 from .suites import Problem
@@ -114,14 +115,29 @@ def _table_fields() -> dict[str, tuple[str, ...]]:
 
 
 def drive_parameter_names() -> set[str]:
-    """Every key ``--grid`` takes for online episodes."""
+    """Every key ``--grid`` takes for online episodes.
+
+    Examples
+    --------
+    >>> names = drive_parameter_names()
+    >>> "robot.v_max" in names, "eta" in names, "w_obstacle" in names, "etta" in names
+    (True, True, True, False)
+    """
     names = {p for c in CONTROLLERS for p in controller_parameters(c)}
     names |= {f"{t}.{k}" for t, ks in _table_fields().items() for k in ks}
     return names
 
 
 def drive_applies(method: str, key: str) -> bool:
-    """Whether grid key ``key`` changes controller ``method``'s episodes."""
+    """Whether grid key ``key`` changes controller ``method``'s episodes.
+
+    Examples
+    --------
+    >>> drive_applies("dwa", "w_obstacle"), drive_applies("rpp", "w_obstacle")
+    (True, False)
+    >>> drive_applies("rpp", "robot.v_max")
+    True
+    """
     table, dot, _ = key.partition(".")
     return bool(dot) and table in TABLES or key in controller_parameters(method)
 

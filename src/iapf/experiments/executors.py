@@ -38,6 +38,13 @@ DIED = "the worker process died while running this episode, every time it was tr
 
 
 def chunked(episodes: Sequence[Episode], size: int) -> list[list[Episode]]:
+    """``episodes`` cut into lists of ``size`` (the last may be shorter), in order.
+
+    Examples
+    --------
+    >>> chunked([0, 1, 2, 3, 4], 2)  # any sequence: episodes, here numbers
+    [[0, 1], [2, 3], [4]]
+    """
     return [list(episodes[i : i + size]) for i in range(0, len(episodes), size)]
 
 
@@ -56,7 +63,13 @@ class Executor(Protocol):
 
 
 class InProcess:
-    """Episodes run one after the other in this process (``--workers 0``)."""
+    """Episodes run one after the other in this process (``--workers 0``).
+
+    Examples
+    --------
+    >>> InProcess().name
+    'in-process'
+    """
 
     name = "in-process"
     workers = 1
@@ -342,7 +355,17 @@ def _connect(client_type: Any, address: str) -> Any:
 
 
 def make_executor(workers: int | None, scheduler: str | None, chunk: int | None) -> Executor:
-    """The executor the command line asks for: Dask with ``scheduler``, else local."""
+    """The executor the command line asks for: Dask with ``scheduler``, else local.
+
+    Examples
+    --------
+    >>> make_executor(0, None, None).name  # --workers 0: this process
+    'in-process'
+    >>> make_executor(2, "tcp://127.0.0.1:8786", None)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: --workers and --scheduler exclude each other: ...
+    """
     if chunk is not None and chunk < 1:
         raise ParameterError(f"--chunk must be >= 1, got {chunk}")
     if scheduler:

@@ -37,7 +37,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import IapfError, ParameterError, ScenarioError, did_you_mean
-from ..scenarios import Scenario, builtin, builtin_names
+from ..scenario import Scenario
+from ..scenarios.builtin import builtin, builtin_names
 
 __all__ = [
     "Problem",
@@ -63,7 +64,16 @@ def check_count(
     name: str = "MAX_EPISODES",
 ) -> None:
     """Refuse a design of more than :data:`MAX_EPISODES` (or ``limit``), before any list
-    is built."""
+    is built.
+
+    Examples
+    --------
+    >>> check_count(10, "the design")
+    >>> check_count(10**10, "the design")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: the design makes 1e+10 episodes, over the limit of 1000000 ...
+    """
     if count > limit:
         raise ParameterError(
             f"{what} makes {count:.3g} {noun}, over the limit of {limit} "
@@ -91,7 +101,14 @@ MAX_SEEDS = 10_000_000
 
 @dataclass(frozen=True)
 class Problem:
-    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it."""
+    """One planning problem of a suite: ``suite`` and ``name`` name it, ``source`` builds it.
+
+    Examples
+    --------
+    >>> p = parse_suite("builtin:u-trap")[0]
+    >>> p.suite, p.name
+    ('builtin:u-trap', 'u-trap')
+    """
 
     suite: str
     name: str
@@ -484,7 +501,7 @@ def _folder_suite(spec: str, folder: Path) -> list[Problem]:
 
 def _barn_times(path: Path) -> dict[str, float]:
     """BARN's optimal time of each world in ``barn.csv`` (``name,...,optimal_time_s``)."""
-    from ..io import limits
+    from .. import limits
     from ..io.reading import read_text
 
     text = read_text(path, limits.MAX_TEXT_BYTES, "BARN CSV", ScenarioError)
@@ -512,7 +529,7 @@ def _pairs_file(
 ) -> list[Problem]:
     """Rows ``name,map,start_x,start_y,goal_x,goal_y[,robot_radius]``; maps relative to it.
     With BARN's optimal ``times`` (by name), every row is a BARN world and needs one."""
-    from ..io import limits
+    from .. import limits
     from ..io.reading import read_text
 
     text = read_text(path, limits.MAX_TEXT_BYTES, "pairs CSV", ScenarioError)

@@ -2,7 +2,7 @@
 
 Paper values (xi = 25, eta = 8, n = 2) are the defaults; the paper gives no value for the
 influence distance, the step, the trap test or the target handling, so those are our
-documented choices (see the README's "What the paper left open").
+documented choices (see docs/method.md, "What the paper left open").
 """
 
 from __future__ import annotations
@@ -190,6 +190,11 @@ class Robot(_Overridable):
         the robot's boundary).
     step : float
         Metres moved per iteration, along the resultant force [paper].
+
+    Examples
+    --------
+    >>> Robot(radius=0.25).with_overrides({"step": 0.2})
+    Robot(radius=0.25, step=0.2)
     """
 
     radius: float = 0.0
@@ -223,6 +228,16 @@ class APFConfig(_Overridable):
     goal_tolerance : float or None
         The goal is reached when a step passes within this distance of it, metres.
         None: ``step / 2``.
+
+    Examples
+    --------
+    >>> cfg = APFConfig(eta=4.0)
+    >>> cfg.eta, cfg.tolerance(0.3)
+    (4.0, 0.15)
+    >>> APFConfig().with_overrides({"etta": 4})
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: unknown parameter 'etta' (did you mean 'eta'?)
     """
 
     xi: float = 25.0
@@ -310,9 +325,15 @@ class IAPFConfig(APFConfig):
         no longer than this, so that the path does not depend on the step's length.
     redirect_ramp : float
         How an opposing ``F_rep1`` turns to the tangent (see
-        :func:`iapf.fields.redirect_tangential`): 0 all at once past 90 degrees [paper];
+        :func:`iapf.field.forces.redirect_tangential`): 0 all at once past 90 degrees [paper];
         in (0, 1] by an angle that grows with how directly the obstacle lies ahead, so the
         force does not jump as an obstacle comes abreast.
+
+    Examples
+    --------
+    >>> cfg = IAPFConfig().with_overrides({"global_planner": "jps", "n": 3})
+    >>> cfg.global_planner, cfg.n, cfg.xi
+    ('jps', 3.0, 25.0)
     """
 
     n: float = 2.0

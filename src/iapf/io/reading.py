@@ -114,7 +114,18 @@ def recording_inputs() -> Iterator[dict[tuple[int, int], str]]:
 
 @contextmanager
 def unrecorded() -> Iterator[None]:
-    """Within the block, files read are not inputs (a look at a file the command may replace)."""
+    r"""Within the block, files read are not inputs (a look at a file the command may replace).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "old.csv"
+    >>> _ = path.write_text("x,y\n")
+    >>> with recording_inputs():
+    ...     with unrecorded():
+    ...         _ = read_text(path, 100, "records")
+    ...     check_not_input(path, "--out")  # a look, not an input: may be replaced
+    """
     saved = _RECORDS[:]
     _RECORDS.clear()
     try:
@@ -124,7 +135,21 @@ def unrecorded() -> Iterator[None]:
 
 
 def check_not_input(path: str | Path, what: str = "output") -> None:
-    """Raise :class:`IapfError` if ``path`` is a file read within :func:`recording_inputs`."""
+    """Raise :class:`IapfError` if ``path`` is a file read within :func:`recording_inputs`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "map.yaml"
+    >>> _ = path.write_text("image: map.pgm")
+    >>> with recording_inputs():
+    ...     _ = read_text(path, 100, "map")
+    ...     check_not_input(path, "--out")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: --out ...map.yaml is an input of this command (...); refusing ...
+    >>> check_not_input(path, "--out")  # outside the block: nothing recorded
+    """
     if not _RECORDS:
         return
     try:
@@ -186,7 +211,20 @@ def open_regular(
 def read_bytes(
     path: str | Path, limit: int, what: str, error: type[IapfError] = IapfError
 ) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes (see :func:`open_regular`)."""
+    """The bytes of a regular file of at most ``limit`` bytes (see :func:`open_regular`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "m.bin"
+    >>> _ = path.write_bytes(b"12345")
+    >>> read_bytes(path, 10, "map image")
+    b'12345'
+    >>> read_bytes(path, 4, "map image")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: ...m.bin: map image of 5 bytes exceeds the limit of 4 bytes
+    """
     with open_regular(path, limit, what, error) as fh:
         try:
             data = fh.read(limit + 1)
@@ -211,9 +249,14 @@ def read_text(
 
     Examples
     --------
-    >>> import tempfile, os
-    >>> f = os.path.join(tempfile.mkdtemp(), "pairs.csv")
-    >>> _ = open(f, "wb").write(b"\\xef\\xbb\\xbfname,map\\n")
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> read_text(folder, 100, "scenario")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    iapf.errors.IapfError: ...: cannot read scenario: a directory, not a regular file
+    >>> f = folder / "pairs.csv"
+    >>> _ = f.write_bytes(b"\\xef\\xbb\\xbfname,map\\n")
     >>> read_text(f, 100, "pairs CSV")
     'name,map\\n'
     """
@@ -239,7 +282,7 @@ def _check_integers(path: str | Path, doc: Any, error: type[IapfError]) -> None:
 
 
 def load_toml(path: str | Path, what: str, error: type[IapfError]) -> dict[str, Any]:
-    """Parse a TOML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors name it.
+    """Parse a TOML file (at most :data:`~iapf.limits.MAX_TEXT_BYTES`); errors name it.
 
     Examples
     --------
@@ -300,7 +343,7 @@ _Loader.add_implicit_resolver(
 def load_yaml(
     path: str | Path, what: str, error: type[IapfError], *, invalid: str = "not valid YAML"
 ) -> Any:
-    """Parse a YAML file (at most :data:`~iapf.io.limits.MAX_TEXT_BYTES`); errors on one line.
+    """Parse a YAML file (at most :data:`~iapf.limits.MAX_TEXT_BYTES`); errors on one line.
 
     Examples
     --------

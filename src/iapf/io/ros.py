@@ -20,10 +20,10 @@ Nav2 before jazzy (the humble branch) compared strictly (``p > occupied_thresh``
 instead of their luma: the same for the gray, opaque images map_saver writes, whose levels
 (0, 205, 254) lie far from the usual thresholds.
 
-An :class:`~iapf.grid.OccupancyGrid` is boolean, so each cell value is collapsed: 0 is free,
+An :class:`~iapf.world.grid.OccupancyGrid` is boolean, so each cell value is collapsed: 0 is free,
 100 is occupied, and every other value (-1, and the graded 1..99 of ``scale`` and ``raw``) is
 *unknown*, which becomes an obstacle unless ``unknown="free"``. The image's first row is the top
-of the map and ``origin`` is the lower-left corner, as in :mod:`iapf.grid`.
+of the map and ``origin`` is the lower-left corner, as in :mod:`iapf.world.grid`.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""What passes between the world and the robot, shaped like the ROS messages (SPEC §7).
+"""What passes between the world and the robot, shaped like the ROS messages (docs/guide/online.md).
 
 :class:`Twist` is a velocity or a command (``geometry_msgs/Twist`` in the robot's frame),
 :class:`Scan` a laser scan (``sensor_msgs/LaserScan``). Poses are ``(x, y, yaw)``: metres,
@@ -65,7 +65,13 @@ class Twist:
 class Command:
     """What a controller answers: the twist to drive, and a problem it met (``""``,
     ``"trapped"``: a local minimum; ``"blocked"``: no safe motion towards the plan), which
-    the loop may answer by replanning (Nav2's controller exceptions, as a value)."""
+    the loop may answer by replanning (Nav2's controller exceptions, as a value).
+
+    Examples
+    --------
+    >>> Command(Twist(0.5, 0.1)).problem, Command(Twist(0.0, 0.0), "blocked").problem
+    ('', 'blocked')
+    """
 
     twist: Twist
     problem: str = ""

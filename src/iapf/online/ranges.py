@@ -3,7 +3,7 @@
 Every number a user can set for a drive (robot, laser, planning, the controllers, the
 drive's own ``rate``, ``time_limit``, ``goal_tolerance``, ``seed`` and ``pedestrians``)
 has a closed or half-open range that keeps the arithmetic finite and each control step's
-work bounded (README, "Online parameter ranges"). A value outside gives one
+work bounded (docs/reference/parameters.md, "Online: driving"). A value outside gives one
 :class:`ParameterError` naming the key, its range and the value.
 
 Examples
@@ -43,7 +43,15 @@ MAX_PEDESTRIANS = 200  # random people of one drive (each is checked against the
 
 
 class Range(NamedTuple):
-    """``[low, high]`` (an end excluded when ``low_open`` / ``high_open``)."""
+    """``[low, high]`` (an end excluded when ``low_open`` / ``high_open``).
+
+    Examples
+    --------
+    >>> Range(0.0, 10.0, low_open=True, unit="m/s").text()
+    '(0, 10] m/s'
+    >>> Range(0, 200, integer=True).text()
+    '[0, 200]'
+    """
 
     low: float
     high: float
@@ -53,7 +61,7 @@ class Range(NamedTuple):
     unit: str = ""
 
     def text(self) -> str:
-        """The range as written in messages and in the README: ``(0, 10] m/s``."""
+        """The range as written in messages and in the docs: ``(0, 10] m/s``."""
         lo, hi = f"{self.low:g}", f"{self.high:g}"
         if self.high == 2 * math.pi:
             hi = "2 pi"
@@ -84,7 +92,17 @@ def check_value(name: str, value: object, r: Range, prefix: str = "") -> float |
 
 def check_fields(obj: object, ranges: Mapping[str, Range], prefix: str = "") -> None:
     """Check every field of the frozen dataclass ``obj`` that ``ranges`` names (floats
-    stored as floats); a number field without a range is a programming error."""
+    stored as floats); a number field without a range is a programming error.
+
+    Examples
+    --------
+    >>> from iapf.online.laser import Laser
+    >>> check_fields(Laser(), Laser.RANGES, "laser.")  # the defaults lie in range
+    >>> Laser(beams=1)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: laser.beams must lie in [2, 10000], got 1
+    """
     for f in fields(obj):  # type: ignore[arg-type]
         v = getattr(obj, f.name)
         if f.name not in ranges:

@@ -1,4 +1,4 @@
-"""The built-in scenarios: the five problem cases of the README and the paper's indoor map.
+"""The built-in scenarios: the five problem cases of the docs and the paper's indoor map.
 
 Each is small enough to read: rectangles are ``(xmin, ymin, xmax, ymax)`` in metres.
 """
@@ -106,7 +106,13 @@ BUILTIN: dict[str, Callable[[], Scenario]] = {
 
 
 def builtin_names() -> tuple[str, ...]:
-    """Names of the built-in scenarios, problem cases first."""
+    """Names of the built-in scenarios, problem cases first.
+
+    Examples
+    --------
+    >>> builtin_names()
+    ('gnron', 'single-obstacle', 'wall', 'u-trap', 'corridor', 'indoor')
+    """
     return tuple(BUILTIN)
 
 

@@ -65,6 +65,11 @@ class Door:
         Coordinate of the wall's centre line (x when vertical, else y), metres.
     lo, hi : float
         Extent of the gap along the wall, metres.
+
+    Examples
+    --------
+    >>> Door(vertical=True, at=10.0, lo=4.0, hi=5.2)
+    Door(vertical=True, at=10.0, lo=4.0, hi=5.2)
     """
 
     vertical: bool
@@ -113,7 +118,7 @@ class FloorPlan:
     furniture: tuple[Rect, ...]
 
     def world(self, *, furniture: bool = True) -> ShapeWorld:
-        """The floor as a :class:`~iapf.shapes.ShapeWorld`, walls first, then furniture."""
+        """The floor as a :class:`~iapf.world.shapes.ShapeWorld`, walls first, then furniture."""
         rects = self.walls + (self.furniture if furniture else ())
         return ShapeWorld(self.size, rectangles=rects)
 
@@ -329,6 +334,17 @@ def check_floor_arguments(
     furniture: int,
     min_distance: float,
 ) -> tuple[float, float]:
+    """Check the arguments of a random floor before anything is built; ``(width, height)``.
+
+    Examples
+    --------
+    >>> check_floor_arguments(0, (20, 20), 0.25, 2, 3, 4.0)
+    (20.0, 20.0)
+    >>> check_floor_arguments(-1, (20, 20), 0.25, 2, 3, 4.0)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: seed must be an integer >= 0, got -1
+    """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ParameterError(f"seed must be an integer >= 0, got {seed!r}")
     try:

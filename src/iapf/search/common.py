@@ -9,7 +9,7 @@ Scratch buffers (:class:`Scratch`) are kept from one query to the next and never
 a node's record counts only when its mark holds the current search's generation, so a
 query costs what it explores, not what the map holds. The previous version allocated
 about 62 bytes a cell per query (padded copy, calloc'd ``g`` and ``closed``, a heap of
-twice the cells), whose cost depended on the allocator's state (BENCHMARKS.md, "Why the
+twice the cells), whose cost depended on the allocator's state (docs/notes/grid-search.md, "Why the
 A* seemed slower in a busy process").
 """
 
@@ -58,6 +58,13 @@ class GridPath:
         accumulated rounding.
     expanded : int
         Nodes taken off the open list.
+
+    Examples
+    --------
+    >>> from iapf.search.astar import astar
+    >>> p = astar(np.zeros((3, 3), bool), (0, 0), (2, 2))
+    >>> bool(p), p.status.value, p.cells.tolist(), round(p.cost, 4)
+    (True, 'reached', [[0, 0], [1, 1], [2, 2]], 2.8284)
     """
 
     status: Status
@@ -83,7 +90,7 @@ class GridPath:
 class Scratch:
     """Per-cell buffers of one search at a time, reused without clearing.
 
-    ``rec`` holds the node records of :mod:`iapf.searchcore` (g, mark and parent of each
+    ``rec`` holds the node records of :mod:`iapf.search.core` (g, mark and parent of each
     cell), valid only where the mark is of the current generation ``gen``, so nothing
     needs a reset. ``ent``, ``nodes`` and ``heads`` hold the radix heap; ``free``
     the padded free mask, for the searches that build it per query.
@@ -266,7 +273,7 @@ def run(
     """Run a compiled search on ``scratch`` and build its result.
 
     ``kernel(free, cols, start, goal, *more, rec, gen, ent, nodes, heads)`` (one of the
-    ``search_*`` functions of :mod:`iapf.astar` and :mod:`iapf.jps`) returns
+    ``search_*`` functions of :mod:`iapf.search.astar` and :mod:`iapf.search.jps`) returns
     ``(code, expanded, cells, cost)``; when its heap ran out of room (``OVERFLOW``, rare:
     the heap holds as many live entries as the grid has cells), it runs again with twice
     the room.

@@ -1,7 +1,7 @@
 """What every world offers the planners: distances, directions, collision checks.
 
-Two implementations: :class:`~iapf.shapes.ShapeWorld` (a floor with rectangles and
-polygons, exact geometry) and :class:`~iapf.gridworld.GridWorld` (an occupancy grid whose
+Two implementations: :class:`~iapf.world.shapes.ShapeWorld` (a floor with rectangles and
+polygons, exact geometry) and :class:`~iapf.world.gridworld.GridWorld` (an occupancy grid whose
 obstacles are the connected components of blocked cells).
 """
 
@@ -33,6 +33,14 @@ class Nearest:
         Euclidean distance from the query point to each obstacle (0 when inside).
     points : (K, 2) float64
         The nearest point of each obstacle.
+
+    Examples
+    --------
+    >>> from iapf.world.shapes import ShapeWorld
+    >>> world = ShapeWorld((10.0, 10.0), rectangles=[(4, 4, 6, 6)])
+    >>> near = world.nearest(np.array([2.0, 5.0]), 3.0)
+    >>> near.distance.tolist(), near.points.tolist()  # the box, and the border's left wall
+    ([2.0, 2.0], [[4.0, 5.0], [0.0, 5.0]])
     """
 
     ids: NDArray[np.int64]
@@ -56,7 +64,7 @@ class World(Protocol):
 
     @property
     def arrays(self) -> Packed:
-        """The world packed for the compiled kernels (:mod:`iapf.packed`)."""
+        """The world packed for the compiled kernels (:mod:`iapf.world.queries`)."""
         ...
 
     def nearest(self, xy: NDArray[np.float64], reach: float = np.inf) -> Nearest:
@@ -87,7 +95,7 @@ def away_from_obstacles(
 
     Examples
     --------
-    >>> from iapf.shapes import ShapeWorld
+    >>> from iapf.world.shapes import ShapeWorld
     >>> w = ShapeWorld((10.0, 10.0), rectangles=[(4.0, 4.0, 6.0, 6.0)])
     >>> ids, rho, grad = away_from_obstacles(w, np.array([3.0, 5.0]), 0.5, 1.6)
     >>> ids.tolist(), rho.tolist(), grad.tolist()
