@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
 import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from grid_search import machine
 from numpy.typing import NDArray
 
 import iapf
@@ -146,7 +148,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--pairs", type=int, default=30)
     args = parser.parse_args()
+    t0 = time.perf_counter()
     results = [run_map(name, args.pairs) for name in MAPS]
+    seconds = time.perf_counter() - t0
     print(f"{'map':14} {'pairs':>5} {'A* reached':>10} {'IAPF too':>9} {'collisions':>10}")
     for r in results:
         print(
@@ -156,7 +160,15 @@ def main() -> None:
         for row in r["rows"]:
             if row["astar"] == "reached" and row["iapf"] != "reached" or row["iapf_collides"]:
                 print(f"  pair {row['pair']}: {row['start']} -> {row['goal']}: IAPF {row['iapf']}")
-    write_json(ROOT / "bench" / "results" / "nav2_maps.json", {"radius": RADIUS, "maps": results})
+    record = {
+        "machine": machine(),
+        "command": " ".join(["python", *sys.argv]),
+        "seconds": seconds,
+        "radius": RADIUS,
+        "seed": SEED,
+        "maps": results,
+    }
+    write_json(ROOT / "bench" / "results" / "nav2_maps.json", record)
 
 
 if __name__ == "__main__":

@@ -384,6 +384,43 @@ def smoothness_section(run: Run) -> list[str]:
     ]
 
 
+def nav2_maps_section(run: Run) -> list[str]:
+    rows = []
+    for m in run["maps"]:
+        ratios = sorted(
+            r["iapf_length"] / r["astar_length"] for r in m["rows"] if r["iapf"] == "reached"
+        )
+        median = (
+            ratios[len(ratios) // 2]
+            if len(ratios) % 2
+            else sum(ratios[len(ratios) // 2 - 1 : len(ratios) // 2 + 1]) / 2
+        )
+        rows.append(
+            [m["map"], m["pairs"], m["astar_reached"], m["iapf_reached_where_astar_did"],
+             m["iapf_collisions"], f"{median:.3f} ({ratios[-1]:.3f})"]
+        )  # fmt: skip
+    return [
+        f"Nav2's maps in `tests/data/nav2` (read as map_server reads them, unknown cells "
+        f"occupied), {run['maps'][0]['pairs']} seeded start/goal pairs each (seed {run['seed']}) "
+        f"among free cells at least {run['radius'] + 0.05:g} m from every obstacle and 1 m "
+        f"apart, a robot of radius {run['radius']:g} m, default parameters; every IAPF path "
+        "checked for collision by the script's own `collides` (distances from points a quarter "
+        f"cell apart to every occupied cell's square). {run['seconds']:.1f} s.",
+        "",
+        markdown_table(
+            [
+                "map",
+                "pairs",
+                "A* reached",
+                "IAPF reached too",
+                "IAPF collisions",
+                "IAPF / A* length, median (max)",
+            ],
+            rows,
+        ),  # fmt: skip
+    ]
+
+
 SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("experiments.json", "Experiments: episodes per second", experiments_section,
      "docs/notes/speed-targets.md"),
@@ -399,6 +436,7 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("online.json", "Online driving", online_section, "docs/notes/navigation.md"),
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
+    ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),
 )  # fmt: skip
 
 
