@@ -23,7 +23,14 @@ LAYERS: list[tuple[str, int, tuple[str, ...]]] = [
     (
         "foundation",
         0,
-        ("iapf.errors", "iapf.limits", "iapf.nrtfree", "iapf.plugins", "iapf.status"),
+        (
+            "iapf.errors",
+            "iapf.checks",
+            "iapf.limits",
+            "iapf.nrtfree",
+            "iapf.plugins",
+            "iapf.status",
+        ),
     ),
     ("world", 1, ("iapf.world",)),
     ("search", 1, ("iapf.search",)),

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import IapfError, MapError, ParameterError, ScenarioError
+from .checks import as_path
+from .errors import ArgumentTypeError, IapfError, MapError, ParameterError, ScenarioError
 from .field.config import APFConfig, IAPFConfig, Robot
 from .metrics import Metrics
 from .planners import PLANNERS, plan
@@ -34,6 +35,7 @@ __all__ = [
     "GridSearch",
     "GridWorld",
     "IAPFConfig",
+    "ArgumentTypeError",
     "IapfError",
     "MapError",
     "Metrics",
@@ -71,7 +73,7 @@ def load_scenario(source: str | Path) -> Scenario:
     """
     from .io.scenario_toml import read_scenario
 
-    path = Path(source)
+    path = as_path("source", source)  # a file or a built-in scenario's name
     if path.suffix == ".toml" or path.exists() or path.is_symlink():
         return read_scenario(path)
     if str(source) in builtin_names():

@@ -13,9 +13,11 @@ from collections.abc import Iterable
 __all__ = [
     "IapfError",
     "ParameterError",
+    "ArgumentTypeError",
     "ScenarioError",
     "MapError",
     "PluginError",
+    "IapfWarning",
     "did_you_mean",
 ]
 
@@ -41,6 +43,11 @@ class ParameterError(IapfError):
     ...
     iapf.errors.ParameterError: step must be > 0, got -1.0
     """
+
+
+class ArgumentTypeError(ParameterError, TypeError):
+    """An argument of a public function or class is of the wrong type (``None`` for a
+    scenario, an array for a grid, a string for a number); also a ``TypeError``."""
 
 
 class ScenarioError(IapfError):
@@ -84,3 +91,8 @@ def did_you_mean(key: str, allowed: Iterable[str]) -> str:
     """
     hint = difflib.get_close_matches(key, list(allowed), n=1)
     return f" (did you mean {hint[0]!r}?)" if hint else ""
+
+
+class IapfWarning(UserWarning):
+    """Something iapf read and went on with, but that its user should know: keys of a file it
+    ignores, say. The command line prints each one once as ``iapf: warning: ...``."""

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import limits
+from ..checks import as_path, is_real, shown
 from ..errors import MapError
 from ..world.grid import OccupancyGrid, grid_from_file
 from .reading import read_text
@@ -76,14 +77,9 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
     >>> read_map(f).occupied.astype(int).tolist()
     [[0, 1, 0], [0, 0, 0]]
     """
-    path = Path(path)
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, int | float)
-        or not math.isfinite(resolution)
-        or resolution <= 0
-    ):
-        raise MapError(f"{path}: resolution must be a finite number > 0, got {resolution!r}")
+    path = as_path("path", path)
+    if not is_real(resolution) or not math.isfinite(resolution) or resolution <= 0:
+        raise MapError(f"{path}: resolution must be a finite number > 0, got {shown(resolution)}")
     text = read_text(path, limits.map_text_bytes(), "MovingAI map", MapError, encoding="ascii")
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     header: dict[str, str] = {}
@@ -110,6 +106,12 @@ def read_map(path: str | Path, *, resolution: float = 1.0) -> OccupancyGrid:
     rows = lines[i + 1 : i + 1 + h]
     if len(rows) < h:
         raise MapError(f"{path}: expected {h} map rows, found {len(rows)}")
+    extra = [n for n, ln in enumerate(lines[i + 1 + h :], start=i + 2 + h) if ln.strip()]
+    if extra:  # a header that undercounts its rows: the map below it would be cut short
+        raise MapError(
+            f"{path}:{extra[0]}: the header says height {h}, but the map goes on below its "
+            f"row {h} ({len(extra)} more non-empty lines)"
+        )
     occ = np.zeros((h, w), dtype=bool)
     for r, row in enumerate(rows):
         if len(row) != w:
@@ -134,7 +136,7 @@ def read_scen(path: str | Path) -> list[ScenEntry]:
     ...
     iapf.errors.MapError: ...bad.scen:1: expected 'version 1', got 'version 2'
     """
-    path = Path(path)
+    path = as_path("path", path)
     text = read_text(path, limits.MAX_TEXT_BYTES, "MovingAI scenario", MapError)
     lines = [ln.rstrip("\r") for ln in text.split("\n")]
     # the format has one version (1, also written 1.0); another would mean other fields
