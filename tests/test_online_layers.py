@@ -22,6 +22,7 @@ TRUTH_SIDE = {
     "pedestrians",
     "scenarios",
     "scenario_toml",
+    "sources",
     "drive",
     "bag",
     "core_world",

@@ -101,7 +101,7 @@ def test_random_pedestrians_are_seeded_and_valid():
 def test_bad_pedestrians_are_refused():
     with pytest.raises(ParameterError, match="needs at least one waypoint"):
         Pedestrian("social", (1.0, 1.0))
-    with pytest.raises(ParameterError, match="speed must be a number > 0"):
+    with pytest.raises(ParameterError, match=r"pedestrian.speed must lie in \(0, 3\] m/s, got 0.0"):
         Pedestrian("loop", (1.0, 1.0), waypoints=((2.0, 2.0),), speed=0.0)
 
 

@@ -87,16 +87,20 @@ __all__ = [
 def load_scenario(source: str | Path) -> Scenario:
     """A scenario from a TOML file, or a built-in one by name (see :func:`builtin_names`).
 
+    A file's online tables (``[online]``, ``[laser]``, ``[[pedestrians]]``, the online
+    ``[robot]`` keys) are read and checked as :func:`drive` reads them; the problem is the
+    file's true world.
+
     Examples
     --------
     >>> load_scenario("gnron").name
     'gnron'
     """
-    from .io.scenario_toml import read_scenario
+    from .online.scenario_toml import read_scenario_file
 
     path = Path(source)
     if path.suffix == ".toml" or path.exists() or path.is_symlink():
-        return read_scenario(path)
+        return read_scenario_file(path)
     if str(source) in builtin_names():
         return builtin(str(source))
     raise ScenarioError(

@@ -100,14 +100,17 @@ def _sets(items: list[str]) -> dict[str, dict[str, Any]]:
     return out
 
 
-def _scenario(args: argparse.Namespace) -> Any:
-    from ..online import OnlineScenario
+def _scenario(args: argparse.Namespace, robot: dict[str, Any]) -> Any:
+    """The scenario, driven by its own robot with ``robot``'s fields (``--robot-radius``,
+    ``--set robot.KEY``) replaced: its start and goal are checked against that robot."""
+    from ..online import OnlineScenario, RobotModel
     from ..online.core_world import GridWorld, read_any_map
+    from ..online.robot import robot_with
 
     if args.scenario:
         if args.start or args.goal:
             raise ParameterError("--start and --goal go with --map; a scenario has its own")
-        return resolve_scenario(args.scenario)
+        return resolve_scenario(args.scenario, robot or None)
     start = _numbers("start", args.start, (2, 3))
     goal = _numbers("goal", args.goal, (2,))
     origin = _numbers("origin", args.origin, (2,)) if args.origin else None
@@ -115,7 +118,12 @@ def _scenario(args: argparse.Namespace) -> Any:
     world = GridWorld(grid)
     yaw = start[2] if len(start) == 3 else math.atan2(goal[1] - start[1], goal[0] - start[0])
     return OnlineScenario(
-        Path(args.map).stem, world, world, (start[0], start[1], yaw), (goal[0], goal[1])
+        Path(args.map).stem,
+        world,
+        world,
+        (start[0], start[1], yaw),
+        (goal[0], goal[1]),
+        robot=robot_with(RobotModel(), robot),
     )
 
 
@@ -154,9 +162,10 @@ def _write_csv(path: str, res: DriveResult) -> None:
     tr = res.trajectory
 
     def body(fh: Any) -> None:
-        fh.write("t,x,y,yaw,v,vy,omega,cmd_v,cmd_vy,cmd_omega,step_ms\n")
+        fh.write("t,x,y,yaw,v,vy,omega,cmd_v,cmd_vy,cmd_omega,step_ms,robot_radius\n")
         for i in range(len(tr)):
             row = [tr.time[i], *tr.pose[i], *tr.velocity[i], *tr.command[i], tr.step_ms[i]]
+            row.append(res.robot_radius)
             fh.write(",".join(repr(float(v)) for v in row) + "\n")
 
     atomic_write(path, body)
@@ -164,25 +173,19 @@ def _write_csv(path: str, res: DriveResult) -> None:
 
 def drive_command(args: argparse.Namespace) -> int:
     """Run ``iapf drive``; returns the exit status."""
-    from dataclasses import replace
-
     from ..online.laser import Laser
     from ..online.planning import PlanningConfig
     from ..online.robot import RobotModel
 
     _check_suffixes(args)
     sets = _sets(args.set)
-    sc = _scenario(args)
-    _check_outputs(args)  # the inputs are known (and recorded) once the scenario is read
-    robot = sc.robot
     if args.robot_radius is not None:
         sets["robot"]["radius"] = args.robot_radius
-    if sets["robot"]:
-        robot = _replace(RobotModel, robot, sets["robot"], "robot")
+    _replace(RobotModel, RobotModel(), sets["robot"], "robot")  # names and ranges, first
+    sc = _scenario(args, sets["robot"])
+    _check_outputs(args)  # the inputs are known (and recorded) once the scenario is read
     laser = _replace(Laser, sc.laser, sets["laser"], "laser") if sets["laser"] else sc.laser
     planning = _replace(PlanningConfig, PlanningConfig(), sets["planning"], "planning")
-    if robot is not sc.robot:
-        sc = replace(sc, robot=robot)  # validates start and goal for the new radius
     if args.pedestrians is not None and args.pedestrians < 0:
         raise ParameterError(f"--pedestrians must be >= 0, got {args.pedestrians}")
     extra = sets["drive"]
@@ -213,6 +216,7 @@ def drive_command(args: argparse.Namespace) -> int:
         print(
             f"{sc.name}: {res.controller} {res.status.value}{what} in {m.time_s:.1f} s, "
             f"{m.length_m:.1f} m, clearance {m.min_clearance_m:.2f} m, {m.replans} replans, "
+            f"radius {res.robot_radius:g} m, "
             f"step {m.step_ms_mean:.2f} ms mean, {m.step_ms_p99:.2f} ms p99"
         )
     return 0 if res else 1

@@ -252,6 +252,12 @@ class Design:
         keys = [(p.suite, p.name) for p in out]
         if len(set(keys)) != len(keys):
             raise ParameterError("a suite is named twice")
+        if self.drive:
+            from ..online.drive import resolve_scenario
+
+            for p in out:  # a file's online tables, each checked before the first episode
+                if p.source[0] == "toml":
+                    resolve_scenario(p.source[1])
         if not self.drive:
             crowded = next((p for p in out if p.people), None)
             if crowded is not None:

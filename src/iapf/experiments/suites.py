@@ -182,9 +182,9 @@ def _online_as_offline(name: str) -> Scenario:
 
 @functools.lru_cache(maxsize=64)
 def _toml(path: str) -> Scenario:
-    from ..io.scenario_toml import read_scenario
+    from ..online.scenario_toml import read_scenario_file
 
-    return read_scenario(path)
+    return read_scenario_file(path)  # the one reader: online tables too (--drive reads them)
 
 
 # --- parsing suite strings --------------------------------------------------------------

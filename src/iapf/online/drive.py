@@ -23,13 +23,14 @@ from .core_world import GridWorld, ParameterError, Scenario, World
 from .laser import Laser
 from .messages import Twist
 from .navigator import Navigator
-from .pedestrians import Crowd, Pedestrian, random_pedestrians
+from .pedestrians import Crowd, Pedestrian, check_substep, random_pedestrians
 from .planning import PlanningConfig
 from .ranges import DRIVE_RANGES, MAX_RECORD, MAX_STEPS, check_value
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, measure
 from .robot import RobotModel
-from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
+from .scenarios import KNOWN, OnlineScenario
 from .sim import Truth, initial_state, sense, step
+from .sources import resolve_scenario
 
 __all__ = [
     "drive",
@@ -42,20 +43,6 @@ __all__ = [
 Vec = NDArray[np.float64]
 BELIEF_RESOLUTION = 0.1
 """Cell side of the robot's map over a shape world, metres (a grid world's own otherwise)."""
-
-
-def resolve_scenario(scenario: OnlineScenario | Scenario | str | Path) -> OnlineScenario:
-    """An online scenario from itself, a built-in online name, an offline scenario or
-    name, or a TOML file (``[[pedestrians]]``, ``[online]``, ``[laser]``)."""
-    if isinstance(scenario, OnlineScenario):
-        return scenario
-    if isinstance(scenario, Scenario):
-        return OnlineScenario.from_scenario(scenario)
-    if str(scenario) in online_names():
-        return online_builtin(str(scenario))
-    from .scenario_toml import read_online_scenario
-
-    return read_online_scenario(scenario)
 
 
 def _prior(world: World, res: float) -> Any:
@@ -251,7 +238,7 @@ def drive(
     >>> bool(res), res.status.value, res.measures.time_s < 8.0
     (True, 'reached', True)
     """
-    sc = resolve_scenario(scenario)
+    sc = resolve_scenario(scenario, robot)  # the start and goal checked for this robot
     known = sc.known if known is None else known
     if known not in KNOWN:
         raise ParameterError(f"known must be one of {KNOWN}, got {known!r}")
@@ -277,11 +264,12 @@ def drive(
             f"drive.rate * laser.beams must be <= {MAX_RECORD:.3g}, got {steps} steps * "
             f"{beams} beams"
         )
-    model = robot or sc.robot
+    model = sc.robot
     ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
     _warm_up(controller, model)
     crowd = _people(sc, pedestrians, seed)
     truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
+    check_substep(crowd, truth.dt, truth.substeps)
     nav = Navigator(
         _belief(sc, known),
         ctrl,
@@ -321,4 +309,5 @@ def drive(
         tuple(events),
         tuple(nav.plans),
         measure(tr, state.time, nav.replans, nav.plan_ms),
+        model.radius,
     )

@@ -40,11 +40,14 @@ from .core_world import (
     packed_segment_clearance,
     part_buffer,
 )
-from .ranges import DRIVE_RANGES, check_value
+from .ranges import DRIVE_RANGES, Range, check_value
 
 __all__ = [
     "Pedestrian",
+    "PEDESTRIAN_RANGES",
+    "AREA_PER_PERSON",
     "Crowd",
+    "check_substep",
     "step_people",
     "people_step",
     "random_pedestrians",
@@ -54,6 +57,16 @@ __all__ = [
 
 Vec = NDArray[np.float64]
 PEDESTRIAN_KINDS = ("bounce", "loop", "social")
+PEDESTRIAN_RANGES: dict[str, Range] = {
+    "speed": Range(0.0, 3.0, low_open=True, unit="m/s"),  # a run; social people reach 1.3x
+    "velocity": Range(0.0, 3.0, unit="m/s"),  # a bounce person's speed, |velocity|
+    "radius": Range(0.1, 1.0, unit="m"),
+}
+"""The ranges of a person's numbers (README, "Online parameter ranges"): fast enough to
+run, no thinner than a child, no wider than a pushchair; with the people's positions
+(inside the map, clear of the walls and of the robot's start, checked by the scenario)
+they keep the crowd on the floor."""
+AREA_PER_PERSON = 8.0  # m^2 of the map's extent per person, as random floors have at most
 WALK_GAP = 0.5  # metres from a random person's walk to the walls (see random_pedestrians)
 SOCIAL = np.array(
     [0.5, 2.1, 0.3, 2.0, 10.0, 0.2, math.cos(math.radians(100.0)), 0.5, 1.3, 2.0, 0.5]
@@ -119,10 +132,15 @@ class Pedestrian:
             raise ParameterError(f"a {self.kind} pedestrian needs at least one waypoint")
         object.__setattr__(self, "waypoints", wps)
         for name in ("speed", "radius"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v < math.inf:
-                raise ParameterError(f"pedestrian {name} must be a number > 0, got {v!r}")
-            object.__setattr__(self, name, float(v))
+            v = check_value(name, getattr(self, name), PEDESTRIAN_RANGES[name], "pedestrian.")
+            object.__setattr__(self, name, v)
+        r = PEDESTRIAN_RANGES["velocity"]
+        if not r.low <= math.hypot(*self.velocity) <= r.high:
+            raise ParameterError(
+                f"pedestrian.velocity must have a speed in {r.text()}, got "
+                f"[{self.velocity[0]:g}, {self.velocity[1]:g}] "
+                f"({math.hypot(*self.velocity):.3g} m/s)"
+            )
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,6 +176,30 @@ class Crowd:
         pos = np.array([p.start for p in self.people], dtype=np.float64).reshape(-1, 2)
         vel = np.array([p.velocity for p in self.people], dtype=np.float64).reshape(-1, 2)
         return pos, vel, np.zeros(len(self.people), dtype=np.int64)
+
+
+def check_substep(crowd: Crowd, period: float, substeps: int) -> None:
+    """Refuse a control ``period`` (of ``substeps`` physics sub-steps) in which a bouncing
+    person moves more than its radius in a sub-step: a wall's reflection sees it only
+    within its radius, so it could step through the wall.
+
+    Examples
+    --------
+    >>> check_substep(Crowd((Pedestrian("bounce", (1.0, 1.0), velocity=(3.0, 0.0)),)), 1.0, 5)
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: drive.rate: pedestrians[0] (bounce, 3 m/s) moves 0.6 m in a physics sub-step of 0.2 s, more than its radius 0.25 m (it could pass through a wall): drive.rate must be at least 3 Hz
+    """  # noqa: E501
+    sub = period / substeps
+    for i, p in enumerate(crowd.people):
+        v = math.hypot(*p.velocity)
+        if p.kind == "bounce" and v * sub > p.radius:
+            need = math.ceil(v / p.radius / substeps)
+            raise ParameterError(
+                f"drive.rate: pedestrians[{i}] (bounce, {v:g} m/s) moves {v * sub:.3g} m "
+                f"in a physics sub-step of {sub:g} s, more than its radius {p.radius:g} m "
+                f"(it could pass through a wall): drive.rate must be at least {need} Hz"
+            )
 
 
 @numba.njit(cache=True)

@@ -168,6 +168,8 @@ class DriveResult:
     plans : tuple of (time, (K, 2) path)
         Every global plan, when it was made.
     measures : DriveMeasures
+    robot_radius : float
+        The radius of the robot that drove, metres (the override, else the scenario's).
     """
 
     status: DriveStatus
@@ -179,6 +181,7 @@ class DriveResult:
     events: tuple[DriveEvent, ...]
     plans: tuple[tuple[float, Vec], ...]
     measures: DriveMeasures
+    robot_radius: float = math.nan
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -194,6 +197,7 @@ class DriveResult:
             "time_s": m.time_s,
             "length_m": m.length_m,
             "min_clearance_m": m.min_clearance_m,
+            "robot_radius": self.robot_radius,
         }
         out.update(asdict(m))
         out["events"] = [asdict(e) for e in self.events]

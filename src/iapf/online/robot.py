@@ -15,8 +15,9 @@ alpha_max 3.0 rad/s^2, no reversing.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import ClassVar
+from collections.abc import Mapping
+from dataclasses import dataclass, fields, replace
+from typing import Any, ClassVar
 
 import numba
 import numpy as np
@@ -26,7 +27,15 @@ from .core_robot import ParameterError
 from .messages import Twist
 from .ranges import Range, check_fields
 
-__all__ = ["RobotModel", "KINDS", "limit_velocity", "integrate", "HOLONOMIC"]
+__all__ = [
+    "RobotModel",
+    "RobotOverride",
+    "robot_with",
+    "KINDS",
+    "limit_velocity",
+    "integrate",
+    "HOLONOMIC",
+]
 
 Vec = NDArray[np.float64]
 KINDS = ("unicycle", "holonomic")
@@ -107,6 +116,42 @@ class RobotModel:
         """The velocity after ``dt`` seconds of driving ``command`` from ``velocity``."""
         out = limit_velocity(self.limits(), velocity.as_array(), command.as_array(), float(dt))
         return Twist(float(out[0]), float(out[1]), float(out[2]))
+
+
+RobotOverride = RobotModel | Mapping[str, Any] | None
+"""A whole robot model, or some of its fields (``{"radius": 0.2}``), or nothing."""
+
+
+def robot_with(base: RobotModel, override: RobotOverride) -> RobotModel:
+    """``override`` if it is a robot model, else ``base`` with the fields it names.
+
+    Examples
+    --------
+    >>> robot_with(RobotModel(v_max=0.8), {"radius": 0.2})
+    RobotModel(kind='unicycle', radius=0.2, v_max=0.8, v_min=0.0, omega_max=2.0, a_max=1.5, alpha_max=3.0)
+    >>> robot_with(RobotModel(), {"size": 1})
+    Traceback (most recent call last):
+    ...
+    iapf.errors.ParameterError: robot.size: unknown key (known: kind, radius, v_max, v_min, omega_max, a_max, alpha_max)
+    """  # noqa: E501
+    if override is None:
+        return base
+    if isinstance(override, RobotModel):
+        return override
+    if not isinstance(override, Mapping):
+        raise ParameterError(
+            f"robot must be a RobotModel (or a mapping of its fields), got "
+            f"{type(override).__name__} {override!r}"[:200]
+        )
+    names = [f.name for f in fields(RobotModel)]
+    values: dict[str, Any] = {}
+    for key, value in override.items():
+        if key not in names:
+            raise ParameterError(f"robot.{key}: unknown key (known: {', '.join(names)})")
+        current = getattr(base, key)
+        plain_int = isinstance(value, int) and not isinstance(value, bool)
+        values[key] = float(value) if isinstance(current, float) and plain_int else value
+    return replace(base, **values)
 
 
 @numba.njit(cache=True)

@@ -13,17 +13,17 @@ tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields) or as
 from __future__ import annotations
 
 import math
-from dataclasses import fields
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
-from .core_world import ScenarioError, load_toml, scenario_from_dict
+from .core_world import Scenario, ScenarioError, load_toml, scenario_from_dict
 from .laser import Laser
 from .pedestrians import Pedestrian
-from .robot import RobotModel
-from .scenarios import OnlineScenario
+from .robot import RobotModel, RobotOverride, robot_with
+from .scenarios import OnlineScenario, with_obstacles
 
-__all__ = ["read_online_scenario", "online_from_dict"]
+__all__ = ["read_online_scenario", "online_from_dict", "offline_from_dict", "read_scenario_file"]
 
 _ROBOT_KEYS = tuple(f.name for f in fields(RobotModel) if f.name != "radius")
 _ONLINE_KEYS = ("known", "time_limit", "truth_only", "map_only")
@@ -97,10 +97,9 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
     return tuple(people), 0
 
 
-def online_from_dict(
-    data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None
-) -> OnlineScenario:
-    """An online scenario from parsed TOML tables; errors name ``where`` and the key."""
+def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The offline tables of ``data`` (what :func:`scenario_from_dict` reads) and the online
+    ones, each checked for its keys and types."""
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
     people, random_people = _people(where, data.pop("pedestrians", []))
     online = _table(where, data, "online")
@@ -128,21 +127,51 @@ def online_from_dict(
             raise ScenarioError(
                 f"{where}: unknown key [online] {key!r} (known: {', '.join(_ONLINE_KEYS)})"
             )
-    sc = scenario_from_dict(data, where=where, base=base)
+    parts = {
+        "people": people,
+        "random_people": random_people,
+        "yaw": None if yaw is None else float(yaw),
+        "truth_only": _rects(where, "truth_only", online.get("truth_only", [])),
+        "map_only": _rects(where, "map_only", online.get("map_only", [])),
+        "known": online.get("known", "map"),
+        "time_limit": float(limit),
+        "model": model_t,
+        "radius": robot_t.get("radius"),
+    }
     try:
-        model = RobotModel(radius=robot_t.get("radius", RobotModel.radius), **model_t)
-        laser = Laser(**laser_t)
+        parts["laser"] = Laser(**laser_t)
+        RobotModel(**model_t)  # checked now: planning a file reads these tables too
+    except (TypeError, ValueError) as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
+    return data, parts
+
+
+def online_from_dict(
+    data: dict[str, Any],
+    *,
+    where: str = "<scenario>",
+    base: Path | None = None,
+    robot: RobotOverride = None,
+) -> OnlineScenario:
+    """An online scenario from parsed TOML tables; errors name ``where`` and the key.
+    ``robot`` replaces the file's robot (or some of its fields) before the start and goal
+    are checked against its radius."""
+    offline, parts = _split(data, where)
+    sc = scenario_from_dict(offline, where=where, base=base)
+    try:
+        radius = RobotModel.radius if parts["radius"] is None else parts["radius"]
+        model = robot_with(RobotModel(radius=radius, **parts["model"]), robot)
         return OnlineScenario.from_scenario(
             sc,
-            yaw=None if yaw is None else float(yaw),
-            truth_only=_rects(where, "truth_only", online.get("truth_only", [])),
-            map_only=_rects(where, "map_only", online.get("map_only", [])),
-            known=online.get("known", "map"),
-            people=people,
-            random_people=random_people,
+            yaw=parts["yaw"],
+            truth_only=parts["truth_only"],
+            map_only=parts["map_only"],
+            known=parts["known"],
+            people=parts["people"],
+            random_people=parts["random_people"],
             robot=model,
-            laser=laser,
-            time_limit=float(limit),
+            laser=parts["laser"],
+            time_limit=parts["time_limit"],
         )
     except TypeError as exc:
         raise ScenarioError(f"{where}: {exc}") from None
@@ -151,8 +180,41 @@ def online_from_dict(
         raise ScenarioError(msg if msg.startswith(where) else f"{where}: {msg}") from None
 
 
-def read_online_scenario(path: str | Path) -> OnlineScenario:
-    """Read an online scenario TOML file.
+def offline_from_dict(
+    data: dict[str, Any], *, where: str = "<scenario>", base: Path | None = None
+) -> Scenario:
+    """The planning problem of a scenario file, online tables and all: its true world
+    (``[online] truth_only`` rectangles included), start, goal, ``[robot]`` and
+    ``[planner]``; the online tables are checked as :func:`online_from_dict` checks them."""
+    offline, parts = _split(data, where)
+    sc = scenario_from_dict(offline, where=where, base=base)
+    if not parts["truth_only"]:
+        return sc
+    return replace(sc, world=with_obstacles(sc.world, parts["truth_only"]))
+
+
+def read_scenario_file(path: str | Path) -> Scenario:
+    """Read any scenario TOML file as a planning problem (see :func:`offline_from_dict`):
+    the one reader of scenario files for planning, as :func:`read_online_scenario` is for
+    driving.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> f = os.path.join(tempfile.mkdtemp(), "s.toml")
+    >>> text = ('[world]\\nsize = [10, 5]\\n[task]\\nstart = [1, 1, 0.5]\\ngoal = [9, 4]\\n'
+    ...         '[online]\\nknown = "none"\\n')
+    >>> sc = read_scenario_file(f) if open(f, "w").write(text) else None
+    >>> sc.start, sc.goal
+    ((1.0, 1.0), (9.0, 4.0))
+    """
+    path = Path(path)
+    data = load_toml(path, "scenario TOML", ScenarioError)
+    return offline_from_dict(data, where=str(path), base=path.parent)
+
+
+def read_online_scenario(path: str | Path, *, robot: RobotOverride = None) -> OnlineScenario:
+    """Read an online scenario TOML file (``robot``: see :func:`online_from_dict`).
 
     Examples
     --------
@@ -169,4 +231,4 @@ def read_online_scenario(path: str | Path) -> OnlineScenario:
         raise ScenarioError(f"{path}: no such scenario file")
     # the one capped reader: a regular file of at most 16 MiB, recorded as an input
     data = load_toml(path, "online scenario TOML", ScenarioError)
-    return online_from_dict(data, where=str(path), base=path.parent)
+    return online_from_dict(data, where=str(path), base=path.parent, robot=robot)

@@ -26,8 +26,8 @@ from .core_world import (
     builtin,
 )
 from .laser import Laser
-from .pedestrians import Pedestrian
-from .ranges import DRIVE_RANGES, check_value
+from .pedestrians import AREA_PER_PERSON, Pedestrian
+from .ranges import DRIVE_RANGES, MAX_PEDESTRIANS, check_value
 from .robot import RobotModel
 
 __all__ = ["OnlineScenario", "ONLINE", "online_names", "online_builtin", "with_obstacles", "KNOWN"]
@@ -108,6 +108,17 @@ class OnlineScenario:
     description: str = ""
 
     def __post_init__(self) -> None:
+        for name, cls in (("truth", World), ("known_map", World)):
+            if not isinstance(getattr(self, name), cls):
+                _wrong_type(name, "a World (ShapeWorld or GridWorld)", getattr(self, name))
+        for name, cls in (("robot", RobotModel), ("laser", Laser)):  # type: ignore[assignment]
+            if not isinstance(getattr(self, name), cls):
+                _wrong_type(name, f"a {cls.__name__}", getattr(self, name))
+        if isinstance(self.people, str | bytes) or not isinstance(self.people, Sequence):
+            _wrong_type("people", "a sequence of Pedestrian", self.people)
+        for i, person in enumerate(self.people):
+            if not isinstance(person, Pedestrian):
+                _wrong_type(f"people[{i}]", "a Pedestrian", person)
         if self.known not in KNOWN:
             raise ScenarioError(f"known must be one of {KNOWN}, got {self.known!r}")
         if len(self.start) != 3 or not all(math.isfinite(v) for v in self.start):
@@ -130,6 +141,7 @@ class OnlineScenario:
                 raise ScenarioError(str(exc)) from None
             object.__setattr__(self, name, v)
         object.__setattr__(self, "people", tuple(self.people))
+        _check_people(self)
 
     @classmethod
     def from_scenario(
@@ -142,7 +154,16 @@ class OnlineScenario:
         **kwargs: object,
     ) -> OnlineScenario:
         """An online scenario on an offline one's world (facing the goal unless ``yaw``);
-        ``truth_only`` and ``map_only`` rectangles make the map differ from the truth."""
+        ``truth_only`` and ``map_only`` rectangles make the map differ from the truth. The
+        robot is ``robot`` if given, else one of the offline robot's radius.
+
+        Examples
+        --------
+        >>> from iapf.scenarios import builtin
+        >>> OnlineScenario.from_scenario(builtin("u-trap")).robot.radius
+        0.0
+        """
+        kwargs.setdefault("robot", RobotModel(radius=float(sc.robot.radius)))
         if yaw is None:
             yaw = math.atan2(sc.goal[1] - sc.start[1], sc.goal[0] - sc.start[0])
         kwargs.setdefault("description", sc.description)
@@ -156,12 +177,53 @@ class OnlineScenario:
         )
 
 
+def _wrong_type(name: str, expected: str, value: object) -> None:
+    raise ScenarioError(f"{name} must be {expected}, got {type(value).__name__} {value!r}"[:240])
+
+
+def _check_people(sc: OnlineScenario) -> None:
+    """Each person inside the map, clear of the walls and of the robot's start, its walk
+    on the map; no more people than one per ``AREA_PER_PERSON`` of the map (and at most
+    ``MAX_PEDESTRIANS``), as random ones are."""
+    x0, y0, x1, y1 = sc.truth.bounds
+    most = min(MAX_PEDESTRIANS, int((x1 - x0) * (y1 - y0) / AREA_PER_PERSON))
+    if len(sc.people) > most:
+        raise ScenarioError(
+            f"pedestrians: at most {most} people on a map of {x1 - x0:g} x {y1 - y0:g} m (one "
+            f"per {AREA_PER_PERSON:g} m^2, at most {MAX_PEDESTRIANS}), got {len(sc.people)}"
+        )
+    box = f"[{x0:g}, {x1:g}] x [{y0:g}, {y1:g}]"
+    start = sc.start[:2]
+    for i, p in enumerate(sc.people):
+        for key, q in (("start", p.start), *(("waypoints", w) for w in p.waypoints)):
+            if not (x0 <= q[0] <= x1 and y0 <= q[1] <= y1):
+                raise ScenarioError(
+                    f"pedestrians[{i}].{key} must lie inside the map {box}, got "
+                    f"({q[0]:g}, {q[1]:g})"
+                )
+        clear = float(sc.truth.clearance(np.array(p.start)))
+        if clear < p.radius:
+            raise ScenarioError(
+                f"pedestrians[{i}].start ({p.start[0]:g}, {p.start[1]:g}) lies inside an "
+                f"obstacle or within its radius {p.radius:g} m of one (clearance {clear:.3g} m)"
+            )
+        apart = p.radius + sc.robot.radius
+        gap = math.hypot(p.start[0] - start[0], p.start[1] - start[1])
+        if gap < apart:
+            raise ScenarioError(
+                f"pedestrians[{i}].start ({p.start[0]:g}, {p.start[1]:g}) overlaps the robot "
+                f"at its start ({start[0]:g}, {start[1]:g}): {gap:.3g} m apart, at least "
+                f"{apart:g} m (the two radii)"
+            )
+
+
 def _indoor_box() -> OnlineScenario:
     sc = replace(builtin("indoor"), name="indoor-box")
     return OnlineScenario.from_scenario(
         sc,
         yaw=0.0,
         truth_only=[(4.5, 27.0, 6.0, 28.6)],
+        robot=RobotModel(),
         description="The indoor map; a box the map lacks stands half across the corridor, "
         "where the first plan runs: the robot must see it and replan past it.",
     )

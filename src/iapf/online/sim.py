@@ -234,7 +234,7 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
     )
     return replace(
         state,
-        time=(state.step + 1) * dt,
+        time=(state.step + 1) / float(truth.rate),  # 274 / 20 is 13.7; 274 * 0.05 is not
         step=state.step + 1,
         pose=pose,
         velocity=vel,

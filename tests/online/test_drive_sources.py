@@ -1,0 +1,228 @@
+"""Where a drive's scenario comes from and which robot drives it (iapf.online.sources):
+every built-in name, one reader of scenario files everywhere, one rule for the radius."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import iapf
+from iapf.cli import main
+from iapf.errors import ScenarioError
+from iapf.experiments import Design
+from iapf.experiments.driving import online_problem
+from iapf.experiments.suites import parse_suite
+from iapf.field.config import Robot
+from iapf.online import OnlineScenario, RobotModel
+from iapf.online.sources import resolve_scenario
+from iapf.scenario import Scenario
+from iapf.scenarios import builtin_names
+from iapf.world.shapes import ShapeWorld
+
+ONLINE_TOML = """
+name = "hall"
+[world]
+size = [10, 4]
+[task]
+start = [1, 2, 0.0]
+goal = [9, 2]
+[robot]
+radius = 0.4
+v_max = 0.8
+[online]
+known = "none"
+time_limit = 30
+[laser]
+beams = 90
+[[pedestrians]]
+kind = "bounce"
+start = [5, 1]
+velocity = [0.3, 0.2]
+"""
+
+# the start is 0.45 m from a wall: a 0.5 m robot does not fit there, a 0.2 m one does
+TIGHT_TOML = """
+[world]
+size = [10, 4]
+[task]
+start = [0.45, 2]
+goal = [9, 2]
+[robot]
+radius = 0.5
+"""
+
+
+def _cli(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_every_builtin_offline_name_drives(name):
+    res = iapf.drive(name, time_limit=0.2)
+    assert res.status.value == "timeout" and res.scenario == name
+    assert res.robot_radius == 0.0  # the built-in cases' robot is a point
+
+
+def test_an_unknown_name_lists_both_kinds_of_builtin():
+    with pytest.raises(
+        ScenarioError,
+        match=r"nowhere: no such scenario file, and not a "
+        r"built-in scenario \(online: indoor-box.*; offline: gnron",
+    ):
+        resolve_scenario("nowhere")
+
+
+def test_the_cli_drives_a_builtin_offline_name(capsys):
+    code, out, err = _cli(
+        capsys, "drive", "--scenario", "u-trap", "--set", "drive.time_limit=1", "--json"
+    )
+    assert code == 1, err
+    d = json.loads(out)
+    assert d["status"] == "timeout" and d["scenario"] == "u-trap" and d["time_s"] == 1.0
+
+
+# --- one reader of scenario files ----------------------------------------------------------
+
+
+def test_bench_reads_a_folder_of_online_files_as_drive_does(tmp_path):
+    (tmp_path / "hall.toml").write_text(ONLINE_TOML)
+    (tmp_path / "n.toml").write_text("pedestrians = 2\n" + ONLINE_TOML.split("[[pedestrians]]")[0])
+    problems = parse_suite(str(tmp_path))
+    assert [p.name for p in problems] == ["hall", "n"]
+    sc, protocol = online_problem(problems[0], {}, {})
+    direct = resolve_scenario(tmp_path / "hall.toml")
+    assert (sc.robot, sc.known, sc.time_limit, sc.laser.beams) == (direct.robot, "none", 30.0, 90)
+    assert sc.robot.radius == 0.4 and sc.robot.v_max == 0.8 and len(sc.people) == 1
+    assert sc.start == (1.0, 2.0, 0.0) and protocol.name == "scenario"
+    sc_n, _ = online_problem(problems[1], {}, {})
+    assert sc_n.random_people == 2
+    # planned offline, a file is its true world with its start and goal
+    offline = problems[0].scenario()
+    assert (offline.start, offline.goal, offline.robot.radius) == ((1.0, 2.0), (9.0, 2.0), 0.4)
+
+
+def test_bench_run_drive_over_online_files(tmp_path, capsys):
+    (tmp_path / "hall.toml").write_text(ONLINE_TOML.replace("time_limit = 30", "time_limit = 0.5"))
+    out = tmp_path / "r.parquet"
+    code, text, err = _cli(
+        capsys,
+        "bench",
+        "run",
+        str(tmp_path / "hall.toml"),
+        "--drive",
+        "--methods",
+        "iapf",
+        "--out",
+        str(out),
+    )
+    assert code == 0, err
+    table = iapf.experiments.load_records(out)
+    row = table.to_pylist()[0]
+    assert (row["status"], row["robot_radius"], row["time_s"], row["people"]) == (
+        "timeout",
+        0.4,
+        0.5,
+        1,
+    )
+
+
+def test_a_drive_design_checks_each_files_online_tables_up_front(tmp_path):
+    bad = ONLINE_TOML.replace("start = [5, 1]", "start = [50, 50]")
+    (tmp_path / "bad.toml").write_text(bad)
+    with pytest.raises(
+        ScenarioError,
+        match=r"bad.toml: pedestrians\[0\].start must lie inside the map "
+        r"\[0, 10\] x \[0, 4\], got \(50, 50\)",
+    ):
+        Design(suites=(str(tmp_path),), methods=("iapf",), drive=True).problems()
+
+
+def test_load_scenario_reads_online_files_as_planning_problems(tmp_path):
+    f = tmp_path / "hall.toml"
+    f.write_text(ONLINE_TOML)
+    sc = iapf.load_scenario(f)
+    assert (sc.start, sc.robot.radius) == ((1.0, 2.0), 0.4)
+    f.write_text(ONLINE_TOML.replace("beams = 90", "beams = 1"))
+    with pytest.raises(iapf.IapfError, match=r"hall.toml: laser.beams must lie in"):
+        iapf.load_scenario(f)
+
+
+# --- one rule for the radius ---------------------------------------------------------------
+
+
+def test_an_offline_scenarios_robot_drives_at_its_radius():
+    w = ShapeWorld((6.0, 4.0))
+    # the goal is 0.25 m from the wall: fine for 0.22 m, refused for the default 0.3 m
+    sc = Scenario("s", w, (1.0, 2.0), (5.75, 2.0), robot=Robot(radius=0.22))
+    res = iapf.drive(sc, time_limit=0.2)
+    assert res.robot_radius == 0.22 and res.as_dict()["robot_radius"] == 0.22
+    assert OnlineScenario.from_scenario(sc).robot.radius == 0.22
+    big = Scenario("s", w, (1.0, 2.0), (5.0, 2.0), robot=Robot(radius=0.6))
+    assert iapf.drive(big, time_limit=0.2).robot_radius == 0.6
+    # an explicit robot is the override, checked instead of the scenario's
+    assert iapf.drive(big, robot=RobotModel(radius=0.1), time_limit=0.2).robot_radius == 0.1
+
+
+def test_a_file_drives_at_its_radius_whichever_way_it_is_read(tmp_path):
+    f = tmp_path / "r.toml"
+    f.write_text(ONLINE_TOML.replace("radius = 0.4", "radius = 0.6"))
+    assert iapf.drive(str(f), time_limit=0.2).robot_radius == 0.6
+    assert iapf.drive(iapf.load_scenario(f), time_limit=0.2).robot_radius == 0.6
+
+
+def test_the_override_radius_is_the_one_checked(tmp_path, capsys):
+    f = tmp_path / "tight.toml"
+    f.write_text(TIGHT_TOML)
+    with pytest.raises(ScenarioError, match=r"start \(0.45, 2.0\) lies .* robot radius 0.5 "):
+        resolve_scenario(f)
+    assert resolve_scenario(f, {"radius": 0.2}).robot.radius == 0.2
+    assert iapf.drive(str(f), robot=RobotModel(radius=0.2), time_limit=0.2).robot_radius == 0.2
+    code, out, err = _cli(
+        capsys,
+        "drive",
+        "--scenario",
+        str(f),
+        "--robot-radius",
+        "0.2",
+        "--set",
+        "drive.time_limit=0.2",
+        "--json",
+    )
+    assert code == 1 and json.loads(out)["robot_radius"] == 0.2, err
+    code, _, err = _cli(capsys, "drive", "--scenario", str(f), "--set", "drive.time_limit=0.2")
+    assert code == 2 and "robot radius 0.5 of one" in err
+
+
+def test_robot_radius_on_a_map_is_checked_for_that_radius(tmp_path, capsys):
+    import numpy as np
+
+    from iapf.io.ros import write_ros_map
+    from iapf.world.grid import OccupancyGrid
+
+    occ = np.zeros((20, 40), bool)
+    occ[:, 0] = True
+    write_ros_map(OccupancyGrid(occ, 0.1), tmp_path / "m.yaml")
+    # the start is 0.15 m from the wall's cells: 0.1 m fits, the default 0.3 m does not
+    args = (
+        "drive",
+        "--map",
+        str(tmp_path / "m.yaml"),
+        "--start",
+        "0.25,1",
+        "--goal",
+        "3,1",
+        "--set",
+        "drive.time_limit=0.2",
+        "--out",
+        str(tmp_path / "t.csv"),
+    )
+    code, out, err = _cli(capsys, *args, "--robot-radius", "0.1")
+    assert code == 1, err
+    rows = (tmp_path / "t.csv").read_text().splitlines()
+    assert rows[0].endswith(",step_ms,robot_radius") and rows[1].endswith(",0.1")
+    assert "radius 0.1 m" in out
+    code, _, err = _cli(capsys, *args)
+    assert code == 2 and "robot radius 0.3" in err
