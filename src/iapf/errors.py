@@ -3,14 +3,33 @@
 Expected planning outcomes (collision, trap, no path) are statuses, not exceptions.
 Misuse and malformed input raise :class:`IapfError` or one of its subclasses, all of
 which are :class:`ValueError` so that generic callers can catch them too.
+
+A stop from outside (Ctrl-C, SIGTERM) is a :class:`KeyboardInterrupt`; one raised inside
+compiled code comes back wrapped (numba's dispatcher turns it into a ``SystemError``
+"returned a result with an exception set"), so :func:`interruption` looks for it along
+the chain of causes, and every command exits with :func:`exit_status` (130 for Ctrl-C,
+143 for SIGTERM).
 """
 
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+import signal
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from typing import Any
 
-__all__ = ["IapfError", "ParameterError", "ScenarioError", "MapError", "did_you_mean"]
+__all__ = [
+    "IapfError",
+    "ParameterError",
+    "ScenarioError",
+    "MapError",
+    "did_you_mean",
+    "Terminated",
+    "interruption",
+    "exit_status",
+    "sigterm_interrupts",
+]
 
 
 class IapfError(ValueError):
@@ -39,3 +58,67 @@ def did_you_mean(key: str, allowed: Iterable[str]) -> str:
     """
     hint = difflib.get_close_matches(key, list(allowed), n=1)
     return f" (did you mean {hint[0]!r}?)" if hint else ""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is so that it unwinds as from Ctrl-C (every
+    ``finally`` runs, no temporary file is left)."""
+
+    signum = int(signal.SIGTERM)
+
+
+def interruption(exc: BaseException) -> KeyboardInterrupt | None:
+    """The Ctrl-C or SIGTERM along ``exc``'s chain of causes and contexts, if any.
+
+    Examples
+    --------
+    >>> try:
+    ...     try:
+    ...         raise Terminated
+    ...     except KeyboardInterrupt:
+    ...         raise SystemError("returned a result with an exception set")
+    ... except SystemError as exc:
+    ...     stop = interruption(exc)
+    >>> type(stop).__name__, exit_status(stop), interruption(ValueError("x"))
+    ('Terminated', 143, None)
+    """
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return e
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return None
+
+
+def exit_status(stop: KeyboardInterrupt) -> int:
+    """The exit status after ``stop``: 128 + the signal, as a shell reports it (130 for
+    Ctrl-C, 143 for SIGTERM)."""
+    return 128 + int(getattr(stop, "signum", signal.SIGINT))
+
+
+@contextmanager
+def sigterm_interrupts() -> Iterator[None]:
+    """Within this block SIGTERM raises :class:`Terminated` (outside the main thread,
+    where no handler can be set, nothing changes).
+
+    Examples
+    --------
+    >>> with sigterm_interrupts():
+    ...     signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL
+    True
+    """
+
+    def handler(signum: int, frame: Any) -> None:
+        raise Terminated
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)

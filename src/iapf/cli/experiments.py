@@ -60,7 +60,7 @@ def bench_run(args: argparse.Namespace) -> int:
             f"{r.folder}; run the same command to resume",
             file=sys.stderr,
         )
-        return EXIT_INTERRUPTED
+        return stop.status
     finally:
         executor.close()
     from .output import emit

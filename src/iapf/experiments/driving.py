@@ -309,7 +309,8 @@ def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, 
 
 def run_drive_episode(ep: Any) -> dict[str, Any]:
     """Drive one online episode; an exception becomes an ``error`` record naming it."""
-    from .rows import base_record, error_record, interrupted
+    from ..errors import interruption
+    from .rows import base_record, error_record
 
     t0 = time.perf_counter()
     try:
@@ -317,8 +318,9 @@ def run_drive_episode(ep: Any) -> dict[str, Any]:
     except IapfError as exc:
         return error_record(ep, str(exc), time.perf_counter() - t0)
     except Exception as exc:  # a bug: record it and go on with the run
-        if interrupted(exc):
-            raise KeyboardInterrupt from None
+        stop = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if stop is not None:
+            raise stop from None
         return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
     row = base_record(ep)
     row.update(_row(sc, protocol, res))

@@ -11,6 +11,8 @@ import subprocess
 from pathlib import Path
 from typing import Any
 
+from ..errors import interruption
+
 __all__ = ["base_record", "error_record", "git_revision", "interrupted"]
 
 
@@ -85,12 +87,5 @@ def error_record(ep: Any, message: str, seconds: float = float("nan")) -> dict[s
 
 
 def interrupted(exc: BaseException) -> bool:
-    """Whether ``exc`` was caused by a KeyboardInterrupt (its cause or context chain)."""
-    seen: set[int] = set()
-    e: BaseException | None = exc
-    while e is not None and id(e) not in seen:
-        if isinstance(e, KeyboardInterrupt):
-            return True
-        seen.add(id(e))
-        e = e.__cause__ or e.__context__
-    return False
+    """Whether ``exc`` was caused by Ctrl-C or SIGTERM (its cause or context chain)."""
+    return interruption(exc) is not None

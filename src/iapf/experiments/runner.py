@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import signal
 import socket
 import sys
 import time
@@ -21,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import IapfError
+from ..errors import IapfError, exit_status, sigterm_interrupts
 from ..io.files import write_json
 from .design import Design, Episode
 from .executors import Executor
@@ -35,11 +34,13 @@ LOCK = ".lock"
 
 
 class Interrupted(Exception):
-    """The run was stopped (Ctrl-C or SIGTERM) after recording ``report.recorded``."""
+    """The run was stopped (Ctrl-C or SIGTERM) after recording ``report.recorded``;
+    ``status`` is the exit status it calls for (130, or 143 after SIGTERM)."""
 
-    def __init__(self, report: RunReport) -> None:
+    def __init__(self, report: RunReport, status: int = 130) -> None:
         super().__init__("interrupted")
         self.report = report
+        self.status = status
 
 
 @dataclass
@@ -167,24 +168,6 @@ def _locked(folder: Path) -> Iterator[None]:
         fh.close()
 
 
-@contextmanager
-def _sigterm_interrupts() -> Iterator[None]:
-    """SIGTERM stops the run like Ctrl-C: the records so far are kept."""
-
-    def handler(signum: int, frame: Any) -> None:
-        raise KeyboardInterrupt
-
-    try:
-        old = signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old)
-
-
 def _bar(total: int, initial: int, show: bool | None) -> Any:
     if show is None:
         show = sys.stderr.isatty()
@@ -243,17 +226,17 @@ def run_experiment(
             bar = _bar(len(episodes), report.already, progress)
             t0 = time.perf_counter()
             try:
-                with _sigterm_interrupts():
+                with sigterm_interrupts():
                     for rows in executor.run(pending, say) if pending else ():
                         store.append(rows)
                         report.recorded += len(rows)
                         report.statuses.update(r["status"] for r in rows)
                         if bar is not None:
                             bar.update(len(rows))
-            except KeyboardInterrupt:
+            except KeyboardInterrupt as stop:
                 report.seconds = time.perf_counter() - t0
                 executor.close()
-                raise Interrupted(report) from None
+                raise Interrupted(report, exit_status(stop)) from None
             finally:
                 if bar is not None:
                     bar.close()

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from .design import Episode
-from .rows import base_record, error_record, git_revision, interrupted
+from .rows import base_record, error_record, git_revision
 
 __all__ = ["run_episodes", "run_episode", "error_record", "git_revision", "init_worker"]
 
@@ -20,7 +20,7 @@ __all__ = ["run_episodes", "run_episode", "error_record", "git_revision", "init_
 def run_episode(ep: Episode) -> dict[str, Any]:
     """Plan (or, for an online episode, drive) one episode; an exception becomes an
     ``error`` record naming it."""
-    from ..errors import IapfError
+    from ..errors import IapfError, interruption
     from ..planners import plan
 
     if ep.drive:
@@ -35,8 +35,9 @@ def run_episode(ep: Episode) -> dict[str, Any]:
     except IapfError as exc:
         return error_record(ep, str(exc), time.perf_counter() - t0)
     except Exception as exc:  # a bug: record it and go on with the run
-        if interrupted(exc):  # Ctrl-C inside compiled code comes back as a SystemError
-            raise KeyboardInterrupt from None
+        stop = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if stop is not None:
+            raise stop from None
         return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
     row = base_record(ep)
     m = res.metrics.as_dict()
