@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..errors import IapfError, ParameterError
+from ..errors import IapfError, ParameterError, Terminated, exit_status, interruption
 from ..io.files import json_text
 from ..io.reading import recording_inputs
 from ..planners import PLANNERS, plan
@@ -62,7 +62,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "compile": _compile,
     }
     if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
-        # a kill (timeout, a scheduler) unwinds like an exit, so no temporary file is left
+        # a kill (timeout, a scheduler) unwinds like Ctrl-C, so no temporary file is left
         signal.signal(signal.SIGTERM, _terminated)
     try:
         # no command writes over a file it read; a first run says that it compiles
@@ -78,13 +78,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"iapf: error: {where}{one_line(exc.strerror or exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as stop:
         print("iapf: interrupted", file=sys.stderr)
-        return 130
+        return exit_status(stop)
+    except Exception as exc:
+        stop = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if stop is None:
+            raise
+        print("iapf: interrupted", file=sys.stderr)
+        return exit_status(stop)
 
 
 def _terminated(signum: int, frame: Any) -> None:
-    raise SystemExit(128 + signum)
+    raise Terminated
 
 
 def _compile(args: argparse.Namespace) -> int:
@@ -102,7 +108,7 @@ def _compile(args: argparse.Namespace) -> int:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from ..io.files import write_json, write_path_csv
+    from ..io.files import outputs_together, write_json, write_path_csv
 
     suffix = Path(args.out).suffix if args.out else ""
     if args.out and suffix not in (".csv", ".json", ".yaml", ".yml"):
@@ -115,18 +121,19 @@ def _plan(args: argparse.Namespace) -> int:
     warn_unused(args, args.method)
     check_outputs(("--out", args.out), ("--plot", args.plot))
     res = _checked_plan(sc, args.method)
-    if suffix == ".csv":
-        write_path_csv(args.out, res.path)
-    elif suffix == ".json":
-        write_json(args.out, res.as_dict())
-    elif suffix in (".yaml", ".yml"):
-        from ..io.paths import write_path_yaml
+    with outputs_together():  # --out and --plot: both written, or neither
+        if suffix == ".csv":
+            write_path_csv(args.out, res.path)
+        elif suffix == ".json":
+            write_json(args.out, res.as_dict())
+        elif suffix in (".yaml", ".yml"):
+            from ..io.paths import write_path_yaml
 
-        write_path_yaml(args.out, res.path)
-    if args.plot:
-        from ..plots import case_figure
+            write_path_yaml(args.out, res.path)
+        if args.plot:
+            from ..plots import case_figure
 
-        case_figure(sc, {args.method: res}, args.plot)
+            case_figure(sc, {args.method: res}, args.plot)
     if args.json:
         emit(json_text({"scenario": sc.name, **res.as_dict()}))
     else:

@@ -239,20 +239,25 @@ def _replace(cls: Any, current: Any, values: dict[str, Any], table: str) -> Any:
 
 
 def _outputs(args: argparse.Namespace, sc: Any, res: DriveResult) -> None:
+    """Every output, or none: the files wait for the bag (written last, in one rename)."""
+    from ..io.files import naming, outputs_together
     from ..online.drive import belief_geometry
 
-    if args.out:
-        _write_csv(args.out, res)
-    if args.plot:
-        from ..plots.online import drive_figure
+    with outputs_together():
+        if args.out:
+            _write_csv(args.out, res)
+        if args.plot:
+            from ..plots.online import drive_figure
 
-        drive_figure(sc, res, args.plot)
-    if args.animate:
-        from ..plots.online import drive_animation
+            drive_figure(sc, res, args.plot)
+        if args.animate:
+            from ..plots.online import drive_animation
 
-        drive_animation(sc, res, args.animate)
-    if args.bag:
-        from ..online.bag import write_bag
+            with naming(args.animate):
+                drive_animation(sc, res, args.animate)
+        if args.bag:
+            from ..online.bag import write_bag
 
-        resolution, origin = belief_geometry(sc)
-        write_bag(res, args.bag, resolution=resolution, origin=origin)
+            resolution, origin = belief_geometry(sc)
+            with naming(args.bag):
+                write_bag(res, args.bag, resolution=resolution, origin=origin)

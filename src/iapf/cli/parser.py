@@ -96,10 +96,12 @@ def _bench_parser(sub: Any) -> None:
     r.add_argument(
         "--grid",
         nargs="+",
+        action="extend",
         default=[],
         metavar="KEY=V1,V2",
         help="parameter values to cross: eta=4,8,16 rho0=1,2 robot.radius=0.2,0.3; with "
-        "--drive: controller parameters, robot.KEY, laser.KEY, planning.KEY",
+        "--drive: controller parameters, robot.KEY, laser.KEY, planning.KEY; repeatable "
+        "(the keys add up; a key given twice is an error)",
     )
     r.add_argument(
         "--seeds",
@@ -173,10 +175,47 @@ def _bench_parser(sub: Any) -> None:
 _NEGATIVE = re.compile(r"^-(?:[0-9]|\.[0-9]|inf|nan)", re.IGNORECASE)
 
 
+LISTS = ("methods", "seeds", "suites")  # options whose one value is a comma-separated list
+
+
+class _StoreOnce(argparse._StoreAction):
+    """An option of one value that refuses to be given twice (argparse would keep the last
+    silently: ``--seeds 0-1 --seeds 5`` ran seed 5 only). Lists take commas (``--seeds
+    0-1,5``, ``--methods iapf,apf``); ``--grid`` and ``--set`` add up instead."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        given = namespace.__dict__.setdefault("_given_once", {})
+        if option_string is not None and self.dest in given:
+            raise argparse.ArgumentError(
+                self,
+                f"given twice ({given[self.dest]!r}, then {values!r}): give it once"
+                + (
+                    f" (a list takes commas: {given[self.dest]},{values})"
+                    if self.dest in LISTS
+                    else ""
+                ),
+            )
+        given[self.dest] = values
+        super().__call__(parser, namespace, values, option_string)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NEGATIVE
+        self.register("action", None, _StoreOnce)
+        self.register("action", "store", _StoreOnce)
+
+    def parse_args(self, *args: Any, **kwargs: Any) -> Any:  # type: ignore[override]
+        out = super().parse_args(*args, **kwargs)
+        out.__dict__.pop("_given_once", None)
+        return out
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")

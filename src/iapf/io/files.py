@@ -3,7 +3,9 @@
 One writer for every file iapf writes: :func:`atomic_path` gives a temporary name beside the
 target, with the permissions ``open()`` would give (not ``mkstemp``'s 0600), and renames it over
 the target when the block succeeds; a failure or a kill leaves the old file or none, never a
-half-written one, and an error names the user's path, not the temporary one.
+half-written one, and an error names the user's path, not the temporary one. Within
+:func:`outputs_together` the renames wait for the end of the block: the outputs of one
+command are all written or none.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import os
 import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import IO, Any
 
@@ -25,6 +28,8 @@ from .reading import check_not_input
 
 __all__ = [
     "atomic_path",
+    "outputs_together",
+    "naming",
     "atomic_write",
     "write_text",
     "write_bytes",
@@ -48,6 +53,73 @@ def _named(exc: OSError, path: Path) -> OSError:
     """``exc`` with the user's path as its file name (not a temporary one)."""
     out = OSError(exc.errno, exc.strerror or str(exc), str(path))
     return out
+
+
+_PENDING: ContextVar[list[tuple[Path, Path]] | None] = ContextVar("iapf_pending", default=None)
+
+
+@contextmanager
+def outputs_together() -> Iterator[None]:
+    """Every file :func:`atomic_path` writes within the block is renamed into place when the
+    block ends, all of them, or (after any exception) none: their temporary files go.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> try:
+    ...     with outputs_together():
+    ...         _ = write_text(d / "a.json", "{}")
+    ...         raise OSError(27, "File too large", str(d / "b.png"))
+    ... except OSError:
+    ...     pass
+    >>> sorted(p.name for p in d.iterdir())
+    []
+    >>> with outputs_together():
+    ...     _ = write_text(d / "a.json", "{}")
+    ...     (d / "a.json").exists()
+    False
+    >>> sorted(p.name for p in d.iterdir())
+    ['a.json']
+    """
+    pending: list[tuple[Path, Path]] = []
+    token = _PENDING.set(pending)
+    try:
+        yield
+    except BaseException:
+        for tmp, _ in pending:
+            tmp.unlink(missing_ok=True)
+        raise
+    finally:
+        _PENDING.reset(token)
+    for i, (tmp, path) in enumerate(pending):
+        try:
+            os.replace(tmp, path)
+        except OSError as exc:
+            for later, _ in pending[i:]:
+                later.unlink(missing_ok=True)
+            raise _named(exc, path) from None
+
+
+@contextmanager
+def naming(path: str | Path) -> Iterator[None]:
+    """An :class:`OSError` raised in the block without a file name (a full disk under a
+    writer that does not say where) names ``path``.
+
+    Examples
+    --------
+    >>> with naming("run.gif"):
+    ...     raise OSError(28, "No space left on device")
+    Traceback (most recent call last):
+    ...
+    OSError: [Errno 28] No space left on device: 'run.gif'
+    """
+    try:
+        yield
+    except OSError as exc:
+        if exc.filename:
+            raise
+        raise _named(exc, Path(path)) from None
 
 
 @contextmanager
@@ -84,7 +156,11 @@ def atomic_path(path: str | Path, *, suffix: str = ".tmp") -> Iterator[Path]:
         finally:
             os.close(fd)
         yield tmp
-        os.replace(tmp, path)
+        pending = _PENDING.get()
+        if pending is None:
+            os.replace(tmp, path)
+        else:
+            pending.append((tmp, path))  # renamed with the command's other outputs
     except OSError as exc:
         tmp.unlink(missing_ok=True)
         raise _named(exc, path) from None

@@ -178,14 +178,10 @@ def drive_animation(
         movie = FuncAnimation(
             fig, update, frames=_frames(len(tr) - 1, max_frames).tolist(), blit=False
         )
-        tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp{out.suffix}")
-        out.parent.mkdir(parents=True, exist_ok=True)
-        try:
+        from ..io.files import atomic_path
+
+        with atomic_path(out, suffix=out.suffix) as tmp:  # an error names out
             movie.save(str(tmp), writer=writer, dpi=min(DPI, 100))
-            os.replace(tmp, out)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
     return out
 
 
