@@ -226,3 +226,19 @@ def test_robot_radius_on_a_map_is_checked_for_that_radius(tmp_path, capsys):
     assert "radius 0.1 m" in out
     code, _, err = _cli(capsys, *args)
     assert code == 2 and "robot radius 0.3" in err
+
+
+def test_the_static_clearance_is_exact_far_from_everything():
+    import numpy as np
+
+    w = ShapeWorld((20.0, 20.0))
+    sc = OnlineScenario("open", w, w, (10.0, 8.0, np.pi / 2), (10.0, 12.0))
+    res = iapf.drive(sc, time_limit=20.0)
+    poses = res.trajectory.pose
+    # straight up the middle: the walls' distance is linear along each chord, so the
+    # smallest over the poses is the smallest over the sweep
+    exact = min(float(w.clearance(p[:2])) for p in poses) - 0.3
+    assert res.status.value == "reached" and exact > 5.0  # far beyond the robot's 2.3 m
+    assert res.measures.min_clearance_static_m == pytest.approx(exact, abs=1e-9)
+    assert np.all(np.isfinite(res.trajectory.clearance_static))
+    assert res.as_dict()["min_clearance_static_m"] == pytest.approx(exact, abs=1e-9)

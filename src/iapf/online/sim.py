@@ -5,7 +5,7 @@ seconds) in ``substeps`` physics sub-steps. In each sub-step the robot's velocit
 towards the command within the limits (:func:`~iapf.online.robot.limit_velocity`), the
 pose follows the exact arc, the people move (:func:`~iapf.online.pedestrians.step_people`),
 and the swept footprint is checked against the truth: the arc is cut into chords whose
-sagitta is below 1 micrometre, each chord's distance to the world is exact
+sagitta is below 1 micrometre, each chord's distance to the world is exact at any distance
 (:func:`iapf.world.queries.packed_segment_clearance`), and the distance to each person is the
 exact minimum over the piece of two linear motions. The first contact ends the motion:
 the state keeps the last pose before it and says what was hit. :func:`sense` is the laser
@@ -150,12 +150,12 @@ def _advance(
     pvel: Vec,
     ptarget: NDArray[np.int64],
     prm: Vec,
+    reach: float,
 ) -> tuple[Vec, Vec, Vec, Vec, NDArray[np.int64], int, float, float]:
     x, y, yaw = pose[0], pose[1], pose[2]
     v = vel.copy()
     contact = 0
     clear_s, clear_m = np.inf, np.inf
-    reach = radius + 2.0
     m = max(w.obstacles, 1)
     scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m), part_buffer(w))
     for _ in range(substeps):
@@ -197,6 +197,24 @@ def _advance(
     return np.array([x, y, yaw]), v, ppos, pvel, ptarget, contact, clear_s, clear_m
 
 
+def _reach(truth: Truth, state: SimState) -> float:
+    """How far from the robot's path this period's clearance search must look to be exact.
+
+    The last period's clearance (exact, from the boundary) bounds the distance from the
+    robot's centre to the nearest obstacle at its end by ``clearance + radius + one
+    period's travel``; this period moves one period's travel more. Within that reach the
+    search always finds the nearest obstacle, and a reach as small as the clearance keeps
+    it to the obstacles nearby (the first period, with no clearance yet, searches outwards
+    until it finds one).
+    """
+    last = state.clearance_static
+    if not math.isfinite(last):
+        return math.inf
+    robot = truth.robot
+    travel = max(robot.v_max, -robot.v_min) * truth.dt
+    return max(robot.radius + 2.0, (last + robot.radius + 2.0 * travel) * (1.0 + 1e-9) + 1e-9)
+
+
 def step(truth: Truth, state: SimState, command: Twist) -> SimState:
     """The state one control period after ``state`` with ``command`` held.
 
@@ -231,6 +249,7 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
         state.people_vel,
         state.people_target,
         SOCIAL,
+        _reach(truth, state),
     )
     return replace(
         state,
