@@ -120,7 +120,14 @@ def test_every_number_has_a_range_and_the_defaults_lie_inside():
             if isinstance(v, int | float) and not isinstance(v, bool):
                 r = cls.RANGES[f.name]
                 assert r.low <= v <= r.high, (cls.__name__, f.name)
-    assert set(DRIVE_RANGES) == {"rate", "time_limit", "goal_tolerance", "seed", "pedestrians"}
+    assert set(DRIVE_RANGES) == {
+        "rate",
+        "time_limit",
+        "goal_tolerance",
+        "seed",
+        "pedestrians",
+        "map_every",
+    }
 
 
 # --- both ends of every range drive -------------------------------------------------------

@@ -242,3 +242,50 @@ def test_the_static_clearance_is_exact_far_from_everything():
     assert res.measures.min_clearance_static_m == pytest.approx(exact, abs=1e-9)
     assert np.all(np.isfinite(res.trajectory.clearance_static))
     assert res.as_dict()["min_clearance_static_m"] == pytest.approx(exact, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"scenario": None}, r"scenario must be an OnlineScenario, .* got NoneType None"),
+        ({"scenario": 42}, r"scenario must be an OnlineScenario, .* got int 42"),
+        ({"scenario": {"a": 1}}, r"scenario must be an OnlineScenario, .* got dict"),
+        ({"robot": "big"}, r"robot must be a RobotModel \(or a mapping of its fields\), got str"),
+        ({"laser": {"beams": 3}}, r"drive: laser must be a Laser or None, got dict"),
+        ({"planning": {}}, r"drive: planning must be a PlanningConfig or None, got dict"),
+        ({"params": 3}, r"drive: params must be a mapping of parameter names to values"),
+        ({"map_every": 0}, r"drive.map_every must lie in \[1, 100000\], got 0"),
+        ({"map_every": -1}, r"drive.map_every must lie in \[1, 100000\], got -1"),
+        ({"map_every": 1.5}, r"drive.map_every must be an integer in \[1, 100000\], got 1.5"),
+        ({"record": "yes"}, r"drive: record must be True or False, got 'yes'"),
+        ({"controller": 3}, r"controller must be one of \('iapf', .*\), got 3"),
+    ],
+)
+def test_a_wrong_argument_is_an_iapf_error_naming_it(kwargs, message):
+    kwargs = {"scenario": "corridor-people", **kwargs}
+    with pytest.raises(iapf.IapfError, match=message):
+        iapf.drive(kwargs.pop("scenario"), kwargs.pop("controller", "iapf"), **kwargs)
+
+
+def test_numpy_scalars_are_numbers_online():
+    import numpy as np
+
+    from iapf.online import Laser
+
+    laser = Laser(beams=np.int64(100), fov=np.float32(3.0))
+    assert (laser.beams, type(laser.beams)) == (100, int)
+    res = iapf.drive(
+        "corridor-people",
+        pedestrians=np.int64(2),
+        seed=np.int64(3),
+        laser=laser,
+        time_limit=np.float64(0.5),
+        rate=np.int32(20),
+        map_every=np.int64(2),
+        record=np.bool_(True),
+    )
+    assert res.trajectory.people.shape[1] == 2 and res.trajectory.scans.shape[1] == 100
+    assert res.trajectory.map_every == 2
+    assert RobotModel(radius=np.float32(0.25)).radius == 0.25
+    with pytest.raises(iapf.IapfError, match=r"laser.beams must be an integer in .* got np.True_"):
+        Laser(beams=np.bool_(True))

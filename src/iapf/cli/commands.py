@@ -82,11 +82,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("iapf: interrupted", file=sys.stderr)
         return exit_status(stop)
     except Exception as exc:
-        stop = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
-        if stop is None:
+        wrapped = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if wrapped is None:
             raise
         print("iapf: interrupted", file=sys.stderr)
-        return exit_status(stop)
+        return exit_status(wrapped)
 
 
 def _terminated(signum: int, frame: Any) -> None:

@@ -27,7 +27,7 @@ from .pedestrians import Crowd, Pedestrian, check_substep, random_pedestrians
 from .planning import PlanningConfig
 from .ranges import DRIVE_RANGES, MAX_RECORD, MAX_STEPS, check_value
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, measure
-from .robot import RobotModel
+from .robot import RobotModel, RobotOverride
 from .scenarios import KNOWN, OnlineScenario
 from .sim import Truth, initial_state, sense, step
 from .sources import resolve_scenario
@@ -183,6 +183,29 @@ def compile_controllers() -> None:
             _warm_up(name, RobotModel(kind=kind))
 
 
+def _check_types(
+    laser: object, planning: object, params: object, record: object, controller: object
+) -> None:
+    """Refuse an argument of the wrong type by name (not an AttributeError deep inside)."""
+    for name, value, cls in (("laser", laser, Laser), ("planning", planning, PlanningConfig)):
+        if value is not None and not isinstance(value, cls):
+            raise ParameterError(
+                f"drive: {name} must be a {cls.__name__} or None, got "
+                f"{type(value).__name__} {value!r}"[:200]
+            )
+    if params is not None and not isinstance(params, Mapping):
+        raise ParameterError(
+            f"drive: params must be a mapping of parameter names to values, got "
+            f"{type(params).__name__} {params!r}"[:200]
+        )
+    if not isinstance(record, bool | np.bool_):
+        raise ParameterError(f"drive: record must be True or False, got {record!r}"[:200])
+    if not isinstance(controller, str):
+        raise ParameterError(
+            f"controller must be one of {tuple(CONTROLLERS)}, got {controller!r}"[:200]
+        )
+
+
 def drive(
     scenario: OnlineScenario | Scenario | str | Path,
     controller: str = "iapf",
@@ -190,7 +213,7 @@ def drive(
     known: str | None = None,
     pedestrians: int | None = None,
     seed: int = 0,
-    robot: RobotModel | None = None,
+    robot: RobotOverride = None,
     laser: Laser | None = None,
     params: Mapping[str, Any] | None = None,
     planning: PlanningConfig | None = None,
@@ -206,8 +229,8 @@ def drive(
     ----------
     scenario : OnlineScenario, Scenario, str or Path
         An online scenario, a built-in one's name (``indoor-box``, ``indoor-door``,
-        ``corridor-people``, ``lab-crowd``), an offline scenario (or its name), or a TOML
-        file.
+        ``corridor-people``, ``lab-crowd``), an offline scenario or a built-in offline
+        one's name (``u-trap``, ``indoor``, ...), or a TOML file.
     controller : {"iapf", "apf", "dwa", "rpp"}
     known : {"map", "none"}, optional
         What the robot knows at the start (default: the scenario's).
@@ -215,8 +238,13 @@ def drive(
         Replace the scenario's people with this many seeded random social pedestrians.
     seed : int
         Seeds the laser noise and random pedestrians: a run replays bit for bit.
-    robot, laser : optional
-        Replace the scenario's robot model or laser.
+    robot : RobotModel or mapping, optional
+        Replaces the scenario's robot (a mapping: some of its fields, ``{"radius": 0.2}``);
+        the start and goal are checked against this robot. Without it the scenario's
+        robot drives (an offline scenario's radius), else the default
+        :class:`RobotModel`; ``DriveResult.robot_radius`` says which radius drove.
+    laser : Laser, optional
+        Replaces the scenario's laser.
     params : mapping, optional
         Overrides of the controller's parameters (unknown names are errors).
     planning : PlanningConfig, optional
@@ -228,6 +256,9 @@ def drive(
         Control rate, Hz.
     record : bool
         Keep every scan and the robot's map every ``map_every`` steps (for figures, bags).
+    map_every : int
+        In [1, 100000]. Numbers may be numpy scalars; an argument of the wrong type is an
+        :class:`~iapf.errors.ParameterError` naming it.
 
     Examples
     --------
@@ -238,6 +269,8 @@ def drive(
     >>> bool(res), res.status.value, res.measures.time_s < 8.0
     (True, 'reached', True)
     """
+    _check_types(laser, planning, params, record, controller)
+    map_every = int(check_value("map_every", map_every, DRIVE_RANGES["map_every"], "drive."))
     sc = resolve_scenario(scenario, robot)  # the start and goal checked for this robot
     known = sc.known if known is None else known
     if known not in KNOWN:
@@ -257,7 +290,8 @@ def drive(
             f"drive.time_limit * drive.rate must be <= {MAX_STEPS} control steps, "
             f"got {limit:g} s * {rate:g} Hz = {steps}"
         )
-    beams = (laser or sc.laser).beams
+    laser = sc.laser if laser is None else laser
+    beams = laser.beams
     if record and steps * beams > MAX_RECORD:
         raise ParameterError(
             f"a recorded drive (animation, bag) keeps every scan: drive.time_limit * "
@@ -268,7 +302,7 @@ def drive(
     ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
     _warm_up(controller, model)
     crowd = _people(sc, pedestrians, seed)
-    truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
+    truth = Truth(sc.truth, crowd, model, laser, rate, seed=seed)
     check_substep(crowd, truth.dt, truth.substeps)
     nav = Navigator(
         _belief(sc, known),
@@ -280,7 +314,7 @@ def drive(
         ProgressChecker(),
     )
     state = initial_state(truth, sc.start)
-    rec = _Recorder(record, max(1, int(map_every)))
+    rec = _Recorder(bool(record), map_every)
     status, hit = DriveStatus.TIMEOUT, ""
     for _ in range(steps):
         scan = sense(truth, state)

@@ -19,9 +19,12 @@ iapf.errors.ParameterError: robot.v_max must lie in (0, 10] m/s, got 1e+308
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import fields
 from typing import NamedTuple
+
+import numpy as np
 
 from .core_robot import ParameterError
 
@@ -64,8 +67,22 @@ class Range(NamedTuple):
 
 
 def check_value(name: str, value: object, r: Range, prefix: str = "") -> float | int:
-    """``value`` as a float (an int for an integer range) when it lies in ``r``."""
+    """``value`` as a float (an int for an integer range) when it lies in ``r``; numpy's
+    scalars are numbers too (``np.int64(100)`` beams), booleans are not.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> check_value("beams", np.int64(100), Range(2, 10_000, integer=True))
+    100
+    """
     key = f"{prefix}{name}"
+    if isinstance(value, bool | np.bool_):
+        pass
+    elif r.integer and isinstance(value, numbers.Integral):
+        value = int(value)
+    elif not r.integer and isinstance(value, numbers.Real):
+        value = int(value) if isinstance(value, numbers.Integral) else float(value)
     if r.integer:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ParameterError(f"{key} must be an integer in {r.text()}, got {value!r}")
@@ -99,6 +116,7 @@ DRIVE_RANGES: dict[str, Range] = {
     "goal_tolerance": Range(0.0, 10.0, low_open=True, unit="m"),
     "seed": Range(0, MAX_SEED, high_open=True, integer=True),
     "pedestrians": Range(0, MAX_PEDESTRIANS, integer=True),
+    "map_every": Range(1, MAX_STEPS, integer=True),
 }
 """The arguments of :func:`iapf.online.drive.drive` (``--set drive.*``, ``--seed``,
 ``--pedestrians``; a scenario's ``time_limit`` and ``pedestrians`` too)."""
