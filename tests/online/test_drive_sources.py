@@ -289,3 +289,11 @@ def test_numpy_scalars_are_numbers_online():
     assert RobotModel(radius=np.float32(0.25)).radius == 0.25
     with pytest.raises(iapf.IapfError, match=r"laser.beams must be an integer in .* got np.True_"):
         Laser(beams=np.bool_(True))
+
+
+def test_online_builtin_names_a_wrong_name_of_any_type():
+    from iapf.online import online_builtin
+
+    for name in ("lab", ["lab-crowd"], 3):
+        with pytest.raises(ScenarioError, match=r"unknown online scenario .*; choose one of"):
+            online_builtin(name)

@@ -311,9 +311,8 @@ def online_builtin(name: str) -> OnlineScenario:
     >>> online_builtin("corridor-people").goal
     (22.5, 1.5)
     """
-    try:
-        return ONLINE[name]()
-    except KeyError:
+    if not isinstance(name, str) or name not in ONLINE:
         raise ScenarioError(
-            f"unknown online scenario {name!r}; choose one of {', '.join(ONLINE)}"
-        ) from None
+            f"unknown online scenario {name!r}; choose one of {', '.join(ONLINE)}"[:300]
+        )
+    return ONLINE[name]()
