@@ -297,3 +297,16 @@ def test_online_builtin_names_a_wrong_name_of_any_type():
     for name in ("lab", ["lab-crowd"], 3):
         with pytest.raises(ScenarioError, match=r"unknown online scenario .*; choose one of"):
             online_builtin(name)
+
+
+def test_a_grids_robot_radius_is_the_one_bench_checks(tmp_path):
+    f = tmp_path / "tight.toml"
+    f.write_text(TIGHT_TOML)
+    (problem,) = parse_suite(str(f))  # planned offline, 0.5 m is its robot
+    sc, _ = online_problem(problem, {"radius": 0.2, "v_max": 1}, {})
+    assert (sc.robot.radius, sc.robot.v_max) == (0.2, 1.0)
+    with pytest.raises(ScenarioError, match=r"robot radius 0.5 of one"):
+        online_problem(problem, {}, {})
+    (u,) = parse_suite("builtin:u-trap")
+    assert online_problem(u, {"radius": 0.25}, {})[0].robot.radius == 0.25
+    assert online_problem(u, {}, {})[0].robot.radius == 0.0

@@ -234,20 +234,15 @@ def online_problem(
             description=sc.description + f" Walls known, furniture not; {people} random people.",
         )
         return online, Protocol("floor", NAV_GOAL_TOLERANCE)
-    if kind in ("online", "toml"):
-        from ..online.drive import resolve_scenario
+    from ..online.drive import resolve_scenario
 
-        online = resolve_scenario(problem.source[1])
-        base = online.robot
+    # the grid's robot values replace the scenario's before its start and goal are checked
+    changes = _coerce(RobotModel(), robot) or None
+    if kind in ("online", "toml"):
+        online = resolve_scenario(problem.source[1], changes)
     else:
-        sc = problem.scenario()
-        online = OnlineScenario.from_scenario(sc)
-        base = RobotModel(radius=sc.robot.radius)
-    online = replace(
-        online,
-        robot=_robot(base, robot),
-        laser=replace(online.laser, **_coerce(online.laser, laser)),
-    )
+        online = resolve_scenario(problem.scenario(), changes)
+    online = replace(online, laser=replace(online.laser, **_coerce(online.laser, laser)))
     return online, Protocol("scenario", NAV_GOAL_TOLERANCE)
 
 
