@@ -51,3 +51,22 @@ def test_a_signal_during_a_drive_with_people_stops_it_cleanly(startup_cpu, sig, 
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=120)
     assert (proc.returncode, err, out) == (status, "iapf: interrupted\n", "")
+
+
+def test_main_leaves_the_callers_sigterm_handler_as_it_was(capsys):
+    from iapf.cli import main
+
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+    assert main(["drive", "--scenario", "u-trap", "--set", "drive.time_limit=0.1"]) == 1
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+    def mine(signum, frame):  # an embedding program's own handler is kept
+        pass
+
+    old = signal.signal(signal.SIGTERM, mine)
+    try:
+        assert main(["drive", "--scenario", "u-trap", "--set", "drive.time_limit=0.1"]) == 1
+        assert signal.getsignal(signal.SIGTERM) is mine
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    capsys.readouterr()

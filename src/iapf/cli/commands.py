@@ -10,10 +10,11 @@ import signal
 import sys
 import time
 from collections.abc import Sequence
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
-from ..errors import IapfError, ParameterError, Terminated, exit_status, interruption
+from ..errors import IapfError, ParameterError, exit_status, interruption, sigterm_interrupts
 from ..io.files import json_text
 from ..io.reading import recording_inputs
 from ..planners import PLANNERS, plan
@@ -61,13 +62,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         "drive": drive_command,
         "compile": _compile,
     }
-    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
-        # a kill (timeout, a scheduler) unwinds like Ctrl-C, so no temporary file is left
-        signal.signal(signal.SIGTERM, _terminated)
+    # a kill (timeout, a scheduler) unwinds like Ctrl-C, so no temporary file is left; a
+    # handler of the program that calls main() is left alone, and restored after
+    own = signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
     try:
         # no command writes over a file it read; a first run says that it compiles
-        with recording_inputs(), compile_notice():
-            return commands[args.command](args)
+        with sigterm_interrupts() if own else nullcontext(), recording_inputs():
+            with compile_notice():
+                return commands[args.command](args)
     except IapfError as exc:
         print(f"iapf: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -87,10 +89,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print("iapf: interrupted", file=sys.stderr)
         return exit_status(wrapped)
-
-
-def _terminated(signum: int, frame: Any) -> None:
-    raise Terminated
 
 
 def _compile(args: argparse.Namespace) -> int:
