@@ -20,6 +20,7 @@ from ..io.reading import check_not_input
 from ..online import CONTROLLERS, KNOWN, drive, online_names
 from ..online.drive import resolve_scenario
 from ..online.result import DriveResult
+from ..scenarios import builtin_names
 
 __all__ = ["add_drive_parser", "drive_command", "EXAMPLES"]
 
@@ -41,7 +42,9 @@ def add_drive_parser(sub: Any, command: Any) -> None:
     d._negative_number_matcher = NEGATIVE  # "-2.25,3" is a value, not an option
     src = d.add_mutually_exclusive_group(required=True)
     src.add_argument(
-        "--scenario", help=f"online ({', '.join(online_names())}), offline or a TOML file"
+        "--scenario",
+        help=f"online ({', '.join(online_names())}), offline ({', '.join(builtin_names())}) "
+        "or a TOML file",
     )
     src.add_argument("--map", help="ROS map_server .yaml, MovingAI .map, or an image")
     d.add_argument("--start", help="X,Y[,YAW] in metres and radians (with --map)")
