@@ -116,6 +116,15 @@ def test_ctrl_c_stops_cleanly_and_the_same_command_resumes(tmp_path, reference):
     check_complete(out, reference)
 
 
+def test_sigterm_stops_cleanly_with_exit_143(tmp_path):
+    out = tmp_path / "run"
+    proc = start_and_wait(command(out, "--workers", "1", "--chunk", "1"), out, 5)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143 and "Traceback" not in err, err
+    assert f"episodes are recorded in {out}; run the same command to resume" in err
+
+
 def test_a_killed_worker_is_reported_and_the_run_goes_on(tmp_path, reference):
     out = tmp_path / "run"
     proc = start_and_wait(command(out, "--workers", "2", "--chunk", "2"), out, 10)
