@@ -63,8 +63,13 @@ DRIVE_DEFAULTS = {
     "goal_tolerance": "0.25 (BARN 1)",
     "seed": "0",
     "pedestrians": "the scenario's",
+    "map_every": "10",
 }
-DRIVE_KEYS = {"seed": "`--seed`", "pedestrians": "`--pedestrians`"}
+DRIVE_KEYS = {
+    "seed": "`--seed`",
+    "pedestrians": "`--pedestrians`",
+    "map_every": "`drive.map_every` (`iapf.drive`)",
+}
 
 
 # ---------------------------------------------------------------- the command line

@@ -23,6 +23,7 @@ TRUTH_SIDE = {
     "pedestrians",
     "scenarios",
     "scenario_toml",
+    "sources",
     "drive",
     "bag",
     "core_world",

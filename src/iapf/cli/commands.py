@@ -10,10 +10,18 @@ import signal
 import sys
 import time
 from collections.abc import Sequence
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
-from ..errors import IapfError, ParameterError, PluginError
+from ..errors import (
+    IapfError,
+    ParameterError,
+    PluginError,
+    exit_status,
+    interruption,
+    sigterm_interrupts,
+)
 from ..io.files import json_text
 from ..io.reading import recording_inputs
 from ..planners import PLANNERS, plan
@@ -73,13 +81,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         "drive": drive_command,
         "compile": _compile,
     }
-    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
-        # a kill (timeout, a scheduler) unwinds like an exit, so no temporary file is left
-        signal.signal(signal.SIGTERM, _terminated)
+    # a kill (timeout, a scheduler) unwinds like Ctrl-C, so no temporary file is left; a
+    # handler of the program that calls main() is left alone, and restored after
+    own = signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
     try:
         # no command writes over a file it read; a first run says that it compiles
-        with recording_inputs(), compile_notice(), warnings_as_lines():
-            return commands[args.command](args)
+        with sigterm_interrupts() if own else nullcontext(), recording_inputs():
+            with compile_notice(), warnings_as_lines():
+                return commands[args.command](args)
     except IapfError as exc:
         print(f"iapf: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -90,13 +99,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"iapf: error: {where}{one_line(exc.strerror or exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as stop:
         print("iapf: interrupted", file=sys.stderr)
-        return 130
-
-
-def _terminated(signum: int, frame: Any) -> None:
-    raise SystemExit(128 + signum)
+        return exit_status(stop)
+    except Exception as exc:
+        wrapped = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if wrapped is None:
+            raise
+        print("iapf: interrupted", file=sys.stderr)
+        return exit_status(wrapped)
 
 
 def _compile(args: argparse.Namespace) -> int:
@@ -114,7 +125,7 @@ def _compile(args: argparse.Namespace) -> int:
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from ..io.files import write_json, write_path_csv
+    from ..io.files import outputs_together, write_json, write_path_csv
 
     suffix = Path(args.out).suffix if args.out else ""
     if args.out and suffix not in (".csv", ".json", ".yaml", ".yml"):
@@ -127,18 +138,19 @@ def _plan(args: argparse.Namespace) -> int:
     warn_unused(args, args.method)
     check_outputs(("--out", args.out), ("--plot", args.plot))
     res = checked_plan(sc, args.method)
-    if suffix == ".csv":
-        write_path_csv(args.out, res.path)
-    elif suffix == ".json":
-        write_json(args.out, res.as_dict())
-    elif suffix in (".yaml", ".yml"):
-        from ..io.paths import write_path_yaml
+    with outputs_together():  # --out and --plot: both written, or neither
+        if suffix == ".csv":
+            write_path_csv(args.out, res.path)
+        elif suffix == ".json":
+            write_json(args.out, res.as_dict())
+        elif suffix in (".yaml", ".yml"):
+            from ..io.paths import write_path_yaml
 
-        write_path_yaml(args.out, res.path)
-    if args.plot:
-        from ..plots import case_figure
+            write_path_yaml(args.out, res.path)
+        if args.plot:
+            from ..plots import case_figure
 
-        case_figure(sc, {args.method: res}, args.plot)
+            case_figure(sc, {args.method: res}, args.plot)
     if args.json:
         emit(json_text({"scenario": sc.name, **res.as_dict()}))
     else:

@@ -261,20 +261,15 @@ def online_problem(
             description=sc.description + f" Walls known, furniture not; {people} random people.",
         )
         return online, Protocol("floor", NAV_GOAL_TOLERANCE)
-    if kind in ("online", "toml"):
-        from ..online.drive import resolve_scenario
+    from ..online.drive import resolve_scenario
 
-        online = resolve_scenario(problem.source[1])
-        base = online.robot
+    # the grid's robot values replace the scenario's before its start and goal are checked
+    changes = _coerce(RobotModel(), robot) or None
+    if kind in ("online", "toml"):
+        online = resolve_scenario(problem.source[1], changes)
     else:
-        sc = problem.scenario()
-        online = OnlineScenario.from_scenario(sc)
-        base = RobotModel(radius=sc.robot.radius)
-    online = replace(
-        online,
-        robot=_robot(base, robot),
-        laser=replace(online.laser, **_coerce(online.laser, laser)),
-    )
+        online = resolve_scenario(problem.scenario(), changes)
+    online = replace(online, laser=replace(online.laser, **_coerce(online.laser, laser)))
     return online, Protocol("scenario", NAV_GOAL_TOLERANCE)
 
 
@@ -336,7 +331,8 @@ def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, 
 
 def run_drive_episode(ep: Any) -> dict[str, Any]:
     """Drive one online episode; an exception becomes an ``error`` record naming it."""
-    from .rows import base_record, error_record, interrupted
+    from ..errors import interruption
+    from .rows import base_record, error_record
 
     t0 = time.perf_counter()
     try:
@@ -344,8 +340,9 @@ def run_drive_episode(ep: Any) -> dict[str, Any]:
     except IapfError as exc:
         return error_record(ep, str(exc), time.perf_counter() - t0)
     except Exception as exc:  # a bug: record it and go on with the run
-        if interrupted(exc):
-            raise KeyboardInterrupt from None
+        stop = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if stop is not None:
+            raise stop from None
         return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
     row = base_record(ep)
     row.update(_row(sc, protocol, res))

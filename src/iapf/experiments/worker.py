@@ -12,9 +12,9 @@ import warnings
 from collections.abc import Sequence
 from typing import Any
 
-from ..errors import IapfWarning
+from ..errors import IapfWarning, interruption
 from .design import Episode
-from .rows import base_record, error_record, git_revision, interrupted
+from .rows import base_record, error_record, git_revision
 
 __all__ = ["run_episodes", "run_episode", "error_record", "git_revision", "init_worker"]
 
@@ -22,7 +22,7 @@ __all__ = ["run_episodes", "run_episode", "error_record", "git_revision", "init_
 def run_episode(ep: Episode) -> dict[str, Any]:
     """Plan (or, for an online episode, drive) one episode; an exception becomes an
     ``error`` record naming it."""
-    from ..errors import IapfError
+    from ..errors import IapfError, interruption
     from ..planners import plan
 
     if ep.drive:
@@ -37,8 +37,9 @@ def run_episode(ep: Episode) -> dict[str, Any]:
     except IapfError as exc:
         return error_record(ep, str(exc), time.perf_counter() - t0)
     except Exception as exc:  # a bug: record it and go on with the run
-        if interrupted(exc):  # Ctrl-C inside compiled code comes back as a SystemError
-            raise KeyboardInterrupt from None
+        stop = interruption(exc)  # Ctrl-C inside compiled code comes back as a SystemError
+        if stop is not None:
+            raise stop from None
         return error_record(ep, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
     row = base_record(ep)
     m = res.metrics.as_dict()
@@ -77,8 +78,9 @@ def run_episodes(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
             try:
                 driving.warm_up(method)
             except Exception as exc:  # a controller that fails: its episodes record why
-                if interrupted(exc):
-                    raise KeyboardInterrupt from None
+                stop = interruption(exc)
+                if stop is not None:
+                    raise stop from None
     return [run_episode(ep) for ep in episodes]
 
 

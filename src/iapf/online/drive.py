@@ -23,13 +23,14 @@ from .core_world import GridWorld, ParameterError, Scenario, ShapeWorld, World
 from .laser import Laser
 from .messages import Twist
 from .navigator import Navigator
-from .pedestrians import Crowd, Pedestrian, random_pedestrians
+from .pedestrians import Crowd, Pedestrian, check_substep, random_pedestrians
 from .planning import PlanningConfig
 from .ranges import DRIVE_RANGES, MAX_RECORD_BYTES, MAX_STEPS, check_value
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, MapHistory, measure
-from .robot import RobotModel
-from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
+from .robot import RobotModel, RobotOverride
+from .scenarios import KNOWN, OnlineScenario
 from .sim import Truth, initial_state, sense, step
+from .sources import resolve_scenario
 
 __all__ = [
     "drive",
@@ -43,20 +44,6 @@ __all__ = [
 Vec = NDArray[np.float64]
 BELIEF_RESOLUTION = 0.1
 """Cell side of the robot's map over a shape world, metres (a grid world's own otherwise)."""
-
-
-def resolve_scenario(scenario: OnlineScenario | Scenario | str | Path) -> OnlineScenario:
-    """An online scenario from itself, a built-in online name, an offline scenario or
-    name, or a TOML file (``[[pedestrians]]``, ``[online]``, ``[laser]``)."""
-    if isinstance(scenario, OnlineScenario):
-        return scenario
-    if isinstance(scenario, Scenario):
-        return OnlineScenario.from_scenario(scenario)
-    if str(scenario) in online_names():
-        return online_builtin(str(scenario))
-    from .scenario_toml import read_online_scenario
-
-    return read_online_scenario(scenario)
 
 
 def _prior(world: World, res: float) -> Any:
@@ -245,6 +232,29 @@ def compile_controllers(
             drive(tiny, name, time_limit=0.2, record=True)
 
 
+def _check_types(
+    laser: object, planning: object, params: object, record: object, controller: object
+) -> None:
+    """Refuse an argument of the wrong type by name (not an AttributeError deep inside)."""
+    for name, value, cls in (("laser", laser, Laser), ("planning", planning, PlanningConfig)):
+        if value is not None and not isinstance(value, cls):
+            raise ParameterError(
+                f"drive: {name} must be a {cls.__name__} or None, got "
+                f"{type(value).__name__} {value!r}"[:200]
+            )
+    if params is not None and not isinstance(params, Mapping):
+        raise ParameterError(
+            f"drive: params must be a mapping of parameter names to values, got "
+            f"{type(params).__name__} {params!r}"[:200]
+        )
+    if not isinstance(record, bool | np.bool_):
+        raise ParameterError(f"drive: record must be True or False, got {record!r}"[:200])
+    if not isinstance(controller, str):
+        raise ParameterError(
+            f"controller must be one of {tuple(CONTROLLERS)}, got {controller!r}"[:200]
+        )
+
+
 def drive(
     scenario: OnlineScenario | Scenario | str | Path,
     controller: str = "iapf",
@@ -252,7 +262,7 @@ def drive(
     known: str | None = None,
     pedestrians: int | None = None,
     seed: int = 0,
-    robot: RobotModel | None = None,
+    robot: RobotOverride = None,
     laser: Laser | None = None,
     params: Mapping[str, Any] | None = None,
     planning: PlanningConfig | None = None,
@@ -268,8 +278,8 @@ def drive(
     ----------
     scenario : OnlineScenario, Scenario, str or Path
         An online scenario, a built-in one's name (``indoor-box``, ``indoor-door``,
-        ``corridor-people``, ``lab-crowd``), an offline scenario (or its name), or a TOML
-        file.
+        ``corridor-people``, ``lab-crowd``), an offline scenario or a built-in offline
+        one's name (``u-trap``, ``indoor``, ...), or a TOML file.
     controller : str
         A registered controller (:data:`~iapf.online.controllers.CONTROLLERS`).
     known : {"map", "none"}, optional
@@ -278,8 +288,13 @@ def drive(
         Replace the scenario's people with this many seeded random social pedestrians.
     seed : int
         Seeds the laser noise and random pedestrians: a run replays bit for bit.
-    robot, laser : optional
-        Replace the scenario's robot model or laser.
+    robot : RobotModel or mapping, optional
+        Replaces the scenario's robot (a mapping: some of its fields, ``{"radius": 0.2}``);
+        the start and goal are checked against this robot. Without it the scenario's
+        robot drives (an offline scenario's radius), else the default
+        :class:`RobotModel`; ``DriveResult.robot_radius`` says which radius drove.
+    laser : Laser, optional
+        Replaces the scenario's laser.
     params : mapping, optional
         Overrides of the controller's parameters (unknown names are errors).
     planning : PlanningConfig, optional
@@ -291,6 +306,9 @@ def drive(
         Control rate, Hz.
     record : bool
         Keep every scan and the robot's map every ``map_every`` steps (for figures, bags).
+    map_every : int
+        In [1, 100000]. Numbers may be numpy scalars; an argument of the wrong type is an
+        :class:`~iapf.errors.ParameterError` naming it.
 
     Examples
     --------
@@ -301,7 +319,9 @@ def drive(
     >>> bool(res), res.status.value, res.measures.time_s < 8.0
     (True, 'reached', True)
     """
-    sc = resolve_scenario(scenario)
+    _check_types(laser, planning, params, record, controller)
+    map_every = int(check_value("map_every", map_every, DRIVE_RANGES["map_every"], "drive."))
+    sc = resolve_scenario(scenario, robot)  # the start and goal checked for this robot
     known = sc.known if known is None else known
     if known not in KNOWN:
         raise ParameterError(f"known must be one of {KNOWN}, got {known!r}")
@@ -320,15 +340,16 @@ def drive(
             f"drive.time_limit * drive.rate must be <= {MAX_STEPS} control steps, "
             f"got {limit:g} s * {rate:g} Hz = {steps}"
         )
-    beams = (laser or sc.laser).beams
-    model = robot or sc.robot
-    belief = _belief(sc, known, laser or sc.laser)
-    map_every = max(1, int(map_every))
+    laser = sc.laser if laser is None else laser
+    beams = laser.beams
+    model = sc.robot
+    belief = _belief(sc, known, laser)
     if record:
         _check_record(steps, beams, belief, map_every, model.v_max / rate)
     ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
     crowd = _people(sc, pedestrians, seed)
-    truth = Truth(sc.truth, crowd, model, laser or sc.laser, rate, seed=seed)
+    truth = Truth(sc.truth, crowd, model, laser, rate, seed=seed)
+    check_substep(crowd, truth.dt, truth.substeps)
     nav = Navigator(
         belief,
         ctrl,
@@ -339,7 +360,7 @@ def drive(
         ProgressChecker(),
     )
     state = initial_state(truth, sc.start)
-    rec = _Recorder(record, map_every, steps, beams)
+    rec = _Recorder(bool(record), map_every, steps, beams)
     status, hit = DriveStatus.TIMEOUT, ""
     for _ in range(steps):
         scan = sense(truth, state)
@@ -378,4 +399,5 @@ def drive(
         tuple(events),
         tuple(nav.plans),
         measure(tr, state.time, nav.replans, nav.plan_ms),
+        model.radius,
     )
