@@ -7,7 +7,7 @@ reach within ``window_time`` (for a holonomic robot: ``(vx, vy)`` pairs), simula
 for ``sim_time`` seconds in steps of ``sim_dt`` under the acceleration limits (DWB's
 trajectory generator), and scores the survivors with critics: obstacle (rejects a
 trajectory whose footprint comes within ``margin`` of a laser point, or within 0.9 of
-the present clearance when that is smaller; otherwise ``max(0, safe - clearance) /
+the present clearance when that is smaller, but never within half the margin; otherwise ``max(0, safe - clearance) /
 safe``), path distance (metres from the end pose to the plan), goal distance (metres from
 the end pose to the carrot: the plan's point ``carrot`` metres ahead), heading (radians
 between the end heading and the direction to the carrot) and speed (``1 - v / v_max``).
@@ -196,8 +196,12 @@ def _score(
     Clearances come from ``points`` (exact below its cap, ``radius + safe``: farther
     obstacles cost nothing)."""
     costs = np.empty(len(samples))
-    # already within the margin (a door post): reject only what comes closer still
-    margin = min(margin, 0.9 * (grid_clearance(points, pose[0], pose[1]) - radius))
+    # already within the margin (a door post): reject only what comes closer still, but
+    # never closer than half the margin (0.9 of the clearance, step after step, would let
+    # the robot creep onto the post)
+    margin = max(
+        min(margin, 0.9 * (grid_clearance(points, pose[0], pose[1]) - radius)), 0.5 * margin
+    )
     for s in range(len(samples)):
         v = vel.copy()
         x, y, yaw = pose[0], pose[1], pose[2]
