@@ -298,3 +298,30 @@ def test_online_records_are_the_same_on_a_dask_cluster(barn_run, tmp_path):
         finally:
             executor.close()
     assert stable(load_records(tmp_path)).equals(stable(load_records(folder)))
+
+
+ONLINE_TOML = (
+    'name = "lab"\n[world]\nsize = [8.0, 6.0]\nrectangles = [[3.5, 0.0, 4.0, 3.5]]\n'
+    "[task]\nstart = [1.0, 1.0, 0.0]\ngoal = [7.0, 5.0]\n[robot]\nradius = 0.2\n"
+    "[online]\ntime_limit = 1.0\n[laser]\nbeams = 31\n"
+    '[[pedestrians]]\nkind = "bounce"\nstart = [6.0, 1.0]\nvelocity = [0.0, 0.6]\n'
+)
+
+
+def test_a_suite_of_online_scenario_files_drives_as_iapf_drive_reads_them(tmp_path, capsys):
+    """A scenario file with the online tables is a suite of ``bench run --drive`` (it was
+    refused: "unknown key 'online'"), and planned offline on its true world without."""
+    (tmp_path / "lab.toml").write_text(ONLINE_TOML)
+    base = ["bench", "run", str(tmp_path / "lab.toml"), "--workers", "0", "--progress", "off"]
+    out = tmp_path / "drives"
+    assert main([*base, "--drive", "--methods", "iapf", "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["statuses"] == {"timeout": 1}  # 1 s of 9 m
+    assert load_records(out).column("time_s").to_pylist() == [1.0]
+    assert main([*base, "--methods", "iapf", "--out", str(tmp_path / "plans")]) == 0
+    assert "1 reached" in capsys.readouterr().out
+    bad = tmp_path / "bad.toml"
+    bad.write_text(ONLINE_TOML.replace("time_limit = 1.0", "time_limit = -1"))
+    assert main([*base[:2], str(bad), *base[3:], "--drive", "--out", str(tmp_path / "bad")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"iapf: error: {bad}: time_limit must lie in (0, 3600] s, got -1.0"]
+    assert not (tmp_path / "bad").exists()

@@ -85,6 +85,8 @@ FLOOR_KEYS = {
 }
 MAX_PEOPLE = 200  # people per floor (iapf.online.ranges.MAX_PEDESTRIANS)
 FLOOR_AREA_PER_PERSON = 8.0  # m^2: a 20 x 20 m floor holds 50 (of 100, seeds 0-3 found 82-100)
+ONLINE_TABLES = ("online", "laser", "pedestrians")
+"""Tables only an online scenario file has (:mod:`iapf.online.scenario_toml`)."""
 MAX_DRIVE_SETS = 10_000  # parameter sets of a --drive design, each checked before the first
 MAX_SEEDS = 10_000_000
 
@@ -182,9 +184,30 @@ def _online_as_offline(name: str) -> Scenario:
 
 @functools.lru_cache(maxsize=64)
 def _toml(path: str) -> Scenario:
-    from ..io.scenario_toml import read_scenario
+    """A scenario file; an online one (``[online]``, ``[laser]``, people, a start yaw or the
+    online robot's keys, as ``iapf drive`` reads it) is read by the online reader and
+    planned offline on its true world, as an online built-in is."""
+    from dataclasses import fields
 
-    return read_scenario(path)
+    from ..field.config import Robot
+    from ..io.reading import load_toml
+    from ..io.scenario_toml import read_scenario
+    from ..online.robot import RobotModel
+    from ..online.scenario_toml import read_online_scenario
+
+    data = load_toml(path, "scenario TOML", ScenarioError)
+    task, robot = data.get("task"), data.get("robot")
+    start = task.get("start") if isinstance(task, dict) else None
+    model = {f.name for f in fields(RobotModel)} - {"radius"}
+    online = (
+        any(key in data for key in ONLINE_TABLES)
+        or (isinstance(start, list) and len(start) == 3)
+        or (isinstance(robot, dict) and any(key in model for key in robot))
+    )
+    if not online:
+        return read_scenario(path)
+    sc = read_online_scenario(path)
+    return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=Robot(radius=sc.robot.radius))
 
 
 # --- parsing suite strings --------------------------------------------------------------
