@@ -39,8 +39,8 @@ bench: $(STAMP)
 	$(BIN)/python bench/online.py
 	$(BIN)/python bench/navigation.py
 
-# fuzzing the file readers (2000 cases per test) and the whole command line (10,000 cases);
-# make test runs 25-50 of each
+# fuzzing the file readers (2000 cases per test) and the whole command line (10,000 cases of
+# the offline commands, 10,000 of iapf drive and bench run --drive); make test runs 25-50 of each
 fuzz: $(STAMP)
 	IAPF_FUZZ_EXAMPLES=2000 $(BIN)/pytest tests/test_fuzz.py -q
 	IAPF_FUZZ_EXAMPLES=10000 IAPF_FUZZ_REPORT=out/fuzz-cli.json $(BIN)/pytest tests/test_fuzz_cli.py -q

@@ -10,11 +10,20 @@ or repeats some of its tokens, and runs ``main`` in this process. A case passes 
 - exit 2 prints exactly one ``iapf: error:`` line (argparse: one ``error:`` line), no traceback;
 - every ``--json`` output that exists parses with a strict parser (no NaN, no Infinity);
 - an exit 2 leaves the sandbox as it was (no file created, changed or removed), and no case
-  leaves a temporary file; no input of the sandbox is changed by a command that read it;
-- the case ends within :data:`BOUND` seconds.
+  leaves a temporary file; any other case changes only what its ``--out``, ``--plot``,
+  ``--animate`` or ``--bag`` names (the inputs it read stay as they were);
+- the case ends within :data:`BOUND` seconds (an alarm stops it), and the run's peak memory
+  stays under :data:`MEMORY_MB`.
 
-``IAPF_FUZZ_EXAMPLES`` sets the cases (25 by default, so ``make test`` stays fast; ``make fuzz``
-runs 10,000). The seed of each run is printed by hypothesis on a failure.
+The online surface has its own target: ``iapf drive`` (built-in online scenarios, a short
+drive of the sandbox and a generated scenario whose ``[online]``, ``[laser]``, ``[robot]``,
+``[task]`` and ``[[pedestrians]]`` lines take hostile values; maps; controllers and every
+``--set`` table; all four outputs) and ``iapf bench run --drive`` (suites of those files,
+``--methods``, ``--grid``, ``--seeds``), each drive kept to a few simulated seconds.
+
+``IAPF_FUZZ_EXAMPLES`` sets the cases of each target (25 by default, so ``make test`` stays
+fast; ``make fuzz`` runs 10,000), ``IAPF_FUZZ_ONLINE_EXAMPLES`` those of the online one alone.
+The seed of each run is printed by hypothesis on a failure.
 """
 
 from __future__ import annotations
@@ -23,7 +32,9 @@ import contextlib
 import io
 import json
 import os
+import resource
 import shutil
+import signal
 import time
 from pathlib import Path
 from typing import Any
@@ -37,9 +48,18 @@ from PIL import Image
 from iapf.cli import main
 
 EXAMPLES = int(os.environ.get("IAPF_FUZZ_EXAMPLES", "25"))
+ONLINE_EXAMPLES = int(os.environ.get("IAPF_FUZZ_ONLINE_EXAMPLES", EXAMPLES))
 REPORT = os.environ.get("IAPF_FUZZ_REPORT")  # a JSON summary of the run is written here
-STATS: dict[str, Any] = {"cases": 0, "exit": {}, "slowest_seconds": 0.0, "slowest": None}
-BOUND = 60.0  # seconds a case may take, compilation included
+
+
+def _stats() -> dict[str, Any]:
+    return {"cases": 0, "exit": {}, "slowest_seconds": 0.0, "slowest": None, "peak_rss_mb": 0}
+
+
+STATS = _stats()  # the offline commands
+ONLINE = _stats()  # iapf drive and iapf bench run --drive
+BOUND = 60.0  # seconds a case may take, compilation included (then it is stopped)
+MEMORY_MB = 3000  # the peak resident memory of the whole run may not pass this
 FUZZ = settings(
     max_examples=EXAMPLES,
     deadline=None,
@@ -61,6 +81,16 @@ ROS = (
 )
 SCEN = "version 1\n0\tmap.map\t8\t6\t0\t0\t7\t5\t8.41421356\n1\tmap.map\t8\t6\t1\t0\t7\t0\t6\n"
 CONFIG = "[planner]\neta = 4.0\nmax_iterations = 200\n[robot]\nstep = 0.25\n"
+# a small online world (8 x 6 m, a short time limit, a narrow laser): a drive ends in well
+# under a second, so that 10,000 cases finish in minutes
+DRIVE = (
+    'name = "lab"\n[world]\nsize = [8.0, 6.0]\nrectangles = [[3.5, 0.0, 4.0, 3.5]]\n'
+    "[task]\nstart = [1.0, 1.0, 0.0]\ngoal = [7.0, 5.0]\n[robot]\nradius = 0.2\nv_max = 1.0\n"
+    '[online]\ntime_limit = 3.0\nknown = "map"\ntruth_only = [[5.5, 2.0, 6.0, 2.5]]\n'
+    "[laser]\nbeams = 91\nrange_max = 6.0\n"
+    '[[pedestrians]]\nkind = "bounce"\nstart = [6.0, 1.0]\nvelocity = [0.0, 0.6]\n'
+    '[[pedestrians]]\nkind = "loop"\nstart = [2.0, 5.0]\nwaypoints = [[2.0, 3.0], [2.0, 5.0]]\n'
+)
 TEXT_FILES: dict[str, str | bytes] = {
     "room.toml": SCENARIO,
     "map.map": MAP,
@@ -89,6 +119,10 @@ TEXT_FILES: dict[str, str | bytes] = {
     "v2.scen": SCEN.replace("version 1", "version 2"),
     "blocked.scen": SCEN.replace("\t1\t0\t7\t0\t6", "\t3\t1\t7\t0\t6"),
 }
+# the online sandbox: a short drive (below), and a folder of two as a suite
+TEXT_FILES["drive.toml"] = DRIVE
+TEXT_FILES["dsuite/a.toml"] = DRIVE
+TEXT_FILES["dsuite/b.toml"] = DRIVE.replace("goal = [7.0, 5.0]", "goal = [6.5, 1.0]")
 
 
 def _sandbox(root: Path) -> None:
@@ -160,7 +194,7 @@ def report() -> Any:
     yield
     if REPORT:
         Path(REPORT).parent.mkdir(parents=True, exist_ok=True)
-        Path(REPORT).write_text(json.dumps(STATS, indent=1) + "\n")
+        Path(REPORT).write_text(json.dumps({**STATS, "online": ONLINE}, indent=1) + "\n")
 
 
 @pytest.fixture(scope="module")
@@ -387,10 +421,10 @@ BAD_VALUES = BAD_NUMBERS + [
 SCENARIOS = ["gnron", "u-trap", "wall", "single-obstacle", "corridor", "room.toml", "suite/a.toml"]
 
 
-def _pick(draw: Any, good: list[str], bad: list[str]) -> str:
-    """Mostly a good value; now and then a bad one or random text."""
+def _pick(draw: Any, good: list[str], bad: list[str], odds: int = 16) -> str:
+    """Mostly a good value (``odds`` in 20); now and then a bad one or random text."""
     roll = draw(st.integers(0, 19))
-    if roll < 16:
+    if roll < odds:
         return draw(st.sampled_from(good))
     if roll < 19:
         return draw(st.sampled_from(bad))
@@ -594,6 +628,315 @@ def argv(draw: Any) -> list[str]:
     return args
 
 
+# -- the online surface: iapf drive and iapf bench run --drive ------------------------------
+# lines a generated scenario puts in place of (or beside) the base's: each one a key of the
+# base with a hostile value, or a key or a table the reader does not know
+DRIVE_LINES: dict[str, list[str]] = {
+    "[online]": [
+        "time_limit = 0",
+        "time_limit = -1",
+        "time_limit = 1e9",
+        "time_limit = nan",
+        "time_limit = inf",
+        'time_limit = "3"',
+        "time_limit = true",
+        "time_limit = 3601",
+        "time_limit = 1",
+        'known = "none"',
+        'known = "maybe"',
+        "known = 1",
+        "truth_only = [[1, 1, 0, 0]]",
+        "truth_only = [[0.5, 0.5, 1.5, 1.5]]",
+        "truth_only = 3",
+        "truth_only = [[1, 2, 3]]",
+        "truth_only = [[nan, 0, 1, 1]]",
+        "map_only = [[6.5, 4.5, 7.5, 5.5]]",
+        "map_only = [[true, 0, 1, 1]]",
+        "map_only = [[1e308, 0, inf, 1]]",
+        "speed = 1",
+    ],
+    "[laser]": [
+        "beams = 0",
+        "beams = 1",
+        "beams = 2",
+        "beams = 10001",
+        "beams = 99999999999999999999",
+        "beams = 3.5",
+        'beams = "91"',
+        "fov = 0",
+        "fov = 7",
+        "fov = nan",
+        "range_min = 7.0",
+        "range_min = -1",
+        "range_max = 0",
+        "range_max = 1e308",
+        "noise = 2",
+        "noise = -0.1",
+        "noise = 0",
+        "colour = 1",
+    ],
+    "[robot]": [
+        'kind = "holonomic"',
+        'kind = "tank"',
+        "kind = 1",
+        "radius = 0",
+        "radius = 0.6",
+        "radius = 5",
+        "radius = 100",
+        "radius = -0.1",
+        "radius = nan",
+        "v_max = 0",
+        "v_max = 1e308",
+        "v_max = 10",
+        "v_min = -2",
+        "v_min = 0.5",
+        "omega_max = 0",
+        "omega_max = 21",
+        "a_max = 0",
+        "a_max = 1e-9",
+        "alpha_max = 101",
+        "wheels = 4",
+    ],
+    "[task]": [
+        "start = [1.0, 1.0, nan]",
+        'start = [1.0, 1.0, "east"]',
+        "start = [1.0, 1.0, 0.0, 0.0]",
+        "start = [3.7, 1.0, 0.0]",
+        "start = [-1.0, 1.0, 0.0]",
+        "start = [1.0, 1.0, 1e308]",
+        "goal = [7.0, 5.0, 0.0]",
+        "goal = [1.0, 1.0]",
+        "goal = [3.75, 2.0]",
+        "goal = [70.0, 5.0]",
+    ],
+    "[[pedestrians]]": [
+        'kind = "run"',
+        "speed = 0",
+        "speed = -1",
+        "speed = 1e308",
+        "speed = inf",
+        "radius = 0",
+        "radius = 1e308",
+        "start = [70.0, 1.0]",
+        "start = [nan, 1.0]",
+        "start = [1.0]",
+        "velocity = [1e308, 0.0]",
+        "velocity = [nan, 0.0]",
+        "waypoints = [[1, 2, 3]]",
+        "waypoints = 3",
+        "waypoints = []",
+        "waypoints = [[1e308, 1e308]]",
+        "age = 30",
+    ],
+    "": [
+        "pedestrians = 2",
+        "pedestrians = -1",
+        "pedestrians = 201",
+        "pedestrians = 99999999999999999999",
+        "pedestrians = true",
+        'pedestrians = "many"',
+        "[[pedestrians]]",
+        "[sensors]\nlidar = 1",
+        "online = 3",
+        "laser = [1, 2]",
+    ],
+}
+ONLINE_NAMES = ["indoor-box", "indoor-door", "corridor-people", "lab-crowd"]
+DRIVE_SCENARIOS = ["drive.toml", "drive.toml", "drive.toml", "gen.toml", "gen.toml", "room.toml"]
+DRIVE_SCENARIOS += ONLINE_NAMES + ["gnron"]
+# per controller: some of its parameters, values inside their ranges and at the bounds
+CONTROLLER_VALUES: dict[str, dict[str, list[str]]] = {
+    "iapf": {
+        "eta": ["4", "0", "1e6"],
+        "xi": ["1", "1e-6"],
+        "rho0": ["1.5", "0.001", "20"],
+        "n": ["2", "0", "10"],
+        "switch_radius": ["0.5", "10"],
+        "trap_interval": ["2", "0.01"],
+        "target_spacing": ["0.01", "1"],
+        "direction_filter": ["0", "0.5"],
+    },
+    "dwa": {
+        "v_samples": ["2", "7", "200"],
+        "w_samples": ["2", "11"],
+        "sim_time": ["0.001", "1.5", "10"],
+        "sim_dt": ["0.1", "1"],
+        "w_obstacle": ["0", "1e6"],
+        "carrot": ["0.01", "2"],
+    },
+    "rpp": {
+        "min_lookahead": ["0.3", "20"],
+        "max_lookahead": ["0.01", "1"],
+        "rotate_speed": ["0.5", "20"],
+        "max_collision_time": ["0", "10"],
+        "min_radius": ["0", "100"],
+    },
+}
+CONTROLLER_VALUES["apf"] = CONTROLLER_VALUES["iapf"]
+TABLE_VALUES: dict[str, list[str]] = {
+    "robot.radius": ["0", "0.1", "0.25", "0.5"],
+    "robot.v_max": ["0.5", "1", "2"],
+    "robot.v_min": ["0", "-0.5"],
+    "robot.kind": ["unicycle", "holonomic"],
+    "robot.omega_max": ["1", "20"],
+    "robot.a_max": ["0.001", "100"],
+    "laser.beams": ["2", "31", "181"],
+    "laser.fov": ["3.14", "6.283185307179586"],
+    "laser.noise": ["0", "1"],
+    "laser.range_max": ["0.1", "3", "100"],
+    "laser.range_min": ["0", "0.5"],
+    "planning.planner": ["astar", "jps"],
+    "planning.margin": ["0", "2"],
+    "planning.horizon": ["0", "100"],
+    "planning.confirm_steps": ["1", "1000"],
+    "planning.cooldown": ["0", "3600"],
+    "planning.no_path_patience": ["0", "1"],
+    "drive.goal_tolerance": ["0.25", "10", "0.001"],
+    "drive.rate": ["5", "10", "20"],
+}
+BAD_KEYS = ["etta", "robot.speed", "laser.colour", "planning.x", "drive.speed", "x.y", "", "."]
+ONLINE_BAD_VALUES = BAD_VALUES + ["1e-300", "-1e-300", "20.000001", "2e6", "1e400", "7"]
+DRIVE_OUTPUTS = {
+    "--out": ["run.csv", "sub/run.csv"],
+    "--plot": ["run.png"],
+    "--animate": ["run.gif"],
+    "--bag": ["run.mcap", "bagdir"],
+}
+BAD_DRIVE_OUTPUTS = BAD_OUTPUTS + ["run.mp4", "run.mcap.tmp", "drive.toml", "m.pgm", "run.bag"]
+
+
+def drive_toml(draw: Any) -> str:
+    """The base online scenario with a few of its lines replaced or added."""
+    sections: list[list[str]] = [[]]  # the top level, then one list per table header
+    for line in DRIVE.splitlines():
+        if line.startswith("["):
+            sections.append([])
+        sections[-1].append(line)
+    for _ in range(draw(st.integers(1, 3))):
+        table = draw(st.sampled_from(sorted(DRIVE_LINES)))
+        line = draw(st.sampled_from(DRIVE_LINES[table]))
+        key = line.split(" = ")[0]
+        if not table:  # a top-level key replaces the table of its name
+            sections = [s for s in sections if s[0].strip("[]") != key]
+            sections[0].append(line)
+            continue
+        for sec in sections:
+            if sec and sec[0] == table:
+                sec[:] = [ln for ln in sec if ln.split(" = ")[0] != key] + [line]
+                break
+    return "\n".join(ln for sec in sections for ln in sec) + "\n"
+
+
+def _opick(draw: Any, good: list[str], bad: list[str]) -> str:
+    """:func:`_pick` with bad values half as often: an online case gets as far as a drive."""
+    return _pick(draw, good, bad, odds=18)
+
+
+def _set_pair(draw: Any, keys: dict[str, list[str]]) -> str:
+    key = _opick(draw, sorted(keys), BAD_KEYS)
+    return f"{key}={_opick(draw, keys.get(key, ['1']), ONLINE_BAD_VALUES)}"
+
+
+@st.composite
+def online_argv(draw: Any) -> tuple[list[str], str | None]:
+    """An argument vector of ``iapf drive`` or ``iapf bench run --drive``, and the text of
+    the generated scenario ``gen.toml`` (None: the case has none)."""
+    gen = drive_toml(draw)
+    json_flag = ["--json"] if draw(st.booleans()) else []
+    if draw(st.integers(0, 3)):
+        args = ["drive"]
+        if draw(st.integers(0, 4)):
+            args += ["--scenario", _opick(draw, DRIVE_SCENARIOS, BAD_FILES + ["nope"])]
+        else:
+            name = _opick(draw, ["map.map", "m.yaml", "img.png"], BAD_FILES + ["drive.toml"])
+            args += ["--map", name]
+            if name == "img.png" and draw(st.integers(0, 4)):
+                args += ["--resolution", _opick(draw, ["0.5"], BAD_NUMBERS)]
+            start = ["0.5,0.5", "0.75,0.75,0", "1,0.5,-3.14", "0.5,0.5,1e308"]
+            args += ["--start", _opick(draw, start, BAD_POINTS + ["1,1,nan", "1,1,1,1"])]
+            args += ["--goal", _opick(draw, ["6.5,4.5", "5.5,4.5"], BAD_POINTS)]
+            if _maybe(draw, 6):
+                args += ["--origin", _opick(draw, ["-1,-1", "0,0"], BAD_POINTS)]
+        controller = draw(st.sampled_from(["iapf", "apf", "dwa", "rpp"]))
+        if controller != "iapf" or _maybe(draw, 2):
+            args += ["--controller", _opick(draw, [controller], ["teb", ""])]
+        if _maybe(draw, 5):
+            args += ["--known", _opick(draw, ["map", "none"], ["all", ""])]
+        if _maybe(draw, 5):
+            args += ["--pedestrians", _opick(draw, ["0", "1", "3"], BAD_NUMBERS + ["201"])]
+        if _maybe(draw, 5):
+            args += ["--seed", _opick(draw, ["0", "1", "7"], BAD_NUMBERS + [str(2**63)])]
+        if _maybe(draw, 6):
+            args += ["--robot-radius", _opick(draw, ["0", "0.1", "0.3"], BAD_NUMBERS)]
+        for _ in range(draw(st.integers(0, 3))):
+            args += ["--set", _set_pair(draw, {**CONTROLLER_VALUES[controller], **TABLE_VALUES})]
+        for option, odds in (("--out", 4), ("--plot", 25), ("--animate", 40), ("--bag", 12)):
+            if _maybe(draw, odds):
+                args += [option, _opick(draw, DRIVE_OUTPUTS[option], BAD_DRIVE_OUTPUTS)]
+        # short drives (a hostile time limit or rate now and then, a long one never)
+        limit = _opick(draw, ["1", "2", "0.5"], ["0", "-1", "nan", "3601", "1e9", "x", "true"])
+        args += ["--set", f"drive.time_limit={limit}"]
+    else:
+        limit = ""
+        suites = [
+            _pick(
+                draw,
+                ["drive.toml"] * 3 + ["gen.toml", "dsuite", "floors:seeds=0,size=8x8,furniture=0"],
+                [
+                    "online:nope",
+                    "builtin:gnron",
+                    "online:lab-crowd,nope",
+                    "barn:nope",
+                    "floors:seeds=0,people=201",
+                    "floors:seeds=0,people=-1",
+                    "floors:seeds=0,size=8x8,people=x",
+                    "map.map.scen",
+                    *BAD_FILES,
+                ],
+            )
+            for _ in range(draw(st.sampled_from([0] + [1] * 8 + [2] * 3)))
+        ]
+        args = ["bench", "run", *suites, "--drive", "--workers", "0", "--progress", "off"]
+        args += ["--out", _opick(draw, ["dres", "dres2"], ["results", "folder", "fifo"])]
+        methods = ["iapf", "apf", "dwa", "rpp", "iapf,apf", "dwa,rpp"]
+        method = _opick(draw, methods, ["apf,iapf,apf", "astar", "", "teb"])
+        args += ["--methods", method]
+        if _maybe(draw, 2):
+            pairs = {k: v for k, v in TABLE_VALUES.items() if not k.startswith("drive.")}
+            for name in method.split(","):
+                pairs.update(CONTROLLER_VALUES.get(name, {}))
+            for key in draw(st.lists(st.sampled_from(sorted(pairs)), min_size=1, max_size=2)):
+                key = _opick(draw, [key], BAD_KEYS)
+                good = draw(st.permutations(pairs.get(key, ["1", "2"])))
+                values = [_opick(draw, [v], ONLINE_BAD_VALUES) for v in good[:2]]
+                args += ["--grid", f"{key}={','.join(values)}"]
+        if _maybe(draw, 3):
+            args += ["--seeds", _opick(draw, ["0", "0-1", "1,3"], ["-1", "x", "1-0", "0-1e9"])]
+        if _maybe(draw, 3):
+            args += ["--limit", _opick(draw, ["1", "2"], BAD_NUMBERS)]
+        if _maybe(draw, 8):
+            args += ["--perturb", _opick(draw, ["0", "0.2"], BAD_NUMBERS)]
+        if _maybe(draw, 10):
+            args += ["--retry-errors"]
+    args += json_flag
+    for _ in range(draw(st.sampled_from([0] * 8 + [1, 2]))):
+        op = draw(st.sampled_from(["drop", "repeat", "swap", "stray"]))
+        i = draw(st.integers(0, len(args) - 1))
+        if op == "drop" and i > 0:
+            del args[i]
+        elif op == "repeat":
+            args.insert(i, args[i])
+        elif op == "swap" and len(args) > 2:
+            j = draw(st.integers(1, len(args) - 1))
+            args[i], args[j] = args[j], args[i]
+        elif op == "stray":
+            args.insert(i, draw(st.sampled_from(["--", "-x", "--nope", "-1", "--json", "="])))
+    pairs = list(zip(args, args[1:], strict=False))
+    if args[0] == "drive" and ("--set", f"drive.time_limit={limit}") not in pairs:
+        args += ["--set", f"drive.time_limit={limit}"]  # a mangled vector still drives briefly
+    return args, gen
+
+
 # -- the check ----------------------------------------------------------------------------
 def _strict_json(text: str) -> None:
     def refuse(name: str) -> Any:
@@ -602,11 +945,21 @@ def _strict_json(text: str) -> None:
     json.loads(text, parse_constant=refuse)
 
 
-def run_case(root: Path, args: list[str]) -> None:
+class CaseTimeout(BaseException):
+    """Raised by the alarm in a case that runs past :data:`BOUND` (no command catches it)."""
+
+
+def _alarm(signum: int, frame: Any) -> None:
+    raise CaseTimeout
+
+
+def run_case(root: Path, args: list[str], stats: dict[str, Any] = STATS) -> None:
     before = _snapshot(root)
     out, err = io.StringIO(), io.StringIO()
     cwd = os.getcwd()
     os.chdir(root)
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, BOUND)
     t0 = time.perf_counter()
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -614,24 +967,31 @@ def run_case(root: Path, args: list[str]) -> None:
                 code: Any = main(args)
             except SystemExit as exc:  # argparse: usage errors and --help
                 code = ("argparse", exc.code)
+            except CaseTimeout:
+                code = "timeout"
     finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
         os.chdir(cwd)
     elapsed = time.perf_counter() - t0
-    STATS["cases"] += 1
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024
+    stats["cases"] += 1
     key = f"argparse {code[1]}" if isinstance(code, tuple) else str(code)
-    STATS["exit"][key] = STATS["exit"].get(key, 0) + 1
-    if elapsed > STATS["slowest_seconds"]:
-        STATS["slowest_seconds"], STATS["slowest"] = round(elapsed, 2), args
+    stats["exit"][key] = stats["exit"].get(key, 0) + 1
+    stats["peak_rss_mb"] = max(stats["peak_rss_mb"], rss)
+    if elapsed > stats["slowest_seconds"]:
+        stats["slowest_seconds"], stats["slowest"] = round(elapsed, 2), args
     lines = err.getvalue().splitlines()
     where = f"argv={args!r} code={code!r} stderr={lines[-3:]!r}"
-    assert elapsed < BOUND, f"took {elapsed:.0f} s: {where}"
+    assert code != "timeout", f"stopped after {BOUND:.0f} s: {where}"
+    assert rss < MEMORY_MB, f"peak memory {rss} MB: {where}"
     assert not any("Traceback" in ln for ln in lines), where
     if isinstance(code, tuple):
         assert code[1] in (0, 2), where
         if code[1] == 2:
             assert sum("error:" in ln for ln in lines) == 1, where
     else:
-        assert code in (0, 1, 2), where
+        assert code in (0, 1, 2, 130), where
         if code == 2:
             errors = [ln for ln in lines if ln.startswith("iapf: error: ")]
             others = [ln for ln in lines if not ln.startswith(("iapf: error: ", "iapf: "))]
@@ -644,12 +1004,26 @@ def run_case(root: Path, args: list[str]) -> None:
     assert not leftovers, f"temporary files left: {leftovers}: {where}"
     if code == 2 or isinstance(code, tuple):
         assert after == before, f"an error changed the sandbox: {_diff(before, after)}: {where}"
+    else:  # what was there before and changed must be an output the case named
+        named = [args[i + 1] for i, a in enumerate(args[:-1]) if a in OUTPUT_OPTIONS]
+        changed = [n for n in _diff(before, after, limit=None) if n in before]
+        inputs = [n for n in changed if not any(_below(n, o) for o in named)]
+        assert not inputs, f"changed what it did not write: {inputs[:5]}: {where}"
     _restore(root, before, after)
 
 
-def _diff(before: dict[str, Any], after: dict[str, Any]) -> list[str]:
+def _diff(before: dict[str, Any], after: dict[str, Any], limit: int | None = 5) -> list[str]:
     names = set(before) | set(after)
-    return sorted(n for n in names if before.get(n) != after.get(n))[:5]
+    return sorted(n for n in names if before.get(n) != after.get(n))[:limit]
+
+
+OUTPUT_OPTIONS = ("--out", "--plot", "--animate", "--bag")
+
+
+def _below(name: str, output: str) -> bool:
+    """Whether sandbox entry ``name`` is the output ``output`` or lies in it."""
+    out = os.path.normpath(output)
+    return name == out or name.startswith(out + os.sep)
 
 
 def _restore(root: Path, before: dict[str, Any], after: dict[str, Any]) -> None:
@@ -694,3 +1068,18 @@ def test_sandbox_inputs_survive_their_commands(sandbox: Path) -> None:
         before = (sandbox / args[2]).read_bytes()
         run_case(sandbox, args)
         assert (sandbox / args[2]).read_bytes() == before
+
+
+@settings(FUZZ, max_examples=ONLINE_EXAMPLES)
+@given(case=online_argv())
+def test_online_command_line_fuzz(sandbox: Path, case: tuple[list[str], str | None]) -> None:
+    """``iapf drive`` and ``iapf bench run --drive``, on the online sandbox and on a
+    generated online scenario ``gen.toml`` (the base's lines with hostile values)."""
+    args, gen = case
+    scenario = sandbox / "gen.toml"
+    if gen is not None:
+        scenario.write_text(gen)
+    try:
+        run_case(sandbox, args, ONLINE)
+    finally:
+        scenario.unlink(missing_ok=True)
