@@ -112,3 +112,24 @@ def test_bad_online_files_name_the_problem(tmp_path: Path, edit, message):
     (tmp_path / "bad.toml").write_text(text)
     with pytest.raises(ScenarioError, match="bad.toml: .*" + re.escape(message)):
         read_online_scenario(tmp_path / "bad.toml")
+
+
+def test_the_animation_lays_the_figure_out_once(recorded, tmp_path, monkeypatch):
+    """The constrained layout ran on every frame (twice: the frame's draw and its grab),
+    more than half of an animation's time; the frames only move artists in the axes."""
+    from matplotlib import layout_engine
+    from PIL import Image
+
+    from iapf.plots.online import drive_animation
+
+    calls = []
+    layout = layout_engine.do_constrained_layout
+    monkeypatch.setattr(
+        layout_engine,
+        "do_constrained_layout",
+        lambda *a, **k: calls.append(1) or layout(*a, **k),
+    )
+    sc, res = recorded
+    out = drive_animation(sc, res, tmp_path / "run.gif", max_frames=6)
+    assert Image.open(out).n_frames == 6
+    assert len(calls) == 1

@@ -175,6 +175,10 @@ def drive_animation(
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         update = _animator(ax, sc, res)
+        # lay the figure out once: the constrained layout of every frame cost more than its
+        # drawing, and the frames only move artists inside the axes
+        fig.canvas.draw()
+        fig.set_layout_engine("none")
         movie = FuncAnimation(
             fig, update, frames=_frames(len(tr) - 1, max_frames).tolist(), blit=False
         )
