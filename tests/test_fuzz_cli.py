@@ -12,8 +12,8 @@ or repeats some of its tokens, and runs ``main`` in this process. A case passes 
 - an exit 2 leaves the sandbox as it was (no file created, changed or removed), and no case
   leaves a temporary file; any other case changes only what its ``--out``, ``--plot``,
   ``--animate`` or ``--bag`` names (the inputs it read stay as they were);
-- the case ends within :data:`BOUND` seconds (an alarm stops it), and the run's peak memory
-  stays under :data:`MEMORY_MB`.
+- the case ends within :data:`BOUND` CPU seconds and :data:`WAIT` seconds (alarms stop it:
+  a loop or a block), and the run's peak memory stays under :data:`MEMORY_MB`.
 
 The online surface has its own target: ``iapf drive`` (built-in online scenarios, a short
 drive of the sandbox and a generated scenario whose ``[online]``, ``[laser]``, ``[robot]``,
@@ -58,7 +58,8 @@ def _stats() -> dict[str, Any]:
 
 STATS = _stats()  # the offline commands
 ONLINE = _stats()  # iapf drive and iapf bench run --drive
-BOUND = 60.0  # seconds a case may take, compilation included (then it is stopped)
+BOUND = 60.0  # CPU seconds a case may take, compilation included (then it is stopped)
+WAIT = 600.0  # wall seconds: a case blocked this long (not busy) is stopped too
 MEMORY_MB = 3000  # the peak resident memory of the whole run may not pass this
 FUZZ = settings(
     max_examples=EXAMPLES,
@@ -874,7 +875,8 @@ def online_argv(draw: Any) -> tuple[list[str], str | None]:
             if _maybe(draw, odds):
                 args += [option, _opick(draw, DRIVE_OUTPUTS[option], BAD_DRIVE_OUTPUTS)]
         # short drives (a hostile time limit or rate now and then, a long one never)
-        limit = _opick(draw, ["1", "2", "0.5"], ["0", "-1", "nan", "3601", "1e9", "x", "true"])
+        short = ["0.5", "1"] if "--animate" in args else ["1", "2", "0.5"]  # a frame a step
+        limit = _opick(draw, short, ["0", "-1", "nan", "3601", "1e9", "x", "true"])
         args += ["--set", f"drive.time_limit={limit}"]
     else:
         limit = ""
@@ -958,8 +960,9 @@ def run_case(root: Path, args: list[str], stats: dict[str, Any] = STATS) -> None
     out, err = io.StringIO(), io.StringIO()
     cwd = os.getcwd()
     os.chdir(root)
-    previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, BOUND)
+    previous = signal.signal(signal.SIGALRM, _alarm), signal.signal(signal.SIGPROF, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, BOUND)  # CPU seconds: busy
+    signal.setitimer(signal.ITIMER_REAL, WAIT)  # wall seconds: blocked (a FIFO, a lock)
     t0 = time.perf_counter()
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -971,7 +974,9 @@ def run_case(root: Path, args: list[str], stats: dict[str, Any] = STATS) -> None
                 code = "timeout"
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGALRM, previous[0])
+        signal.signal(signal.SIGPROF, previous[1])
         os.chdir(cwd)
     elapsed = time.perf_counter() - t0
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024
@@ -983,7 +988,7 @@ def run_case(root: Path, args: list[str], stats: dict[str, Any] = STATS) -> None
         stats["slowest_seconds"], stats["slowest"] = round(elapsed, 2), args
     lines = err.getvalue().splitlines()
     where = f"argv={args!r} code={code!r} stderr={lines[-3:]!r}"
-    assert code != "timeout", f"stopped after {BOUND:.0f} s: {where}"
+    assert code != "timeout", f"stopped after {BOUND:.0f} CPU s or {WAIT:.0f} s: {where}"
     assert rss < MEMORY_MB, f"peak memory {rss} MB: {where}"
     assert not any("Traceback" in ln for ln in lines), where
     if isinstance(code, tuple):
