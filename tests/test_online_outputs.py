@@ -114,22 +114,25 @@ def test_bad_online_files_name_the_problem(tmp_path: Path, edit, message):
         read_online_scenario(tmp_path / "bad.toml")
 
 
-def test_the_animation_lays_the_figure_out_once(recorded, tmp_path, monkeypatch):
-    """The constrained layout ran on every frame (twice: the frame's draw and its grab),
-    more than half of an animation's time; the frames only move artists in the axes."""
+def test_the_animation_lays_out_once_and_draws_each_frame_once(recorded, tmp_path, monkeypatch):
+    """The constrained layout ran on every frame, and every frame was drawn once more than
+    the writer needs (the animation's draw before the writer's grab): two thirds of an
+    animation's time."""
     from matplotlib import layout_engine
+    from matplotlib.figure import Figure
     from PIL import Image
 
     from iapf.plots.online import drive_animation
 
-    calls = []
-    layout = layout_engine.do_constrained_layout
+    layouts, draws = [], []
+    layout, draw = layout_engine.do_constrained_layout, Figure.draw
     monkeypatch.setattr(
-        layout_engine,
-        "do_constrained_layout",
-        lambda *a, **k: calls.append(1) or layout(*a, **k),
+        layout_engine, "do_constrained_layout", lambda *a, **k: layouts.append(1) or layout(*a, **k)
     )
+    monkeypatch.setattr(Figure, "draw", lambda *a, **k: draws.append(1) or draw(*a, **k))
     sc, res = recorded
     out = drive_animation(sc, res, tmp_path / "run.gif", max_frames=6)
     assert Image.open(out).n_frames == 6
-    assert len(calls) == 1
+    # the layout's draw, then per frame the writer's (its savefig first draws with the
+    # rendering switched off); FuncAnimation.save drew each frame once more before that
+    assert len(layouts) == 1 and len(draws) <= 1 + 2 * 6

@@ -148,8 +148,6 @@ def drive_animation(
     >>> drive_animation(sc, res, out, max_frames=3).stat().st_size > 0
     True
     """
-    from matplotlib.animation import FuncAnimation
-
     from .animation import _movie_writer
 
     tr = res.trajectory
@@ -179,13 +177,15 @@ def drive_animation(
         # drawing, and the frames only move artists inside the axes
         fig.canvas.draw()
         fig.set_layout_engine("none")
-        movie = FuncAnimation(
-            fig, update, frames=_frames(len(tr) - 1, max_frames).tolist(), blit=False
-        )
         tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp{out.suffix}")
         out.parent.mkdir(parents=True, exist_ok=True)
         try:
-            movie.save(str(tmp), writer=writer, dpi=min(DPI, 100))
+            # one draw a frame: FuncAnimation.save draws each frame and then grabs it, a
+            # second draw
+            with writer.saving(fig, str(tmp), dpi=min(DPI, 100)):
+                for frame in _frames(len(tr) - 1, max_frames).tolist():
+                    update(frame)
+                    writer.grab_frame()
             os.replace(tmp, out)
         except BaseException:
             tmp.unlink(missing_ok=True)
