@@ -17,19 +17,28 @@ EXIT_BAD_INPUT = 2
 
 
 _EXAMPLES = {
-    "demo": ["iapf demo", "iapf demo --out figures --json > measures.json"],
+    "iapf": [
+        "iapf plan --scenario u-trap --plot u-trap.png",
+        "iapf drive --scenario lab-crowd --controller dwa",
+        "iapf bench run builtin --methods apf,iapf --out results",
+    ],
+    "demo": ["iapf demo"],
     "plan": [
         "iapf plan --scenario u-trap",
         "iapf plan --scenario my_room.toml --method apf --json",
         "iapf plan --map floor.yaml --start 1.5,2.0 --goal 8.0,6.5 --robot-radius 0.25",
-        "iapf plan --map arena2.map --start 20.5,30.5 --goal 40.5,12.5 --out path.csv",
-        "iapf plan --scenario indoor --set eta=4 --set robot.step=0.2 --plot indoor.png",
+        "iapf plan --map arena2.map --start 99.5,49.5 --goal 180.5,58.5 --out path.csv",
+        "iapf plan --scenario indoor --set eta=4 --set robot.step=0.2 --set max_iterations=200 "
+        "--plot indoor.png",
     ],
     "scen": [
         "iapf scen arena2.map arena2.map.scen",
         "iapf scen 8room_000.map 8room_000.map.scen --limit 100 --heuristic octile --json",
     ],
-    "show": ["iapf show --scenario indoor", "iapf show --map floor.yaml --out floor.png"],
+    "show": [
+        "iapf show --scenario indoor",
+        "iapf show --map floor.yaml --start 1.5,2.0 --goal 8.0,6.5 --out floor.png",
+    ],
     "field": [
         "iapf field --scenario gnron --out gnron_field.png",
         "iapf field --scenario u-trap --set rho0=2 --target 12,15",
@@ -38,14 +47,18 @@ _EXAMPLES = {
         "iapf animate --scenario u-trap --out u.gif",
         "iapf animate --scenario indoor --method apf --out classic.mp4 --fps 20",
     ],
-    "bench": [
+    "bench run": [
         "iapf bench run builtin --methods apf,iapf",
-        "iapf bench run floors:seeds=0-99,pairs=2 --grid eta=4,8,16 rho0=1,2 --out results",
-        "iapf bench run 8room_000.map.scen --limit 200 --workers 2 --out rooms",
-        "iapf bench run builtin --seeds 0-9 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
+        "iapf bench run floors:seeds=0-9 --grid eta=4,16 rho0=1,2 --out results",
+        "iapf bench run 8room_000.map.scen --limit 20 --workers 2 --out rooms",
+        "iapf bench run builtin --seeds 0-4 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
         "iapf bench run barn:../data/barn --drive --methods iapf,apf,dwa,rpp --out barn",
-        "iapf bench run floors:seeds=0-49,people=10 --drive --seeds 0-2 --grid robot.v_max=0.8,1",
+        "iapf bench run floors:seeds=0-1,people=5 --drive --methods iapf,dwa "
+        "--grid robot.v_max=0.8,1",
+    ],
+    "bench summarize": [
         "iapf bench summarize results",
+        "iapf bench summarize results/records.csv --by-suite --no-report --json",
     ],
     "generate": [
         "iapf generate --out floors --seeds 0-99 --pairs 2",
@@ -63,12 +76,10 @@ _EXAMPLES = {
 def _bench_parser(sub: Any) -> None:
     b = _command(sub, "bench", "experiments: suites x methods x parameter grids x seeds")
     steps = b.add_subparsers(dest="bench_command", required=True, parser_class=_Parser)
-    shown: dict[str, Any] = {
-        "epilog": b.epilog,
-        "formatter_class": argparse.RawDescriptionHelpFormatter,
-    }
+    shown: dict[str, Any] = {"formatter_class": argparse.RawDescriptionHelpFormatter}
     r = steps.add_parser(
         "run",
+        epilog=_epilog("bench run"),
         help="run a suite (resumes what --out already holds)",
         description="Run every episode of the design that --out has no record "
         "of; records are appended to records.csv and records.parquet/.",
@@ -141,6 +152,7 @@ def _bench_parser(sub: Any) -> None:
     r.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     s = steps.add_parser(
         "summarize",
+        epilog=_epilog("bench summarize"),
         help="summarise records: rates and means with 95%% CIs",
         description="Print, per method and parameter set, the success and "
         "collision rates, length ratio, smoothness, jitter and time with 95% "
@@ -200,8 +212,12 @@ def _natural(text: str) -> int:
     return int(text)
 
 
+def _epilog(*names: str) -> str:
+    return "examples:\n" + "\n".join(f"  {e}" for n in names for e in _EXAMPLES[n])
+
+
 def _command(sub: Any, name: str, text: str) -> argparse.ArgumentParser:
-    epilog = "examples:\n" + "\n".join(f"  {e}" for e in _EXAMPLES[name])
+    epilog = _epilog(*(n for n in _EXAMPLES if n == name or n.startswith(f"{name} ")))
     cmd: argparse.ArgumentParser = sub.add_parser(
         name,
         help=text,
@@ -243,7 +259,12 @@ def _problem_arguments(cmd: argparse.ArgumentParser) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="iapf", description="Improved Artificial Potential Field path planning.")
+    p = _Parser(
+        prog="iapf",
+        description="Improved Artificial Potential Field path planning.",
+        epilog=_epilog("iapf"),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--version", action="version", version=f"iapf {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
