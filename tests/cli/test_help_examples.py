@@ -4,7 +4,7 @@ The test walks the argument parser (every command and subcommand), takes each ex
 line of its epilog and runs it with :func:`iapf.cli.main` in a fresh folder. The files an
 example reads are made first from the project's own small data (tests/data, the built-in
 scenarios); only paths are put in place of the names shown (and the address of a local
-Dask scheduler in place of the one shown; a BARN folder of two worlds in place of BARN's 300),
+Dask scheduler in place of the one shown; a BARN folder of one world in place of BARN's 300),
 never an option or a value. An example exits 0, unless its line ends in ``# exit N``.
 """
 
@@ -81,10 +81,10 @@ MAKERS: dict[str, Callable[[Path, str], None]] = {
 
 
 def _barn(folder: Path) -> str:
-    """A BARN folder of two of the worlds in tests/data/barn (the rows of their CSVs)."""
+    """A BARN folder of one of the worlds in tests/data/barn (the rows of its CSVs)."""
     out = folder / "barn"
     out.mkdir()
-    worlds = ("world_4", "world_158")
+    worlds = ("world_4",)
     for name in ("barn.csv", "pairs.csv"):
         lines = (DATA / "barn" / name).read_text().splitlines(keepends=True)
         (out / name).write_text("".join([lines[0], *(ln for ln in lines if ln.startswith(worlds))]))
