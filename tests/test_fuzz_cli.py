@@ -190,12 +190,16 @@ def _snapshot(root: Path) -> dict[str, tuple[str, bytes | None]]:
     return out
 
 
-@pytest.fixture(scope="module", autouse=True)
-def report() -> Any:
-    yield
+def _write_report() -> None:
     if REPORT:
         Path(REPORT).parent.mkdir(parents=True, exist_ok=True)
         Path(REPORT).write_text(json.dumps({**STATS, "online": ONLINE}, indent=1) + "\n")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def report() -> Any:
+    yield
+    _write_report()
 
 
 @pytest.fixture(scope="module")
@@ -986,6 +990,8 @@ def run_case(root: Path, args: list[str], stats: dict[str, Any] = STATS) -> None
     stats["peak_rss_mb"] = max(stats["peak_rss_mb"], rss)
     if elapsed > stats["slowest_seconds"]:
         stats["slowest_seconds"], stats["slowest"] = round(elapsed, 2), args
+    if stats["cases"] % 500 == 0:  # a long run shows how far it is (and a killed one, where)
+        _write_report()
     lines = err.getvalue().splitlines()
     where = f"argv={args!r} code={code!r} stderr={lines[-3:]!r}"
     assert code != "timeout", f"stopped after {BOUND:.0f} CPU s or {WAIT:.0f} s: {where}"
