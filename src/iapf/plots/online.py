@@ -150,8 +150,6 @@ def drive_animation(
     >>> drive_animation(sc, res, out, max_frames=3).stat().st_size > 0
     True
     """
-    from matplotlib.animation import FuncAnimation
-
     from .animation import movie_writer
 
     tr = res.trajectory
@@ -177,13 +175,19 @@ def drive_animation(
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         update = drive_animator(ax, sc, res)
-        movie = FuncAnimation(
-            fig, update, frames=_frames(len(tr) - 1, max_frames).tolist(), blit=False
-        )
+        # lay the figure out once: the constrained layout of every frame cost more than its
+        # drawing, and the frames only move artists inside the axes
+        fig.canvas.draw()
+        fig.set_layout_engine("none")
         from ..io.files import atomic_path
 
         with atomic_path(out, suffix=out.suffix) as tmp:  # an error names out
-            movie.save(str(tmp), writer=writer, dpi=min(DPI, 100))
+            # one draw a frame: FuncAnimation.save draws each frame and then grabs it, a
+            # second draw
+            with writer.saving(fig, str(tmp), dpi=min(DPI, 100)):
+                for frame in _frames(len(tr) - 1, max_frames).tolist():
+                    update(frame)
+                    writer.grab_frame()
     return out
 
 

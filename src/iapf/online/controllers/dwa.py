@@ -7,10 +7,11 @@ reach within ``window_time`` (for a holonomic robot: ``(vx, vy)`` pairs), simula
 for ``sim_time`` seconds in steps of ``sim_dt`` under the acceleration limits (DWB's
 trajectory generator), and scores the survivors with critics: obstacle (rejects a
 trajectory whose footprint comes within ``margin`` of a laser point, or within 0.9 of
-the present clearance when that is smaller, but never within half the margin; otherwise ``max(0, safe - clearance) /
-safe``), path distance (metres from the end pose to the plan), goal distance (metres from
-the end pose to the carrot: the plan's point ``carrot`` metres ahead), heading (radians
-between the end heading and the direction to the carrot) and speed (``1 - v / v_max``).
+the present clearance when that is smaller, but never within half the margin; otherwise
+``max(0, safe - clearance) / safe``), path distance (metres from the end pose to the
+plan), goal distance (metres from the end pose to the carrot: the plan's point ``carrot``
+metres ahead), heading (radians between the end heading and the direction to the carrot)
+and speed (``1 - v / v_max``).
 Weights (ours): obstacle 0.5, path 1, goal 1.5, heading 0.6, speed 0.8, the carrot 1.5 m
 ahead — obstacle weight and carrot chosen on 50 BARN worlds (0, 6, ..., 294) among 0.5 or
 2 and 1.5 or 2.5 m, as the largest mean score without a collision (the weights first
