@@ -11,7 +11,10 @@ from iapf.world.grid import OccupancyGrid
 
 
 def _run(capsys, *args):
-    code = main(["drive", *args])
+    try:
+        code = main(["drive", *args])
+    except SystemExit as stop:  # argparse's own errors (a value of the wrong form)
+        code = stop.code
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -70,6 +73,9 @@ def test_negative_coordinates_on_a_ros_map(capsys, tmp_path):
         (["--scenario", "corridor-people", "--start", "1,1"], "--start and --goal go with --map"),
         (["--scenario", "corridor-people", "--robot-radius", "2"], "lies inside an obstacle"),
         (["--map", "m.yaml", "--start", "a,b", "--goal", "1,1"], "--start must be X,Y"),
+        # read as 10 by float(), as plan reads it: a plain finite decimal only
+        (["--scenario", "indoor-box", "--robot-radius", "1_0"], "expected a finite number"),
+        (["--map", "m.yaml", "--resolution", "nan"], "expected a finite number, got 'nan'"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_two(capsys, tmp_path, monkeypatch, args, message):

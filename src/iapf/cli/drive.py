@@ -22,6 +22,7 @@ from ..online import CONTROLLERS, KNOWN, online_names
 from ..online.drive import drive, resolve_scenario
 from ..online.result import DriveResult
 from ..scenarios import builtin_names
+from .problem import finite_number
 
 __all__ = ["add_drive_parser", "drive_command", "EXAMPLES"]
 
@@ -48,7 +49,7 @@ def add_drive_parser(sub: Any, command: Any) -> None:
     src.add_argument("--map", help="ROS map_server .yaml, MovingAI .map, or an image")
     d.add_argument("--start", help="X,Y[,YAW] in metres and radians (with --map)")
     d.add_argument("--goal", help="X,Y in metres (with --map)")
-    d.add_argument("--resolution", type=float, help="metres per cell of an image map")
+    d.add_argument("--resolution", type=finite_number, help="metres per cell of an image map")
     d.add_argument("--origin", help="X,Y of an image map's lower-left corner")
     d.add_argument("--controller", default="iapf", choices=tuple(CONTROLLERS))
     d.add_argument(
@@ -60,7 +61,7 @@ def add_drive_parser(sub: Any, command: Any) -> None:
     d.add_argument(
         "--seed", type=int, default=0, help="seeds the laser noise and random people (0)"
     )
-    d.add_argument("--robot-radius", type=float, help="robot radius, metres")
+    d.add_argument("--robot-radius", type=finite_number, help="robot radius, metres")
     d.add_argument(
         "--set",
         action="append",

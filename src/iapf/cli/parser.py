@@ -13,6 +13,7 @@ from ..scenarios import builtin_names
 from ..search.registry import SEARCHES
 from .drive import EXAMPLES as DRIVE_EXAMPLES
 from .drive import add_drive_parser
+from .problem import finite_number
 
 EXIT_BAD_INPUT = 2
 
@@ -122,7 +123,7 @@ def _bench_parser(sub: Any) -> None:
     )
     r.add_argument(
         "--perturb",
-        type=_real,
+        type=finite_number,
         default=0.0,
         help="move start and goal up to this many metres, per seed (default 0)",
     )
@@ -245,16 +246,6 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _real(text: str) -> float:
-    """An argparse type: a plain finite decimal number (not 1_0, nan or inf)."""
-    from ..experiments.suites import parse_real
-
-    try:
-        return parse_real(text, "")
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}") from None
-
-
 def _natural(text: str) -> int:
     """An argparse type: a plain decimal integer of at most 18 digits (its range is checked
     by the command, which names it: ``--workers must be >= 0, got -1``)."""
@@ -290,7 +281,9 @@ def _problem_arguments(cmd: argparse.ArgumentParser) -> None:
     cmd.add_argument(
         "--goal", help="X,Y in metres (with --map; with --scenario: instead of its own)"
     )
-    cmd.add_argument("--resolution", type=_real, help="metres per cell (.map: 1, images: needed)")
+    cmd.add_argument(
+        "--resolution", type=finite_number, help="metres per cell (.map: 1, images: needed)"
+    )
     cmd.add_argument("--origin", help="X,Y of an image map's lower-left corner (default 0,0)")
     cmd.add_argument(
         "--unknown",
@@ -298,7 +291,7 @@ def _problem_arguments(cmd: argparse.ArgumentParser) -> None:
         default=None,
         help="what unknown cells of a ROS map are (default occupied)",
     )
-    cmd.add_argument("--robot-radius", type=_real, help="robot radius, metres")
+    cmd.add_argument("--robot-radius", type=finite_number, help="robot radius, metres")
     cmd.add_argument("--config", help="TOML file with [planner] and [robot] tables")
     cmd.add_argument(
         "--set",
@@ -368,7 +361,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--pairs", type=_natural, default=1, help="start/goal pairs per floor (1)")
     g.add_argument(
         "--robot-radius",
-        type=_real,
+        type=finite_number,
         default=0.25,
         help="pairs are reachable for this radius, metres (default 0.25)",
     )
@@ -382,7 +375,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument(
         "--resolution",
-        type=_real,
+        type=finite_number,
         default=None,
         help="metres per cell of the ROS maps (--format ros; default 0.05)",
     )
@@ -394,7 +387,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     x = _command(sub, "export", "write a scenario's map as a ROS map_server map (YAML + image)")
     x.add_argument("--scenario", required=True, help="TOML file or built-in name")
-    x.add_argument("--resolution", type=_real, default=0.05, help="metres per cell (0.05)")
+    x.add_argument("--resolution", type=finite_number, default=0.05, help="metres per cell (0.05)")
     x.add_argument("--image", choices=("pgm", "png"), default="pgm", help="image format")
     x.add_argument("--out", required=True, help="the YAML file to write (MAP.yaml)")
     x.add_argument(

@@ -157,6 +157,26 @@ def _validate(planner: dict[str, Any], robot: dict[str, Any], where: str) -> Non
             raise ParameterError(f"{where}: [{table}] {exc}") from None
 
 
+def finite_number(text: str) -> float:
+    """An argparse type: a plain finite decimal number (not ``1_0``, ``nan`` or ``inf``).
+
+    Examples
+    --------
+    >>> finite_number("-1.5e2")
+    -150.0
+    >>> finite_number("1_0")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: expected a finite number, got '1_0'
+    """
+    from ..experiments.suites import parse_real
+
+    try:
+        return parse_real(text, "")
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text[:40]!r}") from None
+
+
 def parse_set(items: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
     """``--set`` items as planner and robot overrides; values are TOML (4, 0.2, "jps").
 
