@@ -8,6 +8,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+COMPILED := $(VENV)/.compiled
 CONSTRAINTS := requirements/constraints.txt
 # PIP_CONSTRAINT (not -c) so that the isolated build of the package is pinned too
 PIP := PIP_CONSTRAINT=$(abspath $(CONSTRAINTS)) $(BIN)/pip --disable-pip-version-check
@@ -19,12 +20,16 @@ $(STAMP): pyproject.toml $(CONSTRAINTS)
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install --quiet pip setuptools wheel
 	$(PIP) install --quiet -e '.[test,docs]'
-	$(BIN)/iapf compile
 	touch $(STAMP)
 
-venv: $(STAMP)
+# every kernel compiled into numba's cache once, so that no command waits for it
+$(COMPILED): $(STAMP) $(shell find src/iapf -name '*.py')
+	$(BIN)/iapf compile
+	touch $(COMPILED)
 
-demo: $(STAMP)
+venv: $(COMPILED)
+
+demo: $(COMPILED)
 	$(BIN)/iapf demo --out out/demo
 	$(BIN)/iapf drive --scenario lab-crowd --animate out/demo/drive_lab-crowd.gif --plot out/demo/drive_lab-crowd.png
 
@@ -39,8 +44,11 @@ test:
 	$(MAKE) --no-print-directory check && \
 	echo "make test: everything passed in $$(( $$(date +%s) - start )) s"
 
-check: $(STAMP) lint docs
-	$(BIN)/pytest -n $(PYTEST_WORKERS)
+# the kernels compile (one core) while lint and the docs run beside them; then the suite,
+# its tests shared out to every core as they go (worksteal), the slowest named at the end
+check: $(STAMP)
+	$(MAKE) --no-print-directory -j3 lint docs $(COMPILED)
+	$(BIN)/pytest -n $(PYTEST_WORKERS) --dist worksteal --durations=10
 
 # the pins: a fresh venv with the newest releases that pyproject.toml admits, frozen
 lock:

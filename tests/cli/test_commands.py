@@ -138,7 +138,7 @@ def test_scen_limit(capsys):
     assert "7/7 lengths match" in capsys.readouterr().out
 
 
-def test_version_and_help():
+def test_version_and_help(capsys):
     import tomllib
 
     import iapf
@@ -161,8 +161,10 @@ def test_version_and_help():
         "bench run",
         "bench summarize",
     ):
-        h = run(*cmd.split(), "--help")
-        assert h.returncode == 0 and "examples:" in h.stdout
+        # in this process: the subprocess above already shows the entry point works
+        with pytest.raises(SystemExit) as stop:
+            main([*cmd.split(), "--help"])
+        assert stop.value.code == 0 and "examples:" in capsys.readouterr().out, cmd
 
 
 def test_demo_writes_figures_and_table(tmp_path):
