@@ -1,4 +1,6 @@
-"""``iapf drive``: drive a simulated robot online (SPEC §7). Exit 0 reached, 1 not, 2 bad input.
+"""``iapf drive``: drive a simulated robot online (see docs/guide/online.md).
+
+Exit 0 when the goal was reached, 1 when not, 2 for bad input.
 
 ``--start -2.25,3`` works (ROS map origins are usually negative): like every parser of the
 command line, the drive parser takes an argument that looks like a negative number as a

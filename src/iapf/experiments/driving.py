@@ -1,4 +1,4 @@
-"""Online episodes: a problem of a suite driven closed loop by a controller (issue 14).
+"""Online episodes: a problem of a suite driven closed loop by a controller.
 
 An online episode is one :func:`iapf.online.drive.drive`: a problem of any suite, a registered
 controller (:data:`iapf.online.CONTROLLERS`), the parameter values it takes from the grid, and a

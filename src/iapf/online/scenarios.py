@@ -1,6 +1,6 @@
 """Online scenarios: a truth, what the robot knows of it, people, a robot and a laser.
 
-The four built-in ones (issue 13): ``indoor-box`` (the paper's indoor map with a box
+The four built-in ones: ``indoor-box`` (the paper's indoor map with a box
 that is not on the robot's map half across the corridor: the first plan runs into it),
 ``indoor-door`` (the corridor wall has two doors, further along than the paper's one; the
 near one is shut in the truth but open on the map, beyond the laser's reach at the start),
