@@ -85,6 +85,28 @@ class InProcess:
         pass
 
 
+EXIT_CODE_WAIT = 2.0
+"""Seconds to wait for the exit status of a worker that has ended (see :func:`_exit_code`)."""
+
+
+def _exit_code(process: Any) -> int | None:
+    """The exit status of a worker process, None while it runs.
+
+    The broken pool's own thread reaps its workers at the same time: while it holds a dead
+    worker's status and has not yet stored it, the process reads as running. So a process
+    that has ended (its sentinel is ready) is asked again until its status is there."""
+    from multiprocessing.connection import wait as ready
+
+    code = process.exitcode
+    if code is not None or not ready([process.sentinel], timeout=0):
+        return code
+    deadline = time.monotonic() + EXIT_CODE_WAIT
+    while code is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+        code = process.exitcode
+    return code
+
+
 class LocalProcesses:
     """A pool of ``workers`` local processes, started by a fork server (``start_method``:
     any of :func:`multiprocessing.get_all_start_methods`)."""
@@ -117,7 +139,7 @@ class LocalProcesses:
         """Which worker died and how; the survivors that the broken pool then terminates
         (SIGTERM) are left out when another worker died otherwise."""
         self._note_processes()
-        codes = {pid: p.exitcode for pid, p in sorted(self._seen.items())}
+        codes = {pid: _exit_code(p) for pid, p in sorted(self._seen.items())}
         dead = {pid: c for pid, c in codes.items() if c is not None and c != 0}
         first = {pid: c for pid, c in dead.items() if c != -signal.SIGTERM}
         text = [

@@ -108,6 +108,9 @@ def init_worker(driver: int) -> None:
     A worker of a fork server is the fork server's child, and it holds the pipes that would
     tell the fork server or itself that the driver is gone; so it watches the driver."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # a forked worker inherits the driver's SIGTERM handler; the pool ends its workers with
+    # SIGTERM, which should end them, not raise in them
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     # the driver read every problem before the run and showed its warnings (keys of a map
     # file that are ignored, say): a worker would repeat them, once a worker
     warnings.simplefilter("ignore", IapfWarning)
