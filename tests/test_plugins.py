@@ -54,7 +54,7 @@ class Carrot:
     def set_plan(self, path):
         self.path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
 
-    def compute_velocity_commands(self, pose, velocity, scan):
+    def compute_velocity_commands(self, pose, velocity, scan, tracks=None):
         if len(self.path) == 0:
             return Command(Twist())
         d = np.hypot(*(self.path - pose[:2]).T)

@@ -252,7 +252,7 @@ class Carrot:
     def set_plan(self, path: np.ndarray) -> None:
         self.path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
 
-    def compute_velocity_commands(self, pose, velocity: Twist, scan) -> Command:
+    def compute_velocity_commands(self, pose, velocity: Twist, scan, tracks=None) -> Command:
         if len(self.path) == 0:
             return Command(Twist())
         d = np.hypot(*(self.path - pose[:2]).T)

@@ -1,8 +1,9 @@
 """What passes between the world and the robot, shaped like the ROS messages (docs/guide/online.md).
 
 :class:`Twist` is a velocity or a command (``geometry_msgs/Twist`` in the robot's frame),
-:class:`Scan` a laser scan (``sensor_msgs/LaserScan``). Poses are ``(x, y, yaw)``: metres,
-and radians counter-clockwise from +x (REP 103).
+:class:`Scan` a laser scan (``sensor_msgs/LaserScan``), :class:`Tracks` the moving obstacles
+the robot follows (shaped like a ``people_msgs/People`` message with covariances). Poses
+are ``(x, y, yaw)``: metres, and radians counter-clockwise from +x (REP 103).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from .core_robot import ParameterError
 __all__ = [
     "Twist",
     "Scan",
+    "Tracks",
     "Command",
     "ControllerProblem",
     "scan_points",
@@ -158,6 +160,71 @@ class Scan:
         by the scans of one laser): a beam's direction at heading ``yaw`` is their rotation
         by ``yaw``, two products instead of two trigonometric calls per beam."""
         return beam_units(self.angle_min, self.angle_increment, len(self.ranges))
+
+
+@dataclass(frozen=True, eq=False)
+class Tracks:
+    """The moving obstacles (people) the robot follows at time ``time``, in the world frame.
+
+    Row ``i`` is one track: ``ids[i]`` stays the same while the track is kept,
+    ``position[i]`` and ``velocity[i]`` are its estimated centre (m) and velocity (m/s),
+    ``covariance[i]`` the ``(4, 4)`` covariance of the state ``(x, y, vx, vy)``, and
+    ``radius[i]`` the radius of its disc (m). Every controller receives one each control
+    step (:meth:`~iapf.online.controllers.base.Controller.compute_velocity_commands`);
+    :meth:`empty` when nothing moves in view.
+
+    Examples
+    --------
+    >>> t = Tracks.empty()
+    >>> len(t), t.position.shape, t.covariance.shape
+    (0, (0, 2), (0, 4, 4))
+    >>> one = Tracks(np.array([7]), np.array([[1.0, 2.0]]), np.array([[0.5, 0.0]]),
+    ...              np.zeros((1, 4, 4)), np.array([0.3]), time=1.5)
+    >>> one.predict(3.5).tolist()
+    [[2.0, 2.0]]
+    """
+
+    ids: NDArray[np.int64]
+    position: Vec
+    velocity: Vec
+    covariance: Vec
+    radius: Vec
+    time: float = 0.0
+
+    def __post_init__(self) -> None:
+        n = len(np.asarray(self.ids))
+        shapes = {
+            "ids": ((n,), np.int64),
+            "position": ((n, 2), np.float64),
+            "velocity": ((n, 2), np.float64),
+            "covariance": ((n, 4, 4), np.float64),
+            "radius": ((n,), np.float64),
+        }
+        for name, (shape, dtype) in shapes.items():
+            a = np.asarray(getattr(self, name), dtype=dtype)
+            if a.shape != shape:
+                raise ParameterError(f"tracks: {name} must have shape {shape}, got {a.shape}")
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    @classmethod
+    def empty(cls, time: float = 0.0) -> Tracks:
+        """No track."""
+        return cls(
+            np.empty(0, np.int64),
+            np.empty((0, 2)),
+            np.empty((0, 2)),
+            np.empty((0, 4, 4)),
+            np.empty(0),
+            time,
+        )
+
+    def predict(self, t: float) -> Vec:
+        """Every track's centre at time ``t`` at constant velocity, ``(N, 2)``."""
+        return self.position + (t - self.time) * self.velocity
 
 
 @functools.lru_cache(maxsize=16)

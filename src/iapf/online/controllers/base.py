@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import ParameterError, did_you_mean
-from ..messages import Command, ControllerProblem, Scan, Twist
+from ..messages import Command, ControllerProblem, Scan, Tracks, Twist
 from ..ranges import Range, check_fields
 from ..robot import RobotModel
 
@@ -60,8 +60,12 @@ class Controller(Protocol):
         """Take a new global path, ``(K, 2)`` metres, from the robot to the goal."""
         ...
 
-    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
-        """The command for the robot at ``pose`` ``(x, y, yaw)`` moving at ``velocity``."""
+    def compute_velocity_commands(
+        self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
+    ) -> Command:
+        """The command for the robot at ``pose`` ``(x, y, yaw)`` moving at ``velocity``,
+        given this step's ``scan`` and the people it follows, ``tracks`` (None or empty when
+        no one is tracked)."""
         ...
 
     def reset(self) -> None:

@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import ParameterError
-from ..messages import Command, ControllerProblem, Scan, Twist, scan_points
+from ..messages import Command, ControllerProblem, Scan, Tracks, Twist, scan_points
 from ..ranges import Range
 from ..robot import RobotModel, integrate, limit_velocity
 from .base import check_params, configure, stop
@@ -274,7 +274,9 @@ class DWAController:
         grid = np.stack(np.meshgrid(v, w, indexing="ij"), axis=-1).reshape(-1, 2)
         return np.column_stack([grid[:, 0], np.zeros(len(grid)), grid[:, 1]])
 
-    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+    def compute_velocity_commands(
+        self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
+    ) -> Command:
         if self.follower.empty:
             return stop()
         p, m = self.params, self.robot

@@ -54,7 +54,7 @@ from ..core_robot import (
     SIDE_COLUMNS,
     field_force,
 )
-from ..messages import Command, ControllerProblem, Scan, Twist, scan_points, wrap_angle
+from ..messages import Command, ControllerProblem, Scan, Tracks, Twist, scan_points, wrap_angle
 from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
@@ -265,7 +265,9 @@ class FieldController:
         ahead = np.abs((bearing + math.pi) % (2 * math.pi) - math.pi) < 0.6 * math.pi
         return np.array([fx, fy]), dist[ahead] - r
 
-    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+    def compute_velocity_commands(
+        self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
+    ) -> Command:
         if len(self.targets) == 0:
             return stop()
         pose = np.asarray(pose, dtype=np.float64)

@@ -25,7 +25,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..messages import Command, ControllerProblem, Scan, Twist
+from ..messages import Command, ControllerProblem, Scan, Tracks, Twist
 from ..ranges import Range
 from ..robot import RobotModel, integrate
 from .base import check_params, configure, stop
@@ -134,7 +134,9 @@ class RPPController:
             v = max(v * remaining / p.approach_dist, p.min_approach_speed)
         return min(v, self.robot.v_max)
 
-    def compute_velocity_commands(self, pose: Vec, velocity: Twist, scan: Scan) -> Command:
+    def compute_velocity_commands(
+        self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
+    ) -> Command:
         if self.follower.empty:
             return stop()
         p, m = self.params, self.robot
