@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 from hypothesis import given, settings
@@ -26,7 +28,8 @@ def _mismatches(free, table, cols, goals) -> int:
             r, c = node // cols, node % cols
             for k in range(8):
                 looked_up = table_jump(table, node, r, c, k, gr, gc, cols)
-                if looked_up != _scan(free, node, k, goal, cols):
+                scanned = _scan(free, node, r, c, k, goal, gr, gc, cols, 0.0, math.inf, True)
+                if looked_up != scanned:
                     bad += 1
     return bad
 
@@ -70,3 +73,60 @@ def test_distances_by_hand() -> None:
     assert table[8 * node + 7] == 0
     # left and up: the border at once
     assert table[8 * node + 2] == 0 and table[8 * node + 0] == 0
+
+
+def test_straight_limit_by_hand() -> None:
+    from iapf.search.jps import UNBOUNDED, _straight_limit
+
+    assert _straight_limit(0.0, math.inf, 5, 0) == UNBOUNDED
+    # the goal 3 ahead on the line, bound 3: every step up to it may be on a 3-path
+    assert _straight_limit(0.0, 3.0, 3, 0) == 3
+    # goal 1 ahead and 1 aside, bound sqrt(2): f(k) >= k + max(1, |1 - k|): k <= 0.41
+    assert _straight_limit(0.0, math.sqrt(2.0), 1, 1) == 0
+    # away from the goal (1 behind), bound 1: the first step already costs f >= 1 + 2
+    assert _straight_limit(0.0, 1.0, -1, 0) == 0
+    # a node dearer than the bound scans nothing
+    assert _straight_limit(5.0, 4.0, 10, 0) == -1
+
+
+@numba.njit
+def _bound_errors(free, cols, goals, g, bound) -> int:
+    """Moves where the bounded scan differs from the unbounded one other than by leaving
+    out a jump point that lies beyond the bound (by the octile f)."""
+    bad = 0
+    for goal in goals:
+        gr, gc = goal // cols, goal % cols
+        for node in range(free.size):
+            if not free[node]:
+                continue
+            r, c = node // cols, node % cols
+            for k in range(8):
+                full = _scan(free, node, r, c, k, goal, gr, gc, cols, g, math.inf, True)
+                cut = _scan(free, node, r, c, k, goal, gr, gc, cols, g, bound, True)
+                if cut[0] == full[0]:
+                    continue
+                if cut[0] != -1 or full[0] == -1:
+                    bad += 1
+                    continue
+                jr, jc = full[0] // cols, full[0] % cols
+                dr, dc = abs(jr - gr), abs(jc - gc)
+                step = math.sqrt(2.0) if k >= 4 else 1.0
+                f = g + full[1] * step + max(dr, dc) + (math.sqrt(2.0) - 1) * min(dr, dc)
+                if f <= bound:
+                    bad += 1
+    return bad
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.integers(1, 12),
+    st.integers(1, 12),
+    st.floats(0.0, 0.4),
+    st.integers(0, 2**32 - 1),
+    st.floats(0.0, 4.0),
+    st.floats(0.0, 12.0),
+)
+def test_a_cost_bound_only_prunes_what_lies_beyond_it(rows, cols, density, seed, g, bound):
+    occ = np.random.default_rng(seed).random((rows, cols)) < density
+    free, _, c = padded(occ)
+    assert _bound_errors(free, c, np.flatnonzero(free), g, bound) == 0

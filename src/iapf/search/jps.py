@@ -25,6 +25,7 @@ The same search runs on precomputed jump distances (:mod:`iapf.search.jumptable`
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numba
@@ -62,14 +63,40 @@ NO_DIST = np.zeros(0, dtype=np.float64)
 ALT_GAIN = 1.02  # landmark bounds are used when, at the start, they beat h by this factor
 
 
-@refcount_free
-def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goal: int) -> int:
-    """Scan from ``node`` along ``step`` (orthogonal); ``side`` is the perpendicular offset.
+UNBOUNDED = 1 << 40  # steps: a scan no cost bound limits
+SLACK = 1e-9  # a cost bound prunes only what lies beyond it by more than this
 
-    Returns the jump point reached, or -1 when the scan runs into a blocked cell.
+
+@refcount_free
+def _straight_limit(g: float, bound: float, along: int, across: int) -> int:
+    """The most steps a straight scan from a node of cost ``g`` may take while its cells
+    can still lie on a path no dearer than ``bound``; the goal is ``along`` steps ahead
+    (negative: behind) and ``across`` steps aside.
+
+    Cost grows by 1 a step and h is at least the larger of the row and column distances,
+    so ``f(k) >= g + k + max(across, |along - k|)``; the limit is where that lower bound
+    passes ``bound``. Cells beyond it have ``f > bound`` and would never leave the queue
+    before the goal does, whatever the heuristic (octile or Euclidean).
+    """
+    if bound == math.inf:
+        return UNBOUNDED
+    room = bound - g + SLACK
+    limit = min(room - across, 0.5 * (room + along))
+    return int(math.floor(limit)) if limit >= 0.0 else -1
+
+
+@refcount_free
+def _scan_straight(
+    free: NDArray[np.bool_], node: int, step: int, side: int, goal: int, limit: int
+) -> int:
+    """Scan from ``node`` along ``step`` (orthogonal) for at most ``limit`` steps; ``side``
+    is the perpendicular offset.
+
+    Returns the jump point reached, or -1 when the scan runs into a blocked cell or out of
+    steps.
     """
     n = node
-    while True:
+    for _ in range(limit):
         n += step
         if not free[n]:
             return -1
@@ -80,32 +107,77 @@ def _scan_straight(free: NDArray[np.bool_], node: int, step: int, side: int, goa
             free[n - side] and not free[n - side - step]
         ):
             return n
+    return -1
 
 
 @refcount_free
-def _scan_diagonal(free: NDArray[np.bool_], node: int, vert: int, horiz: int, goal: int) -> int:
-    """Scan diagonally by ``vert + horiz``; -1 when no jump point lies on the diagonal."""
+def _scan_diagonal(
+    free: NDArray[np.bool_],
+    node: int,
+    vert: int,
+    horiz: int,
+    goal: int,
+    g: float,
+    bound: float,
+    dr: int,
+    dc: int,
+    octile: bool,
+) -> int:
+    """Scan diagonally by ``vert + horiz``; -1 when no jump point lies on the diagonal
+    before its cells cost more than ``bound`` (``g`` the node's cost, ``dr``/``dc`` the
+    goal's offset in rows and columns along the scan's direction).
+
+    The straight scans that decide whether a diagonal cell is a jump point are not
+    bounded: a cell within the bound stays a jump point exactly when it was one.
+    """
     n = node
     while True:
         if not (free[n + vert] and free[n + horiz] and free[n + vert + horiz]):
             return -1  # the diagonal step would be blocked or cut a corner
         n += vert + horiz
+        if bound != math.inf:
+            g += 1.4142135623730951
+            dr -= 1
+            dc -= 1
+            if g + h_value(abs(dr), abs(dc), octile) > bound + SLACK:
+                return -1  # f only grows along a scan (h is consistent)
         if n == goal:
             return n
-        if _scan_straight(free, n, horiz, vert, goal) != -1:
+        if _scan_straight(free, n, horiz, vert, goal, UNBOUNDED) != -1:
             return n
-        if _scan_straight(free, n, vert, horiz, goal) != -1:
+        if _scan_straight(free, n, vert, horiz, goal, UNBOUNDED) != -1:
             return n
 
 
 @refcount_free
-def _scan(free: NDArray[np.bool_], node: int, k: int, goal: int, cols: int) -> tuple[int, int]:
-    """The jump along move ``k`` by scanning: ``(jump point, steps)`` or ``(-1, 0)``."""
-    v, h = DR[k] * cols, DC[k]
+def _scan(
+    free: NDArray[np.bool_],
+    node: int,
+    r: int,
+    c: int,
+    k: int,
+    goal: int,
+    gr: int,
+    gc: int,
+    cols: int,
+    g: float,
+    bound: float,
+    octile: bool,
+) -> tuple[int, int]:
+    """The jump along move ``k`` by scanning: ``(jump point, steps)`` or ``(-1, 0)``; no
+    farther than a path of cost ``bound`` allows (``g``: the cost of ``node``)."""
+    dv, dh = DR[k], DC[k]
+    v, h = dv * cols, dh
+    # the goal's offset along the move's row and column directions
+    along_r, along_c = (gr - r) * dv, (gc - c) * dh
     if k >= 4:
-        jp = _scan_diagonal(free, node, v, h, goal)
+        jp = _scan_diagonal(free, node, v, h, goal, g, bound, along_r, along_c, octile)
+    elif dh == 0:
+        limit = _straight_limit(g, bound, along_r, abs(gc - c))
+        jp = _scan_straight(free, node, v, 1, goal, limit)
     else:
-        jp = _scan_straight(free, node, v + h, cols if h != 0 else 1, goal)
+        limit = _straight_limit(g, bound, along_c, abs(gr - r))
+        jp = _scan_straight(free, node, h, cols, goal, limit)
     if jp == -1:
         return -1, 0
     return jp, abs(jp - node) // abs(v + h)
@@ -126,10 +198,14 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
     prune = octile  # intermediate diagonal jump points are not queued (see the module)
 
     @refcount_free
-    def jump(free, table, node, r, c, k, goal, gr, gc, cols):
+    def jump(free, table, rec, gen, node, r, c, k, goal, gr, gc, cols, g):
         if tabled:
             return table_jump(table, node, r, c, k, gr, gc, cols)
-        return _scan(free, node, k, goal, cols)
+        # once the goal is reached, no scan need pass where a path would cost more
+        bound = math.inf
+        if word_of(rec, goal) >= gen << 32:
+            bound = g_value(g_of(rec, goal), octile)
+        return _scan(free, node, r, c, k, goal, gr, gc, cols, g_value(g, octile), bound, octile)
 
     @refcount_free
     def relax(rec, ent, nodes, heads, state, dist, count, jp, cand, parent, dr, dc, goal, gen):
@@ -189,7 +265,7 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
                                              heads, state, node, r, c, gn, k, goal,
                                              cols)  # fmt: skip
                 else:
-                    jp, steps = jump(free, table, node, r, c, k, goal, gr, gc, cols)
+                    jp, steps = jump(free, table, rec, gen, node, r, c, k, goal, gr, gc, cols, gn)
                     if jp == -1:
                         continue
                     dr, dc = abs(r + steps * DR[k] - gr), abs(c + steps * DC[k] - gc)
@@ -220,7 +296,7 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
         queued = 0
         g = gn
         while True:
-            jp, steps = jump(free, table, node, r, c, k, goal, gr, gc, cols)
+            jp, steps = jump(free, table, rec, gen, node, r, c, k, goal, gr, gc, cols, g)
             if jp == -1:
                 return state, queued
             r, c = r + steps * DR[k], c + steps * DC[k]
@@ -234,7 +310,9 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
                 return state, queued  # reached before, as cheaply: its successors are known
             set_node(rec, jp, g, opened | node)
             for straight in (kv, kh):
-                far, more_steps = jump(free, table, jp, r, c, straight, goal, gr, gc, cols)
+                far, more_steps = jump(
+                    free, table, rec, gen, jp, r, c, straight, goal, gr, gc, cols, g
+                )
                 if far == -1:
                     continue
                 fr, fc = r + more_steps * DR[straight], c + more_steps * DC[straight]
