@@ -20,6 +20,7 @@ ROBOT_SIDE = [
 TRUTH_SIDE = {
     "sim",
     "laser",
+    "raycast",
     "pedestrians",
     "scenarios",
     "scenario_toml",

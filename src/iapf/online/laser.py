@@ -1,13 +1,14 @@
 """A 2-D laser scanner, ray-cast exactly against the true world and the moving discs.
 
-One compiled kernel serves shape worlds and grid worlds alike: both are packed into boxes
-and polygons (:mod:`iapf.world.packed`), and a beam walks the packed world's bucket grid cell by
-cell (Amanatides and Woo, 1987), testing only the parts listed in the buckets it crosses,
-and stops in the first bucket whose exit lies beyond the nearest hit. Boxes are hit by the
+Shape worlds and grid worlds alike are packed into boxes and polygons
+(:mod:`iapf.world.packed`); a scan casts them through a cell index built once per world
+(:mod:`iapf.online.raycast`: open floor crossed in jumps, only the parts near a beam tried),
+and the people's discs apart, each on the few beams that it subtends. Boxes are hit by the
 slab method, polygons edge by edge, discs by the quadratic: the ranges are the exact
-distances along each beam (to rounding). Range noise is Gaussian, a counter-based hash of
-``(seed, step, beam)`` (SplitMix64 and Box-Muller), so a scan is a pure function of the
-world, the pose and the step number.
+distances along each beam (to rounding), bit for bit those of the plain bucket walk that
+came before (:func:`cast_reference`, kept to compare with). Range noise is Gaussian, a
+counter-based hash of ``(seed, step, beam)`` (SplitMix64 and Box-Muller), so a scan is a
+pure function of the world, the pose and the step number.
 """
 
 from __future__ import annotations
@@ -24,8 +25,9 @@ from numpy.typing import NDArray
 from .core_world import Packed, ParameterError
 from .messages import Scan, beam_units
 from .ranges import Range, check_fields
+from .raycast import RayIndex, _gauss, build_index, scan_ranges
 
-__all__ = ["Laser", "cast_rays", "sense"]
+__all__ = ["Laser", "cast_rays", "cast_reference", "index_of", "sense"]
 
 Vec = NDArray[np.float64]
 
@@ -164,27 +166,6 @@ def _ray_world(w: Packed, ox: float, oy: float, dx: float, dy: float, reach: flo
     return best if best <= reach else np.inf
 
 
-@numba.njit(cache=True)
-def _unit(key: np.uint64) -> float:
-    """A uniform number in (0, 1) from ``key`` (SplitMix64, Steele et al. 2014)."""
-    z = key + np.uint64(0x9E3779B97F4A7C15)
-    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-    z = z ^ (z >> np.uint64(31))
-    return (float(z >> np.uint64(11)) + 0.5) / 9007199254740992.0
-
-
-@numba.njit(cache=True)
-def _gauss(seed: int, step: int, beam: int) -> float:
-    """A standard normal number that depends only on (seed, step, beam) (Box-Muller)."""
-    key = np.uint64(seed) * np.uint64(0x100000001B3) + np.uint64(step) * np.uint64(65537)
-    key = key * np.uint64(4099) + np.uint64(beam)
-    u1 = _unit(key * np.uint64(2))
-    u2 = _unit(key * np.uint64(2) + np.uint64(1))
-    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
-
-
-@numba.njit(cache=True)
 def cast_rays(
     w: Packed,
     discs: Vec,
@@ -200,12 +181,58 @@ def cast_rays(
     """Exact distance along each beam to the world or a disc (``discs``: ``(P, 3)`` rows
     ``x, y, r``); ``inf`` where nothing lies within ``reach``. With ``noise`` > 0 each hit
     gets Gaussian noise of that deviation, a pure function of ``(seed, step, beam)``,
-    clipped to ``[0, reach]``."""
-    return _cast(w, discs, ox, oy, yaw, np.cos(angles), np.sin(angles), reach, noise, seed, step)
+    clipped to ``[0, reach]``.
+
+    Examples
+    --------
+    >>> from iapf.world.shapes import ShapeWorld
+    >>> w = ShapeWorld((10.0, 4.0)).arrays
+    >>> a = np.array([0.0, math.pi / 2])  # to the disc ahead, to the wall on the left
+    >>> cast_rays(w, np.array([[5.0, 2.0, 0.5]]), 2.0, 2.0, 0.0, a, 10.0).tolist()
+    [2.5, 2.0]
+    """
+    angles = np.ascontiguousarray(angles, dtype=np.float64).reshape(-1)
+    return scan_ranges(
+        index_of(w),
+        np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
+        ox,
+        oy,
+        yaw,
+        np.cos(angles),
+        np.sin(angles),
+        0.0,
+        0.0,
+        reach,
+        noise,
+        seed,
+        step,
+    )
+
+
+_INDEXES: dict[int, tuple[Packed, RayIndex]] = {}
+INDEXES_KEPT = 8
+
+
+def index_of(w: Packed) -> RayIndex:
+    """The cell index of ``w`` (:func:`iapf.online.raycast.build_index`), built on first
+    use and kept for the few worlds used last.
+
+    A packed world's arrays are read-only, so an index never goes stale; it is kept by
+    the world's identity, and the world itself is kept beside it, so that the identity
+    cannot pass to another world while the entry lives.
+    """
+    hit = _INDEXES.get(id(w))
+    if hit is not None and hit[0] is w:
+        return hit[1]
+    if len(_INDEXES) >= INDEXES_KEPT:
+        _INDEXES.pop(next(iter(_INDEXES)))
+    ix = build_index(w)
+    _INDEXES[id(w)] = (w, ix)
+    return ix
 
 
 @numba.njit(cache=True)
-def _cast(
+def cast_reference(
     w: Packed,
     discs: Vec,
     ox: float,
@@ -218,8 +245,9 @@ def _cast(
     seed: int,
     step: int,
 ) -> Vec:
-    """:func:`cast_rays` with the beams' directions in the robot's frame as ``cos`` and
-    ``sin`` (a laser's, computed once)."""
+    """The brute bucket walk that :func:`cast_rays` replaced, kept as the reference that
+    ``bench/laser.py`` and the tests compare the cell index with: the same ranges, bit for
+    bit. The beams' directions in the robot's frame are ``ca``, ``sa``."""
     out = np.empty(len(ca))
     cy, sy = math.cos(yaw), math.sin(yaw)
     for b in range(len(ca)):
@@ -257,14 +285,16 @@ def sense(
     """
     angles = laser.angles()
     ca, sa = beam_units(float(angles[0]), laser.increment, laser.beams)
-    ranges = _cast(
-        world,
+    ranges = scan_ranges(
+        index_of(world),
         np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
         float(pose[0]),
         float(pose[1]),
         float(pose[2]),
         ca,
         sa,
+        float(angles[0]),
+        laser.increment,
         laser.range_max,
         laser.noise,
         int(seed),
