@@ -32,8 +32,13 @@ __all__ = ["RayIndex", "build_index", "scan_ranges"]
 Vec = NDArray[np.float64]
 Ids = NDArray[np.int64]
 
-CELLS_MAX = 1 << 20
+CELLS_MAX = 1 << 16
 """Most cells of an index (the cell side grows to keep a large world within it)."""
+SUB = 4
+"""Direction sectors per octant; a direction's sector is read from its slope."""
+SECTORS = 8 * SUB
+_TAN = np.tan(np.arange(SUB + 1) * (math.pi / 4) / SUB)
+_TAN[-1] = 1.0
 
 
 @numba.njit(cache=True)
@@ -76,6 +81,7 @@ class RayIndex(NamedTuple):
     dist: NDArray[np.int32]  # (nx * ny,) chessboard distance to a listing cell
     outer: NDArray[np.int32]  # primitives that reach outside the covered region
     eps: float  # how far outside a cell a primitive may be and still be listed in it
+    free: NDArray[np.uint16]  # (nx * ny * SECTORS,) open cells ahead in each sector
 
 
 def _primitives(w: Packed) -> tuple[Vec, int]:
@@ -85,18 +91,19 @@ def _primitives(w: Packed) -> tuple[Vec, int]:
 
 
 def _cell_side(w: Packed, prim: Vec, boxes: int) -> float:
-    """About half the typical primitive's size (a cell lists few), at most ``CELLS_MAX``."""
+    """About the typical primitive's size (a box's shorter side, half an edge), within
+    [0.05, 1] m and at most ``CELLS_MAX`` cells: cells so small that a beam walks many
+    of them cost more than the few extra parts that larger ones list."""
     width, height = w.nbx * w.bucket, w.nby * w.bucket
     sides = np.concatenate(
         [
             np.minimum(prim[:boxes, 2] - prim[:boxes, 0], prim[:boxes, 3] - prim[:boxes, 1]),
-            np.hypot(prim[boxes:, 2], prim[boxes:, 3]),
+            0.5 * np.hypot(prim[boxes:, 2], prim[boxes:, 3]),
         ]
     )
     sides = sides[(sides > 0) & (sides < 0.5 * max(width, height))]
-    side = 0.5 * float(np.median(sides)) if len(sides) else w.bucket
-    side = min(max(side, 0.02), w.bucket)
-    return max(side, math.sqrt(width * height / CELLS_MAX))
+    side = float(np.median(sides)) if len(sides) else 1.0
+    return max(min(max(side, 0.05), 1.0), math.sqrt(width * height / CELLS_MAX))
 
 
 def build_index(w: Packed, cell: float | None = None) -> RayIndex:
@@ -116,7 +123,9 @@ def build_index(w: Packed, cell: float | None = None) -> RayIndex:
     nx, ny = max(1, math.ceil((x1 - x0) / side)), max(1, math.ceil((y1 - y0) / side))
     eps = 1e-9 * max(1.0, abs(x0), abs(y0), abs(x1), abs(y1))
     cstart, citems = _cell_lists(prim, boxes, x0, y0, side, nx, ny, eps)
-    dist = _chessboard(np.diff(cstart) > 0, nx, ny)
+    listed = np.diff(cstart) > 0
+    dist = _chessboard(listed, nx, ny)
+    free = _free_ahead(listed, nx, ny, _TAN, max(nx, ny))
     ends = prim[:, :2] + prim[:, 2:]
     lo, hi = np.minimum(prim[:, :2], ends), np.maximum(prim[:, :2], ends)
     lo[:boxes], hi[:boxes] = prim[:boxes, :2], prim[:boxes, 2:]
@@ -139,6 +148,7 @@ def build_index(w: Packed, cell: float | None = None) -> RayIndex:
         dist,
         np.flatnonzero(outside).astype(np.int32),
         eps,
+        free,
     )
 
 
@@ -241,6 +251,78 @@ def _chessboard(listed: NDArray[np.bool_], nx: int, ny: int) -> NDArray[np.int32
     return d
 
 
+@numba.njit(cache=True)
+def _sector_slopes(sector: int, tan: Vec) -> tuple[int, int, float, float]:
+    """Major axis (0: x, 1: y), its sign, and the range of the signed minor change per
+    unit of major advance of the directions in ``sector`` (widened by a hair)."""
+    sub = sector % SUB
+    minor = 1 if (sector // SUB) % 2 == 0 else -1
+    major = 1 if (sector // (2 * SUB)) % 2 == 0 else -1
+    axis = sector // (4 * SUB)
+    lo, hi = tan[sub], tan[sub + 1]
+    m0, m1 = (lo, hi) if minor > 0 else (-hi, -lo)
+    return axis, major, m0 - 1e-9, m1 + 1e-9
+
+
+@numba.njit(cache=True, inline="always")
+def _sector(dx: float, dy: float, tan: Vec) -> int:
+    """The sector of the direction (dx, dy): axis, signs, and slope band (see
+    :func:`_sector_slopes`)."""
+    ax, ay = abs(dx), abs(dy)
+    if ax >= ay:
+        axis, major, minor, a, b = 0, dx, dy, ax, ay
+    else:
+        axis, major, minor, a, b = 1, dy, dx, ay, ax
+    sub = 0
+    for i in range(1, SUB):
+        if b > tan[i] * a:
+            sub += 1
+    return ((axis * 2 + (0 if major > 0.0 else 1)) * 2 + (0 if minor >= 0.0 else 1)) * SUB + sub
+
+
+@numba.njit(cache=True)
+def _free_ahead(
+    listed: NDArray[np.bool_], nx: int, ny: int, tan: Vec, cap: int
+) -> NDArray[np.uint16]:
+    """For each cell that lists nothing and each sector: how many whole columns (rows,
+    for a y-major sector) ahead are empty wherever a ray from anywhere in the cell with a
+    direction in the sector can be in them (0 for a listing cell)."""
+    colpre = np.zeros((nx, ny + 1), dtype=np.int32)  # listed cells of column c below row r
+    rowpre = np.zeros((ny, nx + 1), dtype=np.int32)
+    for r in range(ny):
+        for c in range(nx):
+            v = 1 if listed[r * nx + c] else 0
+            colpre[c, r + 1] = colpre[c, r] + v
+            rowpre[r, c + 1] = rowpre[r, c] + v
+    free = np.zeros(nx * ny * SECTORS, dtype=np.uint16)
+    cap = min(cap, 65535)
+    for sector in range(SECTORS):
+        axis, major, m0, m1 = _sector_slopes(sector, tan)
+        nmaj, nmin = (nx, ny) if axis == 0 else (ny, nx)
+        for r in range(ny):
+            for c in range(nx):
+                if listed[r * nx + c]:
+                    continue
+                big, small = (c, r) if axis == 0 else (r, c)
+                n = 0
+                for k in range(cap + 1):  # column k ahead; 0: the cell's own column
+                    line = big + major * k
+                    if line < 0 or line >= nmaj:
+                        break
+                    near = max(k - 1, 0)  # least and most advance from the cell into it
+                    lo = small + min(m0 * near, m0 * (k + 1)) - 1e-6
+                    hi = small + 1.0 + max(m1 * near, m1 * (k + 1)) + 1e-6
+                    a = max(int(math.floor(lo)), 0)
+                    b = min(int(math.floor(hi)), nmin - 1)
+                    if a <= b:
+                        pre = colpre[line] if axis == 0 else rowpre[line]
+                        if pre[b + 1] - pre[a] > 0:
+                            break
+                    n = k
+                free[(r * nx + c) * SECTORS + sector] = n
+    return free
+
+
 @numba.njit(cache=True, inline="always")
 def _hit(prim: Vec, boxes: int, i: int, ox: float, oy: float, dx: float, dy: float) -> float:
     """Distance along (dx, dy) to primitive ``i``: the slab test of a box or the crossing
@@ -285,6 +367,7 @@ def _world(
     citems: NDArray[np.int32],
     dist: NDArray[np.int32],
     outer: NDArray[np.int32],
+    free: NDArray[np.uint16],
     ox: float,
     oy: float,
     yaw: float,
@@ -297,6 +380,7 @@ def _world(
     frame) to the static world, ``inf`` beyond ``reach``; one loop over plain arrays."""
     x0, y0, side, inv, eps = geometry[0], geometry[1], geometry[2], geometry[3], geometry[4]
     eps *= 0.25  # a hit this far past a cell's exit lies within a listing distance of it
+    tan = _TAN
     c, s = math.cos(yaw), math.sin(yaw)
     gx, gy = (ox - x0) * inv, (oy - y0) * inv
     inside = 0.0 <= gx < nx and 0.0 <= gy < ny
@@ -310,6 +394,8 @@ def _world(
             out[b] = best if best <= reach else np.inf
             continue
         cx, cy = cx0, cy0
+        sector = _sector(dx, dy, tan)
+        axis = sector // (4 * SUB)
         idx = 1.0 / dx if dx != 0.0 else 0.0
         idy = 1.0 / dy if dy != 0.0 else 0.0
         px = 1 if dx > 0.0 else 0  # the side of a cell that a beam leaves by, in x
@@ -320,7 +406,21 @@ def _world(
         while True:
             j = cy * nx + cx
             d = dist[j]
-            if d > 1:  # the square of cells within d - 1 of this one is empty: cross it
+            n = free[j * SECTORS + sector] if d > 0 else 0
+            if n > 0:  # the open columns (rows) ahead in the beam's sector: cross them
+                if axis == 0:
+                    tn = (x0 + (cx + sx * n + px) * side - ox) * idx
+                else:
+                    tn = (y0 + (cy + sy * n + py) * side - oy) * idy
+                if best <= tn + eps or tn > reach:
+                    break
+                if axis == 0:
+                    cx += sx * (n + 1)
+                    cy = int(math.floor((oy + tn * dy - y0) * inv))
+                else:
+                    cy += sy * (n + 1)
+                    cx = int(math.floor((ox + tn * dx - x0) * inv))
+            elif d > 1:  # the square of cells within d - 1 of this one is empty: cross it
                 k = d - 1
                 tx = (x0 + (cx + px + sx * k) * side - ox) * idx if dx != 0.0 else np.inf
                 ty = (y0 + (cy + py + sy * k) * side - oy) * idy if dy != 0.0 else np.inf
@@ -438,6 +538,7 @@ def _scan(
     citems: NDArray[np.int32],
     dist: NDArray[np.int32],
     outer: NDArray[np.int32],
+    free: NDArray[np.uint16],
     discs: Vec,
     ox: float,
     oy: float,
@@ -453,7 +554,23 @@ def _scan(
 ) -> Vec:
     out = np.empty(len(ca))
     _world(
-        prim, boxes, geometry, nx, ny, cstart, citems, dist, outer, ox, oy, yaw, ca, sa, reach, out
+        prim,
+        boxes,
+        geometry,
+        nx,
+        ny,
+        cstart,
+        citems,
+        dist,
+        outer,
+        free,
+        ox,
+        oy,
+        yaw,
+        ca,
+        sa,
+        reach,
+        out,
     )
     disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
     if noise > 0.0:
@@ -504,6 +621,7 @@ def scan_ranges(
         ix.citems,
         ix.dist,
         ix.outer,
+        ix.free,
         discs,
         float(ox),
         float(oy),
