@@ -253,6 +253,7 @@ def run(quick: bool) -> dict[str, Any]:
         irsim_version = None
     from iapf.online.laser import index_of
 
+    index_of(ShapeWorld((2.0, 2.0)).arrays)  # load the index's kernels before timing a build
     rows: list[dict[str, Any]] = []
     for name, world in worlds().items():
         t0 = time.perf_counter()

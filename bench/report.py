@@ -340,6 +340,47 @@ def online_section(run: Run) -> list[str]:
     ]
 
 
+def laser_section(run: Run) -> list[str]:
+    las = run["laser"]
+    rows = []
+    for r in run["table"]:
+        i = r.get("irsim") or {}
+        rows.append(
+            [r["world"], r["people"], f"{r['cell_m']:.3g}", fmt(r["build_ms"]),
+             fmt(r["old_ns_per_beam"]), fmt(r["new_ns_per_beam"]), f"{r['speedup']:.1f}×",
+             "yes" if r["bit_identical"] and r["bit_identical_with_noise"] else "NO",
+             fmt(i.get("irsim_ns_per_beam")), f"{i['ratio']:.0f}×" if i else "–",
+             f"{i['beams_differing']} / {i['beams_compared']} "
+             f"({fmt(i['max_abs_difference_m'], 2)} m)" if i else "–"]
+        )  # fmt: skip
+    irsim = run.get("irsim") or "not installed"
+    return [
+        f"Load average {load_text(run.get('load_average'))}. {las['beams']} beams over "
+        f"{math.degrees(las['fov_rad']):.0f}°, {las['range_max_m']:g} m; CPU ns a beam of whole "
+        "scans called from Python (best round); the cell index against the bucket walk it "
+        f"replaced, and beside ir-sim {irsim} (its lidar2d, same worlds and poses, one "
+        "process). ir-sim draws a person as a polygon: with people, beams that meet one "
+        "differ by up to a centimetre, and a beam that grazes one may miss it there.",
+        "",
+        markdown_table(
+            [
+                "world",
+                "people",
+                "cell m",
+                "index ms",
+                "bucket walk ns",
+                "cell index ns",
+                "speed-up",
+                "bit for bit",
+                "ir-sim ns",
+                "ir-sim / iapf",
+                "beams differing (max)",
+            ],
+            rows,
+        ),  # fmt: skip
+    ]
+
+
 def smoothness_section(run: Run) -> list[str]:
     rows = [
         [s["suite"], s["problems"], s["iapf_reached"],
@@ -434,6 +475,7 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
      allocator_section, "docs/notes/grid-search.md"),
     ("smoothness.json", "Smoothness", smoothness_section, "docs/notes/results.md"),
     ("online.json", "Online driving", online_section, "docs/notes/navigation.md"),
+    ("laser.json", "The laser", laser_section, "docs/guide/online.md"),
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
     ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),

@@ -2,15 +2,17 @@
 
 A :class:`RayIndex` covers the packed world's bucket region (:mod:`iapf.world.packed`)
 with a uniform grid of small cells. Each cell lists the *primitives* that come within a
-hair (``eps``) of it: the world's boxes whole, and its polygons edge by edge. A second
-array holds, per cell, the chessboard distance in cells to the nearest cell that lists
-anything, so a beam crosses open floor in a few jumps, each over a square of cells known to
-be empty, and walks the cells near obstacles one by one (Amanatides and Woo, 1987). A beam
-stops in the first cell whose exit lies beyond its nearest hit. A hit is computed by the
-same arithmetic as the slab test and the edge test of a brute-force caster, so the range is
-bit for bit the smallest distance over all the world's parts; the index only decides which
-parts to try. Primitives that reach outside the covered region are tried as well by a beam
-that leaves it, and a beam that starts outside it tries every primitive.
+hair (``eps``) of it: the world's boxes whole, and its polygons edge by edge. Two tables
+let a beam cross open floor without visiting its cells: per cell and per direction
+sector (32 sectors, read from a beam's slope without trigonometry), how many whole columns
+(rows, for a steep beam) ahead stay empty wherever a ray from the cell in that sector can
+be in them; and per cell, the chessboard distance to the nearest listing cell. Near
+obstacles a beam walks the cells one by one (Amanatides and Woo, 1987) and stops in the
+first cell whose exit lies beyond its nearest hit. A hit is computed by the same arithmetic
+as the slab test and the edge test of the brute-force caster, so the range is bit for bit
+the smallest distance over all the world's parts; the index only decides which parts to
+try. Primitives that reach outside the covered region are tried as well by a beam that
+leaves it, and a beam that starts outside it tries every primitive.
 
 People (discs) are cast apart, disc by disc: the angle that a disc subtends from the
 scanner picks the few beams it can touch, and only those are tested.
@@ -481,7 +483,7 @@ def _disc_beam(
 
 
 @numba.njit(cache=True)
-def disc_ranges(
+def _disc_ranges(
     discs: Vec,
     ox: float,
     oy: float,
@@ -572,7 +574,7 @@ def _scan(
         reach,
         out,
     )
-    disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
+    _disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
     if noise > 0.0:
         _gauss_noise(out, noise, reach, seed, step)
     return out
@@ -614,7 +616,7 @@ def scan_ranges(
     return _scan(
         ix.prim,
         ix.boxes,
-        ix_geometry(ix),
+        _geometry(ix),
         ix.nx,
         ix.ny,
         ix.cstart,
@@ -637,6 +639,6 @@ def scan_ranges(
     )
 
 
-def ix_geometry(ix: RayIndex) -> Vec:
+def _geometry(ix: RayIndex) -> Vec:
     """``x0, y0, cell, 1 / cell, eps`` of ``ix`` as one array."""
     return np.array([ix.x0, ix.y0, ix.cell, ix.inv, ix.eps])
