@@ -34,8 +34,11 @@ __all__ = ["RayIndex", "build_index", "scan_ranges"]
 Vec = NDArray[np.float64]
 Ids = NDArray[np.int64]
 
-CELLS_MAX = 1 << 16
+CELLS_MAX = 1 << 14
 """Most cells of an index (the cell side grows to keep a large world within it)."""
+LOOKAHEAD = 32
+"""Most open columns that one entry of the sector table counts (it bounds the time to
+build the table; a beam over wider open floor jumps again)."""
 SUB = 4
 """Direction sectors per octant; a direction's sector is read from its slope."""
 SECTORS = 8 * SUB
@@ -127,7 +130,7 @@ def build_index(w: Packed, cell: float | None = None) -> RayIndex:
     cstart, citems = _cell_lists(prim, boxes, x0, y0, side, nx, ny, eps)
     listed = np.diff(cstart) > 0
     dist = _chessboard(listed, nx, ny)
-    free = _free_ahead(listed, nx, ny, _TAN, max(nx, ny))
+    free = _free_ahead(listed, nx, ny, _TAN, LOOKAHEAD)
     ends = prim[:, :2] + prim[:, 2:]
     lo, hi = np.minimum(prim[:, :2], ends), np.maximum(prim[:, :2], ends)
     lo[:boxes], hi[:boxes] = prim[:boxes, :2], prim[:boxes, 2:]
