@@ -52,7 +52,7 @@ def control_steps(name: str = "lab-crowd") -> dict[str, Any]:
     drive(sc, "iapf", time_limit=1.0)  # load the compiled kernels
     truth = Truth(sc.truth, Crowd(sc.people), sc.robot, sc.laser)
     nav = Navigator(
-        _belief(sc, sc.known),
+        _belief(sc, sc.known, sc.laser),
         make_controller("iapf", sc.robot, truth.dt),
         sc.goal,
         sc.robot.radius,
