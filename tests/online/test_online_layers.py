@@ -15,6 +15,7 @@ ROBOT_SIDE = [
     "robot",
     "result",
     "core_robot",
+    "orca",  # shared by the truth's people and the robot's controller: it imports neither
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {

@@ -27,6 +27,7 @@ def _run(world, crowd, seconds, dt=0.01, robot=FAR):
             vel,
             tgt,
             robot,
+            crowd.sees_robot,
             dt,
             SOCIAL,
         )
@@ -59,6 +60,7 @@ def test_a_loop_walker_visits_its_waypoints_in_turn():
         crowd.first,
         *inputs,
         FAR,
+        crowd.sees_robot,
         0.1,
         SOCIAL,
     )

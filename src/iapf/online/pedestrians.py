@@ -1,6 +1,6 @@
 """Moving obstacles: discs that bounce, walk waypoint loops, or walk as people.
 
-Three kinds:
+Four kinds:
 
 - ``bounce``: constant velocity, reflected off walls (the velocity's normal part flips
   at the wall's nearest point); it ignores everyone.
@@ -17,6 +17,20 @@ Three kinds:
   distance less both radii; to a wall, less the person's radius), as Helbing, Farkas and
   Vicsek (Nature 407, 2000) do: measured between centres, the repulsion balances a
   person's drive 0.3 m from a standing robot's centre, well inside its body.
+- ``orca``: the people of CrowdNav (C. Chen, Y. Liu, S. Kreiss, A. Alahi, "Crowd-robot
+  interaction", ICRA 2019; github:vita-epfl/CrowdNav, ``crowd_sim/envs/policy/orca.py``):
+  each sub-step, each person takes the ORCA velocity (:mod:`iapf.online.orca`) nearest
+  its preferred velocity, avoiding the other people and the robot as agents that avoid
+  it in turn, and the walls' nearest points as static obstacles. CrowdNav's parameters:
+  neighbours within 10 m, at most 10, time horizons 5 s (agents and obstacles), each
+  disc 0.01 m wider for ORCA than its body, the person's ``speed`` its preferred and
+  largest speed. The preferred velocity points at the waypoint: at full speed to each
+  but the last; towards the last, CrowdNav's ``(goal - p)`` per second, at most
+  ``speed``, so that the person slows down into its goal and stands there, still giving
+  way as an ORCA agent with a preferred velocity of nearly zero (CrowdNav's people
+  never get a new goal in its test cases). A waypoint but the last is passed once the
+  person's centre is within its radius of it. With ``sees_robot`` false the robot is
+  not one of its neighbours (CrowdNav's "invisible robot": people who walk through it).
 
 Why not a package: ``pysocialforce`` (last release 2020) implements the later extended
 model on its own world type; ``pyrvo`` (ORCA) is an alpha that pulls in a whole
@@ -40,6 +54,7 @@ from .core_world import (
     packed_segment_clearance,
     part_buffer,
 )
+from .orca import orca_velocity
 from .ranges import DRIVE_RANGES, Range, check_value
 
 __all__ = [
@@ -56,7 +71,7 @@ __all__ = [
 ]
 
 Vec = NDArray[np.float64]
-PEDESTRIAN_KINDS = ("bounce", "loop", "social")
+PEDESTRIAN_KINDS = ("bounce", "loop", "social", "orca")
 PEDESTRIAN_RANGES: dict[str, Range] = {
     "speed": Range(0.0, 3.0, low_open=True, unit="m/s"),  # a run; social people reach 1.3x
     "velocity": Range(0.0, 3.0, unit="m/s"),  # a bounce person's speed, |velocity|
@@ -73,6 +88,9 @@ SOCIAL = np.array(
 )
 """Helbing-Molnar parameters: tau, V0, sigma, dt, U0, R, cos(phi), c, speed cap factor,
 wall reach (m), waypoint switching radius (m)."""
+ORCA_PEOPLE = np.array([10.0, 10.0, 5.0, 5.0, 0.01])
+"""CrowdNav's ORCA parameters of its people: neighbour distance (m), most neighbours,
+time horizon (s), time horizon for obstacles (s), margin added to each disc's radius (m)."""
 
 
 def _xy(name: str, value: object) -> tuple[float, float]:
@@ -91,15 +109,21 @@ class Pedestrian:
 
     Attributes
     ----------
-    kind : {"bounce", "loop", "social"}
+    kind : {"bounce", "loop", "social", "orca"}
     start : (x, y)
     velocity : (vx, vy)
         ``bounce`` only, m/s.
     waypoints : sequence of (x, y)
-        ``loop`` and ``social``: visited in turn, then from the first again.
+        ``loop`` and ``social``: visited in turn, then from the first again; ``orca``:
+        visited in turn, the person stands at the last.
     speed : float
-        ``loop``: the speed; ``social``: the desired speed v0, m/s.
+        ``loop``: the speed; ``social``: the desired speed v0; ``orca``: the preferred
+        and largest speed, m/s.
     radius : float
+    sees_robot : bool
+        ``social`` and ``orca``: whether the person avoids the robot (False: it walks as
+        if the robot were not there, CrowdNav's invisible robot); the other kinds ignore
+        everyone.
 
     Examples
     --------
@@ -117,8 +141,14 @@ class Pedestrian:
     waypoints: tuple[tuple[float, float], ...] = ()
     speed: float = 1.2
     radius: float = 0.25
+    sees_robot: bool = True
 
     def __post_init__(self) -> None:
+        if not isinstance(self.sees_robot, bool | np.bool_):
+            raise ParameterError(
+                f"pedestrian sees_robot must be true or false, got {self.sees_robot!r}"
+            )
+        object.__setattr__(self, "sees_robot", bool(self.sees_robot))
         if self.kind not in PEDESTRIAN_KINDS:
             raise ParameterError(
                 f"pedestrian kind must be one of {PEDESTRIAN_KINDS}, got {self.kind!r}"
@@ -153,6 +183,7 @@ class Crowd:
     speed: Vec = field(init=False, repr=False)  # (N,)
     waypoints: Vec = field(init=False, repr=False)  # (M, 2)
     first: NDArray[np.int64] = field(init=False, repr=False)  # (N + 1,) waypoints of person i
+    sees_robot: NDArray[np.bool_] = field(init=False, repr=False)  # (N,)
 
     def __post_init__(self) -> None:
         people = tuple(self.people)
@@ -166,6 +197,9 @@ class Crowd:
         object.__setattr__(self, "waypoints", np.array(wps, dtype=np.float64).reshape(-1, 2))
         object.__setattr__(
             self, "first", np.cumsum([0] + [len(p.waypoints) for p in people]).astype(np.int64)
+        )
+        object.__setattr__(
+            self, "sees_robot", np.array([p.sees_robot for p in people], dtype=np.bool_)
         )
 
     def __len__(self) -> int:
@@ -243,6 +277,7 @@ def _social(
     gy: float,
     v0: float,
     robot: Vec,
+    sees_robot: bool,
     prm: Vec,
     ids: NDArray[np.int64],
     dist: Vec,
@@ -256,7 +291,7 @@ def _social(
     ex, ey = ((gx - px) / d, (gy - py) / d) if d > 0.0 else (0.0, 0.0)
     ax = (v0 * ex - vel[i, 0]) / prm[0]
     ay = (v0 * ey - vel[i, 1]) / prm[0]
-    for j in range(len(pos) + 1):
+    for j in range(len(pos) + (1 if sees_robot else 0)):
         if j == i:
             continue
         if j < len(pos):
@@ -280,6 +315,70 @@ def _social(
             ax += wt * fx
             ay += wt * fy
     return ax, ay
+
+
+@numba.njit(cache=True)
+def _orca_agents(kind: NDArray[np.int64], radius: Vec, pos: Vec, vel: Vec, robot: Vec) -> Vec:
+    """The discs the orca people avoid, rows ``x, y, vx, vy, radius`` (ORCA's radii): the
+    people, then the robot (empty when no one walks by ORCA)."""
+    n = len(pos)
+    if not np.any(kind == 3):
+        return np.empty((0, 5))
+    out = np.empty((n + 1, 5))
+    out[:n, :2] = pos
+    out[:n, 2:4] = vel
+    out[:n, 4] = radius + ORCA_PEOPLE[4]
+    out[n, :4] = robot[:4]
+    out[n, 4] = robot[4] + ORCA_PEOPLE[4]
+    return out
+
+
+@numba.njit(cache=True)
+def _orca_person(
+    w: Packed,
+    i: int,
+    agents: Vec,
+    sees_robot: bool,
+    gx: float,
+    gy: float,
+    last: bool,
+    speed: float,
+    dt: float,
+    scratch: tuple[NDArray[np.int64], Vec, Vec, Vec, NDArray[np.int64]],
+) -> tuple[float, float]:
+    """The ORCA velocity of person ``i`` (row ``i`` of :func:`_orca_agents`) walking to
+    (gx, gy), its last waypoint when ``last``."""
+    ids, dist, qx, qy, buf = scratch
+    px, py = agents[i, 0], agents[i, 1]
+    dx, dy = gx - px, gy - py
+    d = math.hypot(dx, dy)
+    scale = 0.0 if d == 0.0 else speed / d
+    if last:  # CrowdNav: (goal - p) per second, slowing into the goal
+        scale = min(scale, 1.0)
+    reach = ORCA_PEOPLE[3] * speed + agents[i, 4]
+    k = packed_near(w, px, py, reach, ids, dist, qx, qy, buf)
+    walls = np.zeros((k, 3))
+    walls[:, 0] = qx[:k]
+    walls[:, 1] = qy[:k]
+    others = agents[: len(agents) - (0 if sees_robot else 1)]
+    return orca_velocity(
+        px,
+        py,
+        agents[i, 2],
+        agents[i, 3],
+        agents[i, 4],
+        speed,
+        dx * scale,
+        dy * scale,
+        others,
+        i,
+        walls,
+        ORCA_PEOPLE[0],
+        int(ORCA_PEOPLE[1]),
+        ORCA_PEOPLE[2],
+        ORCA_PEOPLE[3],
+        dt,
+    )
 
 
 @numba.njit(cache=True)
@@ -323,17 +422,19 @@ def step_people(
     vel: Vec,
     target: NDArray[np.int64],
     robot: Vec,
+    sees_robot: NDArray[np.bool_],
     dt: float,
     prm: Vec,
 ) -> tuple[Vec, Vec, NDArray[np.int64]]:
     """The crowd ``dt`` seconds later (new arrays; the inputs are not changed).
 
-    ``robot`` is ``[x, y, vx, vy, radius]`` (world frame): social people avoid it too.
+    ``robot`` is ``[x, y, vx, vy, radius]`` (world frame): the social and orca people
+    whose ``sees_robot`` ``(N,)`` is true avoid it too.
     """
     m = max(w.obstacles, 1)
     scratch = (np.empty(m, dtype=np.int64), np.empty(m), np.empty(m), np.empty(m), part_buffer(w))
     return people_step(
-        w, kind, radius, speed, wps, first, pos, vel, target, robot, dt, prm, scratch
+        w, kind, radius, speed, wps, first, pos, vel, target, robot, sees_robot, dt, prm, scratch
     )
 
 
@@ -349,6 +450,7 @@ def people_step(
     vel: Vec,
     target: NDArray[np.int64],
     robot: Vec,
+    sees_robot: NDArray[np.bool_],
     dt: float,
     prm: Vec,
     scratch: tuple[NDArray[np.int64], Vec, Vec, Vec, NDArray[np.int64]],
@@ -358,6 +460,7 @@ def people_step(
     ids, dist, qx, qy, buf = scratch
     n = len(pos)
     npos, nvel, ntarget = pos.copy(), vel.copy(), target.copy()
+    agents = _orca_agents(kind, radius, pos, vel, robot)
     for i in range(n):
         if kind[i] == 0:
             npos[i, 0], npos[i, 1], nvel[i, 0], nvel[i, 1] = _bounce(
@@ -379,8 +482,32 @@ def people_step(
                 )
                 npos[i, 0], npos[i, 1] = pos[i, 0] + nvel[i, 0] * dt, pos[i, 1] + nvel[i, 1] * dt
             continue
+        if kind[i] == 3:
+            last = target[i] == count - 1
+            nvel[i, 0], nvel[i, 1] = _orca_person(
+                w, i, agents, sees_robot[i], gx, gy, last, speed[i], dt, scratch
+            )
+            npos[i, 0], npos[i, 1] = pos[i, 0] + nvel[i, 0] * dt, pos[i, 1] + nvel[i, 1] * dt
+            if not last and math.hypot(gx - npos[i, 0], gy - npos[i, 1]) <= radius[i]:
+                ntarget[i] = target[i] + 1
+            continue
         ax, ay = _social(
-            w, i, radius, pos, vel, gx, gy, speed[i], robot, prm, ids, dist, qx, qy, buf
+            w,
+            i,
+            radius,
+            pos,
+            vel,
+            gx,
+            gy,
+            speed[i],
+            robot,
+            sees_robot[i],
+            prm,
+            ids,
+            dist,
+            qx,
+            qy,
+            buf,
         )
         vx, vy = vel[i, 0] + ax * dt, vel[i, 1] + ay * dt
         cap = prm[8] * speed[i]

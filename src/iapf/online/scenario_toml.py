@@ -19,7 +19,7 @@ from typing import Any
 
 from .core_world import Scenario, ScenarioError, load_toml, scenario_from_dict
 from .laser import Laser
-from .pedestrians import Pedestrian
+from .pedestrians import PEDESTRIAN_KINDS, Pedestrian
 from .robot import RobotModel, RobotOverride, robot_with
 from .scenarios import OnlineScenario, with_obstacles
 
@@ -76,7 +76,7 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
                 )
         if "kind" not in p:
             raise ScenarioError(
-                f"{where}: [[pedestrians]] {i}: needs a kind (one of bounce, loop, social)"
+                f"{where}: [[pedestrians]] {i}: needs a kind (one of {', '.join(PEDESTRIAN_KINDS)})"
             )
         w = p.get("waypoints")
         if w is not None and not (

@@ -149,6 +149,7 @@ def _advance(
     ppos: Vec,
     pvel: Vec,
     ptarget: NDArray[np.int64],
+    sees_robot: NDArray[np.bool_],
     prm: Vec,
     reach: float,
 ) -> tuple[Vec, Vec, Vec, Vec, NDArray[np.int64], int, float, float]:
@@ -163,7 +164,7 @@ def _advance(
         c, s = math.cos(yaw), math.sin(yaw)
         robot = np.array([x, y, v[0] * c - v[1] * s, v[0] * s + v[1] * c, radius])
         npos, nvel, ntarget = people_step(
-            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, h, prm, scratch
+            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, sees_robot, h, prm, scratch
         )
         n = _pieces(math.hypot(v[0], v[1]), v[2], h)
         px, py, pyaw = x, y, yaw
@@ -248,6 +249,7 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
         state.people_pos,
         state.people_vel,
         state.people_target,
+        crowd.sees_robot,
         SOCIAL,
         _reach(truth, state),
     )
