@@ -1,6 +1,8 @@
 """The ORCA solver against the published method's behaviour (iapf.online.orca)."""
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -144,3 +146,25 @@ def test_only_the_nearest_neighbours_count():
     # the agent's own row is skipped
     me = np.array([[0.0, 0.0, 1.0, 0.0, 0.3]])
     assert orca_velocity(*walker, 1.0, 1.0, 0.0, me, 0, NONE, *CROWDNAV, 5.0, 0.1) == (1.0, 0.0)
+
+
+def test_the_velocities_of_rvo2_itself():
+    """RVO2's own velocities (tools/rvo2_reference.py: 100 seeded scenes, a third of them
+    crowded) after one step with CrowdNav's parameters; RVO2 computes in float32."""
+    data = json.loads((Path(__file__).parents[1] / "data" / "rvo2" / "reference.json").read_text())
+    errors = []
+    for scene in data["scenes"]:
+        a = np.array(scene["agents"], dtype=np.float32).astype(np.float64)
+        ours = reciprocal_velocities(
+            np.ascontiguousarray(a[:, :5]),
+            np.ones(len(a)),
+            np.ascontiguousarray(a[:, 5:]),
+            *CROWDNAV,
+            data["meta"]["time_step"],
+        )
+        theirs = np.array(scene["velocity"], dtype=np.float32).astype(np.float64)
+        errors.append(np.hypot(*(ours - theirs).T))
+    e = np.concatenate(errors)
+    assert len(e) == 694
+    assert e.max() < 1e-3  # float32 against float64, where two lines are nearly parallel
+    assert (e < 1e-5).mean() >= 0.99
