@@ -23,14 +23,18 @@ hard. Neighbours are the ``max_neighbors`` nearest agents within ``neighbor_dist
 agent's centre, and the static points within ``time_horizon_obst * max_speed`` of its
 boundary, nearest first (RVO2's k-d tree queries give the same sets in the same order).
 
-Why our own code and not a package: the RVO2 library's Python binding (``rvo2`` from
-github:sybrenstuvel/Python-RVO2, which CrowdNav uses) is not on PyPI, and ``pyrvo`` is an
-alpha whose simulator owns the agents and their time step; the people of
-:mod:`iapf.online.pedestrians` step inside a compiled kernel of the simulator, and the
-``orca`` controller solves one agent's program from the robot's tracks and scan. Both
-call the same compiled function here, a few microseconds an agent; this module imports
-nothing of iapf, so the truth's people and the robot's controller share it without
-either reaching the other.
+Why our own code and not a package: ``pyrvo`` (PyPI) binds the RVO2 C++ sources through
+RVO2's simulator object, which owns the agents and the time step, and it requires the
+ir-sim simulator (with matplotlib, scipy and shapely); CrowdNav's binding (Python-RVO2)
+is built from source. The people of :mod:`iapf.online.pedestrians` step inside a compiled
+kernel of the simulator, 100 times a simulated second, and the ``orca`` controller
+solves one agent's program from the robot's tracks and scan: both call the same compiled
+function here, a few microseconds an agent, with no simulator object to rebuild each
+step (CrowdNav rebuilds one per person per step). This module imports nothing of iapf,
+so the truth's people and the robot's controller share it without either reaching the
+other. RVO2 itself is the reference of the tests: its velocities on 100 seeded scenes
+(``tools/rvo2_reference.py``, run with pyrvo) agree with ours within 1e-5 m/s for 99 %
+of the agents and within 1e-3 for all (RVO2 computes in float32).
 
 Examples
 --------

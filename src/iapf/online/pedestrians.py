@@ -33,8 +33,9 @@ Four kinds:
   not one of its neighbours (CrowdNav's "invisible robot": people who walk through it).
 
 Why not a package: ``pysocialforce`` (last release 2020) implements the later extended
-model on its own world type; ``pyrvo`` (ORCA) is an alpha that pulls in a whole
-simulator; neither takes our packed worlds or grid maps, nor the robot as an agent.
+model on its own world type; ``pyrvo`` (ORCA) binds RVO2 through its own simulator
+object and pulls in a whole simulator (ir-sim); neither takes our packed worlds or grid
+maps, nor the robot as an agent (:mod:`iapf.online.orca` says more).
 """
 
 from __future__ import annotations
