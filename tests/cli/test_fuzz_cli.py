@@ -732,6 +732,8 @@ DRIVE_LINES: dict[str, list[str]] = {
         "waypoints = []",
         "waypoints = [[1e308, 1e308]]",
         "age = 30",
+        'sees_robot = "no"',
+        "sees_robot = 1",
     ],
     "": [
         "pedestrians = 2",
@@ -775,6 +777,15 @@ CONTROLLER_VALUES: dict[str, dict[str, list[str]]] = {
         "rotate_speed": ["0.5", "20"],
         "max_collision_time": ["0", "10"],
         "min_radius": ["0", "100"],
+    },
+    "orca": {
+        "time_horizon": ["0.01", "5", "60"],
+        "time_horizon_obst": ["0.01", "2", "60"],
+        "max_neighbors": ["0", "1", "100"],
+        "neighbor_dist": ["0", "10"],
+        "safety_space": ["0", "2"],
+        "point_spacing": ["0", "10"],
+        "turn_time": ["0.01", "10"],
     },
 }
 CONTROLLER_VALUES["apf"] = CONTROLLER_VALUES["iapf"]
@@ -862,7 +873,7 @@ def online_argv(draw: Any) -> tuple[list[str], str | None]:
             args += ["--goal", _opick(draw, ["6.5,4.5", "5.5,4.5"], BAD_POINTS)]
             if _maybe(draw, 6):
                 args += ["--origin", _opick(draw, ["-1,-1", "0,0"], BAD_POINTS)]
-        controller = draw(st.sampled_from(["iapf", "apf", "dwa", "rpp"]))
+        controller = draw(st.sampled_from(["iapf", "apf", "dwa", "rpp", "orca"]))
         if controller != "iapf" or _maybe(draw, 2):
             args += ["--controller", _opick(draw, [controller], ["teb", ""])]
         if _maybe(draw, 5):
