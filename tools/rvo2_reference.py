@@ -1,12 +1,13 @@
-"""Write RVO2's own ORCA velocities for seeded random scenes: the reference that
-``tests/online/test_orca.py`` holds :mod:`iapf.online.orca` to.
+"""Write RVO2's own ORCA velocities for seeded random scenes, and RVO2's own walk of a
+crowded crossing: the references that ``tests/online/test_orca.py`` holds
+:mod:`iapf.online.orca` to, and ``tests/online/test_orca_people.py`` the ``orca`` people.
 
 RVO2 (github:snape/RVO2, Apache-2.0) is the C++ library of van den Berg et al.; the
 ``pyrvo`` package (PyPI) ships its sources with a binding. Run this with a Python that has
 ``pyrvo`` and numpy (it is not a dependency of iapf)::
 
     python3 -m venv /tmp/rvo2 && /tmp/rvo2/bin/pip install pyrvo numpy
-    /tmp/rvo2/bin/python tools/rvo2_reference.py tests/data/rvo2/reference.json
+    /tmp/rvo2/bin/python tools/rvo2_reference.py tests/data/rvo2
 
 Each scene: 2 to 11 agents (rows ``x, y, vx, vy, radius, pref_x, pref_y``), uniform in a
 6 m square (every third scene in a 2.4 m one: crowded, where the linear program often
@@ -15,6 +16,13 @@ velocities up to 1.5 m/s per axis. CrowdNav's parameters: time step 0.25 s, neig
 within 10 m, at most 10, time horizon 5 s, largest speed 1 m/s. RVO2 computes in float32:
 the scenes and the velocities RVO2 returns after one ``doStep`` are written as float32
 values (the shortest decimals that read back as them).
+
+The crossing (``crossing.json``): six people of radius 0.3 m (0.31 m for ORCA, CrowdNav's
+margin) start on CrowdNav's circle crossing (4 m circle, uniform noise of +-0.5 m per
+axis, no two starts or goals within 0.8 m; numpy's legacy generator, seed 7) and walk to
+the mirror of their starts for 20 s in RVO2 steps of 0.01 s, each step's preferred velocity
+CrowdNav's: ``goal - p`` per second, at most 1 m/s. Written: the starts and every
+agent's position each second.
 """
 
 from __future__ import annotations
@@ -47,7 +55,43 @@ def _short(a: np.ndarray) -> list[list[float]]:
     return [[float(repr(np.float32(x)).split("(")[-1].rstrip(")")) for x in row] for row in a]
 
 
-def main(path: str) -> None:
+def crossing_starts() -> np.ndarray:
+    rs = np.random.RandomState(7)
+    starts: list[np.ndarray] = []
+    while len(starts) < 6:
+        a = rs.random_sample() * 2 * np.pi
+        p = np.array(
+            [4 * np.cos(a) + rs.random_sample() - 0.5, 4 * np.sin(a) + rs.random_sample() - 0.5]
+        )
+        if all(np.hypot(*(p - q)) >= 0.8 and np.hypot(*(p + q)) >= 0.8 for q in starts):
+            starts.append(p)
+    return np.array(starts, dtype=np.float32)
+
+
+def crossing(folder: Path) -> None:
+    import pyrvo
+
+    starts = crossing_starts().astype(np.float64)
+    goals = -starts
+    sim = pyrvo.RVOSimulator(0.01, 10.0, 10, 5.0, 5.0, 0.31, 1.0)
+    for s in starts:
+        sim.add_agent((float(s[0]), float(s[1])))
+    rows = []
+    for k in range(2000):
+        p = np.array([sim.get_agent_position(i).to_tuple() for i in range(len(starts))])
+        if k % 100 == 0:
+            rows.append(_short(p.astype(np.float32)))
+        for i in range(len(starts)):
+            d = goals[i] - p[i]
+            n = float(np.hypot(*d))
+            v = d / n if n > 1.0 else d
+            sim.set_agent_pref_velocity(i, (float(v[0]), float(v[1])))
+        sim.do_step()
+    out = {"starts": _short(starts.astype(np.float32)), "every_second": rows}
+    (folder / "crossing.json").write_text(json.dumps(out, separators=(",", ":")))
+
+
+def main(folder: Path) -> None:
     import pyrvo
 
     rows = []
@@ -71,9 +115,11 @@ def main(path: str) -> None:
         "max_speed": 1.0,
         "columns": ["x", "y", "vx", "vy", "radius", "pref_x", "pref_y"],
     }
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(json.dumps({"meta": meta, "scenes": rows}, separators=(",", ":")))
+    folder.mkdir(parents=True, exist_ok=True)
+    text = json.dumps({"meta": meta, "scenes": rows}, separators=(",", ":"))
+    (folder / "reference.json").write_text(text)
+    crossing(folder)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "tests/data/rvo2/reference.json")
+    main(Path(sys.argv[1] if len(sys.argv) > 1 else "tests/data/rvo2"))

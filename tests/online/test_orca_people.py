@@ -1,6 +1,8 @@
 """People who walk by ORCA, as CrowdNav's do (the ``orca`` kind of iapf.online.pedestrians)."""
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -122,3 +124,20 @@ def test_a_drive_among_orca_people():
     # the people walked on, ORCA round the robot: each ends at its goal
     end = res.trajectory.people[-1]
     assert end == pytest.approx(np.array([[2.0, 3.2], [6.0, 5.2]]), abs=0.05)
+
+
+def test_orca_people_walk_as_rvo2_walks_them():
+    """RVO2's own walk of CrowdNav's circle crossing with six people, 20 s in steps of
+    0.01 s (tools/rvo2_reference.py); walls more than 5 s away, so that none counts."""
+    data = json.loads((Path(__file__).parents[1] / "data" / "rvo2" / "crossing.json").read_text())
+    starts = np.array(data["starts"], dtype=np.float32).astype(np.float64)
+    theirs = np.array(data["every_second"], dtype=np.float32).astype(np.float64)
+    w = ShapeWorld((30.0, 30.0))
+    crowd = Crowd(tuple(_person(tuple(s + 15.0), tuple(15.0 - s)) for s in starts))
+    track, _, _ = _run(w, crowd, 19.0)
+    ours = track[::100] - 15.0
+    assert ours.shape == theirs.shape == (20, 6, 2)
+    assert np.hypot(*(ours - theirs).transpose(2, 0, 1)).max() < 1e-4  # RVO2 is float32
+    i, j = np.triu_indices(6, 1)
+    gaps = np.hypot(*(track[:, i] - track[:, j]).transpose(2, 0, 1)) - 0.6
+    assert 0.0 < gaps.min() < 0.05  # they come within ORCA's margins, never into contact
