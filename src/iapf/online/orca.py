@@ -34,7 +34,8 @@ step (CrowdNav rebuilds one per person per step). This module imports nothing of
 so the truth's people and the robot's controller share it without either reaching the
 other. RVO2 itself is the reference of the tests: its velocities on 100 seeded scenes
 (``tools/rvo2_reference.py``, run with pyrvo) agree with ours within 1e-5 m/s for 99 %
-of the agents and within 1e-3 for all (RVO2 computes in float32).
+of the agents and within 1e-3 for all (RVO2 computes in float32), and its walk of six
+people across CrowdNav's circle for 20 s with the ``orca`` people's within 1e-4 m.
 
 Examples
 --------
