@@ -9,7 +9,7 @@ summaries and the figures take it, and the contract test runs it with the rest.
 Examples
 --------
 >>> list(CONTROLLERS)
-['iapf', 'apf', 'dwa', 'rpp']
+['iapf', 'apf', 'dwa', 'rpp', 'mppi']
 >>> CONTROLLERS["dwa"].label
 'DWA'
 """
@@ -26,6 +26,7 @@ from .apf import make_apf
 from .base import CONTRACT, Controller, Factory, GoalChecker, ProgressChecker
 from .dwa import make_dwa
 from .iapf import make_iapf
+from .mppi import make_mppi
 from .rpp import make_rpp
 
 __all__ = [
@@ -146,6 +147,16 @@ register_controller(
 register_controller(
     ControllerPlugin("rpp", make_rpp, "RPP", "regulated pure pursuit (Macenski et al.)", "#33a02c")
 )
+register_controller(
+    ControllerPlugin(
+        "mppi",
+        make_mppi,
+        "MPPI",
+        "model predictive path integral, as Nav2's nav2_mppi_controller",
+        "#6a3d9a",
+        by_default=False,
+    )
+)
 
 
 def make_controller(
@@ -160,8 +171,8 @@ def make_controller(
     >>> make_controller("teb", RobotModel(), 0.05)
     Traceback (most recent call last):
     ...
-    iapf.errors.ParameterError: controller must be one of ('iapf', 'apf', 'dwa', 'rpp'), got 'teb'
-    """
+    iapf.errors.ParameterError: controller must be one of ('iapf', 'apf', 'dwa', 'rpp', 'mppi'), got 'teb'
+    """  # noqa: E501
     if not isinstance(name, str) or name not in CONTROLLERS:
         raise ParameterError(f"controller must be one of {tuple(CONTROLLERS)}, got {name!r}")
     controller = CONTROLLERS[name].factory(robot, dt, overrides or {})
