@@ -180,10 +180,10 @@ def constraint_critic(
 def inflation_cost(d: float, inscribed: float, inflation_radius: float, scaling: float) -> float:
     """The cost of Nav2's inflation layer at distance ``d`` from the nearest obstacle:
     253 within ``inscribed`` (``INSCRIBED_INFLATED_OBSTACLE``), else
-    ``floor(252 exp(-scaling (d - inscribed)))`` up to ``inflation_radius``, 0 beyond."""
+    ``floor(252 exp(-scaling (d - inscribed)))`` below ``inflation_radius``, 0 from it on."""
     if d <= inscribed:
         return INSCRIBED
-    if d > inflation_radius:
+    if d >= inflation_radius:
         return 0.0
     return math.floor(252.0 * math.exp(-scaling * (d - inscribed)))
 
