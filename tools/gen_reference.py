@@ -175,13 +175,19 @@ def _online_rows() -> list[list[str]]:
     from iapf.online.controllers import CONTROLLERS
     from iapf.online.controllers.dwa import DWAParams
     from iapf.online.controllers.iapf import FieldParams
+    from iapf.online.controllers.mppi import MPPIParams
     from iapf.online.controllers.rpp import RPPParams
     from iapf.online.laser import Laser
     from iapf.online.planning import PlanningConfig
     from iapf.online.ranges import DRIVE_RANGES
     from iapf.online.robot import RobotModel
 
-    controllers = {("iapf", "apf"): FieldParams, ("dwa",): DWAParams, ("rpp",): RPPParams}
+    controllers = {
+        ("iapf", "apf"): FieldParams,
+        ("dwa",): DWAParams,
+        ("rpp",): RPPParams,
+        ("mppi",): MPPIParams,
+    }
     named = sorted(n for names in controllers for n in names)
     if named != sorted(CONTROLLERS):
         raise KeyError(f"controllers {sorted(CONTROLLERS)} but the tables know {named}")

@@ -431,16 +431,18 @@ def people_critic(
         total = 0.0
         for t in range(0, T, step):
             worst = 0.0
+            x, y = xyt[b, t, 0], xyt[b, t, 1]
             for k in range(N):
-                g = (
-                    math.hypot(xyt[b, t, 0] - people[t, k, 0], xyt[b, t, 1] - people[t, k, 1])
-                    - reach[t, k]
-                )
+                dx, dy = x - people[t, k, 0], y - people[t, k, 1]
+                far = reach[t, k] + influence
+                d2 = dx * dx + dy * dy
+                if d2 > far * far:  # beyond the influence: no sqrt, no exp
+                    continue
+                g = math.sqrt(d2) - reach[t, k]
                 if g < 0.0:
                     worst = critical_cost
                     break
-                if g <= influence:
-                    worst = max(worst, 252.0 * math.exp(-scaling * g))
+                worst = max(worst, 252.0 * math.exp(-scaling * g))
             total += worst
         costs[b] += _term(total, w, power)
 
