@@ -141,7 +141,11 @@ COMPANIONS = {
     ("laser", "range_min", "high"): {"range_max": 100.0},
     ("laser", "range_max", "low"): {"range_min": 0.0},
     ("dwa", "sim_time", "low"): {"sim_dt": 1e-3},
+    ("mppi", "batch_size", "high"): {"time_steps": 25},
+    ("mppi", "time_steps", "high"): {"batch_size": 1250},
 }
+# ... and of the drive (mppi's model_dt is at least the control period, as Nav2's)
+DRIVE_COMPANIONS = {("mppi", "model_dt", "low"): {"rate": 1000.0}}
 
 
 def _ends(r: Range) -> list[tuple[str, float]]:
@@ -173,7 +177,7 @@ def _cases():
 @pytest.mark.parametrize("table, name, end, value", _cases())
 def test_both_ends_of_each_range_drive(table, name, end, value):
     values = {name: value, **COMPANIONS.get((table, name, end), {})}
-    kwargs = {"time_limit": 0.5}
+    kwargs = {"time_limit": 0.5, **DRIVE_COMPANIONS.get((table, name, end), {})}
     controller = table if table in CONTROLLERS else "iapf"
     if table == "robot":
         kwargs["robot"] = RobotModel(**values)

@@ -53,6 +53,7 @@ __all__ = ["MPPIParams", "MPPIController", "make_mppi"]
 
 Vec = NDArray[np.float64]
 MAX_SAMPLES = 500_000  # batch_size * time_steps: the states one iteration rolls out
+MAX_REACH = 20.0  # metres: the half-width of a step's costmap (beyond it, free space)
 
 
 def _weight(unit: str = "") -> Range:
@@ -344,7 +345,7 @@ class MPPIController:
         seg = np.hypot(*np.diff(path, axis=0).T) if len(path) > 1 else np.zeros(0)
         along = np.ascontiguousarray(np.concatenate([[0.0], np.cumsum(seg)]))
         # the trajectories at top speed stay within it (beyond, the costmap is free)
-        span = max(m.v_max * p.time_steps * p.model_dt, p.prune_distance) + 0.3
+        span = min(max(m.v_max * p.time_steps * p.model_dt, p.prune_distance) + 0.3, MAX_REACH)
         hits = local_points(scan, pose, span + p.inflation_radius, p.path_resolution)
         grid = distance_grid(hits, float(pose[0]), float(pose[1]), span, p.inflation_radius)
         valid = k.clear_of(grid, path, m.radius)
