@@ -2,8 +2,8 @@
 
 A robot (:class:`RobotModel`) with a laser (:class:`Laser`) senses a true world with
 moving people (:class:`Pedestrian`), keeps its own map, plans on it and is driven by one
-of the registered controllers (:data:`CONTROLLERS`: ``iapf``, ``apf``, ``dwa``, ``rpp``
-and any that :func:`register_controller` or a plugin adds) behind one Nav2-shaped
+of the registered controllers (:data:`CONTROLLERS`: ``iapf``, ``apf``, ``dwa``, ``rpp``,
+``mppi`` and any that :func:`register_controller` or a plugin adds) behind one Nav2-shaped
 interface, twenty times a second. :func:`~iapf.online.drive.drive` (also :func:`iapf.drive`)
 runs it and returns a :class:`DriveResult`.
 
