@@ -175,6 +175,7 @@ def _online_rows() -> list[list[str]]:
     from iapf.online.controllers import CONTROLLERS
     from iapf.online.controllers.dwa import DWAParams
     from iapf.online.controllers.iapf import FieldParams
+    from iapf.online.controllers.mppi import MPPIParams
     from iapf.online.controllers.orca import ORCAParams
     from iapf.online.controllers.rpp import RPPParams
     from iapf.online.laser import Laser
@@ -187,6 +188,7 @@ def _online_rows() -> list[list[str]]:
         ("dwa",): DWAParams,
         ("rpp",): RPPParams,
         ("orca",): ORCAParams,
+        ("mppi",): MPPIParams,
     }
     named = sorted(n for names in controllers for n in names)
     if named != sorted(CONTROLLERS):

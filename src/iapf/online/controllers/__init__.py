@@ -9,7 +9,7 @@ summaries and the figures take it, and the contract test runs it with the rest.
 Examples
 --------
 >>> list(CONTROLLERS)
-['iapf', 'apf', 'dwa', 'rpp', 'orca']
+['iapf', 'apf', 'dwa', 'rpp', 'orca', 'mppi']
 >>> CONTROLLERS["dwa"].label
 'DWA'
 """
@@ -26,6 +26,7 @@ from .apf import make_apf
 from .base import CONTRACT, Controller, Factory, GoalChecker, ProgressChecker
 from .dwa import make_dwa
 from .iapf import make_iapf
+from .mppi import make_mppi
 from .orca import make_orca
 from .rpp import make_rpp
 
@@ -157,6 +158,16 @@ register_controller(
         by_default=False,
     )
 )
+register_controller(
+    ControllerPlugin(
+        "mppi",
+        make_mppi,
+        "MPPI",
+        "model predictive path integral, as Nav2's nav2_mppi_controller",
+        "#b15928",
+        by_default=False,
+    )
+)
 
 
 def make_controller(
@@ -171,7 +182,7 @@ def make_controller(
     >>> make_controller("teb", RobotModel(), 0.05)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    iapf.errors.ParameterError: controller must be one of ('iapf', 'apf', ..., 'orca'), got 'teb'
+    iapf.errors.ParameterError: controller must be one of ('iapf', 'apf', ..., 'mppi'), got 'teb'
     """
     if not isinstance(name, str) or name not in CONTROLLERS:
         raise ParameterError(f"controller must be one of {tuple(CONTROLLERS)}, got {name!r}")
