@@ -36,7 +36,7 @@ EXAMPLES = [
     "iapf drive --scenario indoor --pedestrians 10 --seed 3 --set robot.v_max=0.8 --set eta=4",
 ]
 SUFFIXES = {"out": (".csv",), "animate": (".gif", ".mp4"), "plot": (".png",), "bag": None}
-TABLES = ("robot", "laser", "planning", "drive")
+TABLES = ("robot", "laser", "planning", "drive", "safety")
 
 
 def add_drive_parser(sub: Any, command: Any) -> None:
@@ -69,8 +69,15 @@ def add_drive_parser(sub: Any, command: Any) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="controller parameter (eta=4), robot.KEY, laser.KEY, planning.KEY or "
-        "drive.KEY (time_limit, goal_tolerance, rate); repeatable",
+        help="controller parameter (eta=4), robot.KEY, laser.KEY, planning.KEY, "
+        "safety.KEY or drive.KEY (time_limit, goal_tolerance, rate); repeatable",
+    )
+    d.add_argument(
+        "--safety",
+        choices=("on", "off"),
+        default="on",
+        help="the safety layer after the controller (a collision monitor on time to "
+        "collision; default on)",
     )
     d.add_argument("--out", help="the trajectory as CSV (run.csv)")
     d.add_argument("--animate", help="an animation: run.gif, or run.mp4 with ffmpeg")
@@ -213,6 +220,13 @@ def drive_command(args: argparse.Namespace) -> int:
             f"--set drive.{sorted(unknown)[0]}: known are time_limit, goal_tolerance, rate"
         )
     record = bool(args.animate or args.bag)
+    from ..online.safety import SafetyParams
+
+    safety = _replace(SafetyParams, SafetyParams(), sets["safety"], "safety")
+    if args.safety == "off":
+        from dataclasses import replace
+
+        safety = replace(safety, enabled=False)
     res = drive(
         sc,
         args.controller,
@@ -223,6 +237,7 @@ def drive_command(args: argparse.Namespace) -> int:
         params=sets["controller"],
         planning=planning,
         record=record,
+        safety=safety,
         **extra,
     )
     _outputs(args, sc, res)

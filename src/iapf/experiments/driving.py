@@ -19,8 +19,10 @@ the problem comes from — its *protocol*:
 
 Grid keys: any controller's parameter (crossed only with the controllers that have it),
 ``robot.KEY`` (:class:`~iapf.online.RobotModel`), ``laser.KEY``
-(:class:`~iapf.online.Laser`) and ``planning.KEY``
-(:class:`~iapf.online.planning.PlanningConfig`).
+(:class:`~iapf.online.Laser`), ``planning.KEY``
+(:class:`~iapf.online.planning.PlanningConfig`) and ``safety.KEY``
+(:class:`~iapf.online.safety.SafetyParams`: ``safety.enabled=true,false`` measures the
+safety layer on and off).
 
 >>> barn_score(True, 20.0, 6.0), barn_score(True, 5.0, 6.0), barn_score(False, 5.0, 6.0)
 (0.3, 0.5, 0.0)
@@ -42,6 +44,7 @@ from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, make_contro
 from ..online.drive import drive
 from ..online.planning import PlanningConfig
 from ..online.result import DriveResult
+from ..online.safety import SafetyParams
 from .suites import Problem
 
 __all__ = [
@@ -63,7 +66,7 @@ __all__ = [
     "BARN_GOAL_TOLERANCE",
 ]
 
-TABLES = ("robot", "laser", "planning")
+TABLES = ("robot", "laser", "planning", "safety")
 """Prefixes of the grid keys that are not the controller's: ``robot.v_max`` and so on."""
 BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1.57)
 BARN_TIME_LIMIT = 100.0  # seconds of simulated time
@@ -122,6 +125,7 @@ def _table_fields() -> dict[str, tuple[str, ...]]:
         "robot": tuple(f.name for f in fields(RobotModel)),
         "laser": tuple(f.name for f in fields(Laser)),
         "planning": tuple(f.name for f in fields(PlanningConfig)),
+        "safety": tuple(f.name for f in fields(SafetyParams)),
     }
 
 
@@ -191,7 +195,12 @@ def check_drive_params(method: str, params: Sequence[tuple[str, Any]]) -> None:
     """Raise :class:`ParameterError` naming the first value that the controller, the robot,
     the laser or the planner refuses."""
     parts = split_drive_params(params)
-    for table, cls in (("robot", RobotModel), ("laser", Laser), ("planning", PlanningConfig)):
+    for table, cls in (
+        ("robot", RobotModel),
+        ("laser", Laser),
+        ("planning", PlanningConfig),
+        ("safety", SafetyParams),
+    ):
         try:
             cls(**_coerce(cls(), parts[table]))
         except (TypeError, ValueError) as exc:
@@ -288,6 +297,7 @@ def _drive(ep: Any, *, record: bool = False) -> tuple[OnlineScenario, Protocol, 
         planning=planning,
         goal_tolerance=protocol.goal_tolerance,
         record=record,
+        safety=SafetyParams(**_coerce(SafetyParams(), parts["safety"])),
     )
     return sc, protocol, res
 

@@ -21,13 +21,14 @@ from .belief import BeliefMap
 from .controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
 from .core_world import GridWorld, ParameterError, Scenario, ShapeWorld, World
 from .laser import Laser
-from .messages import Twist
+from .messages import Tracks, Twist
 from .navigator import Navigator
 from .pedestrians import Crowd, Pedestrian, check_substep, random_pedestrians
 from .planning import PlanningConfig
 from .ranges import DRIVE_RANGES, MAX_RECORD_BYTES, MAX_STEPS, check_value
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, MapHistory, measure
 from .robot import RobotModel, RobotOverride
+from .safety import SafetyLayer, SafetyParams
 from .scenarios import KNOWN, OnlineScenario
 from .sim import Truth, initial_state, sense, step
 from .sources import resolve_scenario
@@ -39,6 +40,7 @@ __all__ = [
     "compile_controllers",
     "BELIEF_RESOLUTION",
     "record_bytes",
+    "oracle_tracks",
 ]
 
 Vec = NDArray[np.float64]
@@ -232,6 +234,39 @@ def compile_controllers(
             drive(tiny, name, time_limit=0.2, record=True)
 
 
+def _safety(safety: SafetyParams | Mapping[str, Any] | bool | None) -> SafetyParams:
+    """The safety layer's settings from ``drive``'s argument: None or True (the defaults),
+    False (off), a mapping of some of its fields, or the settings themselves."""
+    if safety is None or safety is True:
+        return SafetyParams()
+    if safety is False:
+        return SafetyParams(enabled=False)
+    if isinstance(safety, SafetyParams):
+        return safety
+    if isinstance(safety, Mapping):
+        from .controllers.base import configure
+
+        return configure(SafetyParams(), safety, "safety")
+    raise ParameterError(
+        f"drive: safety must be True, False, a mapping or SafetyParams, got {safety!r}"[:200]
+    )
+
+
+def oracle_tracks(state: Any, crowd: Crowd, last: Vec | None, dt: float) -> Tracks:
+    """THE ORACLE, for reference runs only: the true people as
+    :class:`~iapf.online.messages.Tracks` (exact positions, velocities from the last
+    control period's true displacement, zero covariance, true radii). Never the default:
+    a robot senses people with its laser."""
+    pos = np.asarray(state.people_pos, dtype=np.float64).reshape(-1, 2)
+    vel = np.asarray(state.people_vel, dtype=np.float64).reshape(-1, 2)
+    if last is not None and len(last) == len(pos):
+        vel = (pos - last) / dt
+    n = len(pos)
+    return Tracks(
+        np.arange(n, dtype=np.int64), pos, vel, np.zeros((n, 4, 4)), crowd.radius, state.time
+    )
+
+
 def _check_types(
     laser: object, planning: object, params: object, record: object, controller: object
 ) -> None:
@@ -271,6 +306,8 @@ def drive(
     rate: float = 20.0,
     record: bool = False,
     map_every: int = 10,
+    safety: SafetyParams | Mapping[str, Any] | bool | None = None,
+    oracle: bool = False,
 ) -> DriveResult:
     """Drive a simulated robot through ``scenario`` with ``controller``.
 
@@ -309,6 +346,12 @@ def drive(
     map_every : int
         In [1, 100000]. Numbers may be numpy scalars; an argument of the wrong type is an
         :class:`~iapf.errors.ParameterError` naming it.
+    safety : SafetyParams, mapping or bool, optional
+        The safety layer after the controller (:mod:`iapf.online.safety`): on with its
+        defaults (None, True), off (False), or these settings.
+    oracle : bool
+        For reference runs only: hand the controller and the safety layer the true
+        people as tracks (:func:`oracle_tracks`); otherwise they get none.
 
     Examples
     --------
@@ -320,6 +363,8 @@ def drive(
     (True, 'reached', True)
     """
     _check_types(laser, planning, params, record, controller)
+    if not isinstance(oracle, bool | np.bool_):
+        raise ParameterError(f"drive: oracle must be True or False, got {oracle!r}"[:200])
     map_every = int(check_value("map_every", map_every, DRIVE_RANGES["map_every"], "drive."))
     sc = resolve_scenario(scenario, robot)  # the start and goal checked for this robot
     known = sc.known if known is None else known
@@ -347,6 +392,8 @@ def drive(
     if record:
         _check_record(steps, beams, belief, map_every, model.v_max / rate)
     ctrl = make_controller(controller, model, 1.0 / rate, params)  # refuses before the work
+    settings = _safety(safety)
+    layer = SafetyLayer(model, 1.0 / rate, settings) if settings.enabled else None
     crowd = _people(sc, pedestrians, seed)
     truth = Truth(sc.truth, crowd, model, laser, rate, seed=seed)
     check_substep(crowd, truth.dt, truth.substeps)
@@ -358,14 +405,18 @@ def drive(
         planning or PlanningConfig(),
         GoalChecker(goal_tolerance),
         ProgressChecker(),
+        layer,
     )
     state = initial_state(truth, sc.start)
+    last_people: Vec | None = None
     rec = _Recorder(bool(record), map_every, steps, beams)
     status, hit = DriveStatus.TIMEOUT, ""
     for _ in range(steps):
         scan = sense(truth, state)
+        tracks = oracle_tracks(state, crowd, last_people, truth.dt) if oracle else None
+        last_people = state.people_pos
         t0, c0 = _time.perf_counter(), _time.thread_time()
-        cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time)
+        cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time, tracks)
         ms = ((_time.perf_counter() - t0) * 1e3, (_time.thread_time() - c0) * 1e3)
         if end is not None:
             status = end

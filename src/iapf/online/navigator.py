@@ -26,9 +26,10 @@ from .belief import OCCUPIED, BeliefMap
 from .controllers import Controller, GoalChecker, ProgressChecker
 from .controllers.base import stop
 from .controllers.common import PathFollower
-from .messages import Command, ControllerProblem, Scan, Twist
+from .messages import Command, ControllerProblem, Scan, Tracks, Twist
 from .planning import PlanningConfig, cells_block_path, plan_path
 from .result import DriveEvent, DriveStatus
+from .safety import SafetyLayer
 
 __all__ = ["Navigator", "MAX_PROGRESS_FAILURES"]
 
@@ -49,8 +50,12 @@ class Navigator:
         planning: PlanningConfig,
         goal_checker: GoalChecker,
         progress: ProgressChecker,
+        safety: SafetyLayer | None = None,
     ) -> None:
         self.belief, self.controller, self.goal = belief, controller, goal
+        self.safety = safety
+        self.safety_action = ""
+        self.safety_steps: dict[str, int] = {}
         self.radius, self.cfg, self.goal_checker, self.progress = (
             radius,
             planning,
@@ -137,12 +142,38 @@ class Navigator:
             self.progress_failures, self.progress_anchor = 0, pose[:2].copy()
         return reason
 
+    def _safe(
+        self,
+        cmd: Command,
+        pose: Vec,
+        velocity: Twist,
+        scan: Scan,
+        tracks: Tracks | None,
+        now: float,
+    ) -> Command:
+        """``cmd`` after the safety layer (see the module docstring)."""
+        if self.safety is None:
+            return cmd
+        twist, action = self.safety.filter(pose, velocity, cmd.twist, scan, tracks)
+        if action != self.safety_action:
+            detail = (
+                f"v {math.hypot(cmd.twist.linear_x, cmd.twist.linear_y):.2f} -> "
+                f"{math.hypot(twist.linear_x, twist.linear_y):.2f} m/s"
+            )
+            self.events.append(DriveEvent(now, "safety", action or "released", 0.0, detail))
+            self.safety_action = action
+        if not action:
+            return cmd
+        self.safety_steps[action] = self.safety_steps.get(action, 0) + 1
+        return Command(twist, cmd.problem)
+
     def tick(
-        self, pose: Vec, velocity: Twist, scan: Scan, now: float
+        self, pose: Vec, velocity: Twist, scan: Scan, now: float, tracks: Tracks | None = None
     ) -> tuple[Command, DriveStatus | None]:
         """The command for this control step and, when the run ends here, why:
         :attr:`~DriveStatus.REACHED`, :attr:`~DriveStatus.STUCK` or
-        :attr:`~DriveStatus.NO_PATH` (None while it goes on)."""
+        :attr:`~DriveStatus.NO_PATH` (None while it goes on). ``tracks``: the people the
+        robot follows, handed to the controller and the safety layer."""
         pose = np.asarray(pose, dtype=np.float64)
         self.belief.update(pose, scan)
         if self.goal_checker.is_reached(pose, self.goal):
@@ -159,7 +190,7 @@ class Navigator:
         if self.plan is None:
             waited = now - (self.no_path_since if self.no_path_since is not None else now)
             end = DriveStatus.NO_PATH if waited >= self.cfg.no_path_patience else None
-            return stop(), end
-        cmd = self.controller.compute_velocity_commands(pose, velocity, scan)
+            return self._safe(stop(), pose, velocity, scan, tracks, now), end
+        cmd = self.controller.compute_velocity_commands(pose, velocity, scan, tracks)
         self.problem = cmd.problem
-        return cmd, None
+        return self._safe(cmd, pose, velocity, scan, tracks, now), None
