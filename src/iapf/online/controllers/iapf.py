@@ -59,6 +59,7 @@ from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
+from .people import give_way, people_force, people_rows, predicted_points, static_hits
 from .points import free_arc, point_grid, stops_clear
 from .tracks import Tracker, anticipate
 
@@ -68,6 +69,18 @@ Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
 SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
 TRACK_REACH = 4.0  # metres: clusters followed for their motion
+People = tuple[Vec, Vec, Vec, Vec]  # positions, velocities, covariances, radii of the tracks
+
+
+def _on_people(found: Vec, people: People, margin: float = 0.15) -> NDArray[np.bool_]:
+    """Which scan clusters (rows of :func:`scan_clusters`) are a tracked person: seen no
+    wider than the person and nearest within its radius plus ``margin`` of its centre."""
+    pos, rad = people[0], people[3]
+    if len(pos) == 0 or len(found) == 0:
+        return np.zeros(len(found), dtype=np.bool_)
+    d = np.hypot(found[:, None, 1] - pos[None, :, 0], found[:, None, 2] - pos[None, :, 1])
+    near = (d <= rad[None, :] + margin) & (found[:, None, 5] <= 2 * rad[None, :] + 2 * margin)
+    return np.asarray(near.any(axis=1), dtype=np.bool_)
 
 
 @dataclass(frozen=True)
@@ -101,6 +114,13 @@ class FieldParams:
     stop_margin: float = 0.03
     anticipation: float = 1.0
     turn_slowdown: float = 1.0
+    people_horizon: float = 2.0
+    people_step: float = 0.25
+    people_rho0: float = 1.0
+    people_eta: float = 8.0
+    people_sigmas: float = 1.0
+    people_goal_floor: float = 1.0
+    give_way_horizon: float = 2.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "xi": Range(1e-6, 1e6),
@@ -122,6 +142,13 @@ class FieldParams:
         "stop_margin": Range(0.0, 1.0, unit="m"),
         "anticipation": Range(0.0, 10.0, unit="s"),
         "turn_slowdown": Range(0.0, 10.0),
+        "people_horizon": Range(0.0, 10.0, unit="s"),
+        "people_step": Range(0.01, 10.0, unit="s"),
+        "people_rho0": Range(1e-3, 20.0, unit="m"),
+        "people_eta": Range(0.0, 1e6),
+        "people_sigmas": Range(0.0, 5.0),
+        "people_goal_floor": Range(0.0, 100.0, unit="m"),
+        "give_way_horizon": Range(0.0, 10.0, unit="s"),
     }
 
     def __post_init__(self) -> None:
@@ -147,6 +174,7 @@ class FieldController:
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
         self.tracker = Tracker(self.dt)
+        self.people_sides: dict[int, float] = {}
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -220,28 +248,42 @@ class FieldController:
             return True
         return False
 
-    def _obstacles(self, scan: Scan, pose: Vec) -> tuple[Vec, Vec, Vec]:
+    def _obstacles(self, scan: Scan, pose: Vec, people: People | None) -> tuple[Vec, Vec, Vec]:
         """The sensed obstacles within ``rho0`` of the robot's boundary (the nearest
-        ``SLOTS``), moving ones at their anticipated nearest points (module docstring)."""
+        ``SLOTS``), moving ones at their anticipated nearest points (module docstring);
+        with tracks, the clusters on a tracked person are left to :meth:`_people_force`."""
         p, r = self.params, self.robot.radius
         reach = p.rho0 + r
-        found = scan_clusters(scan, pose, p.cluster_gap, max(reach, TRACK_REACH), 4 * SLOTS)
-        q = found[:, 1:3]
-        vel = self.tracker.update(found[:, 3:5], found[:, 5])
-        if p.anticipation > 0 and vel.any():
-            q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
+        if people is not None:
+            found = scan_clusters(scan, pose, p.cluster_gap, reach, 4 * SLOTS)
+            found = found[~_on_people(found, people)]
+            q = found[:, 1:3]
+        else:
+            found = scan_clusters(scan, pose, p.cluster_gap, max(reach, TRACK_REACH), 4 * SLOTS)
+            q = found[:, 1:3]
+            vel = self.tracker.update(found[:, 3:5], found[:, 5])
+            if p.anticipation > 0 and vel.any():
+                q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
         dist = np.hypot(q[:, 0] - pose[0], q[:, 1] - pose[1])
         near = np.flatnonzero(dist <= reach)
         near = near[np.argsort(dist[near], kind="stable")[:SLOTS]]
         near.sort()
         return dist[near], np.ascontiguousarray(q[near, 0]), np.ascontiguousarray(q[near, 1])
 
-    def force(self, pose: Vec, scan: Scan) -> tuple[Vec, Vec]:
-        """The resultant force at ``pose`` and the sensed distances (from the centre)."""
+    def force(
+        self,
+        pose: Vec,
+        scan: Scan,
+        tracks: Tracks | None = None,
+        velocity: Twist | None = None,
+    ) -> tuple[Vec, Vec]:
+        """The resultant force at ``pose`` and the sensed distances (from the centre);
+        with ``tracks``, plus the people's predicted repulsion (:meth:`_people_force`)."""
         p, r = self.params, self.robot.radius
         x, y = float(pose[0]), float(pose[1])
         tx, ty = (float(v) for v in self.targets[self.target_index])
-        dist, qx, qy = self._obstacles(scan, pose)
+        people = people_rows(tracks, scan.time) if tracks is not None else None
+        dist, qx, qy = self._obstacles(scan, pose, people)
         ids = self._match(qx, qy, x, y)
         fx, fy = field_force(
             x,
@@ -261,9 +303,39 @@ class FieldController:
             self.sides,
             self.memory,
         )
+        if people is not None and tracks is not None and len(tracks):
+            px, py = self._people_force(pose, tracks, people, velocity or Twist(), tx, ty)
+            fx, fy = fx + px, fy + py
         bearing = np.arctan2(qy - y, qx - x) - pose[2]
         ahead = np.abs((bearing + math.pi) % (2 * math.pi) - math.pi) < 0.6 * math.pi
         return np.array([fx, fy]), dist[ahead] - r
+
+    def _people_force(
+        self, pose: Vec, tracks: Tracks, people: People, velocity: Twist, tx: float, ty: float
+    ) -> tuple[float, float]:
+        """The improved field's repulsion from where each person will be: the nearest
+        point of the person's disc, grown by ``people_sigmas`` of its uncertainty, over
+        ``people_horizon`` seconds of predicted positions (every ``people_step``) as the
+        robot moves on at its velocity (:func:`~iapf.online.controllers.people.predicted_points`),
+        with the gain ``people_eta`` within ``people_rho0``; the tangent passes behind a
+        walking person (:func:`~iapf.online.controllers.people.people_force`)."""
+        p, m = self.params, self.robot
+        pos, vel, cov, rad = people
+        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        c, s = math.cos(yaw), math.sin(yaw)
+        ux = c * velocity.linear_x - s * velocity.linear_y
+        uy = s * velocity.linear_x + c * velocity.linear_y
+        rows = predicted_points(
+            pos, vel, cov, rad, x, y, ux, uy, p.people_horizon, p.people_step, p.people_sigmas
+        )
+        ids = [int(i) for i in tracks.ids]
+        sides = np.array([self.people_sides.get(i, 0.0) for i in ids])
+        fx, fy = people_force(
+            x, y, tx, ty, p.xi, p.people_eta, p.people_rho0, p.n, m.radius,
+            p.people_goal_floor, rows, vel, sides,
+        )  # fmt: skip
+        self.people_sides = {i: float(v) for i, v in zip(ids, sides, strict=True) if v != 0.0}
+        return fx, fy
 
     def compute_velocity_commands(
         self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
@@ -273,7 +345,7 @@ class FieldController:
         pose = np.asarray(pose, dtype=np.float64)
         xy = pose[:2]
         self._switch(xy)
-        f, gaps = self.force(pose, scan)
+        f, gaps = self.force(pose, scan, tracks, velocity)
         self.last_force = f
         trapped = self._trapped(xy, self.targets[-1])
         problem = ControllerProblem.TRAPPED if trapped else None
@@ -285,17 +357,32 @@ class FieldController:
         d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm
         self.direction = d / max(math.hypot(*d), 1e-12)
         twist = self._twist(pose, self.direction, gaps)
-        return Command(self._regulate(pose, velocity, twist, scan), problem)
+        if tracks is None:
+            return Command(self._regulate(pose, velocity, twist, scan), problem)
+        # with tracks: walls and posts regulate the speed; people are given way to
+        people = people_rows(tracks, scan.time)
+        hits = static_hits(scan, pose, people)
+        twist = self._regulate(pose, velocity, twist, scan, hits)
+        if len(tracks) and self.params.give_way_horizon > 0:
+            twist, _ = give_way(
+                self.robot, self.dt, pose, velocity, twist, hits, people,
+                self.params.give_way_horizon, sigmas=self.params.people_sigmas,
+            )  # fmt: skip
+        return Command(twist, problem)
 
-    def _regulate(self, pose: Vec, velocity: Twist, twist: Twist, scan: Scan) -> Twist:
-        """``twist`` at the largest safe fraction of its speed (see the module docstring)."""
+    def _regulate(
+        self, pose: Vec, velocity: Twist, twist: Twist, scan: Scan, hits: Vec | None = None
+    ) -> Twist:
+        """``twist`` at the largest safe fraction of its speed (see the module docstring),
+        given the laser's hits ``(M, 2)`` in the world frame (default: all of ``scan``'s)."""
+        if hits is None:
+            hits = scan_points(scan, pose)
         m, p = self.robot, self.params
         v = math.hypot(twist.linear_x, twist.linear_y)
         if v == 0.0:
             return twist
         brake = p.decel * m.a_max
         reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + m.radius + 0.2
-        hits = scan_points(scan, pose)
         grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, m.radius + 0.2)
         clearance = m.radius + p.stop_margin
         x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
