@@ -115,6 +115,7 @@ class SafetyLayer:
             return command, ""
         pose = np.asarray(pose, dtype=np.float64)
         people = people_rows(tracks, scan.time)
+        reach = max(p.time_before_collision, m.v_max / (2 * m.a_max) + self.dt)
         slow = self._slowdown(float(pose[0]), float(pose[1]), people[0], people[3], command)
         twist, action = give_way(
             m,
@@ -122,7 +123,7 @@ class SafetyLayer:
             pose,
             velocity,
             command,
-            static_hits(scan, pose, people),
+            static_hits(scan, pose, people, m.v_max * (reach + 1.0) + 2 * m.radius + 0.5),
             people,
             p.time_before_collision,
             h=p.simulation_time_step,

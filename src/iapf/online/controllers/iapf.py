@@ -361,12 +361,14 @@ class FieldController:
             return Command(self._regulate(pose, velocity, twist, scan), problem)
         # with tracks: walls and posts regulate the speed; people are given way to
         people = people_rows(tracks, scan.time)
-        hits = static_hits(scan, pose, people)
+        m = self.robot
+        reach = max(self.params.give_way_horizon, m.v_max / (2 * m.a_max) + self.dt)
+        hits = static_hits(scan, pose, people, m.v_max * (reach + 1.0) + 2 * m.radius + 0.5)
         twist = self._regulate(pose, velocity, twist, scan, hits)
         if len(tracks) and self.params.give_way_horizon > 0:
             twist, _ = give_way(
                 self.robot, self.dt, pose, velocity, twist, hits, people,
-                self.params.give_way_horizon, sigmas=self.params.people_sigmas,
+                self.params.give_way_horizon, h=0.1, sigmas=self.params.people_sigmas,
             )  # fmt: skip
         return Command(twist, problem)
 

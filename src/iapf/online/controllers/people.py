@@ -26,6 +26,7 @@ here reads :class:`~iapf.online.messages.Tracks` (the robot's belief), never the
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba
@@ -142,21 +143,48 @@ def people_rows(tracks: Tracks | None, time: float) -> tuple[Vec, Vec, Vec, Vec]
     )
 
 
-def off_people(points: Vec, pos: Vec, radius: Vec, margin: float) -> Vec:
+def off_people(
+    points: Vec,
+    pos: Vec,
+    radius: Vec,
+    margin: float,
+    centre: tuple[float, float] = (0.0, 0.0),
+    within: float = math.inf,
+) -> Vec:
     """The laser hits ``(M, 2)`` that do not lie on a tracked person (within its radius
-    plus ``margin`` of its centre): the static ones.
+    plus ``margin`` of its centre): the static ones; only those within ``within`` of
+    ``centre``.
 
     Examples
     --------
-    >>> pts = np.array([[1.0, 0.0], [3.0, 0.0]])
-    >>> off_people(pts, np.array([[1.1, 0.0]]), np.array([0.3]), 0.1).tolist()
+    >>> pts = np.array([[1.0, 0.0], [3.0, 0.0], [9.0, 0.0]])
+    >>> off_people(pts, np.array([[1.1, 0.0]]), np.array([0.3]), 0.1, within=5.0).tolist()
     [[3.0, 0.0]]
     """
-    if len(pos) == 0 or len(points) == 0:
+    if len(points) == 0 or (len(pos) == 0 and within == math.inf):
         return points
-    d2 = ((points[:, None, :] - pos[None, :, :]) ** 2).sum(axis=2)
-    reach = (radius + margin) ** 2
-    return points[~(d2 <= reach[None, :]).any(axis=1)]
+    pts = np.ascontiguousarray(points, dtype=np.float64)
+    reach = np.ascontiguousarray(radius, dtype=np.float64) + margin
+    keep = _off(pts, np.ascontiguousarray(pos, dtype=np.float64), reach, *centre, within)
+    return pts[keep]
+
+
+@numba.njit(cache=True)
+def _off(
+    points: Vec, pos: Vec, reach: Vec, cx: float, cy: float, within: float
+) -> NDArray[np.bool_]:
+    keep = np.ones(len(points), dtype=np.bool_)
+    w2 = within * within
+    for k in range(len(points)):
+        if (points[k, 0] - cx) ** 2 + (points[k, 1] - cy) ** 2 > w2:
+            keep[k] = False
+            continue
+        for i in range(len(pos)):
+            dx, dy = points[k, 0] - pos[i, 0], points[k, 1] - pos[i, 1]
+            if dx * dx + dy * dy <= reach[i] * reach[i]:
+                keep[k] = False
+                break
+    return keep
 
 
 @numba.njit(cache=True)
@@ -188,6 +216,10 @@ def rollouts(
     out = np.full((k, 2), np.inf)
     n = max(1, int(math.ceil(horizon / h - 1e-9)))
     holo = lim[5] > 0.5
+    grown = np.empty((len(pos), n + 1))  # each person's reach at each step
+    for i in range(len(pos)):
+        for j in range(n + 1):
+            grown[i, j] = reach[i] + (sigmas * position_sigma(cov[i], j * h) if sigmas > 0 else 0.0)
     for c in range(k):
         px, py, th = x, y, yaw
         vx, vy, w = velocity[0], velocity[1], velocity[2]
@@ -224,8 +256,7 @@ def rollouts(
                 for i in range(len(pos)):
                     qx, qy = pos[i, 0] + vel[i, 0] * t, pos[i, 1] + vel[i, 1] * t
                     d = math.hypot(qx - px, qy - py)
-                    r = reach[i] + sigmas * position_sigma(cov[i], t)
-                    if d <= r and d < p_now[i]:
+                    if d <= grown[i, j] and d < p_now[i]:
                         out[c, 0] = t
                         break
                     p_now[i] = d
@@ -333,34 +364,54 @@ def give_way(
     pos, vel, cov, rad = people
     lim = robot.limits()
     reach = max(horizon, robot.v_max / (2 * robot.a_max) + dt)
-    grid = point_grid(
-        hits, x, y, robot.v_max * reach + robot.radius, robot.radius + 0.1 + static_margin
-    )
+    cap = robot.radius + 0.1 + static_margin
+    grid = point_grid(hits, x, y, robot.v_max * reach + robot.radius, cap)
     c = command.as_array()
-    options = np.vstack(
-        [
-            np.array([c * np.array([f, f, 1.0]) for f in FRACTIONS]),
-            escapes(robot.holonomic, lim, yaw),
-        ]
+    # people who cannot come within reach in time are left out of the rollouts
+    near = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - robot.radius - people_margin
+    drift = np.hypot(vel[:, 0], vel[:, 1]) + sigmas * np.sqrt(np.abs(cov[:, 2, 2] + cov[:, 3, 3]))
+    keep = near <= (robot.v_max + drift) * reach + sigmas * np.sqrt(
+        np.abs(cov[:, 0, 0] + cov[:, 1, 1])
     )
-    if first is not None:
-        options = np.vstack([first, options])
-    times = rollouts(
-        grid, x, y, yaw, velocity.as_array(), options, lim, h, reach,
-        robot.radius + static_margin, pos, vel, cov, rad + robot.radius + people_margin, sigmas,
-    )  # fmt: skip
-    brake = np.hypot(options[:, 0], options[:, 1]) / (2 * robot.a_max) + dt
-    late = np.minimum(times[:, 0] / max(horizon, 1e-9), times[:, 1] / brake)
-    ok = late >= 1.0
-    if first is not None:
-        if ok[0] and ok[1]:
-            return Twist(*(float(v) for v in first)), "first"
+    grow = np.ascontiguousarray(rad[keep] + robot.radius + people_margin)
+    crowd = (np.ascontiguousarray(pos[keep]), np.ascontiguousarray(vel[keep]))
+    covs = np.ascontiguousarray(cov[keep])
+    now = velocity.as_array()
+
+    def clear(options: Vec) -> tuple[NDArray[np.bool_], Vec]:
+        times = rollouts(
+            grid, x, y, yaw, now, options, lim, h, reach, robot.radius + static_margin,
+            crowd[0], crowd[1], covs, grow, sigmas,
+        )  # fmt: skip
+        brake = np.hypot(options[:, 0], options[:, 1]) / (2 * robot.a_max) + dt
+        late = np.minimum(times[:, 0] / max(horizon, 1e-9), times[:, 1] / brake)
+        return late >= 1.0, late
+
+    head = c[None, :] if first is None else np.vstack([first, c])
+    ok, late = clear(head)
+    if ok.all():  # the common case: one or two rollouts
+        if first is None:
+            return command, ""
+        return Twist(float(first[0]), float(first[1]), float(first[2])), "first"
+    fractions = np.array([c * np.array([f, f, 1.0]) for f in FRACTIONS[1:]])
+    rest = np.vstack([fractions, _escapes(robot.holonomic, tuple(float(v) for v in lim))])
+    rest_ok, rest_late = clear(rest)
+    options = np.vstack([head, rest])
+    ok, late = np.concatenate([ok, rest_ok]), np.concatenate([late, rest_late])
+    if first is not None:  # the slowdown is refused: choose as without it
         options, ok, late = options[1:], ok[1:], late[1:]
     idx, action = choose(options, ok, np.minimum(late, 1.0), len(FRACTIONS))
     if action == "" or (action == "stop" and not np.any(c[:2])):
         return command, ""  # clear, or standing already: nothing to take away
     row = options[idx]
     return Twist(float(row[0]), float(row[1]), float(row[2])), action
+
+
+@functools.lru_cache(maxsize=8)
+def _escapes(holonomic: bool, lim: tuple[float, ...]) -> Vec:
+    out = escapes(holonomic, np.array(lim), 0.0)
+    out.setflags(write=False)
+    return out
 
 
 def static_hits(
