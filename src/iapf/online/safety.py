@@ -123,7 +123,7 @@ class SafetyLayer:
             pose,
             velocity,
             command,
-            static_hits(scan, pose, people, m.v_max * (reach + 1.0) + 2 * m.radius + 0.5),
+            static_hits(scan, pose, people, m.v_max * 2 * reach + 2 * m.radius + 0.5),
             people,
             p.time_before_collision,
             h=p.simulation_time_step,

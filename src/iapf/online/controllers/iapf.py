@@ -363,7 +363,7 @@ class FieldController:
         people = people_rows(tracks, scan.time)
         m = self.robot
         reach = max(self.params.give_way_horizon, m.v_max / (2 * m.a_max) + self.dt)
-        hits = static_hits(scan, pose, people, m.v_max * (reach + 1.0) + 2 * m.radius + 0.5)
+        hits = static_hits(scan, pose, people, m.v_max * 2 * reach + 2 * m.radius + 0.5)
         twist = self._regulate(pose, velocity, twist, scan, hits)
         if len(tracks) and self.params.give_way_horizon > 0:
             twist, _ = give_way(

@@ -297,18 +297,22 @@ def choose(options: Vec, ok: NDArray[np.bool_], score: Vec, n_fractions: int) ->
     """Which of the candidate ``options`` ``(K, 3)`` to drive and why: the rows are the
     command's speed fractions of :data:`FRACTIONS` first (``n_fractions`` of them, the
     command itself the first), then the escapes; ``ok`` says which meet nothing within
-    their horizons, ``score`` how late the others meet something (a fraction of the
-    horizon). The index and the action: ``""`` (the command meets nothing),
-    ``"approach"`` (a slower fraction), ``"stop"``, ``"evade"`` (the clear escape nearest
-    the command), ``"brace"`` (nothing is clear: the option that meets it latest).
+    their horizons, ``score`` how late each meets something (a fraction of the horizon,
+    looked at up to twice as far). The index and the action: ``""`` (the command meets
+    nothing), ``"approach"`` (a slower fraction), ``"stop"``, ``"evade"`` (of the clear
+    escapes, those that stay clear longest, the nearest the command: reversing slowly
+    from someone who walks on is clear for a while, stepping out of their way for
+    good), ``"brace"`` (nothing is clear: the option that meets it latest).
 
     Examples
     --------
     >>> opts = np.array([[1.0, 0, 0], [0.5, 0, 0], [0.0, 0, 0], [-1.0, 0, 0], [0.0, 0, 2.0]])
     >>> choose(opts, np.array([False, True, True, False, False]), np.zeros(5), 3)
     (1, 'approach')
-    >>> choose(opts, np.array([False, False, False, True, True]), np.zeros(5), 3)
+    >>> choose(opts, np.array([False, False, False, True, True]), np.ones(5), 3)
     (3, 'evade')
+    >>> choose(opts, np.array([False, False, False, True, True]), np.array([0, 0, 0, 1.2, 2]), 3)
+    (4, 'evade')
     >>> choose(opts, np.zeros(5, bool), np.array([0.1, 0.2, 0.3, 0.9, 0.5]), 3)
     (3, 'brace')
     """
@@ -319,6 +323,7 @@ def choose(options: Vec, ok: NDArray[np.bool_], score: Vec, n_fractions: int) ->
             return i, "stop" if not np.any(options[i, :2]) else "approach"
     clear = np.flatnonzero(ok[n_fractions:]) + n_fractions
     if len(clear):
+        clear = clear[score[clear] >= score[clear].max() - 1e-9]
         gap = np.hypot(*(options[clear, :2] - options[0, :2]).T) + np.abs(
             options[clear, 2] - options[0, 2]
         )
@@ -365,12 +370,12 @@ def give_way(
     lim = robot.limits()
     reach = max(horizon, robot.v_max / (2 * robot.a_max) + dt)
     cap = robot.radius + 0.1 + static_margin
-    grid = point_grid(hits, x, y, robot.v_max * reach + robot.radius, cap)
+    grid = point_grid(hits, x, y, 2 * robot.v_max * reach + robot.radius, cap)
     c = command.as_array()
     # people who cannot come within reach in time are left out of the rollouts
     near = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - robot.radius - people_margin
     drift = np.hypot(vel[:, 0], vel[:, 1]) + sigmas * np.sqrt(np.abs(cov[:, 2, 2] + cov[:, 3, 3]))
-    keep = near <= (robot.v_max + drift) * reach + sigmas * np.sqrt(
+    keep = near <= (robot.v_max + drift) * 2 * reach + sigmas * np.sqrt(
         np.abs(cov[:, 0, 0] + cov[:, 1, 1])
     )
     grow = np.ascontiguousarray(rad[keep] + robot.radius + people_margin)
@@ -378,9 +383,9 @@ def give_way(
     covs = np.ascontiguousarray(cov[keep])
     now = velocity.as_array()
 
-    def clear(options: Vec) -> tuple[NDArray[np.bool_], Vec]:
+    def clear(options: Vec, ahead: float) -> tuple[NDArray[np.bool_], Vec]:
         times = rollouts(
-            grid, x, y, yaw, now, options, lim, h, reach, robot.radius + static_margin,
+            grid, x, y, yaw, now, options, lim, h, ahead, robot.radius + static_margin,
             crowd[0], crowd[1], covs, grow, sigmas,
         )  # fmt: skip
         brake = np.hypot(options[:, 0], options[:, 1]) / (2 * robot.a_max) + dt
@@ -388,19 +393,19 @@ def give_way(
         return late >= 1.0, late
 
     head = c[None, :] if first is None else np.vstack([first, c])
-    ok, late = clear(head)
+    ok, late = clear(head, reach)
     if ok.all():  # the common case: one or two rollouts
         if first is None:
             return command, ""
         return Twist(float(first[0]), float(first[1]), float(first[2])), "first"
     fractions = np.array([c * np.array([f, f, 1.0]) for f in FRACTIONS[1:]])
     rest = np.vstack([fractions, _escapes(robot.holonomic, tuple(float(v) for v in lim))])
-    rest_ok, rest_late = clear(rest)
+    rest_ok, rest_late = clear(rest, 2 * reach)
     options = np.vstack([head, rest])
     ok, late = np.concatenate([ok, rest_ok]), np.concatenate([late, rest_late])
     if first is not None:  # the slowdown is refused: choose as without it
         options, ok, late = options[1:], ok[1:], late[1:]
-    idx, action = choose(options, ok, np.minimum(late, 1.0), len(FRACTIONS))
+    idx, action = choose(options, ok, np.minimum(late, 2.0), len(FRACTIONS))
     if action == "" or (action == "stop" and not np.any(c[:2])):
         return command, ""  # clear, or standing already: nothing to take away
     row = options[idx]
