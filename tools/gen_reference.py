@@ -180,13 +180,19 @@ def _online_rows() -> list[list[str]]:
     from iapf.online.planning import PlanningConfig
     from iapf.online.ranges import DRIVE_RANGES
     from iapf.online.robot import RobotModel
+    from iapf.online.safety import SafetyParams
 
     controllers = {("iapf", "apf"): FieldParams, ("dwa",): DWAParams, ("rpp",): RPPParams}
     named = sorted(n for names in controllers for n in names)
     if named != sorted(CONTROLLERS):
         raise KeyError(f"controllers {sorted(CONTROLLERS)} but the tables know {named}")
     rows = []
-    for table, cls in (("robot", RobotModel), ("laser", Laser), ("planning", PlanningConfig)):
+    for table, cls in (
+        ("robot", RobotModel),
+        ("laser", Laser),
+        ("planning", PlanningConfig),
+        ("safety", SafetyParams),
+    ):
         defaults = {f.name: f.default for f in dataclasses.fields(cls)}
         for name, r in cls.RANGES.items():
             rows.append([table, f"`{table}.{name}`", _number(defaults[name]), r.text()])
