@@ -14,8 +14,9 @@ tracks (the oracle: :func:`iapf.online.drive.oracle_tracks`), as CrowdNav's robo
 Our own seeded draws (``numpy.random.default_rng(1000 + case)``), not CrowdNav's stream.
 For the full suite with CrowdNav's own cases see ``bench/crowdnav.py``.
 
-Usage: ``python bench/crowd_avoid.py [--cases N] [--json PATH]`` prints one table row per
-configuration (controller, robot, safety layer on or off) and writes the rows as JSON.
+Usage: ``python bench/crowd_avoid.py [--cases N] [--only iapf-unicycle-on,...] [--json PATH]``
+prints one table row per configuration (controller, robot, safety layer on or off) and
+writes the rows as JSON.
 """
 
 from __future__ import annotations
@@ -96,9 +97,12 @@ CONFIGS = (
 )
 
 
-def run(cases: int, people: int) -> list[dict[str, object]]:
+def run(cases: int, people: int, only: str = "") -> list[dict[str, object]]:
     rows = []
     for controller, kind, safety in CONFIGS:
+        name = f"{controller}-{kind}-{'on' if safety else 'off'}"
+        if only and name not in only.split(","):
+            continue
         t0 = time.perf_counter()
         status: list[str] = []
         times, cpu99 = [], []
@@ -141,8 +145,9 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=50)
     ap.add_argument("--people", type=int, default=5)
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--only", default="", help="configurations as iapf-unicycle-on,...")
     args = ap.parse_args()
-    rows = run(args.cases, args.people)
+    rows = run(args.cases, args.people, args.only)
     if args.json:
         args.json.write_text(
             json.dumps({"cases": args.cases, "people": args.people, "rows": rows}, indent=1)

@@ -49,14 +49,15 @@ def test_it_stops_before_a_person_who_steps_in_front():
     assert (action, twist.linear_x) == ("stop", 0.0)
 
 
-def test_it_cuts_the_speed_to_one_that_keeps_a_second_before_a_person_ahead():
+def test_it_cuts_the_speed_to_one_that_keeps_two_seconds_before_a_person_ahead():
     layer = SafetyLayer(RobotModel(), 0.05)
     person = _person((3.1, 3.0))  # a gap of 0.5 m ahead
     twist, action = layer.filter(POSE, Twist(0.3), Twist(1.0), _scan([(3.1, 3.0, 0.3)]), person)
     assert action == "approach" and 0.0 < twist.linear_x < 0.5
-    # 0.45 of the command: from 0.3 m/s, 0.44 m in the next second of the 0.45 m it has
-    # (the gap less the 0.05 m margin); 0.6 would take 0.57 m
-    assert twist.linear_x == pytest.approx(0.45)
+    # 0.2 of the command: from 0.3 m/s, 0.40 m in the next 2 s (time_before_collision,
+    # as Nav2's example configuration) of the 0.45 m it has (the gap less the 0.05 m margin); 0.3
+    # would take 0.6 m
+    assert twist.linear_x == pytest.approx(0.2)
 
 
 def test_it_slows_in_the_slowdown_zone_beside_a_person():
@@ -73,8 +74,8 @@ def test_a_standing_robot_backs_away_from_a_person_who_walks_at_it():
     person = _person((3.5, 3.0), v=(-1.0, 0.0))  # 0.9 m of gap, closing at 1 m/s
     twist, action = layer.filter(POSE, Twist(), Twist(), _scan([(3.5, 3.0, 0.3)]), person)
     assert action in ("evade", "brace") and twist.linear_x == -0.5  # as far as it may
-    later = _person((4.0, 3.0), v=(-1.0, 0.0))  # 1.4 m: a stop meets it after the horizon
-    assert layer.filter(POSE, Twist(), Twist(), _scan([(4.0, 3.0, 0.3)]), later)[1] == ""
+    later = _person((5.2, 3.0), v=(-1.0, 0.0))  # 2.6 m: a stop meets it after the horizon
+    assert layer.filter(POSE, Twist(), Twist(), _scan([(5.2, 3.0, 0.3)]), later)[1] == ""
 
 
 def test_a_holonomic_robot_steps_aside():

@@ -62,12 +62,12 @@ class SafetyParams:
     Examples
     --------
     >>> SafetyParams().time_before_collision, SafetyParams(enabled=False).enabled
-    (1.0, False)
+    (2.0, False)
     """
 
     enabled: bool = True
-    time_before_collision: float = 1.0
-    simulation_time_step: float = 0.05
+    time_before_collision: float = 2.0
+    simulation_time_step: float = 0.1
     people_margin: float = 0.05
     static_margin: float = 0.0
     slowdown_distance: float = 0.3
