@@ -15,8 +15,11 @@ Our own seeded draws (``numpy.random.default_rng(1000 + case)``), not CrowdNav's
 For the full suite with CrowdNav's own cases see ``bench/crowdnav.py``.
 
 Usage: ``python bench/crowd_avoid.py [--cases N] [--only iapf-unicycle-on,...] [--json PATH]``
-prints one table row per configuration (controller, robot, safety layer on or off) and
-writes the rows as JSON.
+prints one table row per configuration (controller, robot, safety layer on or off), then
+the CPU time of one ``iapf`` control step among 10 people (the controller's
+``compute_velocity_commands`` with the oracle's tracks, and the safety layer's filter,
+each timed with ``time.thread_time`` over 5 crossings of 10 people), and writes it all as
+JSON (default ``bench/results/crowd_avoid.json``).
 """
 
 from __future__ import annotations
@@ -24,10 +27,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from grid_search import machine  # noqa: E402
 
 from iapf.online import OnlineScenario, RobotModel
 from iapf.online.drive import drive
@@ -140,18 +148,71 @@ def run(cases: int, people: int, only: str = "") -> list[dict[str, object]]:
     return rows
 
 
+def step_cpu(cases: int = 5, people: int = 10) -> dict[str, float]:
+    """CPU time (ms) of the iapf controller's step and of the safety layer's, among ``people``."""
+    from iapf.online.controllers.iapf import FieldController
+    from iapf.online.safety import SafetyLayer
+
+    spent: dict[str, list[float]] = {"controller": [], "safety": []}
+    originals = (FieldController.compute_velocity_commands, SafetyLayer.filter)
+
+    def timed(key: str, fn: object) -> object:
+        def wrapper(*args: object, **kw: object) -> object:
+            t0 = time.thread_time()
+            out = fn(*args, **kw)  # type: ignore[operator]
+            spent[key].append((time.thread_time() - t0) * 1e3)
+            return out
+
+        return wrapper
+
+    drive(scenario(0, people, "unicycle"), "iapf", oracle=True)  # the kernels loaded
+    FieldController.compute_velocity_commands = timed("controller", originals[0])  # type: ignore[method-assign]
+    SafetyLayer.filter = timed("safety", originals[1])  # type: ignore[method-assign]
+    try:
+        for case in range(cases):
+            drive(scenario(case, people, "unicycle"), "iapf", oracle=True)
+    finally:
+        FieldController.compute_velocity_commands, SafetyLayer.filter = originals  # type: ignore[method-assign]
+    out: dict[str, float] = {"people": float(people), "steps": float(len(spent["controller"]))}
+    for key, values in spent.items():
+        a = np.array(values)
+        out[f"{key}_mean_ms"] = float(a.mean())
+        out[f"{key}_p99_ms"] = float(np.percentile(a, 99))
+    total = np.array(spent["controller"]) + np.array(spent["safety"])
+    out["both_p99_ms"] = float(np.percentile(total, 99))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, default=50)
     ap.add_argument("--people", type=int, default=5)
-    ap.add_argument("--json", type=Path)
+    ap.add_argument(
+        "--json", type=Path, default=Path(__file__).parent / "results" / "crowd_avoid.json"
+    )
     ap.add_argument("--only", default="", help="configurations as iapf-unicycle-on,...")
     args = ap.parse_args()
+    load0 = os.getloadavg()
     rows = run(args.cases, args.people, args.only)
-    if args.json:
-        args.json.write_text(
-            json.dumps({"cases": args.cases, "people": args.people, "rows": rows}, indent=1)
-        )
+    cpu = step_cpu()
+    print(
+        f"iapf step among {cpu['people']:.0f} people: controller "
+        f"{cpu['controller_mean_ms']:.3f} ms mean, {cpu['controller_p99_ms']:.3f} ms p99; "
+        f"safety layer {cpu['safety_mean_ms']:.3f} / "
+        f"{cpu['safety_p99_ms']:.3f} ms; both p99 {cpu['both_p99_ms']:.3f} ms "
+        f"(CPU time, {cpu['steps']:.0f} steps)"
+    )
+    command = "python bench/crowd_avoid.py " + " ".join(sys.argv[1:])
+    out = {
+        "command": command.strip(),
+        "machine": machine(),
+        "load": [load0, os.getloadavg()],
+        "cases": args.cases,
+        "people": args.people,
+        "rows": rows,
+        "step_cpu": cpu,
+    }
+    args.json.write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
 
 
 if __name__ == "__main__":

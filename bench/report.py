@@ -296,6 +296,40 @@ def navigation_section(run: Run) -> list[str]:
     return out
 
 
+def crowd_avoid_section(run: Run) -> list[str]:
+    rows = [
+        [
+            r["controller"],
+            r["robot"],
+            r["safety"],
+            str(r["cases"]),
+            f"{r['success']:.2f}",
+            f"{r['collision']:.2f}",
+            f"{r['timeout']:.2f}",
+            fmt(r["time_to_goal_s"]),
+        ]
+        for r in run["rows"]
+    ]
+    c = run["step_cpu"]
+    load = run.get("load") or [None, None]
+    return [
+        f"CrowdNav's circle crossing, {run['people']} people who ignore the robot (`loop`), "
+        "the oracle's tracks; robot (0, -4) to (0, 4), radius 0.3 m, 1 m/s, 25 s. Load "
+        f"average at the start {load_text(load[0])}, at the end {load_text(load[1])}.",
+        "",
+        markdown_table(
+            ["controller", "robot", "safety layer", "cases", "success", "collision",
+             "timeout", "time to goal (s)"],
+            rows,
+        ),
+        "",
+        f"One `iapf` control step among {c['people']:.0f} people (CPU time over "
+        f"{c['steps']:.0f} steps): the controller {fmt(c['controller_mean_ms'])} ms mean, "
+        f"{fmt(c['controller_p99_ms'])} ms p99; the safety layer {fmt(c['safety_mean_ms'])} ms "
+        f"mean, {fmt(c['safety_p99_ms'])} ms p99; both {fmt(c['both_p99_ms'])} ms p99.",
+    ]  # fmt: skip
+
+
 def online_section(run: Run) -> list[str]:
     c, rt = run["control_step"], run["real_time"]
     rows = [
@@ -437,6 +471,8 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
     ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),
+    ("crowd_avoid.json", "Getting out of the way: circle crossing", crowd_avoid_section,
+     "docs/guide/online.md"),
 )  # fmt: skip
 
 
