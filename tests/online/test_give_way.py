@@ -87,12 +87,16 @@ def test_the_repulsion_ends_at_its_influence_and_holds_near_the_goal():
     sides = np.array([1.0])
     far = [[0.0, 1.4, 1.4, 0.0, 0.3]]  # rho = 1.1 > rho0
     assert _force(far, [[0.0, 0.0]], sides) == (0.0, 0.0) and sides.tolist() == [0.0]
-    # the target 0.1 m away: rho_g^n would be 0.01, the floor keeps it 1 (a person still
-    # pushes a robot at its goal): eq. 2 with rho = 0.6: 8 (1/0.6 - 1) / 0.36 = 14.815
+    # the target 0.1 m away: rho_g^n would be 0.01, the floor keeps it 1 for a person who
+    # walks (they still push a robot at its goal): eq. 2 with rho = 0.6: 8 (1/0.6 - 1) / 0.36
     behind = [[0.0, -0.9, 0.9, 0.0, 0.3]]  # the person behind, the target ahead
-    fx, fy = _force(behind, [[0.0, 0.0]], np.zeros(1), target=(0.0, 0.1))
     k = 1 / 0.6 - 1
-    assert (fx, fy) == pytest.approx((0.0, 8 * k / 0.36 + 8 * k * k))
+    walker = _force(behind, [[0.0, 1.0]], np.zeros(1), target=(0.0, 0.1))
+    assert walker == pytest.approx((0.0, 8 * k / 0.36 + 8 * k * k))
+    # one who stands is an obstacle like any other: the paper's factor lets the robot reach
+    # its goal beside them (eq. 2 times 0.1^2, eq. 3 times 0.1)
+    stander = _force(behind, [[0.0, 0.0]], np.zeros(1), target=(0.0, 0.1))
+    assert stander == pytest.approx((0.0, 8 * k / 0.36 * 0.01 + 8 * k * k * 0.1))
 
 
 def test_tracks_are_read_at_the_scan_time():

@@ -49,11 +49,14 @@ __all__ = [
     "static_hits",
     "people_force",
     "FRACTIONS",
+    "WALKING",
 ]
 
 Vec = NDArray[np.float64]
 FRACTIONS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.1, 0.0)
 """Fractions of the commanded speed tried, fastest first (the last: stop)."""
+WALKING = 0.2
+"""m/s: a tracked person slower than this stands (a slow step is 0.5 m/s)."""
 
 
 @numba.njit(cache=True)
@@ -445,7 +448,9 @@ def people_force(
     """The repulsion ``(fx, fy)`` of the people's predicted points (``rows`` of
     :func:`predicted_points`), the improved field's eq. 2 and 3 with ``rho_i`` the gap
     from the robot's boundary to the inflated disc and ``rho_g`` the distance to the
-    target (no less than ``goal_floor``: a person keeps pushing the robot near its goal).
+    target (for a person walking faster than :data:`WALKING`, no less than ``goal_floor``:
+    they keep pushing the robot near its goal; a standing one lets it reach the goal, as
+    the paper's factor does for any obstacle).
     An ``F_rep1`` against the attraction turns to the tangent (the paper's Fig. 2a) on
     the side that passes behind the person (against its velocity ``vel``); for a person
     coming straight on, standing or walking away, the side of the attraction, and the
@@ -463,7 +468,6 @@ def people_force(
     fx, fy = 0.0, 0.0
     gx, gy = x - tx, y - ty
     rg = math.hypot(gx, gy)
-    rge = max(rg, goal_floor)
     ax, ay = -xi * gx, -xi * gy
     for i in range(len(rows)):
         rho = rows[i, 2] - robot_radius
@@ -471,6 +475,8 @@ def people_force(
             sides[i] = 0.0
             continue
         rho = max(rho, 1e-3)
+        walking = math.hypot(vel[i, 0], vel[i, 1]) > WALKING
+        rge = max(rg, goal_floor) if walking else rg
         ux, uy = (x - rows[i, 0]) / rows[i, 2], (y - rows[i, 1]) / rows[i, 2]
         k = 1.0 / rho - 1.0 / rho0
         m1 = eta * k / (rho * rho) * rge**n
