@@ -146,3 +146,12 @@ def test_iapf_gets_out_of_the_way_of_a_person_walking_at_it(robot):
     # it does not stand in the way: it moves within the first second (the person walks
     # through where it stood, so a robot that stood would have been hit)
     assert max(math.hypot(c.linear_x, c.linear_y) for c in commands[:20]) >= 0.5
+
+
+def test_apf_takes_khatibs_repulsion_from_the_predicted_points():
+    # n = 0 and no tangent: eq. 2 without the goal factor, 8 (1/0.6 - 1) / 0.36 = 14.815,
+    # straight back from the person however it walks; no eq. 3
+    row = np.array([[0.0, 0.9, 0.9, 0.5, 0.3]])
+    f = people_force(0.0, 0.0, 0.0, 2.0, 25.0, 8.0, 1.0, 0.0, 0.3, 1.0, row,
+                     np.array([[1.0, 0.0]]), np.zeros(1), False)  # fmt: skip
+    assert f == pytest.approx((0.0, -8 * (1 / 0.6 - 1) / 0.36))

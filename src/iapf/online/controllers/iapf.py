@@ -33,6 +33,18 @@ clearest; stopped, it turns in place, which a disc can always do.
 The field decides where to go; this decides how fast it is safe to go there, so that a
 robot pushed towards a post in a narrow gap turns away from it instead of creeping into
 it.
+
+With ``tracks`` (the people the robot follows), the scan's clusters on a tracked person
+leave the field's obstacles and the speed regulation; instead each person repels from the
+point of their disc, grown by ``people_sigmas`` of its uncertainty, nearest the robot
+over ``people_horizon`` seconds of predicted positions as the robot moves on
+(:func:`~iapf.online.controllers.people.predicted_points`; gain ``people_eta``, influence
+``people_rho0``; the tangent passing behind a walking person,
+:func:`~iapf.online.controllers.people.people_force`), and the regulated command gives way
+(:func:`~iapf.online.controllers.people.give_way`, ``give_way_horizon``): slower, or a way
+out, rather than standing in the path of someone who walks on. Without tracks, the
+controller's own :class:`~iapf.online.controllers.tracks.Tracker` and its ``anticipation``
+as before.
 """
 
 from __future__ import annotations
@@ -330,9 +342,10 @@ class FieldController:
         )
         ids = [int(i) for i in tracks.ids]
         sides = np.array([self.people_sides.get(i, 0.0) for i in ids])
+        n = p.n if self.improved else 0.0  # apf: Khatib's repulsion, no tangent
         fx, fy = people_force(
-            x, y, tx, ty, p.xi, p.people_eta, p.people_rho0, p.n, m.radius,
-            p.people_goal_floor, rows, vel, sides,
+            x, y, tx, ty, p.xi, p.people_eta, p.people_rho0, n, m.radius,
+            p.people_goal_floor, rows, vel, sides, self.improved,
         )  # fmt: skip
         self.people_sides = {i: float(v) for i, v in zip(ids, sides, strict=True) if v != 0.0}
         return fx, fy

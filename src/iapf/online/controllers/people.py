@@ -444,6 +444,7 @@ def people_force(
     rows: Vec,
     vel: Vec,
     sides: Vec,
+    tangent: bool = True,
 ) -> tuple[float, float]:
     """The repulsion ``(fx, fy)`` of the people's predicted points (``rows`` of
     :func:`predicted_points`), the improved field's eq. 2 and 3 with ``rho_i`` the gap
@@ -456,6 +457,7 @@ def people_force(
     coming straight on, standing or walking away, the side of the attraction, and the
     robot's right on a tie. ``sides`` ``(N,)`` holds each person's side (+1: the
     counter-clockwise tangent, -1, 0: none yet), kept while the person repels.
+    ``tangent`` False: no redirection (with ``n`` 0, Khatib's classic repulsion).
 
     Examples
     --------
@@ -481,7 +483,7 @@ def people_force(
         k = 1.0 / rho - 1.0 / rho0
         m1 = eta * k / (rho * rho) * rge**n
         f1x, f1y = m1 * ux, m1 * uy
-        if f1x * ax + f1y * ay < 0:
+        if tangent and f1x * ax + f1y * ay < 0:
             if sides[i] == 0.0:
                 px, py = vel[i, 0], vel[i, 1]
                 sp = math.hypot(px, py)
