@@ -16,11 +16,13 @@ ROBOT_SIDE = [
     "result",
     "core_robot",
     "safety",
+    "orca",  # shared by the truth's people and the robot's controller: it imports neither
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {
     "sim",
     "laser",
+    "raycast",
     "pedestrians",
     "scenarios",
     "scenario_toml",
