@@ -71,7 +71,7 @@ def main() -> None:
     suite = f"floors:seeds=0-{floors - 1},pairs=2"
     design = Design((suite,), methods=("apf", "iapf"))
     one = Design((suite,), methods=("iapf",), limit=1)
-    n = len(design.episodes())
+    n = design.count()
 
     from distributed import LocalCluster
 

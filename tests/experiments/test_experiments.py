@@ -294,7 +294,7 @@ def test_store_recovers_a_cut_line_and_fills_missing_parquet_parts(tmp_path):
         part.unlink()
     (tmp_path / "records.parquet" / "part-000009.tmp").write_bytes(b"half")
     with RecordStore(tmp_path, schema) as store:
-        assert store.done == {("s", f"p{i}", "iapf", "", 0) for i in range(5)}
+        assert set(store.done) == set(range(5))  # the episode indices
         store.append(_rows(7, schema)[5:])
     table = load_records(tmp_path)
     assert sorted(table.column("episode").to_pylist()) == list(range(7))

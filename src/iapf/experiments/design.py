@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 import math
 import zlib
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -301,23 +301,32 @@ class Design:
                 )
         return out
 
-    def episodes(self) -> list[Episode]:
-        """Every episode, problem by problem (so that a worker reuses a map or floor)."""
+    def count(self, problems: Sequence[Problem] | None = None) -> int:
+        """How many episodes the design holds (checked against :data:`MAX_EPISODES`),
+        without listing them."""
+        problems = self.problems() if problems is None else problems
+        sets = sum(len(self.param_sets(m)) for m in self.methods)
+        n = len(problems) * sets * len(self.seeds)
+        check_count(n, f"{len(problems)} problems times the parameter sets and seeds")
+        return n
+
+    def iter_episodes(self, problems: Sequence[Problem] | None = None) -> Iterator[Episode]:
+        """Every episode, problem by problem (so that a worker reuses a map or floor), one
+        at a time: a run of a million episodes never holds them all."""
+        problems = self.problems() if problems is None else problems
+        self.count(problems)
         sets = {m: self.param_sets(m) for m in self.methods}
-        problems = self.problems()
-        check_count(
-            len(problems) * sum(map(len, sets.values())) * len(self.seeds),
-            f"{len(problems)} problems times the parameter sets and seeds",
-        )
-        out: list[Episode] = []
+        index = 0
         for problem in problems:
             for m in self.methods:
                 for params in sets[m]:
                     for seed in self.seeds:
-                        out.append(
-                            Episode(len(out), problem, m, params, seed, self.perturb, self.drive)
-                        )
-        return out
+                        yield Episode(index, problem, m, params, seed, self.perturb, self.drive)
+                        index += 1
+
+    def episodes(self) -> list[Episode]:
+        """Every episode as a list (:meth:`iter_episodes` one at a time)."""
+        return list(self.iter_episodes())
 
     def as_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {

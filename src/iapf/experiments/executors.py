@@ -2,7 +2,9 @@
 
 Every executor takes the episodes in chunks of consecutive episodes (so that a worker
 reuses the map or floor it built for the previous one) and yields lists of records as the
-chunks complete, in whatever order they complete. When a worker process dies, the
+chunks complete, in whatever order they complete. The episodes arrive as an iterator and
+are drawn from it only as workers free up, so a run of any length holds a few chunks at a
+time. When a worker process dies, the
 episodes it may have been running are run again, one at a time, so that an episode that
 kills its worker every time is found and recorded with status ``error`` while the rest of
 the run goes on.
@@ -10,13 +12,14 @@ the run goes on.
 
 from __future__ import annotations
 
+import itertools
 import math
 import multiprocessing as mp
 import os
 import signal
 import time
 from collections import deque
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
@@ -37,19 +40,24 @@ MAX_BREAKS = 6  # pool breaks in a row with no chunk completed: the workers cann
 DIED = "the worker process died while running this episode, every time it was tried"
 
 
-def chunked(episodes: Sequence[Episode], size: int) -> list[list[Episode]]:
-    """``episodes`` cut into lists of ``size`` (the last may be shorter), in order.
+def chunked(episodes: Iterable[Episode], size: int) -> Iterator[list[Episode]]:
+    """``episodes`` cut into lists of ``size`` (the last may be shorter), in order, drawn
+    from ``episodes`` one list at a time.
 
     Examples
     --------
-    >>> chunked([0, 1, 2, 3, 4], 2)  # any sequence: episodes, here numbers
+    >>> list(chunked([0, 1, 2, 3, 4], 2))  # any iterable: episodes, here numbers
     [[0, 1], [2, 3], [4]]
     """
-    return [list(episodes[i : i + size]) for i in range(0, len(episodes), size)]
+    it = iter(episodes)
+    while chunk := list(itertools.islice(it, size)):
+        yield chunk
 
 
-def auto_chunk(n: int, workers: int) -> int:
-    """About eight chunks per worker, 1 to 32 episodes each."""
+def auto_chunk(n: int | None, workers: int) -> int:
+    """About eight chunks per worker, 1 to 32 episodes each (32 when ``n`` is unknown)."""
+    if n is None:
+        return 32
     return max(1, min(32, math.ceil(n / (8 * max(workers, 1)))))
 
 
@@ -57,7 +65,11 @@ class Executor(Protocol):
     name: str
     workers: int
 
-    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]: ...
+    def run(
+        self, episodes: Iterable[Episode], notify: Notify, total: int | None = None
+    ) -> Iterator[Records]:
+        """Records of ``episodes`` (``total`` of them, when known: it sizes the chunks)."""
+        ...
 
     def close(self) -> None: ...
 
@@ -77,7 +89,9 @@ class InProcess:
     def __init__(self, chunk: int | None = None) -> None:
         self.chunk = chunk
 
-    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
+    def run(
+        self, episodes: Iterable[Episode], notify: Notify, total: int | None = None
+    ) -> Iterator[Records]:
         for c in chunked(episodes, self.chunk or 1):
             yield run_episodes(c)
 
@@ -164,15 +178,22 @@ class LocalProcesses:
         self._seen.clear()
         self._pool = self._new_pool()
 
-    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
-        size = self.chunk or auto_chunk(len(episodes), self.workers)
-        queue: deque[list[Episode]] = deque(chunked(episodes, size))
+    def run(
+        self, episodes: Iterable[Episode], notify: Notify, total: int | None = None
+    ) -> Iterator[Records]:
+        size = self.chunk or auto_chunk(total, self.workers)
+        fresh = chunked(episodes, size)
+        queue: deque[list[Episode]] = deque()  # chunks drawn from ``fresh`` not yet sent
         suspects: deque[Episode] = deque()
         alone_deaths: dict[int, int] = {}  # episode index -> deaths while it ran by itself
         inflight: dict[Future[Records], list[Episode]] = {}
         breaks = 0  # pool breaks since the last chunk that completed
         self._pool = self._new_pool()
-        while queue or suspects or inflight:
+        while True:
+            if not queue and not suspects and len(inflight) < 2 * self.workers:
+                queue.extend(itertools.islice(fresh, 2 * self.workers - len(inflight)))
+            if not (queue or suspects or inflight):
+                break
             alone = bool(suspects)
             lost: list[list[Episode]] = []
             try:
@@ -302,13 +323,19 @@ class DaskCluster:
     def _workers(self) -> dict[str, Any]:
         return dict(self.client.scheduler_info().get("workers", {}))
 
-    def run(self, episodes: Sequence[Episode], notify: Notify) -> Iterator[Records]:
+    def run(
+        self, episodes: Iterable[Episode], notify: Notify, total: int | None = None
+    ) -> Iterator[Records]:
         from distributed import as_completed
         from distributed.client import FutureCancelledError
         from distributed.scheduler import KilledWorker
 
-        chunks = chunked(episodes, self.chunk or auto_chunk(len(episodes), self.workers))
-        tasks = {self.client.submit(run_episodes, c, pure=False): c for c in chunks}
+        chunks = chunked(episodes, self.chunk or auto_chunk(total, self.workers))
+        window = 4 * self.workers  # tasks sent ahead: the scheduler keeps every worker busy
+        tasks = {
+            self.client.submit(run_episodes, c, pure=False): c
+            for c in itertools.islice(chunks, window)
+        }
         known = set(self._workers())
         checked = time.monotonic()
 
@@ -323,6 +350,10 @@ class DaskCluster:
         pending = as_completed(list(tasks))
         for f in pending:
             c = tasks.pop(f)
+            for more in itertools.islice(chunks, max(0, window - len(tasks))):
+                g = self.client.submit(run_episodes, more, pure=False)
+                tasks[g] = more
+                pending.add(g)
             if time.monotonic() - checked >= WORKER_CHECK_SECONDS:
                 report_departures()
             try:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -42,8 +42,11 @@ def worst_rows(table: pa.Table, group: Any, count: int) -> list[dict[str, Any]]:
     return rows[: max(count, 0)]
 
 
-def episodes_of(results: str | Path) -> dict[tuple[Any, ...], Episode] | None:
-    """The episodes of the design in ``results``'s manifest by key (None without one)."""
+def episodes_of(
+    results: str | Path, keys: Collection[tuple[Any, ...]] | None = None
+) -> dict[tuple[Any, ...], Episode] | None:
+    """The episodes of the design in ``results``'s manifest by key (None without one): all
+    of them, or those of ``keys`` alone (the design streamed, never listed)."""
     p = Path(results)
     folder = p if p.is_dir() else p.parent
     path = folder / MANIFEST
@@ -51,7 +54,7 @@ def episodes_of(results: str | Path) -> dict[tuple[Any, ...], Episode] | None:
         return None
     try:
         design = Design.from_dict(json.loads(path.read_text(encoding="utf-8"))["design"])
-        return {ep.key: ep for ep in design.episodes()}
+        return {ep.key: ep for ep in design.iter_episodes() if keys is None or ep.key in keys}
     except (OSError, KeyError, TypeError, ValueError, json.JSONDecodeError):
         return None
 
@@ -69,7 +72,11 @@ def replay_worst(
 
     if count <= 0:
         return [], []
-    episodes = episodes_of(results)
+    worst: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for g in groups:
+        worst.setdefault((g.method, g.params), worst_rows(table, g, count))
+    wanted = {_key(r) for rows in worst.values() for r in rows}
+    episodes = episodes_of(results, wanted)
     if episodes is None:
         return [], [
             f"no gallery: {results} has no readable {MANIFEST} whose suites can be read from "
@@ -83,9 +90,8 @@ def replay_worst(
             continue
         seen.add((g.method, g.params))
         items = []
-        for r in worst_rows(table, g, count):
-            key = (r["suite"], r["scenario"], r["method"], r["params"] or "", r["seed"])
-            ep = episodes.get(key)
+        for r in worst[(g.method, g.params)]:
+            ep = episodes.get(_key(r))
             if ep is None:
                 notes.append(f"{r['scenario']} ({r['method']}): not in the manifest's design")
                 continue
@@ -107,6 +113,10 @@ def replay_worst(
         name = "_".join(filter(None, [g.method, _slug(g.params)]))
         out.append((name, items))
     return out, notes
+
+
+def _key(r: dict[str, Any]) -> tuple[Any, ...]:
+    return (r["suite"], r["scenario"], r["method"], r["params"] or "", r["seed"])
 
 
 def _slug(text: str) -> str:

@@ -9,6 +9,12 @@ temporary part files are removed, and rows the CSV holds but the parts do not ar
 as a new part. The two therefore always hold the same rows, each once. When a store
 closes, its parts are compacted into one (rebuilt from the journal, folders swapped by
 renames that a later open completes or undoes).
+
+A store knows its episodes by their index in the design (the ``episode`` column; the
+manifest's digest pins the design, so an index names one episode): opening one reads that
+column alone, keeps one bit per episode, and every pass over the journal (recovery,
+compaction) streams it in batches, so a folder of a million records opens in seconds and
+in a few megabytes.
 """
 
 from __future__ import annotations
@@ -19,20 +25,23 @@ import math
 import os
 import shutil
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
+from numpy.typing import NDArray
 
 from ..errors import IapfError
 from ..status import Status
 
 __all__ = [
     "RecordStore",
+    "EpisodeSet",
     "schema_for",
     "load_records",
     "KEY",
@@ -179,36 +188,77 @@ def _cell(value: Any) -> str:
     return str(value).replace("\r", " ").replace("\n", " ")
 
 
-def _read_csv(path: Path, schema: pa.Schema) -> pa.Table:
-    """The journal of this experiment, typed exactly as ``schema`` says."""
-    try:
-        table = _read_records_csv(path, dict(zip(schema.names, schema.types, strict=True)))
-    except (pa.ArrowInvalid, OSError) as exc:
-        raise IapfError(f"{path}: not a records file of this experiment: {exc}") from None
-    if table.schema.names != schema.names:
-        raise IapfError(
-            f"{path}: its columns are not those of this experiment "
-            f"(expected {len(schema.names)} columns starting {schema.names[:6]})"
-        )
-    return table.cast(schema)
-
-
-def _write_synced(table: pa.Table, path: Path) -> None:
-    """Write ``table`` as Parquet to ``path`` and make it durable before any rename."""
-    pq.write_table(table, path)
+def _write_synced(rows: pa.Table | Iterable[pa.Table], path: Path, schema: pa.Schema) -> None:
+    """Write ``rows`` (a table, or tables streamed one at a time) as Parquet to ``path``
+    and make it durable before any rename."""
+    with pq.ParquetWriter(path, schema) as writer:
+        for table in [rows] if isinstance(rows, pa.Table) else rows:
+            writer.write_table(table)
     with open(path, "rb") as fh:
         os.fsync(fh.fileno())
 
 
-def _keys(table: pa.Table) -> list[tuple[Any, ...]]:
-    cols = [table.column(k).to_pylist() for k in KEY]
-    return list(zip(*cols, strict=True))
+BATCH_BYTES = 1 << 24  # the journal is streamed in blocks of this many bytes
+
+
+class EpisodeSet:
+    """A set of episode indices, one bit each (a million episodes: 1 MB).
+
+    Examples
+    --------
+    >>> done = EpisodeSet()
+    >>> done.add(3); done.add(10)
+    >>> 3 in done, 4 in done, len(done), list(done)
+    (True, False, 2, [3, 10])
+    """
+
+    def __init__(self) -> None:
+        self._bits = np.zeros(1024, dtype=np.bool_)
+        self._count = 0
+
+    @classmethod
+    def of(cls, indices: NDArray[np.int64]) -> EpisodeSet:
+        """The set of ``indices`` (each at most once, all >= 0)."""
+        out = cls()
+        if len(indices):
+            out._grow(int(indices.max()))
+            out._bits[indices] = True
+        out._count = len(indices)
+        return out
+
+    def _grow(self, index: int) -> None:
+        if index >= len(self._bits):
+            bigger = np.zeros(max(2 * len(self._bits), index + 1), dtype=np.bool_)
+            bigger[: len(self._bits)] = self._bits
+            self._bits = bigger
+
+    def add(self, index: int) -> None:
+        self._grow(index)
+        if not self._bits[index]:
+            self._bits[index] = True
+            self._count += 1
+
+    def __contains__(self, index: object) -> bool:
+        if not isinstance(index, int | np.integer):
+            return False
+        return bool(0 <= index < len(self._bits) and self._bits[index])
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(np.flatnonzero(self._bits).tolist())
+
+    def below(self, n: int) -> int:
+        """How many of the indices are below ``n``."""
+        return int(self._bits[:n].sum())
 
 
 class RecordStore:
     """The records of one experiment in ``folder``: ``records.csv`` and ``records.parquet/``.
 
-    Use as a context manager; :attr:`done` holds the keys already recorded when it opened.
+    Use as a context manager; :attr:`done` holds the episode indices already recorded when
+    it opened (and those appended since).
     """
 
     def __init__(
@@ -220,7 +270,7 @@ class RecordStore:
         self.dropped = 0  # error records taken out to run again
         self.csv_path = self.folder / CSV_NAME
         self.parts = self.folder / PARQUET_NAME
-        self.done: set[tuple[Any, ...]] = set()
+        self.done = EpisodeSet()
         self._pending: list[dict[str, Any]] = []
         self._last_part = time.monotonic()
         self._fh: io.TextIOWrapper | None = None
@@ -242,25 +292,95 @@ class RecordStore:
                 csv.writer(fh).writerow(self.schema.names)
         else:
             self._drop_cut_line()
-        table = _read_csv(self.csv_path, self.schema)
+        self._check_header()
+        ids, status = self._journal_ids()
         if self.retry_errors:
-            table = self._drop_errors(table)
-        self.done = set(_keys(table))
-        if len(self.done) != table.num_rows:
+            ids = self._drop_errors(ids, status)
+        if len(np.unique(ids)) != len(ids):
             raise IapfError(f"{self.csv_path}: an episode is recorded twice")
-        self._complete_parts(table)
+        self.done = EpisodeSet.of(ids)
+        self._complete_parts(ids)
         self._fh = open(self.csv_path, "a", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._fh)
         return self
 
-    def _drop_errors(self, table: pa.Table) -> pa.Table:
+    def _foreign(self, exc: Exception) -> IapfError:
+        return IapfError(f"{self.csv_path}: not a records file of this experiment: {exc}")
+
+    def _check_header(self) -> None:
+        try:
+            with open(self.csv_path, newline="", encoding="utf-8") as fh:
+                header = next(csv.reader(fh), [])
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise IapfError(
+                f"{self.csv_path}: not a records file of this experiment: {exc}"
+            ) from None
+        if header != self.schema.names:
+            raise IapfError(
+                f"{self.csv_path}: its columns are not those of this experiment "
+                f"(expected {len(self.schema.names)} columns starting {self.schema.names[:6]})"
+            )
+
+    def _journal_ids(self) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
+        """The journal's episode indices, and which of them are ``error`` records: read by
+        those two columns alone."""
+        opts = pa_csv.ConvertOptions(
+            column_types={"episode": pa.int64(), "status": pa.string()},
+            include_columns=["episode", "status"],
+            null_values=[""],
+            strings_can_be_null=True,
+        )
+        try:
+            table = pa_csv.read_csv(self.csv_path, convert_options=opts)
+        except (pa.ArrowInvalid, OSError) as exc:
+            raise IapfError(
+                f"{self.csv_path}: not a records file of this experiment: {exc}"
+            ) from None
+        if table.column("episode").null_count:
+            raise IapfError(f"{self.csv_path}: a record has no episode index")
+        ids = table.column("episode").to_numpy().astype(np.int64, copy=False)
+        if len(ids) and ids.min() < 0:
+            raise IapfError(f"{self.csv_path}: a record has a negative episode index")
+        status = table.column("status").fill_null("").to_numpy(zero_copy_only=False)
+        return ids, np.asarray(status == "error", dtype=np.bool_)
+
+    def batches(self) -> Iterator[pa.Table]:
+        """The journal's records in blocks (tables of a batch each), typed exactly as the
+        schema says."""
+        opts = pa_csv.ConvertOptions(
+            column_types=dict(zip(self.schema.names, self.schema.types, strict=True)),
+            null_values=[""],
+            strings_can_be_null=True,
+        )
+        params = self.schema.get_field_index("params")
+        with open(self.csv_path, "rb") as fh:  # a block must hold the header line whole
+            block = max(BATCH_BYTES, 4 * len(fh.readline()))
+        try:
+            reader = pa_csv.open_csv(
+                self.csv_path,
+                read_options=pa_csv.ReadOptions(block_size=block),
+                convert_options=opts,
+            )
+            for batch in reader:
+                if batch.num_rows == 0:
+                    continue
+                table = pa.Table.from_batches([batch])
+                if params >= 0:  # "" is null in the CSV text: the defaults' text is ""
+                    table = table.set_column(
+                        params, "params", pc.fill_null(table.column(params), "")
+                    )
+                yield table.cast(self.schema)
+        except (pa.ArrowInvalid, OSError) as exc:
+            raise IapfError(
+                f"{self.csv_path}: not a records file of this experiment: {exc}"
+            ) from None
+
+    def _drop_errors(self, ids: NDArray[np.int64], error: NDArray[np.bool_]) -> NDArray[np.int64]:
         """Take the ``error`` records out of the journal (rewritten whole, then renamed) and
         out of the Parquet parts (rebuilt from it), so that those episodes run again."""
-        keep = pc.invert(pc.equal(pc.fill_null(table.column("status"), ""), "error"))
-        kept = table.filter(keep)
-        self.dropped = table.num_rows - kept.num_rows
+        self.dropped = int(error.sum())
         if not self.dropped:
-            return table
+            return ids
         tmp = self.csv_path.with_name(f".{CSV_NAME}.tmp")
         with (
             open(self.csv_path, newline="", encoding="utf-8") as src,
@@ -275,46 +395,50 @@ class RecordStore:
         for f in self._part_files():  # the parts follow the journal: rebuilt from it below
             f.unlink()
         os.replace(tmp, self.csv_path)
-        return kept
+        return ids[~error]
 
     def _drop_cut_line(self) -> None:
         """Truncate a last line that a kill cut short (no newline at its end)."""
-        with open(self.csv_path, "rb+") as fh:
-            data = fh.read()
-            if data.endswith(b"\n"):
-                return
-            fh.truncate(data.rfind(b"\n") + 1)
+        whole = _whole_lines(self.csv_path)
+        if whole < self.csv_path.stat().st_size:
+            with open(self.csv_path, "rb+") as fh:
+                fh.truncate(whole)
 
     def _part_files(self) -> list[Path]:
         return sorted(self.parts.glob("part-*.parquet"))
 
-    def _complete_parts(self, table: pa.Table) -> None:
-        """Write the rows of the journal that no Parquet part holds yet."""
+    def _complete_parts(self, ids: NDArray[np.int64]) -> None:
+        """Write the rows of the journal that no Parquet part holds yet (the parts are read
+        by their ``episode`` column alone, the journal streamed)."""
         files = self._part_files()
-        in_parts: set[tuple[Any, ...]] = set()
         try:
-            for f in files:
-                in_parts.update(_keys(pq.read_table(f, columns=list(KEY))))
-        except (pa.ArrowInvalid, OSError):  # a damaged part: the journal has every row
+            held = [
+                pq.read_table(f, columns=["episode"]).column("episode").to_numpy() for f in files
+            ]
+        except (pa.ArrowInvalid, OSError, KeyError):  # a damaged part: the journal has every row
             for f in files:
                 f.unlink()
-            in_parts = set()
-        extra = in_parts - self.done
-        if extra:
+            held = []
+        in_parts = np.concatenate(held).astype(np.int64) if held else np.empty(0, np.int64)
+        extra = np.setdiff1d(in_parts, ids)
+        if len(extra):
             raise IapfError(
                 f"{self.parts}: holds {len(extra)} records that {self.csv_path.name} does not; "
                 "the folder was edited by hand"
             )
-        missing = [i for i, k in enumerate(_keys(table)) if k not in in_parts]
-        if missing:
-            self._write_part(table.take(pa.array(missing, pa.int64())))
+        missing = np.setdiff1d(ids, in_parts)
+        if not len(missing):
+            return
+        wanted = pa.array(missing, pa.int64())
+        rows = (b.filter(pc.is_in(b.column("episode"), value_set=wanted)) for b in self.batches())
+        self._write_part(rows)
 
-    def _write_part(self, table: pa.Table) -> None:
+    def _write_part(self, rows: pa.Table | Iterable[pa.Table]) -> None:
         files = self._part_files()
         n = int(files[-1].stem.split("-")[1]) + 1 if files else 0
         final = self.parts / f"part-{n:06d}.parquet"
         tmp = final.with_suffix(".tmp")
-        _write_synced(table, tmp)
+        _write_synced(rows, tmp, self.schema)
         os.replace(tmp, final)
 
     # -- appending --------------------------------------------------------------------------
@@ -324,10 +448,11 @@ class RecordStore:
         assert self._writer is not None and self._fh is not None, "use RecordStore in a with"
         names = self.schema.names
         for row in rows:
-            key = tuple(row[k] for k in KEY)
-            if key in self.done:
-                raise IapfError(f"episode {key} is recorded twice")
-            self.done.add(key)
+            index = row["episode"]
+            if index in self.done:
+                key = tuple(row[k] for k in KEY)
+                raise IapfError(f"episode {index} {key} is recorded twice")
+            self.done.add(index)
             self._writer.writerow([_cell(row.get(n)) for n in names])
             self._pending.append(row)
         self._fh.flush()
@@ -362,7 +487,7 @@ class RecordStore:
         new, old = self._sibling(".new"), self._sibling(".old")
         shutil.rmtree(new, ignore_errors=True)
         new.mkdir()
-        _write_synced(_read_csv(self.csv_path, self.schema), new / "part-000000.parquet")
+        _write_synced(self.batches(), new / "part-000000.parquet", self.schema)
         os.replace(self.parts, old)
         os.replace(new, self.parts)
         shutil.rmtree(old, ignore_errors=True)

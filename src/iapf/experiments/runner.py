@@ -14,7 +14,7 @@ import socket
 import sys
 import time
 from collections import Counter
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,6 +25,7 @@ from ..io.files import write_json
 from .design import Design, Episode
 from .executors import Executor
 from .records import RecordStore, schema_for
+from .suites import Problem
 from .worker import git_revision
 
 __all__ = ["run_experiment", "RunReport", "Interrupted", "MANIFEST"]
@@ -92,7 +93,7 @@ class RunReport:
         }
 
 
-def _digest(episodes: list[Episode]) -> str:
+def _digest(episodes: Iterable[Episode]) -> str:
     h = hashlib.sha256()
     for ep in episodes:
         h.update(repr(ep.key).encode())
@@ -100,13 +101,18 @@ def _digest(episodes: list[Episode]) -> str:
 
 
 def _check_manifest(
-    folder: Path, design: Design, episodes: list[Episode], notify: Callable[[str], None]
+    folder: Path,
+    design: Design,
+    problems: Sequence[Problem],
+    total: int,
+    notify: Callable[[str], None],
 ) -> None:
     from .. import __version__
 
     path = folder / MANIFEST
     revision = git_revision()
-    wanted = {"design": design.as_dict(), "episodes": len(episodes), "digest": _digest(episodes)}
+    digest = _digest(design.iter_episodes(problems))
+    wanted = {"design": design.as_dict(), "episodes": total, "digest": digest}
     if not path.exists():
         if (folder / "records.csv").exists():
             raise IapfError(f"{folder}: holds records but no {MANIFEST}; use another folder")
@@ -140,7 +146,7 @@ def _check_manifest(
     if have.get("digest") != wanted["digest"]:
         raise IapfError(
             f"{folder}: the suites changed since the run started ({have.get('episodes')} "
-            f"episodes then, {len(episodes)} now); give another --out"
+            f"episodes then, {total} now); give another --out"
         )
     if have.get("git_revision", revision) != revision:
         notify(
@@ -208,7 +214,8 @@ def run_experiment(
     episodes recorded with status ``error`` run again (their records are replaced).
     """
     folder = Path(folder)
-    episodes = design.episodes()
+    problems = design.problems()
+    total = design.count(problems)
     schema = schema_for(design.grid, drive=design.drive)
     if folder.exists() and not folder.is_dir():
         raise IapfError(f"--out {folder}: exists and is not a folder")
@@ -224,23 +231,24 @@ def run_experiment(
             print(msg, file=sys.stderr)
 
     with _locked(folder):
-        _check_manifest(folder, design, episodes, say)
+        _check_manifest(folder, design, problems, total, say)
         with RecordStore(folder, schema, retry_errors=retry_errors) as store:
             if store.dropped:
                 say(f"{store.dropped} episodes recorded as errors run again")
-            pending = [ep for ep in episodes if ep.key not in store.done]
+            if len(store.done) != store.done.below(total):
+                raise IapfError(f"{folder}: holds records of episodes this design does not have")
+            already = len(store.done)
+            done = store.done
+            pending = (ep for ep in design.iter_episodes(problems) if ep.index not in done)
             report = RunReport(
-                str(folder),
-                len(episodes),
-                len(episodes) - len(pending),
-                executor=executor.name,
-                workers=executor.workers,
+                str(folder), total, already, executor=executor.name, workers=executor.workers
             )
-            bar = _bar(len(episodes), report.already, progress)
+            bar = _bar(total, report.already, progress)
             t0 = time.perf_counter()
             try:
                 with sigterm_interrupts():
-                    for rows in executor.run(pending, say) if pending else ():
+                    left = total - already
+                    for rows in executor.run(pending, say, total=left) if left else ():
                         store.append(rows)
                         report.recorded += len(rows)
                         report.statuses.update(r["status"] for r in rows)

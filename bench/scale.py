@@ -1,0 +1,188 @@
+"""A million episodes on one driver: throughput, the driver's memory against episodes,
+resuming a finished folder, and summarising its records.
+
+The run is the command a user types, ``iapf bench run`` in a child process, on a cheap
+method (``astar``) over small seeded floors, perturbed by seeds, on local worker processes
+(``--workers``) or on a Dask cluster (``--dask``: a LocalCluster started by this script,
+its address given to the command, as a user's cluster would be). While it runs, the
+driver's resident memory (``VmRSS`` of the child, its workers not counted) is sampled
+beside the number of records in the journal (counted from the bytes appended since the
+last sample). Then the same command runs again on the finished folder (the resume: it
+reads the manifest and the journal's episode column, and finds nothing to run), and
+``iapf bench summarize`` reads the records (its peak RSS from ``getrusage``).
+
+Usage::
+
+    python bench/scale.py                       # 1,000,000 episodes, 2 local workers
+    python bench/scale.py --episodes 20000      # a smaller run
+    python bench/scale.py --dask --episodes 100000
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from grid_search import machine
+
+from iapf.io.files import write_json
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "bench" / "results"
+FLOORS = 1000  # floors of the suite; the seeds make up the rest of the episodes
+
+
+def _rss_mb(pid: int) -> float:
+    try:
+        with open(f"/proc/{pid}/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return float("nan")
+
+
+def _command(folder: Path, episodes: int, workers: int, address: str | None) -> list[str]:
+    seeds = max(1, episodes // FLOORS)
+    cmd = [
+        sys.executable, "-m", "iapf.cli", "bench", "run",
+        f"floors:seeds=0-{FLOORS - 1},size=8x8,furniture=1",
+        "--methods", "astar", "--perturb", "0.3", "--seeds", f"0-{seeds - 1}",
+        "--out", str(folder), "--progress", "off",
+    ]  # fmt: skip
+    if address:
+        cmd += ["--scheduler", address]
+    else:
+        cmd += ["--workers", str(workers)]
+    return cmd
+
+
+def _watch(proc: subprocess.Popen[bytes], journal: Path, every: float) -> list[dict[str, float]]:
+    """Samples of (seconds, records, driver RSS) until ``proc`` ends."""
+    samples: list[dict[str, float]] = []
+    t0 = time.perf_counter()
+    lines, read = 0, 0
+    while proc.poll() is None:
+        time.sleep(every)
+        try:
+            with open(journal, "rb") as fh:
+                fh.seek(read)
+                chunk = fh.read()
+        except OSError:
+            continue
+        read += len(chunk)
+        lines += chunk.count(b"\n")
+        rss = _rss_mb(proc.pid)
+        if rss == rss:
+            samples.append(
+                {"seconds": time.perf_counter() - t0, "records": max(0, lines - 1), "rss_mb": rss}
+            )
+    return samples
+
+
+def _timed(cmd: list[str]) -> tuple[float, float, str]:
+    """Wall seconds, peak RSS (MB) of the child, and its output."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    t0 = time.perf_counter()
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    seconds = time.perf_counter() - t0
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}): {done.stderr[-2000:]}")
+    return seconds, max(peak, before) / 1024, done.stdout + done.stderr
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--episodes", type=int, default=1_000_000, help="episodes (1,000,000)")
+    ap.add_argument("--workers", type=int, default=2, help="local worker processes (2)")
+    ap.add_argument("--dask", action="store_true", help="on a Dask LocalCluster of 2 workers")
+    ap.add_argument("--every", type=float, default=2.0, help="seconds between samples (2)")
+    ap.add_argument("--keep", type=Path, help="keep the results folder here")
+    ap.add_argument("--out", type=Path, help="JSON (default bench/results/scale[_dask].json)")
+    args = ap.parse_args()
+    out = args.out or RESULTS / ("scale_dask.json" if args.dask else "scale.json")
+    scratch = Path(tempfile.mkdtemp(prefix="iapf-scale-"))
+    folder = args.keep or scratch / "run"
+    cluster: Any = None
+    address = None
+    if args.dask:
+        from distributed import LocalCluster
+
+        cluster = LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+            dashboard_address=None,
+        )  # fmt: skip
+        address = cluster.scheduler_address
+    try:
+        cmd = _command(folder, args.episodes, args.workers, address)
+        env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+        load = os.getloadavg()
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+        box: dict[str, Any] = {}
+        watcher = threading.Thread(
+            target=lambda: box.update(samples=_watch(proc, folder / "records.csv", args.every))
+        )
+        watcher.start()
+        stdout, stderr = proc.communicate()
+        watcher.join()
+        run_s = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise SystemExit(f"the run failed ({proc.returncode}): {stderr.decode()[-2000:]}")
+        samples = box.get("samples", [])
+        episodes = sum(1 for _ in open(folder / "records.csv", "rb")) - 1
+        resume_s, resume_peak, resume_out = _timed(cmd)
+        summary_s, summary_peak, _ = _timed(
+            [sys.executable, "-m", "iapf.cli", "bench", "summarize", str(folder)]
+        )
+        peak_run = max((s["rss_mb"] for s in samples), default=float("nan"))
+        result = {
+            "machine": machine(),
+            "load_before": load,
+            "load_after": os.getloadavg(),
+            "command": " ".join(cmd),
+            "executor": "dask LocalCluster (2 workers)" if args.dask else f"{args.workers} local",
+            "episodes": episodes,
+            "run_seconds": run_s,
+            "episodes_per_second": episodes / run_s,
+            "driver_peak_rss_mb": peak_run,
+            "resume_seconds": resume_s,
+            "resume_peak_rss_mb": resume_peak,
+            "resume_output": resume_out.strip().splitlines()[-3:],
+            "summarize_seconds": summary_s,
+            "summarize_peak_rss_mb": summary_peak,
+            "journal_mb": (folder / "records.csv").stat().st_size / 2**20,
+            "samples": samples,
+        }
+        write_json(out, result)
+        print(f"load {load[0]:.1f} -> {os.getloadavg()[0]:.1f}")
+        print("| episodes | run s | episodes/s | driver peak RSS MB | resume s | summarize s "
+              "| summarize peak RSS MB |")  # fmt: skip
+        print("|--:|--:|--:|--:|--:|--:|--:|")
+        print(
+            f"| {episodes:,} | {run_s:.0f} | {episodes / run_s:.0f} | {peak_run:.0f} "
+            f"| {resume_s:.1f} | {summary_s:.1f} | {summary_peak:.0f} |"
+        )
+        for s in samples[:: max(1, len(samples) // 10)]:
+            print(f"  {s['seconds']:7.0f} s  {s['records']:>9,} records  {s['rss_mb']:6.0f} MB")
+        print(f"JSON: {out}")
+    finally:
+        if cluster is not None:
+            cluster.close()
+        if args.keep is None:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
