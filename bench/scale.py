@@ -11,16 +11,25 @@ last sample). Then the same command runs again on the finished folder (the resum
 reads the manifest and the journal's episode column, and finds nothing to run), and
 ``iapf bench summarize`` reads the records (its peak RSS from ``getrusage``).
 
+``--replicate N`` measures the resume and the summary at ``N`` episodes without running
+them: the folder of a finished run (``--from``) is grown to the ``N``-episode design of
+the same command (its manifest written by the command itself, killed once it exists),
+every record of the design taking the measures of a real record of the run, in turn, and
+its own episode, seed and key; the Parquet dataset is built from that journal. What is
+then timed is the real command on a real folder of ``N`` records.
+
 Usage::
 
     python bench/scale.py                       # 1,000,000 episodes, 2 local workers
     python bench/scale.py --episodes 20000      # a smaller run
     python bench/scale.py --dask --episodes 100000
+    python bench/scale.py --replicate 1000000 --from /tmp/run20k
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
 import shutil
@@ -102,6 +111,80 @@ def _timed(cmd: list[str]) -> tuple[float, float, str]:
     return seconds, max(peak, before) / 1024, done.stdout + done.stderr
 
 
+def _grow(source: Path, folder: Path, episodes: int) -> list[str]:
+    """``folder``: the ``episodes``-episode design of the command, its records taken in
+    turn from ``source``'s (see the module); returns the command."""
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.csv as pa_csv
+    import pyarrow.parquet as pq
+
+    from iapf.experiments import Design, load_records
+
+    cmd = _command(folder, episodes, 1, None)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    manifest = folder / "manifest.json"
+    while not manifest.exists() and proc.poll() is None:
+        time.sleep(0.2)
+    proc.kill()
+    proc.wait()
+    design = Design.from_dict(json.loads(manifest.read_text())["design"])
+    real = load_records(source).sort_by("episode")
+    n = design.count()
+    take = pa.array(np.arange(n) % real.num_rows)
+    table = real.take(take)
+    keys = list(zip(*((e.index, *e.key) for e in design.iter_episodes()), strict=True))
+    names = ("episode", "suite", "scenario", "method", "params", "seed")
+    for name, values in zip(names, keys, strict=True):
+        kind = table.schema.field(name).type
+        table = table.set_column(table.schema.get_field_index(name), name, pa.array(values, kind))
+    shutil.rmtree(folder / "records.parquet", ignore_errors=True)
+    (folder / "records.parquet").mkdir()
+    pa_csv.write_csv(table, folder / "records.csv")
+    pq.write_table(table, folder / "records.parquet" / "part-000000.parquet")
+    return cmd
+
+
+def replicate(args: argparse.Namespace, out: Path) -> None:
+    scratch = Path(tempfile.mkdtemp(prefix="iapf-scale-"))
+    try:
+        folder = scratch / "grown"
+        t0 = time.perf_counter()
+        cmd = _grow(args.source, folder, args.replicate)
+        grow_s = time.perf_counter() - t0
+        load = os.getloadavg()
+        resume_s, resume_peak, resume_out = _timed(cmd)
+        summary_s, summary_peak, _ = _timed(
+            [sys.executable, "-m", "iapf.cli", "bench", "summarize", str(folder)]
+        )
+        result = {
+            "machine": machine(),
+            "load_before": load,
+            "load_after": os.getloadavg(),
+            "command": " ".join(cmd),
+            "records": args.replicate,
+            "measures_from": str(args.source),
+            "grow_seconds": grow_s,
+            "resume_seconds": resume_s,
+            "resume_peak_rss_mb": resume_peak,
+            "resume_output": resume_out.strip().splitlines()[-3:],
+            "summarize_seconds": summary_s,
+            "summarize_peak_rss_mb": summary_peak,
+            "journal_mb": (folder / "records.csv").stat().st_size / 2**20,
+        }
+        write_json(out, result)
+        print(f"load {load[0]:.1f} -> {os.getloadavg()[0]:.1f}")
+        print("| records | resume s | resume peak RSS MB | summarize s | summarize peak RSS MB |")
+        print("|--:|--:|--:|--:|--:|")
+        print(
+            f"| {args.replicate:,} | {resume_s:.1f} | {resume_peak:.0f} | {summary_s:.1f} "
+            f"| {summary_peak:.0f} |"
+        )
+        print(f"JSON: {out}")
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--episodes", type=int, default=1_000_000, help="episodes (1,000,000)")
@@ -109,8 +192,15 @@ def main() -> None:
     ap.add_argument("--dask", action="store_true", help="on a Dask LocalCluster of 2 workers")
     ap.add_argument("--every", type=float, default=2.0, help="seconds between samples (2)")
     ap.add_argument("--keep", type=Path, help="keep the results folder here")
+    ap.add_argument("--replicate", type=int, help="resume and summarise at this many records")
+    ap.add_argument("--from", dest="source", type=Path, help="a finished run's folder")
     ap.add_argument("--out", type=Path, help="JSON (default bench/results/scale[_dask].json)")
     args = ap.parse_args()
+    if args.replicate:
+        if args.source is None:
+            ap.error("--replicate needs --from FOLDER (a finished run of this script: --keep)")
+        replicate(args, args.out or RESULTS / "scale_replicated.json")
+        return
     out = args.out or RESULTS / ("scale_dask.json" if args.dask else "scale.json")
     scratch = Path(tempfile.mkdtemp(prefix="iapf-scale-"))
     folder = args.keep or scratch / "run"
