@@ -421,6 +421,46 @@ def nav2_maps_section(run: Run) -> list[str]:
     ]
 
 
+def scale_section(run: Run) -> list[str]:
+    lines = [
+        f"`{run['command']}` ({run['executor']}): {run['episodes']:,} episodes in "
+        f"{run['run_seconds']:.0f} s, {run['episodes_per_second']:.0f} episodes/s; the "
+        f"driver's peak RSS {run['driver_peak_rss_mb']:.0f} MB; resuming the finished folder "
+        f"{run['resume_seconds']:.1f} s; `iapf bench summarize` {run['summarize_seconds']:.1f} s "
+        f"at {run['summarize_peak_rss_mb']:.0f} MB.",
+        "",
+        markdown_table(
+            ["seconds", "records", "driver RSS MB"],
+            [
+                [f"{s['seconds']:.0f}", f"{s['records']:,}", f"{s['rss_mb']:.0f}"]
+                for s in run["samples"][:: max(1, len(run["samples"]) // 8)]
+            ],
+        ),
+    ]
+    return lines
+
+
+def scale_replicated_section(run: Run) -> list[str]:
+    return [
+        f"A folder of {run['records']:,} records of `{run['command']}` (each record's "
+        f"measures those of a real record of `{run['measures_from']}`, in turn; see "
+        "`bench/scale.py --replicate`):",
+        "",
+        markdown_table(
+            ["records", "resume s", "resume peak RSS MB", "summarize s", "summarize peak RSS MB"],
+            [
+                [
+                    f"{run['records']:,}",
+                    f"{run['resume_seconds']:.1f}",
+                    f"{run['resume_peak_rss_mb']:.0f}",
+                    f"{run['summarize_seconds']:.1f}",
+                    f"{run['summarize_peak_rss_mb']:.0f}",
+                ]
+            ],
+        ),
+    ]
+
+
 SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("experiments.json", "Experiments: episodes per second", experiments_section,
      "docs/notes/speed-targets.md"),
@@ -437,6 +477,10 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
     ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),
+    ("scale.json", "Experiments at scale: the driver's memory", scale_section,
+     "docs/guide/experiments.md"),
+    ("scale_replicated.json", "Experiments at scale: resume and summary at a million records",
+     scale_replicated_section, "docs/guide/experiments.md"),
 )  # fmt: skip
 
 

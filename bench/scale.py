@@ -148,7 +148,7 @@ def _grow(source: Path, folder: Path, episodes: int) -> list[str]:
 def replicate(args: argparse.Namespace, out: Path) -> None:
     scratch = Path(tempfile.mkdtemp(prefix="iapf-scale-"))
     try:
-        folder = scratch / "grown"
+        folder = args.keep or scratch / "grown"
         t0 = time.perf_counter()
         cmd = _grow(args.source, folder, args.replicate)
         grow_s = time.perf_counter() - t0

@@ -127,3 +127,19 @@ def test_a_folder_with_records_beyond_the_design_is_refused(tmp_path):
         store.append([{**_row(9, schema), "scenario": "extra"}])
     with pytest.raises(IapfError, match="holds records of episodes this design does not have"):
         run_experiment(d, tmp_path / "r", InProcess(), progress=False)
+
+
+def test_the_manifest_digest_is_the_one_earlier_versions_wrote():
+    import hashlib
+
+    from iapf.experiments.runner import _digest
+
+    d = Design(
+        ("builtin:wall,u-trap",), methods=("apf", "iapf"), grid={"eta": [4, 8.5]},
+        seeds=(0, 1, 12), perturb=0.2,
+    )  # fmt: skip
+    h = hashlib.sha256()
+    for ep in d.episodes():  # as 0.2 computed it, episode by episode
+        h.update(repr(ep.key).encode())
+    assert _digest(d.key_texts()) == h.hexdigest()
+    assert len(list(d.key_texts())) == d.count() == 24

@@ -324,6 +324,30 @@ class Design:
                         yield Episode(index, problem, m, params, seed, self.perturb, self.drive)
                         index += 1
 
+    def key_texts(self, problems: Sequence[Problem] | None = None) -> Iterator[str]:
+        """``repr(ep.key)`` of every episode, in order, without building the episodes (a
+        results folder's manifest holds a digest of them).
+
+        Examples
+        --------
+        >>> d = Design(("builtin:wall",), methods=("iapf",), grid={"eta": [4]})
+        >>> list(d.key_texts()) == [repr(e.key) for e in d.episodes()]
+        True
+        """
+        problems = self.problems() if problems is None else problems
+        self.count(problems)
+        texts = {
+            m: [";".join(f"{k}={v}" for k, v in params) for params in self.param_sets(m)]
+            for m in self.methods
+        }
+        seeds = [repr(seed) for seed in self.seeds]
+        for problem in problems:
+            for m in self.methods:
+                for text in texts[m]:
+                    head = repr((problem.suite, problem.name, m, text))[:-1]
+                    for seed in seeds:
+                        yield f"{head}, {seed})"
+
     def episodes(self) -> list[Episode]:
         """Every episode as a list (:meth:`iter_episodes` one at a time)."""
         return list(self.iter_episodes())

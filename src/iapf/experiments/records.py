@@ -202,7 +202,7 @@ BATCH_BYTES = 1 << 24  # the journal is streamed in blocks of this many bytes
 
 
 class EpisodeSet:
-    """A set of episode indices, one bit each (a million episodes: 1 MB).
+    """A set of episode indices, a byte each (a million episodes: 1 MB).
 
     Examples
     --------
@@ -223,7 +223,7 @@ class EpisodeSet:
         if len(indices):
             out._grow(int(indices.max()))
             out._bits[indices] = True
-        out._count = len(indices)
+        out._count = int(out._bits.sum())  # fewer than len(indices) when one is twice
         return out
 
     def _grow(self, index: int) -> None:
@@ -252,6 +252,18 @@ class EpisodeSet:
     def below(self, n: int) -> int:
         """How many of the indices are below ``n``."""
         return int(self._bits[:n].sum())
+
+    def overlap(self, other: EpisodeSet) -> int:
+        """How many indices the two sets share."""
+        n = min(len(self._bits), len(other._bits))
+        return int((self._bits[:n] & other._bits[:n]).sum())
+
+    def minus(self, other: EpisodeSet) -> NDArray[np.int64]:
+        """The indices of this set that ``other`` lacks, in order."""
+        mine = self._bits.copy()
+        n = min(len(mine), len(other._bits))
+        mine[:n] &= ~other._bits[:n]
+        return np.flatnonzero(mine).astype(np.int64)
 
 
 class RecordStore:
@@ -296,9 +308,9 @@ class RecordStore:
         ids, status = self._journal_ids()
         if self.retry_errors:
             ids = self._drop_errors(ids, status)
-        if len(np.unique(ids)) != len(ids):
-            raise IapfError(f"{self.csv_path}: an episode is recorded twice")
         self.done = EpisodeSet.of(ids)
+        if len(self.done) != len(ids):
+            raise IapfError(f"{self.csv_path}: an episode is recorded twice")
         self._complete_parts(ids)
         self._fh = open(self.csv_path, "a", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._fh)
@@ -323,36 +335,61 @@ class RecordStore:
 
     def _journal_ids(self) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
         """The journal's episode indices, and which of them are ``error`` records: read by
-        those two columns alone."""
-        opts = pa_csv.ConvertOptions(
-            column_types={"episode": pa.int64(), "status": pa.string()},
-            include_columns=["episode", "status"],
-            null_values=[""],
-            strings_can_be_null=True,
-        )
-        try:
-            table = pa_csv.read_csv(self.csv_path, convert_options=opts)
-        except (pa.ArrowInvalid, OSError) as exc:
-            raise IapfError(
-                f"{self.csv_path}: not a records file of this experiment: {exc}"
-            ) from None
-        if table.column("episode").null_count:
-            raise IapfError(f"{self.csv_path}: a record has no episode index")
-        ids = table.column("episode").to_numpy().astype(np.int64, copy=False)
-        if len(ids) and ids.min() < 0:
+        those two columns alone, from the Parquet parts when they hold as many rows as the
+        journal has lines (a row reaches the journal before its part, so the parts then hold
+        the journal's rows: a finished run's folder), else from the journal itself."""
+        fast = self._ids_from_parts()
+        if fast is not None:
+            return fast
+        ids: list[NDArray[np.int64]] = []
+        errors: list[NDArray[np.bool_]] = []
+        for block in self.batches(["episode", "status"]):
+            episode = block.column("episode")
+            if episode.null_count:
+                raise IapfError(f"{self.csv_path}: a record has no episode index")
+            ids.append(episode.to_numpy().astype(np.int64, copy=False))
+            error = pc.equal(pc.fill_null(block.column("status"), ""), "error")
+            errors.append(error.to_numpy(zero_copy_only=False).astype(np.bool_, copy=False))
+        if not ids:
+            return np.empty(0, np.int64), np.empty(0, np.bool_)
+        out = np.concatenate(ids)
+        if out.min() < 0:
             raise IapfError(f"{self.csv_path}: a record has a negative episode index")
-        status = table.column("status").fill_null("").to_numpy(zero_copy_only=False)
-        return ids, np.asarray(status == "error", dtype=np.bool_)
+        return out, np.concatenate(errors)
 
-    def batches(self) -> Iterator[pa.Table]:
+    def _ids_from_parts(self) -> tuple[NDArray[np.int64], NDArray[np.bool_]] | None:
+        files = self._part_files() if self.parts.is_dir() else []
+        if not files:
+            return None
+        try:
+            rows = sum(pq.ParquetFile(f).metadata.num_rows for f in files)
+            if rows != _lines(self.csv_path) - 1:
+                return None
+            table = pa.concat_tables(pq.read_table(f, columns=["episode", "status"]) for f in files)
+        except (pa.ArrowInvalid, OSError, KeyError):
+            return None  # a damaged part: the journal is read, and the parts rebuilt from it
+        episode = table.column("episode")
+        if episode.null_count or episode.type != pa.int64():
+            return None
+        ids = episode.to_numpy().astype(np.int64, copy=False)
+        if len(ids) and ids.min() < 0:
+            return None
+        error = pc.equal(pc.fill_null(table.column("status"), ""), "error")
+        return ids, error.to_numpy(zero_copy_only=False).astype(np.bool_, copy=False)
+
+    def batches(self, columns: Sequence[str] | None = None) -> Iterator[pa.Table]:
         """The journal's records in blocks (tables of a batch each), typed exactly as the
-        schema says."""
+        schema says: every column, or ``columns`` alone."""
+        schema = (
+            self.schema if columns is None else pa.schema([self.schema.field(c) for c in columns])
+        )
         opts = pa_csv.ConvertOptions(
-            column_types=dict(zip(self.schema.names, self.schema.types, strict=True)),
+            column_types=dict(zip(schema.names, schema.types, strict=True)),
+            include_columns=None if columns is None else list(columns),
             null_values=[""],
             strings_can_be_null=True,
         )
-        params = self.schema.get_field_index("params")
+        params = schema.get_field_index("params")
         with open(self.csv_path, "rb") as fh:  # a block must hold the header line whole
             block = max(BATCH_BYTES, 4 * len(fh.readline()))
         try:
@@ -369,7 +406,7 @@ class RecordStore:
                     table = table.set_column(
                         params, "params", pc.fill_null(table.column(params), "")
                     )
-                yield table.cast(self.schema)
+                yield table.cast(schema)
         except (pa.ArrowInvalid, OSError) as exc:
             raise IapfError(
                 f"{self.csv_path}: not a records file of this experiment: {exc}"
@@ -420,13 +457,15 @@ class RecordStore:
                 f.unlink()
             held = []
         in_parts = np.concatenate(held).astype(np.int64) if held else np.empty(0, np.int64)
-        extra = np.setdiff1d(in_parts, ids)
-        if len(extra):
+        journal = EpisodeSet.of(ids)
+        parts = EpisodeSet.of(in_parts[in_parts >= 0])
+        extra = len(parts) - parts.overlap(journal) + int((in_parts < 0).sum())
+        if extra:
             raise IapfError(
-                f"{self.parts}: holds {len(extra)} records that {self.csv_path.name} does not; "
+                f"{self.parts}: holds {extra} records that {self.csv_path.name} does not; "
                 "the folder was edited by hand"
             )
-        missing = np.setdiff1d(ids, in_parts)
+        missing = journal.minus(parts)
         if not len(missing):
             return
         wanted = pa.array(missing, pa.int64())
@@ -522,6 +561,15 @@ def _regular(path: Path) -> None:
         )
 
 
+def _lines(path: Path) -> int:
+    """The newlines in ``path`` (its lines, when the last is whole), counted in blocks."""
+    n = 0
+    with open(path, "rb") as fh:
+        while block := fh.read(BATCH_BYTES):
+            n += block.count(b"\n")
+    return n
+
+
 def _whole_lines(path: Path) -> int:
     """Bytes of ``path`` up to the end of its last whole line: a last line without its newline
     was cut short by a kill (a journal's rows are written whole, newline included). The
@@ -578,9 +626,14 @@ def load_records(path: str | Path, *, notes: list[str] | None = None) -> pa.Tabl
     A results folder is read from its CSV journal, which holds every record the moment it
     is written (the Parquet parts follow in batches): a running or killed run's folder
     gives everything recorded so far; a last line that a kill cut short is dropped (as a
-    resumed run drops it), and a line saying so is appended to ``notes`` when given."""
+    resumed run drops it), and a line saying so is appended to ``notes`` when given. When
+    the parts hold as many rows as the journal has lines (a finished run's folder), the
+    parts are read instead: the same rows, typed, read by columns and far faster."""
     p = Path(path)
     if p.is_dir() and ((p / CSV_NAME).exists() or (p / CSV_NAME).is_symlink()):
+        whole = _parts_if_whole(p)
+        if whole is not None:
+            return _spelled_now(whole)
         p = p / CSV_NAME
     elif p.is_dir() and (p / PARQUET_NAME).is_dir():
         p = p / PARQUET_NAME
@@ -602,6 +655,23 @@ def load_records(path: str | Path, *, notes: list[str] | None = None) -> pa.Tabl
     except (pa.ArrowInvalid, OSError, UnicodeDecodeError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")
+
+
+def _parts_if_whole(folder: Path) -> pa.Table | None:
+    """The records of ``folder``'s Parquet parts when they hold every line of its journal."""
+    journal, parts = folder / CSV_NAME, folder / PARQUET_NAME
+    try:
+        _regular(journal)
+        files = sorted(parts.glob("part-*.parquet")) if parts.is_dir() else []
+        if not files or _whole_lines(journal) < journal.stat().st_size:
+            return None
+        for f in files:
+            _regular(f)
+        if sum(pq.ParquetFile(f).metadata.num_rows for f in files) != _lines(journal) - 1:
+            return None
+        return pa.concat_tables([pq.read_table(f) for f in files])
+    except (IapfError, pa.ArrowInvalid, OSError):
+        return None  # the journal is read, and says what is wrong with it
 
 
 OLD_SPELLINGS = {s.value.replace("_", " "): s.value for s in Status if "_" in s.value}

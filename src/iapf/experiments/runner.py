@@ -8,6 +8,7 @@ again runs only the episodes that have no record yet; a different design is refu
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import os
 import socket
@@ -22,7 +23,7 @@ from typing import Any
 
 from ..errors import IapfError, exit_status, sigterm_interrupts
 from ..io.files import write_json
-from .design import Design, Episode
+from .design import Design
 from .executors import Executor
 from .records import RecordStore, schema_for
 from .suites import Problem
@@ -93,10 +94,12 @@ class RunReport:
         }
 
 
-def _digest(episodes: Iterable[Episode]) -> str:
+def _digest(keys: Iterable[str]) -> str:
+    """The SHA-256 of the episodes' keys (``repr(ep.key)``), one after the other."""
     h = hashlib.sha256()
-    for ep in episodes:
-        h.update(repr(ep.key).encode())
+    it = iter(keys)
+    for batch in iter(lambda: list(itertools.islice(it, 4096)), []):
+        h.update("".join(batch).encode())
     return h.hexdigest()
 
 
@@ -111,7 +114,7 @@ def _check_manifest(
 
     path = folder / MANIFEST
     revision = git_revision()
-    digest = _digest(design.iter_episodes(problems))
+    digest = _digest(design.key_texts(problems))
     wanted = {"design": design.as_dict(), "episodes": total, "digest": digest}
     if not path.exists():
         if (folder / "records.csv").exists():
