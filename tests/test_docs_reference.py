@@ -97,9 +97,13 @@ def test_benchmarks_md_is_generated_from_the_stored_results():
 
 
 def test_benchmarks_md_names_each_command_and_machine_and_every_figure_exists():
+    sys.path.insert(0, str(ROOT / "bench"))
+    import report
+
     text = (ROOT / "BENCHMARKS.md").read_text(encoding="utf-8")
     sections = text.split("\n## ")[1:]
-    assert len(sections) == 12
+    stored = [name for name, *_ in report.SECTIONS if (ROOT / "bench/results" / name).exists()]
+    assert len(sections) == len(stored) >= 12
     for section in sections:
         assert "- command: `python bench/" in section, section[:80]
         assert "- machine: " in section, section[:80]

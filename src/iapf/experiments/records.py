@@ -9,6 +9,12 @@ temporary part files are removed, and rows the CSV holds but the parts do not ar
 as a new part. The two therefore always hold the same rows, each once. When a store
 closes, its parts are compacted into one (rebuilt from the journal, folders swapped by
 renames that a later open completes or undoes).
+
+A store knows its episodes by their index in the design (the ``episode`` column; the
+manifest's digest pins the design, so an index names one episode): opening one reads that
+column alone, keeps one bit per episode, and every pass over the journal (recovery,
+compaction) streams it in batches, so a folder of a million records opens in seconds and
+in a few megabytes.
 """
 
 from __future__ import annotations
@@ -19,20 +25,23 @@ import math
 import os
 import shutil
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.csv as pa_csv
 import pyarrow.parquet as pq
+from numpy.typing import NDArray
 
 from ..errors import IapfError
 from ..status import Status
 
 __all__ = [
     "RecordStore",
+    "EpisodeSet",
     "schema_for",
     "load_records",
     "KEY",
@@ -179,36 +188,89 @@ def _cell(value: Any) -> str:
     return str(value).replace("\r", " ").replace("\n", " ")
 
 
-def _read_csv(path: Path, schema: pa.Schema) -> pa.Table:
-    """The journal of this experiment, typed exactly as ``schema`` says."""
-    try:
-        table = _read_records_csv(path, dict(zip(schema.names, schema.types, strict=True)))
-    except (pa.ArrowInvalid, OSError) as exc:
-        raise IapfError(f"{path}: not a records file of this experiment: {exc}") from None
-    if table.schema.names != schema.names:
-        raise IapfError(
-            f"{path}: its columns are not those of this experiment "
-            f"(expected {len(schema.names)} columns starting {schema.names[:6]})"
-        )
-    return table.cast(schema)
-
-
-def _write_synced(table: pa.Table, path: Path) -> None:
-    """Write ``table`` as Parquet to ``path`` and make it durable before any rename."""
-    pq.write_table(table, path)
+def _write_synced(rows: pa.Table | Iterable[pa.Table], path: Path, schema: pa.Schema) -> None:
+    """Write ``rows`` (a table, or tables streamed one at a time) as Parquet to ``path``
+    and make it durable before any rename."""
+    with pq.ParquetWriter(path, schema) as writer:
+        for table in [rows] if isinstance(rows, pa.Table) else rows:
+            writer.write_table(table)
     with open(path, "rb") as fh:
         os.fsync(fh.fileno())
 
 
-def _keys(table: pa.Table) -> list[tuple[Any, ...]]:
-    cols = [table.column(k).to_pylist() for k in KEY]
-    return list(zip(*cols, strict=True))
+BATCH_BYTES = 1 << 24  # the journal is streamed in blocks of this many bytes
+
+
+class EpisodeSet:
+    """A set of episode indices, a byte each (a million episodes: 1 MB).
+
+    Examples
+    --------
+    >>> done = EpisodeSet()
+    >>> done.add(3); done.add(10)
+    >>> 3 in done, 4 in done, len(done), list(done)
+    (True, False, 2, [3, 10])
+    """
+
+    def __init__(self) -> None:
+        self._bits = np.zeros(1024, dtype=np.bool_)
+        self._count = 0
+
+    @classmethod
+    def of(cls, indices: NDArray[np.int64]) -> EpisodeSet:
+        """The set of ``indices`` (each at most once, all >= 0)."""
+        out = cls()
+        if len(indices):
+            out._grow(int(indices.max()))
+            out._bits[indices] = True
+        out._count = int(out._bits.sum())  # fewer than len(indices) when one is twice
+        return out
+
+    def _grow(self, index: int) -> None:
+        if index >= len(self._bits):
+            bigger = np.zeros(max(2 * len(self._bits), index + 1), dtype=np.bool_)
+            bigger[: len(self._bits)] = self._bits
+            self._bits = bigger
+
+    def add(self, index: int) -> None:
+        self._grow(index)
+        if not self._bits[index]:
+            self._bits[index] = True
+            self._count += 1
+
+    def __contains__(self, index: object) -> bool:
+        if not isinstance(index, int | np.integer):
+            return False
+        return bool(0 <= index < len(self._bits) and self._bits[index])
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(np.flatnonzero(self._bits).tolist())
+
+    def below(self, n: int) -> int:
+        """How many of the indices are below ``n``."""
+        return int(self._bits[:n].sum())
+
+    def overlap(self, other: EpisodeSet) -> int:
+        """How many indices the two sets share."""
+        n = min(len(self._bits), len(other._bits))
+        return int((self._bits[:n] & other._bits[:n]).sum())
+
+    def minus(self, other: EpisodeSet) -> NDArray[np.int64]:
+        """The indices of this set that ``other`` lacks, in order."""
+        mine = self._bits.copy()
+        n = min(len(mine), len(other._bits))
+        mine[:n] &= ~other._bits[:n]
+        return np.flatnonzero(mine).astype(np.int64)
 
 
 class RecordStore:
     """The records of one experiment in ``folder``: ``records.csv`` and ``records.parquet/``.
 
-    Use as a context manager; :attr:`done` holds the keys already recorded when it opened.
+    Use as a context manager; :attr:`done` holds the episode indices already recorded when
+    it opened (and those appended since).
     """
 
     def __init__(
@@ -220,7 +282,7 @@ class RecordStore:
         self.dropped = 0  # error records taken out to run again
         self.csv_path = self.folder / CSV_NAME
         self.parts = self.folder / PARQUET_NAME
-        self.done: set[tuple[Any, ...]] = set()
+        self.done = EpisodeSet()
         self._pending: list[dict[str, Any]] = []
         self._last_part = time.monotonic()
         self._fh: io.TextIOWrapper | None = None
@@ -242,25 +304,120 @@ class RecordStore:
                 csv.writer(fh).writerow(self.schema.names)
         else:
             self._drop_cut_line()
-        table = _read_csv(self.csv_path, self.schema)
+        self._check_header()
+        ids, status = self._journal_ids()
         if self.retry_errors:
-            table = self._drop_errors(table)
-        self.done = set(_keys(table))
-        if len(self.done) != table.num_rows:
+            ids = self._drop_errors(ids, status)
+        self.done = EpisodeSet.of(ids)
+        if len(self.done) != len(ids):
             raise IapfError(f"{self.csv_path}: an episode is recorded twice")
-        self._complete_parts(table)
+        self._complete_parts(ids)
         self._fh = open(self.csv_path, "a", newline="", encoding="utf-8")  # noqa: SIM115
         self._writer = csv.writer(self._fh)
         return self
 
-    def _drop_errors(self, table: pa.Table) -> pa.Table:
+    def _foreign(self, exc: Exception) -> IapfError:
+        return IapfError(f"{self.csv_path}: not a records file of this experiment: {exc}")
+
+    def _check_header(self) -> None:
+        try:
+            with open(self.csv_path, newline="", encoding="utf-8") as fh:
+                header = next(csv.reader(fh), [])
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise IapfError(
+                f"{self.csv_path}: not a records file of this experiment: {exc}"
+            ) from None
+        if header != self.schema.names:
+            raise IapfError(
+                f"{self.csv_path}: its columns are not those of this experiment "
+                f"(expected {len(self.schema.names)} columns starting {self.schema.names[:6]})"
+            )
+
+    def _journal_ids(self) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
+        """The journal's episode indices, and which of them are ``error`` records: read by
+        those two columns alone, from the Parquet parts when they hold as many rows as the
+        journal has lines (a row reaches the journal before its part, so the parts then hold
+        the journal's rows: a finished run's folder), else from the journal itself."""
+        fast = self._ids_from_parts()
+        if fast is not None:
+            return fast
+        ids: list[NDArray[np.int64]] = []
+        errors: list[NDArray[np.bool_]] = []
+        for block in self.batches(["episode", "status"]):
+            episode = block.column("episode")
+            if episode.null_count:
+                raise IapfError(f"{self.csv_path}: a record has no episode index")
+            ids.append(episode.to_numpy().astype(np.int64, copy=False))
+            error = pc.equal(pc.fill_null(block.column("status"), ""), "error")
+            errors.append(error.to_numpy(zero_copy_only=False).astype(np.bool_, copy=False))
+        if not ids:
+            return np.empty(0, np.int64), np.empty(0, np.bool_)
+        out = np.concatenate(ids)
+        if out.min() < 0:
+            raise IapfError(f"{self.csv_path}: a record has a negative episode index")
+        return out, np.concatenate(errors)
+
+    def _ids_from_parts(self) -> tuple[NDArray[np.int64], NDArray[np.bool_]] | None:
+        files = self._part_files() if self.parts.is_dir() else []
+        if not files:
+            return None
+        try:
+            rows = sum(pq.ParquetFile(f).metadata.num_rows for f in files)
+            if rows != _lines(self.csv_path) - 1:
+                return None
+            table = pa.concat_tables(pq.read_table(f, columns=["episode", "status"]) for f in files)
+        except (pa.ArrowInvalid, OSError, KeyError):
+            return None  # a damaged part: the journal is read, and the parts rebuilt from it
+        episode = table.column("episode")
+        if episode.null_count or episode.type != pa.int64():
+            return None
+        ids = episode.to_numpy().astype(np.int64, copy=False)
+        if len(ids) and ids.min() < 0:
+            return None
+        error = pc.equal(pc.fill_null(table.column("status"), ""), "error")
+        return ids, error.to_numpy(zero_copy_only=False).astype(np.bool_, copy=False)
+
+    def batches(self, columns: Sequence[str] | None = None) -> Iterator[pa.Table]:
+        """The journal's records in blocks (tables of a batch each), typed exactly as the
+        schema says: every column, or ``columns`` alone."""
+        schema = (
+            self.schema if columns is None else pa.schema([self.schema.field(c) for c in columns])
+        )
+        opts = pa_csv.ConvertOptions(
+            column_types=dict(zip(schema.names, schema.types, strict=True)),
+            include_columns=None if columns is None else list(columns),
+            null_values=[""],
+            strings_can_be_null=True,
+        )
+        params = schema.get_field_index("params")
+        with open(self.csv_path, "rb") as fh:  # a block must hold the header line whole
+            block = max(BATCH_BYTES, 4 * len(fh.readline()))
+        try:
+            reader = pa_csv.open_csv(
+                self.csv_path,
+                read_options=pa_csv.ReadOptions(block_size=block),
+                convert_options=opts,
+            )
+            for batch in reader:
+                if batch.num_rows == 0:
+                    continue
+                table = pa.Table.from_batches([batch])
+                if params >= 0:  # "" is null in the CSV text: the defaults' text is ""
+                    table = table.set_column(
+                        params, "params", pc.fill_null(table.column(params), "")
+                    )
+                yield table.cast(schema)
+        except (pa.ArrowInvalid, OSError) as exc:
+            raise IapfError(
+                f"{self.csv_path}: not a records file of this experiment: {exc}"
+            ) from None
+
+    def _drop_errors(self, ids: NDArray[np.int64], error: NDArray[np.bool_]) -> NDArray[np.int64]:
         """Take the ``error`` records out of the journal (rewritten whole, then renamed) and
         out of the Parquet parts (rebuilt from it), so that those episodes run again."""
-        keep = pc.invert(pc.equal(pc.fill_null(table.column("status"), ""), "error"))
-        kept = table.filter(keep)
-        self.dropped = table.num_rows - kept.num_rows
+        self.dropped = int(error.sum())
         if not self.dropped:
-            return table
+            return ids
         tmp = self.csv_path.with_name(f".{CSV_NAME}.tmp")
         with (
             open(self.csv_path, newline="", encoding="utf-8") as src,
@@ -275,46 +432,52 @@ class RecordStore:
         for f in self._part_files():  # the parts follow the journal: rebuilt from it below
             f.unlink()
         os.replace(tmp, self.csv_path)
-        return kept
+        return ids[~error]
 
     def _drop_cut_line(self) -> None:
         """Truncate a last line that a kill cut short (no newline at its end)."""
-        with open(self.csv_path, "rb+") as fh:
-            data = fh.read()
-            if data.endswith(b"\n"):
-                return
-            fh.truncate(data.rfind(b"\n") + 1)
+        whole = _whole_lines(self.csv_path)
+        if whole < self.csv_path.stat().st_size:
+            with open(self.csv_path, "rb+") as fh:
+                fh.truncate(whole)
 
     def _part_files(self) -> list[Path]:
         return sorted(self.parts.glob("part-*.parquet"))
 
-    def _complete_parts(self, table: pa.Table) -> None:
-        """Write the rows of the journal that no Parquet part holds yet."""
+    def _complete_parts(self, ids: NDArray[np.int64]) -> None:
+        """Write the rows of the journal that no Parquet part holds yet (the parts are read
+        by their ``episode`` column alone, the journal streamed)."""
         files = self._part_files()
-        in_parts: set[tuple[Any, ...]] = set()
         try:
-            for f in files:
-                in_parts.update(_keys(pq.read_table(f, columns=list(KEY))))
-        except (pa.ArrowInvalid, OSError):  # a damaged part: the journal has every row
+            held = [
+                pq.read_table(f, columns=["episode"]).column("episode").to_numpy() for f in files
+            ]
+        except (pa.ArrowInvalid, OSError, KeyError):  # a damaged part: the journal has every row
             for f in files:
                 f.unlink()
-            in_parts = set()
-        extra = in_parts - self.done
+            held = []
+        in_parts = np.concatenate(held).astype(np.int64) if held else np.empty(0, np.int64)
+        journal = EpisodeSet.of(ids)
+        parts = EpisodeSet.of(in_parts[in_parts >= 0])
+        extra = len(parts) - parts.overlap(journal) + int((in_parts < 0).sum())
         if extra:
             raise IapfError(
-                f"{self.parts}: holds {len(extra)} records that {self.csv_path.name} does not; "
+                f"{self.parts}: holds {extra} records that {self.csv_path.name} does not; "
                 "the folder was edited by hand"
             )
-        missing = [i for i, k in enumerate(_keys(table)) if k not in in_parts]
-        if missing:
-            self._write_part(table.take(pa.array(missing, pa.int64())))
+        missing = journal.minus(parts)
+        if not len(missing):
+            return
+        wanted = pa.array(missing, pa.int64())
+        rows = (b.filter(pc.is_in(b.column("episode"), value_set=wanted)) for b in self.batches())
+        self._write_part(rows)
 
-    def _write_part(self, table: pa.Table) -> None:
+    def _write_part(self, rows: pa.Table | Iterable[pa.Table]) -> None:
         files = self._part_files()
         n = int(files[-1].stem.split("-")[1]) + 1 if files else 0
         final = self.parts / f"part-{n:06d}.parquet"
         tmp = final.with_suffix(".tmp")
-        _write_synced(table, tmp)
+        _write_synced(rows, tmp, self.schema)
         os.replace(tmp, final)
 
     # -- appending --------------------------------------------------------------------------
@@ -324,10 +487,11 @@ class RecordStore:
         assert self._writer is not None and self._fh is not None, "use RecordStore in a with"
         names = self.schema.names
         for row in rows:
-            key = tuple(row[k] for k in KEY)
-            if key in self.done:
-                raise IapfError(f"episode {key} is recorded twice")
-            self.done.add(key)
+            index = row["episode"]
+            if index in self.done:
+                key = tuple(row[k] for k in KEY)
+                raise IapfError(f"episode {index} {key} is recorded twice")
+            self.done.add(index)
             self._writer.writerow([_cell(row.get(n)) for n in names])
             self._pending.append(row)
         self._fh.flush()
@@ -362,7 +526,7 @@ class RecordStore:
         new, old = self._sibling(".new"), self._sibling(".old")
         shutil.rmtree(new, ignore_errors=True)
         new.mkdir()
-        _write_synced(_read_csv(self.csv_path, self.schema), new / "part-000000.parquet")
+        _write_synced(self.batches(), new / "part-000000.parquet", self.schema)
         os.replace(self.parts, old)
         os.replace(new, self.parts)
         shutil.rmtree(old, ignore_errors=True)
@@ -395,6 +559,15 @@ def _regular(path: Path) -> None:
             f"{path}: records file of {size:,} bytes exceeds the limit of "
             f"{limits.MAX_RECORDS_BYTES:,} bytes (iapf.limits.MAX_RECORDS_BYTES)"
         )
+
+
+def _lines(path: Path) -> int:
+    """The newlines in ``path`` (its lines, when the last is whole), counted in blocks."""
+    n = 0
+    with open(path, "rb") as fh:
+        while block := fh.read(BATCH_BYTES):
+            n += block.count(b"\n")
+    return n
 
 
 def _whole_lines(path: Path) -> int:
@@ -453,9 +626,14 @@ def load_records(path: str | Path, *, notes: list[str] | None = None) -> pa.Tabl
     A results folder is read from its CSV journal, which holds every record the moment it
     is written (the Parquet parts follow in batches): a running or killed run's folder
     gives everything recorded so far; a last line that a kill cut short is dropped (as a
-    resumed run drops it), and a line saying so is appended to ``notes`` when given."""
+    resumed run drops it), and a line saying so is appended to ``notes`` when given. When
+    the parts hold as many rows as the journal has lines (a finished run's folder), the
+    parts are read instead: the same rows, typed, read by columns and far faster."""
     p = Path(path)
     if p.is_dir() and ((p / CSV_NAME).exists() or (p / CSV_NAME).is_symlink()):
+        whole = _parts_if_whole(p)
+        if whole is not None:
+            return _spelled_now(whole)
         p = p / CSV_NAME
     elif p.is_dir() and (p / PARQUET_NAME).is_dir():
         p = p / PARQUET_NAME
@@ -477,6 +655,23 @@ def load_records(path: str | Path, *, notes: list[str] | None = None) -> pa.Tabl
     except (pa.ArrowInvalid, OSError, UnicodeDecodeError) as exc:
         raise IapfError(f"{p}: cannot read records: {exc}") from None
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")
+
+
+def _parts_if_whole(folder: Path) -> pa.Table | None:
+    """The records of ``folder``'s Parquet parts when they hold every line of its journal."""
+    journal, parts = folder / CSV_NAME, folder / PARQUET_NAME
+    try:
+        _regular(journal)
+        files = sorted(parts.glob("part-*.parquet")) if parts.is_dir() else []
+        if not files or _whole_lines(journal) < journal.stat().st_size:
+            return None
+        for f in files:
+            _regular(f)
+        if sum(pq.ParquetFile(f).metadata.num_rows for f in files) != _lines(journal) - 1:
+            return None
+        return pa.concat_tables([pq.read_table(f) for f in files])
+    except (IapfError, pa.ArrowInvalid, OSError):
+        return None  # the journal is read, and says what is wrong with it
 
 
 OLD_SPELLINGS = {s.value.replace("_", " "): s.value for s in Status if "_" in s.value}
