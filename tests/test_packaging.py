@@ -43,6 +43,9 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_wheel_holds_the_package_its_marker_and_licence(wheel: Path) -> None:
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "iapf/py.typed" in names
+    # the DynaBARN worlds the dynabarn suite drives, with their licence and README
+    for f in ("worlds.csv", "keyframes.csv", "walls.csv", "LICENSE", "README.md"):
+        assert f"iapf/data/dynabarn/{f}" in names, f
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
     # every module of the source tree is in the wheel, and nothing from tests or bench
     source = {p.relative_to(ROOT / "src").as_posix() for p in (ROOT / "src" / "iapf").rglob("*.py")}
