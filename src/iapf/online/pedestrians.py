@@ -1,6 +1,7 @@
-"""Moving obstacles: discs that bounce, walk waypoint loops, or walk as people.
+"""Moving obstacles: discs that bounce, walk waypoint loops, walk as people, or follow a
+script.
 
-Three kinds:
+Four kinds:
 
 - ``bounce``: constant velocity, reflected off walls (the velocity's normal part flips
   at the wall's nearest point); it ignores everyone.
@@ -17,6 +18,14 @@ Three kinds:
   distance less both radii; to a wall, less the person's radius), as Helbing, Farkas and
   Vicsek (Nature 407, 2000) do: measured between centres, the repulsion balances a
   person's drive 0.3 m from a standing robot's centre, well inside its body.
+
+- ``scripted``: timed key frames, linear between them, the first pose held before the
+  first key frame and the last after the last; with a ``period`` the script repeats
+  (the time wraps at the period, as a looping Gazebo pose animation's does, so the disc
+  jumps back to its first key frame). Two key frames at one time make a jump too. It
+  ignores everyone. Its clock is its integer state (nanoseconds since the start), so the
+  kernels take no time argument; the simulator's swept contact check starts a sub-step
+  with a jump at the pose after it (:func:`sweep_origin`).
 
 Why not a package: ``pysocialforce`` (last release 2020) implements the later extended
 model on its own world type; ``pyrvo`` (ORCA) is an alpha that pulls in a whole
@@ -53,10 +62,14 @@ __all__ = [
     "random_pedestrians",
     "PEDESTRIAN_KINDS",
     "SOCIAL",
+    "SCRIPTED",
+    "scripted_position",
+    "sweep_origin",
 ]
 
 Vec = NDArray[np.float64]
-PEDESTRIAN_KINDS = ("bounce", "loop", "social")
+PEDESTRIAN_KINDS = ("bounce", "loop", "social", "scripted")
+SCRIPTED = PEDESTRIAN_KINDS.index("scripted")  # the kernels' index of the scripted kind
 PEDESTRIAN_RANGES: dict[str, Range] = {
     "speed": Range(0.0, 3.0, low_open=True, unit="m/s"),  # a run; social people reach 1.3x
     "velocity": Range(0.0, 3.0, unit="m/s"),  # a bounce person's speed, |velocity|
@@ -91,20 +104,29 @@ class Pedestrian:
 
     Attributes
     ----------
-    kind : {"bounce", "loop", "social"}
+    kind : {"bounce", "loop", "social", "scripted"}
     start : (x, y)
+        ``scripted``: its position at t = 0 (:func:`scripted_position`).
     velocity : (vx, vy)
         ``bounce`` only, m/s.
     waypoints : sequence of (x, y)
-        ``loop`` and ``social``: visited in turn, then from the first again.
+        ``loop`` and ``social``: visited in turn, then from the first again;
+        ``scripted``: the key frames' positions.
     speed : float
         ``loop``: the speed; ``social``: the desired speed v0, m/s.
     radius : float
+    times : sequence of float
+        ``scripted`` only: each key frame's time, seconds, >= 0 and never decreasing.
+    period : float
+        ``scripted`` only: the script repeats every ``period`` seconds (0: it does not;
+        else at least the last key frame's time).
 
     Examples
     --------
     >>> Pedestrian("loop", (1.0, 1.0), waypoints=((4.0, 1.0), (1.0, 1.0))).speed
     1.2
+    >>> Pedestrian("scripted", (1.0, 1.0), waypoints=((1.0, 1.0), (3.0, 1.0)), times=(0, 2)).times
+    (0.0, 2.0)
     >>> Pedestrian("run", (1.0, 1.0))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
@@ -117,6 +139,8 @@ class Pedestrian:
     waypoints: tuple[tuple[float, float], ...] = ()
     speed: float = 1.2
     radius: float = 0.25
+    times: tuple[float, ...] = ()
+    period: float = 0.0
 
     def __post_init__(self) -> None:
         if self.kind not in PEDESTRIAN_KINDS:
@@ -141,11 +165,59 @@ class Pedestrian:
                 f"[{self.velocity[0]:g}, {self.velocity[1]:g}] "
                 f"({math.hypot(*self.velocity):.3g} m/s)"
             )
+        self._check_script()
+
+    def _check_script(self) -> None:
+        if self.kind != "scripted":
+            if self.times or self.period:
+                raise ParameterError(
+                    f"pedestrian times and period are for scripted pedestrians, not {self.kind}"
+                )
+            return
+        if isinstance(self.times, str) or not isinstance(self.times, Sequence):
+            raise ParameterError(f"pedestrian.times must be a list of seconds, got {self.times!r}")
+        try:
+            times = tuple(float(t) for t in self.times)
+            period = float(self.period)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"pedestrian.times and period must be numbers, got {self.times!r}, {self.period!r}"[
+                    :200
+                ]
+            ) from None
+        if len(times) != len(self.waypoints):
+            raise ParameterError(
+                f"a scripted pedestrian needs one time per waypoint, got {len(times)} times "
+                f"for {len(self.waypoints)} waypoints"
+            )
+        t = np.array(times)
+        if not np.all(np.isfinite(t)) or np.any(t < 0) or np.any(np.diff(t) < 0):
+            raise ParameterError(
+                f"pedestrian.times must be finite seconds >= 0, never decreasing, got "
+                f"{list(times)}"[:200]
+            )
+        if not (math.isfinite(period) and (period == 0.0 or period >= t[-1] and period > 0)):
+            raise ParameterError(
+                f"pedestrian.period must be 0 (no repeat) or at least the last time "
+                f"{t[-1]:g} s, got {self.period!r}"
+            )
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "period", period)
+        x, y = scripted_position(self.times, self.waypoints, period, 0.0)
+        if math.hypot(x - self.start[0], y - self.start[1]) > 1e-9:
+            raise ParameterError(
+                f"a scripted pedestrian's start must be its position at t = 0, ({x:g}, {y:g}), "
+                f"got ({self.start[0]:g}, {self.start[1]:g})"
+            )
 
 
 @dataclass(frozen=True, eq=False)
 class Crowd:
-    """Pedestrians as the kernels take them (``N`` people, ``M`` waypoints in all)."""
+    """Pedestrians as the kernels take them (``N`` people, ``M`` waypoints in all).
+
+    A scripted person's block of ``waypoints`` holds its ``K`` key frames' positions, then
+    ``K`` rows ``(time, period)``; its ``target`` is its clock, in nanoseconds.
+    """
 
     people: tuple[Pedestrian, ...] = ()
     kind: NDArray[np.int64] = field(init=False, repr=False)  # (N,) index into PEDESTRIAN_KINDS
@@ -162,10 +234,11 @@ class Crowd:
         )
         object.__setattr__(self, "radius", np.array([p.radius for p in people], dtype=np.float64))
         object.__setattr__(self, "speed", np.array([p.speed for p in people], dtype=np.float64))
-        wps = [w for p in people for w in p.waypoints]
+        blocks = [_block(p) for p in people]
+        wps = [w for b in blocks for w in b]
         object.__setattr__(self, "waypoints", np.array(wps, dtype=np.float64).reshape(-1, 2))
         object.__setattr__(
-            self, "first", np.cumsum([0] + [len(p.waypoints) for p in people]).astype(np.int64)
+            self, "first", np.cumsum([0] + [len(b) for b in blocks]).astype(np.int64)
         )
 
     def __len__(self) -> int:
@@ -176,6 +249,104 @@ class Crowd:
         pos = np.array([p.start for p in self.people], dtype=np.float64).reshape(-1, 2)
         vel = np.array([p.velocity for p in self.people], dtype=np.float64).reshape(-1, 2)
         return pos, vel, np.zeros(len(self.people), dtype=np.int64)
+
+
+def _block(p: Pedestrian) -> list[tuple[float, float]]:
+    """A person's rows of :attr:`Crowd.waypoints`."""
+    if p.kind != "scripted":
+        return list(p.waypoints)
+    return list(p.waypoints) + [(t, p.period) for t in p.times]
+
+
+NS = 1e-9  # a scripted person's clock counts nanoseconds: exact over any drive
+
+
+@numba.njit(cache=True)
+def _script_at(wps: Vec, base: int, k: int, tau: float) -> tuple[float, float, float, float]:
+    """Position and velocity at script time ``tau`` (already wrapped) of the ``k`` key
+    frames at ``wps[base:]``: right-continuous, held before the first and after the last."""
+    times = wps[base + k : base + 2 * k, 0]
+    j = np.searchsorted(times, tau, side="right")  # key frames at or before tau
+    if j == 0:
+        return wps[base, 0], wps[base, 1], 0.0, 0.0
+    if j == k:
+        return wps[base + k - 1, 0], wps[base + k - 1, 1], 0.0, 0.0
+    a, b = base + j - 1, base + j
+    d = times[j] - times[j - 1]  # > 0: times[j - 1] <= tau < times[j]
+    s = (tau - times[j - 1]) / d
+    vx, vy = (wps[b, 0] - wps[a, 0]) / d, (wps[b, 1] - wps[a, 1]) / d
+    return wps[a, 0] + s * (wps[b, 0] - wps[a, 0]), wps[a, 1] + s * (wps[b, 1] - wps[a, 1]), vx, vy
+
+
+@numba.njit(cache=True)
+def _script_time(wps: Vec, base: int, k: int, t: float) -> float:
+    period = wps[base + k, 1]
+    return t - period * math.floor(t / period) if period > 0.0 else t
+
+
+@numba.njit(cache=True)
+def _script_jump(wps: Vec, base: int, k: int, t0: float, t1: float) -> float:
+    """The last time in ``(t0, t1]`` at which the script jumps (a wrap of the period, or
+    two key frames at one time), or -1."""
+    period = wps[base + k, 1]
+    times = wps[base + k : base + 2 * k, 0]
+    last = -1.0
+    if period > 0.0:
+        m = math.floor(t1 / period)
+        if m * period > t0:
+            last = m * period
+    tau0, tau1 = _script_time(wps, base, k, t0), _script_time(wps, base, k, t1)
+    lo = max(int(np.searchsorted(times, tau0, side="right")) - 1, 0)
+    hi = min(int(np.searchsorted(times, tau1, side="right")), k - 1)
+    if tau1 >= tau0:  # no wrap within: look for repeated times in (tau0, tau1]
+        for j in range(lo, hi):
+            if times[j] == times[j + 1] and tau0 < times[j] <= tau1:
+                last = max(last, t0 + (times[j] - tau0))
+    return last
+
+
+@numba.njit(cache=True)
+def sweep_origin(
+    kind: NDArray[np.int64],
+    wps: Vec,
+    first: NDArray[np.int64],
+    pos: Vec,
+    target: NDArray[np.int64],
+    ntarget: NDArray[np.int64],
+) -> Vec:
+    """Where each person's motion over a sub-step starts, for a swept contact check: its
+    position ``pos`` at the sub-step's start, but for a scripted person that jumps in it
+    (``target`` to ``ntarget``, its clock), the position just after its last jump."""
+    out = pos.copy()
+    for i in range(len(pos)):
+        if kind[i] != SCRIPTED:
+            continue
+        k = (first[i + 1] - first[i]) // 2
+        t0, t1 = target[i] * NS, ntarget[i] * NS
+        at = _script_jump(wps, first[i], k, t0, t1)
+        if at >= 0.0:
+            x, y, _, _ = _script_at(wps, first[i], k, _script_time(wps, first[i], k, at))
+            out[i, 0], out[i, 1] = x, y
+    return out
+
+
+def scripted_position(
+    times: Sequence[float], waypoints: Sequence[tuple[float, float]], period: float, t: float
+) -> tuple[float, float]:
+    """The position at time ``t`` of a script of key frames (see the module docstring).
+
+    Examples
+    --------
+    >>> keys = ((0.0, 0.0), (2.0, 0.0), (2.0, 4.0))
+    >>> [scripted_position((1, 3, 5), keys, 0.0, t) for t in (0.0, 2.0, 4.0, 9.0)]
+    [(0.0, 0.0), (1.0, 0.0), (2.0, 2.0), (2.0, 4.0)]
+    >>> scripted_position((1, 3, 5), keys, 6.0, 8.0)  # 8 s wraps to 2 s
+    (1.0, 0.0)
+    """
+    k = len(times)
+    wps = np.array([*waypoints, *((float(s), float(period)) for s in times)], dtype=np.float64)
+    x, y, _, _ = _script_at(wps.reshape(-1, 2), 0, k, _script_time(wps, 0, k, float(t)))
+    return float(x), float(y)
 
 
 def check_substep(crowd: Crowd, period: float, substeps: int) -> None:
@@ -365,6 +536,12 @@ def people_step(
             )
             continue
         count = first[i + 1] - first[i]
+        if kind[i] == SCRIPTED:
+            k = count // 2
+            ntarget[i] = target[i] + np.int64(round(dt / NS))
+            tau = _script_time(wps, first[i], k, ntarget[i] * NS)
+            npos[i, 0], npos[i, 1], nvel[i, 0], nvel[i, 1] = _script_at(wps, first[i], k, tau)
+            continue
         g = first[i] + target[i]
         gx, gy = wps[g, 0], wps[g, 1]
         if kind[i] == 1:

@@ -6,7 +6,8 @@ On top of ``[world]``, ``[task]``, ``[robot]`` and ``[planner]``: ``task.start``
 ``[online]`` takes ``known`` (``map`` or ``none``), ``time_limit`` (s), ``truth_only``
 and ``map_only`` (rectangles only in the truth, or only on the robot's map); ``[laser]``
 takes the :class:`~iapf.online.laser.Laser` fields; and people come as ``[[pedestrians]]``
-tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields) or as
+tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields; a ``scripted`` one's
+``start`` may be left out: its first key frame) or as
 ``pedestrians = N``, N seeded random social pedestrians.
 """
 
@@ -19,7 +20,7 @@ from typing import Any
 
 from .core_world import Scenario, ScenarioError, load_toml, scenario_from_dict
 from .laser import Laser
-from .pedestrians import Pedestrian
+from .pedestrians import PEDESTRIAN_KINDS, Pedestrian, scripted_position
 from .robot import RobotModel, RobotOverride, robot_with
 from .scenarios import OnlineScenario, with_obstacles
 
@@ -76,7 +77,7 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
                 )
         if "kind" not in p:
             raise ScenarioError(
-                f"{where}: [[pedestrians]] {i}: needs a kind (one of bounce, loop, social)"
+                f"{where}: [[pedestrians]] {i}: needs a kind (one of {', '.join(PEDESTRIAN_KINDS)})"
             )
         w = p.get("waypoints")
         if w is not None and not (
@@ -91,10 +92,20 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
                 k: tuple(map(tuple, v)) if k == "waypoints" and isinstance(v, list) else v
                 for k, v in p.items()
             }
+            if args["kind"] == "scripted" and "start" not in args:  # where its script starts
+                args["start"] = _script_start(args)
             people.append(Pedestrian(**args))
         except (TypeError, ValueError) as exc:
             raise ScenarioError(f"{where}: [[pedestrians]] {i}: {exc}") from None
     return tuple(people), 0
+
+
+def _script_start(args: dict[str, Any]) -> tuple[float, float]:
+    """A scripted person's position at t = 0, its ``start`` when the table leaves it out."""
+    try:
+        return scripted_position(args.get("times", ()), args.get("waypoints", ()), 0.0, 0.0)
+    except Exception:  # malformed key frames: the Pedestrian's own checks name the problem
+        return (0.0, 0.0)
 
 
 def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -7,7 +7,8 @@ pose follows the exact arc, the people move (:func:`~iapf.online.pedestrians.ste
 and the swept footprint is checked against the truth: the arc is cut into chords whose
 sagitta is below 1 micrometre, each chord's distance to the world is exact at any distance
 (:func:`iapf.world.queries.packed_segment_clearance`), and the distance to each person is the
-exact minimum over the piece of two linear motions. The first contact ends the motion:
+exact minimum over the piece of two linear motions (a scripted person that jumps in a
+sub-step moves from where it lands). The first contact ends the motion:
 the state keeps the last pose before it and says what was hit. :func:`sense` is the laser
 at a state (noise seeded by ``(seed, step)``). Nothing here is ever read by the robot.
 """
@@ -25,7 +26,7 @@ from .core_world import Packed, ParameterError, World, part_buffer, segment_clea
 from .laser import Laser
 from .laser import sense as _sense
 from .messages import Scan, Twist
-from .pedestrians import SOCIAL, Crowd, people_step
+from .pedestrians import SOCIAL, Crowd, people_step, sweep_origin
 from .robot import RobotModel, integrate, limit_velocity
 
 __all__ = ["Truth", "SimState", "step", "sense", "initial_state", "CONTACTS", "SAGITTA"]
@@ -165,6 +166,7 @@ def _advance(
         npos, nvel, ntarget = people_step(
             w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, h, prm, scratch
         )
+        sweep = sweep_origin(kind, wps, first, ppos, ptarget, ntarget)  # after a jump
         n = _pieces(math.hypot(v[0], v[1]), v[2], h)
         px, py, pyaw = x, y, yaw
         for k in range(n):
@@ -175,10 +177,10 @@ def _advance(
                 contact = 1
             for j in range(len(ppos)):
                 a0 = (k / n, (k + 1) / n)
-                ox = ppos[j, 0] + (npos[j, 0] - ppos[j, 0]) * a0[0]
-                oy = ppos[j, 1] + (npos[j, 1] - ppos[j, 1]) * a0[0]
-                ex = ppos[j, 0] + (npos[j, 0] - ppos[j, 0]) * a0[1]
-                ey = ppos[j, 1] + (npos[j, 1] - ppos[j, 1]) * a0[1]
+                ox = sweep[j, 0] + (npos[j, 0] - sweep[j, 0]) * a0[0]
+                oy = sweep[j, 1] + (npos[j, 1] - sweep[j, 1]) * a0[0]
+                ex = sweep[j, 0] + (npos[j, 0] - sweep[j, 0]) * a0[1]
+                ey = sweep[j, 1] + (npos[j, 1] - sweep[j, 1]) * a0[1]
                 gap = _closest_approach(
                     px - ox, py - oy, (qx - ex) - (px - ox), (qy - ey) - (py - oy)
                 )
