@@ -267,8 +267,9 @@ def _g(v: float) -> str:
     return f"{v:.6g}" if v else "0"
 
 
-def convert(source: Path, out: Path) -> dict[str, int]:
-    """Read the challenge checkout ``source`` and write the data files into ``out``."""
+def convert(source: Path, out: Path, worlds: int = WORLDS) -> dict[str, int]:
+    """Read the challenge checkout ``source`` (its first ``worlds`` worlds) and write the data
+    files into ``out``."""
     worlds_dir = source / "jackal_helper" / "worlds" / "DynaBARN"
     plugins_dir = source / "jackal_helper" / "plugins"
     licence = source / "LICENSE"
@@ -276,7 +277,7 @@ def convert(source: Path, out: Path) -> dict[str, int]:
         if not p.exists():
             raise ConversionError(f"{source}: no {p.relative_to(source)} (a challenge checkout?)")
     world_rows, wall_rows, used = [], [], {}
-    for n in range(WORLDS):
+    for n in range(worlds):
         obstacles, walls = read_world(worlds_dir / f"world_{n}.world")
         for k, (_name, plugin, radius) in enumerate(obstacles):
             stem = plugin.removesuffix(".so")
@@ -305,7 +306,7 @@ def convert(source: Path, out: Path) -> dict[str, int]:
         w.writerow(("world", "name", "xmin", "ymin", "xmax", "ymax"))
         w.writerows(wall_rows)
     shutil.copyfile(licence, out / "LICENSE")
-    return {"worlds": WORLDS, "obstacles": len(world_rows), "plugins": len(used), "frames": frames}
+    return {"worlds": worlds, "obstacles": len(world_rows), "plugins": len(used), "frames": frames}
 
 
 def _plugin_order(stem: str) -> tuple[str, int]:
