@@ -55,6 +55,7 @@ _EXAMPLES = {
         "iapf bench run 8room_000.map.scen --limit 20 --workers 2 --out rooms",
         "iapf bench run builtin --seeds 0-4 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
         "iapf bench run barn:../data/barn --drive --methods iapf,apf,dwa,rpp --out barn",
+        "iapf bench run dynabarn:worlds=0-59 --drive --seeds 0-2 --out dynabarn",
         "iapf bench run floors:seeds=0-1,people=5 --drive --methods dwa --grid robot.v_max=0.8,1",
     ],
     "bench summarize": [
@@ -91,7 +92,8 @@ def _bench_parser(sub: Any) -> None:
         nargs="*",
         metavar="SUITE",
         help="builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
-        "furniture=F,people=N], barn[:DIR], a MovingAI .map.scen, a scenario .toml or a "
+        "furniture=F,people=N], barn[:DIR], dynabarn[:worlds=A-B], a MovingAI .map.scen, a "
+        "scenario .toml or a "
         "folder of them (with pairs.csv for maps; with barn.csv: BARN worlds)",
     )
     r.add_argument(

@@ -10,6 +10,11 @@ the problem comes from — its *protocol*:
   outline), a 270-degree laser, success within 1 m of the goal with no collision in under
   100 s of simulated time, and the score ``success * t_opt / clip(t, 2 t_opt, 8 t_opt)``
   (:func:`barn_score`) with ``t_opt`` from ``barn.csv``.
+- **DynaBARN** (``dynabarn:...``, :mod:`iapf.online.dynabarn`): the challenge's start
+  (11, 0) facing -x, goal (-9, 0), no prior map, success within 1 m with no collision in
+  under 100 s, the moving cylinders as ``scripted`` obstacles; the score is BARN's with
+  ``t_opt`` = the straight 20 m at BARN's 2 m/s, 10 s (the challenge's ``run.py`` takes a
+  path length of -31 m here, which makes every success score 0.125 whatever its time).
 - **Floors** (``floors:...``): the map of walls and doors is known, the furniture is not
   (the robot must see it and replan), and ``people=N`` seeded random social pedestrians
   walk the floor; the robot starts facing its goal; Nav2's goal tolerance (0.25 m) and a
@@ -68,6 +73,7 @@ TABLES = ("robot", "laser", "planning")
 BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1.57)
 BARN_TIME_LIMIT = 100.0  # seconds of simulated time
 BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
+BARN_SPEED = 2.0  # m/s: BARN's optimal time is the reference length at 2 m/s (run.py)
 NAV_GOAL_TOLERANCE = 0.25  # Nav2's SimpleGoalChecker default
 FLOOR_TIME_LIMIT = 120.0
 
@@ -244,6 +250,14 @@ def online_problem(
             description="BARN world: no prior map, 270-degree laser, 1 m, 100 s",
         )
         return online, Protocol("barn", BARN_GOAL_TOLERANCE, t_opt)
+    if kind == "dynabarn":
+        from ..online.dynabarn import DYNABARN_LENGTH, DYNABARN_ROBOT_RADIUS, dynabarn_scenario
+
+        db = dynabarn_scenario(
+            problem.source[1], robot=_robot(RobotModel(radius=DYNABARN_ROBOT_RADIUS), robot)
+        )
+        db = replace(db, laser=replace(Laser(), **_coerce(Laser(), laser)))
+        return db, Protocol("dynabarn", BARN_GOAL_TOLERANCE, DYNABARN_LENGTH / BARN_SPEED)
     if kind == "floor":
         _, seed, _, _, radius, size, furniture, people = problem.source
         sc = problem.scenario()

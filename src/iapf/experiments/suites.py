@@ -18,7 +18,9 @@ line:
   Autonomous Robot Navigation): the folder's map rows, each with BARN's optimal time, which
   online episodes drive under BARN's protocol (:mod:`iapf.experiments.driving`);
 - ``online`` or ``online:lab-crowd,indoor-box`` — the built-in online scenarios (for
-  ``--drive``; planned offline, they are their true worlds).
+  ``--drive``; planned offline, they are their true worlds);
+- ``dynabarn`` or ``dynabarn:worlds=0-9,20`` — the BARN challenge's 60 DynaBARN worlds of
+  moving cylinders (:mod:`iapf.online.dynabarn`; online episodes only), all or some.
 
 Floors take ``people=N`` too: N seeded random people walk the floor in online episodes
 (offline planning has no people, so it refuses ``people`` > 0).
@@ -117,6 +119,10 @@ class Problem:
     @property
     def people(self) -> int:
         """The random people of an online episode on this problem (floors' ``people``)."""
+        if self.source[0] == "dynabarn":
+            from ..online.dynabarn import dynabarn_data
+
+            return len(dynabarn_data().worlds[self.source[1]])
         return int(self.source[7]) if self.source[0] == "floor" else 0
 
     def scenario(self) -> Scenario:
@@ -137,6 +143,8 @@ class Problem:
             return _map_scenario(self.name, map_path, start, goal, radius)
         if kind == "online":
             return _online_as_offline(self.source[1])
+        if kind == "dynabarn":
+            return _dynabarn_as_offline(self.source[1])
         raise ScenarioError(f"unknown problem source {kind!r}")
 
 
@@ -195,6 +203,14 @@ def _online_as_offline(name: str) -> Scenario:
     sc = online_builtin(name)
     robot = Robot(radius=sc.robot.radius)
     return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=robot)
+
+
+def _dynabarn_as_offline(world: int) -> Scenario:
+    from ..field.config import Robot
+    from ..online.dynabarn import dynabarn_scenario
+
+    sc = dynabarn_scenario(world)
+    return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=Robot(radius=sc.robot.radius))
 
 
 @functools.lru_cache(maxsize=64)
@@ -286,6 +302,8 @@ def parse_suite(spec: str) -> list[Problem]:
         return _online_suite(spec, rest if colon else "")
     if kind == "floors":
         return _floor_suite(spec, rest)
+    if kind == "dynabarn":
+        return _dynabarn_suite(spec, rest if colon else None)
     if kind == "barn":
         folder = rest if colon else os.environ.get(BARN_ENV, "")
         if not folder:
@@ -308,7 +326,8 @@ def parse_suite(spec: str) -> list[Problem]:
         return _movingai_suite(spec, path)
     raise ParameterError(
         f"suite {spec!r}: expected builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,...], "
-        "barn[:DIR], a MovingAI .map/.scen file, a scenario .toml file or a folder of them"
+        "barn[:DIR], dynabarn[:worlds=A-B], a MovingAI .map/.scen file, a scenario .toml file "
+        "or a folder of them"
         + ("" if path.exists() or kind in ("builtin", "floors") else " (no such file)")
     )
 
@@ -387,6 +406,31 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
         for s in seeds
         for k in range(pairs)
     ]
+
+
+def _dynabarn_suite(spec: str, options: str | None) -> list[Problem]:
+    """``dynabarn[:worlds=A-B,...]``: the DynaBARN worlds named (all 60 by default)."""
+    from ..online.dynabarn import DYNABARN_WORLDS
+
+    worlds = list(range(DYNABARN_WORLDS))
+    items = [s.strip() for s in _split_options(options or "") if s.strip()]
+    if options is not None and not items:
+        raise ParameterError(f"suite {spec!r}: name worlds=A-B after the colon, or nothing")
+    for item in items:
+        key, eq, text = item.partition("=")
+        if key.strip() != "worlds" or not eq:
+            raise ParameterError(
+                f"suite {spec!r}: expected worlds=A-B (for example worlds=0-59), got {item!r}"
+            )
+        worlds = parse_int_list(text, f"suite {spec!r}: worlds")
+        if len(items) > 1:
+            raise ParameterError(f"suite {spec!r}: worlds is given twice")
+    bad = [w for w in worlds if w >= DYNABARN_WORLDS]
+    if bad:
+        raise ParameterError(
+            f"suite {spec!r}: DynaBARN has worlds 0 to {DYNABARN_WORLDS - 1}, got {bad[0]}"
+        )
+    return [Problem(spec, f"dynabarn-{w}", ("dynabarn", w)) for w in worlds]
 
 
 def _split_options(text: str) -> list[str]:

@@ -14,6 +14,7 @@ from ..io.scenario_toml import scenario_from_dict
 from ..scenario import Scenario
 from ..scenarios.builtin import builtin, builtin_names
 from ..world import World
+from ..world.grid import OccupancyGrid
 from ..world.gridworld import GridWorld
 from ..world.packed import Packed
 from ..world.queries import (
@@ -27,6 +28,7 @@ from ..world.shapes import ShapeWorld
 
 __all__ = [
     "GridWorld",
+    "OccupancyGrid",
     "Packed",
     "ParameterError",
     "Scenario",

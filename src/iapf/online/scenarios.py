@@ -182,9 +182,9 @@ def _wrong_type(name: str, expected: str, value: object) -> None:
 
 
 def _check_people(sc: OnlineScenario) -> None:
-    """Each person inside the map, clear of the walls and of the robot's start, its walk
-    on the map; no more people than one per ``AREA_PER_PERSON`` of the map (and at most
-    ``MAX_PEDESTRIANS``), as random ones are."""
+    """Each person inside the map, clear of the walls (but a scripted one) and of the
+    robot's start, its walk on the map; no more people than one per ``AREA_PER_PERSON``
+    of the map (and at most ``MAX_PEDESTRIANS``), as random ones are."""
     x0, y0, x1, y1 = sc.truth.bounds
     most = min(MAX_PEDESTRIANS, int((x1 - x0) * (y1 - y0) / AREA_PER_PERSON))
     if len(sc.people) > most:
@@ -201,7 +201,8 @@ def _check_people(sc: OnlineScenario) -> None:
                     f"pedestrians[{i}].{key} must lie inside the map {box}, got "
                     f"({q[0]:g}, {q[1]:g})"
                 )
-        clear = float(sc.truth.clearance(np.array(p.start)))
+        # a script goes where it is told, through walls too (as Gazebo's animated models)
+        clear = math.inf if p.kind == "scripted" else float(sc.truth.clearance(np.array(p.start)))
         if clear < p.radius:
             raise ScenarioError(
                 f"pedestrians[{i}].start ({p.start[0]:g}, {p.start[1]:g}) lies inside an "
