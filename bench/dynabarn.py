@@ -1,0 +1,87 @@
+"""DynaBARN measured: the challenge's 60 worlds of moving cylinders, every controller.
+
+Run → store → summarise, as ``bench/navigation.py`` does: the ``iapf bench run dynabarn
+--drive`` command itself, timed from the outside, then ``iapf bench summarize`` of its
+records; beside the table, each world's successes by controller, the worlds that no
+controller passes, and for each of those when a cylinder first touches a robot standing
+at the start (:func:`iapf.online.dynabarn.start_hit_time`: a world no controller can pass
+unless it leaves at once). Everything goes with the machine to
+``bench/results/dynabarn.json``.
+
+Published anchor: the ROS 2 / Gazebo port of DynaBARN (github ``Akumar201/DynaBARN``,
+``docs/FINDINGS.md``): Nav2 DWB 0.22 and MPPI 0.21 success over the 60 worlds x 3 runs.
+
+Usage::
+
+    python bench/dynabarn.py                          # 60 worlds x seeds 0-2
+    python bench/dynabarn.py --worlds 0-19 --seeds 0  # a quicker look
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+from grid_search import machine
+from navigation import run
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = Path(__file__).parent / "results"
+OUT = ROOT / "out" / "dynabarn"
+PUBLISHED = {"source": "Akumar201/DynaBARN docs/FINDINGS.md (ROS 2, Gazebo, Jackal, 60 x 3)",
+             "nav2_dwb": 0.22, "nav2_mppi": 0.21}  # fmt: skip
+
+
+def per_world(folder: Path) -> dict[str, Any]:
+    """Each world's successes by controller, and the worlds no controller passes."""
+    from iapf.experiments import load_records
+    from iapf.online.dynabarn import start_hit_time
+
+    wins: dict[str, dict[str, list[int]]] = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+    for r in load_records(folder).to_pylist():
+        cell = wins[r["scenario"]][r["method"]]
+        cell[0] += r["status"] == "reached"
+        cell[1] += 1
+    unpassed = sorted(
+        (w for w, by in wins.items() if not any(s for s, _ in by.values())),
+        key=lambda w: int(w.rpartition("-")[2]),
+    )
+    return {
+        "worlds": {w: dict(by) for w, by in sorted(wins.items())},
+        "unpassed": [
+            {"world": w, "start_hit_s": start_hit_time(int(w.rpartition("-")[2]), horizon=100.0)}
+            for w in unpassed
+        ],
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--worlds", default="0-59")
+    ap.add_argument("--seeds", default="0-2", help="the laser's noise")
+    ap.add_argument("--methods", help="controllers (default: iapf bench run's)")
+    ap.add_argument("--workers", default="2")
+    ap.add_argument("--out", default=str(OUT), help="where the records go")
+    ap.add_argument("--results", default=str(RESULTS), help="where the JSON and figures go")
+    args = ap.parse_args()
+    out_dir, results = Path(args.out), Path(args.results)
+    results.mkdir(parents=True, exist_ok=True)
+    extra = ["--workers", args.workers, "--seeds", args.seeds]
+    extra += ["--methods", args.methods] if args.methods else []
+    out: dict[str, Any] = {"machine": machine(), "started": time.strftime("%FT%T%z")}
+    suite = f"dynabarn:worlds={args.worlds}"
+    out["dynabarn"] = run("dynabarn", [suite], extra, out_dir, results)
+    out["dynabarn"].update(per_world(out_dir / "dynabarn"))
+    out["published"] = PUBLISHED
+    path = results / "dynabarn.json"
+    path.write_text(json.dumps(out, indent=1, default=str))
+    print("worlds no controller passes:", out["dynabarn"]["unpassed"])
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
