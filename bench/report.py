@@ -421,6 +421,43 @@ def nav2_maps_section(run: Run) -> list[str]:
     ]
 
 
+def dynabarn_section(run: Run) -> list[str]:
+    r = run["dynabarn"]
+    lw = r.get("load_while") or {}
+    pub = run.get("published") or {}
+    out = [
+        f"```\n{r['command']}\n```",
+        "",
+        f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s of "
+        f"CPU (the command and its workers), {r['run']['workers']} workers; load average "
+        f"while it ran {lw.get('mean', float('nan')):.1f} (at most "
+        f"{lw.get('max', float('nan')):.1f}).",
+        "",
+        f"```\n{r['table'].rstrip()}\n```",
+        "",
+    ]
+    if pub:
+        out += [
+            f"Published (ROS 2 / Gazebo port, {pub['source']}): success Nav2 DWB "
+            f"{pub['nav2_dwb']}, Nav2 MPPI {pub['nav2_mppi']}.",
+            "",
+        ]
+    rows = [
+        [u["world"], fmt(u["start_hit_s"]) if math.isfinite(u["start_hit_s"]) else "never"]
+        for u in r.get("unpassed", [])
+    ]
+    out += [
+        f"Worlds that no controller passed ({len(rows)} of {len(r.get('worlds', {}))}), with "
+        "the first time a cylinder touches a robot standing at the start (within 100 s):",
+        "",
+        markdown_table(["world", "cylinder at the start, s"], rows) if rows else "none",
+        "",
+    ]
+    for fkey in r["summary"]["files"]:
+        out += _figure(f"DynaBARN: {fkey}", f"dynabarn_{fkey}.png")
+    return out
+
+
 SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("experiments.json", "Experiments: episodes per second", experiments_section,
      "docs/notes/speed-targets.md"),
@@ -437,6 +474,7 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
     ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),
+    ("dynabarn.json", "DynaBARN: moving cylinders", dynabarn_section, "docs/guide/online.md"),
 )  # fmt: skip
 
 
