@@ -15,12 +15,16 @@ Usage::
 
     python bench/dynabarn.py                          # 60 worlds x seeds 0-2
     python bench/dynabarn.py --worlds 0-19 --seeds 0  # a quicker look
+    python bench/dynabarn.py --delay 10               # the cylinders 10 s ahead
+
+Each delay's last run is kept in the JSON (``runs``, by delay).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -63,6 +67,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--worlds", default="0-59")
     ap.add_argument("--seeds", default="0-2", help="the laser's noise")
+    ap.add_argument("--delay", default="0", help="seconds the cylinders are ahead of the robot")
     ap.add_argument("--methods", help="controllers (default: iapf bench run's)")
     ap.add_argument("--workers", default="2")
     ap.add_argument("--out", default=str(OUT), help="where the records go")
@@ -72,14 +77,23 @@ def main() -> None:
     results.mkdir(parents=True, exist_ok=True)
     extra = ["--workers", args.workers, "--seeds", args.seeds]
     extra += ["--methods", args.methods] if args.methods else []
-    out: dict[str, Any] = {"machine": machine(), "started": time.strftime("%FT%T%z")}
-    suite = f"dynabarn:worlds={args.worlds}"
-    out["dynabarn"] = run("dynabarn", [suite], extra, out_dir, results)
-    out["dynabarn"].update(per_world(out_dir / "dynabarn"))
-    out["published"] = PUBLISHED
+    delay = float(args.delay)
+    name = "dynabarn" if delay == 0 else f"dynabarn_delay{args.delay}"
+    suite = f"dynabarn:worlds={args.worlds},delay={args.delay}"
+    this = run(name, [suite], extra, out_dir, results)
+    this.update(per_world(out_dir / name), delay=delay, figures=name)
     path = results / "dynabarn.json"
+    runs = json.loads(path.read_text()).get("runs", []) if path.exists() else []
+    runs = sorted([r for r in runs if r["delay"] != delay] + [this], key=lambda r: r["delay"])
+    out: dict[str, Any] = {
+        "machine": machine(),
+        "started": time.strftime("%FT%T%z"),
+        "command": "python bench/dynabarn.py " + " ".join(sys.argv[1:]),
+        "runs": runs,
+        "published": PUBLISHED,
+    }
     path.write_text(json.dumps(out, indent=1, default=str))
-    print("worlds no controller passes:", out["dynabarn"]["unpassed"])
+    print("worlds no controller passes:", this["unpassed"])
     print(f"wrote {path}")
 
 

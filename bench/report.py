@@ -422,39 +422,44 @@ def nav2_maps_section(run: Run) -> list[str]:
 
 
 def dynabarn_section(run: Run) -> list[str]:
-    r = run["dynabarn"]
-    lw = r.get("load_while") or {}
     pub = run.get("published") or {}
-    out = [
-        f"```\n{r['command']}\n```",
-        "",
-        f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s of "
-        f"CPU (the command and its workers), {r['run']['workers']} workers; load average "
-        f"while it ran {lw.get('mean', float('nan')):.1f} (at most "
-        f"{lw.get('max', float('nan')):.1f}).",
-        "",
-        f"```\n{r['table'].rstrip()}\n```",
-        "",
-    ]
+    out = []
     if pub:
         out += [
             f"Published (ROS 2 / Gazebo port, {pub['source']}): success Nav2 DWB "
             f"{pub['nav2_dwb']}, Nav2 MPPI {pub['nav2_mppi']}.",
             "",
         ]
-    rows = [
-        [u["world"], fmt(u["start_hit_s"]) if math.isfinite(u["start_hit_s"]) else "never"]
-        for u in r.get("unpassed", [])
-    ]
-    out += [
-        f"Worlds that no controller passed ({len(rows)} of {len(r.get('worlds', {}))}), with "
-        "the first time a cylinder touches a robot standing at the start (within 100 s):",
-        "",
-        markdown_table(["world", "cylinder at the start, s"], rows) if rows else "none",
-        "",
-    ]
-    for fkey in r["summary"]["files"]:
-        out += _figure(f"DynaBARN: {fkey}", f"dynabarn_{fkey}.png")
+    for r in run["runs"]:
+        lw = r.get("load_while") or {}
+        unpassed = r.get("unpassed", [])
+        early = [u for u in unpassed if math.isfinite(u["start_hit_s"])]
+        out += [
+            f"### The cylinders {r['delay']:g} s ahead of the robot",
+            "",
+            f"```\n{r['command']}\n```",
+            "",
+            f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s "
+            f"of CPU (the command and its workers), {r['run']['workers']} workers; load "
+            f"average while it ran {lw.get('mean', float('nan')):.1f} (at most "
+            f"{lw.get('max', float('nan')):.1f}).",
+            "",
+            f"```\n{r['table'].rstrip()}\n```",
+            "",
+            f"Worlds that no controller passed: {len(unpassed)} of {len(r.get('worlds', {}))} ("
+            + ", ".join(u["world"].rpartition("-")[2] for u in unpassed)
+            + "). Of them, a cylinder touches a robot standing at the start (within 100 s) in "
+            + (
+                ", ".join(
+                    f"{u['world'].rpartition('-')[2]} at {fmt(u['start_hit_s'])} s" for u in early
+                )  # fmt: skip
+                or "none"
+            )
+            + ".",
+            "",
+        ]
+        for fkey in r["summary"]["files"]:
+            out += _figure(f"DynaBARN, {r['delay']:g} s: {fkey}", f"{r['figures']}_{fkey}.png")
     return out
 
 

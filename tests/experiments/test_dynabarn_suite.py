@@ -16,7 +16,9 @@ def test_the_suite_names_all_60_worlds_or_the_ones_asked_for():
     every = parse_suite("dynabarn")
     assert [p.name for p in every] == [f"dynabarn-{w}" for w in range(60)]
     some = parse_suite("dynabarn:worlds=0-2,7")
-    assert [p.source for p in some] == [("dynabarn", w) for w in (0, 1, 2, 7)]
+    assert [p.source for p in some] == [("dynabarn", w, 0.0) for w in (0, 1, 2, 7)]
+    late = parse_suite("dynabarn:delay=12.5,worlds=4")
+    assert [p.source for p in late] == [("dynabarn", 4, 12.5)]
     assert some[3].people == 6  # world 7's cylinders
 
 
@@ -26,7 +28,9 @@ def test_the_suite_names_all_60_worlds_or_the_ones_asked_for():
         ("dynabarn:worlds=60", "DynaBARN has worlds 0 to 59, got 60"),
         ("dynabarn:worlds=3-1", "range '3-1' runs backwards"),
         ("dynabarn:worlds=a", "expected integers like 0-9"),
-        ("dynabarn:seeds=1", r"expected worlds=A-B \(for example worlds=0-59\), got 'seeds=1'"),
+        ("dynabarn:seeds=1", r"expected worlds=A-B or delay=SECONDS .*, got 'seeds=1'"),
+        ("dynabarn:delay=-2", r"delay is seconds in \[0, 1000\], got -2.0"),
+        ("dynabarn:delay=soon", "delay: expected a number, got 'soon'"),
         ("dynabarn:worlds=1,worlds=2", "worlds is given twice"),
         ("dynabarn:", "name worlds=A-B after the colon, or nothing"),
     ],

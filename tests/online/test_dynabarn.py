@@ -76,6 +76,19 @@ def test_a_world_is_its_walls_and_scripted_cylinders():
         dynabarn_scenario(60)
 
 
+def test_a_delay_starts_the_cylinders_that_far_into_their_loops():
+    d = dynabarn_data()
+    sc = dynabarn_scenario(5, delay=30.0)
+    for person, (plugin, _) in zip(sc.people, d.worlds[5], strict=True):
+        a = d.animations[plugin]
+        for s in (0.0, a.length - 30.0 - 0.004, a.length - 30.0 + 0.004, 41.0):  # the jump too
+            got = scripted_position(person.times, person.waypoints, person.period, s)
+            assert got == pytest.approx(tuple(gazebo_position(a, [s + 30.0])[0]), abs=1e-3)
+    assert start_hit_time(23, delay=1.0) == pytest.approx(2.51)
+    with pytest.raises(ScenarioError, match=r"delay is seconds in \[0, 1000\], got -1"):
+        dynabarn_scenario(5, delay=-1)
+
+
 def test_a_cylinder_reaches_the_start_of_world_23_in_3_51_s():
     assert start_hit_time(23) == pytest.approx(3.51)
     assert start_hit_time(5, horizon=100.0) == np.inf

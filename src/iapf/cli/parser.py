@@ -92,9 +92,9 @@ def _bench_parser(sub: Any) -> None:
         nargs="*",
         metavar="SUITE",
         help="builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
-        "furniture=F,people=N], barn[:DIR], dynabarn[:worlds=A-B], a MovingAI .map.scen, a "
-        "scenario .toml or a "
-        "folder of them (with pairs.csv for maps; with barn.csv: BARN worlds)",
+        "furniture=F,people=N], barn[:DIR], dynabarn[:worlds=A-B,delay=S], a MovingAI "
+        ".map.scen, a scenario .toml or a folder of them (with pairs.csv for maps; with "
+        "barn.csv: BARN worlds)",
     )
     r.add_argument(
         "--drive",

@@ -254,7 +254,9 @@ def online_problem(
         from ..online.dynabarn import DYNABARN_LENGTH, DYNABARN_ROBOT_RADIUS, dynabarn_scenario
 
         db = dynabarn_scenario(
-            problem.source[1], robot=_robot(RobotModel(radius=DYNABARN_ROBOT_RADIUS), robot)
+            problem.source[1],
+            robot=_robot(RobotModel(radius=DYNABARN_ROBOT_RADIUS), robot),
+            delay=problem.source[2],
         )
         db = replace(db, laser=replace(Laser(), **_coerce(Laser(), laser)))
         return db, Protocol("dynabarn", BARN_GOAL_TOLERANCE, DYNABARN_LENGTH / BARN_SPEED)

@@ -19,8 +19,9 @@ line:
   online episodes drive under BARN's protocol (:mod:`iapf.experiments.driving`);
 - ``online`` or ``online:lab-crowd,indoor-box`` — the built-in online scenarios (for
   ``--drive``; planned offline, they are their true worlds);
-- ``dynabarn`` or ``dynabarn:worlds=0-9,20`` — the BARN challenge's 60 DynaBARN worlds of
-  moving cylinders (:mod:`iapf.online.dynabarn`; online episodes only), all or some.
+- ``dynabarn`` or ``dynabarn:worlds=0-9,20,delay=10`` — the BARN challenge's 60 DynaBARN
+  worlds of moving cylinders (:mod:`iapf.online.dynabarn`; online episodes only), all or
+  some, the cylinders ``delay`` seconds into their motion when the robot starts (0).
 
 Floors take ``people=N`` too: N seeded random people walk the floor in online episodes
 (offline planning has no people, so it refuses ``people`` > 0).
@@ -144,7 +145,7 @@ class Problem:
         if kind == "online":
             return _online_as_offline(self.source[1])
         if kind == "dynabarn":
-            return _dynabarn_as_offline(self.source[1])
+            return _dynabarn_as_offline(self.source[1], self.source[2])
         raise ScenarioError(f"unknown problem source {kind!r}")
 
 
@@ -205,11 +206,11 @@ def _online_as_offline(name: str) -> Scenario:
     return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=robot)
 
 
-def _dynabarn_as_offline(world: int) -> Scenario:
+def _dynabarn_as_offline(world: int, delay: float) -> Scenario:
     from ..field.config import Robot
     from ..online.dynabarn import dynabarn_scenario
 
-    sc = dynabarn_scenario(world)
+    sc = dynabarn_scenario(world, delay=delay)
     return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=Robot(radius=sc.robot.radius))
 
 
@@ -326,8 +327,8 @@ def parse_suite(spec: str) -> list[Problem]:
         return _movingai_suite(spec, path)
     raise ParameterError(
         f"suite {spec!r}: expected builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,...], "
-        "barn[:DIR], dynabarn[:worlds=A-B], a MovingAI .map/.scen file, a scenario .toml file "
-        "or a folder of them"
+        "barn[:DIR], dynabarn[:worlds=A-B,delay=S], a MovingAI .map/.scen file, a scenario "
+        ".toml file or a folder of them"
         + ("" if path.exists() or kind in ("builtin", "floors") else " (no such file)")
     )
 
@@ -409,28 +410,40 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
 
 
 def _dynabarn_suite(spec: str, options: str | None) -> list[Problem]:
-    """``dynabarn[:worlds=A-B,...]``: the DynaBARN worlds named (all 60 by default)."""
-    from ..online.dynabarn import DYNABARN_WORLDS
+    """``dynabarn[:worlds=A-B,delay=S]``: the DynaBARN worlds named (all 60 by default),
+    the cylinders ``delay`` seconds into their motion when the robot starts (0)."""
+    from ..online.dynabarn import DYNABARN_WORLDS, check_delay
 
-    worlds = list(range(DYNABARN_WORLDS))
+    values: dict[str, Any] = {"worlds": list(range(DYNABARN_WORLDS)), "delay": 0.0}
     items = [s.strip() for s in _split_options(options or "") if s.strip()]
     if options is not None and not items:
         raise ParameterError(f"suite {spec!r}: name worlds=A-B after the colon, or nothing")
+    given: set[str] = set()
     for item in items:
-        key, eq, text = item.partition("=")
-        if key.strip() != "worlds" or not eq:
+        key, eq, text = (t.strip() for t in item.partition("="))
+        if key not in values or not eq:
             raise ParameterError(
-                f"suite {spec!r}: expected worlds=A-B (for example worlds=0-59), got {item!r}"
+                f"suite {spec!r}: expected worlds=A-B or delay=SECONDS (for example "
+                f"worlds=0-59,delay=10), got {item!r}"
             )
-        worlds = parse_int_list(text, f"suite {spec!r}: worlds")
-        if len(items) > 1:
-            raise ParameterError(f"suite {spec!r}: worlds is given twice")
-    bad = [w for w in worlds if w >= DYNABARN_WORLDS]
+        if key in given:
+            raise ParameterError(f"suite {spec!r}: {key} is given twice")
+        given.add(key)
+        if key == "worlds":
+            values[key] = parse_int_list(text, f"suite {spec!r}: worlds")
+        else:
+            try:
+                values[key] = check_delay(parse_real(text, "delay"))
+            except (ParameterError, ScenarioError) as exc:
+                raise ParameterError(f"suite {spec!r}: {exc}") from None
+    bad = [w for w in values["worlds"] if w >= DYNABARN_WORLDS]
     if bad:
         raise ParameterError(
             f"suite {spec!r}: DynaBARN has worlds 0 to {DYNABARN_WORLDS - 1}, got {bad[0]}"
         )
-    return [Problem(spec, f"dynabarn-{w}", ("dynabarn", w)) for w in worlds]
+    return [
+        Problem(spec, f"dynabarn-{w}", ("dynabarn", w, values["delay"])) for w in values["worlds"]
+    ]
 
 
 def _split_options(text: str) -> list[str]:

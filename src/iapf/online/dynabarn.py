@@ -15,10 +15,11 @@ The challenge's protocol (its ``run.py``, world indexes 300-359): the robot star
 (11, 0) facing -x (yaw 3.14), outside the arena's open side, and drives to (-9, 0); success
 within 1 m of the goal, no collision, in under 100 s. The arena's three walls are static
 boxes; the robot has no prior map. Differences, stated: the obstacles' clock and the
-robot's start together at t = 0 (in Gazebo the animations start when the world loads, some
-seconds before the robot may move, and ``run.py`` starts its timer when the robot has moved
-0.1 m); the robot is a disc of radius 0.25 m (the BARN folder's; the Clearpath Jackal is
-0.508 x 0.430 m).
+robot's start together at t = 0, or the cylinders ``delay`` seconds ahead (in Gazebo the
+animations start when the world loads, some seconds before the robot may move, and
+``run.py`` starts its timer when the robot has moved 0.1 m; a quarter of the cylinders
+start on the open side, x = 10, in the robot's way); the robot is a disc of radius 0.25 m
+(the BARN folder's; the Clearpath Jackal is 0.508 x 0.430 m).
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ __all__ = [
     "gazebo_position",
     "gazebo_samples",
     "dynabarn_scenario",
+    "delayed",
     "start_hit_time",
 ]
 
@@ -243,13 +245,39 @@ def _walls(boxes: tuple[tuple[float, float, float, float], ...]) -> GridWorld:
     return GridWorld(OccupancyGrid(occ, RESOLUTION, (x0, y0)))
 
 
+def delayed(times: Vec, points: Vec, period: float, delay: float) -> tuple[Vec, Vec]:
+    """The key frames of a script that repeats every ``period`` seconds (its first key frame
+    at 0 s, its last at ``period``), started ``delay`` seconds late: the same motion, ahead by
+    ``delay``, its jump back to the first key frame moved to ``period - delay`` (two key
+    frames at one time).
+
+    Examples
+    --------
+    >>> t, p = delayed(np.array([0.0, 2.0, 4.0]), np.array([[0, 0], [2, 0], [2, 2]]), 4.0, 1.0)
+    >>> t.tolist(), p.tolist()
+    ([0.0, 1.0, 3.0, 3.0, 4.0], [[1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 0.0], [1.0, 0.0]])
+    """
+    s = math.fmod(delay, period)
+    if s == 0.0:
+        return times, points
+    at = np.array([np.interp(s, times, points[:, 0]), np.interp(s, times, points[:, 1])])
+    after, before = times > s, times < s
+    new_t = np.concatenate(
+        [[0.0], times[after] - s, [period - s], times[before][1:] + period - s, [period]]
+    )
+    new_p = np.vstack([at, points[after], points[:1], points[before][1:], at])
+    return new_t, new_p
+
+
 @functools.lru_cache(maxsize=8)
-def _people(world: int) -> tuple[Pedestrian, ...]:
+def _people(world: int, delay: float = 0.0) -> tuple[Pedestrian, ...]:
     data = dynabarn_data()
     people = []
     for plugin, radius in data.worlds[world]:
         anim = data.animations[plugin]
         t, p = gazebo_samples(anim)
+        if anim.loop:
+            t, p = delayed(t, p, anim.length, delay)
         wps = tuple((float(x), float(y)) for x, y in p)
         people.append(
             Pedestrian(
@@ -273,9 +301,25 @@ def check_world(world: object) -> int:
     return int(world)
 
 
-def dynabarn_scenario(world: int, *, robot: RobotModel | None = None) -> OnlineScenario:
+def check_delay(delay: object) -> float:
+    """``delay`` as seconds, finite and >= 0."""
+    if (
+        isinstance(delay, bool)
+        or not isinstance(delay, int | float)
+        or not (math.isfinite(delay) and 0.0 <= delay <= DYNABARN_TIME_LIMIT * 10)
+    ):
+        raise ScenarioError(
+            f"the DynaBARN delay is seconds in [0, {DYNABARN_TIME_LIMIT * 10:g}], got {delay!r}"
+        )
+    return float(delay)
+
+
+def dynabarn_scenario(
+    world: int, *, robot: RobotModel | None = None, delay: float = 0.0
+) -> OnlineScenario:
     """DynaBARN world ``world`` (0-59, the challenge's 300-359) under the challenge's
-    start, goal and time limit, with no prior map.
+    start, goal and time limit, with no prior map; the cylinders ``delay`` seconds into
+    their motion when the robot starts.
 
     Examples
     --------
@@ -291,7 +335,7 @@ def dynabarn_scenario(world: int, *, robot: RobotModel | None = None) -> OnlineS
         DYNABARN_START,
         DYNABARN_GOAL,
         known="none",
-        people=_people(world),
+        people=_people(world, check_delay(delay)),
         robot=robot if robot is not None else RobotModel(radius=DYNABARN_ROBOT_RADIUS),
         time_limit=DYNABARN_TIME_LIMIT,
         description=f"DynaBARN world {world} (the challenge's {300 + world}): "
@@ -300,7 +344,7 @@ def dynabarn_scenario(world: int, *, robot: RobotModel | None = None) -> OnlineS
 
 
 def start_hit_time(
-    world: int, radius: float = DYNABARN_ROBOT_RADIUS, horizon: float = 10.0
+    world: int, radius: float = DYNABARN_ROBOT_RADIUS, horizon: float = 10.0, delay: float = 0.0
 ) -> float:
     """The first time (s) a cylinder of ``world`` touches a robot of ``radius`` standing at
     the start, within ``horizon`` seconds (``inf`` if none): a world where it is early is one
@@ -316,7 +360,7 @@ def start_hit_time(
     t = np.arange(0.0, horizon, 0.01)
     first = math.inf
     for plugin, r in data.worlds[world]:
-        xy = gazebo_position(data.animations[plugin], t)
+        xy = gazebo_position(data.animations[plugin], t + check_delay(delay))
         gap = np.hypot(xy[:, 0] - DYNABARN_START[0], xy[:, 1] - DYNABARN_START[1])
         hit = np.nonzero(gap < radius + r)[0]
         if len(hit):
