@@ -109,6 +109,7 @@ def test_a_jump_across_the_robot_is_no_contact():
     ("extra", "message"),
     [
         ({"times": (0.0,)}, "one time per waypoint, got 1 times for 2 waypoints"),
+        ({"times": ("soon", 1.0)}, r"times and period must be numbers, got \('soon', 1.0\), 0.0"),
         ({"times": (2.0, 1.0)}, r"never decreasing, got \[2.0, 1.0\]"),
         ({"times": (0.0, 2.0), "period": 1.0}, "period must be 0 .* at least the last time 2 s"),
         ({"times": (0.0, 2.0), "start": (4.0, 4.0)}, r"position at t = 0, \(1, 1\), got \(4, 4\)"),

@@ -180,10 +180,9 @@ class Pedestrian:
             times = tuple(float(t) for t in self.times)
             period = float(self.period)
         except (TypeError, ValueError):
+            got = f"{self.times!r}, {self.period!r}"[:160]
             raise ParameterError(
-                f"pedestrian.times and period must be numbers, got {self.times!r}, {self.period!r}"[
-                    :200
-                ]
+                f"pedestrian.times and period must be numbers, got {got}"
             ) from None
         if len(times) != len(self.waypoints):
             raise ParameterError(
