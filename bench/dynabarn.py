@@ -40,8 +40,9 @@ PUBLISHED = {"source": "Akumar201/DynaBARN docs/FINDINGS.md (ROS 2, Gazebo, Jack
              "nav2_dwb": 0.22, "nav2_mppi": 0.21}  # fmt: skip
 
 
-def per_world(folder: Path) -> dict[str, Any]:
-    """Each world's successes by controller, and the worlds no controller passes."""
+def per_world(folder: Path, delay: float = 0.0) -> dict[str, Any]:
+    """Each world's successes by controller, and the worlds no controller passes (with the
+    cylinders ``delay`` seconds ahead of the robot)."""
     from iapf.experiments import load_records
     from iapf.online.dynabarn import start_hit_time
 
@@ -57,7 +58,12 @@ def per_world(folder: Path) -> dict[str, Any]:
     return {
         "worlds": {w: dict(by) for w, by in sorted(wins.items())},
         "unpassed": [
-            {"world": w, "start_hit_s": start_hit_time(int(w.rpartition("-")[2]), horizon=100.0)}
+            {
+                "world": w,
+                "start_hit_s": start_hit_time(
+                    int(w.rpartition("-")[2]), horizon=100.0, delay=delay
+                ),
+            }
             for w in unpassed
         ],
     }
@@ -81,7 +87,7 @@ def main() -> None:
     name = "dynabarn" if delay == 0 else f"dynabarn_delay{args.delay}"
     suite = f"dynabarn:worlds={args.worlds},delay={args.delay}"
     this = run(name, [suite], extra, out_dir, results)
-    this.update(per_world(out_dir / name), delay=delay, figures=name)
+    this.update(per_world(out_dir / name, delay), delay=delay, figures=name)
     path = results / "dynabarn.json"
     runs = json.loads(path.read_text()).get("runs", []) if path.exists() else []
     runs = sorted([r for r in runs if r["delay"] != delay] + [this], key=lambda r: r["delay"])
