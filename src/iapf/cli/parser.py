@@ -55,7 +55,7 @@ _EXAMPLES = {
         "iapf bench run 8room_000.map.scen --limit 20 --workers 2 --out rooms",
         "iapf bench run builtin --seeds 0-4 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
         "iapf bench run barn:../data/barn --drive --methods iapf,apf,dwa,rpp --out barn",
-        "iapf bench run dynabarn:worlds=0-59 --drive --seeds 0-2 --out dynabarn",
+        "iapf bench run dynabarn:worlds=5,delay=10 --drive --methods rpp --out dynabarn",
         "iapf bench run floors:seeds=0-1,people=5 --drive --methods dwa --grid robot.v_max=0.8,1",
     ],
     "bench summarize": [
