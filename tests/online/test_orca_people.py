@@ -107,7 +107,7 @@ def test_sees_robot_is_checked_and_read_from_a_scenario_file():
     assert sc.people[0].kind == "orca" and sc.people[0].sees_robot is False
     data["pedestrians"][0]["kind"] = "crowd"
     with pytest.raises(
-        ScenarioError, match=r"kind must be one of \('bounce', 'loop', 'social', 'orca'\)"
+        ScenarioError, match=r"kind must be one of \('bounce', 'loop', 'social', 'orca', 'scripted'\)"
     ):
         online_from_dict(data)
 

@@ -18,7 +18,10 @@ line:
   Autonomous Robot Navigation): the folder's map rows, each with BARN's optimal time, which
   online episodes drive under BARN's protocol (:mod:`iapf.experiments.driving`);
 - ``online`` or ``online:lab-crowd,indoor-box`` — the built-in online scenarios (for
-  ``--drive``; planned offline, they are their true worlds).
+  ``--drive``; planned offline, they are their true worlds);
+- ``dynabarn`` or ``dynabarn:worlds=0-9,20,delay=10`` — the BARN challenge's 60 DynaBARN
+  worlds of moving cylinders (:mod:`iapf.online.dynabarn`; online episodes only), all or
+  some, the cylinders ``delay`` seconds into their motion when the robot starts (0).
 
 Floors take ``people=N`` too: N seeded random people walk the floor in online episodes
 (offline planning has no people, so it refuses ``people`` > 0).
@@ -118,6 +121,10 @@ class Problem:
     @property
     def people(self) -> int:
         """The random people of an online episode on this problem (floors' ``people``)."""
+        if self.source[0] == "dynabarn":
+            from ..online.dynabarn import dynabarn_data
+
+            return len(dynabarn_data().worlds[self.source[1]])
         return int(self.source[7]) if self.source[0] == "floor" else 0
 
     def scenario(self) -> Scenario:
@@ -138,6 +145,8 @@ class Problem:
             return _map_scenario(self.name, map_path, start, goal, radius)
         if kind == "online":
             return _online_as_offline(self.source[1])
+        if kind == "dynabarn":
+            return _dynabarn_as_offline(self.source[1], self.source[2])
         raise ScenarioError(f"unknown problem source {kind!r}")
 
 
@@ -196,6 +205,14 @@ def _online_as_offline(name: str) -> Scenario:
     sc = online_builtin(name)
     robot = Robot(radius=sc.robot.radius)
     return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=robot)
+
+
+def _dynabarn_as_offline(world: int, delay: float) -> Scenario:
+    from ..field.config import Robot
+    from ..online.dynabarn import dynabarn_scenario
+
+    sc = dynabarn_scenario(world, delay=delay)
+    return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=Robot(radius=sc.robot.radius))
 
 
 @functools.lru_cache(maxsize=64)
@@ -287,6 +304,8 @@ def parse_suite(spec: str) -> list[Problem]:
         return _online_suite(spec, rest if colon else "")
     if kind == "floors":
         return _floor_suite(spec, rest)
+    if kind == "dynabarn":
+        return _dynabarn_suite(spec, rest if colon else None)
     if kind == "barn":
         folder = rest if colon else os.environ.get(BARN_ENV, "")
         if not folder:
@@ -309,7 +328,8 @@ def parse_suite(spec: str) -> list[Problem]:
         return _movingai_suite(spec, path)
     raise ParameterError(
         f"suite {spec!r}: expected builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,...], "
-        "barn[:DIR], a MovingAI .map/.scen file, a scenario .toml file or a folder of them"
+        "barn[:DIR], dynabarn[:worlds=A-B,delay=S], a MovingAI .map/.scen file, a scenario "
+        ".toml file or a folder of them"
         + ("" if path.exists() or kind in ("builtin", "floors") else " (no such file)")
     )
 
@@ -387,6 +407,43 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
         Problem(spec, f"floor-{s}-{k}", ("floor", s, k, pairs, radius, size, furniture, people))
         for s in seeds
         for k in range(pairs)
+    ]
+
+
+def _dynabarn_suite(spec: str, options: str | None) -> list[Problem]:
+    """``dynabarn[:worlds=A-B,delay=S]``: the DynaBARN worlds named (all 60 by default),
+    the cylinders ``delay`` seconds into their motion when the robot starts (0)."""
+    from ..online.dynabarn import DYNABARN_WORLDS, check_delay
+
+    values: dict[str, Any] = {"worlds": list(range(DYNABARN_WORLDS)), "delay": 0.0}
+    items = [s.strip() for s in _split_options(options or "") if s.strip()]
+    if options is not None and not items:
+        raise ParameterError(f"suite {spec!r}: name worlds=A-B after the colon, or nothing")
+    given: set[str] = set()
+    for item in items:
+        key, eq, text = (t.strip() for t in item.partition("="))
+        if key not in values or not eq:
+            raise ParameterError(
+                f"suite {spec!r}: expected worlds=A-B or delay=SECONDS (for example "
+                f"worlds=0-59,delay=10), got {item!r}"
+            )
+        if key in given:
+            raise ParameterError(f"suite {spec!r}: {key} is given twice")
+        given.add(key)
+        if key == "worlds":
+            values[key] = parse_int_list(text, f"suite {spec!r}: worlds")
+        else:
+            try:
+                values[key] = check_delay(parse_real(text, "delay"))
+            except (ParameterError, ScenarioError) as exc:
+                raise ParameterError(f"suite {spec!r}: {exc}") from None
+    bad = [w for w in values["worlds"] if w >= DYNABARN_WORLDS]
+    if bad:
+        raise ParameterError(
+            f"suite {spec!r}: DynaBARN has worlds 0 to {DYNABARN_WORLDS - 1}, got {bad[0]}"
+        )
+    return [
+        Problem(spec, f"dynabarn-{w}", ("dynabarn", w, values["delay"])) for w in values["worlds"]
     ]
 
 
