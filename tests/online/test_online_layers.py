@@ -27,6 +27,7 @@ TRUTH_SIDE = {
     "drive",
     "bag",
     "core_world",
+    "crowdnav",
 }
 # through core_robot only
 CORE_ALLOWED = (

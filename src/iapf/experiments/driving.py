@@ -14,6 +14,10 @@ the problem comes from — its *protocol*:
   (the robot must see it and replan), and ``people=N`` seeded random social pedestrians
   walk the floor; the robot starts facing its goal; Nav2's goal tolerance (0.25 m) and a
   120 s limit.
+- **CrowdNav** (``crowdnav:circle``, ``crowdnav:square``): CrowdNav's rules
+  (:mod:`iapf.online.crowdnav`): its case's people, the robot (radius 0.3 m, 1 m/s) from
+  (0, -4) facing (0, 4), success within 0.3 m (the robot's radius) by 24 s (its 25 s
+  limit as its code applies it), the whole floor known (it is empty).
 - **Anything else** (built-in cases, ``online`` scenarios, maps, TOML files): the
   scenario's own knowledge, people and limits; facing the goal; 0.25 m.
 
@@ -69,6 +73,7 @@ BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1
 BARN_TIME_LIMIT = 100.0  # seconds of simulated time
 BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
 NAV_GOAL_TOLERANCE = 0.25  # Nav2's SimpleGoalChecker default
+CROWDNAV_GOAL_TOLERANCE = 0.3  # CrowdNav: the robot's centre within its radius of the goal
 FLOOR_TIME_LIMIT = 120.0
 
 
@@ -261,6 +266,19 @@ def online_problem(
             description=sc.description + f" Walls known, furniture not; {people} random people.",
         )
         return online, Protocol("floor", NAV_GOAL_TOLERANCE)
+    if kind == "crowdnav":
+        from ..online.crowdnav import crossing_scenario
+
+        _, layout, seed, people, visible, kind_of_robot, fov = problem.source
+        case = crossing_scenario(
+            layout, seed, people, visible=visible, robot=kind_of_robot, fov=fov
+        )
+        online = replace(
+            case,
+            robot=_robot(case.robot, robot),
+            laser=replace(case.laser, **_coerce(case.laser, laser)),
+        )
+        return online, Protocol("crowdnav", CROWDNAV_GOAL_TOLERANCE)
     from ..online.drive import resolve_scenario
 
     # the grid's robot values replace the scenario's before its start and goal are checked

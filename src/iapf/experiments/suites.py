@@ -22,6 +22,14 @@ line:
 
 Floors take ``people=N`` too: N seeded random people walk the floor in online episodes
 (offline planning has no people, so it refuses ``people`` > 0).
+
+- ``crowdnav:circle`` or ``crowdnav:square``, with options after a colon
+  (``crowdnav:circle:people=5,visible=no,robot=holonomic``) — CrowdNav's circle and
+  square crossing (:mod:`iapf.online.crowdnav`), one problem per case, online only:
+  ``people`` (default 5), ``seeds`` (CrowdNav's cases; default its 500 test cases,
+  1000-1499), ``visible`` (``yes``: the people see the robot; default ``no``, CrowdNav's
+  invisible robot), ``robot`` (``holonomic``, as CrowdNav's main table, or ``unicycle``),
+  ``laser`` (``270`` degrees, or ``360``).
 """
 
 from __future__ import annotations
@@ -117,7 +125,9 @@ class Problem:
     @property
     def people(self) -> int:
         """The random people of an online episode on this problem (floors' ``people``)."""
-        return int(self.source[7]) if self.source[0] == "floor" else 0
+        if self.source[0] == "floor":
+            return int(self.source[7])
+        return int(self.source[3]) if self.source[0] == "crowdnav" else 0
 
     def scenario(self) -> Scenario:
         """The scenario, built (or taken from this process's cache) where this runs."""
@@ -137,6 +147,8 @@ class Problem:
             return _map_scenario(self.name, map_path, start, goal, radius)
         if kind == "online":
             return _online_as_offline(self.source[1])
+        if kind == "crowdnav":
+            return _crowdnav_as_offline(self.name)
         raise ScenarioError(f"unknown problem source {kind!r}")
 
 
@@ -195,6 +207,23 @@ def _online_as_offline(name: str) -> Scenario:
     sc = online_builtin(name)
     robot = Robot(radius=sc.robot.radius)
     return Scenario(sc.name, sc.truth, sc.start[:2], sc.goal, robot=robot)
+
+
+def _crowdnav_as_offline(name: str) -> Scenario:
+    import numpy as np
+
+    from ..field.config import Robot
+    from ..online.crowdnav import ROBOT_RADIUS, crossing_world, robot_start_goal, to_world
+
+    start, goal = to_world(np.array(robot_start_goal()))
+    robot = Robot(radius=ROBOT_RADIUS)
+    return Scenario(
+        name,
+        crossing_world(),
+        (float(start[0]), float(start[1])),
+        (float(goal[0]), float(goal[1])),
+        robot=robot,
+    )
 
 
 @functools.lru_cache(maxsize=64)
@@ -286,6 +315,8 @@ def parse_suite(spec: str) -> list[Problem]:
         return _online_suite(spec, rest if colon else "")
     if kind == "floors":
         return _floor_suite(spec, rest)
+    if kind == "crowdnav":
+        return _crowdnav_suite(spec, rest)
     if kind == "barn":
         folder = rest if colon else os.environ.get(BARN_ENV, "")
         if not folder:
@@ -308,8 +339,9 @@ def parse_suite(spec: str) -> list[Problem]:
         return _movingai_suite(spec, path)
     raise ParameterError(
         f"suite {spec!r}: expected builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,...], "
-        "barn[:DIR], a MovingAI .map/.scen file, a scenario .toml file or a folder of them"
-        + ("" if path.exists() or kind in ("builtin", "floors") else " (no such file)")
+        "crowdnav:circle|square[:OPTIONS], barn[:DIR], a MovingAI .map/.scen file, a scenario "
+        ".toml file or a folder of them"
+        + ("" if path.exists() or kind in ("builtin", "floors", "crowdnav") else " (no such file)")
     )
 
 
@@ -387,6 +419,90 @@ def _floor_suite(spec: str, options: str) -> list[Problem]:
         for s in seeds
         for k in range(pairs)
     ]
+
+
+CROWDNAV_KEYS = {
+    "people": 5,
+    "seeds": None,  # CrowdNav's test cases
+    "visible": "no",
+    "robot": "holonomic",
+    "laser": "270",
+}
+CROWDNAV_CHOICES = {
+    "visible": ("yes", "no"),
+    "robot": ("holonomic", "unicycle"),
+    "laser": ("270", "360"),
+}
+
+
+def _crowdnav_suite(spec: str, rest: str) -> list[Problem]:
+    from ..online import crowdnav
+
+    layout, _, options = rest.partition(":")
+    if layout not in crowdnav.LAYOUTS:
+        raise ParameterError(
+            f"suite {spec!r}: expected crowdnav:circle or crowdnav:square (then options "
+            f"after a colon), got {layout[:40]!r}{did_you_mean(layout, crowdnav.LAYOUTS)}"
+        )
+    values: dict[str, Any] = dict(CROWDNAV_KEYS)
+    given: set[str] = set()
+    for item in filter(None, (s.strip() for s in _split_options(options))):
+        key, eq, text = (t.strip() for t in item.partition("="))
+        if not eq:
+            raise ParameterError(f"suite {spec!r}: expected KEY=VALUE, got {item!r}")
+        if key not in CROWDNAV_KEYS:
+            raise ParameterError(
+                f"suite {spec!r}: unknown key {key!r}{did_you_mean(key, CROWDNAV_KEYS)}; "
+                f"keys are {', '.join(CROWDNAV_KEYS)}"
+            )
+        if key in given:
+            raise ParameterError(f"suite {spec!r}: {key} is given twice")
+        given.add(key)
+        values[key] = _crowdnav_value(spec, key, text, layout)
+    seeds = values["seeds"]
+    if seeds is None:
+        first = crowdnav.TEST_SEED_OFFSET
+        seeds = list(range(first, first + crowdnav.TEST_CASES))
+    check_count(len(seeds), f"suite {spec!r}: seeds", "problems")
+    people = values["people"]
+    for seed in seeds:  # a case without room is bad input, found before the first episode
+        try:
+            _crowdnav_case(layout, seed, people)
+        except ParameterError as exc:
+            raise ParameterError(f"suite {spec!r}: {exc}") from None
+    visible, robot, laser = values["visible"] == "yes", values["robot"], values["laser"]
+    return [
+        Problem(spec, f"{layout}-{s}", ("crowdnav", layout, s, people, visible, robot, laser))
+        for s in seeds
+    ]
+
+
+@functools.lru_cache(maxsize=4096)
+def _crowdnav_case(layout: str, seed: int, people: int) -> Any:
+    from ..online.crowdnav import crossing_people
+
+    return crossing_people(layout, seed, people)
+
+
+def _crowdnav_value(spec: str, key: str, text: str, layout: str) -> Any:
+    from ..online.crowdnav import MAX_PEOPLE
+
+    if key == "seeds":
+        return parse_int_list(text, f"suite {spec!r}: seeds")
+    if key == "people":
+        most = MAX_PEOPLE[layout]
+        if not _NATURAL.fullmatch(text) or not 1 <= int(text) <= most:
+            raise ParameterError(
+                f"suite {spec!r}: people must be an integer in [1, {most}] for {layout} "
+                f"crossing, got {text[:40]!r}"
+            )
+        return int(text)
+    choices = CROWDNAV_CHOICES[key]
+    if text not in choices:
+        raise ParameterError(
+            f"suite {spec!r}: {key} must be one of {', '.join(choices)}, got {text[:40]!r}"
+        )
+    return text
 
 
 def _split_options(text: str) -> list[str]:

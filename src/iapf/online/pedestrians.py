@@ -4,7 +4,8 @@ Three kinds:
 
 - ``bounce``: constant velocity, reflected off walls (the velocity's normal part flips
   at the wall's nearest point); it ignores everyone.
-- ``loop``: constant speed along a closed loop of waypoints; it ignores everyone.
+- ``loop``: constant speed along a closed loop of waypoints (a single waypoint: it walks
+  there and stands); it ignores everyone.
 - ``social``: the social force model of D. Helbing and P. Molnar, "Social force model
   for pedestrian dynamics", Phys. Rev. E 51(5), 4282-4286 (1995): a driving term towards
   the next waypoint, ``(v0 e - v) / tau``; the repulsion of every other person and of
@@ -372,6 +373,8 @@ def people_step(
             if d <= speed[i] * dt:  # arrive, and turn towards the next waypoint
                 npos[i, 0], npos[i, 1] = gx, gy
                 ntarget[i] = (target[i] + 1) % count
+                if count == 1:  # a walk to one point ends there: the person stands
+                    nvel[i, 0], nvel[i, 1] = 0.0, 0.0
             else:
                 nvel[i, 0], nvel[i, 1] = (
                     speed[i] * (gx - pos[i, 0]) / d,
