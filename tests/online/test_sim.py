@@ -96,3 +96,80 @@ def test_driving_into_a_wall_is_a_static_collision_and_keeps_the_pose_before_it(
             break
     assert s.contact == "static"
     assert WORLD.clearance(s.pose[:2]) >= 0.3 - 1e-9 and s.pose[0] > 3.6
+
+
+# --- contacts with people, by hand: the robot's disc against each person's disc ----------
+# A contact is the two discs overlapping: centres closer than the robot's radius plus the
+# person's. The radii differ (0.3 and 0.45 m) so that neither alone, nor twice either, is
+# taken for their sum.
+OPEN = ShapeWorld((8.0, 6.0))
+R_ROBOT, R_PERSON = 0.3, 0.45
+TOUCH = R_ROBOT + R_PERSON
+
+
+def _standing(x, y, radius=R_PERSON):
+    return Pedestrian("bounce", (x, y), velocity=(0.0, 0.0), radius=radius)
+
+
+@pytest.mark.parametrize(
+    ("gap", "contact"),
+    [(1e-6, ""), (0.0, ""), (-1e-6, "moving"), (-0.2, "moving"), (-0.4, "moving")],
+)
+def test_a_person_touching_a_standing_robot_at_the_radius_sum(gap, contact):
+    # the discs' edges ``gap`` apart (negative: overlapping), nothing moves
+    truth = Truth(OPEN, Crowd((_standing(3.0 + TOUCH + gap, 3.0),)), RobotModel(radius=R_ROBOT))
+    s = step(truth, initial_state(truth, (3.0, 3.0, 0.0)), Twist(0.0, 0.0, 0.0))
+    assert s.contact == contact
+    assert s.clearance_moving == pytest.approx(gap, abs=1e-12)
+
+
+def test_a_person_walking_into_a_standing_robot_collides_when_the_discs_meet():
+    # the person walks at 1 m/s from x = 5.025 towards the robot's centre at x = 3: its
+    # centre is 2.025 - t from the robot's, so the discs meet at t = 2.025 - 0.75 = 1.275 s,
+    # in the control period (1.25, 1.3] (20 Hz)
+    walker = Pedestrian("loop", (5.025, 3.0), waypoints=((3.0, 3.0),), speed=1.0, radius=R_PERSON)
+    truth = Truth(OPEN, Crowd((walker,)), RobotModel(radius=R_ROBOT))
+    s = initial_state(truth, (3.0, 3.0, 0.0))
+    while not s.contact and s.step < 100:
+        before = s
+        s = step(truth, s, Twist(0.0, 0.0, 0.0))
+    assert s.contact == "moving" and s.time == 1.3
+    assert before.time == 1.25
+    assert before.clearance_moving == pytest.approx(2.025 - 1.25 - TOUCH, abs=1e-9)
+    assert s.pose.tolist() == [3.0, 3.0, 0.0]  # the robot never moved
+
+
+def test_a_contact_between_the_ends_of_a_step_is_found_on_the_sweep():
+    # one sub-step of 1 s at 2 m/s: the robot's centre passes 0.5 m from a standing person
+    # (inside the radius sum 0.75) though both ends of the step are 1.12 m from it
+    robot = RobotModel(kind="holonomic", radius=R_ROBOT, v_max=2.0, a_max=100.0)
+    truth = Truth(OPEN, Crowd((_standing(2.0, 3.5),)), robot, rate=1.0, substeps=1)
+    s = step(truth, initial_state(truth, (1.0, 3.0, 0.0)), Twist(2.0, 0.0, 0.0))
+    assert s.contact == "moving" and s.pose.tolist() == [1.0, 3.0, 0.0]
+    # the same pass 0.8 m from the person's centre clears it by 0.05 m
+    truth = Truth(OPEN, Crowd((_standing(2.0, 3.8),)), robot, rate=1.0, substeps=1)
+    s = step(truth, initial_state(truth, (1.0, 3.0, 0.0)), Twist(2.0, 0.0, 0.0))
+    assert s.contact == "" and s.clearance_moving == pytest.approx(0.8 - TOUCH, abs=1e-9)
+
+
+def test_two_crossing_motions_meet_mid_step():
+    # the robot drives +x from (1, 3), the person walks +y from (2, 2), both 2 m in the
+    # step: at 0.5 s both stand at (2, 3), though they start and end 1.41 m apart
+    robot = RobotModel(kind="holonomic", radius=R_ROBOT, v_max=2.0, a_max=100.0)
+    walker = Pedestrian("bounce", (2.0, 2.0), velocity=(0.0, 2.0), radius=R_PERSON)
+    truth = Truth(OPEN, Crowd((walker,)), robot, rate=1.0, substeps=1)
+    s = step(truth, initial_state(truth, (1.0, 3.0, 0.0)), Twist(2.0, 0.0, 0.0))
+    assert s.contact == "moving"
+    assert s.clearance_moving == pytest.approx(-TOUCH, abs=1e-9)  # the centres meet
+
+
+@pytest.mark.parametrize("person_radius", [0.1, 0.45, 1.0])
+def test_the_contact_distance_is_the_sum_of_both_radii(person_radius):
+    # standing 1e-3 m inside the sum touches; 1e-3 m outside it does not
+    for offset, contact in ((-1e-3, "moving"), (1e-3, "")):
+        centre = 3.0 + R_ROBOT + person_radius + offset
+        truth = Truth(
+            OPEN, Crowd((_standing(centre, 3.0, person_radius),)), RobotModel(radius=R_ROBOT)
+        )
+        s = step(truth, initial_state(truth, (3.0, 3.0, 0.0)), Twist(0.0, 0.0, 0.0))
+        assert s.contact == contact, (person_radius, offset)
