@@ -7,7 +7,11 @@ progress three times in a row) and ``no_path`` (none on the robot's map for 5 s)
 in the outcome table. The score (BARN's, over the valid episodes with an optimal time)
 and the time to goal (over the reached ones) are means with Student's t 95% interval;
 compute time per control step is the mean of the episodes' means and the median of
-their 99th percentiles. :func:`iapf.experiments.summary.paired` pairs these groups
+their 99th percentiles. The crowd measures, as CrowdNav reports them
+(:mod:`iapf.online.crowd_measures`): the discomfort frequency pooled over the valid
+episodes (their steps with a person within 0.2 m over all their steps), the minimum
+separation from people (the mean of the episodes' smallest edge-to-edge distance, over
+the valid episodes with people) and the path length of the reached episodes. :func:`iapf.experiments.summary.paired` pairs these groups
 with a baseline as it does planning groups.
 """
 
@@ -72,6 +76,9 @@ class DriveSummary:
     median_time_s: float
     step_ms: Estimate
     step_ms_p99: float
+    discomfort: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    min_separation_m: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    length_m: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
 
     @property
     def label(self) -> str:
@@ -110,6 +117,7 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
     hit = _strings(table, "collided_with")
     t, score = float_column(table, "time_s"), float_column(table, "score")
     step, p99 = float_column(table, "step_ms_mean"), float_column(table, "step_ms_p99")
+    crowd = _crowd_columns(table)
     out = []
     for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
@@ -141,9 +149,38 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
                 median_time_s=float(np.median(t[sel][reached])) if reached.any() else math.nan,
                 step_ms=mean_interval(step[sel][valid]),
                 step_ms_p99=float(np.median(p99[sel][valid])) if n else math.nan,
+                **_crowd_measures(crowd, sel, valid, reached),
             )
         )
     return out
+
+
+def _crowd_columns(table: pa.Table) -> dict[str, np.ndarray[Any, Any]]:
+    """The columns of the crowd measures; NaN in the records of a run that predates them."""
+    nan = np.full(table.num_rows, math.nan)
+    return {
+        name: float_column(table, name) if name in table.column_names else nan
+        for name in ("discomfort_steps", "steps", "min_clearance_moving", "people", "length_m")
+    }
+
+
+def _crowd_measures(
+    c: dict[str, np.ndarray[Any, Any]],
+    sel: np.ndarray[Any, Any],
+    valid: np.ndarray[Any, Any],
+    reached: np.ndarray[Any, Any],
+) -> dict[str, Estimate]:
+    close, steps = c["discomfort_steps"][sel][valid], c["steps"][sel][valid]
+    known = np.isfinite(close) & np.isfinite(steps)
+    total = float(steps[known].sum())
+    pooled = float(close[known].sum()) / total if total > 0 else math.nan
+    sep = c["min_clearance_moving"][sel][valid]
+    with_people = c["people"][sel][valid] > 0
+    return {
+        "discomfort": Estimate(pooled, math.nan, math.nan, int(known.sum()) if total else 0),
+        "min_separation_m": mean_interval(sep[with_people]),
+        "length_m": mean_interval(c["length_m"][sel][reached]),
+    }
 
 
 DRIVE_HEADERS = (
@@ -157,6 +194,9 @@ DRIVE_HEADERS = (
     "time to goal s",
     "step ms",
     "p99",
+    "discomfort %",
+    "min sep m",
+    "path m",
 )
 
 
@@ -164,8 +204,8 @@ def _count(e: Estimate) -> int:
     return int(round(e.value * e.n)) if e.n else 0
 
 
-def _short(e: Estimate, digits: int = 2) -> str:
-    return "-" if e.n == 0 or not math.isfinite(e.value) else f"{e.value:.{digits}f}"
+def _short(e: Estimate, digits: int = 2, scale: float = 1.0) -> str:
+    return "-" if e.n == 0 or not math.isfinite(e.value) else f"{e.value * scale:.{digits}f}"
 
 
 def drive_table_rows(groups: list[DriveSummary]) -> list[tuple[str, ...]]:
@@ -182,6 +222,9 @@ def drive_table_rows(groups: list[DriveSummary]) -> list[tuple[str, ...]]:
             g.time_s.text(1, 1),
             _short(g.step_ms),
             "-" if not math.isfinite(g.step_ms_p99) else f"{g.step_ms_p99:.2f}",
+            _short(g.discomfort, 1, 100),
+            _short(g.min_separation_m),
+            _short(g.length_m),
         )
         for g in groups
     ]

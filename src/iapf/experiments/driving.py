@@ -43,6 +43,7 @@ import numpy as np
 
 from ..errors import IapfError, ParameterError
 from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, make_controller
+from ..online.crowd_measures import discomfort_steps
 from ..online.drive import drive
 from ..online.planning import PlanningConfig
 from ..online.result import DriveResult
@@ -313,6 +314,8 @@ def _drive(ep: Any, *, record: bool = False) -> tuple[OnlineScenario, Protocol, 
 def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, Any]:
     m, tr = res.measures, res.trajectory
     end = tr.pose[-1] if len(tr) else np.array([*sc.start])
+    steps = max(len(tr) - 1, 0)
+    close = discomfort_steps(tr.clearance_moving) if len(tr) else 0
     reached = bool(res)
     return {
         "status": res.status.value,
@@ -325,8 +328,10 @@ def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, 
         "final_distance_m": float(math.hypot(end[0] - sc.goal[0], end[1] - sc.goal[1])),
         "min_clearance_static": m.min_clearance_static_m,
         "min_clearance_moving": m.min_clearance_moving_m,
+        "discomfort_steps": close,
+        "discomfort": close / steps if steps else 0.0,
         "replans": m.replans,
-        "steps": max(len(tr) - 1, 0),
+        "steps": steps,
         "mean_abs_accel": m.mean_abs_accel,
         "mean_abs_alpha": m.mean_abs_alpha,
         "people": int(tr.people.shape[1]),

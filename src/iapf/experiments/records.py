@@ -98,14 +98,16 @@ DRIVE_MEASURES: tuple[tuple[str, pa.DataType], ...] = (
     ("length_m", pa.float64()),
     ("final_distance_m", pa.float64()),  # from the last pose to the goal
     ("min_clearance_static", pa.float64()),
-    ("min_clearance_moving", pa.float64()),
+    ("min_clearance_moving", pa.float64()),  # the minimum separation from people, m
+    ("discomfort_steps", pa.int64()),  # steps with a person within 0.2 m, edge to edge
+    ("discomfort", pa.float64()),  # discomfort_steps / steps: the discomfort frequency
     ("replans", pa.int64()),
     ("steps", pa.int64()),  # control steps
     ("mean_abs_accel", pa.float64()),
     ("mean_abs_alpha", pa.float64()),
     ("people", pa.int64()),
     ("known", pa.string()),  # what the robot knew at the start: map or none
-    ("protocol", pa.string()),  # barn, floor or scenario
+    ("protocol", pa.string()),  # barn, floor, crowdnav or scenario
 )
 _DRIVE_TAIL: tuple[tuple[str, pa.DataType], ...] = (
     ("status", pa.string()),
