@@ -11,8 +11,9 @@ their 99th percentiles. The crowd measures, as CrowdNav reports them
 (:mod:`iapf.online.crowd_measures`): the discomfort frequency pooled over the valid
 episodes (their steps with a person within 0.2 m over all their steps), the minimum
 separation from people (the mean of the episodes' smallest edge-to-edge distance, over
-the valid episodes with people) and the path length of the reached episodes. :func:`iapf.experiments.summary.paired` pairs these groups
-with a baseline as it does planning groups.
+the valid episodes with people) and the path length of the reached episodes.
+:func:`iapf.experiments.summary.paired` pairs these groups with a baseline as it does
+planning groups.
 """
 
 from __future__ import annotations
