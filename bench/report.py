@@ -384,6 +384,48 @@ def smoothness_section(run: Run) -> list[str]:
     ]
 
 
+def crowdnav_section(run: Run) -> list[str]:
+    def f(v: Any) -> str:
+        return "–" if v is None else f"{v:.2f}"
+
+    published = [
+        [f"{p['setting']}, circle, holonomic (CrowdNav's table)", p["method"], "500",
+         f(p["success"]), f(p["collision"]), "–", f(p["time_s"]), "–", "–", "–"]
+        for p in run["published"]
+    ]  # fmt: skip
+    rows = [
+        [r["setting"], r["label"], r["n"], f(r["success"]), f(r["collision"]), f(r["timeout"]),
+         f(r["time_s"]), f(r["discomfort"]), f(r["min_separation_m"]), f(r["length_m"])]
+        for r in run["rows"]
+    ]  # fmt: skip
+    return [
+        f"CrowdNav's crossing protocols (`crowdnav:circle`, `crowdnav:square`), "
+        f"{run['people']} people, CrowdNav's test cases from seed 1000 "
+        f"({run['cases']} per setting; {run['main_cases']} for circle, invisible, holonomic), "
+        f'beside the figures Chen et al. publish for its 500 test cases ("Crowd-Robot '
+        f'Interaction", ICRA 2019, the table of quantitative results). Our robot senses the '
+        f"people with its laser; CrowdNav's is handed their positions and velocities. "
+        f"{run['run']['recorded']} episodes in {run['wall_s']:.0f} s wall. People: "
+        f"{run.get('people_kind', 'not recorded')}.",
+        "",
+        markdown_table(
+            [
+                "setting",
+                "controller",
+                "n",
+                "success",
+                "collision",
+                "timeout",
+                "time to goal s",
+                "discomfort",
+                "min separation m",
+                "path m",
+            ],
+            published + rows,
+        ),  # fmt: skip
+    ]
+
+
 def nav2_maps_section(run: Run) -> list[str]:
     rows = []
     for m in run["maps"]:
@@ -437,6 +479,8 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
     ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),
+    ("crowdnav.json", "CrowdNav's crossing protocols", crowdnav_section,
+     "docs/guide/experiments.md"),
 )  # fmt: skip
 
 

@@ -56,6 +56,8 @@ _EXAMPLES = {
         "iapf bench run builtin --seeds 0-4 --perturb 0.5 --scheduler tcp://10.0.0.5:8786",
         "iapf bench run barn:../data/barn --drive --methods iapf,apf,dwa,rpp --out barn",
         "iapf bench run floors:seeds=0-1,people=5 --drive --methods dwa --grid robot.v_max=0.8,1",
+        "iapf bench run crowdnav:circle:people=5,seeds=1000-1001,visible=no --drive "
+        "--methods iapf,dwa --out crowd",
     ],
     "bench summarize": [
         "iapf bench summarize results",
@@ -91,8 +93,10 @@ def _bench_parser(sub: Any) -> None:
         nargs="*",
         metavar="SUITE",
         help="builtin[:NAMES], online[:NAMES], floors:seeds=A-B[,pairs=P,radius=R,size=WxH,"
-        "furniture=F,people=N], barn[:DIR], a MovingAI .map.scen, a scenario .toml or a "
-        "folder of them (with pairs.csv for maps; with barn.csv: BARN worlds)",
+        "furniture=F,people=N], crowdnav:circle|square[:people=N,seeds=A-B,visible=yes|no,"
+        "robot=holonomic|unicycle,laser=270|360] (online only), barn[:DIR], a MovingAI "
+        ".map.scen, a scenario .toml or a folder of them (with pairs.csv for maps; with "
+        "barn.csv: BARN worlds)",
     )
     r.add_argument(
         "--drive",

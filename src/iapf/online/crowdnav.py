@@ -250,6 +250,11 @@ def people_kind(visible: bool) -> str:
     return "social" if visible else "loop"
 
 
+def _sight(visible: bool) -> dict[str, bool]:
+    """The Pedestrian's say on whether it sees the robot, where people have one."""
+    return {"sees_robot": visible} if "sees_robot" in Pedestrian.__dataclass_fields__ else {}
+
+
 def crossing_scenario(
     layout: str,
     seed: int,
@@ -284,6 +289,7 @@ def crossing_scenario(
             waypoints=((float(b[0]), float(b[1])),),
             speed=PERSON_SPEED,
             radius=PERSON_RADIUS,
+            **_sight(visible),  # type: ignore[arg-type]
         )
         for a, b in zip(to_world(starts), to_world(goals), strict=True)
     )
