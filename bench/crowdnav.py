@@ -38,6 +38,7 @@ from typing import Any
 from grid_search import machine
 
 from iapf.experiments.drive_summary import drive_label, summarize_drives
+from iapf.experiments.driving import drive_parameter_names
 from iapf.experiments.records import load_records
 from iapf.online import CONTROLLERS
 from iapf.online.crowdnav import people_kind
@@ -78,10 +79,12 @@ def _timed(cmd: list[str]) -> tuple[subprocess.CompletedProcess[str], float]:
     return done, time.perf_counter() - t0
 
 
-def run(suites: list[str], methods: str, workers: str, folder: Path) -> dict[str, Any]:
+def run(
+    suites: list[str], methods: str, workers: str, folder: Path, grid: tuple[str, ...] = ()
+) -> dict[str, Any]:
     shutil.rmtree(folder, ignore_errors=True)
     cmd = [*IAPF, "bench", "run", *suites, "--drive", "--methods", methods]
-    cmd += ["--workers", workers, "--out", str(folder)]
+    cmd += ["--workers", workers, "--out", str(folder)] + (["--grid", *grid] if grid else [])
     shown = " ".join(["iapf", *cmd[3:]]).replace(str(ROOT) + "/", "")
     print(f"$ {shown}", flush=True)
     load0 = os.getloadavg()
@@ -97,13 +100,13 @@ def _value(e: Any) -> float | None:
     return None if e.n == 0 or e.value != e.value else float(e.value)
 
 
-def groups(folder: Path, labels: dict[str, str]) -> list[dict[str, Any]]:
+def groups(folder: Path, labels: dict[str, str], note: str = "") -> list[dict[str, Any]]:
     """One row per setting and controller, from the records."""
     rows = []
     for g in summarize_drives(load_records(folder), by_suite=True):
         rows.append(
             {
-                "setting": labels[g.suite or ""],
+                "setting": labels[g.suite or ""] + note,
                 "suite": g.suite,
                 "controller": g.method,
                 "label": drive_label(g.method),
@@ -155,8 +158,11 @@ def main() -> None:
     ap.add_argument("--main-cases", type=int, help="of circle, invisible, holonomic (--cases)")
     ap.add_argument("--people", type=int, default=5)
     ap.add_argument("--methods", default=",".join(CONTROLLERS), help="controllers")
-    ap.add_argument("--only", help="settings whose label holds this text (circle, visible, ...)")
+    ap.add_argument(
+        "--only", help="settings whose label holds one of these texts, split by ';' (circle, ...)"
+    )
     ap.add_argument("--workers", default="2")
+    ap.add_argument("--no-oracle", action="store_true", help="skip the oracle reference run")
     ap.add_argument("--out", default=str(OUT), help="where the records go")
     ap.add_argument("--results", default=str(RESULTS), help="where the JSON goes")
     args = ap.parse_args()
@@ -164,11 +170,21 @@ def main() -> None:
     results.mkdir(parents=True, exist_ok=True)
     main_cases = args.main_cases or args.cases
     every = settings(args.cases, main_cases, args.people)
-    chosen = [(lb, s) for lb, s in every if (args.only or "") in lb]
+    wanted = (args.only or "").split(";")
+    chosen = [(lb, s) for lb, s in every if any(w.strip() in lb for w in wanted)]
     labels = {s: lb for lb, s in chosen}
     started = time.strftime("%FT%T%z")
     measured = run([s for _, s in chosen], args.methods, args.workers, Path(args.out))
     rows = groups(Path(args.out), labels)
+    oracle = None
+    if "drive.perception" in drive_parameter_names() and not args.no_oracle:
+        # for reference only: the controllers handed the true people, in the main setting
+        main = [(lb, s) for lb, s in chosen if lb == "circle, invisible, holonomic"]
+        if main:
+            folder = Path(args.out + "-oracle")
+            grid = ("drive.perception=oracle",)
+            oracle = run([s for _, s in main], args.methods, args.workers, folder, grid)
+            rows += groups(folder, labels, ", true people (oracle)")
     text = table(rows)
     print(text, flush=True)
     out = {
@@ -184,6 +200,7 @@ def main() -> None:
         "rows": rows,
         "table": text,
         **measured,
+        "oracle": oracle,
     }
     path = results / "crowdnav.json"
     path.write_text(json.dumps(out, indent=1, default=str))
