@@ -41,7 +41,7 @@ from iapf.experiments.drive_summary import drive_label, summarize_drives
 from iapf.experiments.driving import drive_parameter_names
 from iapf.experiments.records import load_records
 from iapf.online import CONTROLLERS
-from iapf.online.crowdnav import people_kind
+from iapf.online.crowdnav import PEOPLE_KIND
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = Path(__file__).parent / "results"
@@ -194,7 +194,7 @@ def main() -> None:
         "cases": args.cases,
         "main_cases": main_cases,
         "people": args.people,
-        "people_kind": people_kind(False) + " (invisible), " + people_kind(True) + " (visible)",
+        "people_kind": PEOPLE_KIND,
         "methods": args.methods.split(","),
         "published": PUBLISHED,
         "rows": rows,

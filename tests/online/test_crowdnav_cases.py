@@ -118,7 +118,11 @@ def test_scenario_is_the_protocol():
     assert [p.waypoints for p in sc.people] == [
         ((gx + CENTRE[0], gy + CENTRE[1]),) for _, _, gx, gy in CROWDNAV_SQUARE_0
     ]
-    assert {(p.radius, p.speed) for p in sc.people} == {(0.3, 1.0)}
+    assert {(p.kind, p.radius, p.speed, p.sees_robot) for p in sc.people} == {
+        ("orca", 0.3, 1.0, False)
+    }
+    seen = crossing_scenario("square", 1000, 3, visible=True)
+    assert {p.sees_robot for p in seen.people} == {True}
     assert not sc.truth.rectangles and sc.known == "map"
 
 

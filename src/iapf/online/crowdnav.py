@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 
 from .core_world import ParameterError, ShapeWorld
 from .laser import Laser
-from .pedestrians import PEDESTRIAN_KINDS, Pedestrian
+from .pedestrians import Pedestrian
 from .robot import RobotModel
 from .scenarios import OnlineScenario
 
@@ -65,7 +65,7 @@ __all__ = [
     "crossing_people",
     "crossing_world",
     "crossing_scenario",
-    "people_kind",
+    "PEOPLE_KIND",
     "robot_start_goal",
     "time_limit",
     "to_world",
@@ -91,6 +91,9 @@ MAX_PEOPLE = {"circle": 15, "square": 40}
 a person gets :data:`MAX_DRAWS` draws, and each of CrowdNav's 500 test cases found room for
 18 people on the circle and 50 on the square within them."""
 MAX_DRAWS = 10_000  # draws of one person before the case is refused
+PEOPLE_KIND = "orca"
+"""How CrowdNav's people walk: by ORCA (van den Berg et al. 2011) with RVO2's and CrowdNav's
+parameters (:mod:`iapf.online.pedestrians`), seeing the robot or not."""
 FOVS = {"270": 1.5 * math.pi, "360": 2.0 * math.pi}
 """The laser's field of view by option: 270 degrees (the default laser), or all around."""
 
@@ -236,25 +239,6 @@ def time_limit(rate: float) -> float:
     return CROWDNAV_TIME_LIMIT - 1.0 + 0.5 / rate
 
 
-def people_kind(visible: bool) -> str:
-    """The pedestrian kind CrowdNav's people walk as: ``orca`` (van den Berg et al.'s
-    reciprocal velocity obstacles, as CrowdNav's people walk) when that kind is there;
-    else ``social`` for people who see the robot and ``loop`` for people who do not (the
-    loop walkers ignore each other too, which CrowdNav's people do not).
-
-    >>> people_kind(False) in ("orca", "loop"), people_kind(True) in ("orca", "social")
-    (True, True)
-    """
-    if "orca" in PEDESTRIAN_KINDS:
-        return "orca"
-    return "social" if visible else "loop"
-
-
-def _sight(visible: bool) -> dict[str, bool]:
-    """The Pedestrian's say on whether it sees the robot, where people have one."""
-    return {"sees_robot": visible} if "sees_robot" in Pedestrian.__dataclass_fields__ else {}
-
-
 def crossing_scenario(
     layout: str,
     seed: int,
@@ -268,7 +252,8 @@ def crossing_scenario(
     """CrowdNav's case ``seed`` of ``layout`` crossing as an online scenario: the robot
     (``robot`` kind, radius 0.3 m, 1 m/s) from (0, -4) facing its goal (0, 4), ``people``
     people who walk to their goals at 1 m/s and stay there, seen by the robot's laser
-    (``fov`` "270" or "360" degrees); the people see the robot when ``visible``. The time
+    (``fov`` "270" or "360" degrees); the people walk by ORCA and see the robot when
+    ``visible``. The time
     limit applies CrowdNav's 25 s as its code does (:func:`time_limit`).
 
     Examples
@@ -281,7 +266,7 @@ def crossing_scenario(
         raise ParameterError(f"crowdnav laser must be one of {tuple(FOVS)}, got {fov!r}")
     starts, goals = crossing_people(layout, seed, people)
     start, goal = (to_world(np.array([p]))[0] for p in robot_start_goal())
-    kind = people_kind(visible)
+    kind = PEOPLE_KIND
     walkers = tuple(
         Pedestrian(
             kind,
@@ -289,7 +274,7 @@ def crossing_scenario(
             waypoints=((float(b[0]), float(b[1])),),
             speed=PERSON_SPEED,
             radius=PERSON_RADIUS,
-            **_sight(visible),  # type: ignore[arg-type]
+            sees_robot=visible,
         )
         for a, b in zip(to_world(starts), to_world(goals), strict=True)
     )
