@@ -406,7 +406,9 @@ def crowdnav_section(run: Run) -> list[str]:
         f'Interaction", ICRA 2019, the table of quantitative results). Our robot senses the '
         f"people with its laser; CrowdNav's is handed their positions and velocities. "
         f"{run['run']['recorded']} episodes in {run['wall_s']:.0f} s wall. People: "
-        f"{run.get('people_kind', 'not recorded')}.",
+        f"{run.get('people_kind', 'not recorded')}. Timeout counts every failure that is "
+        f"not a collision (timeout, stuck, no path); discomfort is the share of steps with a "
+        f"person within 0.2 m, pooled.",
         "",
         markdown_table(
             [
