@@ -93,7 +93,7 @@ def run(
         raise SystemExit(f"{shown} failed ({done.returncode}): {done.stderr[-2000:]}")
     report = json.loads(done.stdout)
     print(f"  {report['recorded']} episodes in {wall:.1f} s wall", flush=True)
-    return {"command": shown, "wall_s": wall, "load_before": load0, "run": report}
+    return {"bench_command": shown, "wall_s": wall, "load_before": load0, "run": report}
 
 
 def _value(e: Any) -> float | None:
