@@ -19,6 +19,10 @@ the problem comes from — its *protocol*:
   (the robot must see it and replan), and ``people=N`` seeded random social pedestrians
   walk the floor; the robot starts facing its goal; Nav2's goal tolerance (0.25 m) and a
   120 s limit.
+- **CrowdNav** (``crowdnav:circle``, ``crowdnav:square``): CrowdNav's rules
+  (:mod:`iapf.online.crowdnav`): its case's people, the robot (radius 0.3 m, 1 m/s) from
+  (0, -4) facing (0, 4), success within 0.3 m (the robot's radius) by 24 s (its 25 s
+  limit as its code applies it), the whole floor known (it is empty).
 - **Anything else** (built-in cases, ``online`` scenarios, maps, TOML files): the
   scenario's own knowledge, people and limits; facing the goal; 0.25 m.
 
@@ -46,6 +50,7 @@ import numpy as np
 
 from ..errors import IapfError, ParameterError
 from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, make_controller
+from ..online.crowd_measures import discomfort_steps
 from ..online.drive import drive
 from ..online.planning import PlanningConfig
 from ..online.result import DriveResult
@@ -78,6 +83,7 @@ BARN_TIME_LIMIT = 100.0  # seconds of simulated time
 BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
 BARN_SPEED = 2.0  # m/s: BARN's optimal time is the reference length at 2 m/s (run.py)
 NAV_GOAL_TOLERANCE = 0.25  # Nav2's SimpleGoalChecker default
+CROWDNAV_GOAL_TOLERANCE = 0.3  # CrowdNav: the robot's centre within its radius of the goal
 FLOOR_TIME_LIMIT = 120.0
 
 
@@ -286,6 +292,19 @@ def online_problem(
             description=sc.description + f" Walls known, furniture not; {people} random people.",
         )
         return online, Protocol("floor", NAV_GOAL_TOLERANCE)
+    if kind == "crowdnav":
+        from ..online.crowdnav import crossing_scenario
+
+        _, layout, seed, people, visible, kind_of_robot, fov = problem.source
+        case = crossing_scenario(
+            layout, seed, people, visible=visible, robot=kind_of_robot, fov=fov
+        )
+        online = replace(
+            case,
+            robot=_robot(case.robot, robot),
+            laser=replace(case.laser, **_coerce(case.laser, laser)),
+        )
+        return online, Protocol("crowdnav", CROWDNAV_GOAL_TOLERANCE)
     from ..online.drive import resolve_scenario
 
     # the grid's robot values replace the scenario's before its start and goal are checked
@@ -321,6 +340,8 @@ def _drive(ep: Any, *, record: bool = False) -> tuple[OnlineScenario, Protocol, 
 def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, Any]:
     m, tr = res.measures, res.trajectory
     end = tr.pose[-1] if len(tr) else np.array([*sc.start])
+    steps = max(len(tr) - 1, 0)
+    close = discomfort_steps(tr.clearance_moving) if len(tr) else 0
     reached = bool(res)
     return {
         "status": res.status.value,
@@ -333,8 +354,10 @@ def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, 
         "final_distance_m": float(math.hypot(end[0] - sc.goal[0], end[1] - sc.goal[1])),
         "min_clearance_static": m.min_clearance_static_m,
         "min_clearance_moving": m.min_clearance_moving_m,
+        "discomfort_steps": close,
+        "discomfort": close / steps if steps else 0.0,
         "replans": m.replans,
-        "steps": max(len(tr) - 1, 0),
+        "steps": steps,
         "mean_abs_accel": m.mean_abs_accel,
         "mean_abs_alpha": m.mean_abs_alpha,
         "people": int(tr.people.shape[1]),
