@@ -15,6 +15,7 @@ ROBOT_SIDE = [
     "robot",
     "result",
     "core_robot",
+    "tracking",
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {

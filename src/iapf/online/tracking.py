@@ -1,0 +1,455 @@
+"""People from the laser: person-sized clusters followed by constant-velocity Kalman filters.
+
+Each scan's clusters (:func:`~iapf.online.controllers.common.scan_clusters`) no wider than
+``max_size`` are the measurements: a disc seen from afar shows its near half, whose hits
+lie on average ``pi / 4`` of a radius nearer the sensor than its centre, so the centre is
+the hits' centroid pushed that far along the bearing, with the radius half the cluster's
+span; the measurement noise grows with the span (a wide cluster's centroid moves as
+more or less of it is seen). Each track is a Kalman filter of the state ``(x, y, vx, vy)``
+with constant velocity and white acceleration noise of spectral density ``accel_noise``
+(Bar-Shalom, Li and Kirubarajan 2001, "Estimation with Applications to Tracking and
+Navigation", §6.2: the continuous white noise acceleration model). Clusters are assigned
+to tracks by global nearest neighbour: the assignment of least total squared Mahalanobis
+distance (an exact rectangular assignment, :func:`assign`, the problem that
+``scipy.optimize.linear_sum_assignment`` solves), each pair within the chi-square gate
+``gate``. A cluster that no track takes starts a tentative track, confirmed after
+``confirm_hits`` scans, dropped after two scans unseen; a confirmed track is kept through
+an occlusion (predicted, its covariance growing) and dropped ``timeout`` seconds after it
+was last seen.
+
+A post's centroid drifts as the robot's viewpoint changes; a person walks. A track becomes
+a person once its speed is both above ``min_speed`` and significant (its velocity's squared
+Mahalanobis distance from zero above ``speed_gate``) for ``moving_scans`` scans in a row,
+and stays one when the person stops. Only people are handed on
+(:class:`~iapf.online.messages.Tracks`): static posts, table legs and BARN's cylinders
+are followed too (so that a person passing one is not mistaken for it) but never reported.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from .controllers.base import check_params
+from .messages import Scan, Tracks
+from .ranges import Range
+
+__all__ = ["TrackerParams", "PeopleTracker", "assign", "cv_process_noise"]
+
+Vec = NDArray[np.float64]
+CAPACITY = 256  # tracks followed at once (people and static clusters)
+BIG = 1e12  # the cost of a pair outside the gate
+
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """Parameters of the laser people tracker (see the module docstring).
+
+    Examples
+    --------
+    >>> p = TrackerParams()
+    >>> p.gate, p.confirm_hits, p.timeout
+    (9.21, 3, 1.0)
+    """
+
+    max_size: float = 1.0
+    cluster_gap: float = 0.3
+    reach: float = 8.0
+    min_bulge: float = 0.15
+    accel_noise: float = 0.25
+    sigma_min: float = 0.03
+    sigma_span: float = 0.05
+    gate: float = 9.21  # chi-square, 2 degrees of freedom, 99 %
+    confirm_hits: int = 3
+    timeout: float = 1.0
+    min_speed: float = 0.25
+    speed_gate: float = 4.0
+    moving_scans: int = 5
+    speed_sigma: float = 1.5
+    min_radius: float = 0.1
+    max_radius: float = 0.5
+
+    RANGES: ClassVar[dict[str, Range]] = {
+        "max_size": Range(0.05, 10.0, unit="m"),
+        "cluster_gap": Range(0.01, 10.0, unit="m"),
+        "reach": Range(0.1, 100.0, unit="m"),
+        "min_bulge": Range(0.0, 1.0),
+        "accel_noise": Range(1e-6, 1e3),
+        "sigma_min": Range(1e-4, 10.0, unit="m"),
+        "sigma_span": Range(0.0, 10.0),
+        "gate": Range(0.1, 1e3),
+        "confirm_hits": Range(1, 1000, integer=True),
+        "timeout": Range(0.0, 60.0, unit="s"),
+        "min_speed": Range(0.0, 10.0, unit="m/s"),
+        "speed_gate": Range(0.0, 1e3),
+        "moving_scans": Range(1, 1000, integer=True),
+        "speed_sigma": Range(1e-3, 100.0, unit="m/s"),
+        "min_radius": Range(0.0, 5.0, unit="m"),
+        "max_radius": Range(0.0, 5.0, unit="m"),
+    }
+
+    def __post_init__(self) -> None:
+        check_params(self, "tracker.")
+
+
+@numba.njit(cache=True)
+def cv_process_noise(dt: float, q: float) -> Vec:
+    """The process noise ``(4, 4)`` of the state ``(x, y, vx, vy)`` over ``dt`` seconds
+    for white acceleration of spectral density ``q`` (m^2/s^3) on each axis.
+
+    Examples
+    --------
+    >>> cv_process_noise(1.0, 3.0)[[0, 0, 2], [0, 2, 2]].tolist()  # q/3, q/2, q
+    [1.0, 1.5, 3.0]
+    """
+    out = np.zeros((4, 4))
+    a, b, c = q * dt**3 / 3.0, q * dt**2 / 2.0, q * dt
+    for k in range(2):
+        out[k, k], out[k, k + 2], out[k + 2, k], out[k + 2, k + 2] = a, b, b, c
+    return out
+
+
+@numba.njit(cache=True)
+def _assign_rows(cost: Vec) -> NDArray[np.int64]:
+    """For ``cost`` ``(n, m)`` with ``n <= m``: the column of each row in the assignment of
+    least total cost (shortest augmenting paths with potentials, the Hungarian method)."""
+    n, m = cost.shape
+    u, v = np.zeros(n + 1), np.zeros(m + 1)
+    p = np.zeros(m + 1, dtype=np.int64)  # p[j]: the row (1-based) of column j, 0 if free
+    way = np.zeros(m + 1, dtype=np.int64)
+    minv = np.empty(m + 1)
+    used = np.empty(m + 1, dtype=np.bool_)
+    for i in range(1, n + 1):
+        p[0] = i
+        j0 = 0
+        minv[:] = np.inf
+        used[:] = False
+        while True:
+            used[j0] = True
+            i0, delta, j1 = p[j0], np.inf, 0
+            for j in range(1, m + 1):
+                if not used[j]:
+                    cur = cost[i0 - 1, j - 1] - u[i0] - v[j]
+                    if cur < minv[j]:
+                        minv[j], way[j] = cur, j0
+                    if minv[j] < delta:
+                        delta, j1 = minv[j], j
+            for j in range(m + 1):
+                if used[j]:
+                    u[p[j]] += delta
+                    v[j] -= delta
+                else:
+                    minv[j] -= delta
+            j0 = j1
+            if p[j0] == 0:
+                break
+        while j0:
+            j1 = way[j0]
+            p[j0] = p[j1]
+            j0 = j1
+    out = np.full(n, -1, dtype=np.int64)
+    for j in range(1, m + 1):
+        if p[j] > 0:
+            out[p[j] - 1] = j - 1
+    return out
+
+
+@numba.njit(cache=True)
+def _assign(cost: Vec) -> NDArray[np.int64]:
+    """The column of each row (-1: none) of the least-cost assignment of ``cost``."""
+    n, m = cost.shape
+    if n == 0 or m == 0:
+        return np.full(n, -1, dtype=np.int64)
+    if n <= m:
+        return _assign_rows(cost)
+    cols = _assign_rows(cost.T.copy())
+    out = np.full(n, -1, dtype=np.int64)
+    for j in range(m):
+        out[cols[j]] = j
+    return out
+
+
+def assign(cost: Vec) -> NDArray[np.int64]:
+    """The column of each row of the rectangular assignment of least total cost (-1 for
+    the rows left over when there are more rows than columns).
+
+    Examples
+    --------
+    >>> assign(np.array([[4.0, 1.0, 3.0], [2.0, 0.0, 5.0]])).tolist()
+    [1, 0]
+    >>> assign(np.array([[1.0], [0.5]])).tolist()
+    [-1, 0]
+    """
+    return _assign(np.ascontiguousarray(cost, dtype=np.float64))
+
+
+@numba.njit(cache=True)
+def _inverse2(a: float, b: float, c: float) -> tuple[float, float, float]:
+    """The inverse of the symmetric matrix ``[[a, b], [b, c]]`` as its three entries."""
+    det = a * c - b * b
+    if det <= 1e-300:
+        return 1e300, 0.0, 1e300
+    return c / det, -b / det, a / det
+
+
+@numba.njit(cache=True)
+def _step(
+    x: Vec,
+    cov: Vec,
+    meta: NDArray[np.int64],
+    last: Vec,
+    radius: Vec,
+    n: int,
+    next_id: int,
+    z: Vec,
+    sig2: Vec,
+    rad: Vec,
+    t: float,
+    dt: float,
+    q: float,
+    gate: float,
+    confirm: int,
+    timeout: float,
+    min_speed: float,
+    speed_gate: float,
+    moving_scans: int,
+    v0: float,
+) -> tuple[int, int]:
+    """One scan: predict, assign, update, start, drop; in place. ``meta`` columns: id,
+    hits, scans unseen in a row, moving scans in a row, person (0/1). Returns the number
+    of tracks and the next id."""
+    k = len(z)
+    if dt > 0.0:
+        qm = cv_process_noise(dt, q)
+        for i in range(n):
+            x[i, 0] += dt * x[i, 2]
+            x[i, 1] += dt * x[i, 3]
+            p = cov[i]
+            # F P F' with F = [[I, dt I], [0, I]]
+            for r in range(2):
+                for col in range(4):
+                    p[r, col] += dt * p[r + 2, col]
+            for r in range(4):
+                for col in range(2):
+                    p[r, col] += dt * p[r, col + 2]
+            for r in range(4):
+                for col in range(4):
+                    p[r, col] += qm[r, col]
+    cost = np.empty((n, k))
+    for i in range(n):
+        for j in range(k):
+            a, b, c = _inverse2(cov[i, 0, 0] + sig2[j], cov[i, 0, 1], cov[i, 1, 1] + sig2[j])
+            ex, ey = z[j, 0] - x[i, 0], z[j, 1] - x[i, 1]
+            d2 = a * ex * ex + 2.0 * b * ex * ey + c * ey * ey
+            cost[i, j] = d2 if d2 <= gate else BIG
+    pair = _assign(cost)
+    taken = np.zeros(k, dtype=np.bool_)
+    for i in range(n):
+        j = pair[i]
+        if j < 0 or cost[i, j] > gate:
+            meta[i, 2] += 1
+            continue
+        taken[j] = True
+        p = cov[i]
+        a, b, c = _inverse2(p[0, 0] + sig2[j], p[0, 1], p[1, 1] + sig2[j])
+        ex, ey = z[j, 0] - x[i, 0], z[j, 1] - x[i, 1]
+        gain = np.empty((4, 2))  # K = P H' S^-1
+        for r in range(4):
+            gain[r, 0] = p[r, 0] * a + p[r, 1] * b
+            gain[r, 1] = p[r, 0] * b + p[r, 1] * c
+        for r in range(4):
+            x[i, r] += gain[r, 0] * ex + gain[r, 1] * ey
+        hp = p[:2].copy()  # P <- P - K H P
+        for r in range(4):
+            for c2 in range(4):
+                p[r, c2] -= gain[r, 0] * hp[0, c2] + gain[r, 1] * hp[1, c2]
+        for r in range(4):  # symmetric against rounding
+            for c2 in range(r + 1, 4):
+                s = 0.5 * (p[r, c2] + p[c2, r])
+                p[r, c2], p[c2, r] = s, s
+        meta[i, 1] += 1
+        meta[i, 2] = 0
+        last[i] = t
+        if rad[j] > 0.0:  # a negative radius: seen in part only (see _measurements)
+            radius[i] = max(rad[j], 0.9 * radius[i] + 0.1 * rad[j])
+        vx, vy = x[i, 2], x[i, 3]
+        a, b, c = _inverse2(p[2, 2], p[2, 3], p[3, 3])
+        significant = a * vx * vx + 2.0 * b * vx * vy + c * vy * vy > speed_gate
+        if significant and math.hypot(vx, vy) > min_speed and meta[i, 1] >= confirm:
+            meta[i, 3] += 1
+            if meta[i, 3] >= moving_scans:
+                meta[i, 4] = 1
+        else:
+            meta[i, 3] = 0
+    m = 0  # keep the tracks that live on, in order
+    for i in range(n):
+        confirmed = meta[i, 1] >= confirm
+        if (confirmed and t - last[i] > timeout) or (not confirmed and meta[i, 2] >= 2):
+            continue
+        if m != i:
+            x[m], cov[m], meta[m], last[m], radius[m] = x[i], cov[i], meta[i], last[i], radius[i]
+        m += 1
+    for j in range(k):
+        if taken[j] or m >= len(x):
+            continue
+        x[m, 0], x[m, 1], x[m, 2], x[m, 3] = z[j, 0], z[j, 1], 0.0, 0.0
+        cov[m] = 0.0
+        cov[m, 0, 0], cov[m, 1, 1] = sig2[j], sig2[j]
+        cov[m, 2, 2], cov[m, 3, 3] = v0 * v0, v0 * v0
+        meta[m, 0], meta[m, 1], meta[m, 2], meta[m, 3], meta[m, 4] = next_id, 1, 0, 0, 0
+        last[m], radius[m] = t, abs(rad[j])
+        next_id += 1
+        m += 1
+    return m, next_id
+
+
+@numba.njit(cache=True)
+def _measurements(
+    x: float, y: float, yaw: float, ca: Vec, sa: Vec, ranges: Vec, whole_turn: bool,
+    gap: float, reach: float, max_size: float, min_bulge: float, sigma_min: float,
+    sigma_span: float, rmin: float, rmax: float,
+) -> tuple[Vec, Vec, Vec]:  # fmt: skip
+    """Centres, noise variances and radii of the person-sized clusters of a scan (module
+    docstring): runs of beams whose hits lie within ``gap`` (plus the beams' spread) of
+    the one before, no wider than ``max_size``, of three hits or more, within ``reach``,
+    bulging towards the sensor by ``min_bulge`` of their span at least (a piece of wall
+    is straight, a body round), and not cut by the edge of the field of view. One partly
+    hidden behind something nearer has the noise of ``rmax`` and a negative radius."""
+    b = len(ranges)
+    z, sig2, rad = np.empty((b // 3 + 1, 2)), np.empty(b // 3 + 1), np.empty(b // 3 + 1)
+    hx, hy = np.empty(b), np.empty(b)
+    c, s = math.cos(yaw), math.sin(yaw)
+    spread = abs(math.atan2(ca[0] * sa[1] - sa[0] * ca[1], ca[0] * ca[1] + sa[0] * sa[1]))
+    for i in range(b):
+        r = ranges[i]
+        hx[i] = x + r * (c * ca[i] - s * sa[i]) if math.isfinite(r) else np.nan
+        hy[i] = y + r * (s * ca[i] + c * sa[i]) if math.isfinite(r) else np.nan
+    k, i = 0, 0
+    while i < b:
+        if not math.isfinite(ranges[i]):
+            i += 1
+            continue
+        j = i  # the run i .. j
+        while j + 1 < b and math.isfinite(ranges[j + 1]):
+            step = math.hypot(hx[j + 1] - hx[j], hy[j + 1] - hy[j])
+            if step > gap + 2.0 * ranges[j + 1] * spread:
+                break
+            j += 1
+        first, last = i, j
+        i = j + 1
+        span = math.hypot(hx[last] - hx[first], hy[last] - hy[first])
+        if last - first < 2 or span > max_size or span <= 0.0:
+            continue
+        if not whole_turn and (first == 0 or last == b - 1):
+            continue
+        if first == 0 and last == b - 1:
+            continue
+        mx, my, bulge = 0.0, 0.0, -np.inf
+        ux, uy = (hx[last] - hx[first]) / span, (hy[last] - hy[first]) / span
+        # the chord's normal towards the sensor
+        nx, ny = -uy, ux
+        if nx * (x - hx[first]) + ny * (y - hy[first]) < 0.0:
+            nx, ny = -nx, -ny
+        for m in range(first, last + 1):
+            mx += hx[m]
+            my += hy[m]
+            bulge = max(bulge, nx * (hx[m] - hx[first]) + ny * (hy[m] - hy[first]))
+        cnt = last - first + 1
+        cx, cy = mx / cnt, my / cnt
+        d = math.hypot(cx - x, cy - y)
+        if bulge < min_bulge * span or d > reach or d <= 0.0:
+            continue
+        r = min(max(0.5 * span, rmin), rmax)
+        push = 0.25 * math.pi * r / d
+        z[k, 0], z[k, 1] = cx + push * (cx - x), cy + push * (cy - y)
+        sd = max(sigma_min, sigma_span * span)
+        sig2[k], rad[k] = sd * sd, r
+        # a beam beside it that ends nearer: something in front hides part of it, whose
+        # centroid then lies off its centre by up to a radius (and its span is short)
+        before = first > 0 and ranges[first - 1] < ranges[first] - gap
+        after = last < b - 1 and ranges[last + 1] < ranges[last] - gap
+        if before or after:
+            sig2[k], rad[k] = max(sd, rmax) ** 2, -r
+        k += 1
+        if k == len(z):
+            break
+    return z[:k], sig2[:k], rad[:k]
+
+
+class PeopleTracker:
+    """The people in view, from scan to scan (see the module docstring): :meth:`update`
+    once per scan.
+
+    Examples
+    --------
+    >>> from iapf.online.laser import Laser, sense
+    >>> from iapf.world.shapes import ShapeWorld
+    >>> world, laser, tracker = ShapeWorld((20.0, 20.0)), Laser(noise=0.0), PeopleTracker()
+    >>> for k in range(40):   # a person walks across at 1 m/s, 4 m ahead
+    ...     person = np.array([[6.0, 8.0 + 0.05 * k, 0.3]])
+    ...     at = np.array([2.0, 10.0, 0.0])
+    ...     scan = sense(world.arrays, person, at, laser, seed=0, step=k, time=0.05 * k)
+    ...     tracks = tracker.update(at, scan)
+    >>> len(tracks), tracks.velocity.round(1).tolist()
+    (1, [[0.0, 1.0]])
+    """
+
+    def __init__(self, params: TrackerParams | None = None) -> None:
+        self.params = TrackerParams() if params is None else params
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every track."""
+        self.x = np.zeros((CAPACITY, 4))
+        self.cov = np.zeros((CAPACITY, 4, 4))
+        self.meta = np.zeros((CAPACITY, 5), dtype=np.int64)
+        self.last = np.zeros(CAPACITY)
+        self.radius = np.zeros(CAPACITY)
+        self.count, self.next_id = 0, 0
+        self.time: float | None = None
+
+    def update(self, pose: Vec, scan: Scan) -> Tracks:
+        """The people after ``scan``, taken by a robot at ``pose`` ``(x, y, yaw)``."""
+        p = self.params
+        ranges = np.ascontiguousarray(scan.ranges)
+        whole = scan.angle_increment * len(ranges) >= 2.0 * math.pi - 1e-9
+        z, sig2, rad = _measurements(
+            float(pose[0]), float(pose[1]), float(pose[2]), *scan.units(), ranges, whole,
+            p.cluster_gap, p.reach, p.max_size, p.min_bulge, p.sigma_min, p.sigma_span,
+            p.min_radius, p.max_radius,
+        )  # fmt: skip
+        return self.update_measurements(z, sig2, rad, scan.time)
+
+    def update_measurements(self, centres: Vec, variances: Vec, radii: Vec, time: float) -> Tracks:
+        """The people after one scan's measured ``centres`` ``(K, 2)`` (their noise
+        ``variances`` ``(K,)`` m^2 per axis and ``radii`` ``(K,)``) at ``time`` seconds."""
+        p = self.params
+        dt = 0.0 if self.time is None else max(float(time) - self.time, 0.0)
+        self.time = float(time)
+        self.count, self.next_id = _step(
+            self.x, self.cov, self.meta, self.last, self.radius, self.count, self.next_id,
+            np.ascontiguousarray(centres, dtype=np.float64).reshape(-1, 2),
+            np.ascontiguousarray(variances, dtype=np.float64),
+            np.ascontiguousarray(radii, dtype=np.float64),
+            self.time, dt, p.accel_noise, p.gate, p.confirm_hits, p.timeout, p.min_speed,
+            p.speed_gate, p.moving_scans, p.speed_sigma,
+        )  # fmt: skip
+        return self.tracks()
+
+    def tracks(self) -> Tracks:
+        """The people now (the confirmed tracks that walked), as one message."""
+        n = self.count
+        keep = np.flatnonzero(self.meta[:n, 4] == 1)
+        return Tracks(
+            self.meta[keep, 0].copy(),
+            self.x[keep, :2].copy(),
+            self.x[keep, 2:].copy(),
+            self.cov[keep].copy(),
+            self.radius[keep].copy(),
+            time=0.0 if self.time is None else self.time,
+        )
