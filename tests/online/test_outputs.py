@@ -98,12 +98,15 @@ def test_the_bag_reads_back_field_by_field(recorded, tmp_path):
 def _check_tracks(bag, tr):
     assert len(bag["/people/tracks"]) == len(tr.tracks) == len(tr)
     for i, (_, kind, msg) in enumerate(bag["/people/tracks"]):
-        ids, xy, _ = tr.tracks[i]
+        t = tr.tracks[i]
         first, *cylinders = msg.markers  # lost tracks vanish: all deleted, then the tracks
         assert kind == "visualization_msgs/msg/MarkerArray"
         assert (first.action, first.ns) == (first.DELETEALL, "tracks")
-        assert [m.id for m in cylinders] == ids.tolist()
-        assert [(m.pose.position.x, m.pose.position.y) for m in cylinders] == [tuple(p) for p in xy]
+        assert [m.id for m in cylinders] == t.ids.tolist()
+        assert [(m.pose.position.x, m.pose.position.y) for m in cylinders] == [
+            tuple(p) for p in t.position
+        ]
+        assert [m.scale.x for m in cylinders] == (2 * t.radius).tolist()
 
 
 def test_the_controllers_tracks_of_people_keep_their_ids_in_the_bag(tmp_path):
@@ -113,14 +116,18 @@ def test_the_controllers_tracks_of_people_keep_their_ids_in_the_bag(tmp_path):
         Pedestrian("social", (4.5, 3.4), waypoints=((4.5, 0.6),)),
     )
     sc = OnlineScenario("cross", room, room, (1.0, 2.0, 0.0), (7.0, 2.0), people=people)
-    res = drive(sc, "iapf", time_limit=1.0, record=True)
+    res = drive(sc, "dwa", time_limit=1.5, record=True)
     tr = res.trajectory
-    assert [t[0].tolist() for t in tr.tracks[:5]] == [[0, 1]] * 5  # both, from the first scan
-    for (ids, xy, _), (ids2, xy2, _) in zip(tr.tracks[:-1], tr.tracks[1:], strict=True):
-        same = np.intersect1d(ids, ids2)
-        for k in same:  # a track keeps its id while it is followed: it moves a step's way
-            a, b = xy[ids.tolist().index(k)], xy2[ids2.tolist().index(k)]
-            assert np.hypot(*(a - b)) < 0.2
+    assert len(tr.tracks) == len(tr) and len(tr.tracks[0]) == 0  # none is confirmed at once
+    both = [k for k, t in enumerate(tr.tracks) if len(t) == 2]
+    assert both and both[0] < 15 and both == list(range(both[0], len(tr)))
+    ids = {tuple(tr.tracks[k].ids.tolist()) for k in both}
+    assert len(ids) == 1  # each keeps its id
+    for k in both[:-1]:  # each track on a person, from the laser alone (the last row: the
+        # end state, with the tracks of the last step)
+        d = np.hypot(*(tr.tracks[k].position[:, None] - tr.people[k][None]).transpose(2, 0, 1))
+        assert d.min(axis=1).max() < 0.15 and tr.tracks[k].time == tr.time[k]
+    assert res.measures.track_recall > 0.5 and res.measures.track_position_error_m < 0.1
     _check_tracks(_read_bag(write_bag(res, tmp_path / "x.mcap", resolution=0.1, origin=(0, 0))), tr)
 
 
@@ -130,9 +137,8 @@ def test_a_bag_of_a_run_without_people_has_no_people_topic(tmp_path):
     assert res.trajectory.people.shape[1] == 0
     bag = _read_bag(write_bag(res, tmp_path / "run.mcap", resolution=0.1, origin=(0.0, 0.0)))
     assert "/people/markers" not in bag and len(bag["/scan"]) == len(res.trajectory)
-    res = drive(sc, "dwa", time_limit=0.3, record=True)  # keeps no tracks
-    bag = _read_bag(write_bag(res, tmp_path / "dwa.mcap", resolution=0.1, origin=(0.0, 0.0)))
-    assert res.trajectory.tracks is None and "/people/tracks" not in bag
+    assert not any(len(t) for t in res.trajectory.tracks)  # no one tracked, no topic
+    assert "/people/tracks" not in bag
 
 
 def test_figure_and_animation(recorded, tmp_path):

@@ -20,7 +20,7 @@ from ..errors import ParameterError
 from ..field.config import parse_value
 from ..io.files import atomic_write
 from ..io.reading import check_not_input
-from ..online import CONTROLLERS, KNOWN, online_names
+from ..online import CONTROLLERS, KNOWN, PERCEPTION, online_names
 from ..online.drive import drive, resolve_scenario
 from ..online.result import DriveResult
 from ..scenarios import builtin_names
@@ -59,6 +59,12 @@ def add_drive_parser(sub: Any, command: Any) -> None:
     )
     d.add_argument(
         "--pedestrians", type=int, help="N seeded random people instead of the scenario's"
+    )
+    d.add_argument(
+        "--perception",
+        choices=PERCEPTION,
+        help="how the controller learns of the people: the laser tracker (the scenario's "
+        "default) or oracle, the true people (for reference only)",
     )
     d.add_argument(
         "--seed", type=int, default=0, help="seeds the laser noise and random people (0)"
@@ -217,6 +223,7 @@ def drive_command(args: argparse.Namespace) -> int:
         sc,
         args.controller,
         known=args.known,
+        perception=args.perception,
         pedestrians=args.pedestrians,
         seed=args.seed,
         laser=laser,

@@ -112,7 +112,8 @@ def _bench_parser(sub: Any) -> None:
         default=[],
         metavar="KEY=V1,V2",
         help="parameter values to cross: eta=4,8,16 rho0=1,2 robot.radius=0.2,0.3; with "
-        "--drive: controller parameters, robot.KEY, laser.KEY, planning.KEY; repeatable "
+        "--drive: controller parameters, robot.KEY, laser.KEY, planning.KEY, "
+        "drive.perception=laser,oracle; repeatable "
         "(the keys add up; a key given twice is an error)",
     )
     r.add_argument(

@@ -7,8 +7,10 @@ progress three times in a row) and ``no_path`` (none on the robot's map for 5 s)
 in the outcome table. The score (BARN's, over the valid episodes with an optimal time)
 and the time to goal (over the reached ones) are means with Student's t 95% interval;
 compute time per control step is the mean of the episodes' means and the median of
-their 99th percentiles. :func:`iapf.experiments.summary.paired` pairs these groups
-with a baseline as it does planning groups.
+their 99th percentiles. Tracking (:mod:`iapf.online.track_quality`): the means over the
+episodes with people in view of their position and velocity errors and their recall
+(``nan`` for records without these columns). :func:`iapf.experiments.summary.paired`
+pairs these groups with a baseline as it does planning groups.
 """
 
 from __future__ import annotations
@@ -72,6 +74,9 @@ class DriveSummary:
     median_time_s: float
     step_ms: Estimate
     step_ms_p99: float
+    track_position_error: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    track_velocity_error: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    track_recall: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
 
     @property
     def label(self) -> str:
@@ -110,6 +115,12 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
     hit = _strings(table, "collided_with")
     t, score = float_column(table, "time_s"), float_column(table, "score")
     step, p99 = float_column(table, "step_ms_mean"), float_column(table, "step_ms_p99")
+    tracking = {
+        name: float_column(table, name)
+        if name in table.column_names
+        else np.full(table.num_rows, math.nan)
+        for name in ("track_position_error", "track_velocity_error", "track_recall")
+    }
     out = []
     for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
@@ -141,6 +152,7 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
                 median_time_s=float(np.median(t[sel][reached])) if reached.any() else math.nan,
                 step_ms=mean_interval(step[sel][valid]),
                 step_ms_p99=float(np.median(p99[sel][valid])) if n else math.nan,
+                **{k: mean_interval(v[sel][valid]) for k, v in tracking.items()},
             )
         )
     return out

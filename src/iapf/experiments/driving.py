@@ -19,8 +19,9 @@ the problem comes from — its *protocol*:
 
 Grid keys: any controller's parameter (crossed only with the controllers that have it),
 ``robot.KEY`` (:class:`~iapf.online.RobotModel`), ``laser.KEY``
-(:class:`~iapf.online.Laser`) and ``planning.KEY``
-(:class:`~iapf.online.planning.PlanningConfig`).
+(:class:`~iapf.online.Laser`), ``planning.KEY``
+(:class:`~iapf.online.planning.PlanningConfig`) and ``drive.perception`` (``laser``, the
+default, or ``oracle``: the controller is handed the true people, for reference only).
 
 >>> barn_score(True, 20.0, 6.0), barn_score(True, 5.0, 6.0), barn_score(False, 5.0, 6.0)
 (0.3, 0.5, 0.0)
@@ -38,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import IapfError, ParameterError
-from ..online import CONTROLLERS, Laser, OnlineScenario, RobotModel, make_controller
+from ..online import CONTROLLERS, PERCEPTION, Laser, OnlineScenario, RobotModel, make_controller
 from ..online.drive import drive
 from ..online.planning import PlanningConfig
 from ..online.result import DriveResult
@@ -63,8 +64,10 @@ __all__ = [
     "BARN_GOAL_TOLERANCE",
 ]
 
-TABLES = ("robot", "laser", "planning")
+TABLES = ("robot", "laser", "planning", "drive")
 """Prefixes of the grid keys that are not the controller's: ``robot.v_max`` and so on."""
+DRIVE_KEYS = ("perception",)
+"""The ``drive.KEY`` grid keys: options of the loop rather than of its parts."""
 BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1.57)
 BARN_TIME_LIMIT = 100.0  # seconds of simulated time
 BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
@@ -122,6 +125,7 @@ def _table_fields() -> dict[str, tuple[str, ...]]:
         "robot": tuple(f.name for f in fields(RobotModel)),
         "laser": tuple(f.name for f in fields(Laser)),
         "planning": tuple(f.name for f in fields(PlanningConfig)),
+        "drive": DRIVE_KEYS,
     }
 
 
@@ -191,6 +195,11 @@ def check_drive_params(method: str, params: Sequence[tuple[str, Any]]) -> None:
     """Raise :class:`ParameterError` naming the first value that the controller, the robot,
     the laser or the planner refuses."""
     parts = split_drive_params(params)
+    for key, value in parts["drive"].items():
+        if key not in DRIVE_KEYS:
+            raise ParameterError(f"drive.{key}: unknown (known: {', '.join(DRIVE_KEYS)})")
+        if value not in PERCEPTION:
+            raise ParameterError(f"drive.perception must be one of {PERCEPTION}, got {value!r}")
     for table, cls in (("robot", RobotModel), ("laser", Laser), ("planning", PlanningConfig)):
         try:
             cls(**_coerce(cls(), parts[table]))
@@ -288,6 +297,7 @@ def _drive(ep: Any, *, record: bool = False) -> tuple[OnlineScenario, Protocol, 
         planning=planning,
         goal_tolerance=protocol.goal_tolerance,
         record=record,
+        perception=parts["drive"].get("perception"),
     )
     return sc, protocol, res
 
@@ -314,6 +324,17 @@ def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, 
         "people": int(tr.people.shape[1]),
         "known": sc.known,
         "protocol": protocol.name,
+        "perception": res.perception,
+        # empty (null), not nan, where no one was in view: the records compare equal
+        **{
+            k: v if math.isfinite(v) else None
+            for k, v in (
+                ("track_position_error", m.track_position_error_m),
+                ("track_velocity_error", m.track_velocity_error_mps),
+                ("track_recall", m.track_recall),
+                ("track_false", m.track_false_per_step),
+            )
+        },
         "start_x": sc.start[0],
         "start_y": sc.start[1],
         "start_yaw": sc.start[2],

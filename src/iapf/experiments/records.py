@@ -106,6 +106,11 @@ DRIVE_MEASURES: tuple[tuple[str, pa.DataType], ...] = (
     ("people", pa.int64()),
     ("known", pa.string()),  # what the robot knew at the start: map or none
     ("protocol", pa.string()),  # barn, floor or scenario
+    ("perception", pa.string()),  # how the controller learnt of the people: laser, oracle
+    ("track_position_error", pa.float64()),  # metres, tracks matched to true people
+    ("track_velocity_error", pa.float64()),  # m/s
+    ("track_recall", pa.float64()),  # the share of people in view who were tracked
+    ("track_false", pa.float64()),  # tracks matched to no one, per control step
 )
 _DRIVE_TAIL: tuple[tuple[str, pa.DataType], ...] = (
     ("status", pa.string()),

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 from .controllers import CONTROLLERS, ControllerPlugin, make_controller, register_controller
 from .laser import Laser
-from .messages import Command, Scan, Twist
+from .messages import Command, Scan, Tracks, Twist
 from .pedestrians import Pedestrian
 from .result import DriveMeasures, DriveResult, DriveStatus
 from .robot import RobotModel
-from .scenarios import KNOWN, OnlineScenario, online_builtin, online_names
+from .scenarios import KNOWN, PERCEPTION, OnlineScenario, online_builtin, online_names
+from .tracking import PeopleTracker, TrackerParams
 
 __all__ = [
     "CONTROLLERS",
@@ -33,9 +34,13 @@ __all__ = [
     "KNOWN",
     "Laser",
     "OnlineScenario",
+    "PERCEPTION",
     "Pedestrian",
+    "PeopleTracker",
     "RobotModel",
     "Scan",
+    "Tracks",
+    "TrackerParams",
     "Twist",
     "make_controller",
     "online_builtin",

@@ -5,8 +5,8 @@ Topics: ``/scan`` (``sensor_msgs/LaserScan``, frame ``base_link``), ``/odom``
 ``/cmd_vel`` (``geometry_msgs/Twist``), ``/plan`` (``nav_msgs/Path``, at each plan) and
 ``/map`` (``nav_msgs/OccupancyGrid``: the robot's own map, as recorded, when it changed),
 ``/people/markers`` (``visualization_msgs/MarkerArray``: a cylinder per person, stable ids,
-when there are people), ``/people/tracks`` (the same, of the controller's tracks of them,
-when it keeps tracks). ``/scan`` carries the laser's own ``range_min`` and ``range_max``.
+when there are people), ``/people/tracks`` (the same, of the tracks the controller
+received, when a step had one). ``/scan`` carries the laser's own ``range_min`` and ``range_max``.
 Messages are made as they are written (a large map is megabytes a message). A path ending in
 ``.mcap`` gets a single MCAP file; any other path a rosbag2 folder (``ros2 bag play``).
 Both are written beside the target and renamed into place: nothing is half-written.
@@ -54,7 +54,7 @@ def _steps(res: DriveResult, types: Any) -> Iterator[tuple[str, float, Any]]:
     vec = g["geometry_msgs/msg/Vector3"]
     cov = np.zeros(36)
     scan_time = float(tr.time[1] - tr.time[0]) if len(tr) > 1 else 0.05
-    people = _people(g, tr)
+    people, tracked = _people(g, tr), _tracked(tr)
     for i in range(len(tr)):
         t = float(tr.time[i])
         x, y, yaw = tr.pose[i]
@@ -111,7 +111,7 @@ def _steps(res: DriveResult, types: Any) -> Iterator[tuple[str, float, Any]]:
             )
         if people is not None:
             yield (PEOPLE_TOPIC, t, people(i, t))
-        if tr.tracks is not None and i < len(tr.tracks):
+        if tracked and tr.tracks is not None and i < len(tr.tracks):
             yield (TRACKS_TOPIC, t, _tracks(g, tr.tracks[i], t))
 
 
@@ -125,12 +125,13 @@ PERSON_HEIGHT = 1.7
 
 
 TRACKS_TOPIC = "/people/tracks"
-"""The people as the controller follows them from its scans (its tracks), as
+"""The people as the controller received them (the tracks), as
 ``visualization_msgs/MarkerArray``: a ``DELETEALL`` (tracks that were lost vanish), then a
-cylinder of :data:`TRACK_DIAMETER` per track, namespace ``tracks``, id the track's id."""
+cylinder of each track's radius, :data:`TRACK_HEIGHT` tall, namespace ``tracks``, id the
+track's id."""
 
-TRACK_DIAMETER = 0.4
-"""Diameter of a track's cylinder, metres (a track has a position, not a size)."""
+TRACK_HEIGHT = 1.0
+"""Height of a track's cylinder, metres (only for the viewer)."""
 
 
 def _marker(g: Any, t: float, ns: str, ident: int, action: int, kind: int) -> Any:
@@ -163,14 +164,20 @@ def _marker(g: Any, t: float, ns: str, ident: int, action: int, kind: int) -> An
     )
 
 
+def _tracked(tr: Any) -> bool:
+    """Whether a step of the trajectory ``tr`` handed the controller a track."""
+    return tr.tracks is not None and any(len(t) for t in tr.tracks)
+
+
 def _tracks(g: Any, tracks: Any, t: float) -> Any:
-    ids, xy, _ = tracks
     m = g["visualization_msgs/msg/Marker"]
     out = [_marker(g, t, "tracks", 0, m.DELETEALL, m.CYLINDER)]
-    for ident, (x, y) in zip(ids, xy, strict=True):
+    for ident, (x, y), r in zip(tracks.ids, tracks.position, tracks.radius, strict=True):
         c = _marker(g, t, "tracks", int(ident), m.ADD, m.CYLINDER)
-        c.pose.position.x, c.pose.position.y, c.pose.position.z = float(x), float(y), 0.5
-        c.scale.x = c.scale.y = TRACK_DIAMETER
+        c.pose.position.x, c.pose.position.y = float(x), float(y)
+        c.pose.position.z = TRACK_HEIGHT / 2
+        c.scale.x = c.scale.y = 2 * float(r)
+        c.scale.z = TRACK_HEIGHT
         c.color.g, c.color.b, c.color.a = 0.6, 0.9, 0.6
         out.append(c)
     return g["visualization_msgs/msg/MarkerArray"](markers=out)
@@ -362,7 +369,7 @@ def write_bag(
     topics = {
         tp: ty
         for tp, ty in TOPICS.items()
-        if (tp != PEOPLE_TOPIC or len(tr.people_radius)) and (tp != TRACKS_TOPIC or tr.tracks)
+        if (tp != PEOPLE_TOPIC or len(tr.people_radius)) and (tp != TRACKS_TOPIC or _tracked(tr))
     }
     work = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}."))
     try:

@@ -4,6 +4,13 @@ Each control step: the truth senses (:func:`~iapf.online.sim.sense`), the robot'
 decides (:class:`~iapf.online.navigator.Navigator`, timed), the truth moves
 (:func:`~iapf.online.sim.step`). The run ends when the goal is reached, the robot touches
 something (static or moving), the time limit passes, the robot is stuck or has no path.
+
+The robot's side sees people only as tracks: its laser tracker's
+(:class:`~iapf.online.tracking.PeopleTracker`, perception ``laser``, the default), or,
+for reference only, the true people handed over by this loop (perception ``oracle``:
+their positions, velocities and radii, with zero covariance, as CrowdNav hands them to
+its robot). Each step the tracks are scored against the people in view
+(:mod:`iapf.online.track_quality`).
 """
 
 from __future__ import annotations
@@ -11,6 +18,7 @@ from __future__ import annotations
 import math
 import time as _time
 from collections.abc import Mapping, Sequence
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -21,22 +29,24 @@ from .belief import BeliefMap
 from .controllers import CONTROLLERS, GoalChecker, ProgressChecker, make_controller
 from .core_world import GridWorld, ParameterError, Scenario, ShapeWorld, World
 from .laser import Laser
-from .messages import Twist
+from .messages import Tracks, Twist
 from .navigator import Navigator
 from .pedestrians import Crowd, Pedestrian, check_substep, random_pedestrians
 from .planning import PlanningConfig
 from .ranges import DRIVE_RANGES, MAX_RECORD_BYTES, MAX_STEPS, check_value
 from .result import DriveEvent, DriveResult, DriveStatus, DriveTrajectory, MapHistory, measure
 from .robot import RobotModel, RobotOverride
-from .scenarios import KNOWN, OnlineScenario
-from .sim import Truth, initial_state, sense, step
+from .scenarios import KNOWN, PERCEPTION, OnlineScenario
+from .sim import SimState, Truth, initial_state, sense, step
 from .sources import resolve_scenario
+from .track_quality import TrackTally, people_in_view
 
 __all__ = [
     "drive",
     "resolve_scenario",
     "belief_geometry",
     "compile_controllers",
+    "oracle_tracks",
     "BELIEF_RESOLUTION",
     "record_bytes",
 ]
@@ -100,7 +110,7 @@ class _Recorder:
         self.record, self.map_every = record, map_every
         self.scans = np.empty((steps + 1, beams) if record else (0, 0))
         self.maps: MapHistory | None = None
-        self.tracks: list[tuple[NDArray[np.int64], Vec, Vec]] = []
+        self.tracks: list[Tracks] = []
 
     def add(
         self,
@@ -111,7 +121,7 @@ class _Recorder:
         after: Any,
         scan: Any,
         belief: BeliefMap,
-        tracker: Any = None,
+        tracks: Tracks,
     ) -> None:
         r = self.rows
         r["time"].append(state.time)
@@ -127,8 +137,7 @@ class _Recorder:
         r["clearance_moving"].append(after.clearance_moving)
         if self.record:
             self.scans[len(r["time"]) - 1] = scan.ranges
-            if tracker is not None:
-                self.tracks.append((tracker.ids.copy(), tracker.positions(), tracker.velocity))
+            self.tracks.append(tracks)
             if (len(r["time"]) - 1) % self.map_every == 0:
                 if self.maps is None:
                     self.maps = MapHistory(belief.cells)
@@ -162,6 +171,30 @@ class _Recorder:
             (laser.range_min, laser.range_max),
             tuple(self.tracks) if self.record and self.tracks else None,
         )
+
+
+def oracle_tracks(state: SimState, crowd: Crowd) -> Tracks:
+    """The true people at ``state`` as tracks (the ``oracle`` perception): id ``k`` for
+    person ``k``, their true positions, velocities and radii, zero covariance.
+
+    Examples
+    --------
+    >>> from iapf.world.shapes import ShapeWorld
+    >>> crowd = Crowd((Pedestrian("loop", (1.0, 1.0), waypoints=((3.0, 1.0),)),))
+    >>> t = oracle_tracks(initial_state(Truth(ShapeWorld((4.0, 2.0)), crowd), (0.5, 0.5, 0)),
+    ...                   crowd)
+    >>> t.ids.tolist(), t.position.tolist(), t.radius.tolist(), float(abs(t.covariance).max())
+    ([0], [[1.0, 1.0]], [0.25], 0.0)
+    """
+    n = len(crowd)
+    return Tracks(
+        np.arange(n, dtype=np.int64),
+        state.people_pos,
+        state.people_vel,
+        np.zeros((n, 4, 4)),
+        crowd.radius,
+        time=state.time,
+    )
 
 
 def record_bytes(
@@ -271,6 +304,7 @@ def drive(
     rate: float = 20.0,
     record: bool = False,
     map_every: int = 10,
+    perception: str | None = None,
 ) -> DriveResult:
     """Drive a simulated robot through ``scenario`` with ``controller``.
 
@@ -309,6 +343,9 @@ def drive(
     map_every : int
         In [1, 100000]. Numbers may be numpy scalars; an argument of the wrong type is an
         :class:`~iapf.errors.ParameterError` naming it.
+    perception : {"laser", "oracle"}, optional
+        How the controller learns of the people (default: the scenario's, ``laser``): the
+        robot's laser tracker, or the true people (for reference only; see above).
 
     Examples
     --------
@@ -325,6 +362,9 @@ def drive(
     known = sc.known if known is None else known
     if known not in KNOWN:
         raise ParameterError(f"known must be one of {KNOWN}, got {known!r}")
+    perception = sc.perception if perception is None else perception
+    if perception not in PERCEPTION:
+        raise ParameterError(f"perception must be one of {PERCEPTION}, got {perception!r}"[:200])
     seed = int(check_value("seed", seed, DRIVE_RANGES["seed"]))
     if pedestrians is not None:
         pedestrians = int(check_value("pedestrians", pedestrians, DRIVE_RANGES["pedestrians"]))
@@ -361,18 +401,23 @@ def drive(
     )
     state = initial_state(truth, sc.start)
     rec = _Recorder(bool(record), map_every, steps, beams)
+    tally = TrackTally()
+    oracle = perception == "oracle"
     status, hit = DriveStatus.TIMEOUT, ""
     for _ in range(steps):
         scan = sense(truth, state)
+        given = oracle_tracks(state, crowd) if oracle else None  # the truth, handed over
         t0, c0 = _time.perf_counter(), _time.thread_time()
-        cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time)
+        cmd, end = nav.tick(state.pose, Twist(*state.velocity), scan, state.time, given)
         ms = ((_time.perf_counter() - t0) * 1e3, (_time.thread_time() - c0) * 1e3)
+        if len(crowd):
+            seen = people_in_view(scan, state.pose, state.people_pos, crowd.radius)
+            tally.add(nav.tracks, state.people_pos, state.people_vel, seen)
         if end is not None:
             status = end
             break
         after = step(truth, state, cmd.twist)
-        tracker = getattr(ctrl, "tracker", None)  # the people the controller follows
-        rec.add(state, cmd.twist, ms, ctrl.target, after, scan, nav.belief, tracker)
+        rec.add(state, cmd.twist, ms, ctrl.target, after, scan, nav.belief, nav.tracks)
         state = after
         if state.contact:
             status, hit = DriveStatus.COLLIDED, state.contact
@@ -386,7 +431,7 @@ def drive(
         state,
         sense(truth, state),
         nav.belief,
-        getattr(ctrl, "tracker", None),
+        nav.tracks,
     )
     tr = rec.trajectory(crowd, truth.laser)
     return DriveResult(
@@ -398,6 +443,7 @@ def drive(
         tr,
         tuple(events),
         tuple(nav.plans),
-        measure(tr, state.time, nav.replans, nav.plan_ms),
+        replace(measure(tr, state.time, nav.replans, nav.plan_ms), **asdict(tally.quality())),
         model.radius,
+        perception,
     )

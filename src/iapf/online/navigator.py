@@ -5,7 +5,10 @@ the goal, decides whether to replan (the path ahead blocked for ``confirm_steps`
 a row, a trap or a blocked report from the controller, or no progress; never within
 ``cooldown`` seconds of the last plan), and asks the controller for a command. Like a
 Nav2 navigator it owns the goal and progress checkers; unlike the simulator it never sees
-the truth: only poses, velocities and scans come in.
+the truth: only poses, velocities and scans come in. Each scan also goes to the people
+tracker (:class:`~iapf.online.tracking.PeopleTracker`), whose tracks the controller
+receives beside the scan; or the loop hands in tracks of its own (the ``oracle``
+perception of :func:`iapf.online.drive`), and the tracker is not run.
 
 When a plan finds no path on the robot's map, the map is first cleared back to its prior
 and marked with the scan of this step only, and the plan tried again (Nav2's
@@ -26,9 +29,10 @@ from .belief import OCCUPIED, BeliefMap
 from .controllers import Controller, GoalChecker, ProgressChecker
 from .controllers.base import stop
 from .controllers.common import PathFollower
-from .messages import Command, ControllerProblem, Scan, Twist
+from .messages import Command, ControllerProblem, Scan, Tracks, Twist
 from .planning import PlanningConfig, cells_block_path, plan_path
 from .result import DriveEvent, DriveStatus
+from .tracking import PeopleTracker
 
 __all__ = ["Navigator", "MAX_PROGRESS_FAILURES"]
 
@@ -49,8 +53,11 @@ class Navigator:
         planning: PlanningConfig,
         goal_checker: GoalChecker,
         progress: ProgressChecker,
+        tracker: PeopleTracker | None = None,
     ) -> None:
         self.belief, self.controller, self.goal = belief, controller, goal
+        self.tracker = PeopleTracker() if tracker is None else tracker
+        self.tracks = Tracks.empty()
         self.radius, self.cfg, self.goal_checker, self.progress = (
             radius,
             planning,
@@ -138,12 +145,15 @@ class Navigator:
         return reason
 
     def tick(
-        self, pose: Vec, velocity: Twist, scan: Scan, now: float
+        self, pose: Vec, velocity: Twist, scan: Scan, now: float, tracks: Tracks | None = None
     ) -> tuple[Command, DriveStatus | None]:
         """The command for this control step and, when the run ends here, why:
         :attr:`~DriveStatus.REACHED`, :attr:`~DriveStatus.STUCK` or
-        :attr:`~DriveStatus.NO_PATH` (None while it goes on)."""
+        :attr:`~DriveStatus.NO_PATH` (None while it goes on). The people the controller
+        receives are ``tracks`` when given, else the tracker's after ``scan``; either way
+        :attr:`tracks` keeps them."""
         pose = np.asarray(pose, dtype=np.float64)
+        self.tracks = self.tracker.update(pose, scan) if tracks is None else tracks
         self.belief.update(pose, scan)
         if self.goal_checker.is_reached(pose, self.goal):
             return stop(), DriveStatus.REACHED
@@ -160,6 +170,6 @@ class Navigator:
             waited = now - (self.no_path_since if self.no_path_since is not None else now)
             end = DriveStatus.NO_PATH if waited >= self.cfg.no_path_patience else None
             return stop(), end
-        cmd = self.controller.compute_velocity_commands(pose, velocity, scan)
+        cmd = self.controller.compute_velocity_commands(pose, velocity, scan, self.tracks)
         self.problem = cmd.problem
         return cmd, None

@@ -11,6 +11,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .messages import Tracks
+
 __all__ = [
     "DriveStatus",
     "DriveEvent",
@@ -162,9 +164,9 @@ class DriveTrajectory:
     ``scans`` ``(N, B)`` ranges (read by a laser of ``scan_range`` = (range_min,
     range_max) metres, beams at ``scan_angles``) and ``maps`` (the robot's map every
     ``map_every`` steps, a :class:`MapHistory`) only when the drive was asked to record
-    them; so too ``tracks``, when the controller follows people from its scans: per step the
-    tracks' ids ``(T,)`` (the same while a track is followed), positions and velocities
-    ``(T, 2)``.
+    them; so too ``tracks``: per step the people the controller received
+    (:class:`~iapf.online.messages.Tracks`: ids, positions, velocities, covariances, radii;
+    the tracker's, or the truth's with the ``oracle`` perception).
     """
 
     time: Vec
@@ -184,7 +186,7 @@ class DriveTrajectory:
     maps: MapHistory | None = None
     map_every: int = 0
     scan_range: tuple[float, float] = (0.0, math.inf)
-    tracks: tuple[tuple[NDArray[np.int64], Vec, Vec], ...] | None = None
+    tracks: tuple[Tracks, ...] | None = None
 
     def __len__(self) -> int:
         return len(self.time)
@@ -195,7 +197,10 @@ class DriveMeasures:
     """The measures of a drive (docs/guide/online.md). Smoothness is the mean absolute
     linear acceleration (m/s^2) and angular acceleration (rad/s^2) over the control
     steps; clearances are from the robot's boundary (negative: contact); compute times
-    per control step."""
+    per control step. The tracking measures (:mod:`iapf.online.track_quality`): the mean
+    position and velocity error of the tracks matched to people in view, the share of
+    people in view who were tracked, and the tracks matched to no one per step (``nan``
+    when no one was in view)."""
 
     time_s: float
     length_m: float
@@ -208,6 +213,10 @@ class DriveMeasures:
     step_ms_mean: float
     step_ms_p99: float
     step_cpu_ms_p99: float
+    track_position_error_m: float = math.nan
+    track_velocity_error_mps: float = math.nan
+    track_recall: float = math.nan
+    track_false_per_step: float = math.nan
 
     @property
     def min_clearance_m(self) -> float:
@@ -269,6 +278,8 @@ class DriveResult:
     measures : DriveMeasures
     robot_radius : float
         The radius of the robot that drove, metres (the override, else the scenario's).
+    perception : {"laser", "oracle"}
+        How the controller learnt of the people (:func:`iapf.online.drive`).
     """
 
     status: DriveStatus
@@ -281,6 +292,7 @@ class DriveResult:
     plans: tuple[tuple[float, Vec], ...]
     measures: DriveMeasures
     robot_radius: float = math.nan
+    perception: str = "laser"
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -297,6 +309,7 @@ class DriveResult:
             "length_m": m.length_m,
             "min_clearance_m": m.min_clearance_m,
             "robot_radius": self.robot_radius,
+            "perception": self.perception,
         }
         out.update(asdict(m))
         out["events"] = [asdict(e) for e in self.events]

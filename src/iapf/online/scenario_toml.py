@@ -4,7 +4,8 @@ On top of ``[world]``, ``[task]``, ``[robot]`` and ``[planner]``: ``task.start``
 ``[x, y, yaw]``; ``[robot]`` also takes the online model's keys (``kind``, ``v_max``,
 ``v_min``, ``omega_max``, ``a_max``, ``alpha_max``; ``radius`` defaults to 0.3 m);
 ``[online]`` takes ``known`` (``map`` or ``none``), ``time_limit`` (s), ``truth_only``
-and ``map_only`` (rectangles only in the truth, or only on the robot's map); ``[laser]``
+and ``map_only`` (rectangles only in the truth, or only on the robot's map),
+``perception`` (``laser``, or ``oracle``: the true people, for reference only); ``[laser]``
 takes the :class:`~iapf.online.laser.Laser` fields; and people come as ``[[pedestrians]]``
 tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields) or as
 ``pedestrians = N``, N seeded random social pedestrians.
@@ -26,7 +27,7 @@ from .scenarios import OnlineScenario, with_obstacles
 __all__ = ["read_online_scenario", "online_from_dict", "offline_from_dict", "read_scenario_file"]
 
 _ROBOT_KEYS = tuple(f.name for f in fields(RobotModel) if f.name != "radius")
-_ONLINE_KEYS = ("known", "time_limit", "truth_only", "map_only")
+_ONLINE_KEYS = ("known", "time_limit", "truth_only", "map_only", "perception")
 
 
 def _table(where: str, data: dict[str, Any], key: str) -> dict[str, Any]:
@@ -134,6 +135,7 @@ def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, 
         "truth_only": _rects(where, "truth_only", online.get("truth_only", [])),
         "map_only": _rects(where, "map_only", online.get("map_only", [])),
         "known": online.get("known", "map"),
+        "perception": online.get("perception", "laser"),
         "time_limit": float(limit),
         "model": model_t,
         "radius": robot_t.get("radius"),
@@ -167,6 +169,7 @@ def online_from_dict(
             truth_only=parts["truth_only"],
             map_only=parts["map_only"],
             known=parts["known"],
+            perception=parts["perception"],
             people=parts["people"],
             random_people=parts["random_people"],
             robot=model,

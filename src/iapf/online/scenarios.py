@@ -30,9 +30,20 @@ from .pedestrians import AREA_PER_PERSON, Pedestrian
 from .ranges import DRIVE_RANGES, MAX_PEDESTRIANS, check_value
 from .robot import RobotModel
 
-__all__ = ["OnlineScenario", "ONLINE", "online_names", "online_builtin", "with_obstacles", "KNOWN"]
+__all__ = [
+    "OnlineScenario",
+    "ONLINE",
+    "online_names",
+    "online_builtin",
+    "with_obstacles",
+    "KNOWN",
+    "PERCEPTION",
+]
 
 KNOWN = ("map", "none")
+PERCEPTION = ("laser", "oracle")
+"""How the controller learns of the people: the laser tracker's tracks (the default) or
+the true people (for reference only)."""
 Rect = tuple[float, float, float, float]
 
 
@@ -92,6 +103,9 @@ class OnlineScenario:
     time_limit : float
         Seconds before the run ends with ``timeout``.
     description : str
+    perception : {"laser", "oracle"}
+        How the controller learns of the people: from the robot's laser tracker, or the
+        true people (for reference only; :func:`iapf.online.drive`).
     """
 
     name: str
@@ -106,6 +120,7 @@ class OnlineScenario:
     laser: Laser = field(default_factory=Laser)
     time_limit: float = 120.0
     description: str = ""
+    perception: str = "laser"
 
     def __post_init__(self) -> None:
         for name, cls in (("truth", World), ("known_map", World)):
@@ -121,6 +136,10 @@ class OnlineScenario:
                 _wrong_type(f"people[{i}]", "a Pedestrian", person)
         if self.known not in KNOWN:
             raise ScenarioError(f"known must be one of {KNOWN}, got {self.known!r}")
+        if self.perception not in PERCEPTION:
+            raise ScenarioError(
+                f"perception must be one of {PERCEPTION}, got {self.perception!r}"[:200]
+            )
         if len(self.start) != 3 or not all(math.isfinite(v) for v in self.start):
             raise ScenarioError(f"start must be [x, y, yaw], got {list(self.start)}")
         object.__setattr__(self, "start", tuple(float(v) for v in self.start))

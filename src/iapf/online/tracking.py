@@ -59,7 +59,7 @@ class TrackerParams:
 
     max_size: float = 1.0
     cluster_gap: float = 0.3
-    reach: float = 8.0
+    reach: float = 10.0
     min_bulge: float = 0.15
     accel_noise: float = 0.25
     sigma_min: float = 0.03
@@ -69,7 +69,7 @@ class TrackerParams:
     timeout: float = 1.0
     min_speed: float = 0.25
     speed_gate: float = 4.0
-    moving_scans: int = 5
+    moving_scans: int = 4
     speed_sigma: float = 1.5
     min_radius: float = 0.1
     max_radius: float = 0.5

@@ -60,14 +60,14 @@ from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
 from .points import free_arc, point_grid, stops_clear
-from .tracks import Tracker, anticipate
+from .tracks import anticipate, cluster_velocities
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
 
 Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
 SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
-TRACK_REACH = 4.0  # metres: clusters followed for their motion
+TRACK_REACH = 4.0  # metres: clusters given their track's motion
 
 
 @dataclass(frozen=True)
@@ -146,7 +146,6 @@ class FieldController:
         self.history: list[tuple[float, float]] = []
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
-        self.tracker = Tracker(self.dt)
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -220,14 +219,16 @@ class FieldController:
             return True
         return False
 
-    def _obstacles(self, scan: Scan, pose: Vec) -> tuple[Vec, Vec, Vec]:
+    def _obstacles(
+        self, scan: Scan, pose: Vec, tracks: Tracks | None = None
+    ) -> tuple[Vec, Vec, Vec]:
         """The sensed obstacles within ``rho0`` of the robot's boundary (the nearest
         ``SLOTS``), moving ones at their anticipated nearest points (module docstring)."""
         p, r = self.params, self.robot.radius
         reach = p.rho0 + r
         found = scan_clusters(scan, pose, p.cluster_gap, max(reach, TRACK_REACH), 4 * SLOTS)
         q = found[:, 1:3]
-        vel = self.tracker.update(found[:, 3:5], found[:, 5])
+        vel = cluster_velocities(found[:, 3:5], tracks)
         if p.anticipation > 0 and vel.any():
             q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
         dist = np.hypot(q[:, 0] - pose[0], q[:, 1] - pose[1])
@@ -236,12 +237,13 @@ class FieldController:
         near.sort()
         return dist[near], np.ascontiguousarray(q[near, 0]), np.ascontiguousarray(q[near, 1])
 
-    def force(self, pose: Vec, scan: Scan) -> tuple[Vec, Vec]:
-        """The resultant force at ``pose`` and the sensed distances (from the centre)."""
+    def force(self, pose: Vec, scan: Scan, tracks: Tracks | None = None) -> tuple[Vec, Vec]:
+        """The resultant force at ``pose`` and the sensed distances (from the centre); the
+        clusters of ``tracks`` at their anticipated points."""
         p, r = self.params, self.robot.radius
         x, y = float(pose[0]), float(pose[1])
         tx, ty = (float(v) for v in self.targets[self.target_index])
-        dist, qx, qy = self._obstacles(scan, pose)
+        dist, qx, qy = self._obstacles(scan, pose, tracks)
         ids = self._match(qx, qy, x, y)
         fx, fy = field_force(
             x,
@@ -273,7 +275,7 @@ class FieldController:
         pose = np.asarray(pose, dtype=np.float64)
         xy = pose[:2]
         self._switch(xy)
-        f, gaps = self.force(pose, scan)
+        f, gaps = self.force(pose, scan, tracks)
         self.last_force = f
         trapped = self._trapped(xy, self.targets[-1])
         problem = ControllerProblem.TRAPPED if trapped else None
