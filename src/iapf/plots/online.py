@@ -3,9 +3,12 @@
 A leaf: matplotlib is imported only inside the functions. The animation shows, frame by
 frame, the true obstacles (dark grey), the robot's own map (blue where it believes an
 obstacle, white where it has seen free floor, light grey where it has seen nothing),
-the laser's hits (red), the people with arrows of their velocity, the global plan in force
-(dashed) and the controller's current target (green triangle), and the robot's footprint
-with its heading.
+the laser's hits (red), the people with arrows of their velocity, the tracks the
+controller received (green: each track's disc, its path predicted over
+:data:`TRACK_HORIZON` seconds at constant velocity, and the 2-sigma ellipses of its
+position now and at the horizon, grown by the velocity's covariance), the global plan in
+force (dashed) and the controller's current target (green triangle), and the robot's
+footprint with its heading.
 """
 
 from __future__ import annotations
@@ -26,10 +29,48 @@ from .world import draw_world
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["drive_figure", "drive_animation"]
+__all__ = ["drive_figure", "drive_animation", "track_outlines"]
 
 Vec = NDArray[np.float64]
-ROBOT, PLAN, HITS, PEOPLE = "#1f5fb4", "#6a3d9a", "#e31a1c", "#ff7f00"
+ROBOT, PLAN, HITS, PEOPLE, TRACKS = "#1f5fb4", "#6a3d9a", "#e31a1c", "#ff7f00", "#1b9e77"
+TRACK_HORIZON = 1.5
+"""Seconds ahead that the animation draws each track's predicted path and ellipse."""
+
+
+def track_outlines(
+    tracks: Any, horizon: float = TRACK_HORIZON, sigmas: float = 2.0, points: int = 24
+) -> tuple[list[Vec], list[Vec], list[Vec]]:
+    """Polylines of each track of a :class:`~iapf.online.messages.Tracks`: its disc, its
+    path predicted ``horizon`` seconds ahead at constant velocity, and the ``sigmas``
+    ellipses of its position now and at the horizon (``P_xx + h (P_xv + P_vx) + h^2
+    P_vv``; none where the covariance is zero, as the oracle's).
+
+    Examples
+    --------
+    >>> from iapf.online.messages import Tracks
+    >>> cov = np.diag([0.01, 0.04, 0.0, 0.0])[None]
+    >>> t = Tracks(np.array([1]), np.array([[1.0, 2.0]]), np.array([[1.0, 0.0]]), cov,
+    ...            np.array([0.3]))
+    >>> discs, paths, ellipses = track_outlines(t, horizon=2.0)
+    >>> paths[0].tolist(), len(ellipses)
+    ([[1.0, 2.0], [3.0, 2.0]], 2)
+    >>> round(float(ellipses[0][:, 0].max()), 6), round(float(ellipses[0][:, 1].max()), 6)
+    (1.2, 2.4)
+    """
+    theta = np.linspace(0.0, 2.0 * np.pi, points + 1)
+    circle = np.column_stack([np.cos(theta), np.sin(theta)])
+    discs, paths, ellipses = [], [], []
+    for k in range(len(tracks)):
+        p, v, c = tracks.position[k], tracks.velocity[k], tracks.covariance[k]
+        discs.append(p + tracks.radius[k] * circle)
+        paths.append(np.array([p, p + horizon * v]))
+        for h in (0.0, horizon):
+            s = c[:2, :2] + h * (c[:2, 2:] + c[2:, :2]) + h * h * c[2:, 2:]
+            w, vec = np.linalg.eigh(0.5 * (s + s.T))
+            if w.max() <= 1e-12:
+                continue
+            ellipses.append(p + h * v + sigmas * (circle * np.sqrt(np.maximum(w, 0.0))) @ vec.T)
+    return discs, paths, ellipses
 
 
 def _belief_image(ax: Axes, cells: NDArray[np.int8], sc: OnlineScenario) -> Any:
@@ -207,6 +248,7 @@ def drive_animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
     >>> len(update(len(res.trajectory) - 1)) > 0
     True
     """
+    from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle
 
     tr = res.trajectory
@@ -243,6 +285,11 @@ def drive_animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
         else None
     )
     title = ax.set_title("")
+    track_discs = LineCollection([], colors=TRACKS, linewidths=1.2, zorder=10)
+    track_paths = LineCollection([], colors=TRACKS, linewidths=1.0, linestyles=":", zorder=10)
+    track_ellipses = LineCollection([], colors=TRACKS, linewidths=0.7, alpha=0.8, zorder=10)
+    for artist in (track_discs, track_paths, track_ellipses):
+        ax.add_collection(artist, autolim=False)
 
     scans, maps, angles = tr.scans, tr.maps, tr.scan_angles
 
@@ -268,12 +315,20 @@ def drive_animator(ax: Axes, sc: OnlineScenario, res: DriveResult) -> Any:
         if arrows is not None:
             arrows.set_offsets(tr.people[i])
             arrows.set_UVC(tr.people_velocity[i, :, 0], tr.people_velocity[i, :, 1])
+        if tr.tracks is not None and i < len(tr.tracks):
+            discs, paths, ellipses = track_outlines(tr.tracks[i])
+            track_discs.set_segments(discs)
+            track_paths.set_segments(paths)
+            track_ellipses.set_segments(ellipses)
         v = float(np.hypot(*tr.velocity[i, :2]))
         title.set_text(
             f"“{sc.name}” — {res.controller}   t = {tr.time[i]:5.1f} s   "
             f"v = {v:4.2f} m/s   omega = {tr.velocity[i, 2]:+5.2f} rad/s"
         )
-        return (body, heading, trail, hits, plan, target, image, title)
+        return (
+            body, heading, trail, hits, plan, target, image, title,
+            track_discs, track_paths, track_ellipses,
+        )  # fmt: skip
 
     return update
 
