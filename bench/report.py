@@ -421,6 +421,34 @@ def nav2_maps_section(run: Run) -> list[str]:
     ]
 
 
+def tracking_section(run: Run) -> list[str]:
+    update = [
+        [str(r["people"]), fmt(r["median_us"]), fmt(r["p99_us"]), fmt(r["mean_tracked"])]
+        for r in run["update"]
+    ]
+    quality = [
+        [r["scenario"], r["perception"], r["status"], fmt(r["position_error_m"]),
+         fmt(r["velocity_error_mps"]), fmt(r["recall"]), fmt(r["false_per_step"])]
+        for r in run["quality"]
+    ]  # fmt: skip
+    return [
+        markdown_table(["people in view", "median µs", "p99 µs", "reported"], update),
+        "",
+        markdown_table(
+            [
+                "scenario",
+                "perception",
+                "status",
+                "position error m",
+                "velocity error m/s",
+                "recall",
+                "false tracks / step",
+            ],
+            quality,
+        ),  # fmt: skip
+    ]
+
+
 SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("experiments.json", "Experiments: episodes per second", experiments_section,
      "docs/notes/speed-targets.md"),
@@ -437,6 +465,7 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),
     ("nav2_maps.json", "Planning on Nav2's maps", nav2_maps_section, "docs/guide/maps.md"),
+    ("tracking.json", "The laser people tracker", tracking_section, "docs/guide/online.md"),
 )  # fmt: skip
 
 
