@@ -31,7 +31,7 @@ def test_a_walker_at_constant_velocity_is_estimated_within_centimetres_per_secon
         if k == 0:
             born = tracker.cov[0].copy()  # the first scan starts a tentative track
     first = next(i for i, t in enumerate(history) if len(t))
-    assert 3 <= first <= 15  # confirmed, then seen to walk: a few scans, not the first
+    assert 3 <= first <= 25  # confirmed, then seen to walk 0.4 m: a few scans, not the first
     assert all(len(t) == 1 and t.ids[0] == history[first].ids[0] for t in history[first:])
     end = history[-1]
     assert end.velocity[0] == pytest.approx([0.0, 0.6], abs=0.04)
@@ -133,3 +133,47 @@ def test_the_process_noise_is_the_white_acceleration_model():
 def test_tracker_parameters_are_checked_by_name():
     with pytest.raises(ParameterError, match=r"tracker.timeout must lie in \[0, 60\] s"):
         TrackerParams(timeout=-1.0)
+
+
+def test_the_gated_assignment_is_scipys_with_the_pairs_outside_the_gate_forbidden():
+    from iapf.online.tracking import _assign_gated
+
+    rng = np.random.default_rng(8)
+    for n, m in [(6, 9), (9, 6), (12, 12), (3, 1)]:
+        cost = rng.uniform(0, 10, (n, m))
+        cost[rng.uniform(size=(n, m)) < 0.7] = 1e12  # most pairs outside the gate
+        got = _assign_gated(cost, 9.21)
+        big = np.where(cost <= 9.21, cost, 1e6)  # forbidden, but a pair must not be forced
+        padded = np.block([[big, np.full((n, n), 1e5)], [np.full((m, m), 1e5), np.zeros((m, n))]])
+        rows, cols = linear_sum_assignment(padded)
+        want = np.full(n, -1)
+        for r, c in zip(rows, cols, strict=True):
+            if r < n and c < m:
+                want[r] = c
+        assert got.tolist() == want.tolist()
+
+
+def test_barns_cylinders_never_become_people_and_would_without_the_walk_required():
+    from pathlib import Path
+
+    from iapf.experiments.driving import online_problem
+    from iapf.experiments.suites import parse_suite
+    from iapf.online.drive import drive
+    from iapf.online.messages import Scan
+
+    barn = Path(__file__).parents[1] / "data" / "barn"
+    problem = next(q for q in parse_suite(f"barn:{barn}") if q.name == "world_4")
+    sc, _ = online_problem(problem, {}, {})
+    res = drive(sc, "iapf", record=True, goal_tolerance=1.0, time_limit=20.0)
+    tr = res.trajectory
+    assert res.status.value == "reached" and not any(len(t) for t in tr.tracks)
+    a = tr.scan_angles
+    scans = [
+        Scan(a[0], a[-1], a[1] - a[0], *tr.scan_range, tr.scans[i], time=float(tr.time[i]))
+        for i in range(len(tr))
+    ]
+    # the same scans again, with no walk asked for and no speed limit to a jump: clusters
+    # of cylinders that slide as the robot's view changes, or a lost track that takes up
+    # another cylinder's cluster, pass for people
+    loose = PeopleTracker(TrackerParams(min_travel=0.0, max_speed=100.0))
+    assert sum(len(loose.update(tr.pose[i], s)) for i, s in enumerate(scans)) > 50

@@ -17,12 +17,16 @@ distance (an exact rectangular assignment, :func:`assign`, the problem that
 an occlusion (predicted, its covariance growing) and dropped ``timeout`` seconds after it
 was last seen.
 
-A post's centroid drifts as the robot's viewpoint changes; a person walks. A track becomes
-a person once its speed is both above ``min_speed`` and significant (its velocity's squared
-Mahalanobis distance from zero above ``speed_gate``) for ``moving_scans`` scans in a row,
-and stays one when the person stops. Only people are handed on
-(:class:`~iapf.online.messages.Tracks`): static posts, table legs and BARN's cylinders
-are followed too (so that a person passing one is not mistaken for it) but never reported.
+A post's centroid drifts as the robot's viewpoint changes, and a track lost behind an
+obstacle may take up another one's cluster; a person walks on. A track becomes a person
+once, in one run of sightings (a scan unseen ends it; one seen in part counts not), its speed
+has been above ``min_speed`` (and below ``max_speed``) and significant (its velocity's
+squared Mahalanobis distance from zero above ``speed_gate``) for ``moving_scans`` scans
+and it has walked ``min_travel`` metres; it stays one when the person stops. No cluster is
+taken by a track further than a walk at ``max_speed`` since it was last seen allows.
+Only people are handed on (:class:`~iapf.online.messages.Tracks`): static posts, table
+legs and BARN's cylinders are followed too (so that a person passing one is not mistaken
+for it) but never reported.
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ __all__ = ["TrackerParams", "PeopleTracker", "assign", "cv_process_noise"]
 Vec = NDArray[np.float64]
 CAPACITY = 256  # tracks followed at once (people and static clusters)
 BIG = 1e12  # the cost of a pair outside the gate
+JUMP_SLACK = 0.3  # metres a cluster's centre may jump beyond a walk at max_speed
 
 
 @dataclass(frozen=True)
@@ -71,6 +76,8 @@ class TrackerParams:
     speed_gate: float = 4.0
     moving_scans: int = 4
     speed_sigma: float = 1.5
+    max_speed: float = 2.5
+    min_travel: float = 0.4
     min_radius: float = 0.1
     max_radius: float = 0.5
 
@@ -89,6 +96,8 @@ class TrackerParams:
         "speed_gate": Range(0.0, 1e3),
         "moving_scans": Range(1, 1000, integer=True),
         "speed_sigma": Range(1e-3, 100.0, unit="m/s"),
+        "max_speed": Range(0.01, 100.0, unit="m/s"),
+        "min_travel": Range(0.0, 100.0, unit="m"),
         "min_radius": Range(0.0, 5.0, unit="m"),
         "max_radius": Range(0.0, 5.0, unit="m"),
     }
@@ -174,6 +183,64 @@ def _assign(cost: Vec) -> NDArray[np.int64]:
     return out
 
 
+@numba.njit(cache=True)
+def _root(parent: NDArray[np.int64], a: int) -> int:
+    while parent[a] != a:
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
+@numba.njit(cache=True)
+def _assign_gated(cost: Vec, gate: float) -> NDArray[np.int64]:
+    """The column of each row (-1: none) of the least-cost assignment of ``cost`` among
+    the pairs within ``gate``: solved apart for each connected group of rows and columns
+    that gated pairs join (most groups are one track and one cluster), which gives the
+    same assignment as the whole matrix with the other pairs forbidden."""
+    n, m = cost.shape
+    parent = np.arange(n + m)
+    for i in range(n):
+        for j in range(m):
+            if cost[i, j] <= gate:
+                ra, rb = _root(parent, i), _root(parent, n + j)
+                if ra != rb:
+                    parent[ra] = rb
+    out = np.full(n, -1, dtype=np.int64)
+    roots = np.empty(n + m, dtype=np.int64)
+    for a in range(n + m):
+        roots[a] = _root(parent, a)
+    order = np.argsort(roots, kind="mergesort")  # each group's rows, then its columns
+    rows, cols = np.empty(n, dtype=np.int64), np.empty(m, dtype=np.int64)
+    start = 0
+    while start < n + m:
+        stop = start
+        while stop < n + m and roots[order[stop]] == roots[order[start]]:
+            stop += 1
+        nr = nc = 0
+        for q in range(start, stop):
+            if order[q] < n:
+                rows[nr] = order[q]
+                nr += 1
+            else:
+                cols[nc] = order[q] - n
+                nc += 1
+        start = stop
+        if nr == 0 or nc == 0:
+            continue
+        if nr == 1 and nc == 1:
+            out[rows[0]] = cols[0]
+            continue
+        sub = np.empty((nr, nc))
+        for a in range(nr):
+            for b in range(nc):
+                sub[a, b] = cost[rows[a], cols[b]]
+        got = _assign(sub)
+        for a in range(nr):
+            if got[a] >= 0 and sub[a, got[a]] <= gate:
+                out[rows[a]] = cols[got[a]]
+    return out
+
+
 def assign(cost: Vec) -> NDArray[np.int64]:
     """The column of each row of the rectangular assignment of least total cost (-1 for
     the rows left over when there are more rows than columns).
@@ -219,6 +286,9 @@ def _step(
     speed_gate: float,
     moving_scans: int,
     v0: float,
+    max_speed: float,
+    origin: Vec,
+    min_travel: float,
 ) -> tuple[int, int]:
     """One scan: predict, assign, update, start, drop; in place. ``meta`` columns: id,
     hits, scans unseen in a row, moving scans in a row, person (0/1). Returns the number
@@ -246,13 +316,16 @@ def _step(
             a, b, c = _inverse2(cov[i, 0, 0] + sig2[j], cov[i, 0, 1], cov[i, 1, 1] + sig2[j])
             ex, ey = z[j, 0] - x[i, 0], z[j, 1] - x[i, 1]
             d2 = a * ex * ex + 2.0 * b * ex * ey + c * ey * ey
-            cost[i, j] = d2 if d2 <= gate else BIG
-    pair = _assign(cost)
+            # no one walks faster than max_speed since the track was last seen
+            far = math.hypot(ex, ey) > max_speed * (t - last[i]) + JUMP_SLACK
+            cost[i, j] = d2 if d2 <= gate and not far else BIG
+    pair = _assign_gated(cost, gate)
     taken = np.zeros(k, dtype=np.bool_)
     for i in range(n):
         j = pair[i]
         if j < 0 or cost[i, j] > gate:
             meta[i, 2] += 1
+            meta[i, 3] = 0  # a run of sightings that walked is broken
             continue
         taken[j] = True
         p = cov[i]
@@ -272,17 +345,22 @@ def _step(
             for c2 in range(r + 1, 4):
                 s = 0.5 * (p[r, c2] + p[c2, r])
                 p[r, c2], p[c2, r] = s, s
-        meta[i, 1] += 1
         meta[i, 2] = 0
         last[i] = t
-        if rad[j] > 0.0:  # a negative radius: seen in part only (see _measurements)
-            radius[i] = max(rad[j], 0.9 * radius[i] + 0.1 * rad[j])
+        if rad[j] < 0.0:  # seen in part only (see _measurements): it confirms nothing
+            continue
+        meta[i, 1] += 1
+        radius[i] = max(rad[j], 0.9 * radius[i] + 0.1 * rad[j])
         vx, vy = x[i, 2], x[i, 3]
+        speed = math.hypot(vx, vy)
         a, b, c = _inverse2(p[2, 2], p[2, 3], p[3, 3])
         significant = a * vx * vx + 2.0 * b * vx * vy + c * vy * vy > speed_gate
-        if significant and math.hypot(vx, vy) > min_speed and meta[i, 1] >= confirm:
+        if significant and min_speed < speed <= max_speed and meta[i, 1] >= confirm:
+            if meta[i, 3] == 0:  # a run of sightings that walk starts here
+                origin[i, 0], origin[i, 1] = x[i, 0], x[i, 1]
             meta[i, 3] += 1
-            if meta[i, 3] >= moving_scans:
+            went = math.hypot(x[i, 0] - origin[i, 0], x[i, 1] - origin[i, 1]) >= min_travel
+            if meta[i, 3] >= moving_scans and went:
                 meta[i, 4] = 1
         else:
             meta[i, 3] = 0
@@ -293,6 +371,7 @@ def _step(
             continue
         if m != i:
             x[m], cov[m], meta[m], last[m], radius[m] = x[i], cov[i], meta[i], last[i], radius[i]
+            origin[m] = origin[i]
         m += 1
     for j in range(k):
         if taken[j] or m >= len(x):
@@ -301,7 +380,8 @@ def _step(
         cov[m] = 0.0
         cov[m, 0, 0], cov[m, 1, 1] = sig2[j], sig2[j]
         cov[m, 2, 2], cov[m, 3, 3] = v0 * v0, v0 * v0
-        meta[m, 0], meta[m, 1], meta[m, 2], meta[m, 3], meta[m, 4] = next_id, 1, 0, 0, 0
+        meta[m, 0], meta[m, 2], meta[m, 3], meta[m, 4] = next_id, 0, 0, 0
+        meta[m, 1] = 1 if rad[j] > 0.0 else 0
         last[m], radius[m] = t, abs(rad[j])
         next_id += 1
         m += 1
@@ -410,6 +490,7 @@ class PeopleTracker:
         self.meta = np.zeros((CAPACITY, 5), dtype=np.int64)
         self.last = np.zeros(CAPACITY)
         self.radius = np.zeros(CAPACITY)
+        self.origin = np.zeros((CAPACITY, 2))  # where each track's walk was first seen
         self.count, self.next_id = 0, 0
         self.time: float | None = None
 
@@ -437,7 +518,7 @@ class PeopleTracker:
             np.ascontiguousarray(variances, dtype=np.float64),
             np.ascontiguousarray(radii, dtype=np.float64),
             self.time, dt, p.accel_noise, p.gate, p.confirm_hits, p.timeout, p.min_speed,
-            p.speed_gate, p.moving_scans, p.speed_sigma,
+            p.speed_gate, p.moving_scans, p.speed_sigma, p.max_speed, self.origin, p.min_travel,
         )  # fmt: skip
         return self.tracks()
 
