@@ -16,6 +16,7 @@ ROBOT_SIDE = [
     "result",
     "core_robot",
     "tracking",
+    "assignment",
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {

@@ -9,8 +9,9 @@ import pytest
 from scipy.optimize import linear_sum_assignment
 
 from iapf.errors import ParameterError
+from iapf.online.assignment import assign, assign_gated
 from iapf.online.laser import Laser, sense
-from iapf.online.tracking import PeopleTracker, TrackerParams, assign, cv_process_noise
+from iapf.online.tracking import PeopleTracker, TrackerParams, cv_process_noise
 from iapf.world.shapes import ShapeWorld
 
 DT = 0.05
@@ -136,13 +137,11 @@ def test_tracker_parameters_are_checked_by_name():
 
 
 def test_the_gated_assignment_is_scipys_with_the_pairs_outside_the_gate_forbidden():
-    from iapf.online.tracking import _assign_gated
-
     rng = np.random.default_rng(8)
     for n, m in [(6, 9), (9, 6), (12, 12), (3, 1)]:
         cost = rng.uniform(0, 10, (n, m))
         cost[rng.uniform(size=(n, m)) < 0.7] = 1e12  # most pairs outside the gate
-        got = _assign_gated(cost, 9.21)
+        got = assign_gated(cost, 9.21)
         big = np.where(cost <= 9.21, cost, 1e6)  # forbidden, but a pair must not be forced
         padded = np.block([[big, np.full((n, n), 1e5)], [np.full((m, m), 1e5), np.zeros((m, n))]])
         rows, cols = linear_sum_assignment(padded)

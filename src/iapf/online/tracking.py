@@ -10,8 +10,9 @@ with constant velocity and white acceleration noise of spectral density ``accel_
 (Bar-Shalom, Li and Kirubarajan 2001, "Estimation with Applications to Tracking and
 Navigation", §6.2: the continuous white noise acceleration model). Clusters are assigned
 to tracks by global nearest neighbour: the assignment of least total squared Mahalanobis
-distance (an exact rectangular assignment, :func:`assign`, the problem that
-``scipy.optimize.linear_sum_assignment`` solves), each pair within the chi-square gate
+distance (an exact rectangular assignment, :func:`iapf.online.assignment.assign`, the
+problem that ``scipy.optimize.linear_sum_assignment`` solves), each pair within the
+chi-square gate
 ``gate``. A cluster that no track takes starts a tentative track, confirmed after
 ``confirm_hits`` scans, dropped after two scans unseen; a confirmed track is kept through
 an occlusion (predicted, its covariance growing) and dropped ``timeout`` seconds after it
@@ -39,15 +40,16 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .assignment import assign_gated
 from .controllers.base import check_params
 from .messages import Scan, Tracks
 from .ranges import Range
 
-__all__ = ["TrackerParams", "PeopleTracker", "assign", "cv_process_noise"]
+__all__ = ["TrackerParams", "PeopleTracker", "cv_process_noise"]
 
 Vec = NDArray[np.float64]
 CAPACITY = 256  # tracks followed at once (people and static clusters)
-BIG = 1e12  # the cost of a pair outside the gate
+BIG = 1e12  # the cost of a pair outside the gate (as the assignment takes it)
 JUMP_SLACK = 0.3  # metres a cluster's centre may jump beyond a walk at max_speed
 
 
@@ -124,138 +126,6 @@ def cv_process_noise(dt: float, q: float) -> Vec:
 
 
 @numba.njit(cache=True)
-def _assign_rows(cost: Vec) -> NDArray[np.int64]:
-    """For ``cost`` ``(n, m)`` with ``n <= m``: the column of each row in the assignment of
-    least total cost (shortest augmenting paths with potentials, the Hungarian method)."""
-    n, m = cost.shape
-    u, v = np.zeros(n + 1), np.zeros(m + 1)
-    p = np.zeros(m + 1, dtype=np.int64)  # p[j]: the row (1-based) of column j, 0 if free
-    way = np.zeros(m + 1, dtype=np.int64)
-    minv = np.empty(m + 1)
-    used = np.empty(m + 1, dtype=np.bool_)
-    for i in range(1, n + 1):
-        p[0] = i
-        j0 = 0
-        minv[:] = np.inf
-        used[:] = False
-        while True:
-            used[j0] = True
-            i0, delta, j1 = p[j0], np.inf, 0
-            for j in range(1, m + 1):
-                if not used[j]:
-                    cur = cost[i0 - 1, j - 1] - u[i0] - v[j]
-                    if cur < minv[j]:
-                        minv[j], way[j] = cur, j0
-                    if minv[j] < delta:
-                        delta, j1 = minv[j], j
-            for j in range(m + 1):
-                if used[j]:
-                    u[p[j]] += delta
-                    v[j] -= delta
-                else:
-                    minv[j] -= delta
-            j0 = j1
-            if p[j0] == 0:
-                break
-        while j0:
-            j1 = way[j0]
-            p[j0] = p[j1]
-            j0 = j1
-    out = np.full(n, -1, dtype=np.int64)
-    for j in range(1, m + 1):
-        if p[j] > 0:
-            out[p[j] - 1] = j - 1
-    return out
-
-
-@numba.njit(cache=True)
-def _assign(cost: Vec) -> NDArray[np.int64]:
-    """The column of each row (-1: none) of the least-cost assignment of ``cost``."""
-    n, m = cost.shape
-    if n == 0 or m == 0:
-        return np.full(n, -1, dtype=np.int64)
-    if n <= m:
-        return _assign_rows(cost)
-    cols = _assign_rows(cost.T.copy())
-    out = np.full(n, -1, dtype=np.int64)
-    for j in range(m):
-        out[cols[j]] = j
-    return out
-
-
-@numba.njit(cache=True)
-def _root(parent: NDArray[np.int64], a: int) -> int:
-    while parent[a] != a:
-        parent[a] = parent[parent[a]]
-        a = parent[a]
-    return a
-
-
-@numba.njit(cache=True)
-def _assign_gated(cost: Vec, gate: float) -> NDArray[np.int64]:
-    """The column of each row (-1: none) of the least-cost assignment of ``cost`` among
-    the pairs within ``gate``: solved apart for each connected group of rows and columns
-    that gated pairs join (most groups are one track and one cluster), which gives the
-    same assignment as the whole matrix with the other pairs forbidden."""
-    n, m = cost.shape
-    parent = np.arange(n + m)
-    for i in range(n):
-        for j in range(m):
-            if cost[i, j] <= gate:
-                ra, rb = _root(parent, i), _root(parent, n + j)
-                if ra != rb:
-                    parent[ra] = rb
-    out = np.full(n, -1, dtype=np.int64)
-    roots = np.empty(n + m, dtype=np.int64)
-    for a in range(n + m):
-        roots[a] = _root(parent, a)
-    order = np.argsort(roots, kind="mergesort")  # each group's rows, then its columns
-    rows, cols = np.empty(n, dtype=np.int64), np.empty(m, dtype=np.int64)
-    start = 0
-    while start < n + m:
-        stop = start
-        while stop < n + m and roots[order[stop]] == roots[order[start]]:
-            stop += 1
-        nr = nc = 0
-        for q in range(start, stop):
-            if order[q] < n:
-                rows[nr] = order[q]
-                nr += 1
-            else:
-                cols[nc] = order[q] - n
-                nc += 1
-        start = stop
-        if nr == 0 or nc == 0:
-            continue
-        if nr == 1 and nc == 1:
-            out[rows[0]] = cols[0]
-            continue
-        sub = np.empty((nr, nc))
-        for a in range(nr):
-            for b in range(nc):
-                sub[a, b] = cost[rows[a], cols[b]]
-        got = _assign(sub)
-        for a in range(nr):
-            if got[a] >= 0 and sub[a, got[a]] <= gate:
-                out[rows[a]] = cols[got[a]]
-    return out
-
-
-def assign(cost: Vec) -> NDArray[np.int64]:
-    """The column of each row of the rectangular assignment of least total cost (-1 for
-    the rows left over when there are more rows than columns).
-
-    Examples
-    --------
-    >>> assign(np.array([[4.0, 1.0, 3.0], [2.0, 0.0, 5.0]])).tolist()
-    [1, 0]
-    >>> assign(np.array([[1.0], [0.5]])).tolist()
-    [-1, 0]
-    """
-    return _assign(np.ascontiguousarray(cost, dtype=np.float64))
-
-
-@numba.njit(cache=True)
 def _inverse2(a: float, b: float, c: float) -> tuple[float, float, float]:
     """The inverse of the symmetric matrix ``[[a, b], [b, c]]`` as its three entries."""
     det = a * c - b * b
@@ -319,7 +189,7 @@ def _step(
             # no one walks faster than max_speed since the track was last seen
             far = math.hypot(ex, ey) > max_speed * (t - last[i]) + JUMP_SLACK
             cost[i, j] = d2 if d2 <= gate and not far else BIG
-    pair = _assign_gated(cost, gate)
+    pair = assign_gated(cost, gate)
     taken = np.zeros(k, dtype=np.bool_)
     for i in range(n):
         j = pair[i]
