@@ -99,7 +99,7 @@ def test_benchmarks_md_is_generated_from_the_stored_results():
 def test_benchmarks_md_names_each_command_and_machine_and_every_figure_exists():
     text = (ROOT / "BENCHMARKS.md").read_text(encoding="utf-8")
     sections = text.split("\n## ")[1:]
-    assert len(sections) == 10
+    assert len(sections) == 11  # the tracker's among them
     for section in sections:
         assert "- command: `python bench/" in section, section[:80]
         assert "- machine: " in section, section[:80]
