@@ -115,7 +115,9 @@ def run(cases: int, people: int, only: str = "") -> list[dict[str, object]]:
         status: list[str] = []
         times, cpu99 = [], []
         for case in range(cases):
-            res = drive(scenario(case, people, kind), controller, safety=safety, oracle=True)
+            res = drive(
+                scenario(case, people, kind), controller, safety=safety, perception="oracle"
+            )
             status.append(res.status.value)
             if res.status.value == "reached":
                 times.append(res.measures.time_s)
@@ -165,12 +167,12 @@ def step_cpu(cases: int = 5, people: int = 10) -> dict[str, float]:
 
         return wrapper
 
-    drive(scenario(0, people, "unicycle"), "iapf", oracle=True)  # the kernels loaded
+    drive(scenario(0, people, "unicycle"), "iapf", perception="oracle")  # the kernels loaded
     FieldController.compute_velocity_commands = timed("controller", originals[0])  # type: ignore[method-assign]
     SafetyLayer.filter = timed("safety", originals[1])  # type: ignore[method-assign]
     try:
         for case in range(cases):
-            drive(scenario(case, people, "unicycle"), "iapf", oracle=True)
+            drive(scenario(case, people, "unicycle"), "iapf", perception="oracle")
     finally:
         FieldController.compute_velocity_commands, SafetyLayer.filter = originals  # type: ignore[method-assign]
     out: dict[str, float] = {"people": float(people), "steps": float(len(spent["controller"]))}

@@ -17,6 +17,8 @@ ROBOT_SIDE = [
     "core_robot",
     "safety",
     "orca",  # shared by the truth's people and the robot's controller: it imports neither
+    "tracking",
+    "assignment",
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {

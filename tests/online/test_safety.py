@@ -29,9 +29,10 @@ def _person(xy, v=(0.0, 0.0), radius=0.3, time=0.0):
     )
 
 
-def _scan(people=(), pose=POSE):
+def _scan(people=(), pose=POSE, fov=1.5 * np.pi):
     discs = np.array([[x, y, r] for x, y, r in people], float).reshape(-1, 3)
-    return sense(ROOM.arrays, discs, pose, Laser(noise=0.0), seed=0, step=0, time=0.0)
+    laser = Laser(noise=0.0, fov=fov)
+    return sense(ROOM.arrays, discs, pose, laser, seed=0, step=0, time=0.0)
 
 
 def test_a_clear_command_passes_unchanged():
@@ -72,10 +73,23 @@ def test_it_slows_in_the_slowdown_zone_beside_a_person():
 def test_a_standing_robot_backs_away_from_a_person_who_walks_at_it():
     layer = SafetyLayer(RobotModel(v_min=-0.5), 0.05)
     person = _person((3.5, 3.0), v=(-1.0, 0.0))  # 0.9 m of gap, closing at 1 m/s
-    twist, action = layer.filter(POSE, Twist(), Twist(), _scan([(3.5, 3.0, 0.3)]), person)
+    seen = _scan([(3.5, 3.0, 0.3)], fov=2 * np.pi)  # a 360-degree laser sees behind
+    twist, action = layer.filter(POSE, Twist(), Twist(), seen, person)
     assert action in ("evade", "brace") and twist.linear_x == -0.5  # as far as it may
     later = _person((5.2, 3.0), v=(-1.0, 0.0))  # 2.6 m: a stop meets it after the horizon
     assert layer.filter(POSE, Twist(), Twist(), _scan([(5.2, 3.0, 0.3)]), later)[1] == ""
+    # behind a 270-degree laser nothing is seen: it stops rather than back blind
+    blind = layer.filter(POSE, Twist(), Twist(), _scan([(3.5, 3.0, 0.3)]), person)
+    assert blind == (Twist(), "stop")
+
+
+def test_a_way_out_never_leads_into_a_wall():
+    from iapf.online.safety import _meets_walls
+
+    wall = np.array([[2.0, y] for y in np.linspace(2.0, 4.0, 21)])  # 0.5 m behind the robot
+    assert _meets_walls(np.array([2.5, 3.0, 0.0]), Twist(-0.5), wall, 0.3, 1.0)
+    assert not _meets_walls(np.array([2.5, 3.0, 0.0]), Twist(0.5), wall, 0.3, 1.0)
+    assert not _meets_walls(np.array([2.5, 3.0, 0.0]), Twist(-0.5), wall[:0], 0.3, 1.0)
 
 
 def test_a_holonomic_robot_steps_aside():

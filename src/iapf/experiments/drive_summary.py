@@ -12,8 +12,10 @@ their 99th percentiles. The crowd measures, as CrowdNav reports them
 episodes (their steps with a person within 0.2 m over all their steps), the minimum
 separation from people (the mean of the episodes' smallest edge-to-edge distance, over
 the valid episodes with people) and the path length of the reached episodes.
-:func:`iapf.experiments.summary.paired` pairs these groups with a baseline as it does
-planning groups.
+Tracking (:mod:`iapf.online.track_quality`): the means over the episodes with people in
+view of their position and velocity errors and their recall (``nan`` for records without
+these columns). :func:`iapf.experiments.summary.paired` pairs these groups with a
+baseline as it does planning groups.
 """
 
 from __future__ import annotations
@@ -80,6 +82,9 @@ class DriveSummary:
     discomfort: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
     min_separation_m: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
     length_m: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    track_position_error: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    track_velocity_error: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
+    track_recall: Estimate = Estimate(math.nan, math.nan, math.nan, 0)
 
     @property
     def label(self) -> str:
@@ -119,6 +124,12 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
     t, score = float_column(table, "time_s"), float_column(table, "score")
     step, p99 = float_column(table, "step_ms_mean"), float_column(table, "step_ms_p99")
     crowd = _crowd_columns(table)
+    tracking = {
+        name: float_column(table, name)
+        if name in table.column_names
+        else np.full(table.num_rows, math.nan)
+        for name in ("track_position_error", "track_velocity_error", "track_recall")
+    }
     out = []
     for m, p, s, sel in group_masks(method, params, suite, by_suite):
         st = status[sel]
@@ -151,6 +162,7 @@ def summarize_drives(table: pa.Table, *, by_suite: bool = False) -> list[DriveSu
                 step_ms=mean_interval(step[sel][valid]),
                 step_ms_p99=float(np.median(p99[sel][valid])) if n else math.nan,
                 **_crowd_measures(crowd, sel, valid, reached),
+                **{k: mean_interval(v[sel][valid]) for k, v in tracking.items()},
             )
         )
     return out

@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from .controllers.base import check_params
 from .controllers.people import give_way, people_rows, static_hits
 from .core_robot import ParameterError
-from .messages import Scan, Tracks, Twist
+from .messages import Scan, Tracks, Twist, scan_points
 from .ranges import Range
 from .robot import RobotModel
 
@@ -132,6 +132,18 @@ class SafetyLayer:
             sigmas=p.sigmas,
             first=slow,
         )
+        if action in ("evade", "brace"):
+            # a way out from people never leads into a wall, nor where the laser cannot see
+            hits = scan_points(scan, pose)
+            if len(people[0]) and len(hits):  # the hits on a tracked person are the person's
+                d = np.hypot(
+                    hits[:, None, 0] - people[0][None, :, 0],
+                    hits[:, None, 1] - people[0][None, :, 1],
+                )
+                hits = hits[~(d <= people[3][None, :] + 0.2).any(axis=1)]
+            walls = _meets_walls(pose, twist, hits, m.radius + p.static_margin, reach)
+            if walls or not _seen_way(twist, scan):
+                return Twist(), "stop"
         return twist, "slowdown" if action == "first" else action
 
     def _slowdown(self, x: float, y: float, pos: Vec, rad: Vec, command: Twist) -> Vec | None:
@@ -149,3 +161,34 @@ class SafetyLayer:
         out = c.copy()
         out[:2] *= top / speed
         return out
+
+
+def _seen_way(twist: Twist, scan: Scan) -> bool:
+    """Whether ``twist`` moves the robot towards a part of the world its laser sees: the
+    direction of its motion in the robot's frame within the scan's field of view (a turn
+    on the spot is always seen). The static hits are the scan's, so a way out behind a
+    270-degree laser would be checked against nothing."""
+    speed = math.hypot(twist.linear_x, twist.linear_y)
+    if speed == 0.0:
+        return True
+    if scan.angle_max - scan.angle_min + scan.angle_increment >= 2 * math.pi - 1e-9:
+        return True  # a laser all round
+    heading = math.atan2(twist.linear_y, twist.linear_x)
+    return scan.angle_min <= heading <= scan.angle_max
+
+
+def _meets_walls(pose: Vec, twist: Twist, hits: Vec, radius: float, horizon: float) -> bool:
+    """Whether holding ``twist`` for ``horizon`` seconds from ``pose`` brings the robot's
+    disc within ``radius`` of a static hit (sampled every 0.05 s)."""
+    if len(hits) == 0:
+        return False
+    x, y, yaw = (float(v) for v in pose[:3])
+    steps = max(1, math.ceil(horizon / 0.05))
+    for _ in range(steps):
+        c, s = math.cos(yaw), math.sin(yaw)
+        x += 0.05 * (c * twist.linear_x - s * twist.linear_y)
+        y += 0.05 * (s * twist.linear_x + c * twist.linear_y)
+        yaw += 0.05 * twist.angular_z
+        if float(np.min(np.hypot(hits[:, 0] - x, hits[:, 1] - y))) < radius:
+            return True
+    return False

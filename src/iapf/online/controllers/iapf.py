@@ -42,9 +42,9 @@ over ``people_horizon`` seconds of predicted positions as the robot moves on
 ``people_rho0``; the tangent passing behind a walking person,
 :func:`~iapf.online.controllers.people.people_force`), and the regulated command gives way
 (:func:`~iapf.online.controllers.people.give_way`, ``give_way_horizon``): slower, or a way
-out, rather than standing in the path of someone who walks on. Without tracks, the
-controller's own :class:`~iapf.online.controllers.tracks.Tracker` and its ``anticipation``
-as before.
+out, rather than standing in the path of someone who walks on. Without tracks (a
+controller called outside the loop, which always hands it tracks), the hits stand where
+they are seen.
 """
 
 from __future__ import annotations
@@ -73,14 +73,12 @@ from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
 from .people import give_way, people_force, people_rows, predicted_points, static_hits
 from .points import free_arc, point_grid, stops_clear
-from .tracks import Tracker, anticipate
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
 
 Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
 SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
-TRACK_REACH = 4.0  # metres: clusters followed for their motion
 People = tuple[Vec, Vec, Vec, Vec]  # positions, velocities, covariances, radii of the tracks
 
 
@@ -124,7 +122,6 @@ class FieldParams:
     match_slack: float = 0.15
     direction_filter: float = 0.15
     stop_margin: float = 0.03
-    anticipation: float = 1.0
     turn_slowdown: float = 1.0
     people_horizon: float = 2.0
     people_step: float = 0.25
@@ -152,7 +149,6 @@ class FieldParams:
         "match_slack": Range(0.0, 10.0, unit="m"),
         "direction_filter": Range(0.0, 10.0, unit="s"),
         "stop_margin": Range(0.0, 1.0, unit="m"),
-        "anticipation": Range(0.0, 10.0, unit="s"),
         "turn_slowdown": Range(0.0, 10.0),
         "people_horizon": Range(0.0, 10.0, unit="s"),
         "people_step": Range(0.01, 10.0, unit="s"),
@@ -185,7 +181,6 @@ class FieldController:
         self.history: list[tuple[float, float]] = []
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
-        self.tracker = Tracker(self.dt)
         self.people_sides: dict[int, float] = {}
 
     def set_plan(self, path: Vec) -> None:
@@ -270,12 +265,9 @@ class FieldController:
             found = scan_clusters(scan, pose, p.cluster_gap, reach, 4 * SLOTS)
             found = found[~_on_people(found, people)]
             q = found[:, 1:3]
-        else:
-            found = scan_clusters(scan, pose, p.cluster_gap, max(reach, TRACK_REACH), 4 * SLOTS)
+        else:  # no tracks (a controller driven outside the loop): the hits as they stand
+            found = scan_clusters(scan, pose, p.cluster_gap, reach, 4 * SLOTS)
             q = found[:, 1:3]
-            vel = self.tracker.update(found[:, 3:5], found[:, 5])
-            if p.anticipation > 0 and vel.any():
-                q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
         dist = np.hypot(q[:, 0] - pose[0], q[:, 1] - pose[1])
         near = np.flatnonzero(dist <= reach)
         near = near[np.argsort(dist[near], kind="stable")[:SLOTS]]
