@@ -542,7 +542,7 @@ def nav2_maps_section(run: Run) -> list[str]:
 
 def scale_section(run: Run) -> list[str]:
     lines = [
-        f"`{run['command']}` ({run['executor']}): {run['episodes']:,} episodes in "
+        f"`{run['run_command']}` ({run['executor']}): {run['episodes']:,} episodes in "
         f"{run['run_seconds']:.0f} s, {run['episodes_per_second']:.0f} episodes/s; the "
         f"driver's peak RSS {run['driver_peak_rss_mb']:.0f} MB; resuming the finished folder "
         f"{run['resume_seconds']:.1f} s; `iapf bench summarize` {run['summarize_seconds']:.1f} s "
@@ -561,7 +561,7 @@ def scale_section(run: Run) -> list[str]:
 
 def scale_replicated_section(run: Run) -> list[str]:
     return [
-        f"A folder of {run['records']:,} records of `{run['command']}` (each record's "
+        f"A folder of {run['records']:,} records of `{run['run_command']}` (each record's "
         f"measures those of a real record of `{run['measures_from']}`, in turn; see "
         "`bench/scale.py --replicate`):",
         "",
