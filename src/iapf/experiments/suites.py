@@ -64,8 +64,8 @@ __all__ = [
     "BARN_ENV",
 ]
 
-MAX_EPISODES = 10_000_000  # a design is checked against it (episodes stream: a run holds
-# one bit per episode, and a chunk at a time)
+MAX_EPISODES = 1_000_000  # a design is checked against it (episodes stream: a run holds a
+# byte per episode, and a chunk at a time)
 
 
 def check_count(
@@ -84,7 +84,7 @@ def check_count(
     >>> check_count(10**10, "the design")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    iapf.errors.ParameterError: the design makes 1e+10 episodes, over the limit of 10000000 ...
+    iapf.errors.ParameterError: the design makes 1e+10 episodes, over the limit of 1000000 ...
     """
     if count > limit:
         raise ParameterError(
