@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import resource
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -90,6 +91,12 @@ def test_drive_writes_all_its_outputs_or_none_and_names_the_bag(tmp_path):
     pytest.importorskip("rosbags")
     argv = ["drive", "--scenario", "corridor-people", "--set", "drive.time_limit=3", "--out",
             "t.csv", "--bag", "b.mcap"]  # fmt: skip
+    # first without the limit, elsewhere: a kernel numba compiles on first use (one that
+    # iapf compile does not fill) is cached in a file bigger than the limit
+    warm = tmp_path / "warm"
+    warm.mkdir()
+    assert _limited(argv, warm, 2**40).returncode == 1  # a timeout: the outputs written
+    shutil.rmtree(warm)
     done = _limited(argv, tmp_path, 30_000)
     assert (done.returncode, done.stderr) == (2, "iapf: error: b.mcap: File too large\n")
     assert sorted(os.listdir(tmp_path)) == []
