@@ -43,6 +43,11 @@ ROBOT_PREFIX = "robot."
 PERTURB_TRIES = 100
 
 
+def params_text(params: tuple[tuple[str, Any], ...]) -> str:
+    """Parameter values as ``key=value`` pairs joined by ``;`` (a record's ``params``)."""
+    return ";".join(f"{k}={v}" for k, v in params)
+
+
 @dataclass(frozen=True)
 class Episode:
     """One run of the design; ``index`` is its place in :meth:`Design.episodes`.
@@ -65,7 +70,7 @@ class Episode:
     @property
     def params_text(self) -> str:
         """The parameters as ``key=value`` pairs joined by ``;`` (empty for the defaults)."""
-        return ";".join(f"{k}={v}" for k, v in self.params)
+        return params_text(self.params)
 
     @property
     def key(self) -> tuple[str, str, str, str, int]:
@@ -336,10 +341,7 @@ class Design:
         """
         problems = self.problems() if problems is None else problems
         self.count(problems)
-        texts = {
-            m: [";".join(f"{k}={v}" for k, v in params) for params in self.param_sets(m)]
-            for m in self.methods
-        }
+        texts = {m: [params_text(params) for params in self.param_sets(m)] for m in self.methods}
         seeds = [repr(seed) for seed in self.seeds]
         for problem in problems:
             for m in self.methods:

@@ -365,16 +365,9 @@ class RecordStore:
         return out, np.concatenate(errors)
 
     def _ids_from_parts(self) -> tuple[NDArray[np.int64], NDArray[np.bool_]] | None:
-        files = self._part_files() if self.parts.is_dir() else []
-        if not files:
+        table = _parts_if_whole(self.folder, ["episode", "status"])
+        if table is None:  # parts behind or damaged: the journal is read, the parts rebuilt
             return None
-        try:
-            rows = sum(pq.ParquetFile(f).metadata.num_rows for f in files)
-            if rows != _lines(self.csv_path) - 1:
-                return None
-            table = pa.concat_tables(pq.read_table(f, columns=["episode", "status"]) for f in files)
-        except (pa.ArrowInvalid, OSError, KeyError):
-            return None  # a damaged part: the journal is read, and the parts rebuilt from it
         episode = table.column("episode")
         if episode.null_count or episode.type != pa.int64():
             return None
@@ -664,8 +657,9 @@ def load_records(path: str | Path, *, notes: list[str] | None = None) -> pa.Tabl
     raise IapfError(f"{path}: expected a results folder, a .csv or a .parquet file")
 
 
-def _parts_if_whole(folder: Path) -> pa.Table | None:
-    """The records of ``folder``'s Parquet parts when they hold every line of its journal."""
+def _parts_if_whole(folder: Path, columns: Sequence[str] | None = None) -> pa.Table | None:
+    """The records of ``folder``'s Parquet parts (every column, or ``columns``) when they
+    hold every line of its journal; None when they do not or cannot be read."""
     journal, parts = folder / CSV_NAME, folder / PARQUET_NAME
     try:
         _regular(journal)
@@ -676,8 +670,8 @@ def _parts_if_whole(folder: Path) -> pa.Table | None:
             _regular(f)
         if sum(pq.ParquetFile(f).metadata.num_rows for f in files) != _lines(journal) - 1:
             return None
-        return pa.concat_tables([pq.read_table(f) for f in files])
-    except (IapfError, pa.ArrowInvalid, OSError):
+        return pa.concat_tables([pq.read_table(f, columns=columns) for f in files])
+    except (IapfError, pa.ArrowInvalid, OSError, KeyError):
         return None  # the journal is read, and says what is wrong with it
 
 
