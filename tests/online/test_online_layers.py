@@ -15,6 +15,7 @@ ROBOT_SIDE = [
     "robot",
     "result",
     "core_robot",
+    "footprint",
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {
@@ -27,6 +28,8 @@ TRUTH_SIDE = {
     "drive",
     "bag",
     "core_world",
+    "sweep",
+    "presets",
 }
 # through core_robot only
 CORE_ALLOWED = (

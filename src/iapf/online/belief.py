@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .core_robot import OccupancyGrid, ParameterError
-from .messages import Scan
+from .messages import Scan, sensor_pose
 
 __all__ = ["BeliefMap", "UNKNOWN", "FREE", "OCCUPIED"]
 
@@ -101,6 +101,7 @@ class BeliefMap:
 
     def update(self, pose: Vec, scan: Scan) -> None:
         """Clear along every beam of ``scan`` taken at ``pose``, then mark its hits."""
+        pose = sensor_pose(scan, pose)
         _update(
             self.cells,
             self.resolution,

@@ -32,8 +32,8 @@ Vec = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Laser:
-    """A scanner at the robot's centre (defaults: a Hokuyo UST-10LX-like 270 deg, 1081
-    beams, 10 m).
+    """A scanner mounted on the robot (defaults: at its centre, a Hokuyo UST-10LX-like
+    270 deg, 1081 beams, 10 m).
 
     Attributes
     ----------
@@ -45,6 +45,9 @@ class Laser:
         Metres; a beam with nothing within ``range_max`` reads ``inf``.
     noise : float
         Standard deviation of the Gaussian range noise, metres (0: exact).
+    mount_x, mount_y, mount_yaw : float
+        The scanner's pose in the robot's frame (metres, radians; the ``base_link`` to
+        laser transform): the beams start there, and their angles are in its frame.
 
     Examples
     --------
@@ -57,6 +60,9 @@ class Laser:
     range_min: float = 0.05
     range_max: float = 10.0
     noise: float = 0.01
+    mount_x: float = 0.0
+    mount_y: float = 0.0
+    mount_yaw: float = 0.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "beams": Range(2, 10_000, integer=True),
@@ -64,6 +70,9 @@ class Laser:
         "range_min": Range(0.0, 100.0, high_open=True, unit="m"),
         "range_max": Range(0.0, 100.0, low_open=True, unit="m"),
         "noise": Range(0.0, 1.0, unit="m"),
+        "mount_x": Range(-2.0, 2.0, unit="m"),
+        "mount_y": Range(-2.0, 2.0, unit="m"),
+        "mount_yaw": Range(-math.pi, math.pi, unit="rad"),
     }
 
     def __post_init__(self) -> None:
@@ -244,7 +253,8 @@ def _cast(
 def sense(
     world: Packed, discs: Vec, pose: Vec, laser: Laser, *, seed: int, step: int, time: float
 ) -> Scan:
-    """The scan of ``laser`` at ``pose``: exact ranges plus the seeded noise of ``step``.
+    """The scan of ``laser`` on a robot at ``pose``: exact ranges from the scanner's
+    mounting pose plus the seeded noise of ``step``.
 
     Examples
     --------
@@ -257,12 +267,13 @@ def sense(
     """
     angles = laser.angles()
     ca, sa = beam_units(float(angles[0]), laser.increment, laser.beams)
+    c, s = math.cos(float(pose[2])), math.sin(float(pose[2]))
     ranges = _cast(
         world,
         np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
-        float(pose[0]),
-        float(pose[1]),
-        float(pose[2]),
+        float(pose[0]) + c * laser.mount_x - s * laser.mount_y,
+        float(pose[1]) + s * laser.mount_x + c * laser.mount_y,
+        float(pose[2]) + laser.mount_yaw,
         ca,
         sa,
         laser.range_max,
@@ -278,4 +289,5 @@ def sense(
         laser.range_max,
         ranges,
         float(time),
+        (laser.mount_x, laser.mount_y, laser.mount_yaw),
     )

@@ -25,6 +25,7 @@ __all__ = [
     "Command",
     "ControllerProblem",
     "scan_points",
+    "sensor_pose",
     "wrap_angle",
     "beam_units",
 ]
@@ -112,8 +113,10 @@ class Command:
 @dataclass(frozen=True, eq=False)
 class Scan:
     """One laser scan, as ``sensor_msgs/LaserScan``: beam ``i`` points at
-    ``angle_min + i * angle_increment`` in the robot's frame; ``ranges`` is ``(B,)``
-    metres, ``inf`` where nothing is hit within ``range_max``.
+    ``angle_min + i * angle_increment`` in the scanner's frame; ``ranges`` is ``(B,)``
+    metres, ``inf`` where nothing is hit within ``range_max``. ``origin`` is the scanner's
+    pose ``(x, y, yaw)`` in the robot's frame (the transform from ``base_link``; zero: the
+    robot's centre and heading); :func:`sensor_pose` places it in the world.
 
     Examples
     --------
@@ -129,6 +132,7 @@ class Scan:
     range_max: float
     ranges: Vec
     time: float = 0.0
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         r = np.asarray(self.ranges, dtype=np.float64)
@@ -237,6 +241,23 @@ def beam_units(angle_min: float, increment: float, beams: int) -> tuple[Vec, Vec
     return c, s
 
 
+def sensor_pose(scan: Scan, pose: Vec) -> Vec:
+    """The scanner's pose ``(3,)`` in the world for a robot at ``pose`` (``scan.origin``
+    composed with it).
+
+    Examples
+    --------
+    >>> s = Scan(0.0, 0.0, 1.0, 0.05, 10.0, np.array([1.0]), origin=(0.055, 0.0, 0.0))
+    >>> sensor_pose(s, np.array([1.0, 2.0, math.pi / 2])).round(9).tolist()
+    [1.0, 2.055, 1.570796327]
+    """
+    ox, oy, oyaw = scan.origin
+    if ox == 0.0 and oy == 0.0 and oyaw == 0.0:
+        return np.asarray(pose, dtype=np.float64)
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return np.array([pose[0] + c * ox - s * oy, pose[1] + s * ox + c * oy, pose[2] + oyaw])
+
+
 def scan_points(scan: Scan, pose: Vec) -> Vec:
     """World points ``(M, 2)`` of the beams that hit something, for a robot at ``pose``.
 
@@ -248,6 +269,7 @@ def scan_points(scan: Scan, pose: Vec) -> Vec:
     """
     hit = np.isfinite(scan.ranges)
     ca, sa = scan.units()
+    pose = sensor_pose(scan, pose)
     c, s = math.cos(pose[2]), math.sin(pose[2])
     r = scan.ranges[hit]
     ux, uy = ca[hit], sa[hit]

@@ -1,4 +1,4 @@
-"""Robots: a disc footprint, velocity and acceleration limits, exact motion along arcs.
+"""Robots: a disc or polygon footprint, velocity and acceleration limits, exact motion.
 
 Two kinds (docs/guide/online.md): ``unicycle`` (differential drive; commands ``(v, omega)``) and
 ``holonomic`` (the paper's point, moving in any direction; commands ``(vx, vy)`` in its
@@ -9,11 +9,15 @@ exact arc that a constant velocity in the robot's frame draws.
 
 The defaults are a Jackal-class indoor robot (Clearpath Jackal: 0.51 x 0.43 m, top speed
 2.0 m/s): radius 0.3 m, v_max 1.0 m/s indoors, omega_max 2.0 rad/s, a_max 1.5 m/s^2,
-alpha_max 3.0 rad/s^2, no reversing.
+alpha_max 3.0 rad/s^2, no reversing. A robot may instead have a footprint polygon
+(:mod:`iapf.online.footprint`: Nav2's ``footprint`` and ``footprint_padding``); its radius is
+then the polygon's inscribed radius. :mod:`iapf.online.presets` holds named robots
+(``jackal``: the Clearpath Jackal as shipped and as BARN configures it).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
@@ -24,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .core_robot import ParameterError
+from .footprint import check_footprint, footprint_radii, pad_footprint
 from .messages import Twist
 from .ranges import Range, check_fields
 
@@ -60,6 +65,13 @@ class RobotModel:
         Top turn rate, rad/s.
     a_max, alpha_max : float
         Linear (m/s^2) and angular (rad/s^2) acceleration limits.
+    footprint : tuple of (x, y)
+        The footprint polygon in the robot's frame (x forward, y left), metres, as Nav2's
+        ``footprint``; empty (the default) for a disc of ``radius``. With a polygon,
+        ``radius`` is set to its inscribed radius.
+    footprint_padding : float
+        Nav2's ``footprint_padding``: each vertex moves this far from the axes along both
+        (:func:`~iapf.online.footprint.pad_footprint`); only with a polygon.
 
     Examples
     --------
@@ -80,6 +92,8 @@ class RobotModel:
     omega_max: float = 2.0
     a_max: float = 1.5
     alpha_max: float = 3.0
+    footprint: tuple[tuple[float, float], ...] = ()
+    footprint_padding: float = 0.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "radius": Range(0.0, 5.0, unit="m"),
@@ -88,16 +102,52 @@ class RobotModel:
         "omega_max": Range(0.0, 20.0, low_open=True, unit="rad/s"),
         "a_max": Range(1e-3, 100.0, unit="m/s^2"),
         "alpha_max": Range(1e-3, 100.0, unit="rad/s^2"),
+        "footprint_padding": Range(0.0, 1.0, unit="m"),
     }
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ParameterError(f"robot.kind must be one of {KINDS}, got {self.kind!r}")
         check_fields(self, self.RANGES, "robot.")
+        if isinstance(self.footprint, str) or not hasattr(self.footprint, "__len__"):
+            raise ParameterError(
+                f"robot.footprint must be a list of [x, y] points, got {self.footprint!r}"[:200]
+            )
+        if len(self.footprint):
+            points = check_footprint(self.footprint, self.footprint_padding)
+            object.__setattr__(self, "footprint", points)
+            object.__setattr__(self, "radius", self.inscribed_radius)
+        else:
+            object.__setattr__(self, "footprint", ())
+            if self.footprint_padding != 0.0:
+                raise ParameterError(
+                    "robot.footprint_padding pads a footprint polygon; a disc robot has none "
+                    f"(its radius is its size), got {self.footprint_padding}"
+                )
         if self.v_min < -self.v_max:
             raise ParameterError(
                 f"robot.v_min must lie in [-v_max, 0] = [{-self.v_max}, 0], got {self.v_min}"
             )
+
+    @property
+    def vertices(self) -> Vec:
+        """The padded footprint polygon ``(K, 2)`` in the robot's frame (``(0, 2)`` for a disc)."""
+        return _vertices(self.footprint, self.footprint_padding)
+
+    @property
+    def polygon(self) -> bool:
+        """True when the robot has a footprint polygon (not a disc)."""
+        return bool(self.footprint)
+
+    @property
+    def inscribed_radius(self) -> float:
+        """The largest disc about the centre inside the footprint (``radius`` for a disc)."""
+        return footprint_radii(self.vertices)[0] if self.footprint else self.radius
+
+    @property
+    def circumscribed_radius(self) -> float:
+        """The smallest disc about the centre holding the footprint (``radius`` for a disc)."""
+        return footprint_radii(self.vertices)[1] if self.footprint else self.radius
 
     @property
     def holonomic(self) -> bool:
@@ -118,6 +168,15 @@ class RobotModel:
         return Twist(float(out[0]), float(out[1]), float(out[2]))
 
 
+@functools.lru_cache(maxsize=32)
+def _vertices(footprint: tuple[tuple[float, float], ...], padding: float) -> Vec:
+    if not footprint:
+        v = np.empty((0, 2))
+        v.setflags(write=False)
+        return v
+    return pad_footprint(footprint, padding)
+
+
 RobotOverride = RobotModel | Mapping[str, Any] | None
 """A whole robot model, or some of its fields (``{"radius": 0.2}``), or nothing."""
 
@@ -127,12 +186,13 @@ def robot_with(base: RobotModel, override: RobotOverride) -> RobotModel:
 
     Examples
     --------
-    >>> robot_with(RobotModel(v_max=0.8), {"radius": 0.2})
-    RobotModel(kind='unicycle', radius=0.2, v_max=0.8, v_min=0.0, omega_max=2.0, a_max=1.5, alpha_max=3.0)
+    >>> robot_with(RobotModel(v_max=0.8), {"radius": 0.2})  # doctest: +NORMALIZE_WHITESPACE
+    RobotModel(kind='unicycle', radius=0.2, v_max=0.8, v_min=0.0, omega_max=2.0, a_max=1.5,
+               alpha_max=3.0, footprint=(), footprint_padding=0.0)
     >>> robot_with(RobotModel(), {"size": 1})
     Traceback (most recent call last):
     ...
-    iapf.errors.ParameterError: robot.size: unknown key (known: kind, radius, v_max, v_min, omega_max, a_max, alpha_max)
+    iapf.errors.ParameterError: robot.size: unknown key (known: kind, radius, v_max, v_min, omega_max, a_max, alpha_max, footprint, footprint_padding)
     """  # noqa: E501
     if override is None:
         return base
@@ -151,7 +211,14 @@ def robot_with(base: RobotModel, override: RobotOverride) -> RobotModel:
         current = getattr(base, key)
         plain_int = isinstance(value, int) and not isinstance(value, bool)
         values[key] = float(value) if isinstance(current, float) and plain_int else value
-    return replace(base, **values)
+    out = replace(base, **values)
+    if out.footprint and "radius" in values and values["radius"] != out.radius:
+        raise ParameterError(
+            f"robot.radius: this robot has a footprint polygon, whose inscribed radius "
+            f"{out.radius:g} m is its radius; set robot.footprint = [] for a disc of "
+            f"{values['radius']}"
+        )
+    return out
 
 
 @numba.njit(cache=True)

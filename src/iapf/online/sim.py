@@ -4,10 +4,11 @@
 seconds) in ``substeps`` physics sub-steps. In each sub-step the robot's velocity moves
 towards the command within the limits (:func:`~iapf.online.robot.limit_velocity`), the
 pose follows the exact arc, the people move (:func:`~iapf.online.pedestrians.step_people`),
-and the swept footprint is checked against the truth: the arc is cut into chords whose
+and the swept footprint is checked against the truth. A disc's arc is cut into chords whose
 sagitta is below 1 micrometre, each chord's distance to the world is exact at any distance
 (:func:`iapf.world.queries.packed_segment_clearance`), and the distance to each person is the
-exact minimum over the piece of two linear motions. The first contact ends the motion:
+exact minimum over the piece of two linear motions; a polygon footprint is swept by
+certified bisection (:mod:`iapf.online.sweep`). The first contact ends the motion:
 the state keeps the last pose before it and says what was hit. :func:`sense` is the laser
 at a state (noise seeded by ``(seed, step)``). Nothing here is ever read by the robot.
 """
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numba
 import numpy as np
@@ -27,6 +29,7 @@ from .laser import sense as _sense
 from .messages import Scan, Twist
 from .pedestrians import SOCIAL, Crowd, people_step
 from .robot import RobotModel, integrate, limit_velocity
+from .sweep import advance_polygon
 
 __all__ = ["Truth", "SimState", "step", "sense", "initial_state", "CONTACTS", "SAGITTA"]
 
@@ -212,6 +215,10 @@ def _reach(truth: Truth, state: SimState) -> float:
         return math.inf
     robot = truth.robot
     travel = max(robot.v_max, -robot.v_min) * truth.dt
+    if robot.polygon:  # the footprint's edges are searched: a point of them moves at most
+        circ = robot.circumscribed_radius  # the centre's travel plus the turn's sweep
+        moved = travel + circ * robot.omega_max * truth.dt
+        return max(circ + 2.0, (last + 2.0 * moved) * (1.0 + 1e-9) + 1e-9)
     return max(robot.radius + 2.0, (last + robot.radius + 2.0 * travel) * (1.0 + 1e-9) + 1e-9)
 
 
@@ -231,10 +238,11 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
     if state.contact:
         return state
     crowd, dt = truth.crowd, truth.dt
-    pose, vel, ppos, pvel, ptarget, contact, cs, cm = _advance(
+    robot = truth.robot
+    args: tuple[Any, ...] = (
         truth.world.arrays,
         truth.robot.limits(),
-        truth.robot.radius,
+        np.ascontiguousarray(robot.vertices) if robot.polygon else robot.radius,
         state.pose,
         state.velocity,
         command.as_array(),
@@ -251,6 +259,11 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
         SOCIAL,
         _reach(truth, state),
     )
+    if robot.polygon:  # the certified sweep of a turning polygon (iapf.online.sweep)
+        out = advance_polygon(*args, robot.circumscribed_radius)  # type: ignore[call-arg]
+    else:
+        out = _advance(*args)
+    pose, vel, ppos, pvel, ptarget, contact, cs, cm = out
     return replace(
         state,
         time=(state.step + 1) / float(truth.rate),  # 274 / 20 is 13.7; 274 * 0.05 is not

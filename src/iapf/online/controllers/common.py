@@ -11,7 +11,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..messages import Scan
+from ..messages import Scan, sensor_pose
 
 __all__ = [
     "PathFollower",
@@ -97,9 +97,13 @@ def _clusters(
     gap: float,
     reach: float,
     out: Vec,
+    ox: float,
+    oy: float,
 ) -> int:
     """Rows ``dist, qx, qy, cx, cy, span`` of ``out``, one per cluster within ``reach``:
-    distance and nearest point, centroid of the hits, distance from first to last hit."""
+    distance and nearest point, centroid of the hits, distance from first to last hit.
+    The beams start at the scanner ``(ox, oy)`` heading ``yaw``; distances are from the
+    robot's centre ``(x, y)``."""
     k = 0
     best, bx, by = np.inf, 0.0, 0.0
     lx, ly = 0.0, 0.0
@@ -111,8 +115,8 @@ def _clusters(
         r = ranges[b] if b < len(ranges) else np.inf
         joined = False
         if math.isfinite(r):
-            hx = x + r * (cy_ * ca[b] - sy_ * sa[b])
-            hy = y + r * (sy_ * ca[b] + cy_ * sa[b])
+            hx = ox + r * (cy_ * ca[b] - sy_ * sa[b])
+            hy = oy + r * (sy_ * ca[b] + cy_ * sa[b])
             joined = open_ and math.hypot(hx - lx, hy - ly) <= gap + 2.0 * r * spread
         if open_ and not joined:  # the cluster ends before this beam
             if best <= reach and k < len(out):
@@ -142,15 +146,18 @@ def scan_clusters(scan: Scan, pose: Vec, gap: float, reach: float, most: int = 6
     rows ``(K, 6)``: distance from the centre, nearest point ``x, y``, centroid of the
     hits ``x, y``, and the distance from the first hit to the last (its size, seen)."""
     out = np.empty((most, 6))
+    sensor = sensor_pose(scan, pose)
     k = _clusters(
         float(pose[0]),
         float(pose[1]),
-        float(pose[2]),
+        float(sensor[2]),
         *scan.units(),
         np.ascontiguousarray(scan.ranges),
         gap,
         reach,
         out,
+        float(sensor[0]),
+        float(sensor[1]),
     )
     return out[:k]
 
