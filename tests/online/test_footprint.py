@@ -161,3 +161,86 @@ def test_clearance_of_a_footprint_to_grid_cells_and_inside():
     assert footprint_clearance(w, v, 1.025, 0.975, 0.0, np.inf, buf) == 0.0
     # turned a quarter, the front edge is 0.2 from the centre: 0.2 m of gap
     assert footprint_clearance(w, v, 0.6, 0.975, math.pi / 2, np.inf, buf) == pytest.approx(0.2)
+
+
+def test_free_arc_and_stops_clear_check_the_turning_polygon():
+    from iapf.online.controllers.points import free_arc, point_grid, stops_clear
+
+    v = np.array(BOX)
+    g = point_grid(np.array([[2.0, 0.0]]), 0.0, 0.0, 3.0, CORNER + 0.2)
+    # the front edge (0.3 ahead) comes within 0.1 of the hit at x = 1.6 (+- one step)
+    assert free_arc(g, 0.0, 0.0, 0.0, 0.0, 3.0, 0.2 + 0.1, 0.01, v, 0.2, 0.0) == pytest.approx(
+        1.6, abs=0.011
+    )
+    # moving sideways (the body turned a quarter from the way): the side, 0.2 ahead
+    assert free_arc(g, 0.0, 0.0, 0.0, 0.0, 3.0, 0.3, 0.01, v, 0.2, math.pi / 2) == pytest.approx(
+        1.7, abs=0.011
+    )
+    # turning in place beside a post near the corner's circle is unsafe; a disc would not care
+    post = np.array([[0.0, 0.3]])  # 0.1 above the long side, within the corner's 0.36 circle
+    g = point_grid(post, 0.0, 0.0, 3.0, CORNER + 0.2)
+    lim = RobotModel(omega_max=2.0, alpha_max=100.0).limits()
+    # 2 rad/s for 0.5 s: the corner (33.7 degrees up) sweeps past the post at 90 degrees
+    turning = stops_clear(g, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.5, 1.0, lim, 0.25, 0.01, v, 0.2)
+    assert turning == (False, 0.2)  # the corner met the post: a gap of 0, plus the radius
+    still = stops_clear(g, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 1.0, lim, 0.25, 0.01, v, 0.2)
+    assert still == (True, pytest.approx(0.3))  # standing still: 0.1 of gap
+    disc = stops_clear(g, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.5, 1.0, lim, 0.25, 0.01, DISC, 0.0)
+    assert disc == (True, pytest.approx(0.3))  # a disc turns freely
+
+
+DISC = np.empty((0, 2))
+
+
+def test_rpp_and_dwa_refuse_what_only_the_polygon_hits():
+    from iapf.online.controllers.dwa import _gap
+    from iapf.online.controllers.points import distance_grid
+    from iapf.online.controllers.rpp import _collides
+
+    v = np.array(BOX)
+    post = np.array([[0.55, 0.0]])  # 0.25 ahead of the front edge, outside a 0.2 disc's way
+    # 0.3 m forward: the front edge (0.3) passes 0.55; a disc of the inscribed 0.2 would not
+    assert _collides(post, CORNER, np.zeros(3), 1.0, 0.0, 0.0, 0.3, 0.05, v)
+    assert not _collides(post, 0.2, np.zeros(3), 1.0, 0.0, 0.0, 0.3, 0.05, DISC)
+    g = distance_grid(post, 0.0, 0.0, 2.0, CORNER + 0.5)
+    assert _gap(g, v, CORNER, 0.0, 0.0, 1.0, 0.0) == pytest.approx(0.25)  # from the front edge
+    assert _gap(g, v, CORNER, 0.0, 0.0, 0.0, 1.0) == pytest.approx(0.35)  # turned: the side
+    assert _gap(g, DISC, 0.2, 0.0, 0.0, 1.0, 0.0) == pytest.approx(0.35)  # a disc of 0.2
+
+
+def test_planning_prefers_the_circumscribed_radius_then_the_inscribed():
+    from iapf.online.planning import PlanningConfig, plan_path
+
+    occ = np.zeros((40, 40), dtype=bool)  # 4 x 4 m at 0.1 m; row 0 on top
+    occ[:, 20] = True  # a wall at x in [2.0, 2.1] ...
+    occ[40 - 16 : 40 - 6, 20] = False  # ... with a 1 m gap at y in [0.6, 1.6]
+    occ[40 - 38 : 40 - 24, 20] = False  # ... and a 1.4 m one at y in [2.4, 3.8]
+    grid = OccupancyGrid(occ, 0.1)
+    start, goal = np.array([1.05, 1.05]), np.array([3.05, 1.05])
+    cfg = PlanningConfig(margin=0.1)
+    # the padded Jackal: 0.265 + 0.1 fits the narrow gap, 0.408 + 0.1 only the wide one
+    disc = plan_path(grid, start, goal, 0.265, cfg)
+    box = plan_path(grid, start, goal, 0.265, cfg, outer=0.408)
+    assert disc is not None and box is not None
+    assert disc[:, 1].max() < 1.6 and box[:, 1].max() > 2.4
+    # where the wide way is closed too, the inscribed radius plans through the narrow gap
+    occ = occ.copy()
+    occ[40 - 38 : 40 - 24, 20] = True
+    narrow = plan_path(OccupancyGrid(occ, 0.1), start, goal, 0.265, cfg, outer=0.408)
+    assert narrow is not None and narrow[:, 1].max() < 1.6
+
+
+def test_the_laser_sees_from_its_mount_and_the_scan_says_where():
+    from iapf.online.laser import Laser, sense
+    from iapf.online.messages import scan_points
+
+    world = ShapeWorld((10.0, 4.0)).arrays
+    laser = Laser(beams=3, fov=math.pi, noise=0.0, mount_x=0.5, mount_y=0.25)
+    scan = sense(world, np.empty((0, 3)), np.array([2.0, 2.0, 0.0]), laser, seed=0, step=0, time=0)
+    assert scan.ranges.tolist() == [2.25, 7.5, 1.75]  # right wall, ahead, left wall
+    assert scan.origin == (0.5, 0.25, 0.0)
+    assert scan_points(scan, np.array([2.0, 2.0, 0.0])).tolist() == [
+        [2.5, 0.0],
+        [10.0, 2.25],
+        [2.5, 4.0],
+    ]

@@ -18,6 +18,8 @@ from iapf.online.controllers.points import (
     point_grid,
 )
 
+DISC = np.empty((0, 2))  # no footprint polygon: the disc of the clearance
+
 
 def brute(points, x, y, cap):
     return min(float(np.min(np.hypot(points[:, 0] - x, points[:, 1] - y))), cap)
@@ -61,11 +63,15 @@ def test_the_free_arc_stops_short_of_the_first_hit():
     pts = np.array([[2.0, 0.0]])
     g = point_grid(pts, 0.0, 0.0, 3.0, 0.5)
     # straight at it: the centre may come within 0.3 m of the hit, no nearer
-    assert free_arc(g, 0.0, 0.0, 0.0, 0.0, 3.0, 0.3, 0.01) == pytest.approx(1.7, abs=0.011)
-    assert free_arc(g, 0.0, 0.0, math.pi, 0.0, 3.0, 0.3, 0.01) == 3.0  # away from it
+    assert free_arc(g, 0.0, 0.0, 0.0, 0.0, 3.0, 0.3, 0.01, DISC, 0.0, 0.0) == pytest.approx(
+        1.7, abs=0.011
+    )
+    assert (
+        free_arc(g, 0.0, 0.0, math.pi, 0.0, 3.0, 0.3, 0.01, DISC, 0.0, 0.0) == 3.0
+    )  # away from it
     # on a left turn of radius 1 m the hit (2, 0) is never within 0.3 m
-    assert free_arc(g, 0.0, 0.0, 0.0, 1.0, 3.0, 0.3, 0.01) == 3.0
+    assert free_arc(g, 0.0, 0.0, 0.0, 1.0, 3.0, 0.3, 0.01, DISC, 0.0, 0.0) == 3.0
     # starting within the clearance, moving away is free, moving closer is not
     g = point_grid(np.array([[0.2, 0.0]]), 0.0, 0.0, 3.0, 0.5)
-    assert free_arc(g, 0.0, 0.0, math.pi, 0.0, 1.0, 0.3, 0.01) == 1.0
-    assert free_arc(g, 0.0, 0.0, 0.0, 0.0, 1.0, 0.3, 0.01) == 0.0
+    assert free_arc(g, 0.0, 0.0, math.pi, 0.0, 1.0, 0.3, 0.01, DISC, 0.0, 0.0) == 1.0
+    assert free_arc(g, 0.0, 0.0, 0.0, 0.0, 1.0, 0.3, 0.01, DISC, 0.0, 0.0) == 0.0

@@ -358,6 +358,7 @@ def drive(
         planning or PlanningConfig(),
         GoalChecker(goal_tolerance),
         ProgressChecker(),
+        model.circumscribed_radius if model.polygon else None,
     )
     state = initial_state(truth, sc.start)
     rec = _Recorder(bool(record), map_every, steps, beams)

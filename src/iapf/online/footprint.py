@@ -42,6 +42,8 @@ __all__ = [
     "check_footprint",
     "polygon_distance",
     "footprint_gap",
+    "footprint_gap_cs",
+    "footprint_distances",
     "footprint_world",
 ]
 
@@ -185,7 +187,14 @@ def footprint_gap(
     >>> round(footprint_gap(box, pts, 0.0, 0.0, math.pi / 2, 0.37, 5.0), 9)  # turned
     0.7
     """
-    c, s = math.cos(yaw), math.sin(yaw)
+    return footprint_gap_cs(v, points, x, y, math.cos(yaw), math.sin(yaw), circumscribed, cap)
+
+
+@numba.njit(cache=True)
+def footprint_gap_cs(
+    v: Vec, points: Vec, x: float, y: float, c: float, s: float, circumscribed: float, cap: float
+) -> float:
+    """:func:`footprint_gap` with the heading as its cosine ``c`` and sine ``s``."""
     best = cap
     far = (circumscribed + cap) ** 2
     for i in range(len(points)):
@@ -198,6 +207,27 @@ def footprint_gap(
             if d == 0.0:
                 return 0.0
     return best
+
+
+def footprint_distances(v: Vec, points: Vec, pose: Sequence[float] | Vec) -> Vec:
+    """Distance ``(M,)`` from the footprint ``v`` at ``pose`` to each of ``points`` ``(M, 2)``.
+
+    >>> box = np.array([[-0.3, -0.2], [0.3, -0.2], [0.3, 0.2], [-0.3, 0.2]])
+    >>> footprint_distances(box, np.array([[1.0, 0.0], [0.0, 1.0]]), (0.0, 0.0, 0.0)).round(9)
+    array([0.7, 0.8])
+    """
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    return _distances(np.ascontiguousarray(v), pts, float(pose[0]), float(pose[1]), float(pose[2]))
+
+
+@numba.njit(cache=True)
+def _distances(v: Vec, points: Vec, x: float, y: float, yaw: float) -> Vec:
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = np.empty(len(points))
+    for i in range(len(points)):
+        dx, dy = points[i, 0] - x, points[i, 1] - y
+        out[i] = polygon_distance(v, c * dx + s * dy, -s * dx + c * dy)
+    return out
 
 
 def footprint_world(v: Vec, pose: Sequence[float]) -> Vec:

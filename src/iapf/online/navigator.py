@@ -49,7 +49,9 @@ class Navigator:
         planning: PlanningConfig,
         goal_checker: GoalChecker,
         progress: ProgressChecker,
+        outer: float | None = None,
     ) -> None:
+        self.outer = outer  # a footprint's circumscribed radius (plan_path)
         self.belief, self.controller, self.goal = belief, controller, goal
         self.radius, self.cfg, self.goal_checker, self.progress = (
             radius,
@@ -77,6 +79,7 @@ class Navigator:
             np.array(self.goal),
             self.radius,
             self.cfg,
+            self.outer,
         )
 
     def _plan(self, pose: Vec, now: float, reason: str, scan: Scan | None = None) -> None:

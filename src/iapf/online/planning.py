@@ -2,7 +2,8 @@
 any of :data:`iapf.search.registry.SEARCHES`) on the map inflated by the radius.
 
 The map is inflated by ``radius + margin`` (exactly, :func:`iapf.world.gridworld.dilate`); where
-that closes every way, by the radius alone. The cells around the robot (within the
+that closes every way, by the radius alone (a footprint polygon tries its circumscribed
+radius plus the margin first: :func:`plan_path`). The cells around the robot (within the
 inflation, unless occupied) and the goal's cell are opened, since the robot stands there
 validly. :func:`path_blocked` tells whether the path ahead now passes a cell that planning at the
 radius would block (the same test as the inflation's): the loop's trigger to replan.
@@ -108,10 +109,23 @@ def _open_around(
 
 
 def plan_path(
-    grid: OccupancyGrid, start: Vec, goal: Vec, radius: float, cfg: PlanningConfig
+    grid: OccupancyGrid,
+    start: Vec,
+    goal: Vec,
+    radius: float,
+    cfg: PlanningConfig,
+    outer: float | None = None,
 ) -> Vec | None:
     """A path ``(K, 2)`` from ``start`` to ``goal`` on ``grid`` (the robot's occupied
     cells) kept ``radius + margin`` clear where it can be; None when there is none.
+
+    A footprint polygon has two radii (:class:`~iapf.online.RobotModel`): ``radius``, the
+    inscribed one, and ``outer``, the circumscribed one. Nav2's costmap marks the cells
+    within the inscribed radius lethal and those within the circumscribed one "possibly
+    in collision"; on a binary grid the nearest is to prefer a path clear of the
+    circumscribed radius (plus the margin: every orientation fits), then one clear of the
+    inscribed radius plus the margin, then of the inscribed radius alone (the robot fits
+    only when aligned with the way, which the controller's footprint check decides).
 
     Examples
     --------
@@ -123,7 +137,10 @@ def plan_path(
     """
     raw = grid.occupied
     search = get_search(cfg.planner)
-    for inflation in (radius + cfg.margin, radius):
+    tries = [radius + cfg.margin, radius]
+    if outer is not None and outer > radius:
+        tries.insert(0, outer + cfg.margin)
+    for inflation in tries:
         occ = dilate(grid, inflation).occupied.copy()
         s = _open_around(occ, raw, grid, start, inflation)
         g = _open_around(occ, raw, grid, goal, 0.0)

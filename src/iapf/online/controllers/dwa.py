@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core_robot import ParameterError
+from ..footprint import footprint_gap_cs
 from ..messages import Command, ControllerProblem, Scan, Tracks, Twist, scan_points
 from ..ranges import Range
 from ..robot import RobotModel, integrate, limit_velocity
@@ -143,6 +144,19 @@ def _ramp(v: float, target: float, step: float, lo: float, hi: float) -> float:
 
 
 @numba.njit(cache=True)
+def _gap(
+    points: DistanceGrid, fp: Vec, radius: float, x: float, y: float, c: float, s: float
+) -> float:
+    """The clearance of the robot at ``(x, y)`` heading ``(c, s)``: from a disc of
+    ``radius``, or from the footprint polygon ``fp`` (then ``radius`` is its circumscribed
+    radius: beyond the grid's cap, farther than ``cap - radius``, the critic's zero)."""
+    d = grid_clearance(points, x, y)
+    if len(fp) == 0 or d >= points.cap:
+        return d - radius
+    return footprint_gap_cs(fp, points.points, x, y, c, s, radius, points.cap - radius)
+
+
+@numba.njit(cache=True)
 def _roll(
     lim: Vec,
     x: float,
@@ -156,6 +170,7 @@ def _roll(
     points: DistanceGrid,
     radius: float,
     margin: float,
+    fp: Vec,
 ) -> tuple[float, float, float, float, float, float]:
     """A unicycle's trajectory under ``command`` (the ramp of :func:`limit_velocity`, each
     step along the chord at the mid-step heading, turned by rotations rather than trig):
@@ -171,7 +186,7 @@ def _roll(
         cm, sm = c * ch - sn * sh, sn * ch + c * sh
         x, y = x + v * dt * cm, y + v * dt * sm
         c, sn = cm * ch - sm * sh, sm * ch + cm * sh
-        clear = min(clear, grid_clearance(points, x, y) - radius)
+        clear = min(clear, _gap(points, fp, radius, x, y, c, sn))
         if clear <= margin:
             break
     return x, y, math.atan2(sn, c), v, w, clear
@@ -192,6 +207,7 @@ def _score(
     wts: Vec,
     safe: float,
     margin: float,
+    fp: Vec,
 ) -> Vec:
     """The cost of each sampled command (``inf``: its trajectory meets an obstacle).
     Clearances come from ``points`` (exact below its cap, ``radius + safe``: farther
@@ -200,22 +216,21 @@ def _score(
     # already within the margin (a door post): reject only what comes closer still, but
     # never closer than half the margin (0.9 of the clearance, step after step, would let
     # the robot creep onto the post)
-    margin = max(
-        min(margin, 0.9 * (grid_clearance(points, pose[0], pose[1]) - radius)), 0.5 * margin
-    )
+    now = _gap(points, fp, radius, pose[0], pose[1], math.cos(pose[2]), math.sin(pose[2]))
+    margin = max(min(margin, 0.9 * now), 0.5 * margin)
     for s in range(len(samples)):
         v = vel.copy()
         x, y, yaw = pose[0], pose[1], pose[2]
         clear = np.inf
         if lim[5] == 0.0:
             x, y, yaw, v[0], v[2], clear = _roll(
-                lim, x, y, yaw, v[0], v[2], samples[s], steps, sim_dt, points, radius, margin
+                lim, x, y, yaw, v[0], v[2], samples[s], steps, sim_dt, points, radius, margin, fp
             )
         else:
             for _ in range(steps):
                 v = limit_velocity(lim, v, samples[s], sim_dt)
                 x, y, yaw = integrate(x, y, yaw, v[0], v[1], v[2], sim_dt)
-                clear = min(clear, grid_clearance(points, x, y) - radius)
+                clear = min(clear, _gap(points, fp, radius, x, y, math.cos(yaw), math.sin(yaw)))
                 if clear <= margin:
                     break
         if clear <= margin:
@@ -287,14 +302,15 @@ class DWAController:
         i = self.follower.index
         stop_at = int(np.searchsorted(self.follower.along, self.follower.along[i] + 2 * p.carrot))
         path = np.ascontiguousarray(self.follower.path[i : max(stop_at, i + 1)])
-        reach = m.v_max * p.sim_time + m.radius + p.safe
+        outer = m.circumscribed_radius  # the radius for a disc; a polygon is checked as such
+        reach = m.v_max * p.sim_time + outer + p.safe
         hits = local_points(scan, pose, reach, p.point_spacing)
         span = m.v_max * p.sim_time + 0.1  # the trajectories stay within it
-        points = distance_grid(hits, float(pose[0]), float(pose[1]), span, m.radius + p.safe)
+        points = distance_grid(hits, float(pose[0]), float(pose[1]), span, outer + p.safe)
         samples = self._samples(velocity.as_array())
         costs = _score(
             m.limits(),
-            m.radius,
+            outer,
             pose,
             velocity.as_array(),
             samples,
@@ -306,6 +322,7 @@ class DWAController:
             self._weights,
             p.safe,
             p.margin,
+            np.ascontiguousarray(m.vertices),
         )
         best = int(np.argmin(costs))
         if not np.isfinite(costs[best]):

@@ -54,6 +54,7 @@ from ..core_robot import (
     SIDE_COLUMNS,
     field_force,
 )
+from ..footprint import footprint_distances
 from ..messages import Command, ControllerProblem, Scan, Tracks, Twist, scan_points, wrap_angle
 from ..ranges import Range
 from ..robot import RobotModel
@@ -231,6 +232,8 @@ class FieldController:
         if p.anticipation > 0 and vel.any():
             q = anticipate(q, vel, float(pose[0]), float(pose[1]), p.anticipation)
         dist = np.hypot(q[:, 0] - pose[0], q[:, 1] - pose[1])
+        if self.robot.polygon:  # rho from the footprint polygon, as from a disc's boundary
+            dist = footprint_distances(self.robot.vertices, q, pose) + r
         near = np.flatnonzero(dist <= reach)
         near = near[np.argsort(dist[near], kind="stable")[:SLOTS]]
         near.sort()
@@ -291,12 +294,14 @@ class FieldController:
         """``twist`` at the largest safe fraction of its speed (see the module docstring)."""
         m, p = self.robot, self.params
         v = math.hypot(twist.linear_x, twist.linear_y)
-        if v == 0.0:
+        if v == 0.0 and not m.polygon:  # a disc turns in place freely; a polygon's corners sweep
             return twist
         brake = p.decel * m.a_max
-        reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + m.radius + 0.2
+        outer = m.circumscribed_radius  # the radius for a disc
+        reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + outer + 0.2
         hits = scan_points(scan, pose)
-        grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, m.radius + 0.2)
+        grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, outer + 0.2)
+        fp = m.vertices  # the footprint polygon the checks turn with, empty for a disc
         clearance = m.radius + p.stop_margin
         x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
         if m.holonomic:  # it moves straight along its velocity: the free length ahead
@@ -305,7 +310,9 @@ class FieldController:
             for scale in SPEED_STEPS:
                 nxt = max(v * scale, now - m.a_max * self.dt)
                 need = nxt * self.dt + nxt * nxt / (2 * brake) + 0.01
-                if free_arc(grid, x, y, heading, 0.0, need, clearance, 0.02) >= need - 1e-9:
+                body = heading - yaw
+                ok = free_arc(grid, x, y, heading, 0.0, need, clearance, 0.02, fp, m.radius, body)
+                if ok >= need - 1e-9:
                     return Twist(twist.linear_x * scale, twist.linear_y * scale, 0.0)
             return Twist(0.0, 0.0, 0.0)
         lim = m.limits()
@@ -313,7 +320,7 @@ class FieldController:
         def check(u: float, w: float) -> tuple[bool, float]:
             return stops_clear(
                 grid, x, y, yaw, velocity.linear_x, velocity.angular_z, u, w, self.dt,
-                brake, lim, clearance, 0.025,
+                brake, lim, clearance, 0.025, fp, m.radius,
             )  # fmt: skip
 
         for scale in SPEED_STEPS:
@@ -326,6 +333,8 @@ class FieldController:
         safe = [w for w, (ok, _) in zip(turns, outcomes, strict=True) if ok]
         if safe:
             return Twist(0.0, 0.0, safe[0])
+        if len(fp):  # a polygon's corners sweep as it turns: standing still is the safe way
+            return Twist(0.0, 0.0, 0.0)
         best = max(range(len(turns)), key=lambda k: outcomes[k][1])
         return Twist(0.0, 0.0, turns[best])
 

@@ -27,6 +27,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from ..footprint import polygon_distance
+
 __all__ = [
     "PointGrid",
     "point_grid",
@@ -114,6 +116,31 @@ def nearest(g: PointGrid, x: float, y: float) -> float:
 
 
 @numba.njit(cache=True)
+def _clear(g: PointGrid, v: Vec, radius: float, x: float, y: float, yaw: float) -> float:
+    """:func:`nearest` for a disc; for a footprint polygon ``v`` (robot frame), its
+    distance to the nearest point plus ``radius`` (the distance a disc of ``radius`` would
+    have from its centre, so that one ``clearance`` serves both), exact while the points
+    within ``g.cell`` of the centre decide it."""
+    if len(v) == 0:
+        return nearest(g, x, y)
+    circ = 0.0
+    for i in range(len(v)):
+        circ = max(circ, math.hypot(v[i, 0], v[i, 1]))
+    c, s = math.cos(yaw), math.sin(yaw)
+    cx = int(math.floor((x - g.x0) / g.cell))
+    cy = int(math.floor((y - g.y0) / g.cell))
+    best = max(g.cell - circ, 0.0)
+    for by in range(max(cy - 1, 0), min(cy + 2, g.ny)):
+        for bx in range(max(cx - 1, 0), min(cx + 2, g.nx)):
+            j = by * g.nx + bx
+            for k in range(g.start[j], g.start[j + 1]):
+                p = g.items[k]
+                dx, dy = g.points[p, 0] - x, g.points[p, 1] - y
+                best = min(best, polygon_distance(v, c * dx + s * dy, -s * dx + c * dy))
+    return best + radius
+
+
+@numba.njit(cache=True)
 def free_arc(
     g: PointGrid,
     x: float,
@@ -123,14 +150,20 @@ def free_arc(
     length: float,
     clearance: float,
     ds: float,
+    v: Vec,
+    radius: float,
+    body: float,
 ) -> float:
     """Arc length along the path of constant ``curvature`` (1/m, counter-clockwise > 0)
     from the pose that the centre travels while every point stays more than
     ``clearance`` away; ``length`` when it gets that far. A start already within
-    ``clearance`` may still move where the clearance grows (away from the hit)."""
+    ``clearance`` may still move where the clearance grows (away from the hit).
+    A footprint polygon ``v`` (empty for a disc; see :func:`_clear` for ``radius``) is
+    turned ``body`` radians from the direction of travel (a holonomic robot moving
+    sideways)."""
     n = max(1, int(math.ceil(length / ds)))
     h = length / n
-    now = nearest(g, x, y)
+    now = _clear(g, v, radius, x, y, yaw - body)
     for k in range(1, n + 1):
         s = k * h
         if abs(curvature * s) < 1e-9:
@@ -138,7 +171,7 @@ def free_arc(
         else:
             px = x + (math.sin(yaw + curvature * s) - math.sin(yaw)) / curvature
             py = y - (math.cos(yaw + curvature * s) - math.cos(yaw)) / curvature
-        d = nearest(g, px, py)
+        d = _clear(g, v, radius, px, py, yaw + curvature * s - body)
         if d <= clearance and d <= now:
             return (k - 1) * h
         now = d if d <= clearance else now
@@ -160,6 +193,8 @@ def stops_clear(
     lim: Vec,
     clearance: float,
     h: float,
+    fp: Vec,
+    radius: float,
 ) -> tuple[bool, float]:
     """Whether a unicycle at ``(x, y, yaw)`` moving at ``(v, w)`` that drives
     ``(command_v, command_w)`` for ``hold`` seconds and then brakes at ``brake`` m/s^2
@@ -168,8 +203,10 @@ def stops_clear(
     and the least distance to a point on the way. The velocity follows the limits ``lim``
     (:meth:`~iapf.online.RobotModel.limits`) in steps of ``h`` seconds: the path the
     robot would really drive, not the arc of the command (a robot turning right keeps
-    turning right for a while after it is told to turn left)."""
-    now = nearest(g, x, y)
+    turning right for a while after it is told to turn left). A footprint polygon ``fp``
+    (empty for a disc) is checked as it turns (see :func:`_clear` for ``radius``), until
+    it stops turning too."""
+    now = _clear(g, fp, radius, x, y, yaw)
     least = now
     safe = True
     t = 0.0
@@ -178,17 +215,19 @@ def stops_clear(
         dv = lim[3] * h if t < hold else brake * h
         v = min(max(v + min(max(target - v, -dv), dv), 0.0), lim[0])
         dw = lim[4] * h
-        w = min(max(w + min(max(command_w - w, -dw), dw), -lim[2]), lim[2])
+        # a polygon also stops turning (its corners sweep): a disc keeps the command's turn
+        turn = command_w if t < hold or len(fp) == 0 else 0.0
+        w = min(max(w + min(max(turn - w, -dw), dw), -lim[2]), lim[2])
         nx = x + v * h * math.cos(yaw + 0.5 * w * h)
         ny = y + v * h * math.sin(yaw + 0.5 * w * h)
         x, y, yaw = nx, ny, yaw + w * h
-        d = nearest(g, x, y)
+        d = _clear(g, fp, radius, x, y, yaw)
         least = min(least, d)
         if d <= clearance and d < now:
             safe = False
         now = min(now, d) if d <= clearance else now
         t += h
-        if t >= hold and v <= 0.0:
+        if t >= hold and v <= 0.0 and (len(fp) == 0 or w == 0.0):
             return safe, least
 
 

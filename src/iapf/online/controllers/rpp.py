@@ -25,6 +25,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from ..footprint import footprint_gap
 from ..messages import Command, ControllerProblem, Scan, Tracks, Twist
 from ..ranges import Range
 from ..robot import RobotModel, integrate
@@ -93,14 +94,20 @@ def _collides(
     w: float,
     horizon: float,
     spacing: float,
+    fp: Vec,
 ) -> bool:
     """True when the footprint meets a point along the arc of (v, vy, w) over ``horizon``
-    seconds, checked every ``spacing`` metres (and every 0.1 rad of turning)."""
+    seconds, checked every ``spacing`` metres (and every 0.1 rad of turning): the disc of
+    ``radius``, or the footprint polygon ``fp`` (``radius`` its circumscribed radius)."""
     speed = math.hypot(v, vy)
     n = max(1, int(math.ceil(max(speed * horizon / spacing, abs(w) * horizon / 0.1))))
     x, y, yaw = pose[0], pose[1], pose[2]
     for _ in range(n):
         x, y, yaw = integrate(x, y, yaw, v, vy, w, horizon / n)
+        if len(fp):
+            if footprint_gap(fp, points, x, y, yaw, radius, 1.0) == 0.0:
+                return True
+            continue
         for i in range(len(points)):
             if math.hypot(points[i, 0] - x, points[i, 1] - y) < radius:
                 return True
@@ -149,12 +156,16 @@ class RPPController:
         dx, dy = carrot[0] - pose[0], carrot[1] - pose[1]
         lx, ly = c * dx + s * dy, -s * dx + c * dy  # the carrot in the robot's frame
         dist2 = max(lx * lx + ly * ly, 1e-9)
-        points = local_points(scan, pose, m.v_max * p.max_collision_time + m.radius + 1.0, 0.05)
-        gap = (
-            float(np.min(np.hypot(points[:, 0] - pose[0], points[:, 1] - pose[1]))) - m.radius
-            if len(points)
-            else math.inf
-        )
+        outer, fp = m.circumscribed_radius, np.ascontiguousarray(m.vertices)
+        points = local_points(scan, pose, m.v_max * p.max_collision_time + outer + 1.0, 0.05)
+        if m.polygon:  # the distance from the footprint polygon
+            gap = footprint_gap(fp, points, pose[0], pose[1], pose[2], outer, math.inf)
+        else:
+            gap = (
+                float(np.min(np.hypot(points[:, 0] - pose[0], points[:, 1] - pose[1]))) - m.radius
+                if len(points)
+                else math.inf
+            )
         remaining = self.follower.remaining(pose[:2])
         if m.holonomic:
             speed = self._speed(0.0, gap, remaining)
@@ -172,7 +183,15 @@ class RPPController:
             math.sqrt(dist2) / max(math.hypot(twist.linear_x, twist.linear_y), 1e-6),
         )
         if _collides(
-            points, m.radius, pose, twist.linear_x, twist.linear_y, twist.angular_z, horizon, 0.05
+            points,
+            outer,
+            pose,
+            twist.linear_x,
+            twist.linear_y,
+            twist.angular_z,
+            horizon,
+            0.05,
+            fp,
         ):
             return stop(ControllerProblem.BLOCKED)
         return Command(twist)
