@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,7 @@ from iapf.experiments.drive_summary import (
 from iapf.experiments.driving import (
     BARN_GOAL_TOLERANCE,
     barn_score,
+    barn_start_time,
     check_drive_params,
     drive_applies,
     online_problem,
@@ -29,6 +31,7 @@ from iapf.experiments.driving import (
 from iapf.experiments.gallery import worst_rows
 from iapf.experiments.records import DRIVE_VOLATILE, schema_for
 from iapf.experiments.suites import BARN_ENV, parse_suite
+from iapf.online.presets import JACKAL
 from iapf.scenarios.generate import random_floor
 
 BARN = Path(__file__).parents[1] / "data" / "barn"
@@ -147,10 +150,22 @@ def test_barn_problems_follow_barns_protocol():
     sc, protocol = online_problem(p, {"v_max": 1.5}, {})
     assert sc.start == (-2.25, 3.0, 1.57) and sc.goal == (-2.25, 13.0)
     assert sc.known == "none" and sc.time_limit == 100.0
-    assert math.isclose(sc.laser.fov, 1.5 * math.pi) and sc.robot.kind == "unicycle"
-    assert (sc.robot.radius, sc.robot.v_max) == (0.25, 1.5)
+    # the Jackal as BARN runs it, by default: its footprint box and its UST-10
+    assert sc.robot == replace(JACKAL.robot, v_max=1.5) and sc.laser == JACKAL.laser
     assert protocol.name == "barn" and protocol.goal_tolerance == BARN_GOAL_TOLERANCE == 1.0
     assert protocol.t_opt == 5.964313
+    # robot.preset=disc: the folder's disc of 0.25 m and the default laser
+    sc, _ = online_problem(p, {"v_max": 1.5, "preset": "disc"}, {"beams": 541})
+    assert math.isclose(sc.laser.fov, 1.5 * math.pi) and sc.robot.kind == "unicycle"
+    assert (sc.robot.radius, sc.robot.v_max, sc.robot.polygon) == (0.25, 1.5, False)
+    assert sc.laser.beams == 541
+
+
+def test_barns_clock_starts_when_the_robot_has_moved():
+    t = np.array([0.0, 0.05, 0.1, 0.15, 0.2])
+    pose = np.array([[0.0, 0.0, 0], [0.0, 0.05, 0], [0.0, 0.099, 0], [0.0, 0.1, 0], [0, 0.3, 0]])
+    assert barn_start_time(t, pose) == 0.15  # 0.1 m from the start at the fourth pose
+    assert barn_start_time(t, np.zeros((5, 3))) == 0.0  # it never moved
 
 
 def test_floor_problems_know_the_walls_and_not_the_furniture():
@@ -177,7 +192,9 @@ def test_barns_score():
 @pytest.fixture(scope="module")
 def barn_run(tmp_path_factory):
     folder = tmp_path_factory.mktemp("barn")
-    d = Design((str(BARN),), methods=("iapf", "rpp"), limit=2, drive=True)
+    d = Design(
+        (str(BARN),), methods=("iapf", "rpp"), limit=2, drive=True, grid={"robot.preset": ["disc"]}
+    )
     report = run_experiment(d, folder, InProcess(), progress=False)
     return folder, d, report
 
@@ -186,14 +203,17 @@ def test_online_records_hold_the_protocols_measures(barn_run):
     folder, d, report = barn_run
     assert report.complete and report.recorded == 4
     t = load_records(folder)
-    assert is_drive_records(t) and t.schema.names == schema_for({}, drive=True).names
+    assert is_drive_records(t) and t.schema.names == schema_for(d.grid, drive=True).names
     for r in t.to_pylist():
         assert r["status"] == "reached" and r["collided_with"] is None, r
         assert r["protocol"] == "barn" and r["known"] == "none" and r["people"] == 0
         assert 0.0 < r["score"] <= 0.5
         assert r["score"] == barn_score(True, r["time_s"], r["t_opt"])
         assert r["final_distance_m"] <= 1.0 and r["min_clearance_static"] > 0
-        assert r["steps"] == round(r["time_s"] * 20) and r["step_ms_p99"] >= r["step_ms_mean"] > 0
+        assert r["steps"] == round(r["drive_time_s"] * 20)
+        assert 0.0 < r["drive_time_s"] - r["time_s"] <= 0.5  # BARN's clock starts at 0.1 m
+        assert r["step_ms_p99"] >= r["step_ms_mean"] > 0
+        assert r["robot_radius"] == r["robot_circumscribed"] == 0.25 and r["footprint"] is None
     again = run_experiment(d, folder, InProcess(), progress=False)
     assert again.already == 4 and again.recorded == 0  # resumed: nothing runs twice
 
@@ -245,14 +265,17 @@ def test_summarize_writes_the_online_report_and_replays_the_worst(barn_run, tmp_
     for name in ("rates.png", "time_to_goal.png", "report.html", "summary.csv", "summary.json"):
         assert (out / name).stat().st_size > 0, name
     assert sorted(p.name for p in out.glob("gallery_*.png")) == [
-        "gallery_iapf.png",
-        "gallery_rpp.png",
+        "gallery_iapf_robot.preset_disc.png",
+        "gallery_rpp_robot.preset_disc.png",
     ]
     page = (out / "report.html").read_text()
     assert "The worst episodes" in page and page.count("data:image/png;base64") == 4
     assert main(["bench", "summarize", str(folder), "--no-report", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert {g["label"] for g in data["groups"]} == {"IAPF", "RPP"} and data["files"] == {}
+    assert {g["label"] for g in data["groups"]} == {
+        "IAPF robot.preset=disc",
+        "RPP robot.preset=disc",
+    } and data["files"] == {}
 
 
 def test_success_against_crowd_density_is_drawn_when_the_crowds_differ(tmp_path):
@@ -275,10 +298,13 @@ def test_the_gallery_replays_each_episode_as_it_was_recorded(barn_run):
     folder, _, _ = barn_run
     t = load_records(folder)
     gallery, notes = replay_worst(folder, t, summarize_drives(t), 1)
-    assert notes == [] and [name for name, _ in gallery] == ["iapf", "rpp"]
+    assert notes == [] and [name for name, _ in gallery] == [
+        "iapf_robot.preset_disc",
+        "rpp_robot.preset_disc",
+    ]
     ((caption, sc, res),) = gallery[0][1]
     row = next(r for r in t.to_pylist() if r["method"] == "iapf" and r["scenario"] in caption)
-    assert res.status.value == row["status"] and res.measures.time_s == row["time_s"]
+    assert res.status.value == row["status"] and res.measures.time_s == row["drive_time_s"]
     assert res.trajectory.scans is not None and sc.known == "none"
     assert np.isfinite(res.trajectory.pose).all()
 

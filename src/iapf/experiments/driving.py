@@ -6,10 +6,14 @@ seed (the laser's noise and the random people). What the robot is given depends 
 the problem comes from — its *protocol*:
 
 - **BARN** (a folder with ``barn.csv``): BARN's own rules (the challenge's ``run.py``):
-  the start pose facing +y (yaw 1.57), no prior map (``known = "none"``: only the map's
-  outline), a 270-degree laser, success within 1 m of the goal with no collision in under
-  100 s of simulated time, and the score ``success * t_opt / clip(t, 2 t_opt, 8 t_opt)``
-  (:func:`barn_score`) with ``t_opt`` from ``barn.csv``.
+  the Clearpath Jackal as the challenge configures it (the ``jackal`` preset,
+  :mod:`iapf.online.presets`: its footprint box, 2 m/s and the Hokuyo UST-10 0.055 m
+  ahead; ``robot.preset=disc`` drives the folder's disc instead), the start pose facing +y
+  (yaw 1.57), no prior map (``known = "none"``: only the map's outline), success within
+  1 m of the goal with no collision in under 100 s of simulated time, the time counted from
+  the moment the robot is 0.1 m from its start (as ``run.py`` starts its clock), and the
+  score ``success * t_opt / clip(t, 2 t_opt, 8 t_opt)`` (:func:`barn_score`) with ``t_opt``
+  from ``barn.csv``. :mod:`iapf.experiments.barn` averages as ``report_test.py`` does.
 - **Floors** (``floors:...``): the map of walls and doors is known, the furniture is not
   (the robot must see it and replan), and ``people=N`` seeded random social pedestrians
   walk the floor; the robot starts facing its goal; Nav2's goal tolerance (0.25 m) and a
@@ -18,7 +22,9 @@ the problem comes from — its *protocol*:
   scenario's own knowledge, people and limits; facing the goal; 0.25 m.
 
 Grid keys: any controller's parameter (crossed only with the controllers that have it),
-``robot.KEY`` (:class:`~iapf.online.RobotModel`), ``laser.KEY``
+``robot.preset`` (a named robot of :mod:`iapf.online.presets`, with its laser, or ``disc``:
+the problem's own disc robot; ``--robot`` on the command line), ``robot.KEY``
+(:class:`~iapf.online.RobotModel`), ``laser.KEY``
 (:class:`~iapf.online.Laser`) and ``planning.KEY``
 (:class:`~iapf.online.planning.PlanningConfig`).
 
@@ -61,6 +67,8 @@ __all__ = [
     "BARN_START_YAW",
     "BARN_TIME_LIMIT",
     "BARN_GOAL_TOLERANCE",
+    "BARN_START_MOVE",
+    "barn_start_time",
 ]
 
 TABLES = ("robot", "laser", "planning")
@@ -68,6 +76,9 @@ TABLES = ("robot", "laser", "planning")
 BARN_START_YAW = 1.57  # BARN's start pose faces +y (run.py: INIT_POSITION yaw 1.57)
 BARN_TIME_LIMIT = 100.0  # seconds of simulated time
 BARN_GOAL_TOLERANCE = 1.0  # metres: success within 1 m of the goal
+BARN_START_MOVE = 0.1  # metres: run.py starts its clock once the robot is this far from start
+BARN_ROBOT = "jackal"  # the robot BARN's worlds are driven by unless robot.preset says
+DISC = "disc"  # robot.preset: the problem's own disc robot and the default laser
 NAV_GOAL_TOLERANCE = 0.25  # Nav2's SimpleGoalChecker default
 FLOOR_TIME_LIMIT = 120.0
 
@@ -136,7 +147,7 @@ def drive_parameter_names() -> set[str]:
     """
     names = {p for c in CONTROLLERS for p in controller_parameters(c)}
     names |= {f"{t}.{k}" for t, ks in _table_fields().items() for k in ks}
-    return names
+    return names | {"robot.preset"}
 
 
 def drive_applies(method: str, key: str) -> bool:
@@ -191,6 +202,11 @@ def check_drive_params(method: str, params: Sequence[tuple[str, Any]]) -> None:
     """Raise :class:`ParameterError` naming the first value that the controller, the robot,
     the laser or the planner refuses."""
     parts = split_drive_params(params)
+    name = parts["robot"].pop("preset", None)
+    if name is not None and name != DISC:
+        from ..online.presets import preset
+
+        preset(str(name))  # an unknown name is an error naming the known ones
     for table, cls in (("robot", RobotModel), ("laser", Laser), ("planning", PlanningConfig)):
         try:
             cls(**_coerce(cls(), parts[table]))
@@ -219,18 +235,38 @@ def _facing(start: tuple[float, float], goal: tuple[float, float]) -> tuple[floa
     return (start[0], start[1], math.atan2(goal[1] - start[1], goal[0] - start[0]))
 
 
+def _preset(
+    name: Any, disc: RobotModel, robot: Mapping[str, Any], laser: Mapping[str, Any]
+) -> tuple[RobotModel, Laser]:
+    """The robot and laser of preset ``name`` (``disc``: ``disc`` and the default laser),
+    with the grid's ``robot`` and ``laser`` values."""
+    if name is None or name == DISC:
+        base, sensor = disc, Laser()
+    else:
+        from ..online.presets import preset
+
+        p = preset(str(name))
+        base, sensor = p.robot, p.laser
+    return _robot(base, robot), replace(sensor, **_coerce(sensor, laser))
+
+
 def online_problem(
     problem: Problem, robot: Mapping[str, Any], laser: Mapping[str, Any]
 ) -> tuple[OnlineScenario, Protocol]:
     """The online scenario of ``problem`` under its protocol (see the module docstring),
     with the grid's ``robot`` and ``laser`` values."""
     kind = problem.source[0]
+    robot = dict(robot)
+    name = robot.pop("preset", None)
     if kind == "barn":
         from ..online.core_world import GridWorld
 
         sc = problem.scenario()
         assert isinstance(sc.world, GridWorld)
         t_opt = float(problem.source[5])
+        model, sensor = _preset(
+            BARN_ROBOT if name is None else name, RobotModel(radius=sc.robot.radius), robot, laser
+        )
         online = OnlineScenario(
             problem.name,
             sc.world,
@@ -238,8 +274,8 @@ def online_problem(
             (sc.start[0], sc.start[1], BARN_START_YAW),
             sc.goal,
             known="none",
-            robot=_robot(RobotModel(radius=sc.robot.radius), robot),
-            laser=replace(Laser(), **_coerce(Laser(), laser)),
+            robot=model,
+            laser=sensor,
             time_limit=BARN_TIME_LIMIT,
             description="BARN world: no prior map, 270-degree laser, 1 m, 100 s",
         )
@@ -247,6 +283,7 @@ def online_problem(
     if kind == "floor":
         _, seed, _, _, radius, size, furniture, people = problem.source
         sc = problem.scenario()
+        model, sensor = _preset(name, RobotModel(radius=sc.robot.radius), robot, laser)
         online = OnlineScenario(
             problem.name,
             sc.world,
@@ -255,8 +292,8 @@ def online_problem(
             sc.goal,
             known="map",
             random_people=int(people),
-            robot=_robot(RobotModel(radius=sc.robot.radius), robot),
-            laser=replace(Laser(), **_coerce(Laser(), laser)),
+            robot=model,
+            laser=sensor,
             time_limit=FLOOR_TIME_LIMIT,
             description=sc.description + f" Walls known, furniture not; {people} random people.",
         )
@@ -264,12 +301,17 @@ def online_problem(
     from ..online.drive import resolve_scenario
 
     # the grid's robot values replace the scenario's before its start and goal are checked
-    changes = _coerce(RobotModel(), robot) or None
-    if kind in ("online", "toml"):
-        online = resolve_scenario(problem.source[1], changes)
-    else:
-        online = resolve_scenario(problem.scenario(), changes)
-    online = replace(online, laser=replace(online.laser, **_coerce(online.laser, laser)))
+    changes: Any = _coerce(RobotModel(), robot) or None
+    source = problem.source[1] if kind in ("online", "toml") else problem.scenario()
+    sensor_base = None
+    if name is not None and name != DISC:
+        from ..online.presets import preset
+
+        p = preset(str(name))
+        changes, sensor_base = _robot(p.robot, robot), p.laser
+    online = resolve_scenario(source, changes)
+    sensor_base = online.laser if sensor_base is None else sensor_base
+    online = replace(online, laser=replace(sensor_base, **_coerce(sensor_base, laser)))
     return online, Protocol("scenario", NAV_GOAL_TOLERANCE)
 
 
@@ -292,16 +334,38 @@ def _drive(ep: Any, *, record: bool = False) -> tuple[OnlineScenario, Protocol, 
     return sc, protocol, res
 
 
+def barn_start_time(time: np.ndarray[Any, Any], pose: np.ndarray[Any, Any]) -> float:
+    """When BARN's clock starts: the first time the robot is at least 0.1 m from where it
+    started (``run.py`` waits for that before it notes the start time); 0 if it never is.
+
+    Examples
+    --------
+    >>> t = np.array([0.0, 0.05, 0.1, 0.15])
+    >>> p = np.array([[0.0, 0.0, 0.0], [0.04, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.0, 0.0]])
+    >>> barn_start_time(t, p), barn_start_time(t, p[:2])
+    (0.1, 0.0)
+    """
+    n = min(len(time), len(pose))
+    if n == 0:
+        return 0.0
+    moved = np.hypot(pose[:n, 0] - pose[0, 0], pose[:n, 1] - pose[0, 1]) >= BARN_START_MOVE
+    return float(time[:n][np.argmax(moved)]) if moved.any() else 0.0
+
+
 def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, Any]:
     m, tr = res.measures, res.trajectory
     end = tr.pose[-1] if len(tr) else np.array([*sc.start])
     reached = bool(res)
+    t = m.time_s
+    if protocol.name == "barn":  # BARN's clock starts once the robot has moved 0.1 m
+        t = m.time_s - barn_start_time(tr.time, tr.pose)
     return {
         "status": res.status.value,
         "error": None,
         "collided_with": res.collided_with or None,
-        "time_s": m.time_s,
-        "score": barn_score(reached, m.time_s, protocol.t_opt),
+        "time_s": t,
+        "drive_time_s": m.time_s,
+        "score": barn_score(reached, t, protocol.t_opt),
         "t_opt": protocol.t_opt,
         "length_m": m.length_m,
         "final_distance_m": float(math.hypot(end[0] - sc.goal[0], end[1] - sc.goal[1])),
@@ -320,6 +384,9 @@ def _row(sc: OnlineScenario, protocol: Protocol, res: DriveResult) -> dict[str, 
         "goal_x": sc.goal[0],
         "goal_y": sc.goal[1],
         "robot_radius": sc.robot.radius,
+        "robot_circumscribed": sc.robot.circumscribed_radius,
+        "footprint": str([list(p) for p in sc.robot.footprint]) if sc.robot.polygon else None,
+        "footprint_padding": sc.robot.footprint_padding,
         "v_max": sc.robot.v_max,
         "step_ms_mean": m.step_ms_mean,
         "step_ms_p99": m.step_ms_p99,

@@ -96,10 +96,12 @@ def replay_worst(
             except IapfError as exc:
                 notes.append(f"{r['scenario']} ({r['method']}): cannot replay: {exc}")
                 continue
-            if res.status.value != r["status"] or abs(res.measures.time_s - r["time_s"]) > 1e-6:
+            recorded = r.get("drive_time_s")  # the whole drive (BARN's clock starts later)
+            recorded = r["time_s"] if recorded is None else recorded
+            if res.status.value != r["status"] or abs(res.measures.time_s - recorded) > 1e-6:
                 notes.append(
                     f"{r['scenario']} ({r['method']}): recorded {r['status']} at "
-                    f"{r['time_s']:.2f} s, replayed {res.status.value} at "
+                    f"{recorded:.2f} s, replayed {res.status.value} at "
                     f"{res.measures.time_s:.2f} s (recorded by {r.get('git_revision')})"
                 )
             caption = f"{r['scenario']} — {g.label.split(' [')[0]}, seed {r['seed']}"

@@ -92,7 +92,8 @@ whatever the executor and the worker count."""
 
 DRIVE_MEASURES: tuple[tuple[str, pa.DataType], ...] = (
     ("collided_with", pa.string()),  # static, moving or empty
-    ("time_s", pa.float64()),  # simulated seconds to the goal (or to the end)
+    ("time_s", pa.float64()),  # simulated seconds to the goal (or to the end); BARN's clock
+    ("drive_time_s", pa.float64()),  # the whole drive's simulated seconds
     ("score", pa.float64()),  # BARN's score; nan outside BARN
     ("t_opt", pa.float64()),  # BARN's optimal time, seconds
     ("length_m", pa.float64()),
@@ -116,7 +117,10 @@ _DRIVE_TAIL: tuple[tuple[str, pa.DataType], ...] = (
     ("start_yaw", pa.float64()),
     ("goal_x", pa.float64()),
     ("goal_y", pa.float64()),
-    ("robot_radius", pa.float64()),
+    ("robot_radius", pa.float64()),  # a footprint polygon's inscribed radius
+    ("robot_circumscribed", pa.float64()),
+    ("footprint", pa.string()),  # the polygon [[x, y], ...] in the robot's frame, or empty
+    ("footprint_padding", pa.float64()),
     ("v_max", pa.float64()),
     ("step_ms_mean", pa.float64()),  # the robot's compute time per control step, wall clock
     ("step_ms_p99", pa.float64()),
