@@ -65,6 +65,11 @@ def add_drive_parser(sub: Any, command: Any) -> None:
     )
     d.add_argument("--robot-radius", type=finite_number, help="robot radius, metres")
     d.add_argument(
+        "--robot",
+        help="a named robot with its laser instead of the scenario's: jackal (the Clearpath "
+        "Jackal as BARN runs it: footprint box, 2 m/s, Hokuyo UST-10)",
+    )
+    d.add_argument(
         "--set",
         action="append",
         default=[],
@@ -105,7 +110,7 @@ def _sets(items: list[str]) -> dict[str, dict[str, Any]]:
     return out
 
 
-def _scenario(args: argparse.Namespace, robot: dict[str, Any]) -> Any:
+def _scenario(args: argparse.Namespace, robot: Any) -> Any:
     """The scenario, driven by its own robot with ``robot``'s fields (``--robot-radius``,
     ``--set robot.KEY``) replaced: its start and goal are checked against that robot."""
     from ..online import OnlineScenario, RobotModel
@@ -200,7 +205,18 @@ def drive_command(args: argparse.Namespace) -> int:
     if args.robot_radius is not None:
         sets["robot"]["radius"] = args.robot_radius
     _replace(RobotModel, RobotModel(), sets["robot"], "robot")  # names and ranges, first
-    sc = _scenario(args, sets["robot"])
+    robot: Any = sets["robot"]
+    if args.robot is not None:  # a named robot, its laser, the --set values over them
+        from ..online.presets import preset
+        from ..online.robot import robot_with
+
+        named = preset(args.robot)
+        robot = robot_with(named.robot, sets["robot"])
+    sc = _scenario(args, robot)
+    if args.robot is not None:
+        from dataclasses import replace
+
+        sc = replace(sc, laser=named.laser)
     _check_outputs(args)  # the inputs are known (and recorded) once the scenario is read
     laser = _replace(Laser, sc.laser, sets["laser"], "laser") if sets["laser"] else sc.laser
     planning = _replace(PlanningConfig, PlanningConfig(), sets["planning"], "planning")

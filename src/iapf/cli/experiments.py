@@ -27,6 +27,12 @@ def bench_run(args: argparse.Namespace) -> int:
     # --grid takes several values, so suites written after it land in it: take them back
     suites = list(args.suites) + [g for g in args.grid if "=" not in g]
     args.grid = [g for g in args.grid if "=" in g]
+    if args.robot is not None:  # --robot NAME: the grid key robot.preset, one value
+        if not args.drive:
+            raise ParameterError("--robot goes with --drive (planning takes --grid robot.radius)")
+        if any(g.split("=", 1)[0].strip() == "robot.preset" for g in args.grid):
+            raise ParameterError("--robot and --grid robot.preset name the robot twice")
+        args.grid.append(f"robot.preset={args.robot}")
     methods = None  # the registries' defaults
     if args.methods:
         methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
@@ -88,6 +94,10 @@ def bench_run(args: argparse.Namespace) -> int:
             + (f": {statuses}" if statuses else "")
         )
         emit(f"records: {Path(args.out) / 'records.csv'} and {Path(args.out) / 'records.parquet'}")
+        if args.drive and report.already + report.recorded:
+            from ..experiments import load_records
+
+            _emit_barn(load_records(args.out, notes=[]))
         emit(f"summary: iapf bench summarize {args.out}")
     return EXIT_OK
 
@@ -138,8 +148,23 @@ def bench_summarize(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _emit_barn(table: pa.Table) -> None:
+    """BARN's evaluation of the BARN records (iapf.experiments.barn), when there are any."""
+    from ..experiments.barn import barn_evaluation, format_barn_evaluation
+    from .output import emit
+
+    rows = barn_evaluation(table)
+    if rows:
+        emit(
+            "\nBARN's evaluation (report_test.py): each measure averaged over a world's runs, "
+            "then over the worlds; the challenge's 50 worlds 0, 6, ..., 294 and all present"
+        )
+        emit(format_barn_evaluation(rows))
+
+
 def _summarize_drives(args: argparse.Namespace, table: pa.Table) -> int:
     """``iapf bench summarize`` of online records: rates, score, figures, the gallery."""
+    from ..experiments.barn import barn_evaluation
     from ..experiments.drive_summary import format_drive_table, summarize_drives
     from ..experiments.gallery import replay_worst
     from ..experiments.summary import format_paired, paired
@@ -166,6 +191,7 @@ def _summarize_drives(args: argparse.Namespace, table: pa.Table) -> int:
                     "records": table.num_rows,
                     "groups": [g.as_dict() for g in groups],
                     "paired": [p.as_dict() for p in pairs],
+                    "barn": [e.as_dict() for e in barn_evaluation(table)],
                     "files": {k: str(v) for k, v in paths.items()},
                     "notes": notes,
                 }
@@ -174,6 +200,7 @@ def _summarize_drives(args: argparse.Namespace, table: pa.Table) -> int:
         return EXIT_OK
     emit(f"{table.num_rows} online records of {args.results}; 95% intervals in brackets")
     emit(format_drive_table(groups))
+    _emit_barn(table)
     if pairs:
         emit(
             "\nthe same problems and seeds, each controller against the baseline "

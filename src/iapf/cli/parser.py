@@ -116,6 +116,12 @@ def _bench_parser(sub: Any) -> None:
         "(the keys add up; a key given twice is an error)",
     )
     r.add_argument(
+        "--robot",
+        help="with --drive: a named robot with its laser for every problem (jackal), or disc "
+        "(each problem's own disc robot); BARN worlds default to jackal (the grid key "
+        "robot.preset)",
+    )
+    r.add_argument(
         "--seeds",
         default="0",
         help="seeds of the start/goal perturbation; with --drive: of the laser's noise and "

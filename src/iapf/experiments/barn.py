@@ -164,7 +164,7 @@ def format_barn_evaluation(rows: Sequence[BarnEvaluation]) -> str:
     def pct(v: float) -> str:
         return "-" if not math.isfinite(v) else f"{100 * v:.1f}"
 
-    cells = [
+    cells: list[tuple[str, ...]] = [
         (
             " ".join([drive_label(r.method)] + ([r.params] if r.params else [])),
             r.selection,

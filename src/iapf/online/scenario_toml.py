@@ -7,7 +7,10 @@ On top of ``[world]``, ``[task]``, ``[robot]`` and ``[planner]``: ``task.start``
 and ``map_only`` (rectangles only in the truth, or only on the robot's map); ``[laser]``
 takes the :class:`~iapf.online.laser.Laser` fields; and people come as ``[[pedestrians]]``
 tables (the :class:`~iapf.online.pedestrians.Pedestrian` fields) or as
-``pedestrians = N``, N seeded random social pedestrians.
+``pedestrians = N``, N seeded random social pedestrians. ``robot = "jackal"`` (instead of
+a ``[robot]`` table) drives a named robot with its laser (:mod:`iapf.online.presets`);
+``[laser]`` keys still change that laser. ``[robot]`` takes ``footprint`` (a polygon
+``[[x, y], ...]`` in the robot's frame) and ``footprint_padding`` as Nav2 does.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from typing import Any
 from .core_world import Scenario, ScenarioError, load_toml, scenario_from_dict
 from .laser import Laser
 from .pedestrians import Pedestrian
+from .presets import preset
 from .robot import RobotModel, RobotOverride, robot_with
 from .scenarios import OnlineScenario, with_obstacles
 
@@ -101,6 +105,13 @@ def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, 
     """The offline tables of ``data`` (what :func:`scenario_from_dict` reads) and the online
     ones, each checked for its keys and types."""
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    name = data.pop("robot") if isinstance(data.get("robot"), str) else None
+    chosen = None
+    if name is not None:  # robot = "jackal": a named robot and its laser
+        try:
+            chosen = preset(name)
+        except ValueError as exc:
+            raise ScenarioError(f"{where}: {exc}") from None
     people, random_people = _people(where, data.pop("pedestrians", []))
     online = _table(where, data, "online")
     laser_t = _table(where, data, "laser")
@@ -137,9 +148,10 @@ def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, 
         "time_limit": float(limit),
         "model": model_t,
         "radius": robot_t.get("radius"),
+        "preset": chosen,
     }
     try:
-        parts["laser"] = Laser(**laser_t)
+        parts["laser"] = replace(chosen.laser, **laser_t) if chosen else Laser(**laser_t)
         RobotModel(**model_t)  # checked now: planning a file reads these tables too
     except (TypeError, ValueError) as exc:
         raise ScenarioError(f"{where}: {exc}") from None
@@ -160,7 +172,10 @@ def online_from_dict(
     sc = scenario_from_dict(offline, where=where, base=base)
     try:
         radius = RobotModel.radius if parts["radius"] is None else parts["radius"]
-        model = robot_with(RobotModel(radius=radius, **parts["model"]), robot)
+        if parts["preset"] is not None:
+            model = robot_with(parts["preset"].robot, robot)
+        else:
+            model = robot_with(RobotModel(radius=radius, **parts["model"]), robot)
         return OnlineScenario.from_scenario(
             sc,
             yaw=parts["yaw"],
