@@ -141,6 +141,10 @@ COMPANIONS = {
     ("laser", "range_min", "high"): {"range_max": 100.0},
     ("laser", "range_max", "low"): {"range_min": 0.0},
     ("dwa", "sim_time", "low"): {"sim_dt": 1e-3},
+    ("robot", "footprint_padding", "low"): {"footprint": ((0.1, 0.1), (-0.1, 0.1), (0.0, -0.1))},
+    ("robot", "footprint_padding", "high"): {
+        "footprint": ((0.01, 0.01), (-0.01, 0.01), (-0.01, -0.01), (0.01, -0.01))
+    },
 }
 
 
