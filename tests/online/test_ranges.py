@@ -143,6 +143,10 @@ COMPANIONS = {
     ("dwa", "sim_time", "low"): {"sim_dt": 1e-3},
     ("mppi", "batch_size", "high"): {"time_steps": 25},
     ("mppi", "time_steps", "high"): {"batch_size": 1250},
+    ("robot", "footprint_padding", "low"): {"footprint": ((0.1, 0.1), (-0.1, 0.1), (0.0, -0.1))},
+    ("robot", "footprint_padding", "high"): {
+        "footprint": ((0.01, 0.01), (-0.01, 0.01), (-0.01, -0.01), (0.01, -0.01))
+    },
 }
 # ... and of the drive (mppi's model_dt is at least the control period, as Nav2's)
 DRIVE_COMPANIONS = {("mppi", "model_dt", "low"): {"rate": 1000.0}}

@@ -425,6 +425,7 @@ def drive(
         GoalChecker(goal_tolerance),
         ProgressChecker(),
         layer,
+        outer=model.circumscribed_radius if model.polygon else None,
     )
     state = initial_state(truth, sc.start)
     rec = _Recorder(bool(record), map_every, steps, beams)

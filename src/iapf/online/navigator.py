@@ -56,7 +56,9 @@ class Navigator:
         progress: ProgressChecker,
         safety: SafetyLayer | None = None,
         tracker: PeopleTracker | None = None,
+        outer: float | None = None,
     ) -> None:
+        self.outer = outer  # a footprint's circumscribed radius (plan_path)
         self.belief, self.controller, self.goal = belief, controller, goal
         self.safety = safety
         self.safety_action = ""
@@ -89,6 +91,7 @@ class Navigator:
             np.array(self.goal),
             self.radius,
             self.cfg,
+            self.outer,
         )
 
     def _plan(self, pose: Vec, now: float, reason: str, scan: Scan | None = None) -> None:

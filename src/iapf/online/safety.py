@@ -123,7 +123,7 @@ class SafetyLayer:
             pose,
             velocity,
             command,
-            static_hits(scan, pose, people, m.v_max * 2 * reach + 2 * m.radius + 0.5),
+            static_hits(scan, pose, people, m.v_max * 2 * reach + 2 * m.circumscribed_radius + 0.5),
             people,
             p.time_before_collision,
             h=p.simulation_time_step,
@@ -141,7 +141,7 @@ class SafetyLayer:
                     hits[:, None, 1] - people[0][None, :, 1],
                 )
                 hits = hits[~(d <= people[3][None, :] + 0.2).any(axis=1)]
-            walls = _meets_walls(pose, twist, hits, m.radius + p.static_margin, reach)
+            walls = _meets_walls(pose, twist, hits, m.circumscribed_radius + p.static_margin, reach)
             if walls or not _seen_way(twist, scan):
                 return Twist(), "stop"
         return twist, "slowdown" if action == "first" else action
@@ -153,7 +153,7 @@ class SafetyLayer:
         if len(pos) == 0 or p.slowdown_distance <= 0:
             return None
         c = command.as_array()
-        gap = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - m.radius
+        gap = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - m.circumscribed_radius
         speed = math.hypot(c[0], c[1])
         top = p.slowdown_ratio * m.v_max
         if gap.min() > p.slowdown_distance or speed <= top:

@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 
 from .assignment import assign_gated
 from .controllers.base import check_params
-from .messages import Scan, Tracks
+from .messages import Scan, Tracks, sensor_pose
 from .ranges import Range
 
 __all__ = ["TrackerParams", "PeopleTracker", "cv_process_noise"]
@@ -369,6 +369,7 @@ class PeopleTracker:
         p = self.params
         ranges = np.ascontiguousarray(scan.ranges)
         whole = scan.angle_increment * len(ranges) >= 2.0 * math.pi - 1e-9
+        pose = sensor_pose(scan, pose)  # the beams start at the scanner
         z, sig2, rad = _measurements(
             float(pose[0]), float(pose[1]), float(pose[2]), *scan.units(), ranges, whole,
             p.cluster_gap, p.reach, p.max_size, p.min_bulge, p.sigma_min, p.sigma_span,

@@ -329,7 +329,7 @@ class MPPIController:
         vel = c[:, 2, 2] + c[:, 3, 3]
         var = 0.5 * (pos[None] + 2 * tau[:, None] * cross[None] + tau[:, None] ** 2 * vel[None])
         grow = np.minimum(p.people_sigma * np.sqrt(np.maximum(var, 0.0)), p.people_max_inflation)
-        reach = self.robot.radius + tracks.radius[None] + grow
+        reach = self.robot.circumscribed_radius + tracks.radius[None] + grow
         return np.ascontiguousarray(centres), np.ascontiguousarray(reach)
 
     def compute_velocity_commands(
@@ -378,7 +378,7 @@ class MPPIController:
         p = self.params
         n = min(int(p.collision_lookahead_time / p.model_dt), p.time_steps)
         poses = k.integrate_sequence(pose, self._sequence, p.model_dt)
-        return not bool(np.all(k.clear_of(grid, poses[:n], self.robot.radius)))
+        return not bool(np.all(k.clear_of(grid, poses[:n], self.robot.circumscribed_radius)))
 
     def _optimize(
         self,
@@ -446,12 +446,13 @@ class MPPIController:
     ) -> bool:
         """Every critic's cost added to ``costs``; True when every trajectory collides."""
         p, m, dt = self.params, self.robot, self.params.model_dt
+        body = m.circumscribed_radius  # a footprint's every corner, as it turns
         vx_min = -m.v_max if m.holonomic else m.v_min
         k.constraint_critic(
             v, dt, m.v_max, vx_min, m.holonomic, p.constraint_weight, p.constraint_power, costs
         )
         fail = k.cost_critic(
-            xyt, grid, m.radius, p.inflation_radius, p.cost_scaling_factor, p.cost_point_step,
+            xyt, grid, body, p.inflation_radius, p.cost_scaling_factor, p.cost_point_step,
             length < p.near_goal_distance, p.cost_weight, p.cost_power, p.critical_cost,
             p.near_collision_cost, p.collision_cost, costs, collides,
         )  # fmt: skip

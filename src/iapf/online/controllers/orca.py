@@ -155,7 +155,13 @@ class ORCAController:
             agents = np.column_stack(
                 [tracks.position, tracks.velocity, tracks.radius + MARGIN + p.safety_space]
             )
-        reach = p.time_horizon_obst * m.v_max + m.radius + MARGIN + p.safety_space + p.point_radius
+        reach = (
+            p.time_horizon_obst * m.v_max
+            + m.circumscribed_radius
+            + MARGIN
+            + p.safety_space
+            + p.point_radius
+        )
         points = local_points(scan, pose, reach, p.point_spacing)
         statics = _untracked(
             points,
@@ -189,7 +195,7 @@ class ORCAController:
             float(pose[1]),
             vx,
             vy,
-            m.radius + MARGIN + p.safety_space,
+            m.circumscribed_radius + MARGIN + p.safety_space,
             m.v_max,
             prefx,
             prefy,

@@ -371,24 +371,25 @@ def give_way(
     x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
     pos, vel, cov, rad = people
     lim = robot.limits()
+    body = robot.circumscribed_radius  # a footprint's every corner, as it turns
     reach = max(horizon, robot.v_max / (2 * robot.a_max) + dt)
-    cap = robot.radius + 0.1 + static_margin
-    grid = point_grid(hits, x, y, 2 * robot.v_max * reach + robot.radius, cap)
+    cap = body + 0.1 + static_margin
+    grid = point_grid(hits, x, y, 2 * robot.v_max * reach + body, cap)
     c = command.as_array()
     # people who cannot come within reach in time are left out of the rollouts
-    near = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - robot.radius - people_margin
+    near = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - body - people_margin
     drift = np.hypot(vel[:, 0], vel[:, 1]) + sigmas * np.sqrt(np.abs(cov[:, 2, 2] + cov[:, 3, 3]))
     keep = near <= (robot.v_max + drift) * 2 * reach + sigmas * np.sqrt(
         np.abs(cov[:, 0, 0] + cov[:, 1, 1])
     )
-    grow = np.ascontiguousarray(rad[keep] + robot.radius + people_margin)
+    grow = np.ascontiguousarray(rad[keep] + body + people_margin)
     crowd = (np.ascontiguousarray(pos[keep]), np.ascontiguousarray(vel[keep]))
     covs = np.ascontiguousarray(cov[keep])
     now = velocity.as_array()
 
     def clear(options: Vec, ahead: float) -> tuple[NDArray[np.bool_], Vec]:
         times = rollouts(
-            grid, x, y, yaw, now, options, lim, h, ahead, robot.radius + static_margin,
+            grid, x, y, yaw, now, options, lim, h, ahead, body + static_margin,
             crowd[0], crowd[1], covs, grow, sigmas,
         )  # fmt: skip
         brake = np.hypot(options[:, 0], options[:, 1]) / (2 * robot.a_max) + dt
