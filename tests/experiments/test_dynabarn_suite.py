@@ -58,7 +58,15 @@ def test_the_protocol_is_the_challenges_start_goal_and_limits():
         100.0,
         "none",
     )
-    assert (sc.robot.radius, sc.robot.v_max, sc.laser.beams) == (0.25, 1.5, 360)
+    # the Jackal as for BARN: its box (inscribed 0.265 m), the grid's speed and beams
+    assert (sc.robot.polygon, sc.robot.radius, sc.robot.v_max, sc.laser.beams) == (
+        True,
+        0.265,
+        1.5,
+        360,
+    )
+    disc, _ = online_problem(p, {"preset": "disc"}, {})
+    assert (disc.robot.polygon, disc.robot.radius, disc.laser.beams) == (False, 0.25, 1081)
     assert (protocol.name, protocol.goal_tolerance, protocol.t_opt) == ("dynabarn", 1.0, 10.0)
     assert [q.kind for q in sc.people] == ["scripted"] * 8
 
