@@ -10,7 +10,6 @@ navigation2 at a3a97043ee93d92fe8d70ec56d183933169beb1c).
 from __future__ import annotations
 
 import re
-import subprocess
 import sys
 import warnings
 from pathlib import Path
@@ -19,6 +18,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from iapf.cli import main
 from iapf.errors import IapfWarning, MapError
 from iapf.io.ros import read_ros_map
 
@@ -72,16 +72,14 @@ def test_a_misspelt_mode_is_ignored_with_a_hint(tmp_path):
     np.testing.assert_array_equal(grid.occupied, _read(CIRCULAR))  # trinary, as map_server
 
 
-def test_the_cli_reads_map_circular_with_one_warning_line(tmp_path):
-    out = subprocess.run(
-        [sys.executable, "-m", "iapf.cli", "plan", "--map", str(CIRCULAR), "--method", "astar"]
-        + ["--start", "-2,-0.5", "--goal", "1.5,1.5"],
-        capture_output=True,
-        text=True,
-        check=False,
+def test_the_cli_reads_map_circular_with_one_warning_line(capsys):
+    code = main(
+        ["plan", "--map", str(CIRCULAR), "--method", "astar"]
+        + ["--start", "-2,-0.5", "--goal", "1.5,1.5"]
     )
-    assert out.returncode == 0, out.stderr
-    assert out.stderr.splitlines() == [
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert err.splitlines() == [
         f"iapf: warning: {CIRCULAR}: ignoring keys map_server does not read: 'map_type'"
     ]
 
@@ -287,19 +285,14 @@ REFUSED = [
 
 
 @pytest.mark.parametrize(("text", "message"), REFUSED)
-def test_the_cli_refuses_in_one_line_naming_file_and_key(tmp_path, text, message):
+def test_the_cli_refuses_in_one_line_naming_file_and_key(tmp_path, capsys, text, message):
     _pgm(tmp_path / "m.pgm", PIXELS)
     path = _write(tmp_path, text)
-    out = subprocess.run(
-        [sys.executable, "-m", "iapf.cli", "plan", "--map", str(path)]
-        + ["--start", "-2,-0.5", "--goal", "1.5,1.5"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert out.returncode == 2
-    lines = out.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"iapf: error: {path}: "), out.stderr
+    code = main(["plan", "--map", str(path), "--start", "-2,-0.5", "--goal", "1.5,1.5"])
+    err = capsys.readouterr().err
+    assert code == 2
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"iapf: error: {path}: "), err
     assert message in lines[0]
 
 
