@@ -167,10 +167,11 @@ def test_version_and_help(capsys):
         assert stop.value.code == 0 and "examples:" in capsys.readouterr().out, cmd
 
 
-def test_demo_writes_figures_and_table(tmp_path):
-    r = run("demo", "--out", str(tmp_path), "--json")
-    assert r.returncode == 0, r.stderr
-    data = json.loads(r.stdout)
+def test_demo_writes_figures_and_table(tmp_path, capsys):
+    code = main(["demo", "--out", str(tmp_path), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    data = json.loads(out)
     names = sorted(p.name for p in tmp_path.glob("*.png"))
     assert "fig5_indoor.png" in names and len(names) == 7
     runs = {(x["scenario"], x["method"]): x["status"] for x in data["runs"]}
