@@ -227,7 +227,9 @@ def test_a_dask_worker_killed_mid_run_is_reported_and_the_run_goes_on(tmp_path, 
     assert any("left the cluster" in m for m in messages), messages
 
 
-def test_bad_executor_options_are_one_clear_line(tmp_path, capsys):
+def test_bad_executor_options_are_one_clear_line(tmp_path, capsys, monkeypatch):
+    # a refused port is retried until the connection's time-out: 1 s of it is enough here
+    monkeypatch.setattr("iapf.experiments.executors.CONNECT_SECONDS", 1)
     base = ["bench", "run", "builtin", "--out", str(tmp_path / "x")]
     for extra, message in (
         (["--workers", "-1"], "--workers must be >= 0"),
