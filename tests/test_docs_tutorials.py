@@ -6,7 +6,8 @@ tutorials use), and must exit as the page says: 0, or the ``(exit N)`` line righ
 
 ``iapf`` commands run in this process (``iapf.cli.commands.main``), so the suite does not
 pay a new interpreter and numba's imports per command. The Dask tutorial's scheduler address
-is replaced by a ``LocalCluster``'s (the page shows how to start one by hand).
+is replaced by that of a ``LocalCluster`` of the tests (the page shows how to start one by
+hand).
 """
 
 from __future__ import annotations
@@ -112,16 +113,10 @@ def test_tutorial_runs(name, folder, capsys):
         assert (folder / "barn_path.csv").read_text().startswith("x,y\n")
 
 
-def test_dask_tutorial_runs(folder, capsys):
-    pytest.importorskip("distributed")
-    from distributed import LocalCluster
-
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    ) as cluster:
-        for kind, text, expected in steps(TUTORIALS / "dask.md"):
-            code = _run(kind, text, cluster.scheduler_address)
-            out = capsys.readouterr()
-            assert code == expected, f"{text}\nexit {code}\n{out.out[-2000:]}\n{out.err[-2000:]}"
+def test_dask_tutorial_runs(folder, capsys, dask_scheduler):
+    for kind, text, expected in steps(TUTORIALS / "dask.md"):
+        code = _run(kind, text, dask_scheduler)
+        out = capsys.readouterr()
+        assert code == expected, f"{text}\nexit {code}\n{out.out[-2000:]}\n{out.err[-2000:]}"
     for folder in ("rooms-results", "rooms-python", "barn-results"):
         assert len(Path(folder, "records.csv").read_text().splitlines()) > 1, folder

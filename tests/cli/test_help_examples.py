@@ -140,27 +140,10 @@ def _examples(parser: argparse.ArgumentParser) -> list[str]:
     return [ln.strip() for ln in block.splitlines() if ln.strip().startswith("iapf")]
 
 
-@pytest.fixture(scope="module")
-def scheduler() -> Iterator[Callable[[], str]]:
-    """A local Dask scheduler, started by the first example that names one."""
-    with contextlib.ExitStack() as stack:
-
-        def address() -> str:
-            if not clusters:
-                from distributed import LocalCluster
-
-                cluster = LocalCluster(
-                    n_workers=1,
-                    threads_per_worker=1,
-                    processes=True,
-                    host="127.0.0.1",
-                    dashboard_address=None,
-                )
-                clusters.append(stack.enter_context(cluster))
-            return str(clusters[0].scheduler_address)
-
-        clusters: list[object] = []
-        yield address
+@pytest.fixture
+def scheduler(request: pytest.FixtureRequest) -> Callable[[], str]:
+    """The address of a local Dask scheduler, started by the first example that names one."""
+    return lambda: str(request.getfixturevalue("dask_scheduler"))
 
 
 PARSERS = list(_parsers(build_parser()))

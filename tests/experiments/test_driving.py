@@ -283,20 +283,15 @@ def test_the_gallery_replays_each_episode_as_it_was_recorded(barn_run):
     assert np.isfinite(res.trajectory.pose).all()
 
 
-def test_online_records_are_the_same_on_a_dask_cluster(barn_run, tmp_path):
-    from distributed import LocalCluster
-
+def test_online_records_are_the_same_on_a_dask_cluster(barn_run, tmp_path, dask_scheduler):
     from iapf.experiments import DaskCluster
 
     folder, d, _ = barn_run
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    ) as cluster:
-        executor = DaskCluster(cluster.scheduler_address)
-        try:
-            run_experiment(d, tmp_path, executor, progress=False)
-        finally:
-            executor.close()
+    executor = DaskCluster(dask_scheduler)
+    try:
+        run_experiment(d, tmp_path, executor, progress=False)
+    finally:
+        executor.close()
     assert stable(load_records(tmp_path)).equals(stable(load_records(folder)))
 
 

@@ -164,35 +164,32 @@ def test_progress_bar_shows_the_rate_and_the_time_left(tmp_path):
     assert "<00:00" in res.stderr  # the ETA
 
 
-def test_the_records_are_the_same_on_a_dask_cluster(tmp_path, reference, capsys):
-    from distributed import Client, LocalCluster
+def test_the_records_are_the_same_on_a_dask_cluster(tmp_path, reference, capsys, dask_scheduler):
+    from distributed import Client
 
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    ) as cluster:
-        out = tmp_path / "dask"
-        args = [
-            "bench",
-            "run",
-            *SUITES,
-            "--methods",
-            METHODS,
-            "--out",
-            str(out),
-            "--scheduler",
-            cluster.scheduler_address,
-            "--progress",
-            "off",
-            "--json",
-        ]
-        assert main(args) == 0
-        report = json.loads(capsys.readouterr().out)
-        assert report["executor"] == "dask" and report["workers"] == 2 and report["complete"]
-        check_complete(out, reference)
-        hosts = set(load_records(out).column("worker").to_pylist())
-        with Client(cluster.scheduler_address) as client:
-            pids = set(client.run(os.getpid).values())
-        assert {int(w.rsplit(":", 1)[1]) for w in hosts} <= pids
+    out = tmp_path / "dask"
+    args = [
+        "bench",
+        "run",
+        *SUITES,
+        "--methods",
+        METHODS,
+        "--out",
+        str(out),
+        "--scheduler",
+        dask_scheduler,
+        "--progress",
+        "off",
+        "--json",
+    ]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["executor"] == "dask" and report["workers"] == 2 and report["complete"]
+    check_complete(out, reference)
+    hosts = set(load_records(out).column("worker").to_pylist())
+    with Client(dask_scheduler) as client:
+        pids = set(client.run(os.getpid).values())
+    assert {int(w.rsplit(":", 1)[1]) for w in hosts} <= pids
 
 
 def test_a_dask_worker_killed_mid_run_is_reported_and_the_run_goes_on(tmp_path, reference):
