@@ -440,15 +440,19 @@ def test_dilate_ascii() -> None:
 
 
 def _dilate_by_footprint(g: OccupancyGrid, inflation: float) -> np.ndarray:
-    """The definition, the slow way: a binary dilation by every offset within reach."""
-    from scipy import ndimage
+    """The definition, the slow way: a binary dilation by every offset within reach (as the
+    count of blocked cells at those offsets, a convolution: by FFT, for the structures of up
+    to 83 x 83 offsets that a direct dilation took seconds over)."""
+    from scipy import signal
 
     k = int(np.ceil(inflation / g.resolution + 0.5))
     off = np.arange(-k, k + 1)
     di, dj = np.meshgrid(off, off, indexing="ij")
     gap = np.hypot(np.maximum(np.abs(di) - 0.5, 0), np.maximum(np.abs(dj) - 0.5, 0))
-    padded = np.pad(g.occupied, k, constant_values=True)
-    return ndimage.binary_dilation(padded, structure=gap * g.resolution <= inflation)[k:-k, k:-k]
+    padded = np.pad(g.occupied, k, constant_values=True).astype(float)
+    reach = (gap * g.resolution <= inflation).astype(float)  # symmetric: no flip needed
+    blocked_in_reach = signal.fftconvolve(padded, reach, mode="same")
+    return (blocked_in_reach > 0.5)[k:-k, k:-k]
 
 
 def test_dilate_equals_the_dilation_by_the_disc_of_squares() -> None:
