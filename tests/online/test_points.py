@@ -33,6 +33,19 @@ def test_nearest_is_exact_below_its_cap(seed, n):
         assert nearest(g, x, y) == pytest.approx(brute(pts, x, y, 0.6), abs=1e-12)
 
 
+def test_a_far_reach_buckets_no_more_cells_than_its_points_need():
+    # a robot that brakes at 0.001 m/s^2 reaches 1000 m: the grid stops at its hits
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-2, 2, (100, 2))
+    g = point_grid(pts, 0.0, 0.0, 1000.0, 0.6)
+    assert g.nx == g.ny <= 2 * math.ceil((2 + 0.6) / 0.6)
+    assert len(g.items) == 100  # every hit in a bucket
+    for x, y in [*rng.uniform(-3, 3, (200, 2)), (500.0, 0.0), (-999.0, 999.0)]:
+        assert nearest(g, x, y) == pytest.approx(brute(pts, x, y, 0.6), abs=1e-12)
+    empty = point_grid(np.empty((0, 2)), 0.0, 0.0, 1000.0, 0.6)
+    assert empty.nx == 2 and nearest(empty, 0.0, 0.0) == 0.6
+
+
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**16), n=st.integers(1, 300))
 def test_the_distance_grid_never_underestimates_and_rarely_overestimates(seed, n):

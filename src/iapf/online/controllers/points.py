@@ -88,10 +88,13 @@ def point_grid(points: Vec, x: float, y: float, reach: float, cap: float) -> Poi
     """
     if not cap > 0:
         raise ValueError(f"cap must be > 0, got {cap}")
-    half = reach + cap
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    # no wider than the points: beyond them every query is answered cap anyway (a robot of
+    # tiny deceleration reaches 1000 m: 16 million empty cells a step)
+    far = float(np.max(np.abs(pts - np.array([x, y])))) if len(pts) else 0.0
+    half = min(reach, far) + cap if math.isfinite(far) else reach + cap
     n = max(1, int(math.ceil(2 * half / cap)))
     x0, y0 = x - half, y - half
-    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
     start, items = _buckets(pts, x0, y0, cap, n, n)
     return PointGrid(pts, start, items, float(x0), float(y0), float(cap), n, n)
 
