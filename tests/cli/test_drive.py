@@ -157,7 +157,7 @@ def test_outputs_are_checked_before_the_drive(capsys, tmp_path, monkeypatch, arg
     (tmp_path / "folder.csv").mkdir()
     if message is None:  # a bag name in capitals is one MCAP file, like run.mcap
         code, _, err = _run(
-            capsys, "--scenario", "corridor-people", "--set", "drive.time_limit=2", *args
+            capsys, "--scenario", "corridor-people", "--set", "drive.time_limit=0.5", *args
         )
         assert code == 1, err
         assert (tmp_path / "b.MCAP").is_file()
