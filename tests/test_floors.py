@@ -12,14 +12,16 @@ from iapf.scenarios.generate import random_floor
 SEEDS = range(1000, 1100)  # not the seeds used while developing (0-299)
 
 
+@pytest.fixture(scope="module")
+def classic() -> list[tuple[iapf.Scenario, iapf.PlanResult]]:
+    """Each floor with the classic field's run (it has no global planner: planned once)."""
+    floors = [sc for seed in SEEDS for sc in random_floor(seed, pairs=2, robot_radius=0.25)]
+    return [(sc, iapf.plan(sc, "apf")) for sc in floors]
+
+
 @pytest.fixture(scope="module", params=["astar", "jps"])
-def outcomes(request) -> list[tuple[iapf.Scenario, iapf.PlanResult, iapf.PlanResult]]:
-    out = []
-    for seed in SEEDS:
-        for sc in random_floor(seed, pairs=2, robot_radius=0.25):
-            res = iapf.plan(sc, "iapf", global_planner=request.param)
-            out.append((sc, res, iapf.plan(sc, "apf")))
-    return out
+def outcomes(request, classic) -> list[tuple[iapf.Scenario, iapf.PlanResult, iapf.PlanResult]]:
+    return [(sc, iapf.plan(sc, "iapf", global_planner=request.param), c) for sc, c in classic]
 
 
 def test_iapf_reaches_at_least_98_percent_of_reachable_goals(outcomes):
