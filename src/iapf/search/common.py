@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import shown
 from ..errors import ArgumentTypeError, ParameterError
 from ..status import Status
-from .core import MAX_GENERATION, OVERFLOW, REACHED, SQRT2, pad_free
+from .core import MAX_GENERATION, OVERFLOW, REACHED, SQRT2, pad_free, same_cells
 from .heap import BUCKETS
 
 __all__ = ["GridPath", "path_cost", "turning_points", "HEURISTICS", "SQRT2"]
@@ -93,10 +93,14 @@ class Scratch:
     ``rec`` holds the node records of :mod:`iapf.search.core` (g, mark and parent of each
     cell), valid only where the mark is of the current generation ``gen``, so nothing
     needs a reset. ``ent``, ``nodes`` and ``heads`` hold the radix heap; ``free``
-    the padded free mask, for the searches that build it per query.
+    the padded free mask, for the searches that take the grid per query, and what was
+    derived from it: ``grid`` a flat copy of the grid (None before the first) and
+    ``shape`` its shape, ``table`` its jump distances (:mod:`iapf.search.jumptable`,
+    None until built) and ``scan_s`` the seconds scanning searches have spent on it.
     """
 
-    __slots__ = ("cells", "gen", "rec", "ent", "nodes", "heads", "free")
+    __slots__ = ("cells", "gen", "rec", "ent", "nodes", "heads", "free", "grid", "shape",
+                 "table", "scan_s")  # fmt: skip
 
     def __init__(self, cells: int) -> None:
         self.cells = cells
@@ -104,6 +108,10 @@ class Scratch:
         self.rec = np.zeros(2 * cells, dtype=np.int64)  # calloc: untouched pages stay free
         self.heads = np.empty(2 * BUCKETS, dtype=np.int64)
         self.free = np.empty(0, dtype=np.bool_)
+        self.grid: NDArray[np.bool_] | None = None
+        self.shape: tuple[int, ...] = ()
+        self.table: NDArray[np.int32] | None = None
+        self.scan_s = 0.0
         self.grow_heap(cells + 64)
 
     def grow_heap(self, capacity: int) -> None:
@@ -119,11 +127,26 @@ class Scratch:
         return self.gen
 
     def padded_free(self, occ: NDArray[np.bool_]) -> NDArray[np.bool_]:
-        """``occ``'s padded free mask, written into this scratch's own buffer."""
+        """``occ``'s padded free mask, in this scratch's own buffer.
+
+        When ``occ`` holds the cells of the last grid (compared with the copy kept of it,
+        8 cells at a time), the mask is already there; otherwise it is written, and what
+        was derived from the old grid (``table``, ``scan_s``) goes.
+        """
         n = (occ.shape[0] + 2) * (occ.shape[1] + 2)
+        flat = occ.reshape(-1)
         if self.free.size < n:
             self.free = np.empty(n, dtype=np.bool_)
+        elif self.grid is not None and self.shape == occ.shape and same_cells(flat, self.grid):
+            return self.free
         pad_free(occ, self.free)
+        if self.grid is None or self.grid.size != flat.size:
+            self.grid = flat.copy()
+        else:
+            np.copyto(self.grid, flat)
+        self.shape = occ.shape
+        self.table = None
+        self.scan_s = 0.0
         return self.free
 
 

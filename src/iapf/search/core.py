@@ -42,6 +42,7 @@ __all__ = [
     "g_step",
     "pad_free",
     "row_of",
+    "same_cells",
     "set_node",
     "set_word",
     "trace",
@@ -287,3 +288,38 @@ def pad_free(occ: NDArray[np.bool_], out: NDArray[np.bool_]) -> None:
         out[base + cols] = False
         out[base + cols + 1] = False
     out[(rows + 1) * width : (rows + 2) * width] = False
+
+
+@numba.njit(cache=True, nogil=True)
+def same_cells(a: NDArray[np.bool_], b: NDArray[np.bool_]) -> bool:
+    """Whether two flat bool arrays of one size hold the same values, compared 8 at a
+    time, stopping within 4 kB of the first difference.
+
+    Examples
+    --------
+    >>> a = np.zeros(13, dtype=bool)
+    >>> b = a.copy()
+    >>> b[12] = True
+    >>> bool(same_cells(a, a.copy())), bool(same_cells(a, b))
+    (True, False)
+    """
+    n = a.size
+    words = n // 8
+    wa = a[: words * 8].view(np.uint64)
+    wb = b[: words * 8].view(np.uint64)
+    chunks = words // 512
+    for k in range(chunks + 1):
+        diff = np.uint64(0)
+        lo = 512 * k
+        if k < chunks:
+            for i in range(512):  # a fixed count, so that the loop is vectorised
+                diff |= wa[lo + i] ^ wb[lo + i]
+        else:
+            for i in range(lo, words):
+                diff |= wa[i] ^ wb[i]
+        if diff != 0:
+            return False
+    for i in range(words * 8, n):
+        if a[i] != b[i]:
+            return False
+    return True

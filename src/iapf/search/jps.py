@@ -21,11 +21,20 @@ paths (which feed the planner's targets with ``global_planner="jps"``) stay the 
 
 The same search runs on precomputed jump distances (:mod:`iapf.search.jumptable`, which
 :class:`iapf.GridSearch` builds once per grid) instead of scans, with the same result.
+:func:`jps` builds that table itself for a grid it is asked about again and again: each
+query compares the grid with a copy of the last one (8 cells at a time), and once the
+scanning searches on an unchanged grid have taken about as long as building its table
+would (some 60 ns a cell), it builds the table and looks the scans up from then on, as a
+ski rental: a user who asks a few questions pays for no table, one who asks many pays
+for it once, and in no case more than about twice the better of the two. The answers
+(cells, cost, expanded) are the same either way; a grid changed in place, or another
+grid, is compared, found different and searched as it is now.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 
 import numba
@@ -53,7 +62,7 @@ from .core import (
     word_of,
 )
 from .heap import lowest_set_bit, radix_full, radix_key, radix_pop, radix_push, radix_start
-from .jumptable import DC, DR, table_jump
+from .jumptable import DC, DR, build_table, table_jump
 from .landmarks import alt_bound
 
 __all__ = ["jps"]
@@ -61,6 +70,8 @@ __all__ = ["jps"]
 NO_TABLE = np.zeros(0, dtype=np.int32)
 NO_DIST = np.zeros(0, dtype=np.float64)
 ALT_GAIN = 1.02  # landmark bounds are used when, at the start, they beat h by this factor
+TABLE_BUILD_S_PER_CELL = 6e-8  # what a jump table costs to build: 15-25 ms on 514² cells
+TABLE_MAX_CELLS = 2**21  # jps keeps a jump table (32 bytes a cell) for grids up to ~1448²
 
 
 UNBOUNDED = 1 << 40  # steps: a scan no cost bound limits
@@ -413,9 +424,12 @@ def jps(
     """Shortest 8-connected path without corner cutting, by Jump Point Search.
 
     Same arguments and result as :func:`iapf.astar` (and the same scratch buffers);
-    ``expanded`` counts jump points. For many queries on one grid,
-    :meth:`iapf.GridSearch.jps` looks the scans up in a table built once, and is faster
-    still.
+    ``expanded`` counts jump points. Asked often about one grid (the same cells, whether
+    the same array or not), it builds that grid's jump table once scanning has cost
+    about as much, and looks the scans up from then on, with the same answers (it keeps
+    the table, 32 bytes a cell, for grids up to about 1448², until it is asked about
+    another grid). :meth:`iapf.GridSearch.jps` builds the table at once, and adds
+    landmark bounds.
 
     Examples
     --------
@@ -430,12 +444,20 @@ def jps(
     occ = as_occupied(occupied)
     s = as_cell("start", start, occ.shape)
     g = as_cell("goal", goal, occ.shape)
-    cols = occ.shape[1] + 2
-    scratch = SHARED_POOL.take((occ.shape[0] + 2) * cols)
+    rows, cols = occ.shape[0] + 2, occ.shape[1] + 2
+    scratch = SHARED_POOL.take(rows * cols)
     try:
         free = scratch.padded_free(occ)
         flat_s = (s[0] + 1) * cols + s[1] + 1
         flat_g = (g[0] + 1) * cols + g[1] + 1
-        return run(SEARCHES[octile], free, cols, flat_s, flat_g, scratch)
+        if scratch.table is not None:
+            more = (scratch.table, NO_DIST, 0)
+            return run(TABLE_SEARCHES[octile], free, cols, flat_s, flat_g, scratch, *more)
+        t0 = time.perf_counter()
+        path = run(SEARCHES[octile], free, cols, flat_s, flat_g, scratch)
+        scratch.scan_s += time.perf_counter() - t0
+        if scratch.scan_s > TABLE_BUILD_S_PER_CELL * rows * cols and rows * cols <= TABLE_MAX_CELLS:
+            scratch.table = build_table(free, rows, cols)  # scanning has cost what this will
+        return path
     finally:
         SHARED_POOL.give(scratch)
