@@ -22,7 +22,7 @@ def answer(p: GridPath) -> tuple:
 
 @pytest.fixture
 def table_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The table is built after the first scanning search on a grid."""
+    """The table is built at the first search on a grid."""
     monkeypatch.setattr(jps_module, "TABLE_BUILD_S_PER_CELL", 0.0)
 
 
@@ -53,7 +53,7 @@ def test_the_table_answers_as_the_scans_do(monkeypatch: pytest.MonkeyPatch) -> N
         scanned = [answer(iapf.jps(occ, s, g, heuristic=h)) for s, g in asked for h in HEURISTICS]
         assert kept_table() is None
         monkeypatch.setattr(jps_module, "TABLE_BUILD_S_PER_CELL", 0.0)
-        iapf.jps(occ, *asked[0])  # scans, then builds the table
+        iapf.jps(occ, *asked[0])  # builds the table first
         assert kept_table() is not None
         tabled = [answer(iapf.jps(occ, s, g, heuristic=h)) for s, g in asked for h in HEURISTICS]
         assert tabled == scanned
@@ -119,4 +119,13 @@ def test_scanning_searches_build_no_table() -> None:
     occ = np.zeros((30, 30), dtype=bool)
     for _ in range(3):
         iapf.jps(occ, (0, 0), (29, 29))
+    assert kept_table() is None
+
+
+def test_one_or_two_queries_build_no_table() -> None:
+    # whatever the searches cost, each counts at most half of the table's build
+    occ = read_map(DATA / "8room_000.map").occupied
+    SHARED_POOL.spare.clear()
+    for s, g in queries(occ, 2, 7):
+        iapf.jps(occ, s, g)
     assert kept_table() is None

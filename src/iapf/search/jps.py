@@ -24,9 +24,10 @@ The same search runs on precomputed jump distances (:mod:`iapf.search.jumptable`
 :func:`jps` builds that table itself for a grid it is asked about again and again: each
 query compares the grid with a copy of the last one (8 cells at a time), and once the
 scanning searches on an unchanged grid have taken about as long as building its table
-would (some 60 ns a cell), it builds the table and looks the scans up from then on, as a
-ski rental: a user who asks a few questions pays for no table, one who asks many pays
-for it once, and in no case more than about twice the better of the two. The answers
+would (some 60 ns a cell; one search counts at most half of that), it builds the table
+and looks the scans up from then on, as a ski rental: a grid asked about once or twice
+costs no table, one asked about often pays for it once, and about twice the better of
+the two at most. The answers
 (cells, cost, expanded) are the same either way; a grid changed in place, or another
 grid, is compared, found different and searched as it is now.
 """
@@ -450,14 +451,17 @@ def jps(
         free = scratch.padded_free(occ)
         flat_s = (s[0] + 1) * cols + s[1] + 1
         flat_g = (g[0] + 1) * cols + g[1] + 1
+        build_s = TABLE_BUILD_S_PER_CELL * rows * cols
+        if scratch.table is None and scratch.scan_s >= build_s and rows * cols <= TABLE_MAX_CELLS:
+            scratch.table = build_table(free, rows, cols)  # scanning has cost what this will
         if scratch.table is not None:
             more = (scratch.table, NO_DIST, 0)
             return run(TABLE_SEARCHES[octile], free, cols, flat_s, flat_g, scratch, *more)
         t0 = time.perf_counter()
         path = run(SEARCHES[octile], free, cols, flat_s, flat_g, scratch)
-        scratch.scan_s += time.perf_counter() - t0
-        if scratch.scan_s > TABLE_BUILD_S_PER_CELL * rows * cols and rows * cols <= TABLE_MAX_CELLS:
-            scratch.table = build_table(free, rows, cols)  # scanning has cost what this will
+        # one search counts at most half: neither a first call (which loads the compiled
+        # code) nor a single long search builds a table that no second query may use
+        scratch.scan_s += min(time.perf_counter() - t0, 0.5 * build_s)
         return path
     finally:
         SHARED_POOL.give(scratch)
