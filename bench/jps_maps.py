@@ -112,7 +112,7 @@ def _cells(path: Any) -> NDArray[np.int64] | None:
 
 
 def iapf_jps(built: dict[str, int | None]) -> Method:
-    """``iapf.jps(grid, s, g)``; ``built[map]`` gets the call after which it held a table."""
+    """``iapf.jps(grid, s, g)``; ``built[key]`` gets the call that built (and first used) a table."""
     calls = {"n": 0}
 
     def prepare(occ: NDArray[np.bool_]) -> Any:
@@ -223,7 +223,7 @@ def run_map(m: Map, methods: list[Method], built: dict[str, int | None], args: A
         "blocked": float(m.occupied.mean()),
         "queries": len(m.queries),
         "table_build_ms": table_build_ms(m.occupied, args.builds),
-        "table_after_calls": built.get(key),
+        "table_built_at_call": built.get(key),
         "adjacent_us": adjacent,
         "same_cells_as_scans": int(sum(same)),
         "costs_sha256": cost_hash([(m.name, i, ours[i]["cost"]) for i in sorted(ours)]),
@@ -295,12 +295,12 @@ def fixed_cost_table(run: dict[str, Any]) -> str:
         body.append(
             [mi["name"], _f(a.get("iapf.jps")), _f(a.get("iapf.jps scans")),
              _f(a.get("GridSearch.jps")), _f(a.get("pyastar2d")), _f(mi["table_build_ms"]),
-             _f(mi["table_after_calls"]), f"{mi['same_cells_as_scans']}/{mi['queries']}",
+             _f(mi["table_built_at_call"]), f"{mi['same_cells_as_scans']}/{mi['queries']}",
              f"`{mi['costs_sha256'][:12]}`"]
         )  # fmt: skip
     return markdown_table(
         ["map", "iapf.jps µs", "scans µs", "GridSearch.jps µs", "pyastar2d µs",
-         "table build ms", "table after calls", "same cells as scans", "costs sha256"],
+         "table build ms", "table built at call", "same cells as scans", "costs sha256"],
         body,
     )  # fmt: skip
 

@@ -251,6 +251,33 @@ def grid_search_section(run: Run) -> list[str]:
     return out
 
 
+def jps_maps_section(run: Run) -> list[str]:
+    from jps_maps import fixed_cost_table, summary_table
+
+    load = run.get("load_average") or {}
+    return [
+        f"- load average (1, 5, 15 min) at the start {load_text(load.get('start'))}, at the end "
+        f"{load_text(load.get('end'))}; wall time {run['wall_s']:.0f} s",
+        f"- timing: {run['timing']}",
+        *[f"- {x['name']}: {x['note']}" for x in run["methods"]],
+        *[f"- {n}" for n in run["notes"]],
+        "",
+        "### Median query, and the ratio to pyastar2d in this run",
+        "",
+        summary_table(run),
+        "",
+        "### A query to a neighbour cell (median µs), the jump table, the answers",
+        "",
+        fixed_cost_table(run),
+        "",
+        "`table built at call`: the `iapf.jps` call on the map (counting its warm-up and "
+        "timed queries) that built the map's jump table and used it first; "
+        "`same cells as scans`: queries whose cells equal those of the search without a "
+        f"table; sha256 of all `iapf.jps` costs: `{run['costs_sha256'][:16]}`; every "
+        f"iapf cost optimal: {fmt(run['all_optimal'])}.",
+    ]
+
+
 def allocator_section(run: Run) -> list[str]:
     rows = []
     for phase in run["phases"]:
@@ -656,6 +683,8 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("fields.json", "Potential field", fields_section, "docs/notes/speed-targets.md"),
     ("first_run.json", "The first command", first_run_section, "docs/notes/speed-targets.md"),
     ("grid_search.json", "Grid search, as users call it", grid_search_section,
+     "docs/notes/grid-search.md"),
+    ("jps_maps.json", "Jump Point Search on MovingAI's city and room maps", jps_maps_section,
      "docs/notes/grid-search.md"),
     ("grid_allocator.json", "Grid search and the allocator (glibc's defaults)",
      allocator_section, "docs/notes/grid-search.md"),
