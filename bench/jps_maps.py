@@ -112,7 +112,7 @@ def _cells(path: Any) -> NDArray[np.int64] | None:
 
 
 def iapf_jps(built: dict[str, int | None]) -> Method:
-    """``iapf.jps(grid, s, g)``; ``built[key]`` gets the call that built (and first used) a table."""
+    """``iapf.jps(grid, s, g)``; ``built[key]``: the call that built (and first used) a table."""
     calls = {"n": 0}
 
     def prepare(occ: NDArray[np.bool_]) -> Any:
