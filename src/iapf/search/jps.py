@@ -27,9 +27,9 @@ scanning searches on an unchanged grid have taken about as long as building its 
 would (some 60 ns a cell; one search counts at most half of that), it builds the table
 and looks the scans up from then on, as a ski rental: a grid asked about once or twice
 costs no table, one asked about often pays for it once, and about twice the better of
-the two at most. The answers
-(cells, cost, expanded) are the same either way; a grid changed in place, or another
-grid, is compared, found different and searched as it is now.
+the two at most. The answers (cells, cost, expanded) are the same either way; a grid
+changed in place, or another grid, is compared, found different and searched as it is
+now.
 """
 
 from __future__ import annotations
