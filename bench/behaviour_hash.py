@@ -2,7 +2,11 @@
 
 A fixed set of problems is planned and driven with default arguments: the built-in offline
 cases with every offline method, random floors 0-19 and the BARN test worlds with IAPF and the
-classic field, the built-in online scenarios and a BARN world with every controller. Each
+classic field, the built-in online scenarios and a BARN world with every controller. Then
+the planner's variants: floors 20-39 (two pairs each) with IAPF, and the built-in cases and
+floors 0-9 with IAPF on the octile heuristic, on JPS, without clearance margin and with
+targets on a trap only, and with A* alone; and each of floors 0-19 planned a second time on
+the same world (which keeps its grids, and what it learnt of them, from the first plan). Each
 result is reduced to what it did (status, every path point and target bit for bit, the
 measures but the timings) and hashed; the table prints one short hash per problem and the
 hash of all of them, and the JSON keeps both.
@@ -10,6 +14,7 @@ hash of all of them, and the JSON keeps both.
     python bench/behaviour_hash.py                    # prints the table, writes JSON
     python bench/behaviour_hash.py --out before.json  # then compare two files:
     python bench/behaviour_hash.py --compare before.json after.json
+    python bench/behaviour_hash.py --only plan       # the cases whose name starts so
 
 Timings (planning time, compute time of a control step, replanning time) are left out: they
 are measurements of the machine, not of the method.
@@ -37,6 +42,13 @@ DEFAULT_OUT = HERE / "results" / "behaviour_hash.json"
 OFFLINE_METHODS = ("apf", "iapf", "astar")
 CONTROLLERS = ("iapf", "apf", "dwa", "rpp")
 ONLINE = ("indoor-box", "indoor-door", "corridor-people", "lab-crowd")
+VARIANTS: dict[str, dict[str, Any]] = {
+    "octile": {"heuristic": "octile"},
+    "jps": {"global_planner": "jps"},
+    "nomargin": {"clearance_margin": 0.0},
+    "ontrap": {"targets": "on-trap"},
+}
+"""The planner's settings hashed besides its defaults, by name."""
 
 
 def _is_timing(key: str) -> bool:
@@ -62,8 +74,9 @@ def _measures(obj: Any) -> list[tuple[str, Any]]:
     return [(k, getattr(obj, k)) for k in sorted(fields) if not _is_timing(k)]
 
 
-def plan_hash(scenario: Any, method: str) -> str:
-    res = iapf.plan(scenario, method=method)
+def plan_hash(scenario: Any, method: str, repeat: int = 1, **overrides: Any) -> str:
+    for _ in range(repeat):
+        res = iapf.plan(scenario, method=method, **overrides)
     return _digest(
         [str(res.status), res.path, res.targets, len(res.trap_events), *_measures(res.metrics)]
     )
@@ -97,6 +110,20 @@ def cases() -> list[tuple[str, Any]]:
     for p in problems:
         for m in ("iapf", "apf"):
             out.append((f"plan {p.name} {m}", lambda p=p, m=m: plan_hash(p.scenario(), m)))
+    for p in problems[:20]:
+        out.append((f"plan {p.name} iapf again", lambda p=p: plan_hash(p.scenario(), "iapf", 2)))
+    for p in parse_suite("floors:seeds=20-39,pairs=2"):
+        out.append((f"plan {p.name} iapf", lambda p=p: plan_hash(p.scenario(), "iapf")))
+    variant_problems = [(n, lambda n=n: iapf.builtin(n)) for n in iapf.builtin_names()] + [
+        (p.name, p.scenario) for p in parse_suite("floors:seeds=0-9")
+    ]
+    for name, make in variant_problems:
+        for v, over in VARIANTS.items():
+            out.append(
+                (f"plan {name} iapf {v}", lambda m=make, o=over: plan_hash(m(), "iapf", **o))
+            )
+        if name.startswith("floor"):
+            out.append((f"plan {name} astar", lambda m=make: plan_hash(m(), "astar")))
     for name in ONLINE:
         for c in CONTROLLERS:
             out.append((f"drive {name} {c}", lambda n=name, c=c: drive_hash(n, c, time_limit=20.0)))
@@ -112,9 +139,11 @@ def cases() -> list[tuple[str, Any]]:
     return out
 
 
-def run(out: Path) -> dict[str, Any]:
+def run(out: Path, only: str = "") -> dict[str, Any]:
     hashes: dict[str, str] = {}
     for name, thunk in cases():
+        if not name.startswith(only):
+            continue
         hashes[name] = thunk()
         print(f"{hashes[name]}  {name}", flush=True)
     total = _digest(sorted(hashes.items()))
@@ -139,10 +168,11 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
     ap.add_argument("--compare", nargs=2, type=Path, metavar=("BEFORE", "AFTER"))
+    ap.add_argument("--only", default="", metavar="PREFIX", help="the cases named so")
     args = ap.parse_args()
     if args.compare:
         return compare(*args.compare)
-    run(args.out)
+    run(args.out, args.only)
     return 0
 
 
