@@ -26,6 +26,9 @@ __all__ = ["ShapeWorld", "index_entries", "raster_work"]
 _BORDER = 1.0  # border walls as drawn, and the margin of the bucket grid, metres
 BUCKET = 1.0  # side of a bucket of the obstacle index, metres
 POLYGON_EDGE_COST = 10  # a polygon edge costs the rasteriser about ten box tests
+RASTERS_KEPT = 4  # rasterised grids a world keeps, the oldest going first (a plan asks for
+# up to four: the margin's, the radius's and two fallbacks between them)
+RASTER_KEPT_CELLS = 2**22  # a larger grid (16 MB and more at 4,000 x 4,000) is not kept
 
 
 def _is_number(v: object) -> bool:
@@ -190,6 +193,9 @@ class ShapeWorld(PackedQueries):
     rectangles: Sequence[Sequence[float]] = ()
     polygons: Sequence[ArrayLike] = ()
     arrays: Packed = field(init=False, repr=False)
+    _rasters: dict[tuple[float, float], OccupancyGrid] = field(
+        init=False, repr=False, default_factory=dict
+    )
 
     def __post_init__(self) -> None:
         sides = _reals(self.size, 2)
@@ -281,6 +287,10 @@ class ShapeWorld(PackedQueries):
     def occupancy(self, resolution: float, inflation: float) -> OccupancyGrid:
         """Rasterise: a cell is blocked when its centre is within ``inflation`` of an obstacle.
 
+        Kept for the world's lifetime (the grids are read-only, the world never changes): a
+        plan asks for the same few inflations (the margin's, the radius's), and so does
+        every later plan on the world.
+
         Examples
         --------
         >>> w = ShapeWorld((4.0, 2.0), rectangles=[(1.0, 0.0, 2.0, 1.0)])
@@ -293,6 +303,24 @@ class ShapeWorld(PackedQueries):
             raise ParameterError(f"resolution must be > 0, got {resolution}")
         if inflation < 0:
             raise ParameterError(f"inflation must be >= 0, got {inflation}")
+        key = (float(resolution), float(inflation))
+        kept = self._rasters.get(key)
+        if kept is None:
+            kept = self._rasterise(*key)
+            if kept.occupied.size <= RASTER_KEPT_CELLS:
+                if len(self._rasters) >= RASTERS_KEPT:
+                    self._rasters.pop(next(iter(self._rasters)))
+                self._rasters[key] = kept
+        return kept
+
+    def __getstate__(self) -> dict[str, object]:
+        # the kept grids stay behind: a pickled world (sent to a worker) is its obstacles
+        return {k: v for k, v in self.__dict__.items() if k != "_rasters"}
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state, _rasters={})
+
+    def _rasterise(self, resolution: float, inflation: float) -> OccupancyGrid:
         w, h = self.size
         try:
             rows, cols = limits.check_grid_size(w, h, resolution, "rasterising the world")
