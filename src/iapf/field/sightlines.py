@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ..nrtfree import inlined, refcount_free
 from ..world.packed import Packed
-from ..world.queries import part_buffer, segment_clearance_in
+from ..world.queries import part_buffer, segment_blocker_in
 
 __all__ = ["thin_bounded"]
 
@@ -44,15 +44,32 @@ def _work(w: Packed, ax: float, ay: float, bx: float, by: float, clearance: floa
 
 @inlined
 def _sees(
-    w: Packed, p: NDArray[np.float64], i: int, j: int, clearance: float, buf: NDArray[np.int64]
+    w: Packed,
+    p: NDArray[np.float64],
+    i: int,
+    j: int,
+    clearance: float,
+    buf: NDArray[np.int64],
+    hint: NDArray[np.int64],
 ) -> bool:
+    """Whether the segment i-j keeps ``clearance``; ``hint[0]`` is the part that blocked
+    the last sight line that was blocked (tried first), and is updated."""
     x0, y0, x1, y1 = p[i, 0], p[i, 1], p[j, 0], p[j, 1]
-    return segment_clearance_in(w, x0, y0, x1, y1, clearance, buf) >= clearance
+    blocker = segment_blocker_in(w, x0, y0, x1, y1, clearance, hint[0], buf)
+    if blocker < 0:
+        return True
+    hint[0] = blocker
+    return False
 
 
 @refcount_free
 def _gallop(
-    w: Packed, p: NDArray[np.float64], i: int, clearance: float, buf: NDArray[np.int64]
+    w: Packed,
+    p: NDArray[np.float64],
+    i: int,
+    clearance: float,
+    buf: NDArray[np.int64],
+    hint: NDArray[np.int64],
 ) -> int:
     """A far point in sight of ``i``: doubling steps, then bisection (``i + 1`` at least)."""
     last = len(p) - 1
@@ -61,7 +78,7 @@ def _gallop(
     bad = -1
     while good < last:
         j = min(i + 2 * step, last)
-        if _sees(w, p, i, j, clearance, buf):
+        if _sees(w, p, i, j, clearance, buf, hint):
             good = j
             step *= 2
         else:
@@ -71,7 +88,7 @@ def _gallop(
         lo, hi = good, bad
         while hi - lo > 1:
             mid = (lo + hi) // 2
-            if _sees(w, p, i, mid, clearance, buf):
+            if _sees(w, p, i, mid, clearance, buf, hint):
                 lo = mid
             else:
                 hi = mid
@@ -89,6 +106,7 @@ def thin_bounded(
     i = 0
     spent = 0.0
     buf = part_buffer(w)
+    hint = np.full(1, -1, dtype=np.int64)
     while i < last:
         j = last
         found = False
@@ -97,12 +115,12 @@ def thin_bounded(
                 found = True
                 break
             spent += _work(w, points[i, 0], points[i, 1], points[j, 0], points[j, 1], clearance)
-            if _sees(w, points, i, j, clearance, buf):
+            if _sees(w, points, i, j, clearance, buf, hint):
                 found = True
                 break
             j -= 1
         if not found:  # over budget: the rest of the path gallops
-            j = _gallop(w, points, i, clearance, buf)
+            j = _gallop(w, points, i, clearance, buf, hint)
         kept.append(j)
         i = j
     return np.array(kept, dtype=np.int64)

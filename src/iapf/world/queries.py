@@ -27,6 +27,7 @@ __all__ = [
     "found_buffer",
     "clearance_in",
     "segment_clearance_in",
+    "segment_blocker_in",
     "packed_clearance",
     "packed_segment_clearance",
     "packed_raster",
@@ -384,6 +385,28 @@ def segment_clearance_in(
         if best <= r or r >= reach or r > 1e12:
             return best
         r *= 4.0
+
+
+@refcount_free
+def segment_blocker_in(
+    w: Packed, px: float, py: float, rx: float, ry: float, clear: float, hint: int, buf: Ids
+) -> int:
+    """A part closer than ``clear`` to segment p-r, ``hint`` (a part, or -1) tried first;
+    -1 when there is none, which is when :func:`segment_clearance_in` with reach ``clear``
+    is at least ``clear``.
+
+    A line-of-sight test answers the same as that comparison, and faster where the way is
+    blocked: the first part found closer ends it, and the part that blocked the previous
+    sight line (the hint) often blocks the next one too.
+    """
+    if hint >= 0 and _segment_part(w, hint, px, py, rx, ry) < clear:
+        return hint
+    lo_x, lo_y = min(px, rx) - clear, min(py, ry) - clear
+    hi_x, hi_y = max(px, rx) + clear, max(py, ry) + clear
+    for i in range(_candidates(w, lo_x, lo_y, hi_x, hi_y, buf)):
+        if _segment_part(w, buf[i], px, py, rx, ry) < clear:
+            return buf[i]
+    return -1
 
 
 @numba.njit(cache=True)
