@@ -41,6 +41,7 @@ def compile_kernels() -> float:
     from .planners import PLANNERS, plan
     from .scenario import Scenario
     from .scenarios.builtin import builtin
+    from .search.components import free_regions
     from .search.registry import SEARCHES
     from .world.grid import OccupancyGrid
     from .world.gridworld import GridWorld
@@ -62,6 +63,7 @@ def compile_kernels() -> float:
     for search in SEARCHES.values():
         for heuristic in ("euclidean", "octile"):
             search(occ, (0, 0), (23, 23), heuristic=heuristic)
+    free_regions(occ)  # a planner labels a grid's regions where a search found no path
     cfg = PLANNERS["iapf"].config_type()
     pts = np.array([[2.0, 2.0], [3.0, 3.0]])
     force_at(scenarios[0].world.arrays, motion(cfg, scenarios[0].robot), pts, 5.0, 5.0, 5.0, 5.0)

@@ -12,6 +12,7 @@ slides along this chain of targets (:mod:`iapf.field.chain`).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numba
@@ -20,8 +21,12 @@ from numpy.typing import NDArray
 
 from .. import limits
 from ..nrtfree import inlined
-from ..search.common import GridPath, turning_points
+from ..search.astar import astar
+from ..search.common import EMPTY_CELLS, GridPath, turning_points
+from ..search.components import free_regions
+from ..search.jps import jps
 from ..search.registry import get_search
+from ..status import Status
 from ..world.grid import OccupancyGrid
 from ..world.gridworld import GridWorld
 from ..world.packed import Packed
@@ -86,6 +91,40 @@ def _free_cell(
     return grids.tight, (r, c)
 
 
+_REGIONS: weakref.WeakKeyDictionary[OccupancyGrid, NDArray[np.int32]] = weakref.WeakKeyDictionary()
+"""The free regions (:func:`iapf.search.components.free_regions`) of each grid on which a
+search found no path, for as long as the grid lives (a world keeps its grids)."""
+
+_NO_ROUTE = GridPath(Status.NO_PATH, EMPTY_CELLS, math.inf)
+
+
+def _search_route(
+    grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], cfg: IAPFConfig
+) -> GridPath:
+    """The search of ``cfg`` from cell ``s`` to cell ``g`` on ``grid`` (both opened).
+
+    On a grid where a built-in search once found no path (it expanded the start's whole
+    region to learn that), the grid's free regions are labelled; a later query between
+    two regions is answered from them, with no search (A* and JPS move alike: a path
+    exists exactly when the two cells share a region).
+    """
+    search = get_search(cfg.global_planner)
+    occ = grid.occupied
+    if occ[s] or occ[g]:
+        occ = occ.copy()
+        occ[s] = False
+        occ[g] = False
+        return search(occ, s, g, heuristic=cfg.heuristic)
+    builtin = search is astar or search is jps
+    regions = _REGIONS.get(grid) if builtin else None
+    if regions is not None and regions[s] != regions[g]:
+        return _NO_ROUTE
+    route = search(occ, s, g, heuristic=cfg.heuristic)
+    if not route and builtin and regions is None:
+        _REGIONS[grid] = free_regions(occ)
+    return route
+
+
 def grid_route(
     world: World,
     grids: PlanningGrids,
@@ -106,17 +145,12 @@ def grid_route(
     if grids.tight not in (grid_s, grid_g) and grids.clearance > 0.0:
         fallbacks = [(None, f * grids.clearance) for f in MARGIN_FALLBACKS]
         candidates = [(grids.margin, grids.clearance), *fallbacks, (grids.tight, 0.0)]
-    search = get_search(cfg.global_planner)
+    get_search(cfg.global_planner)  # an unknown name is an error before any rasterising
     res = grids.margin.resolution
     grid, margin = grids.tight, 0.0
     for candidate, margin in candidates:
         grid = candidate if candidate is not None else world.occupancy(res, grids.radius + margin)
-        occ = grid.occupied
-        if occ[s] or occ[g]:
-            occ = occ.copy()
-            occ[s] = False
-            occ[g] = False
-        route = search(occ, s, g, heuristic=cfg.heuristic)
+        route = _search_route(grid, s, g, cfg)
         if route:
             break
     return route, grid, margin
