@@ -8,7 +8,13 @@ from iapf.field.config import IAPFConfig
 from iapf.field.targets import _REGIONS, grid_route, planning_grids
 from iapf.search.astar import astar
 from iapf.search.registry import register_search, unregister_search
-from iapf.world.queries import part_buffer, segment_blocker_in, segment_clearance_in
+from iapf.world.queries import (
+    part_buffer,
+    parts_in_box,
+    segment_blocker_in,
+    segment_clearance_among,
+    segment_clearance_in,
+)
 
 START, GOAL = np.array([1.0, 2.0]), np.array([9.0, 2.0])
 
@@ -90,3 +96,28 @@ def test_a_blocker_is_found_exactly_when_the_segment_keeps_less_than_the_clearan
         assert blocker < len(w.part_box)
         answers.add(sees)
     assert answers == {True, False}
+
+
+@pytest.mark.parametrize("parts", [6, 80])
+def test_the_clearance_among_the_parts_of_a_box_round_a_segment_is_its_clearance_up_to_a_cap(
+    parts,
+):
+    rng = np.random.default_rng(100 + parts)
+    lo = rng.uniform(0.5, 17.0, size=(parts, 2))
+    rects = np.hstack([lo, lo + rng.uniform(0.2, 1.5, size=(parts, 2))]).tolist()
+    tri = [[[3.0, 3.0], [4.5, 3.2], [3.6, 4.4]], [[12.0, 12.0], [14.0, 12.5], [12.5, 14.5]]]
+    w = ShapeWorld((20.0, 20.0), rectangles=rects, polygons=tri).arrays
+    buf, near = part_buffer(w), part_buffer(w)
+    values = set()
+    for _ in range(400):
+        ax, ay, bx, by = rng.uniform(0.0, 20.0, 4)
+        cap = float(rng.choice([0.05, 0.3, 1.5]))
+        grow = float(rng.uniform(0.0, 2.0))  # any box holding the segment's cap-wide band
+        count = parts_in_box(
+            w, min(ax, bx) - cap - grow, min(ay, by) - cap, max(ax, bx) + cap, max(ay, by) + cap,
+            near,
+        )  # fmt: skip
+        got = segment_clearance_among(w, near, count, ax, ay, bx, by, cap)
+        assert got == min(segment_clearance_in(w, ax, ay, bx, by, cap, buf), cap)
+        values.add("capped" if got == cap else "zero" if got == 0.0 else "between")
+    assert values == {"capped", "zero", "between"}

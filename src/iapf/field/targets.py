@@ -31,7 +31,7 @@ from ..world.grid import OccupancyGrid
 from ..world.gridworld import GridWorld
 from ..world.packed import Packed
 from ..world.protocol import World
-from ..world.queries import part_buffer, segment_clearance_in
+from ..world.queries import part_buffer, parts_in_box, segment_clearance_among
 from .config import IAPFConfig
 from .sightlines import thin_bounded
 
@@ -215,11 +215,13 @@ def _bottleneck(
     bx: float,
     by: float,
     cap: float,
-    buf: NDArray[np.int64],
+    near: NDArray[np.int64],
+    count: int,
 ) -> float:
-    """The clearance of segments a-p and p-b together, up to ``cap``."""
-    c = min(segment_clearance_in(w, ax, ay, px, py, cap, buf), cap)
-    return min(c, segment_clearance_in(w, px, py, bx, by, c, buf))
+    """The clearance of segments a-p and p-b together, up to ``cap``, among the parts
+    ``near[:count]`` (every part within ``cap`` of either segment)."""
+    c = segment_clearance_among(w, near, count, ax, ay, px, py, cap)
+    return segment_clearance_among(w, near, count, px, py, bx, by, c)
 
 
 @inlined
@@ -233,7 +235,8 @@ def _best_offset(
     hi: float,
     count: int,
     cap: float,
-    buf: NDArray[np.int64],
+    near: NDArray[np.int64],
+    parts: int,
 ) -> tuple[float, float]:
     """The offset in ``[lo, hi]`` (``count`` steps each way from their middle, outwards) of
     the greatest bottleneck, the first to reach ``cap``; with that bottleneck."""
@@ -254,7 +257,8 @@ def _best_offset(
                 out[i + 1, 0],
                 out[i + 1, 1],
                 cap,
-                buf,
+                near,
+                parts,
             )
             if c > best_c + 1e-12:
                 best_o, best_c = o, c
@@ -268,13 +272,24 @@ def _centre(
     w: Packed, out: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
     step = reach / CENTRE_COARSE
-    buf = part_buffer(w)
+    near = part_buffer(w)
     for i in range(1, len(out) - 1):
         cx, cy = out[i + 1, 0] - out[i - 1, 0], out[i + 1, 1] - out[i - 1, 1]
         length = math.hypot(cx, cy)
         if length == 0.0:
             continue
         nx, ny = -cy / length, cx / length
+        # the parts within ``reach`` of any segment tried: the segments lie in the box of
+        # both neighbours and the farthest offsets either way (the fine search reaches a
+        # coarse step past the coarse one's ends); a little wider, so that no rounding of
+        # an offset point can take a part within reach of it out of the list
+        side = reach + step
+        pad = 1.0001 * reach + 1e-6
+        xlo = min(out[i - 1, 0], out[i + 1, 0], out[i, 0] - side * abs(nx)) - pad
+        xhi = max(out[i - 1, 0], out[i + 1, 0], out[i, 0] + side * abs(nx)) + pad
+        ylo = min(out[i - 1, 1], out[i + 1, 1], out[i, 1] - side * abs(ny)) - pad
+        yhi = max(out[i - 1, 1], out[i + 1, 1], out[i, 1] + side * abs(ny)) + pad
+        parts = parts_in_box(w, xlo, ylo, xhi, yhi, near)
         now = _bottleneck(
             w,
             out[i - 1, 0],
@@ -284,13 +299,16 @@ def _centre(
             out[i + 1, 0],
             out[i + 1, 1],
             reach,
-            buf,
+            near,
+            parts,
         )
         if now >= reach:
             continue
-        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach, buf)
+        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach, near, parts)
         if c < reach:
-            o, c = _best_offset(w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach, buf)
+            o, c = _best_offset(
+                w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach, near, parts
+            )
         if c > now + 1e-9 and c >= clearance:
             out[i, 0] += o * nx
             out[i, 1] += o * ny

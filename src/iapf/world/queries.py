@@ -28,6 +28,8 @@ __all__ = [
     "clearance_in",
     "segment_clearance_in",
     "segment_blocker_in",
+    "parts_in_box",
+    "segment_clearance_among",
     "packed_clearance",
     "packed_segment_clearance",
     "packed_raster",
@@ -407,6 +409,45 @@ def segment_blocker_in(
         if _segment_part(w, buf[i], px, py, rx, ry) < clear:
             return buf[i]
     return -1
+
+
+@refcount_free
+def parts_in_box(w: Packed, xlo: float, ylo: float, xhi: float, yhi: float, buf: Ids) -> int:
+    """Every part that may meet the box, each once, into ``buf``; returns how many (those
+    listed in the buckets the box covers: a part that meets it is among them)."""
+    return _candidates(w, xlo, ylo, xhi, yhi, buf)
+
+
+PRUNE_SLACK = 1.0 + 1e-9
+"""A part is passed over when its bounding box lies farther than this times the nearest
+distance so far: the bound is exact up to rounding, and the slack keeps rounding from ever
+passing over a part that is nearer."""
+
+
+@refcount_free
+def segment_clearance_among(
+    w: Packed, parts: Ids, count: int, px: float, py: float, rx: float, ry: float, cap: float
+) -> float:
+    """``min(cap, d)``, ``d`` the distance from segment p-r to the nearest of
+    ``parts[:count]``: the segment's clearance up to ``cap`` when the parts listed include
+    every part within ``cap`` of it (as :func:`parts_in_box` of a box round it finds
+    them), the same value as ``min(segment_clearance_in(..., cap), cap)``. A part whose
+    bounding box lies farther than the nearest so far is passed over."""
+    best = cap
+    sx0, sx1 = min(px, rx), max(px, rx)
+    sy0, sy1 = min(py, ry), max(py, ry)
+    for i in range(count):
+        p = parts[i]
+        dx = max(w.part_box[p, 0] - sx1, sx0 - w.part_box[p, 2], 0.0)
+        dy = max(w.part_box[p, 1] - sy1, sy0 - w.part_box[p, 3], 0.0)
+        if dx * dx + dy * dy > best * best * PRUNE_SLACK:
+            continue
+        d = _segment_part(w, p, px, py, rx, ry)
+        if d < best:
+            best = d
+            if d == 0.0:
+                return 0.0
+    return best
 
 
 @numba.njit(cache=True)
