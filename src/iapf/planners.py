@@ -30,7 +30,7 @@ from .checks import require, shown
 from .errors import ParameterError
 from .field.config import APFConfig, IAPFConfig
 from .field.simulate import Trajectory, run_field
-from .field.targets import PlanningGrids, grid_route, planning_grids, thin_by_sight
+from .field.targets import PlanningGrids, grid_route, planning_grids, string_pulled
 from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
 from .plugins import Registry
 from .result import PlanResult
@@ -243,9 +243,7 @@ def shortest_length(
     route, grid, _ = grid_route(world, grids, start, goal, cfg)
     if not route:
         return float("inf")
-    pts = grid.rc_to_xy(route.cells)
-    pts = np.vstack([start, pts[1:-1], goal]) if len(pts) > 1 else np.vstack([start, goal])
-    return path_length(thin_by_sight(world, pts, radius + 1e-9))
+    return path_length(string_pulled(world, grid, route, start, goal, radius + 1e-9))
 
 
 def plan(

@@ -5,8 +5,17 @@ import pytest
 
 from iapf import ShapeWorld
 from iapf.field.config import IAPFConfig
-from iapf.field.targets import _REGIONS, grid_route, planning_grids
+from iapf.field.targets import (
+    _REGIONS,
+    astar_targets,
+    centre_targets,
+    grid_route,
+    planning_grids,
+    string_pulled,
+    thin_by_sight,
+)
 from iapf.search.astar import astar
+from iapf.search.common import turning_points
 from iapf.search.registry import register_search, unregister_search
 from iapf.world.queries import (
     part_buffer,
@@ -121,3 +130,44 @@ def test_the_clearance_among_the_parts_of_a_box_round_a_segment_is_its_clearance
         assert got == min(segment_clearance_in(w, ax, ay, bx, by, cap, buf), cap)
         values.add("capped" if got == cap else "zero" if got == 0.0 else "between")
     assert values == {"capped", "zero", "between"}
+
+
+def _floor_route(seed: int):
+    from iapf.scenarios.generate import random_floor
+
+    sc = random_floor(seed)[0]
+    cfg = IAPFConfig()
+    grids = planning_grids(sc.world, sc.robot.radius, cfg)
+    start, goal = np.array(sc.start), np.array(sc.goal)
+    route, grid, margin = grid_route(sc.world, grids, start, goal, cfg)
+    return sc, cfg, route, grid, margin, start, goal
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_targets_in_one_call_are_the_turning_points_thinned_and_centred(seed):
+    sc, cfg, route, grid, margin, start, goal = _floor_route(seed)
+    r = sc.robot.radius
+    turns = grid.rc_to_xy(turning_points(route.cells))
+    turns[0], turns[-1] = start, goal
+    thinned = thin_by_sight(sc.world, turns, r + margin)
+    expected = centre_targets(sc.world, thinned, r + margin, r + cfg.rho0)[1:]
+    targets, path = astar_targets(sc.world, planning_grids(sc.world, r, cfg), start, goal, r, cfg)
+    assert np.array_equal(targets, expected)  # bit for bit
+    assert np.array_equal(path, grid.rc_to_xy(route.cells))
+    assert len(targets) < len(turns) - 1  # thinned indeed
+
+
+def test_a_string_pulled_route_is_every_cell_thinned_from_start_to_goal():
+    sc, _, route, grid, margin, start, goal = _floor_route(2)
+    cells = grid.rc_to_xy(route.cells)
+    expected = thin_by_sight(sc.world, np.vstack([start, cells[1:-1], goal]), 0.25)
+    got = string_pulled(sc.world, grid, route, start, goal, 0.25)
+    assert np.array_equal(got, expected)
+    assert 2 < len(got) < len(cells)
+    one = grid_route(sc.world, planning_grids(sc.world, 0.25, IAPFConfig()), start, start,
+                     IAPFConfig())[0]  # fmt: skip
+    assert one.cells.shape == (1, 2)
+    assert string_pulled(sc.world, grid, one, start, start + 0.01, 0.25).tolist() == [
+        start.tolist(),
+        (start + 0.01).tolist(),
+    ]

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from .. import limits
 from ..nrtfree import inlined
 from ..search.astar import astar
-from ..search.common import EMPTY_CELLS, GridPath, turning_points
+from ..search.common import EMPTY_CELLS, GridPath
 from ..search.components import free_regions
 from ..search.jps import jps
 from ..search.registry import get_search
@@ -82,11 +82,15 @@ def _free_cell(
     tight grid; a point whose own cell is blocked only because the cell's centre is
     closer than the point itself gets that cell opened.
     """
-    rc = grids.margin.xy_to_rc(xy)
-    rows, cols = grids.margin.shape
-    r = int(np.clip(rc[0], 0, rows - 1))
-    c = int(np.clip(rc[1], 0, cols - 1))
-    if not grids.margin.occupied[r, c]:
+    grid = grids.margin
+    rows, cols = grid.shape
+    ox, oy = grid.origin
+    # the cell of OccupancyGrid.xy_to_rc, in plain floats (the same floor of the same quotient)
+    col = math.floor((float(xy[0]) - ox) / grid.resolution)
+    row = rows - 1 - math.floor((float(xy[1]) - oy) / grid.resolution)
+    r = min(max(row, 0), rows - 1)
+    c = min(max(col, 0), cols - 1)
+    if not grid.occupied[r, c]:
         return grids.margin, (r, c)
     return grids.tight, (r, c)
 
@@ -315,6 +319,111 @@ def _centre(
     return out
 
 
+@numba.njit(cache=True)
+def _cell_centres(
+    cells: NDArray[np.int64], res: float, ox: float, oy: float, rows: int
+) -> NDArray[np.float64]:
+    """The centres of ``cells`` in metres, as :meth:`OccupancyGrid.rc_to_xy` computes them."""
+    out = np.empty((len(cells), 2))
+    for k in range(len(cells)):
+        out[k, 0] = ox + (cells[k, 1] + 0.5) * res
+        out[k, 1] = oy + (rows - 1 - cells[k, 0] + 0.5) * res
+    return out
+
+
+@numba.njit(cache=True)
+def _thinned(
+    w: Packed, points: NDArray[np.float64], clearance: float, budget: float
+) -> NDArray[np.float64]:
+    """:func:`thin_by_sight` of ``points``, compiled."""
+    if len(points) <= 2:
+        return points.copy()
+    return points[thin_bounded(w, points, clearance, budget)]
+
+
+@numba.njit(cache=True)
+def _route_targets(
+    w: Packed,
+    cells: NDArray[np.int64],
+    res: float,
+    ox: float,
+    oy: float,
+    rows: int,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    sight: float,
+    reach: float,
+    budget: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A route's cells in metres, and its targets: the turning points (the route's first
+    and last cell replaced by ``start`` and ``goal``), thinned by line of sight keeping
+    ``sight``, centred up to ``reach``, without the start. In one call, as
+    :func:`astar_targets` describes them."""
+    path = _cell_centres(cells, res, ox, oy, rows)
+    n = len(cells)
+    keep = np.ones(n, dtype=np.bool_)
+    for k in range(1, n - 1):  # the cells where the route changes direction
+        keep[k] = (
+            cells[k + 1, 0] - cells[k, 0] != cells[k, 0] - cells[k - 1, 0]
+            or cells[k + 1, 1] - cells[k, 1] != cells[k, 1] - cells[k - 1, 1]
+        )
+    turns = path[keep] if n > 1 else np.empty((2, 2))
+    turns[0] = start
+    turns[-1] = goal
+    thinned = _thinned(w, turns, sight, budget)
+    return path, _centre(w, thinned, sight, reach)[1:]
+
+
+@numba.njit(cache=True)
+def _pulled(
+    w: Packed,
+    cells: NDArray[np.int64],
+    res: float,
+    ox: float,
+    oy: float,
+    rows: int,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    clearance: float,
+    budget: float,
+) -> NDArray[np.float64]:
+    """A route's every cell in metres, its first and last replaced by ``start`` and
+    ``goal``, thinned by line of sight keeping ``clearance``."""
+    pts = _cell_centres(cells, res, ox, oy, rows) if len(cells) > 1 else np.empty((2, 2))
+    pts[0] = start
+    pts[-1] = goal
+    return _thinned(w, pts, clearance, budget)
+
+
+def string_pulled(
+    world: World,
+    grid: OccupancyGrid,
+    route: GridPath,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    clearance: float,
+) -> NDArray[np.float64]:
+    """The points of a route from ``start`` to ``goal`` on ``grid`` that
+    :func:`thin_by_sight` keeps (every cell a candidate).
+
+    Examples
+    --------
+    >>> from iapf import ShapeWorld
+    >>> w = ShapeWorld((4.0, 4.0))
+    >>> grids = planning_grids(w, 0.0, IAPFConfig(grid_resolution=1.0, clearance_margin=0.0))
+    >>> route, grid, _ = grid_route(w, grids, np.array([0.5, 0.5]), np.array([3.5, 2.5]),
+    ...                             IAPFConfig(grid_resolution=1.0, clearance_margin=0.0))
+    >>> string_pulled(w, grid, route, np.array([0.5, 0.5]), np.array([3.5, 2.5]), 0.1).tolist()
+    [[0.5, 0.5], [3.5, 2.5]]
+    """
+    ox, oy = grid.origin
+    return _pulled(
+        world.arrays, route.cells, grid.resolution, ox, oy, grid.shape[0],
+        np.asarray(start, np.float64), np.asarray(goal, np.float64), clearance,
+        limits.MAX_SIGHT_WORK,
+    )  # fmt: skip
+
+
 def astar_targets(
     world: World,
     grids: PlanningGrids,
@@ -330,14 +439,11 @@ def astar_targets(
     route, grid, margin = grid_route(world, grids, start, goal, cfg)
     if not route:
         return None
-    path_xy = grid.rc_to_xy(route.cells)
-    turns = grid.rc_to_xy(turning_points(route.cells))
-    turns[0] = start
-    turns[-1] = goal
-    if len(turns) == 1:
-        turns = np.array([start, goal])
+    ox, oy = grid.origin
     # the chain keeps the margin that its route kept
-    sight = radius + margin
-    thinned = thin_by_sight(world, turns, sight)
-    centred = centre_targets(world, thinned, sight, radius + cfg.rho0)
-    return centred[1:], path_xy
+    path_xy, targets = _route_targets(
+        world.arrays, route.cells, grid.resolution, ox, oy, grid.shape[0],
+        np.asarray(start, np.float64), np.asarray(goal, np.float64), radius + margin,
+        radius + cfg.rho0, limits.MAX_SIGHT_WORK,
+    )  # fmt: skip
+    return targets, path_xy
