@@ -171,3 +171,19 @@ def test_a_string_pulled_route_is_every_cell_thinned_from_start_to_goal():
         start.tolist(),
         (start + 0.01).tolist(),
     ]
+
+
+@pytest.mark.parametrize("heuristic", ["euclidean", "octile"])
+def test_a_search_on_a_kept_grid_is_iapf_astar_on_its_cells(heuristic):
+    from iapf.field.targets import _PADDED, _astar
+    from iapf.world.grid import OccupancyGrid
+
+    rng = np.random.default_rng(7)
+    grid = OccupancyGrid(rng.random((30, 40)) < 0.3, 0.1)
+    free = np.argwhere(~grid.occupied)
+    for _ in range(30):
+        s, g = (tuple(int(v) for v in free[i]) for i in rng.integers(len(free), size=2))
+        got, want = _astar(grid, s, g, heuristic), astar(grid.occupied, s, g, heuristic=heuristic)
+        assert got.status == want.status and got.cost == want.cost
+        assert got.expanded == want.expanded and np.array_equal(got.cells, want.cells)
+    assert _PADDED[grid].shape == (32 * 42,)

@@ -21,9 +21,11 @@ from numpy.typing import NDArray
 
 from .. import limits
 from ..nrtfree import inlined
+from ..search.astar import SEARCHES as ASTAR_KERNELS
 from ..search.astar import astar
-from ..search.common import EMPTY_CELLS, GridPath
+from ..search.common import EMPTY_CELLS, SHARED_POOL, GridPath, as_heuristic, run
 from ..search.components import free_regions
+from ..search.core import pad_free
 from ..search.jps import jps
 from ..search.registry import get_search
 from ..status import Status
@@ -101,6 +103,29 @@ search found no path, for as long as the grid lives (a world keeps its grids).""
 
 _NO_ROUTE = GridPath(Status.NO_PATH, EMPTY_CELLS, math.inf)
 
+_PADDED: weakref.WeakKeyDictionary[OccupancyGrid, NDArray[np.bool_]] = weakref.WeakKeyDictionary()
+"""The padded free mask that :func:`iapf.astar` builds on every call, kept with each grid
+it searched (a world keeps its grids, so later plans on it search at once)."""
+
+
+def _astar(grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], heuristic: str) -> GridPath:
+    """``iapf.astar(grid.occupied, s, g, heuristic=heuristic)`` for two cells on the grid,
+    on the grid's kept padded mask."""
+    octile = as_heuristic(heuristic)
+    free = _PADDED.get(grid)
+    rows, cols = grid.shape[0] + 2, grid.shape[1] + 2
+    if free is None:
+        free = np.empty(rows * cols, dtype=np.bool_)
+        pad_free(grid.occupied, free)
+        _PADDED[grid] = free
+    scratch = SHARED_POOL.take(rows * cols)
+    try:
+        flat_s = (s[0] + 1) * cols + s[1] + 1
+        flat_g = (g[0] + 1) * cols + g[1] + 1
+        return run(ASTAR_KERNELS[octile], free, cols, flat_s, flat_g, scratch)
+    finally:
+        SHARED_POOL.give(scratch)
+
 
 def _search_route(
     grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], cfg: IAPFConfig
@@ -123,7 +148,10 @@ def _search_route(
     regions = _REGIONS.get(grid) if builtin else None
     if regions is not None and regions[s] != regions[g]:
         return _NO_ROUTE
-    route = search(occ, s, g, heuristic=cfg.heuristic)
+    if search is astar:
+        route = _astar(grid, s, g, cfg.heuristic)
+    else:
+        route = search(occ, s, g, heuristic=cfg.heuristic)
     if not route and builtin and regions is None:
         _REGIONS[grid] = free_regions(occ)
     return route
