@@ -19,6 +19,7 @@ __all__ = [
     "heading_changes",
     "smoothness",
     "jitter",
+    "path_measures",
     "min_clearance",
 ]
 
@@ -89,7 +90,11 @@ def smoothness(path: Path) -> tuple[float, float]:
     >>> round(s, 4), round(m, 4)  # a left turn and a right turn of 90 degrees
     (3.1416, 1.5708)
     """
-    dh = np.abs(heading_changes(path))
+    return _smoothness_of(heading_changes(path))
+
+
+def _smoothness_of(changes: NDArray[np.float64]) -> tuple[float, float]:
+    dh = np.abs(changes)
     return (float(dh.sum()), float(dh.max())) if len(dh) else (0.0, 0.0)
 
 
@@ -101,9 +106,26 @@ def jitter(path: Path) -> int:
     >>> jitter(np.array([[0, 0], [1, 0], [2, 1], [3, 1], [4, 2], [5, 2.0]]))
     3
     """
-    dh = heading_changes(path)
+    return _jitter_of(heading_changes(path))
+
+
+def _jitter_of(dh: NDArray[np.float64]) -> int:
     s = np.sign(dh[np.abs(dh) > HEADING_EPS])
     return int(np.count_nonzero(s[1:] != s[:-1]))
+
+
+def path_measures(path: Path) -> tuple[float, float, float, int]:
+    """``(path_length, smoothness sum, smoothness max, jitter)`` of one path, its heading
+    changes computed once.
+
+    Examples
+    --------
+    >>> path_measures(np.array([[0, 0], [1, 0], [2, 1], [3, 1], [4, 2], [5, 2.0]]))[3]
+    3
+    """
+    dh = heading_changes(path)
+    s_sum, s_max = _smoothness_of(dh)
+    return path_length(path), s_sum, s_max, _jitter_of(dh)
 
 
 def min_clearance(world: World, path: Path, radius: float) -> float:

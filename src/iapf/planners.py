@@ -31,7 +31,7 @@ from .errors import ParameterError
 from .field.config import APFConfig, IAPFConfig
 from .field.simulate import Trajectory, run_field
 from .field.targets import PlanningGrids, grid_route, planning_grids, string_pulled
-from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
+from .metrics import Metrics, min_clearance, path_length, path_measures
 from .plugins import Registry
 from .result import PlanResult
 from .scenario import Scenario
@@ -221,6 +221,14 @@ def _iapf_only_keys(planner: Planner) -> frozenset[str] | None:
     return frozenset(full - own) if own < full else None
 
 
+@functools.lru_cache(maxsize=16)
+def _shortest_config(resolution: float) -> IAPFConfig:
+    """The config of :func:`shortest_length`'s search (built and checked once a resolution)."""
+    return IAPFConfig(
+        grid_resolution=resolution, clearance_margin=0.0, global_planner="astar", heuristic="octile"
+    )
+
+
 def shortest_length(
     world: World,
     start: Vec,
@@ -234,9 +242,7 @@ def shortest_length(
     is none."""
     # any optimal search gives the same length; A* (octile) rather than JPS so that a plain
     # `iapf plan` never compiles the JPS kernels (about 15 s of a cold start)
-    cfg = IAPFConfig(
-        grid_resolution=resolution, clearance_margin=0.0, global_planner="astar", heuristic="octile"
-    )
+    cfg = _shortest_config(resolution)
     if tight is None:
         tight = planning_grids(world, radius, cfg).tight
     grids = PlanningGrids(tight, tight, radius, 0.0)
@@ -325,8 +331,7 @@ def plan(
 def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) -> Metrics:
     path = traj.path
     radius = sc.robot.radius
-    length = path_length(path)
-    s_sum, s_max = smoothness(path)
+    length, s_sum, s_max, wiggles = path_measures(path)
     return Metrics(
         steps=len(path) - 1,
         path_length=length,
@@ -334,7 +339,7 @@ def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) ->
         length_ratio=length / shortest if np.isfinite(shortest) and shortest > 0 else float("nan"),
         smoothness_sum=s_sum,
         smoothness_max=s_max,
-        jitter=jitter(path),
+        jitter=wiggles,
         min_clearance=min_clearance(sc.world, path, radius),
         trap_count=len(traj.trap_events),
         targets_used=traj.targets_reached + (1 if traj.status is Status.REACHED else 0),
