@@ -196,14 +196,38 @@ register_planner(
 )
 
 
+_PLAIN = (bool, int, float, str, type(None))
+_CONFIGS: dict[tuple[Planner, tuple[tuple[str, type, str], ...]], APFConfig] = {}
+CONFIGS_KEPT = 64
+"""Configs :func:`default_config` keeps, by planner and overrides: a plan builds its config
+from the scenario's overrides every time, and checking every field cost a tenth of a small
+floor's plan. Configs are immutable, so one serves every plan that asks for it."""
+
+
 def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFConfig:
     """The method's config with ``overrides`` applied (unknown keys are errors)."""
     if method not in PLANNERS:
         raise ParameterError(f"method must be one of {tuple(PLANNERS)}, got {method!r}")
-    cfg = PLANNERS[method].config_type()
+    planner = PLANNERS[method]
+    items = tuple((overrides or {}).items())
+    if not all(type(v) in _PLAIN for _, v in items):
+        return _build_config(planner, overrides)
+    # the type and the repr tell 1 from True and from 1.0, and 0.0 from -0.0
+    key = (planner, tuple((k, type(v), repr(v)) for k, v in items))
+    cfg = _CONFIGS.get(key)
+    if cfg is None:
+        cfg = _build_config(planner, overrides)
+        if len(_CONFIGS) >= CONFIGS_KEPT:
+            _CONFIGS.clear()
+        _CONFIGS[key] = cfg
+    return cfg
+
+
+def _build_config(planner: Planner, overrides: dict[str, Any] | None) -> APFConfig:
+    cfg = planner.config_type()
     if not overrides:
         return cfg
-    ignored = _iapf_only_keys(PLANNERS[method])
+    ignored = _iapf_only_keys(planner)
     if ignored is not None:
         # scenario files may carry iapf keys that this method's config lacks (the classic
         # method has no targets); it ignores those, but their values must be valid all the
