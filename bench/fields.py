@@ -8,7 +8,11 @@ a table, and written with the machine to ``bench/results/fields.json``.
   one call, single core.
 - **Whole runs** on the indoor map (130 iterations at most): ``run_field`` (global targets
   + stepping, the map already rasterised) and ``iapf.plan`` (everything, measures
-  included), with A* and with JPS as the global planner. Medians of 50 warm runs.
+  included), with A* and with JPS as the global planner. Medians of 50 warm runs; the
+  rasterising on a new copy of the world each time (a world keeps the grids it made).
+- **Against pyastar2d**: a whole ``iapf.plan`` beside one pyastar2d query on its planning
+  grid, taking turns in one process, with the load average at the start and the end, the
+  CPU time beside the wall time, and the default plan split into its stages.
 - **Per-step cost against obstacles**: the force at random free points of a 100 x 100 m
   floor holding 10 ... 1,000 random rectangles.
 - **Per-step cost against map size**: the force at random free points of seeded grid floors
@@ -24,6 +28,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import subprocess
 import sys
@@ -33,14 +38,21 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from grid_search import machine
+from grid_search import load_average, machine
 
 import iapf
 from iapf.field.config import IAPFConfig
 from iapf.field.simulate import motion, run_field
-from iapf.field.targets import planning_grids
+from iapf.field.targets import (
+    PlanningGrids,
+    astar_targets,
+    grid_route,
+    planning_grids,
+    string_pulled,
+)
 from iapf.field.walk import Motion, force_at
 from iapf.io.files import write_json
+from iapf.planners import _measure
 from iapf.scenarios.gridfloor import indoor_grid
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -84,9 +96,11 @@ def whole_runs(repeat: int) -> dict[str, Any]:
         start, goal = np.array(sc.start), np.array(sc.goal)
         run_field(sc.world, start, goal, sc.robot, cfg, grids)
         field_t, plan_t, raster_t = [], [], []
+        fresh = [_fresh(sc) for _ in range(repeat)]  # a world keeps its grids: new ones
         for _ in range(repeat):
+            world = fresh.pop().world
             t = time.perf_counter()
-            planning_grids(sc.world, sc.robot.radius, cfg)
+            planning_grids(world, sc.robot.radius, cfg)
             raster_t.append(time.perf_counter() - t)
             t = time.perf_counter()
             tr = run_field(sc.world, start, goal, sc.robot, cfg, grids)
@@ -105,16 +119,64 @@ def whole_runs(repeat: int) -> dict[str, Any]:
     return out
 
 
+def _fresh(sc: iapf.Scenario) -> iapf.Scenario:
+    """``sc`` on a new copy of its world: nothing rasterised or learnt kept from a plan."""
+    w = sc.world
+    assert isinstance(w, iapf.ShapeWorld)
+    return dataclasses.replace(sc, world=iapf.ShapeWorld(w.size, w.rectangles, w.polygons))
+
+
+def _stages(sc: iapf.Scenario) -> dict[str, Any]:
+    """The parts of one default ``iapf.plan`` on ``sc``, each a thunk: rasterising its two
+    grids on a new world, the shortest length (its search, then the string-pulling), the
+    route behind the targets, the targets from it (turning points, thinning, centring),
+    the walk, the measures."""
+    cfg = IAPFConfig(**dict(sc.planner))
+    r = sc.robot.radius
+    start, goal = np.array(sc.start), np.array(sc.goal)
+    grids = planning_grids(sc.world, r, cfg)
+    tight = PlanningGrids(grids.tight, grids.tight, r, 0.0)
+    scfg = IAPFConfig(grid_resolution=cfg.grid_resolution, clearance_margin=0.0, heuristic="octile")
+    short_route, short_grid, _ = grid_route(sc.world, tight, start, goal, scfg)
+    traj = run_field(sc.world, start, goal, sc.robot, cfg, grids)
+    fresh = [_fresh(sc) for _ in range(64)]
+    return {
+        "rasterise": lambda: planning_grids(fresh.pop().world, r, cfg),
+        "shortest: search": lambda: grid_route(sc.world, tight, start, goal, scfg),
+        "shortest: pull": lambda: string_pulled(
+            sc.world, short_grid, short_route, start, goal, r + 1e-9
+        ),
+        "targets: search": lambda: grid_route(sc.world, grids, start, goal, cfg),
+        "targets: from route": lambda: astar_targets(sc.world, grids, start, goal, r, cfg),
+        "walk": lambda: run_field(sc.world, start, goal, sc.robot, cfg, grids),
+        "measures": lambda: _measure(sc, traj, 1.0, 0.0),
+    }
+
+
+def _split(med: dict[str, float]) -> dict[str, float]:
+    """Stage times from the thunks' medians: the targets without their search, the walk
+    without the targets (the thunks nest so)."""
+    out = dict(med)
+    out["targets: from route"] = med["targets: from route"] - med["targets: search"]
+    out["walk"] = med["walk"] - med["targets: from route"]
+    return out
+
+
 def against_pyastar2d(repeat: int, floors: int) -> dict[str, Any]:
     """A whole ``iapf.plan`` (global search, walk, measures) beside one pyastar2d query
     between the same points on the same inflated planning grid, in this process, taking
-    turns, on the indoor map and on random floors like it. Medians; ratio = plan / query."""
+    turns, on the indoor map and on random floors like it. Medians of wall time and of
+    this thread's CPU time (what the other work on a shared machine does not inflate);
+    ratio = plan / query. The default plan also on a new copy of its world each time
+    (``new world``: its grids rasterised again, nothing learnt kept), and split into its
+    stages (CPU time)."""
     try:
         import pyastar2d
     except ImportError:
         return {}
     from iapf.scenarios.generate import random_floor
 
+    load_start = load_average()
     problems = [iapf.builtin("indoor")] + [random_floor(seed)[0] for seed in range(floors)]
     variants = {"default": {}, "octile": {"heuristic": "octile"}, "jps": {"global_planner": "jps"}}
     rows = []
@@ -123,6 +185,7 @@ def against_pyastar2d(repeat: int, floors: int) -> dict[str, Any]:
         grid = planning_grids(sc.world, sc.robot.radius, cfg).margin
         weights = np.where(grid.occupied, np.inf, 1.0).astype(np.float32)
         s, g = (tuple(int(v) for v in grid.xy_to_rc(np.array(p))) for p in (sc.start, sc.goal))
+        fresh = [_fresh(sc) for _ in range(repeat + 1)]
         # each lambda is called in this iteration only; the defaults bind its values anyway
         calls = {
             "pyastar2d": lambda w=weights, s=s, g=g: pyastar2d.astar_path(
@@ -131,26 +194,46 @@ def against_pyastar2d(repeat: int, floors: int) -> dict[str, Any]:
         }
         for name, over in variants.items():
             calls[name] = lambda over=over, sc=sc: iapf.plan(sc, "iapf", **over)
-        times: dict[str, list[float]] = {k: [] for k in calls}
+        calls["new world"] = lambda fresh=fresh: iapf.plan(fresh.pop(), "iapf")
+        stages = _stages(sc)
+        calls.update(stages)
+        wall: dict[str, list[float]] = {k: [] for k in calls}
+        cpu: dict[str, list[float]] = {k: [] for k in calls}
         for f in calls.values():
             f()
         for _ in range(repeat):
             for k, f in calls.items():
-                t = time.perf_counter()
+                t, c = time.perf_counter(), time.thread_time()
                 f()
-                times[k].append(time.perf_counter() - t)
-        med = {k: 1e3 * float(np.median(v)) for k, v in times.items()}
+                cpu[k].append(time.thread_time() - c)
+                wall[k].append(time.perf_counter() - t)
+        med = {k: 1e3 * float(np.median(wall[k])) for k in calls if k not in stages}
+        cpu_med = {k: 1e3 * float(np.median(v)) for k, v in cpu.items()}
+        plans = [*variants, "new world"]
+        stage_ms = _split({k: cpu_med[k] for k in stages})
+        stage_ms["rest"] = cpu_med["default"] - sum(
+            v for k, v in stage_ms.items() if k != "rasterise"
+        )
         rows.append(
             {
                 "scenario": sc.name,
                 "cells": int(grid.occupied.size),
                 "ms": med,
-                "ratio": {k: med[k] / med["pyastar2d"] for k in variants},
+                "cpu_ms": {k: cpu_med[k] for k in ["pyastar2d", *plans]},
+                "ratio": {k: med[k] / med["pyastar2d"] for k in plans},
+                "cpu_ratio": {k: cpu_med[k] / cpu_med["pyastar2d"] for k in plans},
+                "stages_cpu_ms": stage_ms,
             }
         )
     return {
         "rows": rows,
-        "median_ratio": {k: float(np.median([r["ratio"][k] for r in rows])) for k in variants},
+        "median_ratio": {
+            k: float(np.median([r["ratio"][k] for r in rows])) for k in rows[0]["ratio"]
+        },
+        "median_cpu_ratio": {
+            k: float(np.median([r["cpu_ratio"][k] for r in rows])) for k in rows[0]["cpu_ratio"]
+        },
+        "load_average": {"start": load_start, "end": load_average()},
     }
 
 
@@ -263,23 +346,34 @@ def main() -> None:
             f"{v['run_field_ms']:7.2f} {v['run_with_raster_ms']:10.2f} {v['plan_ms']:7.2f}"
         )
     if versus:
-        print("\na whole iapf.plan beside one pyastar2d query on its planning grid (medians, ms)")
+        load = versus["load_average"]
         print(
-            f"{'scenario':12} {'cells':>7} {'pyastar2d':>9} {'default':>8} {'octile':>8} "
-            f"{'jps':>8}   ratios"
+            "\na whole iapf.plan beside one pyastar2d query on its planning grid (medians, ms; "
+            f"load average {load['start']} at the start, {load['end']} at the end)"
+        )
+        print(
+            f"{'scenario':10} {'cells':>6} {'pyastar2d':>9} {'default':>8} {'octile':>7} "
+            f"{'jps':>6} {'new world':>9}   ratios wall: default octile jps new; cpu: default"
         )
         for r in versus["rows"]:
-            m, q = r["ms"], r["ratio"]
+            m, q, c = r["ms"], r["ratio"], r["cpu_ratio"]
             print(
-                f"{r['scenario']:12} {r['cells']:7d} {m['pyastar2d']:9.2f} {m['default']:8.2f} "
-                f"{m['octile']:8.2f} {m['jps']:8.2f}   {q['default']:.2f} {q['octile']:.2f} "
-                f"{q['jps']:.2f}"
+                f"{r['scenario']:10} {r['cells']:6d} {m['pyastar2d']:9.2f} {m['default']:8.2f} "
+                f"{m['octile']:7.2f} {m['jps']:6.2f} {m['new world']:9.2f}   {q['default']:.2f} "
+                f"{q['octile']:.2f} {q['jps']:.2f} {q['new world']:.2f}; {c['default']:.2f}"
             )
-        mr = versus["median_ratio"]
+        mr, mc = versus["median_ratio"], versus["median_cpu_ratio"]
         print(
-            f"median ratio: default (Euclidean A*) {mr['default']:.2f}x, octile A* "
-            f"{mr['octile']:.2f}x, JPS {mr['jps']:.2f}x"
+            f"median ratio (wall): default (Euclidean A*) {mr['default']:.2f}x, octile A* "
+            f"{mr['octile']:.2f}x, JPS {mr['jps']:.2f}x, default on a new world "
+            f"{mr['new world']:.2f}x; CPU time: default {mc['default']:.2f}x"
         )
+        print("\nwhere a default plan's time goes (CPU ms; rasterise: on a new world only)")
+        names = list(versus["rows"][0]["stages_cpu_ms"])
+        print(f"{'scenario':10} " + " ".join(f"{n[:12]:>12}" for n in names))
+        for r in versus["rows"]:
+            st = r["stages_cpu_ms"]
+            print(f"{r['scenario']:10} " + " ".join(f"{st[n]:12.3f}" for n in names))
     print("\nper-step cost against obstacles (100 x 100 m floor)")
     for r in obstacles:
         print(f"  {r['rectangles']:5d} rectangles: {r['us_per_eval']:6.2f} us per force")

@@ -138,11 +138,21 @@ def fields_section(run: Run) -> list[str]:
     peer = run["against_pyastar2d"]
     vs = [
         [r["scenario"], r["cells"], fmt(r["ms"]["pyastar2d"]), fmt(r["ms"]["default"]),
-         fmt(r["ms"]["octile"]), fmt(r["ms"]["jps"]), fmt(r["ratio"]["default"]),
-         fmt(r["ratio"]["octile"]), fmt(r["ratio"]["jps"])]
+         fmt(r["ms"]["octile"]), fmt(r["ms"]["jps"]), fmt(r["ms"]["new world"]),
+         fmt(r["ratio"]["default"]), fmt(r["ratio"]["octile"]), fmt(r["ratio"]["jps"]),
+         fmt(r["ratio"]["new world"]), fmt(r["cpu_ratio"]["default"])]
         for r in peer["rows"]
     ]  # fmt: skip
-    med = peer["median_ratio"]
+    med, med_cpu = peer["median_ratio"], peer["median_cpu_ratio"]
+    floors = [r for r in peer["rows"] if r["scenario"] != "indoor"]
+    floor_med = sorted(r["ratio"]["default"] for r in floors)[len(floors) // 2] if floors else None
+    stage_names = list(peer["rows"][0]["stages_cpu_ms"])
+    stages = [
+        [r["scenario"], fmt(r["cpu_ms"]["pyastar2d"]), fmt(r["cpu_ms"]["default"]),
+         *[fmt(r["stages_cpu_ms"][n]) for n in stage_names]]
+        for r in peer["rows"]
+    ]  # fmt: skip
+    load = peer.get("load_average") or {}
     obstacles = [[r["rectangles"], fmt(r["us_per_eval"])] for r in run["per_step_vs_obstacles"]]
     cells = [[f"{r['side']}²", fmt(r["us_per_eval"])] for r in run["per_step_vs_cells"]]
     cold = run["cold_start"]
@@ -156,8 +166,12 @@ def fields_section(run: Run) -> list[str]:
             ["targets", "status", "steps", "raster", "run", "run + raster", "plan()"], whole
         ),
         "",
-        "A whole `iapf.plan` beside one pyastar2d query on its planning grid (medians, ms; "
-        "ratios default / octile / JPS):",
+        "A whole `iapf.plan` beside one pyastar2d query on its planning grid, taking turns in "
+        "one process (medians of wall time, ms; ratios to the query; *new world*: the default "
+        "plan on a new copy of its world each time, its grids rasterised again; *× cpu*: the "
+        "ratio of this thread's CPU time, which the other work on the machine does not "
+        f"inflate). Load average {load_text(load.get('start'))} at the start, "
+        f"{load_text(load.get('end'))} at the end:",
         "",
         markdown_table(
             [
@@ -167,15 +181,28 @@ def fields_section(run: Run) -> list[str]:
                 "default",
                 "octile",
                 "jps",
+                "new world",
                 "× default",
                 "× octile",
                 "× jps",
+                "× new world",
+                "× cpu",
             ],
             vs,
         ),  # fmt: skip
         "",
         f"Median ratio: default (Euclidean A*) {med['default']:.2f}×, octile A* "
-        f"{med['octile']:.2f}×, JPS {med['jps']:.2f}×.",
+        f"{med['octile']:.2f}×, JPS {med['jps']:.2f}×, default on a new world "
+        f"{med['new world']:.2f}×; in CPU time, default {med_cpu['default']:.2f}×. On the "
+        f"random floors alone, default: median {fmt(floor_med)}×.",
+        "",
+        "Where a default plan's time goes (CPU time, ms; *rasterise*: its two grids, paid on a "
+        "new world only; *shortest*: the octile A* of the shortest-length measure on the "
+        "radius grid, then its string-pulling; *targets*: the Euclidean A* on the margin "
+        "grid, then the turning points thinned and centred; *walk*: the field's steps; "
+        "*rest*: the plan's checks and results, and what timing the stages apart misses):",
+        "",
+        markdown_table(["scenario", "pyastar2d", "plan", *stage_names], stages),
         "",
         "Per-step cost against the obstacles (100 × 100 m floor) and against the map's size "
         "(grid floors, 0.05 m cells):",
