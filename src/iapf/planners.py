@@ -30,8 +30,8 @@ from .checks import require, shown
 from .errors import ParameterError
 from .field.config import APFConfig, IAPFConfig
 from .field.simulate import Trajectory, run_field
-from .field.targets import PlanningGrids, grid_route, planning_grids, thin_by_sight
-from .metrics import Metrics, jitter, min_clearance, path_length, smoothness
+from .field.targets import PlanningGrids, grid_route, planning_grids, string_pulled
+from .metrics import Metrics, min_clearance, path_length, path_measures
 from .plugins import Registry
 from .result import PlanResult
 from .scenario import Scenario
@@ -196,14 +196,38 @@ register_planner(
 )
 
 
+_PLAIN = (bool, int, float, str, type(None))
+_CONFIGS: dict[tuple[Planner, tuple[tuple[str, type, str], ...]], APFConfig] = {}
+CONFIGS_KEPT = 64
+"""Configs :func:`default_config` keeps, by planner and overrides: a plan builds its config
+from the scenario's overrides every time, and checking every field cost a tenth of a small
+floor's plan. Configs are immutable, so one serves every plan that asks for it."""
+
+
 def default_config(method: str, overrides: dict[str, Any] | None = None) -> APFConfig:
     """The method's config with ``overrides`` applied (unknown keys are errors)."""
     if method not in PLANNERS:
         raise ParameterError(f"method must be one of {tuple(PLANNERS)}, got {method!r}")
-    cfg = PLANNERS[method].config_type()
+    planner = PLANNERS[method]
+    items = tuple((overrides or {}).items())
+    if not all(type(v) in _PLAIN for _, v in items):
+        return _build_config(planner, overrides)
+    # the type and the repr tell 1 from True and from 1.0, and 0.0 from -0.0
+    key = (planner, tuple((k, type(v), repr(v)) for k, v in items))
+    cfg = _CONFIGS.get(key)
+    if cfg is None:
+        cfg = _build_config(planner, overrides)
+        if len(_CONFIGS) >= CONFIGS_KEPT:
+            _CONFIGS.clear()
+        _CONFIGS[key] = cfg
+    return cfg
+
+
+def _build_config(planner: Planner, overrides: dict[str, Any] | None) -> APFConfig:
+    cfg = planner.config_type()
     if not overrides:
         return cfg
-    ignored = _iapf_only_keys(PLANNERS[method])
+    ignored = _iapf_only_keys(planner)
     if ignored is not None:
         # scenario files may carry iapf keys that this method's config lacks (the classic
         # method has no targets); it ignores those, but their values must be valid all the
@@ -221,6 +245,14 @@ def _iapf_only_keys(planner: Planner) -> frozenset[str] | None:
     return frozenset(full - own) if own < full else None
 
 
+@functools.lru_cache(maxsize=16)
+def _shortest_config(resolution: float) -> IAPFConfig:
+    """The config of :func:`shortest_length`'s search (built and checked once a resolution)."""
+    return IAPFConfig(
+        grid_resolution=resolution, clearance_margin=0.0, global_planner="astar", heuristic="octile"
+    )
+
+
 def shortest_length(
     world: World,
     start: Vec,
@@ -234,18 +266,14 @@ def shortest_length(
     is none."""
     # any optimal search gives the same length; A* (octile) rather than JPS so that a plain
     # `iapf plan` never compiles the JPS kernels (about 15 s of a cold start)
-    cfg = IAPFConfig(
-        grid_resolution=resolution, clearance_margin=0.0, global_planner="astar", heuristic="octile"
-    )
+    cfg = _shortest_config(resolution)
     if tight is None:
         tight = planning_grids(world, radius, cfg).tight
     grids = PlanningGrids(tight, tight, radius, 0.0)
     route, grid, _ = grid_route(world, grids, start, goal, cfg)
     if not route:
         return float("inf")
-    pts = grid.rc_to_xy(route.cells)
-    pts = np.vstack([start, pts[1:-1], goal]) if len(pts) > 1 else np.vstack([start, goal])
-    return path_length(thin_by_sight(world, pts, radius + 1e-9))
+    return path_length(string_pulled(world, grid, route, start, goal, radius + 1e-9))
 
 
 def plan(
@@ -327,8 +355,7 @@ def plan(
 def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) -> Metrics:
     path = traj.path
     radius = sc.robot.radius
-    length = path_length(path)
-    s_sum, s_max = smoothness(path)
+    length, s_sum, s_max, wiggles = path_measures(path)
     return Metrics(
         steps=len(path) - 1,
         path_length=length,
@@ -336,7 +363,7 @@ def _measure(sc: Scenario, traj: Trajectory, shortest: float, elapsed: float) ->
         length_ratio=length / shortest if np.isfinite(shortest) and shortest > 0 else float("nan"),
         smoothness_sum=s_sum,
         smoothness_max=s_max,
-        jitter=jitter(path),
+        jitter=wiggles,
         min_clearance=min_clearance(sc.world, path, radius),
         trap_count=len(traj.trap_events),
         targets_used=traj.targets_reached + (1 if traj.status is Status.REACHED else 0),

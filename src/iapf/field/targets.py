@@ -12,6 +12,7 @@ slides along this chain of targets (:mod:`iapf.field.chain`).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numba
@@ -20,13 +21,19 @@ from numpy.typing import NDArray
 
 from .. import limits
 from ..nrtfree import inlined
-from ..search.common import GridPath, turning_points
+from ..search.astar import SEARCHES as ASTAR_KERNELS
+from ..search.astar import astar
+from ..search.common import EMPTY_CELLS, SHARED_POOL, GridPath, as_heuristic, run
+from ..search.components import free_regions
+from ..search.core import pad_free
+from ..search.jps import jps
 from ..search.registry import get_search
+from ..status import Status
 from ..world.grid import OccupancyGrid
 from ..world.gridworld import GridWorld
 from ..world.packed import Packed
 from ..world.protocol import World
-from ..world.queries import part_buffer, segment_clearance_in
+from ..world.queries import part_buffer, parts_in_box, segment_clearance_among
 from .config import IAPFConfig
 from .sightlines import thin_bounded
 
@@ -77,13 +84,77 @@ def _free_cell(
     tight grid; a point whose own cell is blocked only because the cell's centre is
     closer than the point itself gets that cell opened.
     """
-    rc = grids.margin.xy_to_rc(xy)
-    rows, cols = grids.margin.shape
-    r = int(np.clip(rc[0], 0, rows - 1))
-    c = int(np.clip(rc[1], 0, cols - 1))
-    if not grids.margin.occupied[r, c]:
+    grid = grids.margin
+    rows, cols = grid.shape
+    ox, oy = grid.origin
+    # the cell of OccupancyGrid.xy_to_rc, in plain floats (the same floor of the same quotient)
+    col = math.floor((float(xy[0]) - ox) / grid.resolution)
+    row = rows - 1 - math.floor((float(xy[1]) - oy) / grid.resolution)
+    r = min(max(row, 0), rows - 1)
+    c = min(max(col, 0), cols - 1)
+    if not grid.occupied[r, c]:
         return grids.margin, (r, c)
     return grids.tight, (r, c)
+
+
+_REGIONS: weakref.WeakKeyDictionary[OccupancyGrid, NDArray[np.int32]] = weakref.WeakKeyDictionary()
+"""The free regions (:func:`iapf.search.components.free_regions`) of each grid on which a
+search found no path, for as long as the grid lives (a world keeps its grids)."""
+
+_NO_ROUTE = GridPath(Status.NO_PATH, EMPTY_CELLS, math.inf)
+
+_PADDED: weakref.WeakKeyDictionary[OccupancyGrid, NDArray[np.bool_]] = weakref.WeakKeyDictionary()
+"""The padded free mask that :func:`iapf.astar` builds on every call, kept with each grid
+it searched (a world keeps its grids, so later plans on it search at once)."""
+
+
+def _astar(grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], heuristic: str) -> GridPath:
+    """``iapf.astar(grid.occupied, s, g, heuristic=heuristic)`` for two cells on the grid,
+    on the grid's kept padded mask."""
+    octile = as_heuristic(heuristic)
+    free = _PADDED.get(grid)
+    rows, cols = grid.shape[0] + 2, grid.shape[1] + 2
+    if free is None:
+        free = np.empty(rows * cols, dtype=np.bool_)
+        pad_free(grid.occupied, free)
+        _PADDED[grid] = free
+    scratch = SHARED_POOL.take(rows * cols)
+    try:
+        flat_s = (s[0] + 1) * cols + s[1] + 1
+        flat_g = (g[0] + 1) * cols + g[1] + 1
+        return run(ASTAR_KERNELS[octile], free, cols, flat_s, flat_g, scratch)
+    finally:
+        SHARED_POOL.give(scratch)
+
+
+def _search_route(
+    grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], cfg: IAPFConfig
+) -> GridPath:
+    """The search of ``cfg`` from cell ``s`` to cell ``g`` on ``grid`` (both opened).
+
+    On a grid where a built-in search once found no path (it expanded the start's whole
+    region to learn that), the grid's free regions are labelled; a later query between
+    two regions is answered from them, with no search (A* and JPS move alike: a path
+    exists exactly when the two cells share a region).
+    """
+    search = get_search(cfg.global_planner)
+    occ = grid.occupied
+    if occ[s] or occ[g]:
+        occ = occ.copy()
+        occ[s] = False
+        occ[g] = False
+        return search(occ, s, g, heuristic=cfg.heuristic)
+    builtin = search is astar or search is jps
+    regions = _REGIONS.get(grid) if builtin else None
+    if regions is not None and regions[s] != regions[g]:
+        return _NO_ROUTE
+    if search is astar:
+        route = _astar(grid, s, g, cfg.heuristic)
+    else:
+        route = search(occ, s, g, heuristic=cfg.heuristic)
+    if not route and builtin and regions is None:
+        _REGIONS[grid] = free_regions(occ)
+    return route
 
 
 def grid_route(
@@ -106,17 +177,12 @@ def grid_route(
     if grids.tight not in (grid_s, grid_g) and grids.clearance > 0.0:
         fallbacks = [(None, f * grids.clearance) for f in MARGIN_FALLBACKS]
         candidates = [(grids.margin, grids.clearance), *fallbacks, (grids.tight, 0.0)]
-    search = get_search(cfg.global_planner)
+    get_search(cfg.global_planner)  # an unknown name is an error before any rasterising
     res = grids.margin.resolution
     grid, margin = grids.tight, 0.0
     for candidate, margin in candidates:
         grid = candidate if candidate is not None else world.occupancy(res, grids.radius + margin)
-        occ = grid.occupied
-        if occ[s] or occ[g]:
-            occ = occ.copy()
-            occ[s] = False
-            occ[g] = False
-        route = search(occ, s, g, heuristic=cfg.heuristic)
+        route = _search_route(grid, s, g, cfg)
         if route:
             break
     return route, grid, margin
@@ -181,11 +247,13 @@ def _bottleneck(
     bx: float,
     by: float,
     cap: float,
-    buf: NDArray[np.int64],
+    near: NDArray[np.int64],
+    count: int,
 ) -> float:
-    """The clearance of segments a-p and p-b together, up to ``cap``."""
-    c = min(segment_clearance_in(w, ax, ay, px, py, cap, buf), cap)
-    return min(c, segment_clearance_in(w, px, py, bx, by, c, buf))
+    """The clearance of segments a-p and p-b together, up to ``cap``, among the parts
+    ``near[:count]`` (every part within ``cap`` of either segment)."""
+    c = segment_clearance_among(w, near, count, ax, ay, px, py, cap)
+    return segment_clearance_among(w, near, count, px, py, bx, by, c)
 
 
 @inlined
@@ -199,7 +267,8 @@ def _best_offset(
     hi: float,
     count: int,
     cap: float,
-    buf: NDArray[np.int64],
+    near: NDArray[np.int64],
+    parts: int,
 ) -> tuple[float, float]:
     """The offset in ``[lo, hi]`` (``count`` steps each way from their middle, outwards) of
     the greatest bottleneck, the first to reach ``cap``; with that bottleneck."""
@@ -220,7 +289,8 @@ def _best_offset(
                 out[i + 1, 0],
                 out[i + 1, 1],
                 cap,
-                buf,
+                near,
+                parts,
             )
             if c > best_c + 1e-12:
                 best_o, best_c = o, c
@@ -234,13 +304,24 @@ def _centre(
     w: Packed, out: NDArray[np.float64], clearance: float, reach: float
 ) -> NDArray[np.float64]:
     step = reach / CENTRE_COARSE
-    buf = part_buffer(w)
+    near = part_buffer(w)
     for i in range(1, len(out) - 1):
         cx, cy = out[i + 1, 0] - out[i - 1, 0], out[i + 1, 1] - out[i - 1, 1]
         length = math.hypot(cx, cy)
         if length == 0.0:
             continue
         nx, ny = -cy / length, cx / length
+        # the parts within ``reach`` of any segment tried: the segments lie in the box of
+        # both neighbours and the farthest offsets either way (the fine search reaches a
+        # coarse step past the coarse one's ends); a little wider, so that no rounding of
+        # an offset point can take a part within reach of it out of the list
+        side = reach + step
+        pad = 1.0001 * reach + 1e-6
+        xlo = min(out[i - 1, 0], out[i + 1, 0], out[i, 0] - side * abs(nx)) - pad
+        xhi = max(out[i - 1, 0], out[i + 1, 0], out[i, 0] + side * abs(nx)) + pad
+        ylo = min(out[i - 1, 1], out[i + 1, 1], out[i, 1] - side * abs(ny)) - pad
+        yhi = max(out[i - 1, 1], out[i + 1, 1], out[i, 1] + side * abs(ny)) + pad
+        parts = parts_in_box(w, xlo, ylo, xhi, yhi, near)
         now = _bottleneck(
             w,
             out[i - 1, 0],
@@ -250,17 +331,125 @@ def _centre(
             out[i + 1, 0],
             out[i + 1, 1],
             reach,
-            buf,
+            near,
+            parts,
         )
         if now >= reach:
             continue
-        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach, buf)
+        o, c = _best_offset(w, out, i, nx, ny, -reach, reach, CENTRE_COARSE, reach, near, parts)
         if c < reach:
-            o, c = _best_offset(w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach, buf)
+            o, c = _best_offset(
+                w, out, i, nx, ny, o - step, o + step, CENTRE_FINE, reach, near, parts
+            )
         if c > now + 1e-9 and c >= clearance:
             out[i, 0] += o * nx
             out[i, 1] += o * ny
     return out
+
+
+@numba.njit(cache=True)
+def _cell_centres(
+    cells: NDArray[np.int64], res: float, ox: float, oy: float, rows: int
+) -> NDArray[np.float64]:
+    """The centres of ``cells`` in metres, as :meth:`OccupancyGrid.rc_to_xy` computes them."""
+    out = np.empty((len(cells), 2))
+    for k in range(len(cells)):
+        out[k, 0] = ox + (cells[k, 1] + 0.5) * res
+        out[k, 1] = oy + (rows - 1 - cells[k, 0] + 0.5) * res
+    return out
+
+
+@numba.njit(cache=True)
+def _thinned(
+    w: Packed, points: NDArray[np.float64], clearance: float, budget: float
+) -> NDArray[np.float64]:
+    """:func:`thin_by_sight` of ``points``, compiled."""
+    if len(points) <= 2:
+        return points.copy()
+    return points[thin_bounded(w, points, clearance, budget)]
+
+
+@numba.njit(cache=True)
+def _route_targets(
+    w: Packed,
+    cells: NDArray[np.int64],
+    res: float,
+    ox: float,
+    oy: float,
+    rows: int,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    sight: float,
+    reach: float,
+    budget: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A route's cells in metres, and its targets: the turning points (the route's first
+    and last cell replaced by ``start`` and ``goal``), thinned by line of sight keeping
+    ``sight``, centred up to ``reach``, without the start. In one call, as
+    :func:`astar_targets` describes them."""
+    path = _cell_centres(cells, res, ox, oy, rows)
+    n = len(cells)
+    keep = np.ones(n, dtype=np.bool_)
+    for k in range(1, n - 1):  # the cells where the route changes direction
+        keep[k] = (
+            cells[k + 1, 0] - cells[k, 0] != cells[k, 0] - cells[k - 1, 0]
+            or cells[k + 1, 1] - cells[k, 1] != cells[k, 1] - cells[k - 1, 1]
+        )
+    turns = path[keep] if n > 1 else np.empty((2, 2))
+    turns[0] = start
+    turns[-1] = goal
+    thinned = _thinned(w, turns, sight, budget)
+    return path, _centre(w, thinned, sight, reach)[1:]
+
+
+@numba.njit(cache=True)
+def _pulled(
+    w: Packed,
+    cells: NDArray[np.int64],
+    res: float,
+    ox: float,
+    oy: float,
+    rows: int,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    clearance: float,
+    budget: float,
+) -> NDArray[np.float64]:
+    """A route's every cell in metres, its first and last replaced by ``start`` and
+    ``goal``, thinned by line of sight keeping ``clearance``."""
+    pts = _cell_centres(cells, res, ox, oy, rows) if len(cells) > 1 else np.empty((2, 2))
+    pts[0] = start
+    pts[-1] = goal
+    return _thinned(w, pts, clearance, budget)
+
+
+def string_pulled(
+    world: World,
+    grid: OccupancyGrid,
+    route: GridPath,
+    start: NDArray[np.float64],
+    goal: NDArray[np.float64],
+    clearance: float,
+) -> NDArray[np.float64]:
+    """The points of a route from ``start`` to ``goal`` on ``grid`` that
+    :func:`thin_by_sight` keeps (every cell a candidate).
+
+    Examples
+    --------
+    >>> from iapf import ShapeWorld
+    >>> w = ShapeWorld((4.0, 4.0))
+    >>> grids = planning_grids(w, 0.0, IAPFConfig(grid_resolution=1.0, clearance_margin=0.0))
+    >>> route, grid, _ = grid_route(w, grids, np.array([0.5, 0.5]), np.array([3.5, 2.5]),
+    ...                             IAPFConfig(grid_resolution=1.0, clearance_margin=0.0))
+    >>> string_pulled(w, grid, route, np.array([0.5, 0.5]), np.array([3.5, 2.5]), 0.1).tolist()
+    [[0.5, 0.5], [3.5, 2.5]]
+    """
+    ox, oy = grid.origin
+    return _pulled(
+        world.arrays, route.cells, grid.resolution, ox, oy, grid.shape[0],
+        np.asarray(start, np.float64), np.asarray(goal, np.float64), clearance,
+        limits.MAX_SIGHT_WORK,
+    )  # fmt: skip
 
 
 def astar_targets(
@@ -278,14 +467,11 @@ def astar_targets(
     route, grid, margin = grid_route(world, grids, start, goal, cfg)
     if not route:
         return None
-    path_xy = grid.rc_to_xy(route.cells)
-    turns = grid.rc_to_xy(turning_points(route.cells))
-    turns[0] = start
-    turns[-1] = goal
-    if len(turns) == 1:
-        turns = np.array([start, goal])
+    ox, oy = grid.origin
     # the chain keeps the margin that its route kept
-    sight = radius + margin
-    thinned = thin_by_sight(world, turns, sight)
-    centred = centre_targets(world, thinned, sight, radius + cfg.rho0)
-    return centred[1:], path_xy
+    path_xy, targets = _route_targets(
+        world.arrays, route.cells, grid.resolution, ox, oy, grid.shape[0],
+        np.asarray(start, np.float64), np.asarray(goal, np.float64), radius + margin,
+        radius + cfg.rho0, limits.MAX_SIGHT_WORK,
+    )  # fmt: skip
+    return targets, path_xy
