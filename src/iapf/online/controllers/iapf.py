@@ -34,6 +34,20 @@ The field decides where to go; this decides how fast it is safe to go there, so 
 robot pushed towards a post in a narrow gap turns away from it instead of creeping into
 it.
 
+A footprint polygon (the Jackal's box) needs more: it keeps ``polygon_margin`` (0.15 m)
+instead of ``stop_margin`` from every hit, so that where it stops it still has room to turn
+(a box stopped 3 cm from a post in front of a side can turn neither way: its corners sweep
+a circle 0.14 m wider than its sides, and it does not reverse); when no command is safe it
+takes the first way out of :func:`~iapf.online.controllers.turning.turn_in_place` that
+keeps ``turn_margin`` (0.05 m) from every hit, keeping to the side of its last way out,
+rather than stand still for ever. Both margins were chosen on the BARN tuning worlds 2,
+32, 62, ..., 272 (never the evaluation's 0, 6, ..., 294): ``polygon_margin`` 0.15 against
+0.03, 0.1 and 0.2. The speed is also at most the time-optimal profile
+(:mod:`~iapf.online.controllers.speed_profile`) to the corners of the path ahead, each
+turned within ``corner_length`` (0.6 m; 0: off) at the robot's turn rate. With
+``lookahead`` > 0 (0: off, the paper's sub-targets) the field attracts to the point of the
+path ``lookahead`` metres on instead.
+
 With ``tracks`` (the people the robot follows), the scan's clusters on a tracked person
 leave the field's obstacles and the speed regulation; instead each person repels from the
 point of their disc, grown by ``people_sigmas`` of its uncertainty, nearest the robot
@@ -74,6 +88,8 @@ from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
 from .people import give_way, people_force, people_rows, predicted_points, static_hits
 from .points import free_arc, point_grid, stops_clear
+from .speed_profile import corner_speeds, speed_ahead
+from .turning import turn_in_place
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
 
@@ -123,6 +139,10 @@ class FieldParams:
     match_slack: float = 0.15
     direction_filter: float = 0.15
     stop_margin: float = 0.03
+    polygon_margin: float = 0.15
+    turn_margin: float = 0.05
+    corner_length: float = 0.6
+    lookahead: float = 0.0
     turn_slowdown: float = 1.0
     people_horizon: float = 2.0
     people_step: float = 0.25
@@ -150,6 +170,10 @@ class FieldParams:
         "match_slack": Range(0.0, 10.0, unit="m"),
         "direction_filter": Range(0.0, 10.0, unit="s"),
         "stop_margin": Range(0.0, 1.0, unit="m"),
+        "polygon_margin": Range(0.0, 1.0, unit="m"),
+        "turn_margin": Range(0.0, 1.0, unit="m"),
+        "corner_length": Range(0.0, 10.0, unit="m"),
+        "lookahead": Range(0.0, 10.0, unit="m"),
         "turn_slowdown": Range(0.0, 10.0),
         "people_horizon": Range(0.0, 10.0, unit="s"),
         "people_step": Range(0.01, 10.0, unit="s"),
@@ -183,6 +207,7 @@ class FieldController:
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
         self.people_sides: dict[int, float] = {}
+        self.escape = 0.0  # the sign of a polygon's last way out (turning.turn_in_place)
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -200,6 +225,16 @@ class FieldController:
     def target(self) -> Vec | None:
         """The current target point, if there is a plan."""
         return self.targets[self.target_index] if len(self.targets) else None
+
+    def attractor(self, xy: Vec) -> Vec:
+        """The point the field attracts to: the current target, or with ``lookahead`` > 0
+        the point of the path ``lookahead`` metres on from the robot's nearest point
+        (a carrot that slides along the path: the robot stays on the way the planner
+        found clear for its footprint and never passes its target)."""
+        if self.params.lookahead > 0 and not self.follower.empty:
+            self.follower.advance(xy)
+            return self.follower.carrot(xy, self.params.lookahead)
+        return self.targets[self.target_index]
 
     def _forget_sides(self) -> None:
         self.sides[:, SIDE] = 0.0
@@ -288,7 +323,7 @@ class FieldController:
         with ``tracks``, plus the people's predicted repulsion (:meth:`_people_force`)."""
         p, r = self.params, self.robot.radius
         x, y = float(pose[0]), float(pose[1])
-        tx, ty = (float(v) for v in self.targets[self.target_index])
+        tx, ty = (float(v) for v in self.attractor(pose[:2]))
         people = people_rows(tracks, scan.time) if tracks is not None else None
         dist, qx, qy = self._obstacles(scan, pose, people)
         ids = self._match(qx, qy, x, y)
@@ -396,7 +431,7 @@ class FieldController:
         reach = m.v_max * self.dt + m.v_max**2 / (2 * brake) + outer + 0.2
         grid = point_grid(hits, float(pose[0]), float(pose[1]), reach, outer + 0.2)
         fp = m.vertices  # the footprint polygon the checks turn with, empty for a disc
-        clearance = m.radius + p.stop_margin
+        clearance = m.radius + (p.polygon_margin if len(fp) else p.stop_margin)
         x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
         if m.holonomic:  # it moves straight along its velocity: the free length ahead
             now = math.hypot(velocity.linear_x, velocity.linear_y)
@@ -417,9 +452,16 @@ class FieldController:
                 brake, lim, clearance, 0.025, fp, m.radius,
             )  # fmt: skip
 
-        for scale in SPEED_STEPS:
+        rocking = len(fp) and v == 0.0 and self.escape * twist.angular_z < 0.0
+        for scale in () if rocking else SPEED_STEPS:  # a way out goes on until it drives
             if check(v * scale, twist.angular_z)[0]:
+                if scale * v > 0.0:
+                    self.escape = 0.0
                 return Twist(v * scale, 0.0, twist.angular_z)
+        if len(fp):  # a polygon: the way out that turns (see turn_in_place)
+            out = turn_in_place(twist, velocity, m, check, p.turn_margin, self.escape)
+            self.escape = out.angular_z
+            return out
         # nothing is safe at this turn rate: brake, turning as commanded if that is safe,
         # else the first other way that is, else the way that keeps clearest
         turns = (twist.angular_z, velocity.angular_z, 0.0, m.omega_max, -m.omega_max)
@@ -427,8 +469,6 @@ class FieldController:
         safe = [w for w, (ok, _) in zip(turns, outcomes, strict=True) if ok]
         if safe:
             return Twist(0.0, 0.0, safe[0])
-        if len(fp):  # a polygon's corners sweep as it turns: standing still is the safe way
-            return Twist(0.0, 0.0, 0.0)
         best = max(range(len(turns)), key=lambda k: outcomes[k][1])
         return Twist(0.0, 0.0, turns[best])
 
@@ -437,6 +477,10 @@ class FieldController:
         self.follower.advance(pose[:2])
         to_goal = max(self.follower.remaining(pose[:2]), math.hypot(*(self.targets[-1] - pose[:2])))
         speed = min(m.v_max, math.sqrt(2.0 * p.decel * m.a_max * to_goal))
+        if p.corner_length > 0:  # the time-optimal profile to the corners ahead
+            pts = np.vstack([pose[:2], self.targets[self.target_index :]])
+            lim = corner_speeds(pts, m.v_max, m.omega_max, p.decel * m.a_max, p.corner_length)
+            speed = min(speed, speed_ahead(pts, lim, p.decel * m.a_max))
         if len(gaps) and p.slow_distance > 0:
             closest = max(float(gaps.min()), 0.0)
             speed *= min(
