@@ -17,6 +17,7 @@ Usage::
     python bench/navigation.py                  # both (BARN a few minutes, crowds longer)
     python bench/navigation.py --only barn      # one of them
     python bench/navigation.py --crowd-seeds 0-9
+    python bench/navigation.py --only barn --barn-worlds evaluation   # BARN's 50 worlds
 """
 
 from __future__ import annotations
@@ -138,11 +139,35 @@ def run(
     }
 
 
+def barn_subset(barn: Path, worlds: list[int], folder: Path) -> Path:
+    """A BARN folder of ``worlds`` only (links to ``barn``'s files, its tables cut to them)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    keep = {f"world_{w}" for w in worlds}
+    for f in barn.iterdir():
+        stem = f.stem.replace("cylinders_", "world_").replace("ref_path_", "world_")
+        if f.suffix in (".yaml", ".pgm", ".csv") and stem.startswith("world_") and stem not in keep:
+            continue
+        if f.name in ("pairs.csv", "barn.csv"):
+            lines = f.read_text().splitlines()
+            rows = [ln for ln in lines[1:] if ln.split(",")[0] in keep]
+            (folder / f.name).write_text("\n".join([lines[0], *rows]) + "\n")
+        elif not (folder / f.name).exists():
+            (folder / f.name).symlink_to(f.resolve())
+    return folder
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     default_barn = os.environ.get("IAPF_BARN", str(ROOT.parent / "shared" / "data" / "barn"))
     ap.add_argument("--barn", default=default_barn, help="the BARN folder")
     ap.add_argument("--only", choices=("barn", "crowds"))
+    ap.add_argument(
+        "--barn-worlds",
+        choices=("all", "evaluation"),
+        default="all",
+        help="every world of --barn, or the challenge's 50 (0, 6, ..., 294) of them",
+    )
+    ap.add_argument("--seeds", help="seeds of each drive (BARN: its runs), e.g. 0-2")
     ap.add_argument("--crowd-seeds", default="0-29")
     ap.add_argument("--densities", default=",".join(map(str, DENSITIES)), help="people: 0,5,10,20")
     ap.add_argument("--methods", help="controllers (default: iapf bench run's)")
@@ -155,9 +180,15 @@ def main() -> None:
     results.mkdir(parents=True, exist_ok=True)
     extra = ["--workers", args.workers] + (["--methods", args.methods] if args.methods else [])
     extra += ["--limit", args.limit] if args.limit else []
+    extra += ["--seeds", args.seeds] if args.seeds else []
     out: dict[str, Any] = {"machine": machine(), "started": time.strftime("%FT%T%z")}
     if args.only in (None, "barn"):
-        out["barn"] = run("barn", [args.barn], extra, out_dir, results)
+        barn = Path(args.barn)
+        if args.barn_worlds == "evaluation":
+            from iapf.experiments.barn import EVALUATION_WORLDS
+
+            barn = barn_subset(barn, list(EVALUATION_WORLDS), out_dir / "barn-evaluation-worlds")
+        out["barn"] = run("barn", [str(barn)], extra, out_dir, results)
     if args.only in (None, "crowds"):
         people = [int(n) for n in args.densities.split(",")]
         suites = [f"floors:seeds={args.crowd_seeds},people={n}" for n in people]
