@@ -189,6 +189,8 @@ def main() -> None:
 
             barn = barn_subset(barn, list(EVALUATION_WORLDS), out_dir / "barn-evaluation-worlds")
         out["barn"] = run("barn", [str(barn)], extra, out_dir, results)
+        if args.barn_worlds == "evaluation":  # the subset is this script's own folder
+            out["barn"]["command"] = "python bench/navigation.py " + " ".join(sys.argv[1:])
     if args.only in (None, "crowds"):
         people = [int(n) for n in args.densities.split(",")]
         suites = [f"floors:seeds={args.crowd_seeds},people={n}" for n in people]

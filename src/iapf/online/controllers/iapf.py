@@ -44,11 +44,11 @@ rather than stand still for ever. Both margins were chosen on the BARN tuning wo
 32, 62, ..., 272 (never the evaluation's 0, 6, ..., 294): ``polygon_margin`` 0.15 against
 0.1 and 0.2 (10 of 10 reached, mean score 0.437, against 2 of 8 and 9 of 10, 0.354);
 ``turn_margin`` 0.05 against 0.01 on worlds 4 and 158 (0.01 collided: at full turn a
-corner sweeps 4 cm between two poses of the check). The speed is also at most the time-optimal profile
-(:mod:`~iapf.online.controllers.speed_profile`) to the corners of the path ahead, each
-turned within ``corner_length`` (0.6 m; 0: off) at the robot's turn rate. With
-``lookahead`` > 0 (0: off, the paper's sub-targets) the field attracts to the point of the
-path ``lookahead`` metres on instead.
+corner sweeps 4 cm between two poses of the check). The speed is also at most the
+time-optimal profile (:mod:`~iapf.online.controllers.speed_profile`) to the corners of the
+path ahead, each turned within ``corner_length`` (0.6 m; 0: off) at the robot's turn
+rate. With ``lookahead`` > 0 (0: off, the paper's sub-targets) the field attracts to the
+point of the path ``lookahead`` metres on instead.
 
 With ``tracks`` (the people the robot follows), the scan's clusters on a tracked person
 leave the field's obstacles and the speed regulation; instead each person repels from the
