@@ -226,7 +226,9 @@ def _chessboard(listed: NDArray[np.bool_], nx: int, ny: int) -> NDArray[np.int32
     """Chessboard distance, in cells, from each cell to the nearest listing cell (two
     passes; a large number where no cell lists anything)."""
     big = np.int32(1 << 29)
-    d = np.where(listed, np.int32(0), big).astype(np.int32)
+    d = np.empty(len(listed), dtype=np.int32)  # a loop: np.where costs seconds to compile
+    for j in range(len(listed)):
+        d[j] = 0 if listed[j] else big
     for r in range(ny):
         for c in range(nx):
             j = r * nx + c

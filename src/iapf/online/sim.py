@@ -142,7 +142,7 @@ def _advance(
     cmd: Vec,
     h: float,
     substeps: int,
-    kind: NDArray[np.int64],
+    kind: NDArray[np.int64] | None,
     pr: Vec,
     speed: Vec,
     wps: Vec,
@@ -164,10 +164,15 @@ def _advance(
         v = limit_velocity(lim, v, cmd, h)
         c, s = math.cos(yaw), math.sin(yaw)
         robot = np.array([x, y, v[0] * c - v[1] * s, v[0] * s + v[1] * c, radius])
-        npos, nvel, ntarget = people_step(
-            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, sees_robot, h, prm, scratch
-        )
-        sweep = sweep_origin(kind, wps, first, ppos, ptarget, ntarget)  # after a jump
+        if kind is None:  # no one: the people's kernels are not compiled for a drive alone
+            npos, nvel, ntarget = ppos.copy(), pvel.copy(), ptarget.copy()
+            sweep = npos
+        else:
+            npos, nvel, ntarget = people_step(
+                w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, sees_robot, h, prm,
+                scratch,
+            )  # fmt: skip
+            sweep = sweep_origin(kind, wps, first, ppos, ptarget, ntarget)  # after a jump
         n = _pieces(math.hypot(v[0], v[1]), v[2], h)
         px, py, pyaw = x, y, yaw
         for k in range(n):
@@ -243,7 +248,7 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
         command.as_array(),
         dt / truth.substeps,
         truth.substeps,
-        crowd.kind,
+        crowd.kind if len(crowd.kind) else None,
         crowd.radius,
         crowd.speed,
         crowd.waypoints,

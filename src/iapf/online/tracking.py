@@ -239,9 +239,16 @@ def _step(
         confirmed = meta[i, 1] >= confirm
         if (confirmed and t - last[i] > timeout) or (not confirmed and meta[i, 2] >= 2):
             continue
-        if m != i:
-            x[m], cov[m], meta[m], last[m], radius[m] = x[i], cov[i], meta[i], last[i], radius[i]
-            origin[m] = origin[i]
+        if m != i:  # element by element: a row assignment compiles numba's shape checks
+            for r in range(x.shape[1]):
+                x[m, r] = x[i, r]
+                for c2 in range(cov.shape[2]):
+                    cov[m, r, c2] = cov[i, r, c2]
+            for r in range(meta.shape[1]):
+                meta[m, r] = meta[i, r]
+            for r in range(origin.shape[1]):
+                origin[m, r] = origin[i, r]
+            last[m], radius[m] = last[i], radius[i]
         m += 1
     for j in range(k):
         if taken[j] or m >= len(x):
@@ -382,6 +389,8 @@ class PeopleTracker:
         p = self.params
         dt = 0.0 if self.time is None else max(float(time) - self.time, 0.0)
         self.time = float(time)
+        if self.count == 0 and len(centres) == 0:  # no track, no sighting: nothing changes
+            return self.tracks()  # (and a drive among walls alone never compiles the step)
         self.count, self.next_id = _step(
             self.x, self.cov, self.meta, self.last, self.radius, self.count, self.next_id,
             np.ascontiguousarray(centres, dtype=np.float64).reshape(-1, 2),
