@@ -9,7 +9,7 @@ import time
 import numba
 
 from iapf.cli import main
-from iapf.warmup import compile_notice
+from iapf.warmup import compile_notice, kernel_signatures
 
 
 def _fresh_kernel():
@@ -46,3 +46,36 @@ def test_compile_command_reports_its_time(capsys):
     assert seconds >= 0.0
     assert main(["compile"]) == 0
     assert "compiled every kernel in" in capsys.readouterr().out
+
+
+def _added(before: dict[str, set[str]], after: dict[str, set[str]]) -> dict[str, list[str]]:
+    new = {k: sorted(v - before.get(k, set())) for k, v in after.items()}
+    return {k: v for k, v in new.items() if v}
+
+
+def test_iapf_compile_fills_every_kernel_the_first_commands_run(capsys):
+    # the parts of iapf compile for the default controller and robot: after them a plan and
+    # drives (walls only; people) add no specialisation of any kernel, so after iapf
+    # compile they compile nothing (not timed: the inventory of signatures)
+    from iapf.cli.compiling import compile_part
+
+    compile_part("offline")
+    compile_part("drive:iapf:unicycle")
+    before = kernel_signatures()
+    assert len(before) > 50
+    assert main(["plan", "--scenario", "indoor", "--json"]) == 0
+    assert main(["drive", "--scenario", "indoor-box", "--set", "drive.time_limit=8"]) == 1
+    argv = ["drive", "--scenario", "corridor-people", "--set", "drive.time_limit=3"]
+    assert main(argv) == 1
+    capsys.readouterr()
+    assert _added(before, kernel_signatures()) == {}
+
+
+def test_compile_parts_cover_every_controller_and_robot_kind():
+    from iapf.cli.compiling import compile_parts
+    from iapf.online.controllers import CONTROLLERS
+    from iapf.online.robot import KINDS
+
+    parts = compile_parts()
+    assert parts[0] == "offline"
+    assert sorted(parts[1:]) == sorted(f"drive:{c}:{k}" for c in CONTROLLERS for k in KINDS)

@@ -4,7 +4,8 @@ Every loop of iapf is a numba kernel, compiled the first time it runs and cached
 (next to the package's sources), so only the first run of a fresh install pays for it.
 :func:`compile_kernels` runs every kernel once on tiny problems, so that an install can do
 that work up front (``iapf compile``; ``make venv`` runs it); :func:`compile_notice`
-prints one line on stderr when a command has to compile for more than a second.
+prints one line on stderr when a command has to compile for more than a second;
+:func:`kernel_signatures` lists what this process has compiled or loaded.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import TextIO
 
-__all__ = ["compile_kernels", "compile_notice", "NOTICE_AFTER"]
+__all__ = ["compile_kernels", "compile_notice", "kernel_signatures", "NOTICE_AFTER"]
 
 NOTICE_AFTER = 1.0
 """Seconds of compiling before :func:`compile_notice` says so."""
@@ -66,6 +67,37 @@ def compile_kernels() -> float:
     pts = np.array([[2.0, 2.0], [3.0, 3.0]])
     force_at(scenarios[0].world.arrays, motion(cfg, scenarios[0].robot), pts, 5.0, 5.0, 5.0, 5.0)
     return time.perf_counter() - t0
+
+
+def kernel_signatures() -> dict[str, set[str]]:
+    """Every iapf kernel this process has compiled or loaded from the cache, by module and
+    name, with the argument types of each of its specialisations.
+
+    A command whose run adds a specialisation after :func:`compile_kernels` and
+    :func:`iapf.online.drive.compile_controllers` would compile on its first run even after
+    ``iapf compile``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from iapf.search.core import pad_free
+    >>> pad_free(np.zeros((2, 2), dtype=bool), np.empty(16, dtype=bool))
+    >>> sorted(kernel_signatures()["iapf.search.core.pad_free"])[0]
+    "(Array(bool, 2, 'C', False, aligned=True), Array(bool, 1, 'C', False, aligned=True))"
+    """
+    import gc
+    import weakref
+
+    from numba.core.dispatcher import Dispatcher
+
+    out: dict[str, set[str]] = {}
+    for obj in gc.get_objects():
+        if type(obj) in weakref.ProxyTypes:  # (a dead one cannot even be asked its type)
+            continue
+        if isinstance(obj, Dispatcher) and obj.py_func.__module__.startswith("iapf."):
+            name = f"{obj.py_func.__module__}.{obj.py_func.__qualname__}"
+            out.setdefault(name, set()).update(str(sig) for sig in obj.signatures)
+    return out
 
 
 @contextmanager

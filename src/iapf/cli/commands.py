@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-import time
 from collections.abc import Sequence
 from contextlib import nullcontext
 from pathlib import Path
@@ -28,7 +27,7 @@ from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenario import Scenario
 from ..scenarios.builtin import builtin
-from ..warmup import compile_kernels, compile_notice
+from ..warmup import compile_notice
 from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
 from .output import check_outputs, drop_stdout, emit
@@ -111,12 +110,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _compile(args: argparse.Namespace) -> int:
-    from ..online.drive import compile_controllers
+    from .compiling import compile_everything
 
-    t0 = time.perf_counter()
-    compile_kernels()
-    compile_controllers()
-    seconds = time.perf_counter() - t0
+    seconds = compile_everything()
     if args.json:
         emit(json_text({"seconds": seconds}))
     else:

@@ -241,8 +241,8 @@ def compile_controllers(
 ) -> None:
     """Compile (or load from the cache) the kernels of ``controllers`` (default: every
     registered one) for the robot ``kinds`` (default: both), with the laser's, the people's
-    and the simulator's: a short drive of each in a small room (``iapf compile``; the
-    experiment workers, before they time an episode).
+    and the simulator's: a short drive of each in a small room, with a person and without
+    (``iapf compile``; the experiment workers, before they time an episode).
 
     :func:`drive` never does this itself: the first drive of a process loads the kernels
     in its first control steps, which its ``step_ms`` then shows.
@@ -255,16 +255,19 @@ def compile_controllers(
     people = (Pedestrian("social", (3.5, 2.5), waypoints=((0.5, 2.5),)),)
     for kind in KINDS if kinds is None else kinds:
         for name in CONTROLLERS if controllers is None else controllers:
-            tiny = OnlineScenario(
-                "warm-up",
-                room,
-                room,
-                (0.5, 0.5, 0.0),
-                (3.5, 0.5),
-                people=people,
-                robot=RobotModel(kind=kind),
-            )
-            drive(tiny, name, time_limit=0.2, record=True)
+            for crowd in (people, ()):  # no one: the simulator's step without the people's
+                tiny = OnlineScenario(
+                    "warm-up",
+                    room,
+                    room,
+                    (0.5, 0.5, 0.0),
+                    (3.5, 0.5),
+                    people=crowd,
+                    robot=RobotModel(kind=kind),
+                )
+                # a second with the person: the tracker confirms them, and the controller's
+                # kernels for people compile too
+                drive(tiny, name, time_limit=1.0 if crowd else 0.2, record=True)
 
 
 def _safety(safety: SafetyParams | Mapping[str, Any] | bool | None) -> SafetyParams:
