@@ -191,23 +191,45 @@ def fields_section(run: Run) -> list[str]:
 
 
 def first_run_section(run: Run) -> list[str]:
+    def cell(r: Run | None) -> str:
+        if r is None:
+            return "–"
+        cpu = r.get("cpu_seconds")
+        return f"{r['seconds']:.1f} s" + ("" if cpu is None else f" ({cpu:.1f} s CPU)")
+
     rows = []
     for name, r in run["results"].items():
-        if "cold" in r:
-            rows.append(
-                [name,
-                 f"{r['cold']['seconds']:.1f} s", fmt(r["cold"]["notice"]),
-                 f"{r['after_compile']['seconds']:.1f} s", f"{r['warm']['seconds']:.1f} s"]
-            )  # fmt: skip
-    compile_s = run["results"].get("iapf compile", {}).get("seconds")
-    load = run.get("load")
-    return [
+        if "cold" not in r:
+            continue
+        after = r.get("after_compile")
+        added = "–" if after is None else fmt(after.get("new_cache_files"))
+        rows.append(
+            [name, cell(r["cold"]), fmt(r["cold"]["notice"]), cell(r["warm"]), cell(after), added]
+        )  # fmt: skip
+    out = [
         markdown_table(
-            ["command", "cold (empty cache)", "notice", "after `iapf compile`", "warm"], rows
+            [
+                "command",
+                "cold (empty cache)",
+                "notice",
+                "warm",
+                "after `iapf compile`",
+                "cache files it added",
+            ],
+            rows,
         ),  # fmt: skip
         "",
-        f"`iapf compile` itself took {fmt(compile_s)} s; load average {load_text(load)}.",
     ]
+    compile_s = run["results"].get("iapf compile", {}).get("seconds")
+    if compile_s is not None:
+        out.append(f"`iapf compile` itself took {fmt(compile_s)} s.")
+    start = run.get("load_start")
+    load = f"load average {load_text(run.get('load'))}"
+    if start is not None:
+        end = load_text(run.get("load"))
+        load = f"load average at the start {load_text(start)}, at the end {end}"
+    out.append(f"Wall clock (and the CPU seconds of the process); {load}.")
+    return out
 
 
 def grid_search_section(run: Run) -> list[str]:
