@@ -84,9 +84,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     # handler of the program that calls main() is left alone, and restored after
     own = signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
     try:
-        # no command writes over a file it read; a first run says that it compiles
+        # no command writes over a file it read; a first run says that it compiles (iapf
+        # compile need not)
+        notice = nullcontext() if args.command == "compile" else compile_notice()
         with sigterm_interrupts() if own else nullcontext(), recording_inputs():
-            with compile_notice(), warnings_as_lines():
+            with notice, warnings_as_lines():
                 return commands[args.command](args)
     except IapfError as exc:
         print(f"iapf: error: {one_line(exc)}", file=sys.stderr)

@@ -1,9 +1,12 @@
 """``iapf compile``: every kernel the commands run, compiled into numba's cache ahead.
 
-The work is a list of parts that each run real code on a tiny problem (the offline
+The work is a list of parts that each run real code on a tiny problem: the offline
 planners and searches, then one short drive per controller and robot kind, with people and
-without), shared out to up to two processes: numba compiles on one core, and a kernel that
-one process has cached already is loaded by the other instead of compiled again.
+without. Two processes share them out (numba compiles on one core): this one takes the
+offline part while a second one takes the first drive, which compiles what every drive
+needs (the laser, the simulator, the people, the tracker); only then are the other drives,
+which load that common part from the cache and add their controller's kernels, shared out
+to both (two first drives at once would compile the common part twice).
 """
 
 from __future__ import annotations
@@ -16,12 +19,12 @@ from concurrent.futures import ProcessPoolExecutor
 __all__ = ["compile_parts", "compile_part", "compile_everything", "JOBS"]
 
 JOBS = 2
-"""Processes that compile at once (fewer on a machine with fewer cores)."""
+"""Processes that compile at once (one on a machine with one core)."""
 
 
 def compile_parts() -> list[str]:
-    """The parts of ``iapf compile``, the longest first: ``offline``, then one
-    ``drive:CONTROLLER:KIND`` per registered controller and robot kind.
+    """The parts of ``iapf compile``: ``offline``, then one ``drive:CONTROLLER:KIND`` per
+    registered controller and robot kind.
 
     >>> compile_parts()[:2]
     ['offline', 'drive:iapf:unicycle']
@@ -51,21 +54,29 @@ def compile_part(part: str) -> float:
     return time.perf_counter() - t0
 
 
+def _compile_all(parts: list[str]) -> None:
+    for part in parts:
+        compile_part(part)
+
+
 def compile_everything(jobs: int | None = None) -> float:
-    """Every part of :func:`compile_parts` in ``jobs`` processes (default :data:`JOBS`,
-    at most the machine's cores; 1 runs them here); returns the seconds taken."""
-    cores = os.cpu_count() or 1
-    n = max(1, min(JOBS if jobs is None else jobs, cores))
-    parts = compile_parts()
+    """Every part of :func:`compile_parts`, shared out to ``jobs`` processes (default
+    :data:`JOBS`; one, or a machine with one core: all of them here); returns the seconds
+    taken."""
+    n = max(1, min(JOBS if jobs is None else jobs, os.cpu_count() or 1))
+    offline, first, *rest = compile_parts()
     t0 = time.perf_counter()
     if n == 1:
-        for part in parts:
-            compile_part(part)
+        _compile_all([offline, first, *rest])
     else:
-        # new processes (not forks of this one, with its numba state); each takes the next
-        # part when it is done with one
+        # a new process (not a fork of this one, with its numba state), which runs its
+        # parts in the order given
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
-            for _ in pool.map(compile_part, parts, chunksize=1):
-                pass
+        with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+            common = pool.submit(_compile_all, [first])
+            theirs = pool.submit(_compile_all, rest[1::2])
+            compile_part(offline)
+            common.result()
+            _compile_all(rest[::2])
+            theirs.result()
     return time.perf_counter() - t0
