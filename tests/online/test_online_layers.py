@@ -19,6 +19,7 @@ ROBOT_SIDE = [
     "orca",  # shared by the truth's people and the robot's controller: it imports neither
     "tracking",
     "assignment",
+    "footprint",
     *(f"controllers.{p.stem}" for p in (ONLINE / "controllers").glob("*.py")),
 ]
 TRUTH_SIDE = {
@@ -33,6 +34,8 @@ TRUTH_SIDE = {
     "bag",
     "core_world",
     "crowdnav",
+    "sweep",
+    "presets",
 }
 # through core_robot only
 CORE_ALLOWED = (

@@ -162,7 +162,7 @@ def test_barns_cylinders_never_become_people_and_would_without_the_walk_required
 
     barn = Path(__file__).parents[1] / "data" / "barn"
     problem = next(q for q in parse_suite(f"barn:{barn}") if q.name == "world_4")
-    sc, _ = online_problem(problem, {}, {})
+    sc, _ = online_problem(problem, {"preset": "disc"}, {})  # the folder's disc
     res = drive(sc, "iapf", record=True, goal_tolerance=1.0, time_limit=20.0)
     tr = res.trajectory
     assert res.status.value == "reached" and not any(len(t) for t in tr.tracks)
