@@ -54,9 +54,9 @@ def _added(before: dict[str, set[str]], after: dict[str, set[str]]) -> dict[str,
 
 
 def test_iapf_compile_fills_every_kernel_the_first_commands_run(capsys):
-    # the parts of iapf compile for the default controller and robot: after them a plan and
-    # drives (walls only; people) add no specialisation of any kernel, so after iapf
-    # compile they compile nothing (not timed: the inventory of signatures)
+    # the parts of iapf compile for the default controller and robot kind: after them a
+    # plan and drives (walls only; people; the Jackal's polygon) add no specialisation of
+    # any kernel, so after iapf compile they compile nothing (not timed: the inventory)
     from iapf.cli.compiling import compile_part
 
     compile_part("offline")
@@ -67,6 +67,8 @@ def test_iapf_compile_fills_every_kernel_the_first_commands_run(capsys):
     assert main(["drive", "--scenario", "indoor-box", "--set", "drive.time_limit=8"]) == 1
     argv = ["drive", "--scenario", "corridor-people", "--set", "drive.time_limit=3"]
     assert main(argv) == 1
+    argv = ["drive", "--scenario", "indoor-box", "--robot", "jackal", "--set", "drive.time_limit=3"]
+    assert main(argv) == 1  # a polygon footprint
     capsys.readouterr()
     assert _added(before, kernel_signatures()) == {}
 

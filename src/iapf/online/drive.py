@@ -241,8 +241,9 @@ def compile_controllers(
 ) -> None:
     """Compile (or load from the cache) the kernels of ``controllers`` (default: every
     registered one) for the robot ``kinds`` (default: both), with the laser's, the people's
-    and the simulator's: a short drive of each in a small room, with a person and without
-    (``iapf compile``; the experiment workers, before they time an episode).
+    and the simulator's: short drives of each in a small room, with a person and without,
+    with a disc and a polygon footprint (``iapf compile``; the experiment workers, before
+    they time an episode).
 
     :func:`drive` never does this itself: the first drive of a process loads the kernels
     in its first control steps, which its ``step_ms`` then shows.
@@ -253,9 +254,10 @@ def compile_controllers(
 
     room = ShapeWorld((4.0, 3.0), rectangles=[(2.5, 0.0, 3.0, 1.2)])
     people = (Pedestrian("social", (3.5, 2.5), waypoints=((0.5, 2.5),)),)
+    box = ((0.25, 0.2), (-0.25, 0.2), (-0.25, -0.2), (0.25, -0.2))  # a polygon footprint
     for kind in KINDS if kinds is None else kinds:
         for name in CONTROLLERS if controllers is None else controllers:
-            for crowd in (people, ()):  # no one: the simulator's step without the people's
+            for crowd, footprint in ((people, ()), ((), ()), (people, box), ((), box)):
                 tiny = OnlineScenario(
                     "warm-up",
                     room,
@@ -263,10 +265,11 @@ def compile_controllers(
                     (0.5, 0.5, 0.0),
                     (3.5, 0.5),
                     people=crowd,
-                    robot=RobotModel(kind=kind),
+                    robot=RobotModel(kind=kind, footprint=footprint),
                 )
                 # a second with the person: the tracker confirms them, and the controller's
-                # kernels for people compile too
+                # kernels for people compile too; no one: the simulator's step without the
+                # people's; a polygon: its certified sweep
                 drive(tiny, name, time_limit=1.0 if crowd else 0.2, record=True)
 
 

@@ -174,7 +174,7 @@ def advance_polygon(
     cmd: Vec,
     h: float,
     substeps: int,
-    kind: NDArray[np.int64],
+    kind: NDArray[np.int64] | None,
     pr: Vec,
     speed: Vec,
     wps: Vec,
@@ -203,10 +203,15 @@ def advance_polygon(
         u = limit_velocity(lim, u, cmd, h)
         c, s = math.cos(yaw), math.sin(yaw)
         robot = np.array([x, y, u[0] * c - u[1] * s, u[0] * s + u[1] * c, circ])
-        npos, nvel, ntarget = people_step(
-            w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, sees_robot, h, prm, scratch
-        )
-        origin = sweep_origin(kind, wps, first, ppos, ptarget, ntarget)
+        if kind is None:  # no one: the people's kernels are not compiled for a drive alone
+            npos, nvel, ntarget = ppos.copy(), pvel.copy(), ptarget.copy()
+            origin = npos
+        else:
+            npos, nvel, ntarget = people_step(
+                w, kind, pr, speed, wps, first, ppos, pvel, ptarget, robot, sees_robot, h, prm,
+                scratch,
+            )  # fmt: skip
+            origin = sweep_origin(kind, wps, first, ppos, ptarget, ntarget)
         if np.any(origin != ppos):  # a scripted person that jumps moves from where it lands
             dm = _people_gap(v, x, y, yaw, origin, origin, pr, 0.0)
         contact, t_clear, ls, lm, ds, dm = _sweep(
