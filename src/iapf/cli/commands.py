@@ -8,7 +8,6 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-import time
 from collections.abc import Sequence
 from contextlib import nullcontext
 from pathlib import Path
@@ -28,7 +27,7 @@ from ..planners import PLANNERS, plan
 from ..result import PlanResult
 from ..scenario import Scenario
 from ..scenarios.builtin import builtin
-from ..warmup import compile_kernels, compile_notice
+from ..warmup import compile_notice
 from .drive import drive_command
 from .experiments import bench_run, bench_summarize, generate
 from .output import check_outputs, drop_stdout, emit
@@ -85,9 +84,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     # handler of the program that calls main() is left alone, and restored after
     own = signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
     try:
-        # no command writes over a file it read; a first run says that it compiles
+        # no command writes over a file it read; a first run says that it compiles (iapf
+        # compile need not)
+        notice = nullcontext() if args.command == "compile" else compile_notice()
         with sigterm_interrupts() if own else nullcontext(), recording_inputs():
-            with compile_notice(), warnings_as_lines():
+            with notice, warnings_as_lines():
                 return commands[args.command](args)
     except IapfError as exc:
         print(f"iapf: error: {one_line(exc)}", file=sys.stderr)
@@ -111,12 +112,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _compile(args: argparse.Namespace) -> int:
-    from ..online.drive import compile_controllers
+    from .compiling import compile_everything
 
-    t0 = time.perf_counter()
-    compile_kernels()
-    compile_controllers()
-    seconds = time.perf_counter() - t0
+    seconds = compile_everything()
     if args.json:
         emit(json_text({"seconds": seconds}))
     else:
