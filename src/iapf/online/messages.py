@@ -12,6 +12,7 @@ import functools
 import math
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -267,10 +268,21 @@ def scan_points(scan: Scan, pose: Vec) -> Vec:
     >>> scan_points(s, np.array([1.0, 1.0, 0.0])).tolist()
     [[3.0, 1.0]]
     """
+    key = (float(pose[0]), float(pose[1]), float(pose[2]))
+    last = _LAST_POINTS
+    if last and last[0] is scan and last[1] == key:  # a step asks for it several times
+        return last[2]
     hit = np.isfinite(scan.ranges)
     ca, sa = scan.units()
     pose = sensor_pose(scan, pose)
     c, s = math.cos(pose[2]), math.sin(pose[2])
     r = scan.ranges[hit]
     ux, uy = ca[hit], sa[hit]
-    return np.stack([pose[0] + r * (c * ux - s * uy), pose[1] + r * (s * ux + c * uy)], axis=1)
+    out = np.stack([pose[0] + r * (c * ux - s * uy), pose[1] + r * (s * ux + c * uy)], axis=1)
+    out.setflags(write=False)
+    _LAST_POINTS[:] = [scan, key, out]  # holds the scan: its id cannot be taken by another
+    return out
+
+
+_LAST_POINTS: list[Any] = []
+"""The last :func:`scan_points` call's scan, pose and (read-only) answer."""

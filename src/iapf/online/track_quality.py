@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
@@ -48,9 +49,23 @@ def people_in_view(scan: Scan, pose: Vec, position: Vec, radius: Vec) -> NDArray
     hits = scan_points(scan, pose)
     if len(hits) == 0 or len(position) == 0:
         return out
-    for k in range(len(position)):
-        d = np.hypot(hits[:, 0] - position[k, 0], hits[:, 1] - position[k, 1])
-        out[k] = bool(d.min() <= radius[k] + SEEN_TOLERANCE)
+    pos = np.ascontiguousarray(position, dtype=np.float64)
+    return _in_view(hits, pos, np.asarray(radius, dtype=np.float64) + SEEN_TOLERANCE)
+
+
+@numba.njit(cache=True)
+def _in_view(hits: Vec, pos: Vec, reach: Vec) -> NDArray[np.bool_]:
+    """Whether a hit lies within ``reach`` of each centre: ``hypot(dx, dy) <= reach``, its
+    hypot taken only where the square of the distance is not clearly beyond the reach (the
+    hypot is correctly rounded to an ulp, far inside the 1e-9 margin)."""
+    out = np.zeros(len(pos), dtype=np.bool_)
+    for k in range(len(pos)):
+        far = (reach[k] * (1.0 + 1e-9)) ** 2
+        for i in range(len(hits)):
+            dx, dy = hits[i, 0] - pos[k, 0], hits[i, 1] - pos[k, 1]
+            if dx * dx + dy * dy <= far and math.hypot(dx, dy) <= reach[k]:
+                out[k] = True
+                break
     return out
 
 
