@@ -374,6 +374,36 @@ def online_section(run: Run) -> list[str]:
     ]
 
 
+def step_parts_section(run: Run) -> list[str]:
+    before = run.get("before")
+    head = ["part", "median µs", "mean µs"]
+    if before:
+        head += ["before: median µs", "mean µs"]
+    rows = []
+    for k, r in run["parts"].items():
+        row = [k, fmt(r["median_us"]), fmt(r["mean_us"])]
+        if before:
+            b = before["parts"].get(k, {})
+            row += [fmt(b.get("median_us")), fmt(b.get("mean_us"))]
+        rows.append(row)
+    s = run["step_us"]
+    out = [
+        f"Load average {load_text(run.get('load_average'))}. `{run['controller']}` on "
+        f"`{run['scenario']}`, {run['steps']} steps, CPU time by part (`time.thread_time`); "
+        f"the whole step timed without the per-part clocks: median {fmt(s['median'])} µs, "
+        f"mean {fmt(s['mean'])} µs ({run['times_real_time_cpu']:.0f}× real time at 20 Hz; "
+        f"the same poses as `drive`: {run['same_poses_as_drive']}).",
+    ]
+    if before:
+        b = before["step_us"]
+        out.append(
+            f"Before (`{before.get('commit')}`, load average "
+            f"{load_text(before.get('load_average'))}): median {fmt(b['median'])} µs, mean "
+            f"{fmt(b['mean'])} µs."
+        )
+    return [*out, "", markdown_table(head, rows)]
+
+
 def laser_section(run: Run) -> list[str]:
     las = run["laser"]
     rows = []
@@ -663,6 +693,8 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
      allocator_section, "docs/notes/grid-search.md"),
     ("smoothness.json", "Smoothness", smoothness_section, "docs/notes/results.md"),
     ("online.json", "Online driving", online_section, "docs/notes/navigation.md"),
+    ("step_parts.json", "One control step by part", step_parts_section,
+     "docs/guide/online.md"),
     ("laser.json", "The laser", laser_section, "docs/guide/online.md"),
     ("navigation.json", "Online navigation: BARN and crowded floors", navigation_section,
      "docs/notes/navigation.md"),

@@ -10,8 +10,9 @@ machine's preemption inflates only wall-clock time), a second pass times the who
 without the per-part clocks; median and mean per step, microseconds. The drive is the one
 ``drive`` runs (same seed, same records), and the script checks that.
 
-Usage: ``python bench/step_parts.py [--controller iapf] [--scenario lab-crowd] [--json PATH]``
-(default ``bench/results/step_parts.json``).
+Usage: ``python bench/step_parts.py [--controller iapf] [--scenario lab-crowd] [--json PATH]
+[--before OLD.json]`` (default ``bench/results/step_parts.json``; ``--before`` keeps an
+earlier run's table, of another commit, beside this one).
 """
 
 from __future__ import annotations
@@ -138,6 +139,9 @@ def main() -> None:
     ap.add_argument("--scenario", default="lab-crowd")
     ap.add_argument("--controller", default="iapf")
     ap.add_argument("--json", type=Path, default=OUT)
+    ap.add_argument(
+        "--before", type=Path, help="an earlier run's JSON (another commit) to keep beside this"
+    )
     a = ap.parse_args()
     drive(a.scenario, a.controller, time_limit=1.0)  # load the compiled kernels
     ref = drive(a.scenario, a.controller)
@@ -173,6 +177,10 @@ def main() -> None:
     print(f"{'part':16} {'median us':>10} {'mean us':>10}")
     for k, r in rows.items():
         print(f"{k:16} {r['median_us']:10.1f} {r['mean_us']:10.1f}")
+    if a.before is not None:
+        old = json.loads(a.before.read_text())
+        out["before"] = {k: old[k] for k in ("load_average", "steps", "step_us", "parts")}
+        out["before"]["commit"] = old["machine"].get("git")
     a.json.write_text(json.dumps(out, indent=1) + "\n")
 
 
