@@ -2,8 +2,10 @@
 
 Each control step (:meth:`Navigator.tick`) updates the robot's map from the scan, checks
 the goal, decides whether to replan (the path ahead blocked for ``confirm_steps`` steps in
-a row, a trap or a blocked report from the controller, or no progress; never within
-``cooldown`` seconds of the last plan), and asks the controller for a command. Like a
+a row, a trap or a blocked report from the controller, never within ``cooldown`` seconds
+of the last plan; or no progress, at once), and asks the controller for a command. A
+progress failure that the replan does not mend (it finds the route the robot could not
+follow again, or none) ends the run as stuck. Like a
 Nav2 navigator it owns the goal and progress checkers; unlike the simulator it never sees
 the truth: only poses, velocities and scans come in. Each scan also goes to the people
 tracker (:class:`~iapf.online.tracking.PeopleTracker`), whose tracks the controller
@@ -35,11 +37,37 @@ from .result import DriveEvent, DriveStatus
 from .safety import SafetyLayer
 from .tracking import PeopleTracker
 
-__all__ = ["Navigator", "MAX_PROGRESS_FAILURES"]
+__all__ = ["Navigator", "MAX_PROGRESS_FAILURES", "same_route"]
 
 Vec = NDArray[np.float64]
-MAX_PROGRESS_FAILURES = 3
-"""Progress failures in a row (each answered by a replan) before the robot is stuck."""
+MAX_PROGRESS_FAILURES = 1
+"""Progress failures in a row not recovered from before the robot is stuck: a failure is
+answered by a replan (the cooldown waived), and it is recovered from when that replan finds
+a different route (:func:`same_route`); the same route, where the robot made no progress,
+ends the run at once."""
+
+
+def same_route(old: Vec, new: Vec, tolerance: float) -> bool:
+    """Whether every point of the path ``new`` ``(N, 2)`` lies within ``tolerance`` of the
+    polyline ``old`` ``(M, 2)``: a replan that found the route the robot could not follow.
+
+    Examples
+    --------
+    >>> old = np.array([[0.0, 0.0], [4.0, 0.0]])
+    >>> same_route(old, np.array([[1.0, 0.1], [4.0, 0.0]]), 0.2)
+    True
+    >>> same_route(old, np.array([[1.0, 0.0], [2.0, 1.0], [4.0, 0.0]]), 0.2)
+    False
+    """
+    a, b = old[:-1], old[1:]
+    if len(a) == 0:
+        a, b = old, old
+    ab = b - a
+    ab2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
+    ap = new[:, None, :] - a[None, :, :]
+    t = np.clip((ap * ab[None]).sum(axis=2) / ab2[None], 0.0, 1.0)
+    d = np.hypot(*(ap - t[..., None] * ab[None]).transpose(2, 0, 1))
+    return bool((d.min(axis=1) <= tolerance).all())
 
 
 class Navigator:
@@ -194,10 +222,17 @@ class Navigator:
             self.progress_anchor = pose[:2].copy()
             self._plan(pose, now, "start", scan)
         else:
+            failures = self.progress_failures
             reason = self._trigger(pose, now)
-            if self.progress_failures >= MAX_PROGRESS_FAILURES:
-                return stop(), DriveStatus.STUCK
-            if reason and now - self.last_plan_time >= self.cfg.cooldown:
+            if self.progress_failures > failures:  # no progress: is there another way?
+                old = self.plan
+                self._plan(pose, now, reason, scan)
+                if old is not None and self.plan is not None:
+                    if not same_route(old, self.plan, self.radius):
+                        self.progress_failures = 0  # recovered: a different route
+                if self.progress_failures >= MAX_PROGRESS_FAILURES:
+                    return stop(), DriveStatus.STUCK
+            elif reason and now - self.last_plan_time >= self.cfg.cooldown:
                 self._plan(pose, now, reason, scan)
         if self.plan is None:
             waited = now - (self.no_path_since if self.no_path_since is not None else now)
