@@ -155,3 +155,22 @@ def test_apf_takes_khatibs_repulsion_from_the_predicted_points():
     f = people_force(0.0, 0.0, 0.0, 2.0, 25.0, 8.0, 1.0, 0.0, 0.3, 1.0, row,
                      np.array([[1.0, 0.0]]), np.zeros(1), False)  # fmt: skip
     assert f == pytest.approx((0.0, -8 * (1 / 0.6 - 1) / 0.36))
+
+
+def test_a_holonomic_iapf_robot_turns_to_face_where_it_goes():
+    # bound for (2, 6) from (2, 3) facing +x: it moves along +y at once (holonomic) and
+    # turns to face it, so that a 270-degree laser sees where it goes
+    robot = RobotModel(kind="holonomic")
+    c = make_controller("iapf", robot, 0.05)
+    c.set_plan(np.array([[2.0, 3.0], [2.0, 6.0]]))
+    pose, v = np.array([2.0, 3.0, 0.0]), Twist()
+    for k in range(50):
+        scan = sense(ROOM.arrays, np.empty((0, 3)), pose, Laser(noise=0.0), seed=0, step=k,
+                     time=k * 0.05)  # fmt: skip
+        cmd = c.compute_velocity_commands(pose, v, scan, Tracks.empty()).twist
+        if k == 0:
+            assert cmd.linear_y > 0.0 and cmd.angular_z > 0.0  # sideways and turning left
+        v = robot.limit(v, cmd, 0.05)
+        pose = np.array(integrate(*pose, v.linear_x, v.linear_y, v.angular_z, 0.05))
+    assert pose[2] == pytest.approx(math.pi / 2, abs=0.2)  # facing +y (the wall at x = 0 pushes)
+    assert pose[0] == pytest.approx(2.0, abs=0.2) and pose[1] > 4.5  # up, nearly straight

@@ -114,6 +114,37 @@ def test_a_track_is_kept_for_the_timeout_then_dropped():
     assert tracker.count == 0
 
 
+def test_a_walker_who_goes_behind_a_270_degree_laser_is_kept_longer_than_one_who_vanishes():
+    world, pose = ShapeWorld((20.0, 20.0)), np.array([10.0, 10.0, 0.0])  # facing +x
+    params = TrackerParams(timeout=0.5, hidden_timeout=2.0)
+    walk = PeopleTracker(params)  # walks -y along x = 9, 1 m behind the robot, at 1 m/s
+
+    def at(k):
+        return [(9.0, 13.0 - DT * k, 0.25)]
+
+    steps = range(100)
+    kept = [len(walk.update(pose, _scan(world, at(k), k, pose))) for k in steps]
+    unseen = [
+        k
+        for k in steps
+        if np.array_equal(_scan(world, at(k), k, pose).ranges, _scan(world, [], k, pose).ranges)
+    ]
+    gone = unseen[0]  # past 135 degrees off the heading, radius and all: out of sight
+    back = next(k for k in range(gone, 100) if k not in unseen)  # in sight again at -135
+    assert 44 <= gone <= 50 and unseen[: back - gone] == list(range(gone, back)) and back > 70
+    assert kept[gone - 1] == 1  # a person, seen walking
+    # kept while it comes nearer, unseen: until it passes closest (y = 10, step 60), then
+    # it walks away, and the timeout of one seen to vanish applies (long past by then)
+    assert kept[gone:61] == [1] * (61 - gone) and kept[62:back] == [0] * (back - 62)
+    # the same walker vanishing in plain view is dropped after the timeout
+    gone = PeopleTracker(params)
+    for k in range(40):
+        t = gone.update(ROBOT, _scan(world, [(6.0, 8.0 + DT * k, 0.25)], k))
+    assert len(t) == 1
+    left = [len(gone.update(ROBOT, _scan(world, [], k))) for k in range(40, 60)]
+    assert left == [1] * 10 + [0] * 10
+
+
 def test_the_assignment_is_scipys_least_cost_one():
     rng = np.random.default_rng(5)
     for n, m in [(1, 1), (3, 5), (5, 3), (8, 8), (12, 7), (0, 4), (4, 0)]:

@@ -83,6 +83,23 @@ def test_a_standing_robot_backs_away_from_a_person_who_walks_at_it():
     assert blind == (Twist(), "stop")
 
 
+def test_a_holonomic_robots_way_out_stays_in_its_lasers_field_of_view():
+    from iapf.online.controllers.people import give_way, people_rows, scan_field
+
+    robot = RobotModel(kind="holonomic")
+    person = _person((3.2, 3.0), v=(-1.0, 0.0))  # 0.6 m of gap, walking at it at 1 m/s
+    people = people_rows(person, 0.0)
+    xs = np.linspace(-1.0, 4.0, 101)  # a corridor 1.4 m wide: the way out is back
+    walls = np.vstack([np.column_stack([xs, np.full(101, y)]) for y in (2.3, 3.7)])
+    blind, _ = give_way(robot, 0.05, POSE, Twist(), Twist(), walls, people, 2.0)
+    assert abs(np.arctan2(blind.linear_y, blind.linear_x)) > 0.75 * np.pi  # back, blind
+    seen = scan_field(_scan([(3.2, 3.0, 0.3)]))
+    assert seen == pytest.approx((-0.75 * np.pi, 0.75 * np.pi))  # a 270-degree laser
+    twist, action = give_way(robot, 0.05, POSE, Twist(), Twist(), walls, people, 2.0, seen=seen)
+    heading = abs(np.arctan2(twist.linear_y, twist.linear_x))
+    assert action == "evade" and heading <= 0.75 * np.pi + 1e-9  # back, but where it sees
+
+
 def test_a_way_out_never_leads_into_a_wall():
     from iapf.online.safety import _meets_walls
 

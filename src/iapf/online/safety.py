@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .controllers.base import check_params
-from .controllers.people import give_way, people_rows, static_hits
+from .controllers.people import give_way, people_rows, scan_field, static_hits
 from .core_robot import ParameterError
 from .messages import Scan, Tracks, Twist, scan_points
 from .ranges import Range
@@ -97,7 +97,7 @@ class SafetyLayer:
     --------
     >>> layer = SafetyLayer(RobotModel(), 0.05)
     >>> scan = Scan(0.0, 0.0, 1.0, 0.05, 10.0, np.array([0.5]))  # a wall 0.5 m ahead
-    >>> twist, action = layer.filter(np.zeros(3), Twist(1.0), Twist(1.0), scan, None)
+    >>> twist, action = layer.filter(np.zeros(3), Twist(0.5), Twist(1.0), scan, None)
     >>> action, twist.linear_x < 1.0
     ('approach', True)
     """
@@ -131,6 +131,7 @@ class SafetyLayer:
             static_margin=p.static_margin,
             sigmas=p.sigmas,
             first=slow,
+            seen=scan_field(scan),
         )
         if action in ("evade", "brace"):
             # a way out from people never leads into a wall, nor where the laser cannot see

@@ -16,7 +16,11 @@ chi-square gate
 ``gate``. A cluster that no track takes starts a tentative track, confirmed after
 ``confirm_hits`` scans, dropped after two scans unseen; a confirmed track is kept through
 an occlusion (predicted, its covariance growing) and dropped ``timeout`` seconds after it
-was last seen.
+was last seen — or ``hidden_timeout`` seconds when its predicted place is one the laser
+cannot see (outside its field of view, as behind a 270-degree laser, beyond its reach, or
+behind a nearer hit) and they are not walking away from the robot: a person who walked
+into the blind zone behind the robot is still there, and forgetting them after a second
+is how a robot backs into them, or is caught up from behind.
 
 A post's centroid drifts as the robot's viewpoint changes, and a track lost behind an
 obstacle may take up another one's cluster; a person walks on. A track becomes a person
@@ -74,6 +78,7 @@ class TrackerParams:
     gate: float = 9.21  # chi-square, 2 degrees of freedom, 99 %
     confirm_hits: int = 3
     timeout: float = 1.0
+    hidden_timeout: float = 2.0
     min_speed: float = 0.25
     speed_gate: float = 4.0
     moving_scans: int = 4
@@ -94,6 +99,7 @@ class TrackerParams:
         "gate": Range(0.1, 1e3),
         "confirm_hits": Range(1, 1000, integer=True),
         "timeout": Range(0.0, 60.0, unit="s"),
+        "hidden_timeout": Range(0.0, 60.0, unit="s"),
         "min_speed": Range(0.0, 10.0, unit="m/s"),
         "speed_gate": Range(0.0, 1e3),
         "moving_scans": Range(1, 1000, integer=True),
@@ -152,6 +158,8 @@ def _step(
     gate: float,
     confirm: int,
     timeout: float,
+    hidden: NDArray[np.bool_],
+    hidden_timeout: float,
     min_speed: float,
     speed_gate: float,
     moving_scans: int,
@@ -237,7 +245,8 @@ def _step(
     m = 0  # keep the tracks that live on, in order
     for i in range(n):
         confirmed = meta[i, 1] >= confirm
-        if (confirmed and t - last[i] > timeout) or (not confirmed and meta[i, 2] >= 2):
+        limit = hidden_timeout if i < len(hidden) and hidden[i] else timeout
+        if (confirmed and t - last[i] > limit) or (not confirmed and meta[i, 2] >= 2):
             continue
         if m != i:
             x[m], cov[m], meta[m], last[m], radius[m] = x[i], cov[i], meta[i], last[i], radius[i]
@@ -256,6 +265,50 @@ def _step(
         next_id += 1
         m += 1
     return m, next_id
+
+
+@numba.njit(cache=True)
+def _hidden(
+    x: Vec,
+    radius: Vec,
+    dt: float,
+    sx: float,
+    sy: float,
+    syaw: float,
+    angle_min: float,
+    inc: float,
+    ranges: Vec,
+    whole: bool,
+    range_max: float,
+) -> NDArray[np.bool_]:
+    """Which tracks' places, predicted ``dt`` ahead, the scanner at ``(sx, sy, syaw)``
+        cannot see, of those not walking away from it: outside the
+        beams' field, beyond ``range_max``, or behind the hit of the beam towards them (nearer
+        than their near edge). Someone walking away from where the robot is is no danger unseen
+    (whether it drives after them the controller sees: they are then in front of it)."""
+    n = len(x)
+    out = np.zeros(n, dtype=np.bool_)
+    b = len(ranges)
+    for i in range(n):
+        px, py = x[i, 0] + dt * x[i, 2] - sx, x[i, 1] + dt * x[i, 3] - sy
+        if px * x[i, 2] + py * x[i, 3] > 0.0:
+            continue  # going away
+        d = math.hypot(px, py)
+        if d - radius[i] > range_max:
+            out[i] = True
+            continue
+        a = math.atan2(py, px) - syaw - angle_min
+        a = a - 2.0 * math.pi * math.floor(a / (2.0 * math.pi))
+        k = int(round(a / inc))
+        if whole:
+            k = k % b
+        elif k >= b:
+            out[i] = True
+            continue
+        r = ranges[k]
+        if r < d - radius[i] - 0.1:
+            out[i] = True
+    return out
 
 
 @numba.njit(cache=True)
@@ -375,20 +428,38 @@ class PeopleTracker:
             p.cluster_gap, p.reach, p.max_size, p.min_bulge, p.sigma_min, p.sigma_span,
             p.min_radius, p.max_radius,
         )  # fmt: skip
-        return self.update_measurements(z, sig2, rad, scan.time)
+        dt = 0.0 if self.time is None else max(float(scan.time) - self.time, 0.0)
+        n = self.count
+        hidden = _hidden(
+            self.x[:n], self.radius[:n], dt, float(pose[0]), float(pose[1]), float(pose[2]),
+            scan.angle_min, scan.angle_increment, ranges, whole, scan.range_max,
+        )  # fmt: skip
+        return self.update_measurements(z, sig2, rad, scan.time, hidden)
 
-    def update_measurements(self, centres: Vec, variances: Vec, radii: Vec, time: float) -> Tracks:
+    def update_measurements(
+        self,
+        centres: Vec,
+        variances: Vec,
+        radii: Vec,
+        time: float,
+        hidden: NDArray[np.bool_] | None = None,
+    ) -> Tracks:
         """The people after one scan's measured ``centres`` ``(K, 2)`` (their noise
-        ``variances`` ``(K,)`` m^2 per axis and ``radii`` ``(K,)``) at ``time`` seconds."""
+        ``variances`` ``(K,)`` m^2 per axis and ``radii`` ``(K,)``) at ``time`` seconds;
+        ``hidden`` ``(count,)`` says which tracks' predicted places the laser cannot see
+        (kept ``hidden_timeout`` unseen; default: none)."""
         p = self.params
         dt = 0.0 if self.time is None else max(float(time) - self.time, 0.0)
         self.time = float(time)
+        if hidden is None:
+            hidden = np.zeros(0, dtype=np.bool_)
         self.count, self.next_id = _step(
             self.x, self.cov, self.meta, self.last, self.radius, self.count, self.next_id,
             np.ascontiguousarray(centres, dtype=np.float64).reshape(-1, 2),
             np.ascontiguousarray(variances, dtype=np.float64),
             np.ascontiguousarray(radii, dtype=np.float64),
-            self.time, dt, p.accel_noise, p.gate, p.confirm_hits, p.timeout, p.min_speed,
+            self.time, dt, p.accel_noise, p.gate, p.confirm_hits, p.timeout,
+            np.ascontiguousarray(hidden, dtype=np.bool_), p.hidden_timeout, p.min_speed,
             p.speed_gate, p.moving_scans, p.speed_sigma, p.max_speed, self.origin, p.min_travel,
         )  # fmt: skip
         return self.tracks()

@@ -72,7 +72,7 @@ from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
-from .people import give_way, people_force, people_rows, predicted_points, static_hits
+from .people import give_way, people_force, people_rows, predicted_points, scan_field, static_hits
 from .points import free_arc, point_grid, stops_clear
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
@@ -377,6 +377,7 @@ class FieldController:
             twist, _ = give_way(
                 self.robot, self.dt, pose, velocity, twist, hits, people,
                 self.params.give_way_horizon, h=0.1, sigmas=self.params.people_sigmas,
+                seen=scan_field(scan),
             )  # fmt: skip
         return Command(twist, problem)
 
@@ -407,8 +408,8 @@ class FieldController:
                 body = heading - yaw
                 ok = free_arc(grid, x, y, heading, 0.0, need, clearance, 0.02, fp, m.radius, body)
                 if ok >= need - 1e-9:
-                    return Twist(twist.linear_x * scale, twist.linear_y * scale, 0.0)
-            return Twist(0.0, 0.0, 0.0)
+                    return Twist(twist.linear_x * scale, twist.linear_y * scale, twist.angular_z)
+            return Twist(0.0, 0.0, twist.angular_z)
         lim = m.limits()
 
         def check(u: float, w: float) -> tuple[bool, float]:
@@ -442,14 +443,15 @@ class FieldController:
             speed *= min(
                 1.0, p.min_speed_scale + (1 - p.min_speed_scale) * closest / p.slow_distance
             )
-        if m.holonomic:
-            c, s = math.cos(pose[2]), math.sin(pose[2])
-            vx, vy = speed * direction
-            return Twist(c * vx + s * vy, -s * vx + c * vy, 0.0)
         err = wrap_angle(math.atan2(direction[1], direction[0]) - pose[2])
         # no faster than the robot can stop turning at the heading: no overshoot
         rate = min(p.heading_gain * abs(err), math.sqrt(2.0 * p.decel * m.alpha_max * abs(err)))
         omega = math.copysign(min(rate, m.omega_max), err)
+        if m.holonomic:  # it moves along the force and turns to face it: its laser sees ahead
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            vx, vy = speed * direction
+            turn = omega if speed > 0 and not m.polygon else 0.0  # a polygon's corners sweep
+            return Twist(c * vx + s * vy, -s * vx + c * vy, turn)
         return Twist(speed * max(math.cos(err), 0.0) ** p.turn_slowdown, 0.0, omega)
 
 

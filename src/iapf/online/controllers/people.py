@@ -47,6 +47,8 @@ __all__ = [
     "choose",
     "give_way",
     "static_hits",
+    "scan_field",
+    "in_field",
     "people_force",
     "FRACTIONS",
     "WALKING",
@@ -55,6 +57,8 @@ __all__ = [
 Vec = NDArray[np.float64]
 FRACTIONS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.1, 0.0)
 """Fractions of the commanded speed tried, fastest first (the last: stop)."""
+ESCAPE_MARGIN = 0.1
+"""m: the more a way out (:func:`give_way`'s slower fractions and escapes) keeps from walls."""
 WALKING = 0.2
 """m/s: a tracked person slower than this stands (a slow step is 0.5 m/s)."""
 
@@ -349,6 +353,7 @@ def give_way(
     static_margin: float = 0.01,
     sigmas: float = 1.0,
     first: Vec | None = None,
+    seen: tuple[float, float] | None = None,
 ) -> tuple[Twist, str]:
     """``command``, or what to drive instead, and the action (:func:`choose`; ``""``:
     unchanged): each option is rolled out (:func:`rollouts`) against the static ``hits``
@@ -356,7 +361,12 @@ def give_way(
     within ``horizon`` seconds and no hit before the robot could brake from the option's
     speed plus one control period (``v / (2 a_max) + dt``). ``first``, if given, is tried
     before the command (the safety layer's slowdown) and the action is then ``"first"``
-    when it is clear and the command is too.
+    when it is clear and the command is too. ``seen`` (the laser's field of view, robot
+    frame, :func:`scan_field`) keeps a holonomic robot's ways out to the directions the
+    laser sees (it has ways aside): the static hits and the tracks say nothing of the
+    world behind a 270-degree laser, and a robot backing blind into someone it stopped
+    seeing is the collision this avoids. A unicycle's way out from someone walking at it
+    is backwards (where ``v_min < 0``), seen or not.
 
     Examples
     --------
@@ -373,7 +383,7 @@ def give_way(
     lim = robot.limits()
     body = robot.circumscribed_radius  # a footprint's every corner, as it turns
     reach = max(horizon, robot.v_max / (2 * robot.a_max) + dt)
-    cap = body + 0.1 + static_margin
+    cap = body + 0.1 + ESCAPE_MARGIN + static_margin
     grid = point_grid(hits, x, y, 2 * robot.v_max * reach + body, cap)
     c = command.as_array()
     # people who cannot come within reach in time are left out of the rollouts
@@ -387,33 +397,80 @@ def give_way(
     covs = np.ascontiguousarray(cov[keep])
     now = velocity.as_array()
 
-    def clear(options: Vec, ahead: float) -> tuple[NDArray[np.bool_], Vec]:
+    def clear(
+        options: Vec, ahead: float, margin: float = 0.0
+    ) -> tuple[NDArray[np.bool_], Vec, NDArray[np.bool_]]:
         times = rollouts(
-            grid, x, y, yaw, now, options, lim, h, ahead, body + static_margin,
+            grid, x, y, yaw, now, options, lim, h, ahead, body + static_margin + margin,
             crowd[0], crowd[1], covs, grow, sigmas,
         )  # fmt: skip
-        brake = np.hypot(options[:, 0], options[:, 1]) / (2 * robot.a_max) + dt
-        late = np.minimum(times[:, 0] / max(horizon, 1e-9), times[:, 1] / brake)
-        return late >= 1.0, late
+        # the brake from the faster of the option and the present speed: a stop
+        # commanded at speed still runs on while the robot brakes
+        speed = np.maximum(np.hypot(options[:, 0], options[:, 1]), math.hypot(now[0], now[1]))
+        brake = speed / (2 * robot.a_max) + dt
+        walls = times[:, 1] / brake
+        late = np.minimum(times[:, 0] / max(horizon, 1e-9), walls)
+        return late >= 1.0, late, walls >= 1.0
 
     head = c[None, :] if first is None else np.vstack([first, c])
-    ok, late = clear(head, reach)
+    ok, late, _ = clear(head, reach)
     if ok.all():  # the common case: one or two rollouts
         if first is None:
             return command, ""
         return Twist(float(first[0]), float(first[1]), float(first[2])), "first"
     fractions = np.array([c * np.array([f, f, 1.0]) for f in FRACTIONS[1:]])
-    rest = np.vstack([fractions, _escapes(robot.holonomic, tuple(float(v) for v in lim))])
-    rest_ok, rest_late = clear(rest, 2 * reach)
+    ways = _escapes(robot.holonomic, tuple(float(v) for v in lim))
+    if seen is not None and robot.holonomic:  # a unicycle's only way out may be back
+        ways = ways[in_field(ways, seen)]
+    rest = np.vstack([fractions, ways])
+    # a way out keeps ESCAPE_MARGIN more from the walls: one that only just clears a wall
+    # step after step runs the robot into it when the next step finds no way at all
+    rest_ok, rest_late, rest_walls = clear(rest, 2 * reach, ESCAPE_MARGIN)
+    _, _, head_walls = clear(head, reach)
     options = np.vstack([head, rest])
     ok, late = np.concatenate([ok, rest_ok]), np.concatenate([late, rest_late])
+    walls = np.concatenate([head_walls, rest_walls])
     if first is not None:  # the slowdown is refused: choose as without it
-        options, ok, late = options[1:], ok[1:], late[1:]
+        options, ok, late, walls = options[1:], ok[1:], late[1:], walls[1:]
     idx, action = choose(options, ok, np.minimum(late, 2.0), len(FRACTIONS))
+    if action == "brace" and not walls[idx] and walls.any():
+        # nothing is clear of people: of the options that can still stop short of every
+        # wall, the one that meets a person latest (a wall stands; a person may yet turn)
+        safe = np.flatnonzero(walls)
+        idx = int(safe[np.argmax(late[safe])])
     if action == "" or (action == "stop" and not np.any(c[:2])):
         return command, ""  # clear, or standing already: nothing to take away
     row = options[idx]
     return Twist(float(row[0]), float(row[1]), float(row[2])), action
+
+
+def scan_field(scan: Scan) -> tuple[float, float] | None:
+    """The bearings ``(lo, hi)`` (robot frame, radians) the laser of ``scan`` sees,
+    None for a laser all round.
+
+    Examples
+    --------
+    >>> scan = Scan(-2.0, 2.0, 1.0, 0.05, 10.0, np.ones(5))
+    >>> scan_field(scan)
+    (-2.0, 2.0)
+    """
+    if scan.angle_max - scan.angle_min + scan.angle_increment >= 2 * math.pi - 1e-9:
+        return None
+    return float(scan.angle_min + scan.origin[2]), float(scan.angle_max + scan.origin[2])
+
+
+def in_field(twists: Vec, seen: tuple[float, float]) -> NDArray[np.bool_]:
+    """Which robot-frame twists ``(K, 3)`` move the robot towards bearings within ``seen``
+    (a turn on the spot always does).
+
+    Examples
+    --------
+    >>> in_field(np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 0, 1.0]]), (-2.0, 2.0)).tolist()
+    [True, False, True]
+    """
+    heading = np.arctan2(twists[:, 1], twists[:, 0])
+    moving = np.hypot(twists[:, 0], twists[:, 1]) > 0
+    return ~moving | ((heading >= seen[0]) & (heading <= seen[1]))
 
 
 @functools.lru_cache(maxsize=8)
@@ -424,10 +481,25 @@ def _escapes(holonomic: bool, lim: tuple[float, ...]) -> Vec:
 
 
 def static_hits(
-    scan: Scan, pose: Vec, people: tuple[Vec, Vec, Vec, Vec], margin: float = 0.15
+    scan: Scan,
+    pose: Vec,
+    people: tuple[Vec, Vec, Vec, Vec],
+    within: float = math.inf,
+    margin: float = 0.15,
 ) -> Vec:
-    """The scan's hits ``(M, 2)`` (world frame) that are not on a tracked person."""
-    return off_people(scan_points(scan, pose), people[0], people[3], margin)
+    """The scan's hits ``(M, 2)`` (world frame) within ``within`` of the robot that are
+    not on a tracked person (within its radius plus ``margin`` of its centre).
+
+    Examples
+    --------
+    >>> scan = Scan(0.0, 1.0, 1.0, 0.05, 10.0, np.array([1.0, 2.0]))  # at 0 and 1 rad
+    >>> people = people_rows(Tracks(np.array([1]), np.array([[1.0, 0.0]]), np.zeros((1, 2)),
+    ...                             np.zeros((1, 4, 4)), np.array([0.3])), 0.0)
+    >>> static_hits(scan, np.zeros(3), people, 5.0).round(6).tolist()  # the wall 5 m off stays
+    [[1.080605, 1.682942]]
+    """
+    x, y = float(pose[0]), float(pose[1])
+    return off_people(scan_points(scan, pose), people[0], people[3], margin, (x, y), within)
 
 
 @numba.njit(cache=True)
