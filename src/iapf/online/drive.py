@@ -58,6 +58,12 @@ BELIEF_RESOLUTION = 0.1
 """Cell side of the robot's map over a shape world, metres (a grid world's own otherwise)."""
 
 
+CLEAR_RANGE = 4.0  # metres the beams clear in a still world (the belief map's default)
+MOVING_MARK_RANGE = 8.0
+"""Metres within which hits mark among moving obstacles: further, neighbouring beams lie
+more than a cell apart and could not clear a mark left between them."""
+
+
 def _prior(world: World, res: float) -> Any:
     if isinstance(world, GridWorld):
         return world.grid
@@ -75,8 +81,17 @@ def _belief(sc: OnlineScenario, known: str, laser: Laser) -> BeliefMap:
     res = sc.truth.grid.resolution if isinstance(sc.truth, GridWorld) else BELIEF_RESOLUTION
     grid = _prior(sc.known_map, res)
     prior = grid if known == "map" else None
+    # among moving obstacles the beams clear as far as the laser reads: a mark a person or
+    # cylinder left beyond the default 4 m would stay behind it, and such trails close
+    # every way (Nav2's advice: the raytrace range at least the obstacle range)
+    moving = bool(sc.people) or bool(sc.random_people)
+    clear = max(CLEAR_RANGE, laser.range_max) if moving else CLEAR_RANGE
+    mark = MOVING_MARK_RANGE if moving else math.inf
     # five standard deviations: a range is that far off once in 1.7 million readings
-    return BeliefMap(grid.shape, grid.resolution, grid.origin, prior, range_error=5 * laser.noise)
+    return BeliefMap(
+        grid.shape, grid.resolution, grid.origin, prior, mark_range=mark, clear_range=clear,
+        range_error=5 * laser.noise,
+    )  # fmt: skip
 
 
 def _people(sc: OnlineScenario, pedestrians: int | None, seed: int) -> Crowd:

@@ -67,11 +67,21 @@ from ..core_robot import (
     field_force,
 )
 from ..footprint import footprint_distances
-from ..messages import Command, ControllerProblem, Scan, Tracks, Twist, scan_points, wrap_angle
+from ..messages import (
+    Command,
+    ControllerProblem,
+    Scan,
+    Tracks,
+    Twist,
+    scan_points,
+    sensor_pose,
+    wrap_angle,
+)
 from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
+from .moving import PassageGate
 from .people import give_way, people_force, people_rows, predicted_points, static_hits
 from .points import free_arc, point_grid, stops_clear
 
@@ -131,6 +141,11 @@ class FieldParams:
     people_sigmas: float = 1.0
     people_goal_floor: float = 1.0
     give_way_horizon: float = 2.0
+    passage_horizon: float = 3.0
+    passage_margin: float = 0.2
+    passage_refuge: float = 0.5
+    passage_look: float = 0.6
+    passage_watch: float = 2.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "xi": Range(1e-6, 1e6),
@@ -158,6 +173,11 @@ class FieldParams:
         "people_sigmas": Range(0.0, 5.0),
         "people_goal_floor": Range(0.0, 100.0, unit="m"),
         "give_way_horizon": Range(0.0, 10.0, unit="s"),
+        "passage_horizon": Range(0.0, 10.0, unit="s"),
+        "passage_margin": Range(0.0, 5.0, unit="m"),
+        "passage_refuge": Range(0.0, 100.0, unit="m"),
+        "passage_look": Range(0.0, 100.0, unit="s"),
+        "passage_watch": Range(0.0, 100.0, unit="m"),
     }
 
     def __post_init__(self) -> None:
@@ -171,6 +191,10 @@ class FieldController:
         self.name = "iapf" if improved else "apf"
         self.robot, self.dt, self.params, self.improved = robot, float(dt), params, improved
         self.follower = PathFollower()
+        self.gate = PassageGate(
+            robot, params.passage_horizon, params.passage_margin, params.passage_refuge,
+            params.passage_look, params.people_sigmas, params.passage_watch,
+        )  # fmt: skip
         self.reset()
 
     def reset(self) -> None:
@@ -183,6 +207,7 @@ class FieldController:
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
         self.people_sides: dict[int, float] = {}
+        self.gate.reset()
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -369,6 +394,8 @@ class FieldController:
             return Command(self._regulate(pose, velocity, twist, scan), problem)
         # with tracks: walls and posts regulate the speed; people are given way to
         people = people_rows(tracks, scan.time)
+        if self._hold(pose, velocity, people, scan):
+            return Command(Twist(0.0, 0.0, 0.0), problem)
         m = self.robot
         reach = max(self.params.give_way_horizon, m.v_max / (2 * m.a_max) + self.dt)
         hits = static_hits(scan, pose, people, m.v_max * 2 * reach + 2 * m.radius + 0.5)
@@ -379,6 +406,32 @@ class FieldController:
                 self.params.give_way_horizon, h=0.1, sigmas=self.params.people_sigmas,
             )  # fmt: skip
         return Command(twist, problem)
+
+    def _hold(self, pose: Vec, velocity: Twist, people: People, scan: Scan) -> bool:
+        """Whether to wait at the refuge for the dash along the field's direction to clear
+        (:class:`~iapf.online.controllers.moving.PassageGate`); a robot that waits does not
+        count as trapped."""
+        d = self.direction
+        speed = math.hypot(velocity.linear_x, velocity.linear_y)
+        xy = (float(pose[0]), float(pose[1]))
+        heading = math.atan2(d[1], d[0]) if d.any() else float(pose[2])
+        sp = sensor_pose(scan, pose)
+        angles = scan.angles() + float(sp[2])
+        bearings = (angles - heading + math.pi) % (2 * math.pi) - math.pi
+        ranges = scan.ranges.copy()
+        if len(people[0]):  # motion on a tracked obstacle is the dash check's to judge
+            seen = np.where(np.isfinite(ranges), ranges, 0.0)
+            hx = sp[0] + np.cos(angles) * seen
+            hy = sp[1] + np.sin(angles) * seen
+            d = np.hypot(hx[:, None] - people[0][None, :, 0], hy[:, None] - people[0][None, :, 1])
+            ranges[np.any(d <= people[3][None, :] + 0.15, axis=1)] = np.inf
+        hold = self.gate.wait(
+            xy, speed, (math.cos(heading), math.sin(heading)), people, scan.time,
+            ranges, bearings,
+        )  # fmt: skip
+        if hold:
+            self.history.clear()
+        return hold
 
     def _regulate(
         self, pose: Vec, velocity: Twist, twist: Twist, scan: Scan, hits: Vec | None = None
