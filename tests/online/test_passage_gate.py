@@ -28,9 +28,7 @@ def test_the_dash_meets_an_obstacle_coming_head_on_and_misses_one_it_outruns():
         -0.7
     )
     # walking away at 2 m/s, as fast as the robot: the gap stays 5 - 0.8
-    assert dash_gap((0, 0), (1, 0), 2.0, 2.0, 10.0, 0.3, one(5, 0, 2, 0), 3.0) == pytest.approx(
-        4.2
-    )
+    assert dash_gap((0, 0), (1, 0), 2.0, 2.0, 10.0, 0.3, one(5, 0, 2, 0), 3.0) == pytest.approx(4.2)
     # standing (v_max 0): the obstacle arrives at x=2 after 3 s: gap 2 - 0.8
     assert dash_gap((0, 0), (1, 0), 0.0, 0.0, 10.0, 0.3, one(5, 0, -1, 0), 3.0) == pytest.approx(
         1.2

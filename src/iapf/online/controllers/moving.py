@@ -186,7 +186,9 @@ class PassageGate:
         if now - self.since < self.look or moving:
             self.waited += 1
             return True
-        go = dash_gap(xy, heading, speed, m.v_max, m.a_max, reach, people, self.horizon, self.sigmas)
+        go = dash_gap(
+            xy, heading, speed, m.v_max, m.a_max, reach, people, self.horizon, self.sigmas
+        )
         hold = go <= 0
         self.waited += hold
         return hold
