@@ -69,6 +69,25 @@ def per_world(folder: Path, delay: float = 0.0) -> dict[str, Any]:
     }
 
 
+TUNING = range(20, 40)
+"""The worlds the passage gate was shaped on (docs/guide/online.md, "DynaBARN"); the rest
+are held out."""
+
+
+def subsets(worlds: dict[str, dict[str, list[int]]]) -> dict[str, dict[str, list[int]]]:
+    """Successes and episodes ``[reached, n]`` by controller over the tuning worlds, the
+    held-out ones and all."""
+    out: dict[str, dict[str, list[int]]] = {}
+    for w, by in worlds.items():
+        tuning = int(w.rpartition("-")[2]) in TUNING
+        for part in ("tuning 20-39" if tuning else "held out 0-19, 40-59", "all"):
+            for method, (won, n) in by.items():
+                cell = out.setdefault(part, {}).setdefault(method, [0, 0])
+                cell[0] += won
+                cell[1] += n
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--worlds", default="0-59")
@@ -88,6 +107,7 @@ def main() -> None:
     suite = f"dynabarn:worlds={args.worlds},delay={args.delay}"
     this = run(name, [suite], extra, out_dir, results)
     this.update(per_world(out_dir / name, delay), delay=delay, figures=name)
+    this["subsets"] = subsets(this["worlds"])
     path = results / "dynabarn.json"
     runs = json.loads(path.read_text()).get("runs", []) if path.exists() else []
     runs = sorted([r for r in runs if r["delay"] != delay] + [this], key=lambda r: r["delay"])

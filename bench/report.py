@@ -617,6 +617,20 @@ def dynabarn_section(run: Run) -> list[str]:
             + ".",
             "",
         ]
+        parts = r.get("subsets") or {}
+        if parts:
+            methods = sorted({m for by in parts.values() for m in by})
+            rows = [
+                [part, *(f"{by[m][0]}/{by[m][1]} ({by[m][0] / by[m][1]:.3f})" if m in by
+                         else "" for m in methods)]
+                for part, by in sorted(parts.items(), key=lambda kv: kv[0] == "all")
+            ]  # fmt: skip
+            out += [
+                "Success by worlds (the passage gate was shaped on worlds 20-39):",
+                "",
+                markdown_table(["worlds", *methods], rows),
+                "",
+            ]
         for fkey in r["summary"]["files"]:
             out += _figure(f"DynaBARN, {r['delay']:g} s: {fkey}", f"{r['figures']}_{fkey}.png")
     return out
