@@ -23,7 +23,8 @@ itself: while the robot stands at its refuge, a beam within ``watch_angle`` of i
 heading whose range changed by more than ``WATCH_STEP`` since the last scan, within
 ``watch`` metres and not on a track, is something moving just ahead that the tracker
 cannot follow yet: the gate waits (a still world's scans do not change, so it holds
-nobody there). Looking and watching too hold the robot only while standing is safe.
+nobody there), for at most ``WATCH_LIMIT`` seconds. Looking and watching too hold the
+robot only while standing is safe.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ __all__ = ["dash_gap", "PassageGate"]
 Vec = NDArray[np.float64]
 STEP = 0.1  # seconds between the predicted instants
 WATCH_STEP = 0.05  # metres a range must change between two scans to count as motion
+WATCH_LIMIT = 5.0  # seconds from the first call after which the watch holds no more
 
 
 def _sigmas(cov: Vec, times: Vec) -> Vec:
@@ -180,7 +182,7 @@ class PassageGate:
         m = self.robot
         reach = m.circumscribed_radius + self.margin
         stay = dash_gap(xy, heading, 0.0, 0.0, m.a_max, reach, people, self.horizon, self.sigmas)
-        moving = self._motion(speed, ranges, bearings)
+        moving = self._motion(speed, ranges, bearings) and now - self.since < WATCH_LIMIT
         if stay <= 0:  # standing is no refuge: go
             return False
         if now - self.since < self.look or moving:
