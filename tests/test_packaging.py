@@ -76,7 +76,13 @@ def test_wheel_installs_into_a_clean_venv_and_runs(wheel: Path, tmp_path: Path) 
     assert installed.is_relative_to(venv), installed  # the wheel's copy, not this tree
     assert (installed / "py.typed").is_file()
 
-    plan = run([iapf_cmd, "plan", "--scenario", "indoor", "--json"], env=env, cwd=tmp_path)
+    # A* alone: the installed kernels compile and the packaged scenario loads (the field's
+    # kernels are the same files, compiled in every other test)
+    plan = run(
+        [iapf_cmd, "plan", "--scenario", "indoor", "--method", "astar", "--json"],
+        env=env,
+        cwd=tmp_path,
+    )
     assert plan.returncode == 0, plan.stderr
     out = json.loads(plan.stdout)
     assert out["status"] == "reached"

@@ -19,6 +19,13 @@ DRIVE = [sys.executable, "-m", "iapf.cli", "drive", "--scenario", "lab-crowd"]
 PEOPLE = ["--pedestrians", "60"]
 
 
+def _ctrl_c_as_a_shell_delivers_it() -> None:
+    """The child's SIGINT at its default, as a terminal's process starts: a test process
+    that inherited SIGINT ignored or blocked would pass that on to the drive."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
 def _env() -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": SRC + os.pathsep + os.environ.get("PYTHONPATH", "")}
 
@@ -40,6 +47,7 @@ def test_a_signal_during_a_drive_with_people_stops_it_cleanly(startup_cpu, sig, 
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_ctrl_c_as_a_shell_delivers_it,
     )
     ps = psutil.Process(proc.pid)
     while proc.poll() is None:  # wait until it is well into the drive (people moving)

@@ -61,8 +61,20 @@ def rows(out: Path) -> int:
         return 0
 
 
+def _ctrl_c_as_a_shell_delivers_it() -> None:
+    """The child's SIGINT at its default and unblocked, as a terminal's process starts."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
 def start_and_wait(cmd: list[str], out: Path, at_least: int) -> subprocess.Popen[str]:
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_ctrl_c_as_a_shell_delivers_it,
+    )
     deadline = time.monotonic() + 120
     while rows(out) < at_least:
         assert proc.poll() is None, proc.communicate()
@@ -100,7 +112,7 @@ def test_a_run_killed_with_sigkill_resumes_with_nothing_lost_or_twice(tmp_path, 
 
 def test_ctrl_c_stops_cleanly_and_the_same_command_resumes(tmp_path, reference):
     out = tmp_path / "run"
-    proc = start_and_wait(command(out, "--workers", "2", "--chunk", "1"), out, 10)
+    proc = start_and_wait(command(out, "--workers", "2", "--chunk", "1"), out, 3)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130

@@ -161,7 +161,7 @@ def test_a_holonomic_iapf_robot_turns_to_face_where_it_goes():
     # bound for (2, 6) from (2, 3) facing +x: it moves along +y at once (holonomic) and
     # turns to face it, so that a 270-degree laser sees where it goes
     robot = RobotModel(kind="holonomic")
-    c = make_controller("iapf", robot, 0.05)
+    c = make_controller("iapf", robot, 0.05, {"passage_horizon": 0.0})  # no wait at the start
     c.set_plan(np.array([[2.0, 3.0], [2.0, 6.0]]))
     pose, v = np.array([2.0, 3.0, 0.0]), Twist()
     for k in range(50):

@@ -22,7 +22,7 @@ def test_the_same_route_is_the_old_polyline_within_the_tolerance():
 def test_a_robot_that_stands_still_is_stuck_at_its_first_progress_failure():
     nav = Navigator(
         BeliefMap((20, 40), 0.2, (0.0, 0.0)),
-        make_controller("iapf", RobotModel(), 0.05),
+        make_controller("iapf", RobotModel(), 0.05, {"passage_horizon": 0.0}),  # no start wait
         (7.0, 2.0),
         0.3,
         PlanningConfig(),
