@@ -45,10 +45,11 @@ test:
 	echo "make test: everything passed in $$(( $$(date +%s) - start )) s"
 
 # the kernels compile (one core) while lint and the docs run beside them; then the suite,
-# its tests shared out to every core as they go (worksteal), the slowest named at the end
+# its tests shared out to every core as they go (worksteal), the slowest named at the end;
+# the docs step built the site strictly, so the suite's own strict build is skipped there
 check: $(STAMP)
 	$(MAKE) --no-print-directory -j3 lint docs $(COMPILED)
-	$(BIN)/pytest -n $(PYTEST_WORKERS) --dist worksteal --durations=10
+	IAPF_SITE_BUILT=1 $(BIN)/pytest -n $(PYTEST_WORKERS) --dist worksteal --durations=10
 
 # the pins: a fresh venv with the newest releases that pyproject.toml admits, frozen
 lock:

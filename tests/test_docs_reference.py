@@ -5,6 +5,7 @@ navigation, and (where mkdocs is installed, as ``make docs`` does) the site buil
 from __future__ import annotations
 
 import importlib.util
+import os
 import re
 import subprocess
 import sys
@@ -75,6 +76,10 @@ def test_every_page_is_in_the_navigation():
 
 
 @pytest.mark.skipif(importlib.util.find_spec("mkdocs") is None, reason="mkdocs not installed")
+@pytest.mark.skipif(
+    os.environ.get("IAPF_SITE_BUILT") == "1",
+    reason="make check built the site strictly beside the lint just before (its docs step)",
+)
 def test_the_site_builds_strictly(tmp_path):
     done = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path)],
