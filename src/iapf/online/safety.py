@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from .controllers.base import check_params
 from .controllers.people import give_way, people_rows, scan_field, static_hits
 from .core_robot import ParameterError
-from .messages import Scan, Tracks, Twist, scan_points
+from .messages import Scan, Tracks, Twist
 from .ranges import Range
 from .robot import RobotModel
 
@@ -135,13 +135,7 @@ class SafetyLayer:
         )
         if action in ("evade", "brace"):
             # a way out from people never leads into a wall, nor where the laser cannot see
-            hits = scan_points(scan, pose)
-            if len(people[0]) and len(hits):  # the hits on a tracked person are the person's
-                d = np.hypot(
-                    hits[:, None, 0] - people[0][None, :, 0],
-                    hits[:, None, 1] - people[0][None, :, 1],
-                )
-                hits = hits[~(d <= people[3][None, :] + 0.2).any(axis=1)]
+            hits = static_hits(scan, pose, people, margin=0.2)  # the people's are theirs
             walls = _meets_walls(pose, twist, hits, m.circumscribed_radius + p.static_margin, reach)
             if walls or not _seen_way(twist, scan):
                 return Twist(), "stop"
