@@ -449,6 +449,8 @@ class FieldController:
         """Whether to wait at the refuge for the dash along the field's direction to clear
         (:class:`~iapf.online.controllers.moving.PassageGate`); a robot that waits does not
         count as trapped."""
+        if self.gate.gone or self.gate.horizon <= 0:  # never held again: skip the beams' work
+            return False
         d = self.direction
         speed = math.hypot(velocity.linear_x, velocity.linear_y)
         xy = (float(pose[0]), float(pose[1]))
