@@ -661,7 +661,10 @@ def scale_section(run: Run) -> list[str]:
                 for s in run["samples"][:: max(1, len(run["samples"]) // 8)]
             ],
         ),
+        "",
     ]
+    if "figure" in run:
+        lines += _figure("the driver's memory against the records written", run["figure"])
     return lines
 
 
@@ -794,6 +797,8 @@ SECTIONS: Sequence[tuple[str, str, Callable[[Run], list[str]], str]] = (
     ("crowd_avoid.json", "Getting out of the way: circle crossing", crowd_avoid_section,
      "docs/guide/online.md"),
     ("scale.json", "Experiments at scale: the driver's memory", scale_section,
+     "docs/guide/experiments.md"),
+    ("scale_dask.json", "Experiments at scale: on a Dask cluster", scale_section,
      "docs/guide/experiments.md"),
     ("scale_replicated.json", "Experiments at scale: resume and summary at a million records",
      scale_replicated_section, "docs/guide/experiments.md"),

@@ -99,6 +99,31 @@ def _watch(proc: subprocess.Popen[bytes], journal: Path, every: float) -> list[d
     return samples
 
 
+def plot(result: dict[str, Any], png: Path) -> None:
+    """The driver's resident memory against the records written, from ``result``'s samples."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    samples = result["samples"]
+    records = [s["records"] for s in samples]
+    rss = [s["rss_mb"] for s in samples]
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.plot(records, rss, ".-", markersize=3, label=f"driver ({result['executor']})")
+    ax.set_xlabel("records written")
+    ax.set_ylabel("driver resident memory (MB)")
+    ax.set_ylim(0, max(600.0, max(rss, default=0.0) * 1.2))
+    ax.axhline(500, color="0.5", linestyle=":", label="500 MB")
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:,.0f}"))
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower right")
+    ax.set_title(f"iapf bench run, {result['episodes']:,} episodes")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    plt.close(fig)
+
+
 def _timed(cmd: list[str]) -> tuple[float, float, str]:
     """Wall seconds, peak RSS (MB) of the child, and its output."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
@@ -196,7 +221,12 @@ def main() -> None:
     ap.add_argument("--replicate", type=int, help="resume and summarise at this many records")
     ap.add_argument("--from", dest="source", type=Path, help="a finished run's folder")
     ap.add_argument("--out", type=Path, help="JSON (default bench/results/scale[_dask].json)")
+    ap.add_argument("--plot-from", type=Path, help="only draw the memory plot of this JSON")
     args = ap.parse_args()
+    if args.plot_from:
+        result = json.loads(args.plot_from.read_text(encoding="utf-8"))
+        plot(result, RESULTS / result["figure"])
+        return
     if args.replicate:
         if args.source is None:
             ap.error("--replicate needs --from FOLDER (a finished run of this script: --keep)")
@@ -256,8 +286,10 @@ def main() -> None:
             "summarize_peak_rss_mb": summary_peak,
             "journal_mb": (folder / "records.csv").stat().st_size / 2**20,
             "samples": samples,
+            "figure": out.stem + "_memory.png",
         }
         write_json(out, result)
+        plot(result, RESULTS / result["figure"])
         print(f"load {load[0]:.1f} -> {os.getloadavg()[0]:.1f}")
         print("| episodes | run s | episodes/s | driver peak RSS MB | resume s | summarize s "
               "| summarize peak RSS MB |")  # fmt: skip
