@@ -3,8 +3,9 @@ resuming a finished folder, and summarising its records.
 
 The run is the command a user types, ``iapf bench run`` in a child process, on a cheap
 method (``astar``) over small seeded floors, perturbed by seeds, on local worker processes
-(``--workers``) or on a Dask cluster (``--dask``: a LocalCluster started by this script,
-its address given to the command, as a user's cluster would be). While it runs, the
+(``--workers``) or on a Dask cluster (``--dask``: ``dask scheduler`` and ``dask worker
+--nworkers 2`` started from the command line, as a user starts a cluster, and the
+scheduler's address given to the command). While it runs, the
 driver's resident memory (``VmRSS`` of the child, its workers not counted) is sampled
 beside the number of records in the journal (counted from the bytes appended since the
 last sample). Then the same command runs again on the finished folder (the resume: it
@@ -47,6 +48,7 @@ from iapf.io.files import write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"
+DASK = "Dask: `dask scheduler`, `dask worker --nworkers 2 --nthreads 1`"
 FLOORS = 1000  # floors of the suite; the seeds make up the rest of the episodes
 
 
@@ -74,6 +76,32 @@ def _command(folder: Path, episodes: int, workers: int, address: str | None) -> 
     else:
         cmd += ["--workers", str(workers)]
     return cmd
+
+
+def _readable(card: Path) -> bool:
+    try:
+        return "address" in json.loads(card.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+
+
+def _dask_cluster(scratch: Path, procs: list[subprocess.Popen[bytes]]) -> str:
+    """A Dask cluster started as a user starts one, from the command line: ``dask scheduler``
+    and ``dask worker --nworkers 2 --nthreads 1``; returns the scheduler's address."""
+    from distributed import Client
+
+    dask = str(Path(sys.executable).with_name("dask"))
+    card = scratch / "scheduler.json"
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    scheduler = [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard"]
+    procs.append(subprocess.Popen([*scheduler, "--scheduler-file", str(card)], **quiet))
+    while not _readable(card):
+        time.sleep(0.2)
+    worker = [dask, "worker", "--nworkers", "2", "--nthreads", "1", "--no-dashboard"]
+    procs.append(subprocess.Popen([*worker, "--scheduler-file", str(card)], **quiet))
+    with Client(scheduler_file=str(card)) as client:
+        client.wait_for_workers(2, timeout=120)
+        return str(client.scheduler.address)
 
 
 def _watch(proc: subprocess.Popen[bytes], journal: Path, every: float) -> list[dict[str, float]]:
@@ -215,7 +243,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--episodes", type=int, default=1_000_000, help="episodes (1,000,000)")
     ap.add_argument("--workers", type=int, default=2, help="local worker processes (2)")
-    ap.add_argument("--dask", action="store_true", help="on a Dask LocalCluster of 2 workers")
+    ap.add_argument("--dask", action="store_true", help="on a Dask cluster of 2 workers")
     ap.add_argument("--every", type=float, default=2.0, help="seconds between samples (2)")
     ap.add_argument("--keep", type=Path, help="keep the results folder here")
     ap.add_argument("--replicate", type=int, help="resume and summarise at this many records")
@@ -235,16 +263,10 @@ def main() -> None:
     out = args.out or RESULTS / ("scale_dask.json" if args.dask else "scale.json")
     scratch = Path(tempfile.mkdtemp(prefix="iapf-scale-"))
     folder = args.keep or scratch / "run"
-    cluster: Any = None
+    cluster: list[subprocess.Popen[bytes]] = []
     address = None
     if args.dask:
-        from distributed import LocalCluster
-
-        cluster = LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-            dashboard_address=None,
-        )  # fmt: skip
-        address = cluster.scheduler_address
+        address = _dask_cluster(scratch, cluster)
     try:
         cmd = _command(folder, args.episodes, args.workers, address)
         env = {**os.environ, "PYTHONUNBUFFERED": "1"}
@@ -274,7 +296,7 @@ def main() -> None:
             "load_after": os.getloadavg(),
             "command": "python bench/scale.py " + " ".join(sys.argv[1:]),
             "run_command": " ".join(cmd),
-            "executor": "dask LocalCluster (2 workers)" if args.dask else f"{args.workers} local",
+            "executor": DASK if args.dask else f"{args.workers} local",
             "episodes": episodes,
             "run_seconds": run_s,
             "episodes_per_second": episodes / run_s,
@@ -302,8 +324,9 @@ def main() -> None:
             print(f"  {s['seconds']:7.0f} s  {s['records']:>9,} records  {s['rss_mb']:6.0f} MB")
         print(f"JSON: {out}")
     finally:
-        if cluster is not None:
-            cluster.close()
+        for proc in reversed(cluster):
+            proc.terminate()
+            proc.wait()
         if args.keep is None:
             shutil.rmtree(scratch, ignore_errors=True)
 
