@@ -646,13 +646,20 @@ def nav2_maps_section(run: Run) -> list[str]:
     ]
 
 
+def _cpu(run: Run, what: str) -> str:
+    cpu = run.get(f"{what}_cpu_seconds")
+    return "" if cpu is None else f" ({cpu:.1f} s of CPU)"
+
+
 def scale_section(run: Run) -> list[str]:
     lines = [
         f"`{run['run_command']}` ({run['executor']}): {run['episodes']:,} episodes in "
         f"{run['run_seconds']:.0f} s, {run['episodes_per_second']:.0f} episodes/s; the "
         f"driver's peak RSS {run['driver_peak_rss_mb']:.0f} MB; resuming the finished folder "
-        f"{run['resume_seconds']:.1f} s; `iapf bench summarize` {run['summarize_seconds']:.1f} s "
-        f"at {run['summarize_peak_rss_mb']:.0f} MB.",
+        f"{run['resume_seconds']:.1f} s{_cpu(run, 'resume')}; `iapf bench summarize` "
+        f"{run['summarize_seconds']:.1f} s{_cpu(run, 'summarize')} at "
+        f"{run['summarize_peak_rss_mb']:.0f} MB. Load average "
+        f"{run['load_before'][0]:.1f} before, {run['load_after'][0]:.1f} after.",
         "",
         markdown_table(
             ["seconds", "records", "driver RSS MB"],

@@ -152,16 +152,17 @@ def plot(result: dict[str, Any], png: Path) -> None:
     plt.close(fig)
 
 
-def _timed(cmd: list[str]) -> tuple[float, float, str]:
-    """Wall seconds, peak RSS (MB) of the child, and its output."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+def _timed(cmd: list[str]) -> tuple[float, float, float, str]:
+    """Wall seconds, CPU seconds and peak RSS (MB) of the child, and its output."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     seconds = time.perf_counter() - t0
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}): {done.stderr[-2000:]}")
-    return seconds, max(peak, before) / 1024, done.stdout + done.stderr
+    return seconds, cpu, max(after.ru_maxrss, before.ru_maxrss) / 1024, done.stdout + done.stderr
 
 
 def _grow(source: Path, folder: Path, episodes: int) -> list[str]:
@@ -206,8 +207,8 @@ def replicate(args: argparse.Namespace, out: Path) -> None:
         cmd = _grow(args.source, folder, args.replicate)
         grow_s = time.perf_counter() - t0
         load = os.getloadavg()
-        resume_s, resume_peak, resume_out = _timed(cmd)
-        summary_s, summary_peak, _ = _timed(
+        resume_s, resume_cpu, resume_peak, resume_out = _timed(cmd)
+        summary_s, summary_cpu, summary_peak, _ = _timed(
             [sys.executable, "-m", "iapf.cli", "bench", "summarize", str(folder)]
         )
         result = {
@@ -220,9 +221,11 @@ def replicate(args: argparse.Namespace, out: Path) -> None:
             "measures_from": str(args.source),
             "grow_seconds": grow_s,
             "resume_seconds": resume_s,
+            "resume_cpu_seconds": resume_cpu,
             "resume_peak_rss_mb": resume_peak,
             "resume_output": resume_out.strip().splitlines()[-3:],
             "summarize_seconds": summary_s,
+            "summarize_cpu_seconds": summary_cpu,
             "summarize_peak_rss_mb": summary_peak,
             "journal_mb": (folder / "records.csv").stat().st_size / 2**20,
         }
@@ -285,8 +288,8 @@ def main() -> None:
             raise SystemExit(f"the run failed ({proc.returncode}): {stderr.decode()[-2000:]}")
         samples = box.get("samples", [])
         episodes = sum(1 for _ in open(folder / "records.csv", "rb")) - 1
-        resume_s, resume_peak, resume_out = _timed(cmd)
-        summary_s, summary_peak, _ = _timed(
+        resume_s, resume_cpu, resume_peak, resume_out = _timed(cmd)
+        summary_s, summary_cpu, summary_peak, _ = _timed(
             [sys.executable, "-m", "iapf.cli", "bench", "summarize", str(folder)]
         )
         peak_run = max((s["rss_mb"] for s in samples), default=float("nan"))
@@ -302,9 +305,11 @@ def main() -> None:
             "episodes_per_second": episodes / run_s,
             "driver_peak_rss_mb": peak_run,
             "resume_seconds": resume_s,
+            "resume_cpu_seconds": resume_cpu,
             "resume_peak_rss_mb": resume_peak,
             "resume_output": resume_out.strip().splitlines()[-3:],
             "summarize_seconds": summary_s,
+            "summarize_cpu_seconds": summary_cpu,
             "summarize_peak_rss_mb": summary_peak,
             "journal_mb": (folder / "records.csv").stat().st_size / 2**20,
             "samples": samples,

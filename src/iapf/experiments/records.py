@@ -209,7 +209,8 @@ def _write_synced(rows: pa.Table | Iterable[pa.Table], path: Path, schema: pa.Sc
         os.fsync(fh.fileno())
 
 
-BATCH_BYTES = 1 << 24  # the journal is streamed in blocks of this many bytes
+BATCH_BYTES = 1 << 22  # the journal is streamed in blocks of this many bytes (4 MB: 16 MB
+# blocks took the compaction of a million records to 606 MB, 4 MB blocks to 365 MB)
 
 
 class EpisodeSet:
