@@ -42,6 +42,9 @@ build the table; a beam over wider open floor jumps again)."""
 SUB = 4
 """Direction sectors per octant; a direction's sector is read from its slope."""
 SECTORS = 8 * SUB
+FAN_PARTS = 1
+"""A scan of evenly spread beams is cast part by part (:func:`_fan`) when the world has at
+most this many primitives a beam, else beam by beam through the cells (:func:`_world`)."""
 _TAN = np.tan(np.arange(SUB + 1) * (math.pi / 4) / SUB)
 _TAN[-1] = 1.0
 
@@ -464,6 +467,134 @@ def _world(
         out[b] = best if best <= reach else np.inf
 
 
+RINGS = 32
+"""Distance rings by which the fan orders the parts, nearest first (a counting sort)."""
+
+
+@numba.njit(cache=True, inline="always")
+def _part_distance(prim: Vec, boxes: int, i: int, ox: float, oy: float) -> float:
+    """Euclidean distance from ``(ox, oy)`` to primitive ``i`` (0 inside a box)."""
+    if i < boxes:
+        qx = max(prim[i, 0] - ox, 0.0, ox - prim[i, 2])
+        qy = max(prim[i, 1] - oy, 0.0, oy - prim[i, 3])
+        return math.sqrt(qx * qx + qy * qy)
+    ex, ey = prim[i, 2], prim[i, 3]
+    rx, ry = ox - prim[i, 0], oy - prim[i, 1]
+    ll = ex * ex + ey * ey
+    u = min(max((rx * ex + ry * ey) / ll, 0.0), 1.0) if ll > 0.0 else 0.0
+    qx, qy = rx - u * ex, ry - u * ey
+    return math.sqrt(qx * qx + qy * qy)
+
+
+@numba.njit(cache=True, inline="always")
+def _silhouette(
+    prim: Vec, boxes: int, i: int, ox: float, oy: float
+) -> tuple[float, float, float, float]:
+    """Two points of primitive ``i``, relative to ``(ox, oy)``, between which (the shorter
+    way round) the whole primitive is seen from an origin outside it."""
+    if i >= boxes:
+        ax, ay = prim[i, 0] - ox, prim[i, 1] - oy
+        return ax, ay, ax + prim[i, 2], ay + prim[i, 3]
+    x0, y0, x1, y1 = prim[i, 0] - ox, prim[i, 1] - oy, prim[i, 2] - ox, prim[i, 3] - oy
+    if x0 > 0.0:  # the box lies to the right of the origin
+        if y0 > 0.0:
+            return x1, y0, x0, y1
+        if y1 < 0.0:
+            return x0, y0, x1, y1
+        return x0, y0, x0, y1
+    if x1 < 0.0:  # to the left
+        if y0 > 0.0:
+            return x0, y0, x1, y1
+        if y1 < 0.0:
+            return x1, y0, x0, y1
+        return x1, y0, x1, y1
+    if y0 > 0.0:  # above
+        return x0, y0, x1, y0
+    return x0, y1, x1, y1  # below
+
+
+@numba.njit(cache=True)
+def _fan(
+    prim: Vec,
+    boxes: int,
+    eps: float,
+    ox: float,
+    oy: float,
+    yaw: float,
+    ca: Vec,
+    sa: Vec,
+    angle_min: float,
+    increment: float,
+    reach: float,
+    out: Vec,
+) -> None:
+    """Into ``out``: the range of each beam to the static world, part by part instead of
+    beam by beam (beams ``angle_min + increment * b``, ``increment`` > 0).
+
+    Each primitive within reach is taken nearest first (by distance rings); the angle it
+    subtends from the scanner picks the beams it can touch (widened by a beam on each
+    side), and among those it is tried only on a beam whose range so far is beyond the
+    primitive's distance (less a hair, ``4 eps``): a primitive farther than a beam's
+    nearest hit cannot lower it. The hit is the same arithmetic as :func:`_hit`, so each
+    range is the least over all the primitives that can matter, bit for bit."""
+    n = len(ca)
+    c, s = math.cos(yaw), math.sin(yaw)
+    dxs = np.empty(n)
+    dys = np.empty(n)
+    for b in range(n):
+        dxs[b] = c * ca[b] - s * sa[b]
+        dys[b] = s * ca[b] + c * sa[b]
+        out[b] = np.inf
+    parts = len(prim)
+    near = np.empty(parts)
+    count = np.zeros(RINGS + 1, dtype=np.int64)
+    limit = reach + 4.0 * eps
+    scale = RINGS / limit
+    for i in range(parts):
+        d = _part_distance(prim, boxes, i, ox, oy)
+        near[i] = d
+        if d <= limit:
+            count[min(int(d * scale), RINGS - 1) + 1] += 1
+    for k in range(RINGS):
+        count[k + 1] += count[k]
+    order = np.empty(count[RINGS], dtype=np.int32)
+    for i in range(parts):
+        d = near[i]
+        if d <= limit:
+            k = min(int(d * scale), RINGS - 1)
+            order[count[k]] = i
+            count[k] += 1
+    two_pi = 2.0 * math.pi
+    base = yaw + angle_min
+    margin = 1e-9
+    for i in order:
+        d = near[i]
+        cut = d - 4.0 * eps
+        if d <= 1e-7 * (1.0 + abs(ox) + abs(oy)) + 16.0 * eps:  # on it or inside: every beam
+            for b in range(n):
+                if out[b] > cut:
+                    out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
+            continue
+        ax, ay, bx, by = _silhouette(prim, boxes, i, ox, oy)
+        a1 = math.atan2(ay, ax)
+        w = math.atan2(by, bx) - a1
+        w -= two_pi * math.floor(w / two_pi)
+        if w > math.pi:
+            a1 += w
+            w = two_pi - w
+        rel = a1 - base
+        rel -= two_pi * math.floor(rel / two_pi)
+        for turn in (-1.0, 0.0, 1.0):
+            lo = int(math.ceil((rel - margin + turn * two_pi) / increment)) - 1
+            hi = int(math.floor((rel + w + margin + turn * two_pi) / increment)) + 1
+            for b in range(max(lo, 0), min(hi, n - 1) + 1):
+                if out[b] > cut:
+                    out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
+    for b in range(n):
+        if not out[b] <= reach:
+            out[b] = np.inf
+
+
 @numba.njit(cache=True, inline="always")
 def _disc_beam(
     out: Vec,
@@ -560,25 +691,28 @@ def _scan(
     step: int,
 ) -> Vec:
     out = np.empty(len(ca))
-    _world(
-        prim,
-        boxes,
-        geometry,
-        nx,
-        ny,
-        cstart,
-        citems,
-        dist,
-        outer,
-        free,
-        ox,
-        oy,
-        yaw,
-        ca,
-        sa,
-        reach,
-        out,
-    )
+    if increment > 0.0 and len(prim) <= FAN_PARTS * len(ca):
+        _fan(prim, boxes, geometry[4], ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
+    else:
+        _world(
+            prim,
+            boxes,
+            geometry,
+            nx,
+            ny,
+            cstart,
+            citems,
+            dist,
+            outer,
+            free,
+            ox,
+            oy,
+            yaw,
+            ca,
+            sa,
+            reach,
+            out,
+        )
     _disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
     if noise > 0.0:
         _gauss_noise(out, noise, reach, seed, step)
