@@ -1,6 +1,7 @@
 """The cell index casts the same ranges as a brute-force caster (iapf.online.raycast)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -223,3 +224,97 @@ def test_a_scan_is_unchanged_by_the_index_with_noise_and_people():
     ca, sa = beam_units(s.angle_min, laser.increment, laser.beams)
     ref = cast_reference(w.arrays, people, 3.0, 3.0, 2.5, ca, sa, 10.0, laser.noise, 9, 4)
     assert _same(s.ranges, ref) and np.isfinite(s.ranges).all()
+
+
+def _both(world, discs, x, y, yaw, laser, seed=3, step=11):
+    """The fan's, the cell walk's and the bucket walk's ranges of one scan."""
+    angles = laser.angles()
+    ca, sa = beam_units(float(angles[0]), laser.increment, laser.beams)
+    ix = index_of(world.arrays)
+    args = (ca, sa, angles[0], laser.increment, laser.range_max, laser.noise, seed, step)
+    fan = scan_ranges(ix, discs, x, y, yaw, *args, method="fan")
+    cells = scan_ranges(ix, discs, x, y, yaw, *args, method="cells")
+    ref = cast_reference(
+        world.arrays, discs, x, y, yaw, ca, sa, laser.range_max, laser.noise, seed, step
+    )
+    return fan, cells, ref
+
+
+def _kinds(rng):
+    """A box world, a polygon world, a random grid world and a BARN world."""
+    from iapf.io.maps import read_any_map
+
+    rects = []
+    for _ in range(25):
+        x, y = rng.uniform(0.5, 14, 2)
+        rects.append((x, y, x + rng.uniform(0.1, 2.0), y + rng.uniform(0.1, 2.0)))
+    occ = rng.random((60, 45)) < 0.15
+    barn = Path(__file__).resolve().parents[1] / "data" / "barn" / "world_4.yaml"
+    return {
+        "boxes": ShapeWorld((16.0, 16.0), rectangles=rects),
+        "polygons": ShapeWorld((10.0, 10.0), polygons=_squares(rng, 40, 0.6, (10.0, 10.0))),
+        "grid": GridWorld(OccupancyGrid(occ, 0.1, (-2.0, 1.0))),
+        "barn": GridWorld(read_any_map(barn)),
+    }
+
+
+def test_the_fan_casts_the_cell_walk_and_the_bucket_walk_bit_for_bit_on_every_kind():
+    rng = np.random.default_rng(22)
+    lasers = [
+        Laser(noise=0.0),
+        Laser(noise=0.01),
+        Laser(beams=720, fov=2 * math.pi, range_max=6.0, noise=0.0),
+        Laser(beams=37, fov=math.pi, range_max=30.0, noise=0.0),
+    ]
+    fans = 0
+    for name, world in _kinds(rng).items():
+        x0, y0, x1, y1 = world.bounds
+        for k in range(40):
+            x, y = rng.uniform(x0 - 1.0, x1 + 1.0), rng.uniform(y0 - 1.0, y1 + 1.0)
+            yaw = rng.uniform(-4, 4)
+            people = int(rng.choice([0, 10]))
+            discs = np.column_stack(
+                [
+                    x + rng.uniform(-4, 4, people),
+                    y + rng.uniform(-4, 4, people),
+                    rng.uniform(0.1, 0.4, people),
+                ]
+            )
+            laser = lasers[k % len(lasers)]
+            fan, cells, ref = _both(world, discs, x, y, yaw, laser)
+            assert _same(fan, ref), (name, x, y, yaw)
+            assert _same(cells, ref), (name, x, y, yaw)
+            fans += int(np.isfinite(fan).any())
+    assert fans > 100  # most scans hit something
+
+
+def test_the_fan_on_beams_through_corners_along_faces_and_from_a_face():
+    w = ShapeWorld((10.0, 10.0), rectangles=[(4.0, 4.0, 5.0, 5.0), (5.0, 6.0, 6.0, 7.0)])
+    ix = index_of(w.arrays)
+    corners = [(4.0, 5.0), (5.0, 4.0), (4.0, 4.0), (5.0, 6.0), (6.0, 6.0), (5.0, 7.0)]
+    origins = [(2.0, 2.0), (4.0, 2.0), (2.0, 4.0), (4.0, 4.0), (4.5, 5.0), (5.0, 5.5), (0.5, 9.5)]
+    for ox, oy in origins:
+        for cx, cy in corners:
+            a0 = math.atan2(cy - oy, cx - ox) if (cx, cy) != (ox, oy) else 0.0
+            ca, sa = beam_units(a0, 1e-3, 5)  # beam 0 straight at the corner
+            for inc in (1e-3, 0.0):
+                how = "fan" if inc else "cells"
+                got = scan_ranges(ix, NONE, ox, oy, 0.0, ca, sa, a0, inc, 20.0, method=how)
+                ref = cast_reference(w.arrays, NONE, ox, oy, 0.0, ca, sa, 20.0, 0.0, 0, 0)
+                assert _same(got, ref), (ox, oy, cx, cy, inc)
+    ca, sa = beam_units(-math.pi, math.pi / 2, 4)  # along the faces from a corner
+    got = scan_ranges(ix, NONE, 4.0, 4.0, 0.0, ca, sa, -math.pi, math.pi / 2, 20.0, method="fan")
+    assert got.tolist() == [0.0, 0.0, 0.0, 0.0]
+
+
+def test_the_fan_is_chosen_for_evenly_spread_beams_and_asked_for_by_name():
+    w = ShapeWorld((10.0, 4.0), rectangles=[(6.0, 1.0, 7.0, 3.0)])
+    ix = index_of(w.arrays)
+    a = np.array([0.0, math.pi])
+    args = (2.0, 2.0, 0.0, np.cos(a), np.sin(a), 0.0, math.pi, 10.0)
+    for method in ("auto", "fan", "cells"):
+        assert scan_ranges(ix, NONE, *args, method=method).tolist() == [4.0, 2.0]
+    with pytest.raises(ValueError, match="increment must be > 0"):
+        scan_ranges(ix, NONE, *args[:5], 0.0, 0.0, 10.0, method="fan")
+    with pytest.raises(ValueError, match="method must be 'auto', 'fan' or 'cells', got 'x'"):
+        scan_ranges(ix, NONE, *args, method="x")

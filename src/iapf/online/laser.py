@@ -96,6 +96,15 @@ class Laser:
         """Beam angles in the robot's frame, ``(beams,)``."""
         return _angles(self.fov, self.increment, self.beams)
 
+    @functools.cached_property
+    def _fan(self) -> tuple[float, float, float, Vec, Vec, tuple[float, float, float]]:
+        """What every scan of this laser shares: its first and last angles, the increment,
+        the beams' unit directions and the mounting pose (computed once per laser)."""
+        a = self.angles()
+        ca, sa = beam_units(float(a[0]), self.increment, self.beams)
+        mount = (self.mount_x, self.mount_y, self.mount_yaw)
+        return float(a[0]), float(a[-1]), self.increment, ca, sa, mount
+
 
 @functools.lru_cache(maxsize=16)
 def _angles(fov: float, increment: float, beams: int) -> Vec:
@@ -293,31 +302,31 @@ def sense(
     >>> s.ranges.tolist()  # to the right wall, ahead, to the left wall
     [2.0, 8.0, 2.0]
     """
-    angles = laser.angles()
-    ca, sa = beam_units(float(angles[0]), laser.increment, laser.beams)
-    c, s = math.cos(float(pose[2])), math.sin(float(pose[2]))
+    a0, a1, inc, ca, sa, mount = laser._fan
+    x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+    if mount[0] != 0.0 or mount[1] != 0.0:
+        c, s = math.cos(yaw), math.sin(yaw)
+        x, y = x + c * mount[0] - s * mount[1], y + s * mount[0] + c * mount[1]
+    if (
+        not isinstance(discs, np.ndarray)
+        or discs.dtype != np.float64
+        or discs.ndim != 2
+        or not discs.flags.c_contiguous
+    ):
+        discs = np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3)
     ranges = scan_ranges(
         index_of(world),
-        np.ascontiguousarray(discs, dtype=np.float64).reshape(-1, 3),
-        float(pose[0]) + c * laser.mount_x - s * laser.mount_y,
-        float(pose[1]) + s * laser.mount_x + c * laser.mount_y,
-        float(pose[2]) + laser.mount_yaw,
+        discs,
+        x,
+        y,
+        yaw + mount[2],
         ca,
         sa,
-        float(angles[0]),
-        laser.increment,
+        a0,
+        inc,
         laser.range_max,
         laser.noise,
         int(seed),
         int(step),
     )
-    return Scan(
-        float(angles[0]),
-        float(angles[-1]),
-        laser.increment,
-        laser.range_min,
-        laser.range_max,
-        ranges,
-        float(time),
-        (laser.mount_x, laser.mount_y, laser.mount_yaw),
-    )
+    return Scan.unchecked(a0, a1, inc, laser.range_min, laser.range_max, ranges, float(time), mount)

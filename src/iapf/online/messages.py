@@ -166,6 +166,42 @@ class Scan:
         by ``yaw``, two products instead of two trigonometric calls per beam."""
         return beam_units(self.angle_min, self.angle_increment, len(self.ranges))
 
+    @classmethod
+    def unchecked(
+        cls,
+        angle_min: float,
+        angle_max: float,
+        angle_increment: float,
+        range_min: float,
+        range_max: float,
+        ranges: Vec,
+        time: float,
+        origin: tuple[float, float, float],
+    ) -> Scan:
+        """A scan made without the constructor's checks, for a sensor that guarantees them
+        (``ranges`` a fresh 1-D float array of as many beams as the angles say, which it
+        hands over): the simulator's laser, where the checks cost more than a scan's cast.
+
+        Examples
+        --------
+        >>> s = Scan.unchecked(-0.5, 0.5, 0.5, 0.05, 10.0, np.ones(3), 0.0, (0.0, 0.0, 0.0))
+        >>> s.angles().tolist(), s.ranges.flags.writeable
+        ([-0.5, 0.0, 0.5], False)
+        """
+        ranges.setflags(write=False)
+        s = object.__new__(cls)
+        s.__dict__.update(
+            angle_min=angle_min,
+            angle_max=angle_max,
+            angle_increment=angle_increment,
+            range_min=range_min,
+            range_max=range_max,
+            ranges=ranges,
+            time=time,
+            origin=origin,
+        )
+        return s
+
 
 @dataclass(frozen=True, eq=False)
 class Tracks:

@@ -90,6 +90,7 @@ class RayIndex(NamedTuple):
     outer: NDArray[np.int32]  # primitives that reach outside the covered region
     eps: float  # how far outside a cell a primitive may be and still be listed in it
     free: NDArray[np.uint16]  # (nx * ny * SECTORS,) open cells ahead in each sector
+    geometry: Vec  # (5,) x0, y0, cell, 1 / cell, eps: the scalars as one array
 
 
 def _primitives(w: Packed) -> tuple[Vec, int]:
@@ -157,6 +158,7 @@ def build_index(w: Packed, cell: float | None = None) -> RayIndex:
         np.flatnonzero(outside).astype(np.int32),
         eps,
         free,
+        np.array([x0, y0, side, 1.0 / side, eps]),
     )
 
 
@@ -486,6 +488,29 @@ def _part_distance(prim: Vec, boxes: int, i: int, ox: float, oy: float) -> float
     return math.sqrt(qx * qx + qy * qy)
 
 
+ATAN_ERROR = 1e-4
+"""Radians by which the fan widens a part's angle beyond :func:`_atan2`'s error (below
+2e-5 rad), before the beam on either side is added."""
+
+
+@numba.njit(cache=True, inline="always")
+def _atan2(y: float, x: float) -> float:
+    """``atan2(y, x)`` within 2e-5 rad, by a polynomial on the octant (Abramowitz and
+    Stegun 4.4.49): the fan needs a part's angle only to pick its beams."""
+    ax, ay = abs(x), abs(y)
+    if ax == 0.0 and ay == 0.0:
+        return 0.0
+    steep = ay > ax
+    z = ax / ay if steep else ay / ax
+    z2 = z * z
+    a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))))
+    if steep:
+        a = 0.5 * math.pi - a
+    if x < 0.0:
+        a = math.pi - a
+    return -a if y < 0.0 else a
+
+
 @numba.njit(cache=True, inline="always")
 def _silhouette(
     prim: Vec, boxes: int, i: int, ox: float, oy: float
@@ -566,7 +591,8 @@ def _fan(
             count[k] += 1
     two_pi = 2.0 * math.pi
     base = yaw + angle_min
-    margin = 1e-9
+    per = 1.0 / increment  # beams a radian
+    turn = two_pi * per
     for i in order:
         d = near[i]
         cut = d - 4.0 * eps
@@ -576,18 +602,20 @@ def _fan(
                     out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
             continue
         ax, ay, bx, by = _silhouette(prim, boxes, i, ox, oy)
-        a1 = math.atan2(ay, ax)
-        w = math.atan2(by, bx) - a1
+        a1 = _atan2(ay, ax)
+        w = _atan2(by, bx) - a1
         w -= two_pi * math.floor(w / two_pi)
         if w > math.pi:
             a1 += w
             w = two_pi - w
         rel = a1 - base
         rel -= two_pi * math.floor(rel / two_pi)
-        for turn in (-1.0, 0.0, 1.0):
-            lo = int(math.ceil((rel - margin + turn * two_pi) / increment)) - 1
-            hi = int(math.floor((rel + w + margin + turn * two_pi) / increment)) + 1
-            for b in range(max(lo, 0), min(hi, n - 1) + 1):
+        f0 = (rel - ATAN_ERROR) * per
+        f1 = (rel + w + ATAN_ERROR) * per
+        for shift in (-turn, 0.0, turn):  # the beams one turn before, at and after
+            lo = max(int(math.ceil(f0 + shift)) - 1, 0)
+            hi = min(int(math.floor(f1 + shift)) + 1, n - 1)
+            for b in range(lo, hi + 1):
                 if out[b] > cut:
                     out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
     for b in range(n):
@@ -666,7 +694,33 @@ def _gauss_noise(out: Vec, noise: float, reach: float, seed: int, step: int) -> 
 
 
 @numba.njit(cache=True)
-def _scan(
+def _scan_fan(
+    prim: Vec,
+    boxes: int,
+    eps: float,
+    discs: Vec,
+    ox: float,
+    oy: float,
+    yaw: float,
+    ca: Vec,
+    sa: Vec,
+    angle_min: float,
+    increment: float,
+    reach: float,
+    noise: float,
+    seed: int,
+    step: int,
+) -> Vec:
+    out = np.empty(len(ca))
+    _fan(prim, boxes, eps, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
+    _disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
+    if noise > 0.0:
+        _gauss_noise(out, noise, reach, seed, step)
+    return out
+
+
+@numba.njit(cache=True)
+def _scan_cells(
     prim: Vec,
     boxes: int,
     geometry: Vec,
@@ -691,28 +745,25 @@ def _scan(
     step: int,
 ) -> Vec:
     out = np.empty(len(ca))
-    if increment > 0.0 and len(prim) <= FAN_PARTS * len(ca):
-        _fan(prim, boxes, geometry[4], ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
-    else:
-        _world(
-            prim,
-            boxes,
-            geometry,
-            nx,
-            ny,
-            cstart,
-            citems,
-            dist,
-            outer,
-            free,
-            ox,
-            oy,
-            yaw,
-            ca,
-            sa,
-            reach,
-            out,
-        )
+    _world(
+        prim,
+        boxes,
+        geometry,
+        nx,
+        ny,
+        cstart,
+        citems,
+        dist,
+        outer,
+        free,
+        ox,
+        oy,
+        yaw,
+        ca,
+        sa,
+        reach,
+        out,
+    )
     _disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
     if noise > 0.0:
         _gauss_noise(out, noise, reach, seed, step)
@@ -733,15 +784,20 @@ def scan_ranges(
     noise: float = 0.0,
     seed: int = 0,
     step: int = 0,
+    *,
+    method: str = "auto",
 ) -> Vec:
     """The ranges of one scan: the world (``ix``), then the discs (``(P, 3)`` rows
     ``x, y, r``), then, with ``noise`` > 0, Gaussian noise of that deviation on every
     hit, a pure function of ``(seed, step, beam)``, clipped to ``[0, reach]``.
 
     The beams' directions in the robot's frame are ``ca``, ``sa``; with ``increment`` > 0
-    they are ``angle_min + increment * b`` (which lets a disc try only its own beams).
-    The index travels to the compiled kernel as plain arrays (a tuple of arrays costs far
-    more to pass than the scan costs to cast).
+    they are ``angle_min + increment * b`` (which lets a disc try only its own beams, and
+    the world be cast part by part). ``method``: ``"fan"`` (part by part, beams evenly
+    spread), ``"cells"`` (beam by beam through the cell index) or ``"auto"``: the fan
+    where the world has at most ``FAN_PARTS`` primitives a beam. Both give the same
+    ranges, bit for bit. The index travels to the compiled kernel as plain arrays (a
+    tuple of arrays costs far more to pass than the scan costs to cast).
 
     Examples
     --------
@@ -752,10 +808,36 @@ def scan_ranges(
     ...             -math.pi / 2, math.pi / 2, 10.0).tolist()
     [2.0, 8.0, 2.0]
     """
-    return _scan(
+    if method == "auto":
+        fan = increment > 0.0 and len(ix.prim) <= FAN_PARTS * len(ca)
+    elif method in ("fan", "cells"):
+        fan = method == "fan"
+        if fan and not increment > 0.0:
+            raise ValueError("the fan casts evenly spread beams: increment must be > 0")
+    else:
+        raise ValueError(f"method must be 'auto', 'fan' or 'cells', got {method!r}")
+    if fan:
+        return _scan_fan(
+            ix.prim,
+            ix.boxes,
+            ix.eps,
+            discs,
+            float(ox),
+            float(oy),
+            float(yaw),
+            ca,
+            sa,
+            float(angle_min),
+            float(increment),
+            float(reach),
+            float(noise),
+            int(seed),
+            int(step),
+        )
+    return _scan_cells(
         ix.prim,
         ix.boxes,
-        _geometry(ix),
+        ix.geometry,
         ix.nx,
         ix.ny,
         ix.cstart,
@@ -776,8 +858,3 @@ def scan_ranges(
         int(seed),
         int(step),
     )
-
-
-def _geometry(ix: RayIndex) -> Vec:
-    """``x0, y0, cell, 1 / cell, eps`` of ``ix`` as one array."""
-    return np.array([ix.x0, ix.y0, ix.cell, ix.inv, ix.eps])
