@@ -8,19 +8,23 @@ machine and its load to ``bench/results/laser.json``.
   BARN drive casts against), each from 40 seeded free poses, with no people and with ten
   people (discs of 0.3 m, 1 to 5 m from the scanner, in view). The scanner: 1,081 beams
   over 270 deg, 10 m, as the online scenarios' laser.
-- **Beam by beam**: the cell index (``iapf.online.raycast``) against the bucket walk that it
-  replaced (``iapf.online.laser.cast_reference``): every range bit for bit, without noise and
-  with the laser's seeded noise.
-- **Speed**: CPU time (``time.thread_time``) of whole scans called from Python as the
-  simulator calls them, the best of several rounds over all poses, old and new
-  interleaved; nanoseconds a beam.
+- **Beam by beam**: the fan (``iapf.online.raycast``: the world cast part by part, each
+  part on the beams inside the angle it subtends) against the cell walk that it replaced
+  (``method="cells"``) and the bucket walk before that (``iapf.online.laser.cast_reference``):
+  every range bit for bit, without noise and with the laser's seeded noise, and the same
+  through ``iapf.online.laser.sense``.
+- **Speed**: CPU time (``time.thread_time``) of whole scans, the best of several rounds over
+  all poses, the casters interleaved; nanoseconds a beam: the bucket walk, the cell walk and
+  the fan called from Python as ``scan_ranges``, the fan's compiled loop alone (every pose
+  cast inside one compiled call: no Python, no dispatch), and ``sense`` as the simulator
+  calls it (the scan's Python wrapper and its ``Scan`` included).
 - **ir-sim** (2.12, its ``lidar2d``), when it is installed in the same interpreter: the same
   worlds (every box and polygon of the packed world as an ir-sim polygon, the people as
-  ir-sim circles), the same poses, one process; its ranges are compared with ours (misses:
-  ir-sim reads ``range_max`` and flags the beam invalid, we read ``inf``), and the ratio
-  of time a scan is printed. ir-sim draws a circle as a polygon (shapely's buffer), so
-  with people a few ranges differ by up to a millimetre: the table says how many and by
-  how much.
+  ir-sim circles), the same poses, one process, timed against ``sense``; its ranges are
+  compared with ours (misses: ir-sim reads ``range_max`` and flags the beam invalid, we
+  read ``inf``), and the ratio of time a scan is printed. ir-sim draws a circle as a
+  polygon (shapely's buffer), so with people a few ranges differ by up to a millimetre:
+  the table says how many and by how much.
 
 Usage::
 
@@ -31,6 +35,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -113,8 +118,10 @@ def crowd(world: Any, pose: tuple[float, float, float], seed: int) -> np.ndarray
     return np.array(out)
 
 
-def _casters(world: Any) -> tuple[Any, Any]:
-    from iapf.online.laser import cast_reference, index_of
+def _casters(world: Any) -> tuple[Any, Any, Any, Any]:
+    """The fan (``scan_ranges`` as the laser picks it), the cell walk that it replaced,
+    the bucket walk before that, and the laser's ``sense`` as a simulator calls it."""
+    from iapf.online.laser import cast_reference, index_of, sense
     from iapf.online.raycast import scan_ranges
 
     packed, ix = world.arrays, index_of(world.arrays)
@@ -125,10 +132,75 @@ def _casters(world: Any) -> tuple[Any, Any]:
     def new(p: tuple[float, float, float], discs: np.ndarray, noise: float = 0.0) -> np.ndarray:
         return scan_ranges(ix, discs, p[0], p[1], p[2], ca, sa, a0, inc, reach, noise, 1, 2)
 
+    def cells(p: tuple[float, float, float], discs: np.ndarray, noise: float = 0.0) -> np.ndarray:
+        return scan_ranges(
+            ix, discs, p[0], p[1], p[2], ca, sa, a0, inc, reach, noise, 1, 2, method="cells"
+        )
+
     def old(p: tuple[float, float, float], discs: np.ndarray, noise: float = 0.0) -> np.ndarray:
         return cast_reference(packed, discs, p[0], p[1], p[2], ca, sa, reach, noise, 1, 2)
 
-    return new, old
+    lasers = {0.0: LASER, 0.01: dataclasses.replace(LASER, noise=0.01)}
+
+    def call(p: tuple[float, float, float], discs: np.ndarray, noise: float = 0.0) -> np.ndarray:
+        pose = np.array(p)
+        return sense(packed, discs, pose, lasers[noise], seed=1, step=2, time=0.0).ranges
+
+    return new, cells, old, call
+
+
+def _kernel_ns(world: Any, cases: list[tuple[Any, np.ndarray]], rounds: int) -> float:
+    """CPU ns a beam of the fan's compiled loop alone: every case cast inside one compiled
+    call, so neither Python nor the dispatch to compiled code is counted."""
+    from iapf.online.laser import index_of
+
+    ix = index_of(world.arrays)
+    angles = LASER.angles()
+    ca, sa = beam_units(float(angles[0]), LASER.increment, LASER.beams)
+    poses_ = np.array([p for p, _ in cases], dtype=np.float64).reshape(-1, 3)
+    people = max(len(d) for _, d in cases)
+    discs = np.zeros((len(cases), people, 3))
+    for k, (_, d) in enumerate(cases):
+        discs[k, : len(d)] = d
+        discs[k, len(d) :, 2] = -1.0  # unused rows: a disc that no beam meets
+    args = (ix.prim, ix.boxes, ix.eps, poses_, discs, ca, sa, float(angles[0]), LASER.increment)
+    _fan_loop(*args, LASER.range_max, 1)
+    best = math.inf
+    for _ in range(rounds):
+        t0 = time.thread_time()
+        _fan_loop(*args, LASER.range_max, 5)
+        best = min(best, (time.thread_time() - t0) / (5 * len(cases) * LASER.beams) * 1e9)
+    return best
+
+
+def _fan_loop(*args: Any) -> float:
+    global _FAN_LOOP
+    if _FAN_LOOP is None:
+        _FAN_LOOP = _compile_fan_loop()
+    return float(_FAN_LOOP(*args))
+
+
+_FAN_LOOP: Any = None
+
+
+def _compile_fan_loop() -> Any:
+    import numba
+
+    from iapf.online.raycast import _disc_ranges, _fan
+
+    @numba.njit
+    def loop(prim, boxes, eps, poses_, discs, ca, sa, a0, inc, reach, times):  # type: ignore[no-untyped-def]
+        out = np.empty(len(ca))
+        total = 0.0
+        for _ in range(times):
+            for k in range(len(poses_)):
+                ox, oy, yaw = poses_[k, 0], poses_[k, 1], poses_[k, 2]
+                _fan(prim, boxes, eps, ox, oy, yaw, ca, sa, a0, inc, reach, out)
+                _disc_ranges(discs[k], ox, oy, yaw, ca, sa, a0, inc, reach, out)
+                total += out[0]
+        return total
+
+    return loop
 
 
 def _best_ns(fn: Any, cases: list[tuple[Any, np.ndarray]], rounds: int) -> float:
@@ -211,7 +283,7 @@ def irsim_scan(env: Any, pose: tuple[float, float, float]) -> np.ndarray:
 
 def compare_irsim(world: Any, cases: list[tuple[Any, np.ndarray]], rounds: int) -> dict[str, Any]:
     """ir-sim beside the cell index on the same poses (one crowd for all poses)."""
-    new, _ = _casters(world)
+    new, _, _, call = _casters(world)
     discs = cases[0][1]
     with tempfile.TemporaryDirectory() as tmp:
         env = irsim_env(world, discs, Path(tmp))
@@ -232,10 +304,10 @@ def compare_irsim(world: Any, cases: list[tuple[Any, np.ndarray]], rounds: int) 
                 irsim_scan(env, p)
             t_irsim = min(t_irsim, (time.thread_time() - t0) / (len(cases) * LASER.beams) * 1e9)
         env.end(0) if hasattr(env, "end") else None
-    t_new = _best_ns(lambda p, _d: new(p, discs), cases, max(rounds, 5))
+    t_new = _best_ns(lambda p, _d: call(p, discs), cases, max(rounds, 5))
     return {
         "irsim_ns_per_beam": t_irsim,
-        "iapf_ns_per_beam": t_new,
+        "iapf_ns_per_beam": t_new,  # sense(), as the simulator calls it
         "ratio": t_irsim / t_new,
         "beams_compared": len(cases) * LASER.beams,
         "beams_differing": differing,
@@ -259,21 +331,34 @@ def run(quick: bool) -> dict[str, Any]:
         t0 = time.perf_counter()
         ix = index_of(world.arrays)
         build_ms = (time.perf_counter() - t0) * 1e3
-        new, old = _casters(world)
+        new, cells, old, call = _casters(world)
         ps = poses(world, n_poses, seed=len(name))
         for people in (0, 10):
             cases = [
                 (p, crowd(world, p, i) if people else np.empty((0, 3))) for i, p in enumerate(ps)
             ]
-            same = all(_same(new(p, d), old(p, d)) for p, d in cases)
-            same_noisy = all(_same(new(p, d, 0.01), old(p, d, 0.01)) for p, d in cases)
-            t_old, t_new = math.inf, math.inf
-            for _ in range(rounds):  # interleaved: a busy spell slows both
+            same = all(
+                _same(new(p, d), old(p, d))
+                and _same(cells(p, d), old(p, d))
+                and _same(call(p, d), old(p, d))
+                for p, d in cases
+            )
+            same_noisy = all(
+                _same(new(p, d, 0.01), old(p, d, 0.01))
+                and _same(cells(p, d, 0.01), old(p, d, 0.01))
+                and _same(call(p, d, 0.01), old(p, d, 0.01))
+                for p, d in cases
+            )
+            t_old, t_cells, t_new, t_call = math.inf, math.inf, math.inf, math.inf
+            for _ in range(rounds):  # interleaved: a busy spell slows all
                 t_old = min(t_old, _best_ns(old, cases, 1))
+                t_cells = min(t_cells, _best_ns(cells, cases, 1))
                 t_new = min(t_new, _best_ns(new, cases, 1))
+                t_call = min(t_call, _best_ns(call, cases, 1))
             row: dict[str, Any] = {
                 "world": name,
                 "people": people,
+                "parts": len(ix.prim),
                 "cell_m": ix.cell,
                 "cells": ix.nx * ix.ny,
                 "build_ms": build_ms,
@@ -281,8 +366,11 @@ def run(quick: bool) -> dict[str, Any]:
                 "bit_identical": same,
                 "bit_identical_with_noise": same_noisy,
                 "old_ns_per_beam": t_old,
+                "cells_ns_per_beam": t_cells,
                 "new_ns_per_beam": t_new,
-                "speedup": t_old / t_new,
+                "call_ns_per_beam": t_call,
+                "kernel_ns_per_beam": _kernel_ns(world, cases, rounds),
+                "speedup": t_cells / t_new,
             }
             if irsim_version is not None:
                 # one crowd for every pose: ir-sim's obstacles are fixed when it is made
@@ -321,9 +409,11 @@ def _facing(world: Any, discs: np.ndarray, n: int) -> list[tuple[float, float, f
 
 def _line(r: dict[str, Any]) -> str:
     s = (
-        f"{r['world']:9s} people {r['people']:2d}  cell {r['cell_m']:.3f} m  "
-        f"old {r['old_ns_per_beam']:6.1f} ns  new {r['new_ns_per_beam']:6.1f} ns a beam  "
-        f"({r['speedup']:.1f}x)  bit-identical {r['bit_identical']}/{r['bit_identical_with_noise']}"
+        f"{r['world']:9s} people {r['people']:2d}  bucket walk {r['old_ns_per_beam']:6.1f}  "
+        f"cell walk {r['cells_ns_per_beam']:6.1f}  fan {r['new_ns_per_beam']:5.1f} "
+        f"(kernel {r['kernel_ns_per_beam']:5.1f}, sense() {r['call_ns_per_beam']:5.1f}) "
+        f"ns a beam ({r['speedup']:.1f}x the cell walk)  "
+        f"bit-identical {r['bit_identical']}/{r['bit_identical_with_noise']}"
     )
     if "irsim" in r:
         i = r["irsim"]

@@ -486,8 +486,10 @@ def laser_section(run: Run) -> list[str]:
     for r in run["table"]:
         i = r.get("irsim") or {}
         rows.append(
-            [r["world"], r["people"], f"{r['cell_m']:.3g}", fmt(r["build_ms"]),
-             fmt(r["old_ns_per_beam"]), fmt(r["new_ns_per_beam"]), f"{r['speedup']:.1f}×",
+            [r["world"], r["people"], r.get("parts", "–"), fmt(r["build_ms"]),
+             fmt(r["old_ns_per_beam"]), fmt(r.get("cells_ns_per_beam")),
+             fmt(r["new_ns_per_beam"]), fmt(r.get("kernel_ns_per_beam")),
+             fmt(r.get("call_ns_per_beam")), f"{r['speedup']:.1f}×",
              "yes" if r["bit_identical"] and r["bit_identical_with_noise"] else "NO",
              fmt(i.get("irsim_ns_per_beam")), f"{i['ratio']:.0f}×" if i else "–",
              f"{i['beams_differing']} / {i['beams_compared']} "
@@ -497,23 +499,30 @@ def laser_section(run: Run) -> list[str]:
     return [
         f"Load average {load_text(run.get('load_average'))}. {las['beams']} beams over "
         f"{math.degrees(las['fov_rad']):.0f}°, {las['range_max_m']:g} m; CPU ns a beam of whole "
-        "scans called from Python (best round); the cell index against the bucket walk it "
-        f"replaced, and beside ir-sim {irsim} (its lidar2d, same worlds and poses, one "
-        "process). ir-sim draws a person as a polygon: with people, beams that meet one "
-        "differ by up to a centimetre, and a beam that grazes one may miss it there.",
+        "scans (best round): the bucket walk, the cell walk that came after it and the fan "
+        "that casts the world part by part now, called from Python as `scan_ranges`; the "
+        "fan's compiled loop alone (no Python, no dispatch); and `sense` as the simulator "
+        "calls it, which ir-sim "
+        f"{irsim} is timed against (its lidar2d, same worlds and poses, one process). All "
+        "three casters and `sense` give the same ranges bit for bit. ir-sim draws a person "
+        "as a polygon: with people, beams that meet one differ by up to a centimetre, and a "
+        "beam that grazes one may miss it there.",
         "",
         markdown_table(
             [
                 "world",
                 "people",
-                "cell m",
+                "parts",
                 "index ms",
                 "bucket walk ns",
-                "cell index ns",
-                "speed-up",
+                "cell walk ns",
+                "fan ns",
+                "fan kernel ns",
+                "sense() ns",
+                "fan / cell walk",
                 "bit for bit",
                 "ir-sim ns",
-                "ir-sim / iapf",
+                "ir-sim / sense()",
                 "beams differing (max)",
             ],
             rows,

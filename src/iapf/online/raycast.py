@@ -1,4 +1,12 @@
-"""Exact ray casting at a scanner's pace: a cell index of the static world, built once.
+"""Exact ray casting at a scanner's pace: part by part over a fan of beams, or beam by beam
+through a cell index of the static world, built once.
+
+A scan of evenly spread beams (``angle_min + increment * b``) is cast part by part
+(:func:`_fan`): every box and polygon edge within reach, nearest first, tries only the
+beams inside the angle that it subtends from the scanner (a polynomial atan2, widened by
+its error and a beam each side), and only those whose range so far lies beyond the part's
+distance, so a beam meets one or two parts. Beams at any angles, and worlds with more parts
+than :data:`FAN_PARTS` a beam, walk the cell index instead.
 
 A :class:`RayIndex` covers the packed world's bucket region (:mod:`iapf.world.packed`)
 with a uniform grid of small cells. Each cell lists the *primitives* that come within a
@@ -42,7 +50,7 @@ build the table; a beam over wider open floor jumps again)."""
 SUB = 4
 """Direction sectors per octant; a direction's sector is read from its slope."""
 SECTORS = 8 * SUB
-FAN_PARTS = 1
+FAN_PARTS = 2
 """A scan of evenly spread beams is cast part by part (:func:`_fan`) when the world has at
 most this many primitives a beam, else beam by beam through the cells (:func:`_world`)."""
 _TAN = np.tan(np.arange(SUB + 1) * (math.pi / 4) / SUB)
