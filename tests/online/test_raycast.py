@@ -318,3 +318,23 @@ def test_the_fan_is_chosen_for_evenly_spread_beams_and_asked_for_by_name():
         scan_ranges(ix, NONE, *args[:5], 0.0, 0.0, 10.0, method="fan")
     with pytest.raises(ValueError, match="method must be 'auto', 'fan' or 'cells', got 'x'"):
         scan_ranges(ix, NONE, *args, method="x")
+
+
+def test_the_fan_from_a_hair_beside_a_long_edge_at_any_slope():
+    # the part subtends all but a hair of half a turn: which half, the polynomial atan2
+    # cannot tell, so every beam tries it
+    ca, sa = beam_units(-math.pi, 2 * math.pi / 1440, 1440)
+    for deg in range(1, 90, 4):
+        th = math.radians(deg)
+        a, b = (1.0, 1.0), (1.0 + 8.0 * math.cos(th), 1.0 + 8.0 * math.sin(th))
+        nx, ny = -math.sin(th), math.cos(th)
+        apex = (a[0] + 3 * nx + 0.5 * math.cos(th), a[1] + 3 * ny + 0.5 * math.sin(th))
+        w = ShapeWorld((12.0, 12.0), polygons=[[a, b, apex]])
+        ix = index_of(w.arrays)
+        for off in (1e-6, 3e-6, 1e-5, 3e-5, 1e-3):
+            x, y = (a[0] + b[0]) / 2 - nx * off, (a[1] + b[1]) / 2 - ny * off
+            got = scan_ranges(
+                ix, NONE, x, y, 0.0, ca, sa, -math.pi, 2 * math.pi / 1440, 10.0, method="fan"
+            )
+            ref = cast_reference(w.arrays, NONE, x, y, 0.0, ca, sa, 10.0, 0.0, 0, 0)
+            assert _same(got, ref), (deg, off)

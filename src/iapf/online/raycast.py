@@ -604,15 +604,19 @@ def _fan(
     for i in order:
         d = near[i]
         cut = d - 4.0 * eps
-        if d <= 1e-7 * (1.0 + abs(ox) + abs(oy)) + 16.0 * eps:  # on it or inside: every beam
+        a1, w = 0.0, math.pi
+        if d > 1e-7 * (1.0 + abs(ox) + abs(oy)) + 16.0 * eps:  # else on it or inside
+            ax, ay, bx, by = _silhouette(prim, boxes, i, ox, oy)
+            a1 = _atan2(ay, ax)
+            w = _atan2(by, bx) - a1
+            w -= two_pi * math.floor(w / two_pi)
+        if abs(w - math.pi) <= 10.0 * ATAN_ERROR:
+            # about half a turn (the origin next to the part): which half is not sure, and
+            # from on it or inside the part, every direction may meet it: every beam
             for b in range(n):
                 if out[b] > cut:
                     out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
             continue
-        ax, ay, bx, by = _silhouette(prim, boxes, i, ox, oy)
-        a1 = _atan2(ay, ax)
-        w = _atan2(by, bx) - a1
-        w -= two_pi * math.floor(w / two_pi)
         if w > math.pi:
             a1 += w
             w = two_pi - w
