@@ -1,4 +1,12 @@
-"""Exact ray casting at a scanner's pace: a cell index of the static world, built once.
+"""Exact ray casting at a scanner's pace: part by part over a fan of beams, or beam by beam
+through a cell index of the static world, built once.
+
+A scan of evenly spread beams (``angle_min + increment * b``) is cast part by part
+(:func:`_fan`): every box and polygon edge within reach, nearest first, tries only the
+beams inside the angle that it subtends from the scanner (a polynomial atan2, widened by
+its error and a beam each side), and only those whose range so far lies beyond the part's
+distance, so a beam meets one or two parts. Beams at any angles, and worlds with more parts
+than :data:`FAN_PARTS` a beam, walk the cell index instead.
 
 A :class:`RayIndex` covers the packed world's bucket region (:mod:`iapf.world.packed`)
 with a uniform grid of small cells. Each cell lists the *primitives* that come within a
@@ -42,6 +50,9 @@ build the table; a beam over wider open floor jumps again)."""
 SUB = 4
 """Direction sectors per octant; a direction's sector is read from its slope."""
 SECTORS = 8 * SUB
+FAN_PARTS = 2
+"""A scan of evenly spread beams is cast part by part (:func:`_fan`) when the world has at
+most this many primitives a beam, else beam by beam through the cells (:func:`_world`)."""
 _TAN = np.tan(np.arange(SUB + 1) * (math.pi / 4) / SUB)
 _TAN[-1] = 1.0
 
@@ -87,6 +98,7 @@ class RayIndex(NamedTuple):
     outer: NDArray[np.int32]  # primitives that reach outside the covered region
     eps: float  # how far outside a cell a primitive may be and still be listed in it
     free: NDArray[np.uint16]  # (nx * ny * SECTORS,) open cells ahead in each sector
+    geometry: Vec  # (5,) x0, y0, cell, 1 / cell, eps: the scalars as one array
 
 
 def _primitives(w: Packed) -> tuple[Vec, int]:
@@ -154,6 +166,7 @@ def build_index(w: Packed, cell: float | None = None) -> RayIndex:
         np.flatnonzero(outside).astype(np.int32),
         eps,
         free,
+        np.array([x0, y0, side, 1.0 / side, eps]),
     )
 
 
@@ -464,6 +477,164 @@ def _world(
         out[b] = best if best <= reach else np.inf
 
 
+RINGS = 32
+"""Distance rings by which the fan orders the parts, nearest first (a counting sort)."""
+
+
+@numba.njit(cache=True, inline="always")
+def _part_distance(prim: Vec, boxes: int, i: int, ox: float, oy: float) -> float:
+    """Euclidean distance from ``(ox, oy)`` to primitive ``i`` (0 inside a box)."""
+    if i < boxes:
+        qx = max(prim[i, 0] - ox, 0.0, ox - prim[i, 2])
+        qy = max(prim[i, 1] - oy, 0.0, oy - prim[i, 3])
+        return math.sqrt(qx * qx + qy * qy)
+    ex, ey = prim[i, 2], prim[i, 3]
+    rx, ry = ox - prim[i, 0], oy - prim[i, 1]
+    ll = ex * ex + ey * ey
+    u = min(max((rx * ex + ry * ey) / ll, 0.0), 1.0) if ll > 0.0 else 0.0
+    qx, qy = rx - u * ex, ry - u * ey
+    return math.sqrt(qx * qx + qy * qy)
+
+
+ATAN_ERROR = 1e-4
+"""Radians by which the fan widens a part's angle beyond :func:`_atan2`'s error (below
+2e-5 rad), before the beam on either side is added."""
+
+
+@numba.njit(cache=True, inline="always")
+def _atan2(y: float, x: float) -> float:
+    """``atan2(y, x)`` within 2e-5 rad, by a polynomial on the octant (Abramowitz and
+    Stegun 4.4.49): the fan needs a part's angle only to pick its beams."""
+    ax, ay = abs(x), abs(y)
+    if ax == 0.0 and ay == 0.0:
+        return 0.0
+    steep = ay > ax
+    z = ax / ay if steep else ay / ax
+    z2 = z * z
+    a = z * (0.9998660 + z2 * (-0.3302995 + z2 * (0.1801410 + z2 * (-0.0851330 + z2 * 0.0208351))))
+    if steep:
+        a = 0.5 * math.pi - a
+    if x < 0.0:
+        a = math.pi - a
+    return -a if y < 0.0 else a
+
+
+@numba.njit(cache=True, inline="always")
+def _silhouette(
+    prim: Vec, boxes: int, i: int, ox: float, oy: float
+) -> tuple[float, float, float, float]:
+    """Two points of primitive ``i``, relative to ``(ox, oy)``, between which (the shorter
+    way round) the whole primitive is seen from an origin outside it."""
+    if i >= boxes:
+        ax, ay = prim[i, 0] - ox, prim[i, 1] - oy
+        return ax, ay, ax + prim[i, 2], ay + prim[i, 3]
+    x0, y0, x1, y1 = prim[i, 0] - ox, prim[i, 1] - oy, prim[i, 2] - ox, prim[i, 3] - oy
+    if x0 > 0.0:  # the box lies to the right of the origin
+        if y0 > 0.0:
+            return x1, y0, x0, y1
+        if y1 < 0.0:
+            return x0, y0, x1, y1
+        return x0, y0, x0, y1
+    if x1 < 0.0:  # to the left
+        if y0 > 0.0:
+            return x0, y0, x1, y1
+        if y1 < 0.0:
+            return x1, y0, x0, y1
+        return x1, y0, x1, y1
+    if y0 > 0.0:  # above
+        return x0, y0, x1, y0
+    return x0, y1, x1, y1  # below
+
+
+@numba.njit(cache=True)
+def _fan(
+    prim: Vec,
+    boxes: int,
+    eps: float,
+    ox: float,
+    oy: float,
+    yaw: float,
+    ca: Vec,
+    sa: Vec,
+    angle_min: float,
+    increment: float,
+    reach: float,
+    out: Vec,
+) -> None:
+    """Into ``out``: the range of each beam to the static world, part by part instead of
+    beam by beam (beams ``angle_min + increment * b``, ``increment`` > 0).
+
+    Each primitive within reach is taken nearest first (by distance rings); the angle it
+    subtends from the scanner picks the beams it can touch (widened by a beam on each
+    side), and among those it is tried only on a beam whose range so far is beyond the
+    primitive's distance (less a hair, ``4 eps``): a primitive farther than a beam's
+    nearest hit cannot lower it. The hit is the same arithmetic as :func:`_hit`, so each
+    range is the least over all the primitives that can matter, bit for bit."""
+    n = len(ca)
+    c, s = math.cos(yaw), math.sin(yaw)
+    dxs = np.empty(n)
+    dys = np.empty(n)
+    for b in range(n):
+        dxs[b] = c * ca[b] - s * sa[b]
+        dys[b] = s * ca[b] + c * sa[b]
+        out[b] = np.inf
+    parts = len(prim)
+    near = np.empty(parts)
+    count = np.zeros(RINGS + 1, dtype=np.int64)
+    limit = reach + 4.0 * eps
+    scale = RINGS / limit
+    for i in range(parts):
+        d = _part_distance(prim, boxes, i, ox, oy)
+        near[i] = d
+        if d <= limit:
+            count[min(int(d * scale), RINGS - 1) + 1] += 1
+    for k in range(RINGS):
+        count[k + 1] += count[k]
+    order = np.empty(count[RINGS], dtype=np.int32)
+    for i in range(parts):
+        d = near[i]
+        if d <= limit:
+            k = min(int(d * scale), RINGS - 1)
+            order[count[k]] = i
+            count[k] += 1
+    two_pi = 2.0 * math.pi
+    base = yaw + angle_min
+    per = 1.0 / increment  # beams a radian
+    turn = two_pi * per
+    for i in order:
+        d = near[i]
+        cut = d - 4.0 * eps
+        a1, w = 0.0, math.pi
+        if d > 1e-7 * (1.0 + abs(ox) + abs(oy)) + 16.0 * eps:  # else on it or inside
+            ax, ay, bx, by = _silhouette(prim, boxes, i, ox, oy)
+            a1 = _atan2(ay, ax)
+            w = _atan2(by, bx) - a1
+            w -= two_pi * math.floor(w / two_pi)
+        if abs(w - math.pi) <= 10.0 * ATAN_ERROR:
+            # about half a turn (the origin next to the part): which half is not sure, and
+            # from on it or inside the part, every direction may meet it: every beam
+            for b in range(n):
+                if out[b] > cut:
+                    out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
+            continue
+        if w > math.pi:
+            a1 += w
+            w = two_pi - w
+        rel = a1 - base
+        rel -= two_pi * math.floor(rel / two_pi)
+        f0 = (rel - ATAN_ERROR) * per
+        f1 = (rel + w + ATAN_ERROR) * per
+        for shift in (-turn, 0.0, turn):  # the beams one turn before, at and after
+            lo = max(int(math.ceil(f0 + shift)) - 1, 0)
+            hi = min(int(math.floor(f1 + shift)) + 1, n - 1)
+            for b in range(lo, hi + 1):
+                if out[b] > cut:
+                    out[b] = min(out[b], _hit(prim, boxes, i, ox, oy, dxs[b], dys[b]))
+    for b in range(n):
+        if not out[b] <= reach:
+            out[b] = np.inf
+
+
 @numba.njit(cache=True, inline="always")
 def _disc_beam(
     out: Vec,
@@ -535,7 +706,33 @@ def _gauss_noise(out: Vec, noise: float, reach: float, seed: int, step: int) -> 
 
 
 @numba.njit(cache=True)
-def _scan(
+def _scan_fan(
+    prim: Vec,
+    boxes: int,
+    eps: float,
+    discs: Vec,
+    ox: float,
+    oy: float,
+    yaw: float,
+    ca: Vec,
+    sa: Vec,
+    angle_min: float,
+    increment: float,
+    reach: float,
+    noise: float,
+    seed: int,
+    step: int,
+) -> Vec:
+    out = np.empty(len(ca))
+    _fan(prim, boxes, eps, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
+    _disc_ranges(discs, ox, oy, yaw, ca, sa, angle_min, increment, reach, out)
+    if noise > 0.0:
+        _gauss_noise(out, noise, reach, seed, step)
+    return out
+
+
+@numba.njit(cache=True)
+def _scan_cells(
     prim: Vec,
     boxes: int,
     geometry: Vec,
@@ -599,15 +796,20 @@ def scan_ranges(
     noise: float = 0.0,
     seed: int = 0,
     step: int = 0,
+    *,
+    method: str = "auto",
 ) -> Vec:
     """The ranges of one scan: the world (``ix``), then the discs (``(P, 3)`` rows
     ``x, y, r``), then, with ``noise`` > 0, Gaussian noise of that deviation on every
     hit, a pure function of ``(seed, step, beam)``, clipped to ``[0, reach]``.
 
     The beams' directions in the robot's frame are ``ca``, ``sa``; with ``increment`` > 0
-    they are ``angle_min + increment * b`` (which lets a disc try only its own beams).
-    The index travels to the compiled kernel as plain arrays (a tuple of arrays costs far
-    more to pass than the scan costs to cast).
+    they are ``angle_min + increment * b`` (which lets a disc try only its own beams, and
+    the world be cast part by part). ``method``: ``"fan"`` (part by part, beams evenly
+    spread), ``"cells"`` (beam by beam through the cell index) or ``"auto"``: the fan
+    where the world has at most ``FAN_PARTS`` primitives a beam. Both give the same
+    ranges, bit for bit. The index travels to the compiled kernel as plain arrays (a
+    tuple of arrays costs far more to pass than the scan costs to cast).
 
     Examples
     --------
@@ -618,10 +820,36 @@ def scan_ranges(
     ...             -math.pi / 2, math.pi / 2, 10.0).tolist()
     [2.0, 8.0, 2.0]
     """
-    return _scan(
+    if method == "auto":
+        fan = increment > 0.0 and len(ix.prim) <= FAN_PARTS * len(ca)
+    elif method in ("fan", "cells"):
+        fan = method == "fan"
+        if fan and not increment > 0.0:
+            raise ValueError("the fan casts evenly spread beams: increment must be > 0")
+    else:
+        raise ValueError(f"method must be 'auto', 'fan' or 'cells', got {method!r}")
+    if fan:
+        return _scan_fan(
+            ix.prim,
+            ix.boxes,
+            ix.eps,
+            discs,
+            float(ox),
+            float(oy),
+            float(yaw),
+            ca,
+            sa,
+            float(angle_min),
+            float(increment),
+            float(reach),
+            float(noise),
+            int(seed),
+            int(step),
+        )
+    return _scan_cells(
         ix.prim,
         ix.boxes,
-        _geometry(ix),
+        ix.geometry,
         ix.nx,
         ix.ny,
         ix.cstart,
@@ -642,8 +870,3 @@ def scan_ranges(
         int(seed),
         int(step),
     )
-
-
-def _geometry(ix: RayIndex) -> Vec:
-    """``x0, y0, cell, 1 / cell, eps`` of ``ix`` as one array."""
-    return np.array([ix.x0, ix.y0, ix.cell, ix.inv, ix.eps])
