@@ -251,7 +251,11 @@ def _clear_ray(
     dy: float,
     length: float,
 ) -> None:
-    """Free the cells the segment from (px, py) along (dx, dy) crosses before ``length``."""
+    """Free the cells the segment from (px, py) along (dx, dy) crosses before ``length``.
+
+    A segment whose both ends lie two cells or more inside the map walks the flat cell
+    index without a bounds check per cell (the rounding of the running crossing times
+    moves the walk by less than a cell off the exact segment); any other walks checked."""
     rows, cols = cells.shape
     gx, gy = (px - ox) / res, (py - oy) / res
     cx, cy = int(math.floor(gx)), int(math.floor(gy))
@@ -262,6 +266,23 @@ def _clear_ray(
     ddx = res / abs(dx) if dx != 0.0 else np.inf
     ddy = res / abs(dy) if dy != 0.0 else np.inf
     t = 0.0
+    ex = math.floor(gx + length * dx / res)
+    ey = math.floor(gy + length * dy / res)
+    if 2 <= cx < cols - 2 and 2 <= cy < rows - 2 and 2 <= ex < cols - 2 and 2 <= ey < rows - 2:
+        flat = cells.reshape(-1)
+        k = (rows - 1 - cy) * cols + cx
+        kx, ky = sx, -sy * cols
+        while t < length:
+            flat[k] = 0
+            if tx < ty:
+                t = tx
+                tx += ddx
+                k += kx
+            else:
+                t = ty
+                ty += ddy
+                k += ky
+        return
     while t < length:
         if 0 <= cx < cols and 0 <= cy < rows:
             cells[rows - 1 - cy, cx] = 0
