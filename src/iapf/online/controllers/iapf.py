@@ -100,7 +100,7 @@ from .common import PathFollower, scan_clusters, simplify, space
 from .moving import PassageGate
 from .people import give_way, people_force, people_rows, predicted_points, scan_field, static_hits
 from .points import free_arc, point_grid, stops_clear
-from .speed_profile import corner_speeds, speed_ahead
+from .speed_ahead import SpeedAhead
 from .turning import turn_in_place
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
@@ -217,6 +217,7 @@ class FieldController:
         self.name = "iapf" if improved else "apf"
         self.robot, self.dt, self.params, self.improved = robot, float(dt), params, improved
         self.follower = PathFollower()
+        self.speed_ahead = SpeedAhead()  # corner_speeds and speed_ahead, the targets' part kept
         self.gate = PassageGate(
             robot, params.passage_horizon, params.passage_margin, params.passage_refuge,
             params.passage_look, params.people_sigmas, params.passage_watch,
@@ -536,9 +537,11 @@ class FieldController:
         to_goal = max(self.follower.remaining(pose[:2]), math.hypot(*(self.targets[-1] - pose[:2])))
         speed = min(m.v_max, math.sqrt(2.0 * p.decel * m.a_max * to_goal))
         if p.corner_length > 0:  # the time-optimal profile to the corners ahead
-            pts = np.vstack([pose[:2], self.targets[self.target_index :]])
-            lim = corner_speeds(pts, m.v_max, m.omega_max, p.decel * m.a_max, p.corner_length)
-            speed = min(speed, speed_ahead(pts, lim, p.decel * m.a_max))
+            ahead = self.speed_ahead.speed(
+                float(pose[0]), float(pose[1]), self.targets, self.target_index,
+                m.v_max, m.omega_max, p.decel * m.a_max, p.corner_length,
+            )  # fmt: skip
+            speed = min(speed, ahead)
         if len(gaps) and p.slow_distance > 0:
             closest = max(float(gaps.min()), 0.0)
             speed *= min(
