@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from ..messages import Scan, Tracks, Twist, scan_points
 from ..robot import RobotModel
+from .give_way_kernels import judge, reachable
 from .points import PointGrid, nearest, point_grid
 
 __all__ = [
@@ -387,15 +388,12 @@ def give_way(
     grid = point_grid(hits, x, y, 2 * robot.v_max * reach + body, cap)
     c = command.as_array()
     # people who cannot come within reach in time are left out of the rollouts
-    near = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - body - people_margin
-    drift = np.hypot(vel[:, 0], vel[:, 1]) + sigmas * np.sqrt(np.abs(cov[:, 2, 2] + cov[:, 3, 3]))
-    keep = near <= (robot.v_max + drift) * 2 * reach + sigmas * np.sqrt(
-        np.abs(cov[:, 0, 0] + cov[:, 1, 1])
-    )
+    keep = reachable(pos, vel, cov, rad, x, y, body, people_margin, robot.v_max, reach, sigmas)
     grow = np.ascontiguousarray(rad[keep] + body + people_margin)
     crowd = (np.ascontiguousarray(pos[keep]), np.ascontiguousarray(vel[keep]))
     covs = np.ascontiguousarray(cov[keep])
     now = velocity.as_array()
+    now_speed = math.hypot(now[0], now[1])
 
     def clear(
         options: Vec, ahead: float, margin: float = 0.0
@@ -406,11 +404,7 @@ def give_way(
         )  # fmt: skip
         # the brake from the faster of the option and the present speed: a stop
         # commanded at speed still runs on while the robot brakes
-        speed = np.maximum(np.hypot(options[:, 0], options[:, 1]), math.hypot(now[0], now[1]))
-        brake = speed / (2 * robot.a_max) + dt
-        walls = times[:, 1] / brake
-        late = np.minimum(times[:, 0] / max(horizon, 1e-9), walls)
-        return late >= 1.0, late, walls >= 1.0
+        return judge(times, options, now_speed, robot.a_max, dt, horizon)
 
     head = c[None, :] if first is None else np.vstack([first, c])
     ok, late, _ = clear(head, reach)

@@ -79,6 +79,19 @@ def _buckets(points: Vec, x0: float, y0: float, cell: float, nx: int, ny: int) -
     return start, items
 
 
+@numba.njit(cache=True)
+def _far(points: Vec, x: float, y: float) -> float:
+    """``max(abs(points - (x, y)))``, NaN if any coordinate is (as numpy's max)."""
+    far = 0.0
+    for i in range(len(points)):
+        for d in (abs(points[i, 0] - x), abs(points[i, 1] - y)):
+            if d != d:
+                return d
+            if d > far:
+                far = d
+    return far
+
+
 def point_grid(points: Vec, x: float, y: float, reach: float, cap: float) -> PointGrid:
     """The points within ``reach`` (plus ``cap``) of ``(x, y)``, in cells of side ``cap``.
 
@@ -93,7 +106,7 @@ def point_grid(points: Vec, x: float, y: float, reach: float, cap: float) -> Poi
     pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
     # no wider than the points: beyond them every query is answered cap anyway (a robot of
     # tiny deceleration reaches 1000 m: 16 million empty cells a step)
-    far = float(np.max(np.abs(pts - np.array([x, y])))) if len(pts) else 0.0
+    far = _far(pts, x, y) if len(pts) else 0.0
     half = min(reach, far) + cap if math.isfinite(far) else reach + cap
     n = max(1, int(math.ceil(2 * half / cap)))
     x0, y0 = x - half, y - half
