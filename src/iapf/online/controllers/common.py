@@ -45,9 +45,7 @@ class PathFollower:
         """Move the index to the nearest vertex within ``window`` metres of path ahead."""
         if self.empty:
             return 0
-        stop = int(np.searchsorted(self.along, self.along[self.index] + window, side="right"))
-        ahead = self.path[self.index : max(stop, self.index + 1)]
-        self.index += int(np.argmin((ahead[:, 0] - xy[0]) ** 2 + (ahead[:, 1] - xy[1]) ** 2))
+        self.index = _advance(self.path, self.along, self.index, float(xy[0]), float(xy[1]), window)
         return self.index
 
     def carrot(self, xy: Vec, lookahead: float) -> Vec:
@@ -73,6 +71,27 @@ class PathFollower:
         return math.hypot(p[0] - xy[0], p[1] - xy[1]) + float(
             self.along[-1] - self.along[self.index]
         )
+
+
+@numba.njit(cache=True)
+def _advance(path: Vec, along: Vec, index: int, x: float, y: float, window: float) -> int:
+    """:meth:`PathFollower.advance`'s new index: the first nearest vertex to ``(x, y)``
+    among those from ``index`` up to ``window`` metres of path on (at least ``index``)."""
+    reach = along[index] + window
+    lo, hi = 0, len(along)  # numpy.searchsorted(along, reach, side="right")
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if reach < along[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    stop = max(lo, index + 1)
+    best, at = np.inf, index
+    for i in range(index, min(stop, len(path))):
+        d = (path[i, 0] - x) ** 2 + (path[i, 1] - y) ** 2
+        if d < best:
+            best, at = d, i
+    return at
 
 
 @numba.njit(cache=True)

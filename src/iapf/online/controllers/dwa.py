@@ -251,6 +251,35 @@ def _score(
     return costs
 
 
+@numba.njit(cache=True)
+def _linspace(start: float, stop: float, num: int) -> Vec:
+    """``numpy.linspace(start, stop, num)``, the same numbers (``k * step + start``, the
+    last ``stop``), without numpy's per-call work: the window is sampled every step."""
+    out = np.empty(num)
+    div = num - 1
+    delta = stop - start
+    if div > 0:
+        step = delta / div
+        for k in range(num):
+            out[k] = (k / div) * delta + start if step == 0.0 else k * step + start
+        out[num - 1] = stop
+    else:
+        for k in range(num):
+            out[k] = k * delta + start
+    return out
+
+
+@numba.njit(cache=True)
+def _window(v: Vec, w: Vec) -> Vec:
+    """The unicycle's samples ``(len(v) * len(w), 3)``: every ``(v, 0, w)``, ``v`` major."""
+    out = np.empty((len(v) * len(w), 3))
+    for i in range(len(v)):
+        for j in range(len(w)):
+            k = i * len(w) + j
+            out[k, 0], out[k, 1], out[k, 2] = v[i], 0.0, w[j]
+    return out
+
+
 class DWAController:
     """Dynamic Window Approach over the laser's points and the global plan."""
 
@@ -278,16 +307,15 @@ class DWAController:
             speed = np.hypot(grid[:, 0], grid[:, 1])
             grid = grid[speed <= m.v_max + 1e-9]
             return np.column_stack([grid, np.zeros(len(grid))])
-        v = np.linspace(
+        v = _linspace(
             max(m.v_min, vel[0] - m.a_max * t), min(m.v_max, vel[0] + m.a_max * t), p.v_samples
         )
-        w = np.linspace(
+        w = _linspace(
             max(-m.omega_max, vel[2] - m.alpha_max * t),
             min(m.omega_max, vel[2] + m.alpha_max * t),
             p.w_samples,
         )
-        grid = np.stack(np.meshgrid(v, w, indexing="ij"), axis=-1).reshape(-1, 2)
-        return np.column_stack([grid[:, 0], np.zeros(len(grid)), grid[:, 1]])
+        return _window(v, w)
 
     def compute_velocity_commands(
         self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
