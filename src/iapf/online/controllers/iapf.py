@@ -97,6 +97,7 @@ from ..ranges import Range
 from ..robot import RobotModel
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
+from .field_kernels import nearest_obstacles
 from .moving import PassageGate
 from .people import give_way, people_force, people_rows, predicted_points, scan_field, static_hits
 from .points import free_arc, point_grid, stops_clear
@@ -109,6 +110,7 @@ Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
 SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
 People = tuple[Vec, Vec, Vec, Vec]  # positions, velocities, covariances, radii of the tracks
+_NO_ONE = (np.empty((0, 2)), np.empty(0))  # no tracks: positions and radii of nobody
 
 
 def _on_people(found: Vec, people: People, margin: float = 0.15) -> NDArray[np.bool_]:
@@ -325,6 +327,12 @@ class FieldController:
         with tracks, the clusters on a tracked person are left to :meth:`_people_force`."""
         p, r = self.params, self.robot.radius
         reach = p.rho0 + r
+        if not self.robot.polygon:  # a disc: the filters and the choice in one pass
+            found = scan_clusters(scan, pose, p.cluster_gap, reach, 4 * SLOTS)
+            pos, rad = (people[0], people[3]) if people is not None else _NO_ONE
+            return nearest_obstacles(
+                found, pos, rad, 0.15, float(pose[0]), float(pose[1]), reach, SLOTS
+            )
         if people is not None:
             found = scan_clusters(scan, pose, p.cluster_gap, reach, 4 * SLOTS)
             found = found[~_on_people(found, people)]
