@@ -17,7 +17,7 @@ at a state (noise seeded by ``(seed, step)``). Nothing here is ever read by the 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numba
@@ -273,24 +273,31 @@ def step(truth: Truth, state: SimState, command: Twist) -> SimState:
     else:
         out = _advance(*args)
     pose, vel, ppos, pvel, ptarget, contact, cs, cm = out
-    return replace(
-        state,
-        time=(state.step + 1) / float(truth.rate),  # 274 / 20 is 13.7; 274 * 0.05 is not
-        step=state.step + 1,
-        pose=pose,
-        velocity=vel,
-        people_pos=ppos,
-        people_vel=pvel,
-        people_target=ptarget,
-        contact=CONTACTS[contact],
-        clearance_static=float(cs),
-        clearance_moving=float(cm),
+    return SimState(  # every field: what dataclasses.replace would build, without its lookups
+        (state.step + 1) / float(truth.rate),  # 274 / 20 is 13.7; 274 * 0.05 is not
+        state.step + 1,
+        pose,
+        vel,
+        ppos,
+        pvel,
+        ptarget,
+        CONTACTS[contact],
+        float(cs),
+        float(cm),
     )
 
 
 def people_discs(truth: Truth, state: SimState) -> Vec:
     """The people as ``(N, 3)`` rows ``x, y, r``."""
-    return np.column_stack([state.people_pos, truth.crowd.radius]).reshape(-1, 3)
+    return _discs(state.people_pos, truth.crowd.radius)
+
+
+@numba.njit(cache=True)
+def _discs(pos: Vec, radius: Vec) -> Vec:
+    out = np.empty((len(pos), 3))
+    for i in range(len(pos)):
+        out[i, 0], out[i, 1], out[i, 2] = pos[i, 0], pos[i, 1], radius[i]
+    return out
 
 
 def sense(truth: Truth, state: SimState) -> Scan:

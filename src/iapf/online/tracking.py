@@ -391,6 +391,28 @@ def _measurements(
     return z[:k], sig2[:k], rad[:k]
 
 
+@numba.njit(cache=True)
+def _gather(
+    meta: NDArray[np.int64], x: Vec, cov: Vec, radius: Vec, n: int
+) -> tuple[NDArray[np.int64], Vec, Vec, Vec, Vec]:
+    """The confirmed tracks that walked, of the first ``n``: copies of their ids,
+    positions, velocities, covariances and radii."""
+    m = 0
+    for i in range(n):
+        m += meta[i, 4] == 1
+    ids, pos, vel = np.empty(m, dtype=np.int64), np.empty((m, 2)), np.empty((m, 2))
+    c, r = np.empty((m, 4, 4)), np.empty(m)
+    k = 0
+    for i in range(n):
+        if meta[i, 4] == 1:
+            ids[k] = meta[i, 0]
+            pos[k, 0], pos[k, 1], vel[k, 0], vel[k, 1] = x[i, 0], x[i, 1], x[i, 2], x[i, 3]
+            c[k] = cov[i]
+            r[k] = radius[i]
+            k += 1
+    return ids, pos, vel, c, r
+
+
 class PeopleTracker:
     """The people in view, from scan to scan (see the module docstring): :meth:`update`
     once per scan.
@@ -479,13 +501,5 @@ class PeopleTracker:
 
     def tracks(self) -> Tracks:
         """The people now (the confirmed tracks that walked), as one message."""
-        n = self.count
-        keep = np.flatnonzero(self.meta[:n, 4] == 1)
-        return Tracks(
-            self.meta[keep, 0].copy(),
-            self.x[keep, :2].copy(),
-            self.x[keep, 2:].copy(),
-            self.cov[keep].copy(),
-            self.radius[keep].copy(),
-            time=0.0 if self.time is None else self.time,
-        )
+        ids, pos, vel, cov, rad = _gather(self.meta, self.x, self.cov, self.radius, self.count)
+        return Tracks(ids, pos, vel, cov, rad, time=0.0 if self.time is None else self.time)

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Any
 
 import numba
 import numpy as np
@@ -142,13 +143,22 @@ def people_rows(tracks: Tracks | None, time: float) -> tuple[Vec, Vec, Vec, Vec]
     """
     if tracks is None or len(tracks) == 0:
         return np.empty((0, 2)), np.empty((0, 2)), np.empty((0, 4, 4)), np.empty(0)
+    last = _LAST_ROWS
+    if last and last[0] is tracks and last[1] == time:  # a step asks for it several times
+        return last[2]  # type: ignore[no-any-return]
     pos = np.ascontiguousarray(tracks.predict(time))
-    return (
+    rows = (
         pos,
         np.ascontiguousarray(tracks.velocity),
         np.ascontiguousarray(tracks.covariance),
         np.ascontiguousarray(tracks.radius),
     )
+    _LAST_ROWS[:] = [tracks, float(time), rows]  # holds the tracks: their id stays theirs
+    return rows
+
+
+_LAST_ROWS: list[Any] = []
+"""The last :func:`people_rows` call's tracks, time and answer (its readers only read it)."""
 
 
 def off_people(
