@@ -145,7 +145,7 @@ def people_rows(tracks: Tracks | None, time: float) -> tuple[Vec, Vec, Vec, Vec]
         return np.empty((0, 2)), np.empty((0, 2)), np.empty((0, 4, 4)), np.empty(0)
     last = _LAST_ROWS
     if last and last[0] is tracks and last[1] == time:  # a step asks for it several times
-        return last[2]  # type: ignore[no-any-return]
+        return last[2]
     pos = np.ascontiguousarray(tracks.predict(time))
     rows = (
         pos,
