@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
@@ -272,15 +273,29 @@ def scan_points(scan: Scan, pose: Vec) -> Vec:
     last = _LAST_POINTS
     if last and last[0] is scan and last[1] == key:  # a step asks for it several times
         return last[2]
-    hit = np.isfinite(scan.ranges)
     ca, sa = scan.units()
     pose = sensor_pose(scan, pose)
     c, s = math.cos(pose[2]), math.sin(pose[2])
-    r = scan.ranges[hit]
-    ux, uy = ca[hit], sa[hit]
-    out = np.stack([pose[0] + r * (c * ux - s * uy), pose[1] + r * (s * ux + c * uy)], axis=1)
+    out = _points(np.ascontiguousarray(scan.ranges), ca, sa, float(pose[0]), float(pose[1]), c, s)
     out.setflags(write=False)
     _LAST_POINTS[:] = [scan, key, out]  # holds the scan: its id cannot be taken by another
+    return out
+
+
+@numba.njit(cache=True)
+def _points(ranges: Vec, ca: Vec, sa: Vec, x: float, y: float, c: float, s: float) -> Vec:
+    """The finite beams' world points: ``x + r (c ca - s sa)``, ``y + r (s ca + c sa)``."""
+    m = 0
+    for i in range(len(ranges)):
+        m += math.isfinite(ranges[i])
+    out = np.empty((m, 2))
+    k = 0
+    for i in range(len(ranges)):
+        r = ranges[i]
+        if math.isfinite(r):
+            out[k, 0] = x + r * (c * ca[i] - s * sa[i])
+            out[k, 1] = y + r * (s * ca[i] + c * sa[i])
+            k += 1
     return out
 
 
