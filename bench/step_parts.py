@@ -10,14 +10,22 @@ machine's preemption inflates only wall-clock time), a second pass times the who
 without the per-part clocks; median and mean per step, microseconds. The drive is the one
 ``drive`` runs (same seed, same records), and the script checks that.
 
+The controller's own parts are timed inside it too (rows ``controller: <part>``, see
+:data:`INNER`): for ``iapf`` and ``apf`` the field force, the speed profile, the passage
+gate, the speed regulation, give-way and the static hits; for ``dwa`` the path follower,
+the local points, the distance grid, the window's samples and the trajectory scoring; for
+``rpp`` the follower, the local points and the collision check.
+
 Usage: ``python bench/step_parts.py [--controller iapf] [--scenario lab-crowd] [--json PATH]
-[--before OLD.json]`` (default ``bench/results/step_parts.json``; ``--before`` keeps an
-earlier run's table, of another commit, beside this one).
+[--before OLD.json]`` (default ``bench/results/step_parts.json`` for iapf,
+``step_parts_<controller>.json`` for the others; ``--before`` keeps an earlier run's
+table, of another commit, beside this one).
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import sys
@@ -41,6 +49,33 @@ from iapf.online.sim import Truth, initial_state, sense, step  # noqa: E402
 from iapf.online.track_quality import TrackTally, people_in_view  # noqa: E402
 
 OUT = Path(__file__).parent / "results" / "step_parts.json"
+INNER: dict[str, tuple[tuple[str, str, str], ...]] = {
+    "iapf": (
+        ("field force", "iapf.online.controllers.iapf:FieldController", "force"),
+        ("speed", "iapf.online.controllers.iapf:FieldController", "_twist"),
+        ("passage gate", "iapf.online.controllers.iapf:FieldController", "_hold"),
+        ("regulate", "iapf.online.controllers.iapf:FieldController", "_regulate"),
+        ("give way", "iapf.online.controllers.iapf", "give_way"),
+        ("static hits", "iapf.online.controllers.iapf", "static_hits"),
+    ),
+    "dwa": (
+        ("follow path", "iapf.online.controllers.common:PathFollower", "advance"),
+        ("carrot", "iapf.online.controllers.common:PathFollower", "carrot"),
+        ("local points", "iapf.online.controllers.dwa", "local_points"),
+        ("distance grid", "iapf.online.controllers.dwa", "distance_grid"),
+        ("samples", "iapf.online.controllers.dwa:DWAController", "_samples"),
+        ("score", "iapf.online.controllers.dwa", "_score"),
+    ),
+    "rpp": (
+        ("follow path", "iapf.online.controllers.common:PathFollower", "advance"),
+        ("carrot", "iapf.online.controllers.common:PathFollower", "carrot"),
+        ("local points", "iapf.online.controllers.rpp", "local_points"),
+        ("collision check", "iapf.online.controllers.rpp", "_collides"),
+    ),
+}
+INNER["apf"] = INNER["iapf"]
+"""The controller's own parts timed inside it (rows ``controller: <part>``), by controller:
+(label, module[:class], attribute)."""
 PARTS = (
     "sense",
     "tracker",
@@ -65,6 +100,22 @@ def _timed(acc: list[float], fn: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
+def _inner(controller: str, acc: dict[str, list[float]]) -> list[Callable[[], None]]:
+    """Wrap the controller's parts (:data:`INNER`) with per-step clocks; the undo calls."""
+    undo: list[Callable[[], None]] = []
+    for label, where, name in INNER.get(controller, ()):
+        module, _, cls = where.partition(":")
+        owner: Any = importlib.import_module(module)
+        if cls:
+            owner = getattr(owner, cls)
+        fn = owner.__dict__[name] if cls else getattr(owner, name)
+        key = f"controller: {label}"
+        acc[key] = acc.get(key, [])
+        setattr(owner, name, _timed(acc[key], fn))
+        undo.append(lambda owner=owner, name=name, fn=fn: setattr(owner, name, fn))
+    return undo
+
+
 def run(scenario: str, controller: str, parts: bool) -> tuple[dict[str, list[float]], Any]:
     """One drive, the drive loop unrolled; per-part CPU seconds of every step."""
     sc = resolve_scenario(scenario)
@@ -87,6 +138,7 @@ def run(scenario: str, controller: str, parts: bool) -> tuple[dict[str, list[flo
         outer=model.circumscribed_radius if model.polygon else None,
     )
     acc: dict[str, list[float]] = {k: [] for k in (*PARTS, "step")}
+    undo = _inner(controller, acc) if parts else []
     if parts:
         nav.tracker.update = _timed(acc["tracker"], nav.tracker.update)  # type: ignore[method-assign]
         nav.belief.update = _timed(acc["belief"], nav.belief.update)  # type: ignore[method-assign]
@@ -128,6 +180,8 @@ def run(scenario: str, controller: str, parts: bool) -> tuple[dict[str, list[flo
         acc["step"][-1] = c5 - c0
         if state.contact:
             break
+    for u in undo:
+        u()
     n = len(acc["records"]) - 1  # the last step ended the run (no sim step, no record)
     for v in acc.values():
         del v[n:]
@@ -138,11 +192,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", default="lab-crowd")
     ap.add_argument("--controller", default="iapf")
-    ap.add_argument("--json", type=Path, default=OUT)
+    ap.add_argument(
+        "--json", type=Path, help="default bench/results/step_parts.json (iapf), else _<controller>"
+    )
     ap.add_argument(
         "--before", type=Path, help="an earlier run's JSON (another commit) to keep beside this"
     )
     a = ap.parse_args()
+    if a.json is None:
+        a.json = OUT if a.controller == "iapf" else OUT.with_name(f"step_parts_{a.controller}.json")
     drive(a.scenario, a.controller, time_limit=1.0)  # load the compiled kernels
     ref = drive(a.scenario, a.controller)
     whole, (state, rec, nav) = run(a.scenario, a.controller, parts=False)

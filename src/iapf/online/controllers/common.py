@@ -52,15 +52,24 @@ class PathFollower:
         """The first point of the path ahead at least ``lookahead`` from ``xy`` (the
         segment crossing interpolated), or the path's end."""
         p = self.path
-        for i in range(self.index, len(p) - 1):
-            if math.hypot(p[i + 1, 0] - xy[0], p[i + 1, 1] - xy[1]) >= lookahead:
-                a, b = p[i], p[i + 1]
-                # solve |a + t (b - a) - xy| = lookahead for the larger root in [0, 1]
-                d, f = b - a, a - xy
-                qa, qb, qc = d @ d, 2 * (f @ d), f @ f - lookahead * lookahead
-                disc = qb * qb - 4 * qa * qc
-                t = (-qb + math.sqrt(max(disc, 0.0))) / (2 * qa) if qa > 0 else 1.0
-                return a + min(max(t, 0.0), 1.0) * d
+        x, y = float(xy[0]), float(xy[1])
+        i = self.index
+        while i < len(p) - 1:
+            # the compiled scan skips the vertices clearly nearer than the lookahead; the
+            # test itself stays Python's math.hypot (the C library's differs in the last bit)
+            i = _beyond(p, i, x, y, lookahead)
+            if i >= len(p) - 1:
+                break
+            if not math.hypot(p[i + 1, 0] - xy[0], p[i + 1, 1] - xy[1]) >= lookahead:
+                i += 1
+                continue
+            a, b = p[i], p[i + 1]
+            # solve |a + t (b - a) - xy| = lookahead for the larger root in [0, 1]
+            d, f = b - a, a - xy
+            qa, qb, qc = d @ d, 2 * (f @ d), f @ f - lookahead * lookahead
+            disc = qb * qb - 4 * qa * qc
+            t = (-qb + math.sqrt(max(disc, 0.0))) / (2 * qa) if qa > 0 else 1.0
+            return a + min(max(t, 0.0), 1.0) * d
         return p[-1].copy()
 
     def remaining(self, xy: Vec) -> float:
@@ -92,6 +101,19 @@ def _advance(path: Vec, along: Vec, index: int, x: float, y: float, window: floa
         if d < best:
             best, at = d, i
     return at
+
+
+@numba.njit(cache=True)
+def _beyond(path: Vec, i: int, x: float, y: float, lookahead: float) -> int:
+    """The first ``k >= i`` whose next vertex is not clearly nearer to ``(x, y)`` than
+    ``lookahead`` (its squared distance below the square of ``lookahead`` less 1e-9 of
+    it: the hypot is correctly rounded to an ulp, far inside that margin), or the last."""
+    near = (lookahead * (1.0 - 1e-9)) ** 2 if lookahead > 0.0 else -1.0
+    for k in range(i, len(path) - 1):
+        dx, dy = path[k + 1, 0] - x, path[k + 1, 1] - y
+        if not dx * dx + dy * dy < near:
+            return k
+    return len(path) - 1
 
 
 @numba.njit(cache=True)
