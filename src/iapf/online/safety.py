@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .controllers.base import check_params
+from .controllers.give_way_kernels import least_gap
 from .controllers.people import give_way, people_rows, scan_field, static_hits
 from .core_robot import ParameterError
 from .messages import Scan, Tracks, Twist
@@ -148,10 +149,11 @@ class SafetyLayer:
         if len(pos) == 0 or p.slowdown_distance <= 0:
             return None
         c = command.as_array()
-        gap = np.hypot(pos[:, 0] - x, pos[:, 1] - y) - rad - m.circumscribed_radius
         speed = math.hypot(c[0], c[1])
         top = p.slowdown_ratio * m.v_max
-        if gap.min() > p.slowdown_distance or speed <= top:
+        if speed <= top:  # slow enough: the people's gaps do not matter
+            return None
+        if least_gap(pos, rad, x, y, m.circumscribed_radius) > p.slowdown_distance:
             return None
         out = c.copy()
         out[:2] *= top / speed

@@ -16,7 +16,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["reachable", "judge"]
+__all__ = ["reachable", "judge", "least_gap"]
 
 Vec = NDArray[np.float64]
 
@@ -88,3 +88,22 @@ def judge(
         ok[i] = late[i] >= 1.0
         walls[i] = wall >= 1.0
     return ok, late, walls
+
+
+@numba.njit(cache=True)
+def least_gap(pos: Vec, rad: Vec, x: float, y: float, radius: float) -> float:
+    """``min(hypot(pos - (x, y)) - rad - radius)``: the smallest gap from a disc of
+    ``radius`` at ``(x, y)`` to the people's discs (NaN if any is, as numpy's min).
+
+    Examples
+    --------
+    >>> least_gap(np.array([[3.0, 0.0], [0.0, 2.0]]), np.array([0.3, 0.3]), 0.0, 0.0, 0.2)
+    1.5
+    """
+    best = np.inf
+    for i in range(len(pos)):
+        g = math.hypot(pos[i, 0] - x, pos[i, 1] - y) - rad[i] - radius
+        if g != g:
+            return g
+        best = min(best, g)
+    return best
