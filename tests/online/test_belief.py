@@ -140,3 +140,15 @@ def test_the_robots_own_cell_is_never_marked():
     b = BeliefMap((3, 3), 1.0, (0.0, 0.0))
     b.update(np.array([1.5, 1.5, 0.0]), _scan([0.2, 1.2], inc=math.pi))  # a hit in its cell
     assert b.cells[1].tolist() == [OCCUPIED, FREE, UNKNOWN]
+
+
+def test_a_skipped_beam_clears_up_to_its_hit_and_marks_nothing():
+    # two beams, one on a tracked person: that one clears to a cell short of the person
+    # and leaves the person's cell unknown; the other marks its wall
+    b = BeliefMap((3, 8), 1.0, (0.0, 0.0))
+    scan = _scan([5.2, 2.2], angle_min=0.0, inc=math.pi / 2)
+    b.update(np.array([0.5, 0.5, 0.0]), scan, np.array([False, True]))
+    assert b.cells[2].tolist() == [FREE] * 5 + [OCCUPIED, UNKNOWN, UNKNOWN]
+    assert b.cells[:, 0].tolist() == [UNKNOWN, FREE, FREE]  # the person's cell: unmarked
+    b.update(np.array([0.5, 0.5, 0.0]), scan)  # not skipped: the same hit marks
+    assert b.cells[0, 0] == OCCUPIED

@@ -99,9 +99,13 @@ class BeliefMap:
         recovery, for a map that people have left marks on)."""
         self.cells[:] = self._start
 
-    def update(self, pose: Vec, scan: Scan) -> None:
-        """Clear along every beam of ``scan`` taken at ``pose``, then mark its hits."""
+    def update(self, pose: Vec, scan: Scan, skip: NDArray[np.bool_] | None = None) -> None:
+        """Clear along every beam of ``scan`` taken at ``pose``, then mark its hits, but
+        those of the beams ``skip`` says (a person the robot tracks is no wall: those
+        beams clear up to the person and mark nothing)."""
         pose = sensor_pose(scan, pose)
+        ranges = np.ascontiguousarray(scan.ranges)
+        marks = ranges if skip is None else np.where(skip, np.inf, ranges)
         _update(
             self.cells,
             self.resolution,
@@ -111,7 +115,8 @@ class BeliefMap:
             float(pose[1]),
             float(pose[2]),
             *scan.units(),
-            np.ascontiguousarray(scan.ranges),
+            ranges,
+            marks,
             scan.range_max,
             self.mark_range,
             self.clear_range,
@@ -287,6 +292,7 @@ def _update(
     ca: Vec,
     sa: Vec,
     ranges: Vec,
+    marks: Vec,
     range_max: float,
     mark_range: float,
     clear_range: float,
@@ -307,7 +313,7 @@ def _update(
             _clear_ray(cells, res, ox, oy, px, py, dx, dy, length)
     own_i, own_j = _cell(px, py, res, ox, oy, rows)
     for b in range(len(ca)):
-        r = ranges[b]
+        r = marks[b]
         if math.isfinite(r) and r <= mark_range:
             dx, dy = cy * ca[b] - sy * sa[b], sy * ca[b] + cy * sa[b]
             i, j = _hit_cell(cells, px, py, dx, dy, r, res, ox, oy, noise)

@@ -31,6 +31,7 @@ from .belief import OCCUPIED, BeliefMap
 from .controllers import Controller, GoalChecker, ProgressChecker
 from .controllers.base import stop
 from .controllers.common import PathFollower
+from .controllers.people import on_tracks
 from .messages import Command, ControllerProblem, Scan, Tracks, Twist
 from .planning import PlanningConfig, cells_block_path, plan_path
 from .result import DriveEvent, DriveStatus
@@ -215,7 +216,7 @@ class Navigator:
         ``scan``; either way :attr:`tracks` keeps them."""
         pose = np.asarray(pose, dtype=np.float64)
         self.tracks = self.tracker.update(pose, scan) if tracks is None else tracks
-        self.belief.update(pose, scan)
+        self.belief.update(pose, scan, on_tracks(scan, pose, self.tracks))
         if self.goal_checker.is_reached(pose, self.goal):
             return stop(), DriveStatus.REACHED
         if not self.plans and self.plan is None and self.no_path_since is None:

@@ -21,4 +21,6 @@ def make_apf(robot: RobotModel, dt: float, overrides: Mapping[str, Any]) -> Fiel
     >>> make_apf(RobotModel(), 0.05, {}).improved
     False
     """
-    return FieldController(robot, dt, configure(FieldParams(), overrides, "apf"), False)
+    return FieldController(
+        robot, dt, configure(FieldParams(anticipation_horizon=0.0), overrides, "apf"), False
+    )

@@ -61,6 +61,18 @@ over ``people_horizon`` seconds of predicted positions as the robot moves on
 out, rather than standing in the path of someone who walks on. Without tracks (a
 controller called outside the loop, which always hands it tracks), the hits stand where
 they are seen.
+
+With ``anticipation_horizon`` > 0 (3 s, the default of ``iapf``; ``apf`` has 0), the
+people's repulsion leaves the field and the field's command (its direction at its speed)
+is the preferred velocity of :func:`~iapf.online.controllers.anticipation.anticipate`,
+which chooses the passing side and the speed by time to collision over the tracks'
+predictions (weight ``anticipation_weight`` 0.5 m, a contact sooner than
+``anticipation_hard`` 1 s ruled out, the two radii plus ``anticipation_margin`` 0.1 m);
+the passage gate then holds the robot only while it still looks (``passage_look``) or
+when no anticipated way keeps clear over the horizon. Chosen on CrowdNav's circle
+crossing seeds 0-19 (never the test cases from 1000): weight 0.5 against 1 and 2,
+horizon 3 s against 2 s; leaving the field's people repulsion in as well was slower
+(14.2 s against 13.1 s to the goal) and collided more.
 """
 
 from __future__ import annotations
@@ -95,6 +107,7 @@ from ..messages import (
 )
 from ..ranges import Range
 from ..robot import RobotModel
+from .anticipation import anticipate
 from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
 from .moving import PassageGate
@@ -168,6 +181,10 @@ class FieldParams:
     passage_refuge: float = 0.5
     passage_look: float = 0.6
     passage_watch: float = 2.0
+    anticipation_horizon: float = 3.0
+    anticipation_weight: float = 0.5
+    anticipation_hard: float = 1.0
+    anticipation_margin: float = 0.1
 
     RANGES: ClassVar[dict[str, Range]] = {
         "xi": Range(1e-6, 1e6),
@@ -204,6 +221,10 @@ class FieldParams:
         "passage_refuge": Range(0.0, 100.0, unit="m"),
         "passage_look": Range(0.0, 100.0, unit="s"),
         "passage_watch": Range(0.0, 100.0, unit="m"),
+        "anticipation_horizon": Range(0.0, 10.0, unit="s"),
+        "anticipation_weight": Range(0.0, 100.0, unit="m"),
+        "anticipation_hard": Range(0.0, 10.0, unit="s"),
+        "anticipation_margin": Range(0.0, 2.0, unit="m"),
     }
 
     def __post_init__(self) -> None:
@@ -217,6 +238,7 @@ class FieldController:
         self.name = "iapf" if improved else "apf"
         self.robot, self.dt, self.params, self.improved = robot, float(dt), params, improved
         self.follower = PathFollower()
+        self.people_field = params.anticipation_horizon <= 0  # else anticipation's
         self.gate = PassageGate(
             robot, params.passage_horizon, params.passage_margin, params.passage_refuge,
             params.passage_look, params.people_sigmas, params.passage_watch,
@@ -232,6 +254,7 @@ class FieldController:
         self.history: list[tuple[float, float]] = []
         self.last_force = np.zeros(2)
         self.direction = np.zeros(2)
+        self.speed = 0.0
         self.people_sides: dict[int, float] = {}
         self.escape = 0.0  # the sign of a polygon's last way out (turning.turn_in_place)
         self.gate.reset()
@@ -345,9 +368,11 @@ class FieldController:
         scan: Scan,
         tracks: Tracks | None = None,
         velocity: Twist | None = None,
+        repel: bool = True,
     ) -> tuple[Vec, Vec]:
         """The resultant force at ``pose`` and the sensed distances (from the centre);
-        with ``tracks``, plus the people's predicted repulsion (:meth:`_people_force`)."""
+        with ``tracks``, plus the people's predicted repulsion (:meth:`_people_force`)
+        if ``repel`` (else the people are left to the anticipation)."""
         p, r = self.params, self.robot.radius
         x, y = float(pose[0]), float(pose[1])
         tx, ty = (float(v) for v in self.attractor(pose[:2]))
@@ -372,7 +397,7 @@ class FieldController:
             self.sides,
             self.memory,
         )
-        if people is not None and tracks is not None and len(tracks):
+        if repel and people is not None and tracks is not None and len(tracks):
             px, py = self._people_force(pose, tracks, people, velocity or Twist(), tx, ty)
             fx, fy = fx + px, fy + py
         bearing = np.arctan2(qy - y, qx - x) - pose[2]
@@ -407,6 +432,22 @@ class FieldController:
         self.people_sides = {i: float(v) for i, v in zip(ids, sides, strict=True) if v != 0.0}
         return fx, fy
 
+    def _steer(
+        self, pose: Vec, scan: Scan, tracks: Tracks | None, velocity: Twist, people: bool
+    ) -> Twist | None:
+        """The field's command (None: no force): the direction of the resultant force (with
+        the people's repulsion if ``people``), low-pass filtered, as a twist."""
+        f, gaps = self.force(pose, scan, tracks, velocity, people)
+        self.last_force = f
+        norm = math.hypot(*f)
+        if norm == 0.0 or not math.isfinite(norm):
+            return None
+        # a first-order filter of the direction: one scan's flicker does not jerk the robot
+        a = self.dt / (self.params.direction_filter + self.dt)
+        d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm
+        self.direction = d / max(math.hypot(*d), 1e-12)
+        return self._twist(pose, self.direction, gaps)
+
     def compute_velocity_commands(
         self, pose: Vec, velocity: Twist, scan: Scan, tracks: Tracks | None = None
     ) -> Command:
@@ -415,27 +456,31 @@ class FieldController:
         pose = np.asarray(pose, dtype=np.float64)
         xy = pose[:2]
         self._switch(xy)
-        f, gaps = self.force(pose, scan, tracks, velocity)
-        self.last_force = f
         trapped = self._trapped(xy, self.targets[-1])
         problem = ControllerProblem.TRAPPED if trapped else None
-        norm = math.hypot(*f)
-        if norm == 0.0 or not math.isfinite(norm):
+        twist = self._steer(pose, scan, tracks, velocity, self.people_field)
+        if twist is None:
             return stop(ControllerProblem.TRAPPED)
-        # a first-order filter of the direction: one scan's flicker does not jerk the robot
-        a = self.dt / (self.params.direction_filter + self.dt)
-        d = (1.0 - a) * self.direction + a * (f / norm) if self.direction.any() else f / norm
-        self.direction = d / max(math.hypot(*d), 1e-12)
-        twist = self._twist(pose, self.direction, gaps)
         if tracks is None:
             return Command(self._regulate(pose, velocity, twist, scan), problem)
         # with tracks: walls and posts regulate the speed; people are given way to
         people = people_rows(tracks, scan.time)
-        if self._hold(pose, velocity, people, scan):
-            return Command(Twist(0.0, 0.0, 0.0), problem)
-        m = self.robot
-        reach = max(self.params.give_way_horizon, m.v_max / (2 * m.a_max) + self.dt)
+        m, p = self.robot, self.params
+        reach = max(p.give_way_horizon, m.v_max / (2 * m.a_max) + self.dt, p.anticipation_horizon)
         hits = static_hits(scan, pose, people, m.v_max * 2 * reach + 2 * m.radius + 0.5)
+        tc = 0.0  # the anticipated command's time to collision (0: not anticipated)
+        if len(tracks) and p.anticipation_horizon > 0:
+            twist, tc = anticipate(
+                m, pose, velocity, twist, hits, people, preferred=self.speed * self.direction,
+                horizon=p.anticipation_horizon,
+                hard=p.anticipation_hard, weight=p.anticipation_weight,
+                margin=p.anticipation_margin, sigmas=p.people_sigmas, dt=self.dt,
+                heading_gain=p.heading_gain, seen=scan_field(scan),
+            )  # fmt: skip
+        g = self.gate  # the gate decides while it looks, or when no anticipated way is clear
+        looking = g.home is None or scan.time - g.since < g.look
+        if (looking or tc < math.inf) and self._hold(pose, velocity, people, scan):
+            return Command(Twist(0.0, 0.0, 0.0), problem)
         twist = self._regulate(pose, velocity, twist, scan, hits)
         if len(tracks) and self.params.give_way_horizon > 0:
             twist, _ = give_way(
@@ -544,6 +589,7 @@ class FieldController:
             speed *= min(
                 1.0, p.min_speed_scale + (1 - p.min_speed_scale) * closest / p.slow_distance
             )
+        self.speed = speed  # along the direction, before the unicycle's turn slows it
         err = wrap_angle(math.atan2(direction[1], direction[0]) - pose[2])
         # no faster than the robot can stop turning at the heading: no overshoot
         rate = min(p.heading_gain * abs(err), math.sqrt(2.0 * p.decel * m.alpha_max * abs(err)))

@@ -33,7 +33,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..messages import Scan, Tracks, Twist, scan_points
+from ..messages import Scan, Tracks, Twist, scan_points, sensor_pose
 from ..robot import RobotModel
 from .points import PointGrid, nearest, point_grid
 
@@ -47,6 +47,7 @@ __all__ = [
     "choose",
     "give_way",
     "static_hits",
+    "on_tracks",
     "scan_field",
     "in_field",
     "people_force",
@@ -500,6 +501,35 @@ def static_hits(
     """
     x, y = float(pose[0]), float(pose[1])
     return off_people(scan_points(scan, pose), people[0], people[3], margin, (x, y), within)
+
+
+def on_tracks(
+    scan: Scan, pose: Vec, tracks: Tracks | None, margin: float = 0.15
+) -> NDArray[np.bool_] | None:
+    """Which beams of ``scan`` (taken at ``pose``) hit a tracked person: the hit within the
+    person's radius plus ``margin`` of where the track puts them at the scan's time (the
+    robot's map leaves those hits unmarked: a person who walks on is no wall). None
+    without tracks.
+
+    Examples
+    --------
+    >>> scan = Scan(0.0, 1.0, 1.0, 0.05, 10.0, np.array([1.0, 2.0]))  # at 0 and 1 rad
+    >>> one = Tracks(np.array([1]), np.array([[1.0, 0.0]]), np.zeros((1, 2)),
+    ...              np.zeros((1, 4, 4)), np.array([0.3]))
+    >>> on_tracks(scan, np.zeros(3), one).tolist()
+    [True, False]
+    """
+    if tracks is None or len(tracks) == 0:
+        return None
+    pos = tracks.predict(scan.time)
+    ca, sa = scan.units()
+    sp = sensor_pose(scan, pose)
+    c, s = math.cos(sp[2]), math.sin(sp[2])
+    r = np.where(np.isfinite(scan.ranges), scan.ranges, np.nan)
+    hx = sp[0] + r * (c * ca - s * sa)
+    hy = sp[1] + r * (s * ca + c * sa)
+    d = np.hypot(hx[:, None] - pos[None, :, 0], hy[:, None] - pos[None, :, 1])
+    return np.asarray(np.any(d <= tracks.radius[None, :] + margin, axis=1))
 
 
 @numba.njit(cache=True)
