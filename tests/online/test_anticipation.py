@@ -96,3 +96,31 @@ def test_iapf_anticipates_by_default_and_apf_does_not():
     m = RobotModel()
     assert make_controller("iapf", m, 0.05).params.anticipation_horizon == 3.0
     assert make_controller("apf", m, 0.05).params.anticipation_horizon == 0.0
+
+
+def test_the_robots_map_keeps_no_mark_of_a_tracked_person():
+    from iapf.online.belief import OCCUPIED, BeliefMap
+    from iapf.online.controllers.people import on_tracks
+    from iapf.online.laser import Laser, sense
+    from iapf.online.messages import Tracks
+    from iapf.world.shapes import ShapeWorld
+
+    room = ShapeWorld((10.0, 6.0))
+    pose = np.array([2.0, 3.0, 0.0])
+    who = np.array([[4.0, 3.0, 0.3]])
+    scan = sense(room.arrays, who, pose, Laser(noise=0.0), seed=0, step=0, time=0.0)
+    tracks = Tracks(np.array([0]), who[:, :2], np.zeros((1, 2)), np.zeros((1, 4, 4)),
+                    np.array([0.3]), 0.0)  # fmt: skip
+    skip = on_tracks(scan, pose, tracks)
+    assert skip is not None and 0 < skip.sum() < len(skip)
+    marked, unmarked = (BeliefMap((60, 100), 0.1, (0.0, 0.0)) for _ in range(2))
+    marked.update(pose, scan)
+    unmarked.update(pose, scan, skip)
+    near = np.s_[27:34, 36:44]  # the cells around (4, 3)
+    assert (marked.cells[near] == OCCUPIED).any()
+    assert not (unmarked.cells[near] == OCCUPIED).any()
+    # the walls are marked all the same
+    assert (unmarked.cells == OCCUPIED).sum() == (marked.cells == OCCUPIED).sum() - (
+        marked.cells[near] == OCCUPIED
+    ).sum()
+    assert on_tracks(scan, pose, Tracks.empty()) is None
