@@ -12,7 +12,8 @@ tracks rather than their present velocities alone:
 - the *preferred* velocity is the field's command (its direction and speed);
 - each candidate (:func:`candidates`: velocities in 24 directions at a few fractions of
   the top speed, for a holonomic robot those its laser sees; a unicycle turns to face
-  the direction, and has arcs of held speed and turn rate too) is driven from the robot's present velocity within its acceleration limits
+  the direction, and has arcs of held speed and turn rate too) is driven from the robot's
+  present velocity within its acceleration limits
   (:func:`evaluate`, in steps of ``h`` over ``horizon`` seconds), against each tracked
   person walking on at its estimated velocity, its disc grown by ``sigmas`` of its
   position uncertainty at that time (:func:`~iapf.online.controllers.people.position_sigma`):
