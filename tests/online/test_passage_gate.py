@@ -42,20 +42,66 @@ def test_the_uncertainty_grows_the_obstacle():
     assert gap == pytest.approx(3 - 0.5 - 0.3 - 0.4)
 
 
-def test_the_gate_looks_first_then_waits_while_the_way_is_swept_and_never_after_leaving():
+BEAMS = np.linspace(-2.0, 2.0, 401)  # beam bearings, radians: 0.01 apart
+
+
+def walls(shift: int = 0) -> np.ndarray:
+    """A still room's ranges (3 to 5 m, in steps) seen from a robot turned by ``shift``
+    beams."""
+    return np.roll(np.where(np.arange(401) % 80 < 40, 3.0, 5.0), shift)
+
+
+def test_the_gate_looks_while_something_moves_then_waits_while_the_way_is_swept():
     gate = PassageGate(RobotModel(v_max=2.0, a_max=20.0), 2.0, 0.1, 0.5, look=0.5)
-    assert gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), NONE, now=0.0)  # looking
-    assert gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), NONE, now=0.45)
-    assert not gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), NONE, now=0.5)  # nothing seen: go
+    moving = walls().copy()
+
+    def wait(people, now, ranges):
+        return gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), people, now, ranges, BEAMS)
+
+    assert wait(NONE, 0.0, moving)  # the first scan: something within the dash (4 m)
+    moving[190:200] = 2.0  # an obstacle comes in ahead, untracked yet: looking
+    assert wait(NONE, 0.05, moving)
+    moving[190:200] = 2.5
+    assert wait(NONE, 0.45, moving)
+    moving[190:200] = 3.0
+    assert not wait(NONE, 0.5, moving)  # the look is over, nothing tracked: go
     crossing = one(2.0, -1.0, 0.0, 1.0)  # crosses the way 2 m ahead
-    assert gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), crossing, now=0.6)
-    assert gate.waited == 3
+    assert wait(crossing, 0.6, moving)
+    assert gate.waited == 4
     coming = one(1.5, 0.0, -2.0, 0.0)  # comes at the robot: standing is no refuge
-    assert not gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), coming, now=0.7)
+    assert not wait(coming, 0.7, moving)
     assert not gate.wait((0.6, 0.0), 0.0, (1.0, 0.0), crossing, now=0.8)  # left its refuge
-    assert not gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), crossing, now=0.9)  # for good
+    assert not wait(crossing, 0.9, moving)  # for good
     gate.reset()
-    assert gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), crossing, now=5.0)  # a new run looks again
+    assert wait(crossing, 5.0, moving)  # a new run looks again
+
+
+def test_in_a_still_world_the_gate_holds_one_scan_at_most():
+    robot = RobotModel(v_max=2.0, a_max=20.0)
+    gate = PassageGate(robot, 2.0, 0.1, 0.5, look=0.6, watch=2.0)
+    still = walls()
+    held = [gate.wait((0, 0), 0.0, (1, 0), NONE, 0.05 * k, still, BEAMS) for k in range(12)]
+    assert held == [True] + [False] * 11  # the first scan cannot tell; the second can
+    far = PassageGate(robot, 2.0, 0.1, 0.5, look=0.6, watch=2.0)  # nothing within the dash
+    assert not any(
+        far.wait((0, 0), 0.0, (1, 0), NONE, 0.05 * k, still + 10.0, BEAMS) for k in range(12)
+    )
+
+
+def test_a_robot_turning_in_place_in_a_still_world_is_not_held():
+    gate = PassageGate(RobotModel(v_max=2.0, a_max=20.0), 2.0, 0.1, 0.5, look=0.6, watch=4.0)
+    held = []
+    for k in range(12):  # turning 0.1 rad a step: the room slides 10 beams down the scan
+        yaw = 3.1 + 0.1 * k  # across the wrap at pi
+        angles = BEAMS + ((yaw + np.pi) % (2 * np.pi) - np.pi)
+        held.append(gate.wait((0, 0), 0.0, (1, 0), NONE, 0.05 * k, walls(-10 * k), BEAMS, angles))
+    assert held == [True] + [False] * 11
+    # beam by beam (no angles), the same turn looks like motion: held while looking
+    blind = PassageGate(RobotModel(v_max=2.0, a_max=20.0), 2.0, 0.1, 0.5, look=0.6)
+    held = [
+        blind.wait((0, 0), 0.0, (1, 0), NONE, 0.05 * k, walls(-10 * k), BEAMS) for k in (0, 1, 2)
+    ]
+    assert held == [True, True, True]
 
 
 def test_an_off_gate_never_holds():

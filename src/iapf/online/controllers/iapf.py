@@ -467,7 +467,7 @@ class FieldController:
             ranges[np.any(d <= people[3][None, :] + 0.15, axis=1)] = np.inf
         hold = self.gate.wait(
             xy, speed, (math.cos(heading), math.sin(heading)), people, scan.time,
-            ranges, bearings,
+            ranges, bearings, angles,
         )  # fmt: skip
         if hold:
             self.history.clear()

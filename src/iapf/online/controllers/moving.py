@@ -23,8 +23,12 @@ itself: while the robot stands at its refuge, a beam within ``watch_angle`` of i
 heading whose range changed by more than ``WATCH_STEP`` since the last scan, within
 ``watch`` metres and not on a track, is something moving just ahead that the tracker
 cannot follow yet: the gate waits (a still world's scans do not change, so it holds
-nobody there), for at most ``WATCH_LIMIT`` seconds. Looking and watching too hold the
-robot only while standing is safe.
+nobody there), for at most ``WATCH_LIMIT`` seconds. For the first ``look`` seconds it
+waits as well for motion anywhere within the dash's length (``v_max * horizon``), in any
+direction: time for the tracker to confirm what moves near the way. On the first scan
+(nothing to compare with yet) anything within that length counts as motion: one control
+period. A robot in a still world, or with nothing near, is never held. Looking and
+watching too hold the robot only while standing is safe.
 """
 
 from __future__ import annotations
@@ -108,8 +112,9 @@ class PassageGate:
     refuge : float
         Metres from where the run began within which the robot may still wait.
     look : float
-        Seconds the robot waits at the start whatever it sees: a tracker needs a few
-        scans to tell what moves and how fast.
+        Seconds the robot may wait at the start while something within the dash's length
+        moves (a beam's range changes between scans): a tracker needs a few scans to
+        tell what moves and how fast. In a still world it does not wait.
     watch : float
         Metres ahead within which a changing range holds the robot (0: not watched).
     watch_angle : float
@@ -154,6 +159,7 @@ class PassageGate:
         self.since = 0.0
         self.gone = False
         self.last: Vec | None = None
+        self.last_angles: Vec | None = None
         self.waited = 0
 
     def wait(
@@ -165,13 +171,17 @@ class PassageGate:
         now: float = 0.0,
         ranges: Vec | None = None,
         bearings: Vec | None = None,
+        angles: Vec | None = None,
     ) -> bool:
         """Whether the robot at ``xy`` (moving at ``speed``) at time ``now``, about to dash
         along the unit ``heading``, should wait: it is still at its refuge and either still
-        looking (``look`` seconds since its first call), or it stands and the scan's
-        ``ranges`` at ``bearings`` (relative to ``heading``) show motion ahead, or the
-        dash is not clear and standing there is. Once it leaves its refuge, it is never
-        held again."""
+        looking (``look`` seconds since its first call) while the scan's ``ranges`` at
+        ``bearings`` (relative to ``heading``) show motion within the dash's length, or it
+        stands and they show motion ahead within ``watch``, or the dash is not clear and
+        standing there is. ``angles``, the beams' ascending directions in the world
+        frame, let a robot that turns in place compare each beam with the last scan's
+        beams beside the same direction (without them, beam by beam). Once it leaves its
+        refuge, it is never held again."""
         if self.gone or self.horizon <= 0:
             return False
         if self.home is None:
@@ -182,10 +192,12 @@ class PassageGate:
         m = self.robot
         reach = m.circumscribed_radius + self.margin
         stay = dash_gap(xy, heading, 0.0, 0.0, m.a_max, reach, people, self.horizon, self.sigmas)
-        moving = self._motion(speed, ranges, bearings) and now - self.since < WATCH_LIMIT
+        near, ahead = self._motion(speed, ranges, bearings, angles, m.v_max * self.horizon)
+        moving = near and now - self.since < WATCH_LIMIT
+        looking = now - self.since < self.look and ahead
         if stay <= 0:  # standing is no refuge: go
             return False
-        if now - self.since < self.look or moving:
+        if looking or moving:
             self.waited += 1
             return True
         go = dash_gap(
@@ -195,14 +207,51 @@ class PassageGate:
         self.waited += hold
         return hold
 
-    def _motion(self, speed: float, ranges: Vec | None, bearings: Vec | None) -> bool:
-        """Whether a beam ahead changed its range since the last scan (the robot standing)."""
-        if self.watch <= 0 or ranges is None or bearings is None:
-            return False
+    def _motion(
+        self,
+        speed: float,
+        ranges: Vec | None,
+        bearings: Vec | None,
+        angles: Vec | None,
+        dash: float,
+    ) -> tuple[bool, bool]:
+        """Whether a beam changed its range since the last scan (the robot standing): one
+        ahead within ``watch`` metres, and one within the ``dash``'s length. On the first scan
+        nothing is known yet: motion counts as seen where anything lies within the dash
+        (a robot with nothing ahead goes at once)."""
+        if ranges is None or bearings is None or (self.watch <= 0 and self.look <= 0):
+            return False, False
+        far = max(self.watch, dash)
+        now = np.where(np.isfinite(ranges), np.minimum(ranges, far + 1.0), 0.0)
+        turned = np.asarray(angles if angles is not None else np.arange(len(now)), np.float64)
+        last, last_angles = self.last, self.last_angles
+        self.last, self.last_angles = now, turned
+        if speed > 1e-3:
+            return False, False
+        if last is None or last_angles is None or len(last) != len(now):
+            return False, bool(np.any((now > 0) & (now <= dash)))
+        change, before = _changed(now, turned, last, last_angles, angles is not None)
         ahead = np.abs(bearings) <= self.watch_angle
-        now = np.where(np.isfinite(ranges) & ahead, np.minimum(ranges, self.watch + 1.0), 0.0)
-        last, self.last = self.last, now
-        if last is None or len(last) != len(now) or speed > 1e-3:
-            return False
-        near = (now > 0) & ((now <= self.watch) | (last <= self.watch))
-        return bool(np.any(np.abs(now - last)[near] > WATCH_STEP))
+        near = ahead & (now > 0) & ((now <= self.watch) | (before <= self.watch))
+        within = (now > 0) & ((now <= dash) | (before <= dash))
+        return bool(self.watch > 0 and np.any(change & near)), bool(np.any(change & within))
+
+
+def _changed(
+    now: Vec, angles: Vec, last: Vec, last_angles: Vec, turning: bool
+) -> tuple[NDArray[np.bool_], Vec]:
+    """Which beams of ``now`` changed by more than ``WATCH_STEP`` since ``last``, and the
+    last range beside each: with ``turning``, a beam is compared with the two last beams
+    on either side of its direction (the nearer in range; a beam outside the last scan's
+    field has not changed), else with the beam of the same index."""
+    if not turning:
+        return np.abs(now - last) > WATCH_STEP, last
+    shift = angles[0] - last_angles[0]
+    turn = (shift + math.pi) % (2 * math.pi) - math.pi  # the turn, whatever the wrap
+    at = angles - shift + turn  # each beam's direction in the last scan's numbers
+    k = np.searchsorted(last_angles, at)
+    inside = (k > 0) & (k < len(last_angles))
+    k = np.clip(k, 1, len(last_angles) - 1)
+    lo, hi = last[k - 1], last[k]
+    before = np.where(np.abs(now - lo) <= np.abs(now - hi), lo, hi)
+    return inside & (np.abs(now - before) > WATCH_STEP), np.where(inside, before, now)
