@@ -16,6 +16,7 @@ Usage::
     python bench/dynabarn.py                          # 60 worlds x seeds 0-2
     python bench/dynabarn.py --worlds 0-19 --seeds 0  # a quicker look
     python bench/dynabarn.py --delay 10               # the cylinders 10 s ahead
+    python bench/dynabarn.py --keep --methods iapf,apf,dwa,rpp  # add to the records in --out
 
 Each delay's last run is kept in the JSON (``runs``, by delay).
 """
@@ -97,6 +98,12 @@ def main() -> None:
     ap.add_argument("--workers", default="2")
     ap.add_argument("--out", default=str(OUT), help="where the records go")
     ap.add_argument("--results", default=str(RESULTS), help="where the JSON and figures go")
+    ap.add_argument(
+        "--keep",
+        action="store_true",
+        help="keep the records already in --out (run only the episodes missing there; the "
+        "times then cover those only)",
+    )
     args = ap.parse_args()
     out_dir, results = Path(args.out), Path(args.results)
     results.mkdir(parents=True, exist_ok=True)
@@ -105,7 +112,8 @@ def main() -> None:
     delay = float(args.delay)
     name = "dynabarn" if delay == 0 else f"dynabarn_delay{args.delay}"
     suite = f"dynabarn:worlds={args.worlds},delay={args.delay}"
-    this = run(name, [suite], extra, out_dir, results)
+    this = run(name, [suite], extra, out_dir, results, keep=args.keep)
+    this["kept"] = args.keep
     this.update(per_world(out_dir / name, delay), delay=delay, figures=name)
     this["subsets"] = subsets(this["worlds"])
     path = results / "dynabarn.json"

@@ -88,12 +88,20 @@ def _timed(cmd: list[str]) -> tuple[int, str, str, float, float, list[float]]:
 
 
 def run(
-    name: str, suites: list[str], extra: list[str], out: Path, results: Path, by_suite: bool = False
+    name: str,
+    suites: list[str],
+    extra: list[str],
+    out: Path,
+    results: Path,
+    by_suite: bool = False,
+    keep: bool = False,
 ) -> dict[str, Any]:
-    """One ``iapf bench run`` into a fresh folder of ``out``, timed; then its summary, whose
-    figures go to ``results``."""
+    """One ``iapf bench run`` into a fresh folder of ``out`` (with ``keep``, the folder's
+    records are kept and only the episodes it has none of run), timed; then its summary,
+    whose figures go to ``results``."""
     folder = out / name
-    shutil.rmtree(folder, ignore_errors=True)
+    if not keep:
+        shutil.rmtree(folder, ignore_errors=True)
     cmd = [*IAPF, "bench", "run", *suites, "--drive", "--out", str(folder), *extra]
     shown = " ".join(["iapf", *cmd[3:]])
     print(f"$ {shown}", flush=True)

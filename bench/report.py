@@ -707,7 +707,14 @@ def dynabarn_section(run: Run) -> list[str]:
             f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s "
             f"of CPU (the command and its workers), {r['run']['workers']} workers; load "
             f"average while it ran {lw.get('mean', float('nan')):.1f} (at most "
-            f"{lw.get('max', float('nan')):.1f}).",
+            f"{lw.get('max', float('nan')):.1f})."
+            + (
+                " The records folder held the other controllers' episodes already (an "
+                "earlier run of the same design, added to with `--keep`): the times cover "
+                "this command's episodes only, the table all."
+                if r.get("kept")
+                else ""
+            ),
             "",
             f"```\n{r['table'].rstrip()}\n```",
             "",
