@@ -211,8 +211,8 @@ def test_online_records_hold_the_protocols_measures(barn_run):
         assert r["score"] == barn_score(True, r["time_s"], r["t_opt"])
         assert r["final_distance_m"] <= 1.0 and r["min_clearance_static"] > 0
         assert r["steps"] == round(r["drive_time_s"] * 20)
-        # BARN's clock starts at 0.1 m; iapf looks first at its start (passage_look 0.6 s,
-        # and its watch while its laser's ranges change)
+        # BARN's clock starts at 0.1 m (a still world: the passage gate holds the robot one
+        # control period at most, the rest is turning and speeding up)
         assert 0.0 < r["drive_time_s"] - r["time_s"] <= 1.5
         assert r["step_ms_p99"] >= r["step_ms_mean"] > 0
         assert r["robot_radius"] == r["robot_circumscribed"] == 0.25 and r["footprint"] is None

@@ -104,6 +104,14 @@ def test_a_robot_turning_in_place_in_a_still_world_is_not_held():
     assert held == [True, True, True]
 
 
+def test_the_gate_holds_no_longer_than_its_patience():
+    gate = PassageGate(RobotModel(v_max=2.0, a_max=20.0), 2.0, 0.1, 0.5, patience=8.0)
+    crossing = one(2.0, -1.0, 0.0, 1.0)
+    assert gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), crossing, now=1.0)  # the first call
+    assert gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), crossing, now=8.95)
+    assert not gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), crossing, now=9.0)  # 8 s on: go
+
+
 def test_an_off_gate_never_holds():
     gate = PassageGate(RobotModel(), 0.0, 0.1, 0.5, look=1.0)
     assert not gate.wait((0.0, 0.0), 0.0, (1.0, 0.0), one(1.0, 0.0, 0.0, 0.0), now=0.0)

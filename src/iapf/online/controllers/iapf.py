@@ -168,6 +168,7 @@ class FieldParams:
     passage_refuge: float = 0.5
     passage_look: float = 0.6
     passage_watch: float = 2.0
+    passage_patience: float = 8.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "xi": Range(1e-6, 1e6),
@@ -204,6 +205,7 @@ class FieldParams:
         "passage_refuge": Range(0.0, 100.0, unit="m"),
         "passage_look": Range(0.0, 100.0, unit="s"),
         "passage_watch": Range(0.0, 100.0, unit="m"),
+        "passage_patience": Range(0.0, 3600.0, unit="s"),
     }
 
     def __post_init__(self) -> None:
@@ -220,6 +222,7 @@ class FieldController:
         self.gate = PassageGate(
             robot, params.passage_horizon, params.passage_margin, params.passage_refuge,
             params.passage_look, params.people_sigmas, params.passage_watch,
+            patience=params.passage_patience,
         )  # fmt: skip
         self.reset()
 

@@ -115,12 +115,16 @@ class PassageGate:
         Seconds the robot may wait at the start while something within the dash's length
         moves (a beam's range changes between scans): a tracker needs a few scans to
         tell what moves and how fast. In a still world it does not wait.
+    sigmas : float
+        Standard deviations of a track's uncertainty its disc grows by.
     watch : float
         Metres ahead within which a changing range holds the robot (0: not watched).
     watch_angle : float
         Radians either side of the heading the watch covers.
-    sigmas : float
-        Standard deviations of a track's uncertainty its disc grows by.
+    patience : float
+        Seconds from the first call after which the gate holds no more: a robot that
+        stands longer than a progress checker allows (Nav2's 10 s) ends its run as stuck,
+        and going is then the better chance.
 
     Examples
     --------
@@ -147,10 +151,12 @@ class PassageGate:
         sigmas: float = 1.0,
         watch: float = 0.0,
         watch_angle: float = 1.0,
+        patience: float = math.inf,
     ) -> None:
         self.robot, self.horizon, self.margin = robot, float(horizon), float(margin)
         self.refuge, self.look, self.sigmas = float(refuge), float(look), float(sigmas)
         self.watch, self.watch_angle = float(watch), float(watch_angle)
+        self.patience = float(patience)
         self.reset()
 
     def reset(self) -> None:
@@ -188,6 +194,8 @@ class PassageGate:
             self.home, self.since = (float(xy[0]), float(xy[1])), float(now)
         if math.hypot(xy[0] - self.home[0], xy[1] - self.home[1]) > self.refuge:
             self.gone = True
+            return False
+        if now - self.since >= self.patience:
             return False
         m = self.robot
         reach = m.circumscribed_radius + self.margin
