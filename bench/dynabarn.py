@@ -96,6 +96,7 @@ def main() -> None:
     ap.add_argument("--delay", default="0", help="seconds the cylinders are ahead of the robot")
     ap.add_argument("--methods", help="controllers (default: iapf bench run's)")
     ap.add_argument("--workers", default="2")
+    ap.add_argument("--chunk", help="episodes per task (records are written task by task)")
     ap.add_argument("--out", default=str(OUT), help="where the records go")
     ap.add_argument("--results", default=str(RESULTS), help="where the JSON and figures go")
     ap.add_argument(
@@ -109,6 +110,7 @@ def main() -> None:
     results.mkdir(parents=True, exist_ok=True)
     extra = ["--workers", args.workers, "--seeds", args.seeds]
     extra += ["--methods", args.methods] if args.methods else []
+    extra += ["--chunk", args.chunk] if args.chunk else []
     delay = float(args.delay)
     name = "dynabarn" if delay == 0 else f"dynabarn_delay{args.delay}"
     suite = f"dynabarn:worlds={args.worlds},delay={args.delay}"
