@@ -24,7 +24,10 @@ Each delay's last run is kept in the JSON (``runs``, by delay).
 from __future__ import annotations
 
 import argparse
+import csv
+import io
 import json
+import shutil
 import sys
 import time
 from collections import defaultdict
@@ -32,7 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from grid_search import machine
-from navigation import run
+from navigation import run, summarize
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = Path(__file__).parent / "results"
@@ -89,6 +92,71 @@ def subsets(worlds: dict[str, dict[str, list[int]]]) -> dict[str, dict[str, list
     return out
 
 
+def merge(sources: list[Path], folder: Path, suite: str, methods: str, seeds: str) -> None:
+    """One results folder ``folder`` of the records of ``sources`` (folders of runs of the
+    same suite and seeds, each with some of ``methods``): the manifest of the design with
+    all of them, the records journals one after the other (each episode once)."""
+    from iapf.experiments.design import Design
+    from iapf.experiments.runner import _check_manifest
+    from iapf.experiments.suites import parse_int_list
+
+    shutil.rmtree(folder, ignore_errors=True)
+    folder.mkdir(parents=True)
+    design = Design(
+        (suite,),
+        methods=tuple(m.strip() for m in methods.split(",")),
+        seeds=tuple(parse_int_list(seeds, "--seeds")),
+        drive=True,
+    )
+    problems = design.problems()
+    _check_manifest(folder, design, problems, design.count(problems), print)
+    lines: list[str] = []
+    seen: set[tuple[str, str, str]] = set()
+    for src in sources:
+        with open(src / "records.csv", newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+        head = rows[0]
+        if not lines:
+            lines.append(",".join(head))
+        key = [head.index(k) for k in ("scenario", "method", "seed")]
+        for row, text in zip(rows[1:], _lines(src / "records.csv")[1:], strict=True):
+            k = (row[key[0]], row[key[1]], row[key[2]])
+            if k not in seen:
+                seen.add(k)
+                lines.append(text)
+    (folder / "records.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def _source(folder: Path) -> dict[str, Any]:
+    """What a merged folder holds: its methods and episodes, the wall time from its
+    manifest's writing to its last record, and its records' summed episode times."""
+    manifest = json.loads((folder / "manifest.json").read_text())
+    with open(folder / "records.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    start = time.mktime(time.strptime(manifest["created"][:19], "%Y-%m-%dT%H:%M:%S"))
+    end = (folder / "records.csv").stat().st_mtime
+    return {
+        "folder": str(folder),
+        "methods": manifest["design"]["methods"],
+        "episodes": len(rows),
+        "of": manifest["episodes"],
+        "wall_s": end - start,
+        "episode_s": sum(float(r["episode_time"] or 0.0) for r in rows),
+        "workers": sorted({r["worker"] for r in rows}),
+    }
+
+
+def _lines(path: Path) -> list[str]:
+    """The records of a journal, one CSV record a line (a field may hold a newline)."""
+    out = []
+    with open(path, newline="", encoding="utf-8") as fh:
+        for row in csv.reader(fh):
+            buf = io.StringIO()
+            csv.writer(buf, lineterminator="").writerow(row)
+            out.append(buf.getvalue())
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--worlds", default="0-59")
@@ -97,6 +165,13 @@ def main() -> None:
     ap.add_argument("--methods", help="controllers (default: iapf bench run's)")
     ap.add_argument("--workers", default="2")
     ap.add_argument("--chunk", help="episodes per task (records are written task by task)")
+    ap.add_argument(
+        "--merge",
+        nargs="+",
+        metavar="FOLDER",
+        help="run nothing: summarise the records of these results folders (runs of the same "
+        "worlds and seeds, each with some of --methods) as one run",
+    )
     ap.add_argument("--out", default=str(OUT), help="where the records go")
     ap.add_argument("--results", default=str(RESULTS), help="where the JSON and figures go")
     ap.add_argument(
@@ -114,7 +189,15 @@ def main() -> None:
     delay = float(args.delay)
     name = "dynabarn" if delay == 0 else f"dynabarn_delay{args.delay}"
     suite = f"dynabarn:worlds={args.worlds},delay={args.delay}"
-    this = run(name, [suite], extra, out_dir, results, keep=args.keep)
+    if args.merge:  # the records are there: merge them and summarise, run nothing
+        if not args.methods:
+            raise SystemExit("--merge needs --methods (the merged design's)")
+        merge([Path(f) for f in args.merge], out_dir / name, suite, args.methods, args.seeds)
+        this = summarize(out_dir / name, name, results)
+        this["merged"] = [_source(Path(f)) for f in args.merge]
+        this["command"] = f"iapf bench run {suite} --drive --seeds {args.seeds} (merged)"
+    else:
+        this = run(name, [suite], extra, out_dir, results, keep=args.keep)
     this["kept"] = args.keep
     this.update(per_world(out_dir / name, delay), delay=delay, figures=name)
     this["subsets"] = subsets(this["worlds"])

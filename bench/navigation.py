@@ -117,6 +117,22 @@ def run(
         f"{sum(loads) / max(len(loads), 1):.2f} mean while running)",
         flush=True,
     )
+    out = summarize(folder, name, results, by_suite)
+    out.update(
+        command=shown,
+        wall_s=wall,
+        cpu_s=cpu,
+        load_before=load0,
+        load_after=load1,
+        load_while={"mean": sum(loads) / max(len(loads), 1), "max": max(loads, default=0.0)},
+        run=report,
+    )
+    return out
+
+
+def summarize(folder: Path, name: str, results: Path, by_suite: bool = False) -> dict[str, Any]:
+    """``iapf bench summarize`` of the results folder ``folder``: its table (printed) and
+    JSON summary; the figures go to ``results`` as ``NAME_FIGURE.png``."""
     summary_dir = folder / "summary"
     summary = subprocess.run(
         [*IAPF, "bench", "summarize", str(folder), "--out", str(summary_dir), "--json"],
@@ -134,17 +150,7 @@ def run(
     print(table, flush=True)
     for png in summary_dir.glob("*.png"):
         shutil.copy(png, results / f"{name}_{png.name}")
-    return {
-        "command": shown,
-        "wall_s": wall,
-        "cpu_s": cpu,
-        "load_before": load0,
-        "load_after": load1,
-        "load_while": {"mean": sum(loads) / max(len(loads), 1), "max": max(loads, default=0.0)},
-        "run": report,
-        "summary": json.loads(summary.stdout),
-        "table": table,
-    }
+    return {"summary": json.loads(summary.stdout), "table": table}
 
 
 def barn_subset(barn: Path, worlds: list[int], folder: Path) -> Path:

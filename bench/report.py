@@ -699,25 +699,41 @@ def dynabarn_section(run: Run) -> list[str]:
         lw = r.get("load_while") or {}
         unpassed = r.get("unpassed", [])
         early = [u for u in unpassed if math.isfinite(u["start_hit_s"])]
+        if r.get("merged"):
+            runs = "; ".join(
+                f"`{', '.join(m['methods'])}`: {m['episodes']} of {m['of']} episodes in "
+                f"{m['wall_s']:.0f} s wall ({m['episode_s']:.0f} s of episodes summed, "
+                f"{len(m['workers'])} worker{'s' if len(m['workers']) > 1 else ''})"
+                for m in r["merged"]
+            )
+            timing = (
+                "The records of separate runs of the same worlds and seeds, merged "
+                f"(`bench/dynabarn.py --merge`): {runs}."
+            )
+        else:
+            timing = (
+                f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, "
+                f"{r['cpu_s']:.1f} s of CPU (the command and its workers), "
+                f"{r['run']['workers']} workers; load average while it ran "
+                f"{lw.get('mean', float('nan')):.1f} (at most {lw.get('max', float('nan')):.1f})."
+            )
+            if r.get("kept"):
+                timing += (
+                    " The records folder held other episodes of the design already (an "
+                    "earlier run, added to with `--keep`): the times cover this command's "
+                    "episodes only, the table all."
+                )
         out += [
             f"### The cylinders {r['delay']:g} s ahead of the robot",
             "",
             f"```\n{r['command']}\n```",
             "",
-            f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s "
-            f"of CPU (the command and its workers), {r['run']['workers']} workers; load "
-            f"average while it ran {lw.get('mean', float('nan')):.1f} (at most "
-            f"{lw.get('max', float('nan')):.1f})."
-            + (
-                " The records folder held the other controllers' episodes already (an "
-                "earlier run of the same design, added to with `--keep`): the times cover "
-                "this command's episodes only, the table all."
-                if r.get("kept")
-                else ""
-            ),
+            timing,
             "",
             f"```\n{r['table'].rstrip()}\n```",
             "",
+        ]
+        out += [
             f"Worlds that no controller passed: {len(unpassed)} of {len(r.get('worlds', {}))} ("
             + ", ".join(u["world"].rpartition("-")[2] for u in unpassed)
             + "). Of them, a cylinder touches a robot standing at the start (within 100 s) in "
