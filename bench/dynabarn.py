@@ -166,6 +166,9 @@ def main() -> None:
     ap.add_argument("--workers", default="2")
     ap.add_argument("--chunk", help="episodes per task (records are written task by task)")
     ap.add_argument(
+        "--gallery", type=int, default=3, help="with --merge: worst episodes replayed a controller"
+    )
+    ap.add_argument(
         "--merge",
         nargs="+",
         metavar="FOLDER",
@@ -193,7 +196,7 @@ def main() -> None:
         if not args.methods:
             raise SystemExit("--merge needs --methods (the merged design's)")
         merge([Path(f) for f in args.merge], out_dir / name, suite, args.methods, args.seeds)
-        this = summarize(out_dir / name, name, results)
+        this = summarize(out_dir / name, name, results, gallery=args.gallery)
         this["merged"] = [_source(Path(f)) for f in args.merge]
         this["command"] = f"iapf bench run {suite} --drive --seeds {args.seeds} (merged)"
     else:

@@ -130,12 +130,16 @@ def run(
     return out
 
 
-def summarize(folder: Path, name: str, results: Path, by_suite: bool = False) -> dict[str, Any]:
+def summarize(
+    folder: Path, name: str, results: Path, by_suite: bool = False, gallery: int = 3
+) -> dict[str, Any]:
     """``iapf bench summarize`` of the results folder ``folder``: its table (printed) and
-    JSON summary; the figures go to ``results`` as ``NAME_FIGURE.png``."""
+    JSON summary; the figures go to ``results`` as ``NAME_FIGURE.png`` (with ``gallery``
+    worst episodes of each controller replayed)."""
     summary_dir = folder / "summary"
+    shown = ["--gallery", str(gallery)]
     summary = subprocess.run(
-        [*IAPF, "bench", "summarize", str(folder), "--out", str(summary_dir), "--json"],
+        [*IAPF, "bench", "summarize", str(folder), "--out", str(summary_dir), "--json", *shown],
         capture_output=True,
         text=True,
         check=True,
