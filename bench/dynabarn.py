@@ -73,6 +73,24 @@ def per_world(folder: Path, delay: float = 0.0) -> dict[str, Any]:
     }
 
 
+def common(folder: Path) -> dict[str, Any]:
+    """Successes by controller over the episodes (world and seed) that every controller
+    drove: the fair comparison of runs that stopped short in different places."""
+    from iapf.experiments import load_records
+
+    won: dict[tuple[str, int], dict[str, bool]] = defaultdict(dict)
+    for r in load_records(folder).to_pylist():
+        won[r["scenario"], r["seed"]][r["method"]] = r["status"] == "reached"
+    methods = sorted({m for by in won.values() for m in by})
+    shared = [by for by in won.values() if len(by) == len(methods)]
+    worlds = sorted({int(w.rpartition("-")[2]) for (w, _), by in won.items() if by in shared})
+    return {
+        "episodes": len(shared),
+        "worlds": worlds,
+        "success": {m: sum(by[m] for by in shared) for m in methods},
+    }
+
+
 TUNING = range(20, 40)
 """The worlds the passage gate was shaped on (docs/guide/online.md, "DynaBARN"); the rest
 are held out."""
@@ -204,6 +222,7 @@ def main() -> None:
     this["kept"] = args.keep
     this.update(per_world(out_dir / name, delay), delay=delay, figures=name)
     this["subsets"] = subsets(this["worlds"])
+    this["common"] = common(out_dir / name)
     path = results / "dynabarn.json"
     runs = json.loads(path.read_text()).get("runs", []) if path.exists() else []
     runs = sorted([r for r in runs if r["delay"] != delay] + [this], key=lambda r: r["delay"])

@@ -686,6 +686,17 @@ def scale_replicated_section(run: Run) -> list[str]:
     ]
 
 
+def _spans(numbers: list[int]) -> str:
+    """``[0, 1, 2, 5]`` as ``0-2, 5``."""
+    out: list[str] = []
+    for n in numbers:
+        if out and out[-1].split("-")[-1] == str(n - 1):
+            out[-1] = out[-1].split("-")[0] + f"-{n}"
+        else:
+            out.append(str(n))
+    return ", ".join(out)
+
+
 def dynabarn_section(run: Run) -> list[str]:
     pub = run.get("published") or {}
     out = []
@@ -746,6 +757,20 @@ def dynabarn_section(run: Run) -> list[str]:
             + ".",
             "",
         ]
+        both = r.get("common")
+        if both and r.get("merged"):
+            out += [
+                f"On the {both['episodes']} episodes (world and seed) that every controller "
+                "drove (worlds "
+                + _spans(both["worlds"])
+                + "): "
+                + ", ".join(
+                    f"{m} {k}/{both['episodes']} ({k / max(both['episodes'], 1):.3f})"
+                    for m, k in both["success"].items()
+                )
+                + ".",
+                "",
+            ]
         parts = r.get("subsets") or {}
         if parts:
             methods = sorted({m for by in parts.values() for m in by})
