@@ -745,7 +745,13 @@ def dynabarn_section(run: Run) -> list[str]:
             "",
         ]
         out += [
-            f"Worlds that no controller passed: {len(unpassed)} of {len(r.get('worlds', {}))} ("
+            "Worlds that no controller passed"
+            + (
+                " (of those that drove them: a merged run's runs stopped short)"
+                if r.get("merged")
+                else ""
+            )  # fmt: skip
+            + f": {len(unpassed)} of {len(r.get('worlds', {}))} ("
             + ", ".join(u["world"].rpartition("-")[2] for u in unpassed)
             + "). Of them, a cylinder touches a robot standing at the start (within 100 s) in "
             + (
