@@ -88,12 +88,20 @@ def _timed(cmd: list[str]) -> tuple[int, str, str, float, float, list[float]]:
 
 
 def run(
-    name: str, suites: list[str], extra: list[str], out: Path, results: Path, by_suite: bool = False
+    name: str,
+    suites: list[str],
+    extra: list[str],
+    out: Path,
+    results: Path,
+    by_suite: bool = False,
+    keep: bool = False,
 ) -> dict[str, Any]:
-    """One ``iapf bench run`` into a fresh folder of ``out``, timed; then its summary, whose
-    figures go to ``results``."""
+    """One ``iapf bench run`` into a fresh folder of ``out`` (with ``keep``, the folder's
+    records are kept and only the episodes it has none of run), timed; then its summary,
+    whose figures go to ``results``."""
     folder = out / name
-    shutil.rmtree(folder, ignore_errors=True)
+    if not keep:
+        shutil.rmtree(folder, ignore_errors=True)
     cmd = [*IAPF, "bench", "run", *suites, "--drive", "--out", str(folder), *extra]
     shown = " ".join(["iapf", *cmd[3:]])
     print(f"$ {shown}", flush=True)
@@ -109,9 +117,29 @@ def run(
         f"{sum(loads) / max(len(loads), 1):.2f} mean while running)",
         flush=True,
     )
+    out = summarize(folder, name, results, by_suite)
+    out.update(
+        command=shown,
+        wall_s=wall,
+        cpu_s=cpu,
+        load_before=load0,
+        load_after=load1,
+        load_while={"mean": sum(loads) / max(len(loads), 1), "max": max(loads, default=0.0)},
+        run=report,
+    )
+    return out
+
+
+def summarize(
+    folder: Path, name: str, results: Path, by_suite: bool = False, gallery: int = 3
+) -> dict[str, Any]:
+    """``iapf bench summarize`` of the results folder ``folder``: its table (printed) and
+    JSON summary; the figures go to ``results`` as ``NAME_FIGURE.png`` (with ``gallery``
+    worst episodes of each controller replayed)."""
     summary_dir = folder / "summary"
+    shown = ["--gallery", str(gallery)]
     summary = subprocess.run(
-        [*IAPF, "bench", "summarize", str(folder), "--out", str(summary_dir), "--json"],
+        [*IAPF, "bench", "summarize", str(folder), "--out", str(summary_dir), "--json", *shown],
         capture_output=True,
         text=True,
         check=True,
@@ -126,17 +154,7 @@ def run(
     print(table, flush=True)
     for png in summary_dir.glob("*.png"):
         shutil.copy(png, results / f"{name}_{png.name}")
-    return {
-        "command": shown,
-        "wall_s": wall,
-        "cpu_s": cpu,
-        "load_before": load0,
-        "load_after": load1,
-        "load_while": {"mean": sum(loads) / max(len(loads), 1), "max": max(loads, default=0.0)},
-        "run": report,
-        "summary": json.loads(summary.stdout),
-        "table": table,
-    }
+    return {"summary": json.loads(summary.stdout), "table": table}
 
 
 def barn_subset(barn: Path, worlds: list[int], folder: Path) -> Path:

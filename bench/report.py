@@ -705,6 +705,17 @@ def scale_replicated_section(run: Run) -> list[str]:
     ]
 
 
+def _spans(numbers: list[int]) -> str:
+    """``[0, 1, 2, 5]`` as ``0-2, 5``."""
+    out: list[str] = []
+    for n in numbers:
+        if out and out[-1].split("-")[-1] == str(n - 1):
+            out[-1] = out[-1].split("-")[0] + f"-{n}"
+        else:
+            out.append(str(n))
+    return ", ".join(out)
+
+
 def dynabarn_section(run: Run) -> list[str]:
     pub = run.get("published") or {}
     out = []
@@ -718,19 +729,48 @@ def dynabarn_section(run: Run) -> list[str]:
         lw = r.get("load_while") or {}
         unpassed = r.get("unpassed", [])
         early = [u for u in unpassed if math.isfinite(u["start_hit_s"])]
+        if r.get("merged"):
+            runs = "; ".join(
+                f"`{', '.join(m['methods'])}`: {m['episodes']} of {m['of']} episodes in "
+                f"{m['wall_s']:.0f} s wall ({m['episode_s']:.0f} s of episodes summed, "
+                f"{len(m['workers'])} worker{'s' if len(m['workers']) > 1 else ''})"
+                for m in r["merged"]
+            )
+            timing = (
+                "The records of separate runs of the same worlds and seeds, merged "
+                f"(`bench/dynabarn.py --merge`): {runs}."
+            )
+        else:
+            timing = (
+                f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, "
+                f"{r['cpu_s']:.1f} s of CPU (the command and its workers), "
+                f"{r['run']['workers']} workers; load average while it ran "
+                f"{lw.get('mean', float('nan')):.1f} (at most {lw.get('max', float('nan')):.1f})."
+            )
+            if r.get("kept"):
+                timing += (
+                    " The records folder held other episodes of the design already (an "
+                    "earlier run, added to with `--keep`): the times cover this command's "
+                    "episodes only, the table all."
+                )
         out += [
             f"### The cylinders {r['delay']:g} s ahead of the robot",
             "",
             f"```\n{r['command']}\n```",
             "",
-            f"{r['run']['recorded']} episodes in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s "
-            f"of CPU (the command and its workers), {r['run']['workers']} workers; load "
-            f"average while it ran {lw.get('mean', float('nan')):.1f} (at most "
-            f"{lw.get('max', float('nan')):.1f}).",
+            timing,
             "",
             f"```\n{r['table'].rstrip()}\n```",
             "",
-            f"Worlds that no controller passed: {len(unpassed)} of {len(r.get('worlds', {}))} ("
+        ]
+        out += [
+            "Worlds that no controller passed"
+            + (
+                " (of those that drove them: a merged run's runs stopped short)"
+                if r.get("merged")
+                else ""
+            )  # fmt: skip
+            + f": {len(unpassed)} of {len(r.get('worlds', {}))} ("
             + ", ".join(u["world"].rpartition("-")[2] for u in unpassed)
             + "). Of them, a cylinder touches a robot standing at the start (within 100 s) in "
             + (
@@ -742,6 +782,20 @@ def dynabarn_section(run: Run) -> list[str]:
             + ".",
             "",
         ]
+        both = r.get("common")
+        if both and r.get("merged"):
+            out += [
+                f"On the {both['episodes']} episodes (world and seed) that every controller "
+                "drove (worlds "
+                + _spans(both["worlds"])
+                + "): "
+                + ", ".join(
+                    f"{m} {k}/{both['episodes']} ({k / max(both['episodes'], 1):.3f})"
+                    for m, k in both["success"].items()
+                )
+                + ".",
+                "",
+            ]
         parts = r.get("subsets") or {}
         if parts:
             methods = sorted({m for by in parts.values() for m in by})

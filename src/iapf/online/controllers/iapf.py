@@ -187,6 +187,7 @@ class FieldParams:
     anticipation_weight: float = 0.5
     anticipation_hard: float = 1.0
     anticipation_margin: float = 0.1
+    passage_patience: float = 8.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "xi": Range(1e-6, 1e6),
@@ -227,6 +228,7 @@ class FieldParams:
         "anticipation_weight": Range(0.0, 100.0, unit="m"),
         "anticipation_hard": Range(0.0, 10.0, unit="s"),
         "anticipation_margin": Range(0.0, 2.0, unit="m"),
+        "passage_patience": Range(0.0, 3600.0, unit="s"),
     }
 
     def __post_init__(self) -> None:
@@ -245,6 +247,7 @@ class FieldController:
         self.gate = PassageGate(
             robot, params.passage_horizon, params.passage_margin, params.passage_refuge,
             params.passage_look, params.people_sigmas, params.passage_watch,
+            patience=params.passage_patience,
         )  # fmt: skip
         self.reset()
 
@@ -521,7 +524,7 @@ class FieldController:
             ranges[np.any(d <= people[3][None, :] + 0.15, axis=1)] = np.inf
         hold = self.gate.wait(
             xy, speed, (math.cos(heading), math.sin(heading)), people, scan.time,
-            ranges, bearings,
+            ranges, bearings, angles,
         )  # fmt: skip
         if hold:
             self.history.clear()
