@@ -56,6 +56,12 @@ class PlanningConfig:
         ends with ``no_path`` (15: a person standing in the only door is a wait, not a
         failure; Nav2's default behaviour tree retries six times with a 5 s wait among its
         recoveries).
+    clearance_weight : float
+        A footprint polygon's plan: the weight of the clearance cost between its inscribed
+        and its circumscribed radius plus ``margin``
+        (:func:`~iapf.online.clearance_plan.clearance_path`, a costmap's planner: the middle
+        of a gap, the open side of a post); 0: the binary inflations of :func:`plan_path`
+        and ``planner``'s search. A disc's plan does not use it.
 
     Examples
     --------
@@ -74,6 +80,7 @@ class PlanningConfig:
     confirm_steps: int = 3
     cooldown: float = 1.0
     no_path_patience: float = 15.0
+    clearance_weight: float = 0.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "margin": Range(0.0, 2.0, unit="m"),
@@ -81,6 +88,7 @@ class PlanningConfig:
         "confirm_steps": Range(1, 1000, integer=True),
         "cooldown": Range(0.0, 3600.0, unit="s"),
         "no_path_patience": Range(0.0, 3600.0, unit="s"),
+        "clearance_weight": Range(0.0, 1000.0),
     }
 
     def __post_init__(self) -> None:
@@ -122,7 +130,10 @@ def plan_path(
     A footprint polygon has two radii (:class:`~iapf.online.RobotModel`): ``radius``, the
     inscribed one, and ``outer``, the circumscribed one. Nav2's costmap marks the cells
     within the inscribed radius lethal and those within the circumscribed one "possibly
-    in collision"; on a binary grid the nearest is to prefer a path clear of the
+    in collision"; with ``cfg.clearance_weight`` > 0 (the default) the plan is Nav2's:
+    the cheapest under a cost that falls from the inscribed radius to the circumscribed
+    one plus the margin (:func:`~iapf.online.clearance_plan.clearance_path`); with 0, on a
+    binary grid, the nearest is to prefer a path clear of the
     circumscribed radius (plus the margin: every orientation fits), then one clear of the
     inscribed radius plus the margin, then of the inscribed radius alone (the robot fits
     only when aligned with the way, which the controller's footprint check decides).
@@ -135,6 +146,10 @@ def plan_path(
     >>> p[0].tolist(), p[-1].tolist(), bool(p[:, 1].max() >= 8.5)  # round the wall's top
     ([1.5, 1.5], [8.5, 1.5], True)
     """
+    if outer is not None and outer > radius and cfg.clearance_weight > 0:
+        from .clearance_plan import clearance_path
+
+        return clearance_path(grid, start, goal, radius, outer + cfg.margin, cfg.clearance_weight)
     raw = grid.occupied
     search = get_search(cfg.planner)
     tries = [radius + cfg.margin, radius]
