@@ -50,6 +50,23 @@ path ahead, each turned within ``corner_length`` (0.6 m; 0: off) at the robot's 
 rate. With ``lookahead`` > 0 (0: off, the paper's sub-targets) the field attracts to the
 point of the path ``lookahead`` metres on instead.
 
+A polygon that may reverse (the robot's ``v_min`` < 0) has a way out that turning does
+not give: wedged between two posts on either side of its diagonal, or nose first in a
+pocket its corners would sweep, it can neither turn nor go on, but the way it came is
+known free. When the trap detection fires, it backs out along the poses it drove
+(:class:`~iapf.online.controllers.turning.Retrace`: ``retrace`` metres, 0.6, at
+``retrace_speed``, 0.3 m/s; 0: off), each reverse command checked for ``RETRACE_LOOK``
+seconds against the scan and, since its laser does not see behind it, against the hits it
+kept every ``SEEN_SPACING`` metres on the way in; then it follows the path itself
+(a carrot ``FOLLOW_AIM`` ahead, without the field) for ``retrace_follow`` metres (2), so
+that the field does not steer it back into the same wedge. Such a robot may also squeeze:
+the room the speed check keeps shrinks with the speed, from ``polygon_margin`` at
+``margin_speed`` (1 m/s; 0: off) and above to ``turn_margin`` at rest, so that it creeps
+through a gap narrower than its turning room (where it would wedge, it can back out). On
+20 BARN worlds none of the challenge's evaluation (the tuning worlds 2, 32, ..., 272 and
+16, 46, ..., 286) x 3 seeds, with ``robot.v_min=-0.5``: 51 of 60 reached, none collided,
+against 48 of 60 without (``v_min`` 0); squeezing without backing out lost 3 of 20.
+
 With ``tracks`` (the people the robot follows), the scan's clusters on a tracked person
 leave the field's obstacles and the speed regulation; instead each person repels from the
 point of their disc, grown by ``people_sigmas`` of its uncertainty, nearest the robot
@@ -99,14 +116,19 @@ from .base import check_params, configure, stop
 from .common import PathFollower, scan_clusters, simplify, space
 from .moving import PassageGate
 from .people import give_way, people_force, people_rows, predicted_points, scan_field, static_hits
-from .points import free_arc, point_grid, stops_clear
+from .points import _clear, free_arc, point_grid, stops_clear
 from .speed_profile import corner_speeds, speed_ahead
-from .turning import turn_in_place
+from .turning import Retrace, turn_in_place
 
 __all__ = ["FieldParams", "FieldController", "make_iapf"]
 
 Vec = NDArray[np.float64]
 SLOTS = 64  # obstacles the side memory can follow at once
+FOLLOW_AIM = 0.5  # metres: the carrot on the path followed after backing out
+SEEN_SPACING = 0.2  # metres of the way between two remembered scans
+SEEN_KEEP = 10  # remembered scans (2 m of the way)
+SEEN_REACH = 1.5  # metres around the robot a remembered scan keeps
+RETRACE_LOOK = 0.3  # seconds of a reverse command checked against the scan
 SPEED_STEPS = (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12, 0.06)  # fractions tried by the check
 People = tuple[Vec, Vec, Vec, Vec]  # positions, velocities, covariances, radii of the tracks
 
@@ -168,6 +190,10 @@ class FieldParams:
     passage_refuge: float = 0.5
     passage_look: float = 0.6
     passage_watch: float = 2.0
+    retrace: float = 0.6
+    retrace_speed: float = 0.3
+    retrace_follow: float = 2.0
+    margin_speed: float = 1.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "xi": Range(1e-6, 1e6),
@@ -204,6 +230,10 @@ class FieldParams:
         "passage_refuge": Range(0.0, 100.0, unit="m"),
         "passage_look": Range(0.0, 100.0, unit="s"),
         "passage_watch": Range(0.0, 100.0, unit="m"),
+        "retrace": Range(0.0, 10.0, unit="m"),
+        "retrace_speed": Range(0.01, 10.0, unit="m/s"),
+        "retrace_follow": Range(0.0, 100.0, unit="m"),
+        "margin_speed": Range(0.0, 100.0, unit="m/s"),
     }
 
     def __post_init__(self) -> None:
@@ -221,6 +251,7 @@ class FieldController:
             robot, params.passage_horizon, params.passage_margin, params.passage_refuge,
             params.passage_look, params.people_sigmas, params.passage_watch,
         )  # fmt: skip
+        self.retrace = Retrace(params.retrace, params.retrace_speed)
         self.reset()
 
     def reset(self) -> None:
@@ -235,6 +266,11 @@ class FieldController:
         self.people_sides: dict[int, float] = {}
         self.escape = 0.0  # the sign of a polygon's last way out (turning.turn_in_place)
         self.gate.reset()
+        self.retrace.reset()
+        self.follow_left = 0.0  # metres to follow the path itself after backing out
+        self.seen: list[Vec] = []  # hits near the way in (see _remember)
+        self.seen_at: tuple[float, float] | None = None
+        self.follow_at: Vec | None = None
 
     def set_plan(self, path: Vec) -> None:
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
@@ -416,9 +452,18 @@ class FieldController:
         xy = pose[:2]
         self._switch(xy)
         f, gaps = self.force(pose, scan, tracks, velocity)
+        if self.follow_left > 0.0 and not self.follower.empty:  # after backing out
+            if self.follow_at is not None:
+                self.follow_left -= math.hypot(*(xy - self.follow_at))
+            self.follow_at = xy.copy()
+            self.follower.advance(xy)
+            f = self.follower.carrot(xy, FOLLOW_AIM) - xy
         self.last_force = f
         trapped = self._trapped(xy, self.targets[-1])
         problem = ControllerProblem.TRAPPED if trapped else None
+        back = self._retrace(pose, scan, trapped)
+        if back is not None:
+            return Command(back, problem)
         norm = math.hypot(*f)
         if norm == 0.0 or not math.isfinite(norm):
             return stop(ControllerProblem.TRAPPED)
@@ -444,6 +489,58 @@ class FieldController:
                 seen=scan_field(scan),
             )  # fmt: skip
         return Command(twist, problem)
+
+    def _retrace(self, pose: Vec, scan: Scan, trapped: bool) -> Twist | None:
+        """A polygon that may reverse backs out of a trap along the way it came
+        (:class:`~iapf.online.controllers.turning.Retrace`), while no laser hit comes
+        within ``turn_margin`` of its footprint on the next ``RETRACE_LOOK`` seconds of
+        the reverse command (nor nearer than it is, where it is nearer); None: drive on."""
+        m, p = self.robot, self.params
+        if not m.polygon or m.v_min >= 0.0 or p.retrace <= 0:
+            return None
+        at = (float(pose[0]), float(pose[1]), float(pose[2]))
+        if not self.retrace.active:
+            if not (trapped and self.retrace.start(at)):
+                self.retrace.record(at)
+                self._remember(pose, scan)
+                return None
+        twist = self.retrace.command(at, m.omega_max)
+        if not self.retrace.active:
+            self.history.clear()
+            self.follow_left, self.follow_at = p.retrace_follow, None
+            return None
+        twist = Twist(max(twist.linear_x, m.v_min), 0.0, twist.angular_z)
+        hits = np.vstack([scan_points(scan, pose), *self.seen])  # behind: what it saw before
+        reach = m.circumscribed_radius + 0.5
+        grid = point_grid(hits, at[0], at[1], reach, m.circumscribed_radius + 0.2)
+        fp = m.vertices
+        now = _clear(grid, fp, m.radius, *at) - m.radius
+        x, y, yaw, h = at[0], at[1], at[2], 0.025
+        for _ in range(round(RETRACE_LOOK / h)):
+            x += twist.linear_x * h * math.cos(yaw + 0.5 * twist.angular_z * h)
+            y += twist.linear_x * h * math.sin(yaw + 0.5 * twist.angular_z * h)
+            yaw += twist.angular_z * h
+            d = _clear(grid, fp, m.radius, x, y, yaw) - m.radius
+            if d <= p.turn_margin and d < now - 1e-9:
+                self.retrace.stop()
+                self.history.clear()
+                self.follow_left, self.follow_at = p.retrace_follow, None
+                return None
+        self.history.clear()  # backing out is progress of a kind: no trap while it lasts
+        return twist
+
+    def _remember(self, pose: Vec, scan: Scan) -> None:
+        """Keep the hits near the robot every ``SEEN_SPACING`` metres of the way (the last
+        ``SEEN_KEEP`` of them): the laser does not see behind, and a robot backing out
+        checks its way against what it saw on the way in."""
+        xy = (float(pose[0]), float(pose[1]))
+        if self.seen_at is not None and math.dist(xy, self.seen_at) < SEEN_SPACING:
+            return
+        hits = scan_points(scan, pose)
+        near = np.hypot(hits[:, 0] - xy[0], hits[:, 1] - xy[1]) <= SEEN_REACH
+        self.seen.append(hits[near])
+        del self.seen[:-SEEN_KEEP]
+        self.seen_at = xy
 
     def _hold(self, pose: Vec, velocity: Twist, people: People, scan: Scan) -> bool:
         """Whether to wait at the refuge for the dash along the field's direction to clear
@@ -504,10 +601,17 @@ class FieldController:
             return Twist(0.0, 0.0, twist.angular_z)
         lim = m.limits()
 
+        squeeze = len(fp) and p.margin_speed > 0 and m.v_min < 0 and p.retrace > 0
+
         def check(u: float, w: float) -> tuple[bool, float]:
+            margin = clearance
+            if squeeze:  # slower, less room needed (module docstring)
+                share = min(max(u, velocity.linear_x, 0.0) / p.margin_speed, 1.0)
+                margin = m.radius + p.turn_margin + (p.polygon_margin - p.turn_margin) * share
+                margin = min(margin, clearance)
             return stops_clear(
                 grid, x, y, yaw, velocity.linear_x, velocity.angular_z, u, w, self.dt,
-                brake, lim, clearance, 0.025, fp, m.radius,
+                brake, lim, margin, 0.025, fp, m.radius,
             )  # fmt: skip
 
         rocking = len(fp) and v == 0.0 and self.escape * twist.angular_z < 0.0
