@@ -38,7 +38,7 @@ from scipy import ndimage
 
 from .core_robot import OccupancyGrid, dilate
 
-__all__ = ["clearance_cost", "clearance_path"]
+__all__ = ["clearance_cost", "clearance_path", "open_around"]
 
 Vec = NDArray[np.float64]
 SQRT2 = math.sqrt(2.0)
@@ -65,6 +65,34 @@ def clearance_cost(grid: OccupancyGrid, inner: float, outer: float, weight: floa
     cost = 1.0 + weight * f * f
     cost[lethal] = np.inf
     return np.asarray(cost, dtype=np.float64)
+
+
+def open_around(
+    occ: NDArray[np.bool_], raw: NDArray[np.bool_], grid: OccupancyGrid, xy: Vec, reach: float
+) -> tuple[int, int]:
+    """Open (in place) the cells of the inflated ``occ`` within ``reach`` of ``xy`` that
+    are not occupied in ``raw`` themselves; the cell ``(row, col)`` of ``xy``.
+
+    Examples
+    --------
+    >>> raw = np.zeros((3, 3), bool); raw[0, 0] = True
+    >>> occ = np.ones((3, 3), bool)
+    >>> open_around(occ, raw, OccupancyGrid(raw, 1.0), np.array([1.5, 1.5]), 1.0)
+    (1, 1)
+    >>> occ.astype(int).tolist()
+    [[1, 0, 1], [0, 0, 0], [1, 0, 1]]
+    """
+    rows, cols = occ.shape
+    r0, c0 = (int(v) for v in grid.xy_to_rc(xy))
+    r0, c0 = min(max(r0, 0), rows - 1), min(max(c0, 0), cols - 1)
+    k = int(math.ceil(reach / grid.resolution))
+    rs = slice(max(r0 - k, 0), min(r0 + k + 1, rows))
+    cs = slice(max(c0 - k, 0), min(c0 + k + 1, cols))
+    centres = grid.rc_to_xy(np.stack(list(np.mgrid[rs, cs]), axis=-1))
+    near = np.hypot(centres[..., 0] - xy[0], centres[..., 1] - xy[1]) <= reach
+    occ[rs, cs] &= ~(near & ~raw[rs, cs])
+    occ[r0, c0] = False
+    return r0, c0
 
 
 @numba.njit(cache=True)
@@ -157,12 +185,10 @@ def clearance_path(
     exactly; None when no path keeps ``inner`` from every obstacle. The cells around
     ``start`` within ``inner`` (unless blocked themselves) and the goal's cell are opened,
     since the robot stands there validly."""
-    from .planning import _open_around
-
     cost = clearance_cost(grid, inner, outer, weight)
     blocked = ~np.isfinite(cost)
-    s = _open_around(blocked, grid.occupied, grid, start, inner)
-    gl = _open_around(blocked, grid.occupied, grid, goal, 0.0)
+    s = open_around(blocked, grid.occupied, grid, start, inner)
+    gl = open_around(blocked, grid.occupied, grid, goal, 0.0)
     cost[~blocked & ~np.isfinite(cost)] = 1.0 + weight  # opened: the costliest passable
     cells = _search(cost, s[0], s[1], gl[0], gl[1])
     if len(cells) == 0:

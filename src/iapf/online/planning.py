@@ -19,6 +19,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .clearance_plan import clearance_path, open_around
 from .core_robot import SEARCHES, OccupancyGrid, ParameterError, dilate, get_search
 from .ranges import Range, check_fields
 
@@ -99,23 +100,6 @@ class PlanningConfig:
         check_fields(self, self.RANGES, "planning.")
 
 
-def _open_around(
-    occ: NDArray[np.bool_], raw: NDArray[np.bool_], grid: OccupancyGrid, xy: Vec, reach: float
-) -> tuple[int, int]:
-    """Open the cells within ``reach`` of ``xy`` that are not occupied themselves."""
-    rows, cols = occ.shape
-    r0, c0 = (int(v) for v in grid.xy_to_rc(xy))
-    r0, c0 = min(max(r0, 0), rows - 1), min(max(c0, 0), cols - 1)
-    k = int(math.ceil(reach / grid.resolution))
-    rs = slice(max(r0 - k, 0), min(r0 + k + 1, rows))
-    cs = slice(max(c0 - k, 0), min(c0 + k + 1, cols))
-    centres = grid.rc_to_xy(np.stack(list(np.mgrid[rs, cs]), axis=-1))
-    near = np.hypot(centres[..., 0] - xy[0], centres[..., 1] - xy[1]) <= reach
-    occ[rs, cs] &= ~(near & ~raw[rs, cs])
-    occ[r0, c0] = False
-    return r0, c0
-
-
 def plan_path(
     grid: OccupancyGrid,
     start: Vec,
@@ -147,8 +131,6 @@ def plan_path(
     ([1.5, 1.5], [8.5, 1.5], True)
     """
     if outer is not None and outer > radius and cfg.clearance_weight > 0:
-        from .clearance_plan import clearance_path
-
         return clearance_path(grid, start, goal, radius, outer + cfg.margin, cfg.clearance_weight)
     raw = grid.occupied
     search = get_search(cfg.planner)
@@ -157,8 +139,8 @@ def plan_path(
         tries.insert(0, outer + cfg.margin)
     for inflation in tries:
         occ = dilate(grid, inflation).occupied.copy()
-        s = _open_around(occ, raw, grid, start, inflation)
-        g = _open_around(occ, raw, grid, goal, 0.0)
+        s = open_around(occ, raw, grid, start, inflation)
+        g = open_around(occ, raw, grid, goal, 0.0)
         route = search(occ, s, g)
         if route:
             path = grid.rc_to_xy(route.cells)
