@@ -19,6 +19,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from .clearance_plan import clearance_path, open_around
 from .core_robot import SEARCHES, OccupancyGrid, ParameterError, dilate, get_search
 from .ranges import Range, check_fields
 
@@ -56,6 +57,12 @@ class PlanningConfig:
         ends with ``no_path`` (15: a person standing in the only door is a wait, not a
         failure; Nav2's default behaviour tree retries six times with a 5 s wait among its
         recoveries).
+    clearance_weight : float
+        A footprint polygon's plan: the weight of the clearance cost between its inscribed
+        and its circumscribed radius plus ``margin``
+        (:func:`~iapf.online.clearance_plan.clearance_path`, a costmap's planner: the middle
+        of a gap, the open side of a post); 0: the binary inflations of :func:`plan_path`
+        and ``planner``'s search. A disc's plan does not use it.
 
     Examples
     --------
@@ -74,6 +81,7 @@ class PlanningConfig:
     confirm_steps: int = 3
     cooldown: float = 1.0
     no_path_patience: float = 15.0
+    clearance_weight: float = 0.0
 
     RANGES: ClassVar[dict[str, Range]] = {
         "margin": Range(0.0, 2.0, unit="m"),
@@ -81,6 +89,7 @@ class PlanningConfig:
         "confirm_steps": Range(1, 1000, integer=True),
         "cooldown": Range(0.0, 3600.0, unit="s"),
         "no_path_patience": Range(0.0, 3600.0, unit="s"),
+        "clearance_weight": Range(0.0, 1000.0),
     }
 
     def __post_init__(self) -> None:
@@ -89,23 +98,6 @@ class PlanningConfig:
                 f"planning.planner must be one of {tuple(SEARCHES)}, got {self.planner!r}"
             )
         check_fields(self, self.RANGES, "planning.")
-
-
-def _open_around(
-    occ: NDArray[np.bool_], raw: NDArray[np.bool_], grid: OccupancyGrid, xy: Vec, reach: float
-) -> tuple[int, int]:
-    """Open the cells within ``reach`` of ``xy`` that are not occupied themselves."""
-    rows, cols = occ.shape
-    r0, c0 = (int(v) for v in grid.xy_to_rc(xy))
-    r0, c0 = min(max(r0, 0), rows - 1), min(max(c0, 0), cols - 1)
-    k = int(math.ceil(reach / grid.resolution))
-    rs = slice(max(r0 - k, 0), min(r0 + k + 1, rows))
-    cs = slice(max(c0 - k, 0), min(c0 + k + 1, cols))
-    centres = grid.rc_to_xy(np.stack(list(np.mgrid[rs, cs]), axis=-1))
-    near = np.hypot(centres[..., 0] - xy[0], centres[..., 1] - xy[1]) <= reach
-    occ[rs, cs] &= ~(near & ~raw[rs, cs])
-    occ[r0, c0] = False
-    return r0, c0
 
 
 def plan_path(
@@ -122,7 +114,10 @@ def plan_path(
     A footprint polygon has two radii (:class:`~iapf.online.RobotModel`): ``radius``, the
     inscribed one, and ``outer``, the circumscribed one. Nav2's costmap marks the cells
     within the inscribed radius lethal and those within the circumscribed one "possibly
-    in collision"; on a binary grid the nearest is to prefer a path clear of the
+    in collision"; with ``cfg.clearance_weight`` > 0 (the default) the plan is Nav2's:
+    the cheapest under a cost that falls from the inscribed radius to the circumscribed
+    one plus the margin (:func:`~iapf.online.clearance_plan.clearance_path`); with 0, on a
+    binary grid, the nearest is to prefer a path clear of the
     circumscribed radius (plus the margin: every orientation fits), then one clear of the
     inscribed radius plus the margin, then of the inscribed radius alone (the robot fits
     only when aligned with the way, which the controller's footprint check decides).
@@ -135,6 +130,8 @@ def plan_path(
     >>> p[0].tolist(), p[-1].tolist(), bool(p[:, 1].max() >= 8.5)  # round the wall's top
     ([1.5, 1.5], [8.5, 1.5], True)
     """
+    if outer is not None and outer > radius and cfg.clearance_weight > 0:
+        return clearance_path(grid, start, goal, radius, outer + cfg.margin, cfg.clearance_weight)
     raw = grid.occupied
     search = get_search(cfg.planner)
     tries = [radius + cfg.margin, radius]
@@ -142,8 +139,8 @@ def plan_path(
         tries.insert(0, outer + cfg.margin)
     for inflation in tries:
         occ = dilate(grid, inflation).occupied.copy()
-        s = _open_around(occ, raw, grid, start, inflation)
-        g = _open_around(occ, raw, grid, goal, 0.0)
+        s = open_around(occ, raw, grid, start, inflation)
+        g = open_around(occ, raw, grid, goal, 0.0)
         route = search(occ, s, g)
         if route:
             path = grid.rc_to_xy(route.cells)
