@@ -279,7 +279,10 @@ REFUSED = [
     (CIRCULAR_YAML.replace("0.050000", "fine"), "key 'resolution' must be a number, got 'fine'"),
     (CIRCULAR_YAML + "mode: binary\n", "key 'mode' must be one of ['trinary', 'scale', 'raw']"),
     (CIRCULAR_YAML.replace("negate: 0", "negate: maybe"), "key 'negate' must be an integer or"),
-    (CIRCULAR_YAML.replace(", 0.000000]", "]"), "key 'origin' must be a list [x, y, yaw]"),
+    (
+        CIRCULAR_YAML.replace(", 0.000000]", "]"),
+        "key 'origin' must be a list [x, y, yaw], got a list of 2 items",
+    ),
     (CIRCULAR_YAML.replace("{image}", "''"), "key 'image' must be a non-empty file name"),
 ]
 

@@ -156,7 +156,10 @@ def _flexible_case(text: str) -> bool:
 def _shown(node: yaml.Node) -> str:
     if isinstance(node, yaml.ScalarNode):
         return repr(node.value)[:60]
-    return "a list" if isinstance(node, yaml.SequenceNode) else "a mapping"
+    if isinstance(node, yaml.SequenceNode):
+        n = len(node.value)
+        return f"a list of {n} item{'s' * (n != 1)}"  # its length: the error is often there
+    return "a mapping"
 
 
 # -- the document ---------------------------------------------------------------------------
