@@ -100,3 +100,22 @@ def test_drive_writes_all_its_outputs_or_none_and_names_the_bag(tmp_path):
     done = _limited(argv, tmp_path, 30_000)
     assert (done.returncode, done.stderr) == (2, "iapf: error: b.mcap: File too large\n")
     assert sorted(os.listdir(tmp_path)) == []
+
+
+@pytest.mark.parametrize(
+    ("argv", "out", "shown"),
+    [
+        (["plan", "--scenario", "u-trap", "--out"], "a_file/p.csv", "{out}"),
+        (["plan", "--scenario", "u-trap", "--out"], "a_file/deeper/p.csv", "{out}"),
+        (["bench", "run", "builtin:gnron", "--workers", "0", "--out"], "a_file/r", "--out {out}"),
+        (["generate", "--seeds", "0-1", "--out"], "a_file/floors", "--out {out}"),
+    ],
+)
+def test_an_output_under_a_file_is_refused_naming_the_file(capsys, tmp_path, argv, out, shown):
+    (tmp_path / "a_file").write_text("keep")
+    code = main([*argv, str(tmp_path / out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    named = shown.format(out=tmp_path / out)
+    assert err == f"iapf: error: {named}: {tmp_path / 'a_file'} is not a folder\n"
+    assert os.listdir(tmp_path) == ["a_file"] and (tmp_path / "a_file").read_text() == "keep"

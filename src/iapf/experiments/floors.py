@@ -18,7 +18,7 @@ from typing import IO
 
 from .. import limits
 from ..errors import MapError, ParameterError
-from ..io.files import atomic_write, write_text
+from ..io.files import atomic_write, file_in_the_way, write_text
 from ..io.ros import write_ros_map
 from ..io.scenario_toml import scenario_to_toml
 from ..scenarios.generate import check_floor_arguments, random_floor
@@ -78,8 +78,9 @@ def write_floors(
         except MapError as exc:
             raise ParameterError(str(exc)) from None
     out = Path(folder)
-    if out.exists() and not out.is_dir():
-        raise ParameterError(f"--out {out}: exists and is not a folder")
+    if (file := file_in_the_way(out)) is not None:
+        what = "exists and is not a folder" if file == out else f"{file} is not a folder"
+        raise ParameterError(f"--out {out}: {what}")
     if not force:
         existing = [n for n in floor_files(seed_list, pairs, layout) if (out / n).exists()]
         if existing:

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import IapfError, exit_status, sigterm_interrupts
-from ..io.files import write_json
+from ..io.files import file_in_the_way, write_json
 from .design import Design
 from .executors import Executor
 from .records import RecordStore, schema_for
@@ -220,8 +220,9 @@ def run_experiment(
     problems = design.problems()
     total = design.count(problems)
     schema = schema_for(design.grid, drive=design.drive)
-    if folder.exists() and not folder.is_dir():
-        raise IapfError(f"--out {folder}: exists and is not a folder")
+    if (file := file_in_the_way(folder)) is not None:
+        what = "exists and is not a folder" if file == folder else f"{file} is not a folder"
+        raise IapfError(f"--out {folder}: {what}")
     folder.mkdir(parents=True, exist_ok=True)
     bar = None
 

@@ -10,6 +10,7 @@ command are all written or none.
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -122,6 +123,24 @@ def naming(path: str | Path) -> Iterator[None]:
         raise _named(exc, Path(path)) from None
 
 
+def file_in_the_way(path: str | Path) -> Path | None:
+    """The first folder of ``path`` (``path`` itself last) that exists and is no folder.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> _ = (d / "notes").write_text("")
+    >>> file_in_the_way(d / "notes" / "out" / "a.csv") == d / "notes", file_in_the_way(d / "a")
+    (True, None)
+    """
+    path = Path(path)
+    for p in (*reversed(path.parents), path):
+        if p.exists() and not p.is_dir():
+            return p
+    return None
+
+
 @contextmanager
 def atomic_path(path: str | Path, *, suffix: str = ".tmp") -> Iterator[Path]:
     """A temporary file beside ``path`` to write; renamed over ``path`` when the block ends.
@@ -145,6 +164,11 @@ def atomic_path(path: str | Path, *, suffix: str = ".tmp") -> Iterator[Path]:
             raise IsADirectoryError(21, "Is a directory", str(path))
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    except (FileExistsError, NotADirectoryError) as exc:  # a file where a folder must be
+        file = file_in_the_way(path.parent)
+        if file is None:
+            raise _named(exc, path) from None
+        raise OSError(errno.ENOTDIR, f"{file} is not a folder", str(path)) from None
     except OSError as exc:
         raise _named(exc, path) from None
     except ValueError as exc:  # a NUL byte in the name
