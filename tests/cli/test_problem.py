@@ -143,3 +143,28 @@ def test_unwritable_output_is_one_line_and_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and err[0].startswith("iapf: error: ")
     assert "Traceback" not in err[0]
+
+
+@pytest.mark.parametrize(("command", "out"), [("plan", []), ("animate", ["--out", "u.gif"])])
+def test_a_goal_inside_an_obstacle_of_a_scenario_file_names_the_file(
+    command, out, tmp_path, capsys
+):
+    path = tmp_path / "room.toml"
+    path.write_text(
+        "[world]\nsize = [10.0, 8.0]\nrectangles = [[4.0, 3.5, 5.5, 5.0]]\n"
+        "[task]\nstart = [1.5, 2.0]\ngoal = [4.5, 4.0]\n"
+    )
+    code = main([command, "--scenario", str(path), *out])
+    assert code == 2
+    assert capsys.readouterr().err == (
+        f"iapf: error: {path}: goal (4.5, 4.0) lies inside an obstacle or within the robot "
+        "radius 0.0 of one\n"
+    )
+    # a point of --goal is the option's: no file is named
+    code = main([command, "--scenario", str(path), "--goal", "5,4", *out])
+    assert code == 2
+    assert capsys.readouterr().err == (
+        "iapf: error: goal (5.0, 4.0) lies inside an obstacle or within the robot radius 0.0 "
+        "of one\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["room.toml"]

@@ -135,7 +135,7 @@ def _plan(args: argparse.Namespace) -> int:
     sc = command_scenario(args)
     warn_unused(args, args.method)
     check_outputs(("--out", args.out), ("--plot", args.plot))
-    res = checked_plan(sc, args.method)
+    res = checked_plan(sc, args.method, args)
     with outputs_together():  # --out and --plot: both written, or neither
         if suffix == ".csv":
             write_path_csv(args.out, res.path)
@@ -252,7 +252,7 @@ def _animate(args: argparse.Namespace) -> int:
     sc = command_scenario(args)
     warn_unused(args, args.method)
     check_outputs(("--out", args.out))
-    res = checked_plan(sc, args.method)
+    res = checked_plan(sc, args.method, args)
     path = animate(sc, res, args.out, fps=args.fps)
     _figure_done(args, path, sc, status=res.status.value, steps=res.metrics.steps)
     return EXIT_OK

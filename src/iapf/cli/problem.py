@@ -299,8 +299,9 @@ def warn_unused(args: argparse.Namespace, method: str) -> None:
         )
 
 
-def checked_plan(sc: Scenario, method: str) -> PlanResult:
-    """``plan``, with an invalid start or goal reported as bad input (exit 2).
+def checked_plan(sc: Scenario, method: str, args: argparse.Namespace | None = None) -> PlanResult:
+    """``plan``, with an invalid start or goal reported as bad input (exit 2), naming the
+    scenario file of ``args`` when the point is the file's (not ``--start``/``--goal``).
 
     Examples
     --------
@@ -312,8 +313,11 @@ def checked_plan(sc: Scenario, method: str) -> PlanResult:
     if res.status in (Status.INVALID_START, Status.INVALID_GOAL):
         what = "start" if res.status is Status.INVALID_START else "goal"
         p = sc.start if what == "start" else sc.goal
+        name = getattr(args, "scenario", None)
+        given = getattr(args, what, None) is not None
+        where = f"{name}: " if name and not given and Path(name).is_file() else ""
         raise ScenarioError(
-            f"{what} ({p[0]}, {p[1]}) lies inside an obstacle or within the robot radius "
+            f"{where}{what} ({p[0]}, {p[1]}) lies inside an obstacle or within the robot radius "
             f"{sc.robot.radius} of one"
         )
     return res
