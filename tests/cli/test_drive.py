@@ -102,7 +102,7 @@ goal = [9, 4]
 @pytest.mark.parametrize(
     "extra, message",
     [
-        ("[laser]\nfoo = 1\n", "unknown key [laser] 'foo' (known: "),
+        ("[laser]\nfoo = 1\n", "unknown key [laser] 'foo' (did you mean 'fov'?; known: "),
         ("[online]\ntime_limit = true\n", "[online] time_limit must be a number, got True"),
         ("[[pedestrians]]\nstart = [5, 2]\n", "[[pedestrians]] 0: needs a kind"),
         (

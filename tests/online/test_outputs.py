@@ -202,7 +202,17 @@ def test_an_online_scenario_file(tmp_path: Path):
         (("PEOPLE", "-1"), "pedestrians must be >= 0"),
         (("PEOPLE", '[{kind = "run", start = [1, 1]}]'), "pedestrian kind must be one of"),
         (('known = "none"', 'known = "all"'), "known must be one of"),
-        (("time_limit = 30", "time_limt = 30"), "unknown key [online] 'time_limt'"),
+        (
+            ("time_limit = 30", "time_limt = 30"),
+            "unknown key [online] 'time_limt' (did you mean 'time_limit'?; known: known, ",
+        ),
+        (("pedestrians = 0", "pedestrian = 0"), "unknown key 'pedestrian' (did you mean "),
+        (("[laser]", "[lasers]"), "unknown key 'lasers' (did you mean 'laser'?)"),
+        (("beams = 360", "beam = 360"), "unknown key [laser] 'beam' (did you mean 'beams'?; "),
+        (
+            ("PEOPLE", '[{kind = "loop", start = [1, 1], waypoint = [[2, 2]]}]'),
+            "[[pedestrians]] 0: unknown key 'waypoint' (did you mean 'waypoints'?; known: ",
+        ),
         (("beams = 360", "beams = 1"), "laser.beams must lie in [2, 10000], got 1"),
         (("beams = 360", "beams = 1000000000"), "laser.beams must lie in [2, 10000]"),
         (("v_max = 0.8", "v_max = -1"), "robot.v_max must lie in (0, 10] m/s"),

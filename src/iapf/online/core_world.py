@@ -7,7 +7,7 @@ subpackage, so that a change of the core's layout touches this one file.
 
 from __future__ import annotations
 
-from ..errors import ParameterError, ScenarioError
+from ..errors import ParameterError, ScenarioError, did_you_mean
 from ..io.maps import read_any_map
 from ..io.reading import load_toml
 from ..io.scenario_toml import scenario_from_dict
@@ -37,6 +37,7 @@ __all__ = [
     "World",
     "builtin",
     "builtin_names",
+    "did_you_mean",
     "load_toml",
     "packed_clearance",
     "packed_near",

@@ -18,11 +18,12 @@ a ``[robot]`` table) drives a named robot with its laser (:mod:`iapf.online.pres
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
-from .core_world import Scenario, ScenarioError, load_toml, scenario_from_dict
+from .core_world import Scenario, ScenarioError, did_you_mean, load_toml, scenario_from_dict
 from .laser import Laser
 from .pedestrians import PEDESTRIAN_KINDS, Pedestrian, scripted_position
 from .presets import preset
@@ -33,6 +34,18 @@ __all__ = ["read_online_scenario", "online_from_dict", "offline_from_dict", "rea
 
 _ROBOT_KEYS = tuple(f.name for f in fields(RobotModel) if f.name != "radius")
 _ONLINE_KEYS = ("known", "time_limit", "truth_only", "map_only", "perception")
+# the top-level keys of an online scenario file: the offline ones and the online tables
+_TABLES = (
+    "name",
+    "description",
+    "world",
+    "task",
+    "robot",
+    "planner",
+    "pedestrians",
+    "online",
+    "laser",
+)
 
 
 def _table(where: str, data: dict[str, Any], key: str) -> dict[str, Any]:
@@ -76,9 +89,8 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
     for i, p in enumerate(value):
         for key in p:
             if key not in allowed:
-                known = ", ".join(allowed)
                 raise ScenarioError(
-                    f"{where}: [[pedestrians]] {i}: unknown key {key!r} (known: {known})"
+                    f"{where}: [[pedestrians]] {i}: unknown key {key!r}{_hint(key, allowed)}"
                 )
         if "kind" not in p:
             raise ScenarioError(
@@ -105,6 +117,14 @@ def _people(where: str, value: Any) -> tuple[tuple[Pedestrian, ...], int]:
     return tuple(people), 0
 
 
+def _hint(key: str, allowed: Sequence[str]) -> str:
+    """`` (did you mean 'x'?; known: ...)``, or `` (known: ...)`` with no close match."""
+    close = did_you_mean(key, allowed).removeprefix(" (").removesuffix(")")
+    return (
+        f" ({close}; known: {', '.join(allowed)})" if close else f" (known: {', '.join(allowed)})"
+    )
+
+
 def _script_start(args: dict[str, Any]) -> tuple[float, float]:
     """A scripted person's position at t = 0, its ``start`` when the table leaves it out."""
     try:
@@ -117,6 +137,9 @@ def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, 
     """The offline tables of ``data`` (what :func:`scenario_from_dict` reads) and the online
     ones, each checked for its keys and types."""
     data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for key in data:  # here, where the online tables are known too
+        if key not in _TABLES:
+            raise ScenarioError(f"{where}: unknown key {key!r}{did_you_mean(key, _TABLES)}")
     name = data.pop("robot") if isinstance(data.get("robot"), str) else None
     chosen = None
     if name is not None:  # robot = "jackal": a named robot and its laser
@@ -139,17 +162,13 @@ def _split(data: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, 
     laser_keys = [f.name for f in fields(Laser)]
     for key in laser_t:
         if key not in laser_keys:
-            raise ScenarioError(
-                f"{where}: unknown key [laser] {key!r} (known: {', '.join(laser_keys)})"
-            )
+            raise ScenarioError(f"{where}: unknown key [laser] {key!r}{_hint(key, laser_keys)}")
     limit = online.get("time_limit", 120.0)
     if isinstance(limit, bool) or not isinstance(limit, int | float):
         raise ScenarioError(f"{where}: [online] time_limit must be a number, got {limit!r}")
     for key in online:
         if key not in _ONLINE_KEYS:
-            raise ScenarioError(
-                f"{where}: unknown key [online] {key!r} (known: {', '.join(_ONLINE_KEYS)})"
-            )
+            raise ScenarioError(f"{where}: unknown key [online] {key!r}{_hint(key, _ONLINE_KEYS)}")
     parts = {
         "people": people,
         "random_people": random_people,
