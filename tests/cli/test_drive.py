@@ -67,6 +67,8 @@ def test_negative_coordinates_on_a_ros_map(capsys, tmp_path):
     "args, message",
     [
         (["--scenario", "nowhere"], "no such scenario"),
+        (["--scenario", ""], "--scenario needs a TOML file or a built-in name, got ''"),
+        (["--scenario", " "], "--scenario needs a TOML file or a built-in name, got ' '"),
         (["--scenario", "corridor-people", "--set", "etta=1"], "unknown iapf parameter 'etta'"),
         (["--scenario", "corridor-people", "--set", "robot.speed=1"], "--set robot.speed: unknown"),
         (["--scenario", "corridor-people", "--plot", "x.jpg"], "--plot must end in .png"),

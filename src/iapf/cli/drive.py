@@ -130,6 +130,10 @@ def _scenario(args: argparse.Namespace, robot: Any) -> Any:
     from ..online.core_world import GridWorld, read_any_map
     from ..online.robot import robot_with
 
+    if args.scenario is not None and not args.scenario.strip():
+        raise ParameterError(
+            f"--scenario needs a TOML file or a built-in name, got {args.scenario!r}"
+        )
     if args.scenario:
         if args.start or args.goal:
             raise ParameterError("--start and --goal go with --map; a scenario has its own")
