@@ -72,6 +72,18 @@ WRONG: list[tuple[str, Callable[[], Any], str]] = [
     ),
     ("load_scenario(3)", lambda: iapf.load_scenario(3), r"source must be a file path .*got 3"),
     ("load_scenario(None)", lambda: iapf.load_scenario(None), r"source must be a file path"),
+    (
+        "load_scenario('')",
+        lambda: iapf.load_scenario(""),
+        r"^source must be a file path or a built-in scenario's name, got an empty one$",
+    ),
+    (
+        "drive('')",
+        lambda: iapf.drive(""),
+        r"^scenario must be a built-in name or a TOML file, got an empty one$",
+    ),
+    ("read_any_map('')", lambda: read_any_map(""), r"^path must be a file path, got ''$"),
+    ("read_ros_map('')", lambda: read_ros_map(""), r"^yaml_path must be a file path, got ''$"),
     ("read_any_map(3)", lambda: read_any_map(3), r"path must be a file path .*got 3"),
     ("read_ros_map(None)", lambda: read_ros_map(None), r"yaml_path must be a file path"),
     ("read_map(b'x')", lambda: read_map(b"x.map"), r"path must be a file path .*b'x.map'"),

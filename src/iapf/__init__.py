@@ -77,6 +77,10 @@ def load_scenario(source: str | Path) -> Scenario:
     """
     from .online.scenario_toml import read_scenario_file
 
+    if isinstance(source, str) and not source.strip():
+        raise ScenarioError(
+            "source must be a file path or a built-in scenario's name, got an empty one"
+        )
     path = as_path("source", source)  # a file or a built-in scenario's name
     if path.suffix == ".toml" or path.exists() or path.is_symlink():
         return read_scenario_file(path)

@@ -151,6 +151,8 @@ def as_path(name: str, value: Any) -> Path:
         raise ArgumentTypeError(
             f"{name} must be a file path (str or os.PathLike), got {shown(value)}"
         )
+    if isinstance(value, str) and not value:  # Path("") is ".", the current folder
+        raise ArgumentTypeError(f"{name} must be a file path, got ''")
     path = Path(value)
     if "\x00" in str(path):
         raise ArgumentTypeError(

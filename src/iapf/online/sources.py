@@ -55,6 +55,8 @@ def resolve_scenario(scenario: object, robot: RobotOverride = None) -> OnlineSce
             f"got {type(scenario).__name__} {scenario!r}"[:240]
         )
     name = os.fspath(scenario)
+    if isinstance(name, str) and not name.strip():  # Path("") is ".", the current folder
+        raise ScenarioError("scenario must be a built-in name or a TOML file, got an empty one")
     if name in online_names():
         sc = online_builtin(name)
         return sc if robot is None else replace(sc, robot=robot_with(sc.robot, robot))
