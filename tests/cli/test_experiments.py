@@ -171,4 +171,16 @@ def test_summarize_names_a_missing_or_foreign_file(tmp_path, capsys):
     assert "no such results folder or file" in capsys.readouterr().err
     (tmp_path / "x.csv").write_text("a,b\n1,2\n")
     assert main(["bench", "summarize", str(tmp_path / "x.csv")]) == 2
-    assert "these are not iapf records: no column method" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert err.startswith(f"iapf: error: {tmp_path / 'x.csv'}: these are not iapf records: ")
+
+
+def test_summarize_refuses_an_out_under_a_file_before_reading(results, tmp_path, capsys):
+    (tmp_path / "notes").write_text("keep")
+    out = tmp_path / "notes" / "summary"
+    assert main(["bench", "summarize", str(results), "--out", str(out)]) == 2
+    assert (
+        capsys.readouterr().err
+        == f"iapf: error: --out {out}: {tmp_path / 'notes'} is not a folder\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes"]

@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..errors import ParameterError
-from ..io.files import json_text
+from ..errors import IapfError, ParameterError
+from ..io.files import file_in_the_way, json_text
 
 if TYPE_CHECKING:
     import pyarrow as pa
@@ -108,6 +108,9 @@ def bench_summarize(args: argparse.Namespace) -> int:
     from ..plots.report import write_report
     from .problem import one_line
 
+    if args.out and (file := file_in_the_way(args.out)) is not None:  # before the reading
+        what = "exists and is not a folder" if file == Path(args.out) else f"{file} is not a folder"
+        raise ParameterError(f"--out {args.out}: {what}")
     notes: list[str] = []
     table = load_records(args.results, notes=notes)
     for note in notes:
@@ -116,7 +119,10 @@ def bench_summarize(args: argparse.Namespace) -> int:
 
     if is_drive_records(table):
         return _summarize_drives(args, table)
-    groups = summarize(table, by_suite=args.by_suite)
+    try:
+        groups = summarize(table, by_suite=args.by_suite)
+    except IapfError as exc:  # not records, or none: name what was read
+        raise IapfError(f"{args.results}: {exc}") from None
     pairs = paired(table, groups, args.baseline)
     src = Path(args.results)
     out = Path(args.out) if args.out else (src if src.is_dir() else src.parent) / "summary"
