@@ -67,6 +67,8 @@ def test_negative_coordinates_on_a_ros_map(capsys, tmp_path):
     "args, message",
     [
         (["--scenario", "nowhere"], "no such scenario"),
+        (["--scenario", ""], "--scenario needs a TOML file or a built-in name, got ''"),
+        (["--scenario", " "], "--scenario needs a TOML file or a built-in name, got ' '"),
         (["--scenario", "corridor-people", "--set", "etta=1"], "unknown iapf parameter 'etta'"),
         (["--scenario", "corridor-people", "--set", "robot.speed=1"], "--set robot.speed: unknown"),
         (["--scenario", "corridor-people", "--plot", "x.jpg"], "--plot must end in .png"),
@@ -102,7 +104,7 @@ goal = [9, 4]
 @pytest.mark.parametrize(
     "extra, message",
     [
-        ("[laser]\nfoo = 1\n", "unknown key [laser] 'foo' (known: "),
+        ("[laser]\nfoo = 1\n", "unknown key [laser] 'foo' (did you mean 'fov'?; known: "),
         ("[online]\ntime_limit = true\n", "[online] time_limit must be a number, got True"),
         ("[[pedestrians]]\nstart = [5, 2]\n", "[[pedestrians]] 0: needs a kind"),
         (
