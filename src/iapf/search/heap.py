@@ -179,7 +179,9 @@ def radix_pop(
     if heads[0] == -1:
         occupied &= ~np.uint64(1)
     ent[2 * e + 1] = spare
-    return nodes[e], (used, e, occupied, last)
+    # an int64 (``nodes`` holds int32): the callers' node variables keep one type, and
+    # each kernel they pass it to compiles once
+    return np.int64(nodes[e]), (used, e, occupied, last)
 
 
 @inlined
@@ -193,4 +195,6 @@ def radix_start(heads: NDArray[np.int64]) -> HeapState:
     """Empty the heap (its arrays are reused as they are); the state of an empty heap."""
     for b in range(BUCKETS):
         heads[b] = -1
-    return 0, -1, np.uint64(0), 0
+    # int64s, not literals: a state of literals would compile radix_push and radix_pop
+    # once more each
+    return np.int64(0), np.int64(-1), np.uint64(0), np.int64(0)

@@ -155,9 +155,9 @@ def _scan_diagonal(
                 return -1  # f only grows along a scan (h is consistent)
         if n == goal:
             return n
-        if _scan_straight(free, n, horiz, vert, goal, UNBOUNDED) != -1:
+        if _scan_straight(free, n, horiz, vert, goal, np.int64(UNBOUNDED)) != -1:
             return n
-        if _scan_straight(free, n, vert, horiz, goal, UNBOUNDED) != -1:
+        if _scan_straight(free, n, vert, horiz, goal, np.int64(UNBOUNDED)) != -1:
             return n
 
 
@@ -186,7 +186,8 @@ def _scan(
         jp = _scan_diagonal(free, node, v, h, goal, g, bound, along_r, along_c, octile)
     elif dh == 0:
         limit = _straight_limit(g, bound, along_r, abs(gc - c))
-        jp = _scan_straight(free, node, v, 1, goal, limit)
+        # (np.int64: a literal argument would compile the scan once more for it)
+        jp = _scan_straight(free, node, v, np.int64(1), goal, limit)
     else:
         limit = _straight_limit(g, bound, along_c, abs(gr - r))
         jp = _scan_straight(free, node, h, cols, goal, limit)
@@ -315,7 +316,7 @@ def kernel(octile: bool, landmarks: bool, tabled: bool) -> Callable[..., int]:
             g = g_step(g, steps, True, octile)
             if jp == goal:
                 state, more = relax(rec, ent, nodes, heads, state, dist, count, jp, g, node,
-                                    0, 0, goal, gen)  # fmt: skip
+                                    np.int64(0), np.int64(0), goal, gen)  # fmt: skip
                 return state, (more if more < 0 else queued + more)
             word = word_of(rec, jp)
             if word >= opened and not g_less(g, g_of(rec, jp), octile):
