@@ -359,6 +359,18 @@ def _cell_centres(
     return out
 
 
+@inlined
+def _set_ends(
+    points: NDArray[np.float64], start: NDArray[np.float64], goal: NDArray[np.float64]
+) -> None:
+    """``points[0] = start`` and ``points[-1] = goal``, coordinate by coordinate: a row
+    assigned from an array would compile numba's shape-mismatch error (its message
+    formatting: seconds on a first run)."""
+    last = len(points) - 1
+    points[0, 0], points[0, 1] = start[0], start[1]
+    points[last, 0], points[last, 1] = goal[0], goal[1]
+
+
 @numba.njit(cache=True)
 def _thinned(
     w: Packed, points: NDArray[np.float64], clearance: float, budget: float
@@ -396,8 +408,7 @@ def _route_targets(
             or cells[k + 1, 1] - cells[k, 1] != cells[k, 1] - cells[k - 1, 1]
         )
     turns = path[keep] if n > 1 else np.empty((2, 2))
-    turns[0] = start
-    turns[-1] = goal
+    _set_ends(turns, start, goal)
     thinned = _thinned(w, turns, sight, budget)
     return path, _centre(w, thinned, sight, reach)[1:]
 
@@ -418,8 +429,7 @@ def _pulled(
     """A route's every cell in metres, its first and last replaced by ``start`` and
     ``goal``, thinned by line of sight keeping ``clearance``."""
     pts = _cell_centres(cells, res, ox, oy, rows) if len(cells) > 1 else np.empty((2, 2))
-    pts[0] = start
-    pts[-1] = goal
+    _set_ends(pts, start, goal)
     return _thinned(w, pts, clearance, budget)
 
 
