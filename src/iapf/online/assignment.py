@@ -14,6 +14,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from ..nrtfree import inlined
+
 __all__ = ["assign", "assign_gated"]
 
 Vec = NDArray[np.float64]
@@ -87,6 +89,23 @@ def _root(parent: NDArray[np.int64], a: int) -> int:
     return a
 
 
+@inlined
+def _stable_order(keys: NDArray[np.int64]) -> NDArray[np.int64]:
+    """``np.argsort(keys, kind="stable")`` of keys in ``0 .. len(keys) - 1``, by counting:
+    numba's merge sort is a large kernel to compile for a list of a few people."""
+    n = len(keys)
+    start = np.zeros(n + 1, dtype=np.int64)
+    for a in range(n):
+        start[keys[a] + 1] += 1
+    for k in range(n):
+        start[k + 1] += start[k]
+    order = np.empty(n, dtype=np.int64)
+    for a in range(n):
+        order[start[keys[a]]] = a
+        start[keys[a]] += 1
+    return order
+
+
 @numba.njit(cache=True)
 def assign_gated(cost: Vec, gate: float) -> NDArray[np.int64]:
     """The column of each row (-1: none) of the least-cost assignment of ``cost`` among
@@ -111,7 +130,7 @@ def assign_gated(cost: Vec, gate: float) -> NDArray[np.int64]:
     roots = np.empty(n + m, dtype=np.int64)
     for a in range(n + m):
         roots[a] = _root(parent, a)
-    order = np.argsort(roots, kind="mergesort")  # each group's rows, then its columns
+    order = _stable_order(roots)  # each group's rows, then its columns
     rows, cols = np.empty(n, dtype=np.int64), np.empty(m, dtype=np.int64)
     start = 0
     while start < n + m:

@@ -33,6 +33,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from ...nrtfree import inlined
 from ..messages import Scan, Tracks, Twist, scan_points
 from ..robot import RobotModel
 from .points import PointGrid, nearest, point_grid
@@ -63,7 +64,7 @@ WALKING = 0.2
 """m/s: a tracked person slower than this stands (a slow step is 0.5 m/s)."""
 
 
-@numba.njit(cache=True)
+@inlined  # (called with read-only and writable arrays: one compiled copy for each)
 def position_sigma(cov: Vec, t: float) -> float:
     """The largest standard deviation of a person's position ``t`` seconds ahead at
     constant velocity, for the ``(4, 4)`` covariance ``cov`` of ``(x, y, vx, vy)``.
