@@ -25,7 +25,7 @@ from ..search.astar import SEARCHES as ASTAR_KERNELS
 from ..search.astar import astar
 from ..search.common import EMPTY_CELLS, SHARED_POOL, GridPath, as_heuristic, run
 from ..search.components import free_regions
-from ..search.core import pad_free
+from ..search.core import pad_free, read_only
 from ..search.jps import jps
 from ..search.registry import get_search
 from ..status import Status
@@ -116,7 +116,7 @@ def _astar(grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], heuristi
     rows, cols = grid.shape[0] + 2, grid.shape[1] + 2
     if free is None:
         free = np.empty(rows * cols, dtype=np.bool_)
-        pad_free(grid.occupied, free)
+        pad_free(read_only(grid.occupied), free)
         _PADDED[grid] = free
     scratch = SHARED_POOL.take(rows * cols)
     try:

@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..checks import shown
 from ..errors import ArgumentTypeError, ParameterError
 from ..status import Status
-from .core import MAX_GENERATION, OVERFLOW, REACHED, SQRT2, pad_free, same_cells
+from .core import MAX_GENERATION, OVERFLOW, REACHED, SQRT2, pad_free, read_only, same_cells
 from .heap import BUCKETS
 
 __all__ = ["GridPath", "path_cost", "turning_points", "HEURISTICS", "SQRT2"]
@@ -133,6 +133,7 @@ class Scratch:
         8 cells at a time), the mask is already there; otherwise it is written, and what
         was derived from the old grid (``table``, ``scan_s``) goes.
         """
+        occ = read_only(occ)  # the kernels compile for one kind of array
         n = (occ.shape[0] + 2) * (occ.shape[1] + 2)
         flat = occ.reshape(-1)
         if self.free.size < n:

@@ -41,6 +41,7 @@ __all__ = [
     "g_of",
     "g_step",
     "pad_free",
+    "read_only",
     "row_of",
     "same_cells",
     "set_node",
@@ -273,6 +274,22 @@ def trace(rec: NDArray[np.int64], start: int, goal: int, cols: int) -> tuple:
             cells[i, 1] = c - 1
         node = p
     return cells, straight + SQRT2 * diagonal
+
+
+def read_only(a: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """``a`` itself when it is read-only, else a read-only view of it (no copy).
+
+    The kernels that only read a grid take it through this, so that numba compiles them
+    once, not once for writable grids and again for read-only ones.
+
+    >>> read_only(np.zeros(3, dtype=bool)).flags.writeable
+    False
+    """
+    if not a.flags.writeable:
+        return a
+    view = a.view()
+    view.flags.writeable = False
+    return view
 
 
 @numba.njit(cache=True, nogil=True)

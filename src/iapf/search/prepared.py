@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import ParameterError
 from .astar import SEARCHES as ASTAR_SEARCHES
 from .common import GridPath, ScratchPool, as_cell, as_heuristic, as_occupied, run
-from .core import pad_free
+from .core import pad_free, read_only
 from .jps import NO_DIST
 from .jps import TABLE_SEARCHES as JPS_SEARCHES
 from .jumptable import build_table
@@ -108,7 +108,7 @@ class GridSearch:
         if landmarks is None:
             landmarks = default_landmarks(rows * cols)
         free = np.empty(rows * cols, dtype=np.bool_)
-        pad_free(occ, free)
+        pad_free(read_only(occ), free)
         init = object.__setattr__
         init(self, "_occupied", occ)
         init(self, "_free", free)
