@@ -42,7 +42,7 @@ def free_regions(occupied: NDArray[np.bool_]) -> NDArray[np.int32]:
     rows, cols = occupied.shape
     run = np.full((rows, cols), -1, dtype=np.int32)
     parent = np.empty(rows * ((cols + 1) // 2) + 1, dtype=np.int32)  # runs a row at most
-    runs = 0
+    runs = np.int64(0)  # int64s (not a literal, nor run's int32): _root compiles once
     for r in range(rows):
         c = 0
         while c < cols:
@@ -59,7 +59,7 @@ def free_regions(occupied: NDArray[np.bool_]) -> NDArray[np.int32]:
                     above = run[r - 1, c]
                     if above >= 0 and above != joined:
                         joined = above
-                        a, b = _root(parent, above), _root(parent, here)
+                        a, b = _root(parent, np.int64(above)), _root(parent, here)
                         if a != b:
                             parent[max(a, b)] = min(a, b)
                 c += 1

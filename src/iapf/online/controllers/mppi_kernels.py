@@ -333,7 +333,7 @@ def path_align_critic(
             return False
     B, T = xyt.shape[0], xyt.shape[1]
     for b in range(B):
-        total, samples, travelled, pt = 0.0, 0, 0.0, 0
+        total, samples, travelled, pt = 0.0, 0, 0.0, np.int64(0)  # (not a literal 0: one compile)
         px, py = xyt[b, 0, 0], xyt[b, 0, 1]
         for t in range(step, T, step):
             x, y = xyt[b, t, 0], xyt[b, t, 1]
