@@ -81,3 +81,30 @@ def test_compile_parts_cover_every_controller_and_robot_kind():
     parts = compile_parts()
     assert parts[0] == "offline"
     assert sorted(parts[1:]) == sorted(f"drive:{c}:{k}" for c in CONTROLLERS for k in KINDS)
+
+
+_ONE_PROCESS = """
+import json, sys
+from iapf.cli import main
+from iapf.warmup import kernel_signatures
+main(["plan", "--scenario", "indoor", "--json"])
+main(["drive", "--scenario", "indoor-box", "--set", "drive.time_limit=4"])
+sys.stdout.flush()
+print("\\nSIGNATURES " + json.dumps({k: sorted(v) for k, v in kernel_signatures().items()}))
+"""
+
+
+def test_a_plan_and_a_drive_compile_each_kernel_once():
+    # in a process of their own (other tests call kernels from Python with other arrays):
+    # numba compiles a kernel again for each literal argument, each int32/int64 or
+    # read-only/writable variant it meets; a plan and a drive meet one of each kernel
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-c", _ONE_PROCESS], capture_output=True, text=True, check=True
+    )
+    line = done.stdout.rsplit("\nSIGNATURES ", 1)[1]
+    sigs = json.loads(line)
+    assert len(sigs) > 50
+    assert {k: v for k, v in sigs.items() if len(v) > 1} == {}
