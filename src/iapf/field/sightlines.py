@@ -103,7 +103,8 @@ def thin_bounded(
     """Indices of the points kept, first and last among them (see the module docstring)."""
     last = len(points) - 1
     kept = [0]
-    i = np.int64(0)  # not the literal 0: numba would compile _gallop for it too
+    # not the literal 0: numba would compile _gallop for it too
+    i: int = np.int64(0)  # type: ignore[assignment]
     spent = 0.0
     buf = part_buffer(w)
     hint = np.full(1, -1, dtype=np.int64)

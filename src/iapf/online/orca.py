@@ -204,7 +204,7 @@ def _lp3(
     for i in range(begin, n):
         dix, diy = lines[i, 2], lines[i, 3]
         if _det(dix, diy, lines[i, 0] - rx, lines[i, 1] - ry) > distance:
-            m = np.int64(0)
+            m: int = np.int64(0)  # type: ignore[assignment]
             for j in range(n_obstacle):
                 for q in range(4):  # (not a row from an array: numba's shape errors)
                     proj[m, q] = lines[j, q]
@@ -227,7 +227,7 @@ def _lp3(
                 norm = math.hypot(ex, ey)
                 proj[m, 0], proj[m, 1], proj[m, 2], proj[m, 3] = qx, qy, ex / norm, ey / norm
                 m += 1
-            fail, qx, qy = _lp2(proj, m, radius, -diy, dix, np.bool_(True))
+            fail, qx, qy = _lp2(proj, m, radius, -diy, dix, np.bool_(True))  # type: ignore[arg-type]
             # a failure here is floating-point error (the result is feasible by
             # construction): keep the last result, as RVO2 does
             if fail >= m:
@@ -253,7 +253,7 @@ def linear_program(
     >>> linear_program(keep_left_of_x_half, 1, 0, 1.0, 1.0, 0.0)
     (0.5, 0.0, True)
     """
-    fail, rx, ry = _lp2(lines, n, radius, optx, opty, np.bool_(False))
+    fail, rx, ry = _lp2(lines, n, radius, optx, opty, np.bool_(False))  # type: ignore[arg-type]
     if fail < n:
         rx, ry = _lp3(lines, n, n_obstacle, fail, radius, rx, ry)
         return rx, ry, False
@@ -342,7 +342,8 @@ def orca_velocity(
     reach = time_horizon_obst * max_speed + radius
     near_static = _nearest(s_sq, reach * reach, len(statics))
     lines = np.empty((len(near_static) + len(near), 4))
-    n = np.int64(0)  # (np.int64, np.bool_: numba compiles a helper again for a literal)
+    # (np.int64, np.bool_: numba compiles a helper again for a literal)
+    n: int = np.int64(0)  # type: ignore[assignment]
     inv_tau_obst = 1.0 / time_horizon_obst
     for j in near_static:
         rpx, rpy = statics[j, 0] - px, statics[j, 1] - py

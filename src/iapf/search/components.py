@@ -59,7 +59,7 @@ def free_regions(occupied: NDArray[np.bool_]) -> NDArray[np.int32]:
                     above = run[r - 1, c]
                     if above >= 0 and above != joined:
                         joined = above
-                        a, b = _root(parent, np.int64(above)), _root(parent, here)
+                        a, b = _root(parent, np.int64(above)), _root(parent, here)  # type: ignore[arg-type]
                         if a != b:
                             parent[max(a, b)] = min(a, b)
                 c += 1

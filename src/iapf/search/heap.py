@@ -181,7 +181,7 @@ def radix_pop(
     ent[2 * e + 1] = spare
     # an int64 (``nodes`` holds int32): the callers' node variables keep one type, and
     # each kernel they pass it to compiles once
-    return np.int64(nodes[e]), (used, e, occupied, last)
+    return np.int64(nodes[e]), (used, e, occupied, last)  # type: ignore[return-value]
 
 
 @inlined
@@ -197,4 +197,4 @@ def radix_start(heads: NDArray[np.int64]) -> HeapState:
         heads[b] = -1
     # int64s, not literals: a state of literals would compile radix_push and radix_pop
     # once more each
-    return np.int64(0), np.int64(-1), np.uint64(0), np.int64(0)
+    return np.int64(0), np.int64(-1), np.uint64(0), np.int64(0)  # type: ignore[return-value]

@@ -155,9 +155,9 @@ def _scan_diagonal(
                 return -1  # f only grows along a scan (h is consistent)
         if n == goal:
             return n
-        if _scan_straight(free, n, horiz, vert, goal, np.int64(UNBOUNDED)) != -1:
+        if _scan_straight(free, n, horiz, vert, goal, np.int64(UNBOUNDED)) != -1:  # type: ignore[arg-type]
             return n
-        if _scan_straight(free, n, vert, horiz, goal, np.int64(UNBOUNDED)) != -1:
+        if _scan_straight(free, n, vert, horiz, goal, np.int64(UNBOUNDED)) != -1:  # type: ignore[arg-type]
             return n
 
 
@@ -187,7 +187,7 @@ def _scan(
     elif dh == 0:
         limit = _straight_limit(g, bound, along_r, abs(gc - c))
         # (np.int64: a literal argument would compile the scan once more for it)
-        jp = _scan_straight(free, node, v, np.int64(1), goal, limit)
+        jp = _scan_straight(free, node, v, np.int64(1), goal, limit)  # type: ignore[arg-type]
     else:
         limit = _straight_limit(g, bound, along_c, abs(gr - r))
         jp = _scan_straight(free, node, h, cols, goal, limit)

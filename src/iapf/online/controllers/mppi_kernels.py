@@ -339,7 +339,7 @@ def path_align_critic(
             x, y = xyt[b, t, 0], xyt[b, t, 1]
             travelled += math.hypot(x - px, y - py)
             px, py = x, y
-            pt = _closest_along(along, travelled, pt, count)
+            pt = _closest_along(along, travelled, pt, count)  # type: ignore[assignment, arg-type]
             if valid[pt]:
                 total += math.hypot(path[pt, 0] - x, path[pt, 1] - y)
                 samples += 1
