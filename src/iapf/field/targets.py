@@ -25,7 +25,7 @@ from ..search.astar import SEARCHES as ASTAR_KERNELS
 from ..search.astar import astar
 from ..search.common import EMPTY_CELLS, SHARED_POOL, GridPath, as_heuristic, run
 from ..search.components import free_regions
-from ..search.core import pad_free
+from ..search.core import pad_free, read_only
 from ..search.jps import jps
 from ..search.registry import get_search
 from ..status import Status
@@ -116,7 +116,7 @@ def _astar(grid: OccupancyGrid, s: tuple[int, int], g: tuple[int, int], heuristi
     rows, cols = grid.shape[0] + 2, grid.shape[1] + 2
     if free is None:
         free = np.empty(rows * cols, dtype=np.bool_)
-        pad_free(grid.occupied, free)
+        pad_free(read_only(grid.occupied), free)
         _PADDED[grid] = free
     scratch = SHARED_POOL.take(rows * cols)
     try:
@@ -359,6 +359,18 @@ def _cell_centres(
     return out
 
 
+@inlined
+def _set_ends(
+    points: NDArray[np.float64], start: NDArray[np.float64], goal: NDArray[np.float64]
+) -> None:
+    """``points[0] = start`` and ``points[-1] = goal``, coordinate by coordinate: a row
+    assigned from an array would compile numba's shape-mismatch error (its message
+    formatting: seconds on a first run)."""
+    last = len(points) - 1
+    points[0, 0], points[0, 1] = start[0], start[1]
+    points[last, 0], points[last, 1] = goal[0], goal[1]
+
+
 @numba.njit(cache=True)
 def _thinned(
     w: Packed, points: NDArray[np.float64], clearance: float, budget: float
@@ -396,8 +408,7 @@ def _route_targets(
             or cells[k + 1, 1] - cells[k, 1] != cells[k, 1] - cells[k - 1, 1]
         )
     turns = path[keep] if n > 1 else np.empty((2, 2))
-    turns[0] = start
-    turns[-1] = goal
+    _set_ends(turns, start, goal)
     thinned = _thinned(w, turns, sight, budget)
     return path, _centre(w, thinned, sight, reach)[1:]
 
@@ -418,8 +429,7 @@ def _pulled(
     """A route's every cell in metres, its first and last replaced by ``start`` and
     ``goal``, thinned by line of sight keeping ``clearance``."""
     pts = _cell_centres(cells, res, ox, oy, rows) if len(cells) > 1 else np.empty((2, 2))
-    pts[0] = start
-    pts[-1] = goal
+    _set_ends(pts, start, goal)
     return _thinned(w, pts, clearance, budget)
 
 

@@ -333,13 +333,13 @@ def path_align_critic(
             return False
     B, T = xyt.shape[0], xyt.shape[1]
     for b in range(B):
-        total, samples, travelled, pt = 0.0, 0, 0.0, 0
+        total, samples, travelled, pt = 0.0, 0, 0.0, np.int64(0)  # (not a literal 0: one compile)
         px, py = xyt[b, 0, 0], xyt[b, 0, 1]
         for t in range(step, T, step):
             x, y = xyt[b, t, 0], xyt[b, t, 1]
             travelled += math.hypot(x - px, y - py)
             px, py = x, y
-            pt = _closest_along(along, travelled, pt, count)
+            pt = _closest_along(along, travelled, pt, count)  # type: ignore[assignment, arg-type]
             if valid[pt]:
                 total += math.hypot(path[pt, 0] - x, path[pt, 1] - y)
                 samples += 1
