@@ -39,6 +39,7 @@ TRUTH_SIDE = {
 }
 # through core_robot only
 CORE_ALLOWED = (
+    "iapf.nrtfree",
     "iapf.search.astar",
     "iapf.search.jps",
     "iapf.search.registry",

@@ -14,7 +14,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..nrtfree import inlined
+from .core_robot import inlined
 
 __all__ = ["assign", "assign_gated"]
 

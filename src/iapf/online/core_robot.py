@@ -2,7 +2,8 @@
 
 What the robot may use of the offline package: occupancy grids, the registered grid
 searches (A*, JPS, any other), the exact inflation of a grid, the registry type (the
-controllers are a registry like the planners), and the compiled force law (eq. 1-3 with
+controllers are a registry like the planners), numba's inlining of small helpers, and the
+compiled force law (eq. 1-3 with
 tangential redirection and its side memory). None of these knows the truth; the layer test
 (``tests/online/test_online_layers.py``) checks that no robot-side module imports anything else
 of the core, nor the simulator.
@@ -15,6 +16,7 @@ from numpy.typing import NDArray
 
 from ..errors import IapfError, ParameterError, did_you_mean
 from ..field.forces import AT_X, AT_Y, NEAR_X, NEAR_Y, SIDE, SIDE_COLUMNS, resultant
+from ..nrtfree import inlined
 from ..plugins import Registry
 from ..search.astar import astar
 from ..search.jps import jps
@@ -39,6 +41,7 @@ __all__ = [
     "dilate",
     "field_force",
     "get_search",
+    "inlined",
     "jps",
     "resultant",
 ]

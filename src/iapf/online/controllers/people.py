@@ -34,7 +34,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ...nrtfree import inlined
+from ..core_robot import inlined
 from ..messages import Scan, Tracks, Twist, scan_points, sensor_pose
 from ..robot import RobotModel
 from .give_way_kernels import judge, reachable
